@@ -1,0 +1,40 @@
+# hdrvr — volume rendering for high-dynamic-range displays.
+# C is enabled on purpose: Debian's VTK config references MPI::MPI_C (see ../shared/notes/toolchain.md §1).
+cmake_minimum_required(VERSION 3.24)
+project(hdrvr VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "DICOM-aware volume rendering for high-dynamic-range displays")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HDRVR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HDRVR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+# One place for warnings; every hdrvr target links it.
+add_library(hdrvr_warnings INTERFACE)
+target_compile_options(hdrvr_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${HDRVR_WARNINGS_AS_ERRORS}>:-Werror>)
+add_library(hdrvr::warnings ALIAS hdrvr_warnings)
+
+# Where the built-in display profiles and presets live at run time: the source tree for a build,
+# /usr/share/hdrvr for an install. The executable looks beside itself first (see app/resources.cpp).
+set(HDRVR_SOURCE_RESOURCES "${CMAKE_SOURCE_DIR}/resources")
+set(HDRVR_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data")
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(src/hdr)
+add_subdirectory(src/render)
+add_subdirectory(src/dicom)
+add_subdirectory(src/app)
+
+if(HDRVR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,15 @@
+# The hdrvr command-line tool (thin over the libraries). The Qt viewer joins it here later.
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+
+add_executable(hdrvr
+  main.cpp
+  cli.cpp
+  cmd_jnd.cpp
+  cmd_display.cpp
+)
+target_compile_definitions(hdrvr PRIVATE
+  HDRVR_VERSION="${PROJECT_VERSION}"
+  HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+install(TARGETS hdrvr RUNTIME DESTINATION bin)

@@ -1,0 +1,46 @@
+#pragma once
+// Shared plumbing for hdrvr's subcommands: exit codes, JSON output, resource folders.
+#include "hdr/profile_json.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hdrvr::cli {
+
+// Documented exit codes (README "Exit codes").
+enum ExitCode : int {
+    kOk = 0,
+    kInternal = 1,  // a bug or an environment failure
+    kUsage = 2,     // bad command line
+    kInput = 3,     // bad input file or value
+    kOutput = 4,    // cannot write the output
+    kCancelled = 5,
+};
+
+// The folders searched for NAME.json display profiles, highest priority first:
+// $HDRVR_DISPLAY_PATH (colon-separated), $XDG_CONFIG_HOME/hdrvr/displays (or ~/.config/…),
+// /etc/hdrvr/displays, <prefix>/share/hdrvr/displays next to the executable, and the source tree's
+// resources/displays for an uninstalled build.
+std::vector<std::filesystem::path> displayFolders();
+std::filesystem::path resourceFolder();  // share/hdrvr or the source tree's resources
+ProfileLibrary profileLibrary();
+
+// A subcommand's action: runs after parsing; returns an exit code. Exceptions are mapped by main.
+using Action = std::function<int()>;
+
+struct Registry {
+    std::vector<std::pair<CLI::App*, Action>> actions;
+    void add(CLI::App* sub, Action a) { actions.emplace_back(sub, std::move(a)); }
+};
+
+void printJson(const nlohmann::json& j);
+
+void addJndCommand(CLI::App& app, Registry& r);
+void addDisplayCommand(CLI::App& app, Registry& r);
+
+}  // namespace hdrvr::cli

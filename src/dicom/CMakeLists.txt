@@ -1,0 +1,1 @@
+# hdrvr_dicom: the only DCMTK user (issue 3).

@@ -1,0 +1,20 @@
+# hdrvr_hdr: photometry and perception (GSDF, PQ, colour, display profiles, display processors).
+# The standard library only (STYLE.md §1).
+add_library(hdrvr_hdr STATIC
+  gsdf.cpp
+  display_profile.cpp
+)
+target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)
+add_library(hdrvr::hdr ALIAS hdrvr_hdr)
+
+# hdrvr_hdr_io: the file formats around it — JSON profiles (nlohmann-json, header-only), float EXR
+# (OpenEXR) and PNG (libpng). Kept apart so the numeric core links nothing but the standard library.
+find_package(OpenEXR 3.1 REQUIRED CONFIG)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+add_library(hdrvr_hdr_io STATIC
+  profile_json.cpp
+)
+target_link_libraries(hdrvr_hdr_io PUBLIC hdrvr_hdr PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json hdrvr::warnings)
+add_library(hdrvr::hdr_io ALIAS hdrvr_hdr_io)

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# hdrvr_add_test(NAME SOURCES... LIBS ... [LABELS ...])
+function(hdrvr_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main hdrvr::warnings)
+  target_compile_definitions(${name} PRIVATE
+    HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}"
+    HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
+    HDRVR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+add_subdirectory(hdr)
