@@ -7,6 +7,7 @@ add_executable(hdrvr
   cli.cpp
   cmd_jnd.cpp
   cmd_display.cpp
+  cmd_bench.cpp
 )
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"

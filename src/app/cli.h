@@ -42,5 +42,6 @@ void printJson(const nlohmann::json& j);
 
 void addJndCommand(CLI::App& app, Registry& r);
 void addDisplayCommand(CLI::App& app, Registry& r);
+void addBenchCommand(CLI::App& app, Registry& r);  // parent of every `bench` benchmark
 
 }  // namespace hdrvr::cli

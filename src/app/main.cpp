@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     Registry registry;
     addJndCommand(app, registry);
     addDisplayCommand(app, registry);
+    addBenchCommand(app, registry);
 
     try {
         app.parse(argc, argv);
