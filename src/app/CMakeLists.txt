@@ -8,6 +8,8 @@ add_executable(hdrvr
   cmd_jnd.cpp
   cmd_display.cpp
   cmd_bench.cpp
+  cmd_present.cpp
+  cmd_bench_present.cpp
 )
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"

@@ -1,5 +1,6 @@
 #pragma once
 // Shared plumbing for hdrvr's subcommands: exit codes, JSON output, resource folders.
+#include "hdr/image.h"
 #include "hdr/profile_json.h"
 
 #include <CLI/CLI.hpp>
@@ -42,6 +43,12 @@ void printJson(const nlohmann::json& j);
 
 void addJndCommand(CLI::App& app, Registry& r);
 void addDisplayCommand(CLI::App& app, Registry& r);
+void addPresentCommand(CLI::App& app, Registry& r);
+void addTonemapCommand(CLI::App& app, Registry& r);
 void addBenchCommand(CLI::App& app, Registry& r);  // parent of every `bench` benchmark
+void addBenchPresentCommand(CLI::App& bench, Registry& r);
+// Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`.
+void writeExposurePreviews(const Image& luminance, const std::filesystem::path& dir, const std::string& stem,
+                           nlohmann::json& files);
 
 }  // namespace hdrvr::cli

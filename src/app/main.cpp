@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     Registry registry;
     addJndCommand(app, registry);
     addDisplayCommand(app, registry);
+    addPresentCommand(app, registry);
+    addTonemapCommand(app, registry);
     addBenchCommand(app, registry);
 
     try {

@@ -4,6 +4,11 @@ add_library(hdrvr_hdr STATIC
   gsdf.cpp
   display_profile.cpp
   pq.cpp
+  jnd_error.cpp
+  dual_modulation.cpp
+  tone_map.cpp
+  test_images.cpp
+  present.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)
@@ -16,6 +21,8 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 add_library(hdrvr_hdr_io STATIC
   profile_json.cpp
+  image_io.cpp
+  present_io.cpp
 )
 target_link_libraries(hdrvr_hdr_io PUBLIC hdrvr_hdr PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::hdr_io ALIAS hdrvr_hdr_io)

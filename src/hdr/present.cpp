@@ -1,0 +1,126 @@
+#include "hdr/present.h"
+
+#include "hdr/dual_modulation.h"
+#include "hdr/error.h"
+#include "hdr/gsdf.h"
+#include "hdr/jnd_error.h"
+#include "hdr/parallel.h"
+#include "hdr/pq.h"
+#include "hdr/quantize.h"
+#include "hdr/tone_map.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace hdrvr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Clamps the request to what the display can show at the eye and counts what needed it.
+Image clampToDisplay(const Image& in, const DisplayProfile& p, InputCensus& c) {
+    const float lo = static_cast<float>(p.minLuminance().cd_m2), hi = static_cast<float>(p.maxLuminance().cd_m2);
+    const double stdLo = gsdfLuminance({kGsdfIndexMin}).cd_m2, stdHi = gsdfLuminance({kGsdfIndexMax}).cd_m2;
+    Image out(in.width, in.height, 1);
+    for (size_t i = 0; i < in.pixels(); ++i) {
+        float v = in.data[i];
+        if (!std::isfinite(v)) {
+            ++c.nonfinite;
+            v = v > 0 ? hi : lo;  // +Inf → peak; NaN and −Inf → black
+        } else {
+            if (v < stdLo || v > stdHi) ++c.extrapolated;
+        }
+        if (v < lo) { ++c.below_black; v = lo; }
+        if (v > hi) { ++c.above_peak; v = hi; }
+        out.data[i] = v;
+    }
+    return out;
+}
+
+void finish(DisplayFrame& f) {
+    Image map;
+    const JndError e = compareInJnd(f.simulated, f.target, &map);
+    f.jnd_error = std::move(map);
+    f.jnd_error_stats = {e.mean, e.p99, e.max, e.worst_x, e.worst_y};
+    // Pixels the display could not show as asked: outside its range, plus what the display path clipped.
+    f.clipped_pixels += f.census.below_black + f.census.above_peak;
+}
+
+}  // namespace
+
+DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile, const PresentOptions& options) {
+    if (luminance.width < 1 || luminance.height < 1)
+        throw InputError("present: the image is " + std::to_string(luminance.width) + "x" + std::to_string(luminance.height) +
+                         "; expected at least 1x1 pixels");
+    if (luminance.channels != 1) throw InputError("present: expected a one-channel luminance image");
+    const auto t0 = Clock::now();
+    DisplayFrame f;
+    f.kind = profile.kind();
+    f.width = luminance.width;
+    f.height = luminance.height;
+    f.target = clampToDisplay(luminance, profile, f.census);
+    const auto& s = profile.spec();
+
+    switch (profile.kind()) {
+        case DisplayKind::DualModulation: {
+            const auto t1 = Clock::now();
+            const BacklightModel model(profile, f.width, f.height);
+            Factorization fz = factorizeDualModulation(f.target, profile, model, options.dual_modulation_iterations);
+            f.seconds_factorize = since(t1);
+            const auto t2 = Clock::now();
+            f.simulated = simulateDualModulation(fz, profile, model, f.width, f.height);
+            f.seconds_forward = since(t2);
+            f.backlight_cols = model.cols();
+            f.backlight_rows = model.rows();
+            f.backlight_drive = std::move(fz.backlight_drive);
+            f.panel_drive = std::move(fz.panel_drive);
+            f.clipped_pixels = fz.clipped_high + fz.clipped_low;
+            break;
+        }
+        case DisplayKind::Pq: {
+            // ST 2084 encodes emitted light: the request at the eye less reflected ambient.
+            const auto t1 = Clock::now();
+            const int bits = s.pq.bits;
+            const bool narrow = s.pq.narrow_range;
+            const double amb = s.ambient_cd_m2, black = s.black_cd_m2, peak = s.peak_cd_m2;
+            // Code k+1 is chosen from the luminance where the signal crosses k + ½ (ST 2084 rounding),
+            // so per pixel only a threshold lookup remains; the monitor shows each code's decoded
+            // light, limited to what its panel can make.
+            const int lo = static_cast<int>(pqCodeFromSignal(0.0, bits, narrow)), hi = static_cast<int>(pqCodeFromSignal(1.0, bits, narrow));
+            std::vector<float> thresholds;
+            std::vector<float> shown;
+            for (int k = lo; k < hi; ++k) thresholds.push_back(static_cast<float>(pqDecode(pqSignalFromCode(k + 0.5, bits, narrow)).cd_m2));
+            for (int k = lo; k <= hi; ++k)
+                shown.push_back(static_cast<float>(std::clamp(pqDecode(pqSignalFromCode(k, bits, narrow)).cd_m2, black, peak) + amb));
+            const ThresholdIndex codeOf(std::move(thresholds));
+            f.panel_drive.resize(f.target.pixels());
+            f.simulated = Image(f.width, f.height, 1);
+            parallelFor(0, static_cast<std::ptrdiff_t>(f.target.pixels()), [&](std::ptrdiff_t a, std::ptrdiff_t b) {
+                for (std::ptrdiff_t i = a; i < b; ++i) {
+                    const float emitted = static_cast<float>(std::clamp(f.target.data[i] - amb, black, peak));
+                    const std::uint32_t c = codeOf(emitted);
+                    f.panel_drive[i] = static_cast<std::uint16_t>(lo + c);
+                    f.simulated.data[i] = shown[c];
+                }
+            }, 4096);
+            f.seconds_factorize = since(t1);
+            break;
+        }
+        case DisplayKind::Sdr: {
+            const auto t1 = Clock::now();
+            if (options.jnd_range_map) f.target = jndRangeMap(f.target, profile);
+            const DriveImage d = driveSdr(f.target, profile);
+            f.seconds_factorize = since(t1);
+            f.panel_drive = d.ddl;
+            f.simulated = simulateSdr(d, profile);
+            break;
+        }
+    }
+    finish(f);
+    f.seconds_total = since(t0);
+    return f;
+}
+
+}  // namespace hdrvr

@@ -1,0 +1,94 @@
+#include "hdr/present_io.h"
+
+#include "hdr/error.h"
+#include "hdr/image_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace hdrvr {
+namespace fs = std::filesystem;
+
+namespace {
+void writeText(const fs::path& file, const std::string& text) {
+    const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp");
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        out << text;
+        if (!out) throw Error("cannot write " + file.string());
+    }
+    std::error_code ec;
+    fs::rename(tmp, file, ec);
+    if (ec) throw Error("cannot write " + file.string() + ": " + ec.message());
+}
+}  // namespace
+
+std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profile, const fs::path& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw Error("cannot create output folder " + dir.string() + ": " + ec.message());
+    nlohmann::json files = nlohmann::json::array();
+    const auto add = [&](const std::string& name) {
+        files.push_back(name);
+        return dir / name;
+    };
+    const int W = f.width, H = f.height;
+    switch (f.kind) {
+        case DisplayKind::DualModulation: {
+            // Drive values stored as they are (16-bit PNG sample = drive value).
+            writePng16(add("backlight.png"), f.backlight_cols, f.backlight_rows, 1, f.backlight_drive);
+            writePng16(add("panel.png"), W, H, 1, f.panel_drive);
+            break;
+        }
+        case DisplayKind::Pq: {
+            // 10-bit (or n-bit) code values scaled to fill 16 bits: sample = code << (16 − bits).
+            std::vector<std::uint16_t> scaled(f.panel_drive.size());
+            const int shift = 16 - profile.spec().pq.bits;
+            for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = static_cast<std::uint16_t>(f.panel_drive[i] << shift);
+            writePng16(add("pq.png"), W, H, 1, scaled);
+            break;
+        }
+        case DisplayKind::Sdr: {
+            const int bits = profile.spec().panel.bits;
+            if (bits <= 8) {
+                std::vector<std::uint8_t> v(f.panel_drive.begin(), f.panel_drive.end());
+                writePng8(add("display.png"), W, H, 1, v);
+            } else {
+                std::vector<std::uint16_t> scaled(f.panel_drive.size());
+                for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = static_cast<std::uint16_t>(f.panel_drive[i] << (16 - bits));
+                writePng16(add("display.png"), W, H, 1, scaled);
+            }
+            break;
+        }
+    }
+    writeExr(add("simulated.exr"), f.simulated);
+    writeExr(add("jnd_error.exr"), f.jnd_error);
+    const auto& e = f.jnd_error_stats;
+    nlohmann::json report = {
+        {"profile", profile.name()},
+        {"kind", toString(f.kind)},
+        {"width", W},
+        {"height", H},
+        {"jnd_min", profile.jndMin().value},
+        {"jnd_max", profile.jndMax().value},
+        {"jnd_steps", profile.jndSteps()},
+        {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"worst_x", e.worst_x}, {"worst_y", e.worst_y}}},
+        {"clipped_pixels", f.clipped_pixels},
+        {"below_black_pixels", f.census.below_black},
+        {"above_peak_pixels", f.census.above_peak},
+        {"extrapolated_pixels", f.census.extrapolated},
+        {"nonfinite_pixels", f.census.nonfinite},
+        {"seconds", f.seconds_total},
+        {"seconds_factorize", f.seconds_factorize},
+        {"seconds_forward", f.seconds_forward},
+    };
+    if (f.kind == DisplayKind::DualModulation) report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
+    files.push_back("report.json");
+    report["files"] = files;
+    const std::string text = report.dump(2) + "\n";
+    writeText(dir / "report.json", text);
+    return text;
+}
+
+}  // namespace hdrvr
