@@ -1,5 +1,6 @@
 // hdrvr display list | show NAME|FILE.json
 #include "app/cli.h"
+#include "hdr/gsdf.h"
 
 #include <iomanip>
 #include <iostream>
@@ -18,7 +19,10 @@ nlohmann::json facts(const DisplayProfile& p) {
             {"contrast_with_ambient", p.contrastWithAmbient()},
             {"jnd_min", p.jndMin().value},
             {"jnd_max", p.jndMax().value},
-            {"jnd_steps", p.jndSteps()}};
+            {"jnd_steps", p.jndSteps()},
+            // Which ends of the range needed the GSDF's extensions (outside 0.05 … 3993 cd/m²).
+            {"extrapolated", {{"jnd_min", gsdfRegion(p.minLuminance()) != GsdfRegion::Standard},
+                              {"jnd_max", gsdfRegion(p.maxLuminance()) != GsdfRegion::Standard}}}};
 }
 }  // namespace
 
