@@ -15,6 +15,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(HDRVR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HDRVR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# Quality-gate builds (setup.sh): sanitizers and libFuzzer targets need clang; they build the numeric
+# core, the DICOM importer and the CPU renderer only (VTK, Qt and the CLI stay out).
+option(HDRVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HDRVR_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(HDRVR_WITH_VTK "Build the VTK GPU render path" ON)
+option(HDRVR_WITH_QT "Build the Qt6 viewer" ON)
+option(HDRVR_WITH_APP "Build the command-line tool" ON)
+if(HDRVR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # One place for warnings; every hdrvr target links it.
 add_library(hdrvr_warnings INTERFACE)
@@ -33,9 +44,14 @@ find_package(Threads REQUIRED)
 add_subdirectory(src/hdr)
 add_subdirectory(src/render)
 add_subdirectory(src/dicom)
-add_subdirectory(src/app)
+if(HDRVR_WITH_APP)
+  add_subdirectory(src/app)
+endif()
 
 if(HDRVR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HDRVR_WITH_APP)
+  add_subdirectory(packaging)
 endif()

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # hdrvr set-up on Debian 12 (as root, or with sudo).
 #   ./setup.sh run    install dependencies, build, and run the main job on the built-in default (out/)
-#   ./setup.sh test   install dependencies, build, and run the whole test suite through CTest
-#   ./setup.sh deps | build   just those steps
+#   ./setup.sh test   install dependencies, build, and run the whole test suite through CTest: the
+#                     main build (warnings as errors), then the quality gates — the core, importer and
+#                     CPU renderer again under AddressSanitizer + UBSan with the libFuzzer targets
+#                     (bounded), clang-tidy, and the package install test in a clean Debian root.
+#                     HDRVR_QUICK=1 runs the main suite only.
+#   ./setup.sh deps | build | sanitize | tidy | install-test   just those steps
 # Idempotent: packages already installed are not fetched again, and the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -28,8 +32,26 @@ deps() {
 }
 
 build() {
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" ${CMAKE_ARGS:-} >/dev/null
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DHDRVR_WARNINGS_AS_ERRORS=ON ${CMAKE_ARGS:-} >/dev/null
   cmake --build "$BUILD_DIR" -j "$(nproc)"
+}
+
+sanitize() {
+  # clang, ASan + UBSan (any report aborts the test), the libFuzzer targets run for a bounded time.
+  CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DHDRVR_SANITIZE=ON -DHDRVR_FUZZ=ON -DHDRVR_WITH_VTK=OFF -DHDRVR_WITH_QT=OFF -DHDRVR_WITH_APP=OFF \
+    -DHDRVR_FUZZ_SECONDS="${HDRVR_FUZZ_SECONDS:-20}" >/dev/null
+  cmake --build build-asan -j "$(nproc)"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+}
+
+tidy() {
+  # clang-tidy with the checked-in .clang-tidy over the project's own library sources.
+  mapfile -t files < <(git ls-files 'src/hdr/*.cpp' 'src/render/*.cpp' 'src/dicom/*.cpp' | grep -v '/vtk/')
+  echo "clang-tidy: ${#files[@]} files"
+  printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -n 4 clang-tidy -p "$BUILD_DIR" --quiet --warnings-as-errors='*' 2>/dev/null
+  echo "clang-tidy: clean"
 }
 
 run_main() {
@@ -48,6 +70,11 @@ case "${1:-}" in
   deps) deps ;;
   build) deps; build ;;
   run) deps; build; run_main ;;
-  test) deps; build; run_tests ;;
-  *) echo "usage: $0 run|test|deps|build" >&2; exit 2 ;;
+  test)
+    deps; build; run_tests
+    if [ "${HDRVR_QUICK:-0}" != 1 ]; then sanitize; tidy; packaging/install-test.sh "$BUILD_DIR"; fi ;;
+  sanitize) deps; sanitize ;;
+  tidy) deps; build; tidy ;;
+  install-test) deps; build; packaging/install-test.sh "$BUILD_DIR" ;;
+  *) echo "usage: $0 run|test|deps|build|sanitize|tidy|install-test" >&2; exit 2 ;;
 esac

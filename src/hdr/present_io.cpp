@@ -86,7 +86,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
     if (f.kind == DisplayKind::DualModulation) report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
     files.push_back("report.json");
     report["files"] = files;
-    const std::string text = report.dump(2) + "\n";
+    std::string text = report.dump(2) + "\n";
     writeText(dir / "report.json", text);
     return text;
 }
