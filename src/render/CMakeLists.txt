@@ -1,1 +1,33 @@
+# hdrvr_volume: the shared CT volume type (header only); src/dicom fills it, src/render reads it.
+add_library(hdrvr_volume INTERFACE)
+target_include_directories(hdrvr_volume INTERFACE ${PROJECT_SOURCE_DIR}/src)
+add_library(hdrvr::volume ALIAS hdrvr_volume)
+
 # hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
+# The standard library only (STYLE.md §1): it links hdrvr_hdr and nothing else.
+add_library(hdrvr_render STATIC
+  operators.cpp
+  derived_fields.cpp
+  transfer_function.cpp
+  auto_tf.cpp
+  camera.cpp
+  cpu_raycaster.cpp
+  chroma.cpp
+  analytic_scenes.cpp
+  image_compare.cpp
+  tf_plot.cpp
+)
+target_include_directories(hdrvr_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_render PUBLIC hdrvr::hdr hdrvr::volume PRIVATE hdrvr::warnings)
+add_library(hdrvr::render ALIAS hdrvr_render)
+
+# hdrvr_render_io: file formats around the renderer — raw classic volumes (zlib for .gz) and TF
+# presets / tf.json (nlohmann-json). Kept apart so the numeric core links only the standard library.
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+add_library(hdrvr_render_io STATIC
+  raw_volume.cpp
+  preset_json.cpp
+)
+target_link_libraries(hdrvr_render_io PUBLIC hdrvr_render PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json hdrvr::warnings)
+add_library(hdrvr::render_io ALIAS hdrvr_render_io)

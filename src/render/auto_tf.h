@@ -1,0 +1,62 @@
+#pragma once
+// Transfer functions made from the data (paper §3.2 and §4): the JND-space linear ramp, JND-space
+// histogram equalization (data space for sum, image space for max) and automatic focus+context.
+#include "hdr/display_profile.h"
+#include "render/derived_fields.h"
+#include "render/transfer_function.h"
+#include "render/volume_renderer.h"
+
+#include <optional>
+
+namespace hdrvr {
+
+// The paper's baseline: level linear in JND from 0 at `lo` to `top` at `hi` (constant beyond).
+TransferFunction linearRamp(Operand operand, double lo, double hi, double top);
+// Over the operand's range (padding excluded), 0 … the display's jnd_steps.
+TransferFunction linearRamp(const DerivedFields& fields, Operand operand, const DisplayProfile& profile);
+
+// Histogram equalization in JND space: level(x) = top · (C(x) − C₀)/(N − C₀), where C is the cumulative
+// histogram (C₀ its first bin), so the population is spread uniformly over the display's JND levels.
+// Control points at the bin edges; flat runs keep only their ends. Degenerate histograms: all data in
+// one bin (a constant volume) gives the constant level `top`; a two-valued volume gives 0 for the lower
+// and `top` for the upper value. An empty histogram gives the constant 0.
+PiecewiseLinear equalizeHistogram(const Histogram& h, double top);
+
+// Data space (for the sum operators): the histogram of the operand over non-padding voxels.
+TransferFunction jndHistogramEqualize(const DerivedFields& fields, Operand operand, const DisplayProfile& profile,
+                                      int bins = 256);
+// Image space (for the max operators): the histogram of the projected maxima of a max render (pixels
+// that hit the volume). Exact: max commutes with the monotone TF this returns, so
+// applyMaxTf(render, bind(tf)) is the max render with the equalized TF.
+TransferFunction jndHistogramEqualizeProjected(const RenderResult& maxRender, Operand operand,
+                                               const DisplayProfile& profile, int bins = 256);
+Histogram projectedHistogram(const RenderResult& maxRender, int bins = 256);
+
+struct FocusContextOptions {
+    double budget_jnd = 400;  // JNDs reserved for context (paper §4: 400 of the projector's 962)
+    // Gradient magnitude range mapped to 0 … budget (value units/mm). Unset: from the gradient histogram,
+    // lo = Otsu's threshold (separates homogeneous voxels from boundaries), hi = its 99.5th percentile.
+    std::optional<double> gradient_lo, gradient_hi;
+    // Choose the budget from the gradient histogram instead: the fraction of non-padding voxels above
+    // the Otsu threshold (the boundary voxels) times jnd_steps, clamped to 10 … 50 % of jnd_steps.
+    bool budget_from_histogram = false;
+    // Context levels by equalizing the gradient histogram over [lo, hi] into 0 … budget instead of the
+    // two-point linear segment.
+    bool equalize_context = false;
+};
+
+struct ContextGradientRange {
+    double lo = 0, hi = 1;          // value units/mm
+    double boundary_fraction = 0;   // of non-padding voxels, gradient above lo
+};
+// Otsu's threshold and the 99.5th percentile of a gradient histogram.
+ContextGradientRange contextGradientRange(const Histogram& gradient);
+
+// Paper §4: the non-zero part of `user` (a TF over the value) is mapped linearly from 0 … jnd_steps into
+// budget … jnd_steps (focus); where it is zero the context TF over the gradient magnitude applies,
+// 0 … budget. Throws InputError when `user` is not over the value, is zero everywhere, or the budget is
+// not in [0, jnd_steps).
+TransferFunction focusContextRemap(const TransferFunction& user, const DerivedFields& fields,
+                                   const DisplayProfile& profile, const FocusContextOptions& options = {});
+
+}  // namespace hdrvr

@@ -1,0 +1,48 @@
+#pragma once
+// The camera: orthographic or perspective, orbiting the volume's centre in patient space (LPS, mm).
+// Azimuth 0, elevation 0 looks from anterior (−P) towards posterior (+P) with superior up, so the
+// patient's left is on the image's right (the radiological frontal view). Azimuth turns about the
+// superior axis (positive: the viewer moves towards the patient's left), elevation tilts the viewer up
+// towards superior. Zoom 1 fits the volume's bounding sphere into the image height.
+#include "render/volume.h"
+
+#include <array>
+
+namespace hdrvr {
+
+using Vec3 = std::array<double, 3>;
+
+struct Camera {
+    enum class Projection { Orthographic, Perspective };
+    Projection projection = Projection::Orthographic;
+    double azimuth_deg = 0, elevation_deg = 0;
+    double zoom = 1;         // > 0
+    double fov_deg = 30;     // perspective: vertical field of view at zoom 1
+    int width = 256, height = 256;
+};
+
+struct Ray {
+    Vec3 origin{};  // LPS mm
+    Vec3 dir{};     // unit
+};
+
+class CameraRig {
+public:
+    // Throws InputError for a non-positive size or zoom, or a field of view outside (0, 170) degrees.
+    CameraRig(const Camera& camera, const Volume& volume);
+    // Ray through image position (x, y) in pixels (pixel centres at +0.5; y down).
+    Ray ray(double x, double y) const;
+    const Camera& camera() const { return camera_; }
+    Vec3 forward() const { return forward_; }
+
+private:
+    Camera camera_;
+    Vec3 centre_{}, forward_{}, right_{}, up_{}, eye_{};
+    double radius_ = 1, halfHeight_ = 1, tanHalf_ = 0.27;
+};
+
+// Patient-space centre of the volume (the centre of its voxel box) and the radius of its bounding sphere.
+Vec3 volumeCentre(const Volume& v);
+double volumeRadius(const Volume& v);
+
+}  // namespace hdrvr

@@ -1,0 +1,21 @@
+#pragma once
+// The CPU reference ray caster: front-to-back emission–absorption with the exact opacity of a step
+// (α = 1 − exp(−σ·Δs), any Δs), sum and max of value / gradient / product, trilinear sampling,
+// min/max macro-cell empty-space skipping, early ray termination, all rows through parallelFor.
+//
+// Sampling: a ray is cut at the volume's voxel box ([−0.5, n − 0.5] per axis, voxel coordinates) into
+// steps of Δs mm, the last one shorter. Plain sampling evaluates each step at its midpoint;
+// pre-integrated sampling takes the operand at both ends and integrates the tabulated TF exactly under
+// the assumption that the operand varies linearly between them.
+#include "render/volume_renderer.h"
+
+namespace hdrvr {
+
+class CpuRaycaster final : public VolumeRenderer {
+public:
+    std::string name() const override { return "cpu-raycaster"; }
+    RenderResult render(const DerivedFields& fields, const RenderTables& tables, const Camera& camera,
+                        const RenderSettings& settings) override;
+};
+
+}  // namespace hdrvr

@@ -1,0 +1,78 @@
+#pragma once
+// Derived fields of a volume, computed on first use and cached (DESIGN.md "work that a scene does
+// not need is not done"): the value field the renderer samples, the gradient magnitude and the
+// value×gradient product, their histograms and min/max macro cells for empty-space skipping.
+//
+// Padding voxels (Volume::padding) are empty: they are left out of every range and histogram; in the
+// value field they hold the lowest non-padding value (so trilinear interpolation next to them does not
+// ramp down to e.g. −2000 HU), their gradient and product are 0, and the renderer treats a sample whose
+// nearest voxel is padding as empty (isPaddingAt).
+#include "render/operators.h"
+#include "render/volume.h"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace hdrvr {
+
+struct Field {
+    std::vector<float> data;  // one value per voxel, Volume::index order
+    double min = 0, max = 0;  // over non-padding voxels; 0, 0 when there are none
+};
+
+struct Histogram {
+    double lo = 0, hi = 0;                // range covered: bin i is [lo + i·w, lo + (i+1)·w), the last closed
+    std::vector<std::uint64_t> counts;
+    std::uint64_t total = 0;
+    double binWidth() const { return counts.empty() ? 0.0 : (hi - lo) / double(counts.size()); }
+};
+
+// Min/max of a field over blocks of `block`³ voxels, each widened by one voxel on every side so that
+// any trilinear sample whose position lies in the block's cell range [b·B − 0.5, (b+1)·B − 0.5) is
+// bounded by the block's min/max.
+struct MacroCells {
+    int block = 8;
+    std::array<int, 3> cells{0, 0, 0};
+    std::vector<float> min, max;
+    size_t index(int a, int b, int c) const { return (static_cast<size_t>(c) * cells[1] + b) * cells[0] + a; }
+};
+
+// Central differences in mm (one-sided at the volume border and next to padding; 0 along an axis of
+// one voxel). Direction cosines are orthonormal, so the magnitude depends on the spacing only.
+Field gradientMagnitude(const Volume& v);
+
+class DerivedFields {
+public:
+    // Throws InputError when the volume's dims/spacing/values are inconsistent (sizes, spacing ≤ 0,
+    // non-finite values).
+    explicit DerivedFields(std::shared_ptr<const Volume> volume);
+
+    const Volume& volume() const { return *volume_; }
+    // The field an operand samples; computed on the first call, then cached. Thread-safe.
+    const Field& field(Operand o) const;
+    bool computed(Operand o) const;  // whether field(o) has been computed already (for tests/reports)
+    // Histogram of the operand over non-padding voxels, `bins` bins over [min, max] (a zero-width
+    // range becomes [min, min + 1]).
+    Histogram histogram(Operand o, int bins = 256) const;
+    const MacroCells& macroCells(Operand o) const;
+
+    bool hasPadding() const { return !paddingMask_.empty(); }
+    // Whether the voxel nearest to voxel coordinates (x, y, z) is padding. Coordinates are clamped.
+    bool isPaddingAt(double x, double y, double z) const;
+    const std::vector<std::uint8_t>& paddingMask() const { return paddingMask_; }
+    size_t nonPaddingCount() const { return nonPadding_; }
+
+private:
+    std::shared_ptr<const Volume> volume_;
+    std::vector<std::uint8_t> paddingMask_;
+    size_t nonPadding_ = 0;
+    mutable std::mutex mutex_;
+    mutable std::array<std::unique_ptr<Field>, 3> fields_;
+    mutable std::array<std::unique_ptr<MacroCells>, 3> cells_;
+    const Field& fieldLocked(Operand o) const;
+};
+
+}  // namespace hdrvr

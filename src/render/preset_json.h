@@ -1,0 +1,39 @@
+#pragma once
+// Transfer-function presets as JSON (resources/presets/*.json) and tf.json, the TF a render used.
+// Part of hdrvr_render_io (nlohmann-json). A preset names its operator and gives its TF either in JND
+// ("unit": "jnd") or as a fraction of the display's JND budget ("unit": "fraction", 0 … 1), so a preset
+// made for one display transfers to another by its JND fraction:
+//   {"name": "...", "description": "...", "operator": "dvr", "unit": "fraction",
+//    "level": [[x, y], …], "a_star": [[x, a], …], "b_star": [[x, b], …],          (chroma optional)
+//    "reference_mm": 10,                                                          (optional)
+//    "focus_context": {"budget_fraction": 0.416}}                                 (optional)
+#include "hdr/display_profile.h"
+#include "render/auto_tf.h"
+#include "render/transfer_function.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace hdrvr {
+
+struct Preset {
+    std::string name, description;
+    Operator op = Operator::Dvr;
+    bool fraction = true;             // levels as a fraction of jnd_steps (else JND)
+    TransferFunction tf;              // levels in the preset's unit
+    double reference_mm = 0;          // 0 = default
+    std::optional<double> context_budget_fraction;  // focus+context requested
+    // The TF for a display: levels scaled by its jnd_steps when `fraction`.
+    TransferFunction forDisplay(const DisplayProfile& profile) const;
+};
+
+// Throws InputError naming `origin` and the field; unknown fields are refused, listing the valid ones.
+Preset parsePreset(const std::string& jsonText, const std::string& origin);
+Preset loadPreset(const std::filesystem::path& file);
+
+// tf.json: the bound TF in JND and as fractions, with the display's figures and the operator.
+std::string transferFunctionToJson(const TransferFunction& tf, Operator op, const DisplayProfile& profile,
+                                   const RenderTables& tables);
+
+}  // namespace hdrvr

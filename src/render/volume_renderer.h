@@ -1,0 +1,60 @@
+#pragma once
+// The renderer interface (pbrt style: small header, backends beside it). A renderer turns derived
+// fields + bound tables + a camera into an absolute-luminance image in cd/m² (plus chroma); it knows
+// nothing about displays beyond the tables' black and peak. CpuRaycaster is the reference; the GPU
+// path (src/render/vtk) is tested against it.
+#include "hdr/image.h"
+#include "hdr/progress.h"
+#include "render/camera.h"
+#include "render/derived_fields.h"
+#include "render/transfer_function.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hdrvr {
+
+// Phong shading whose effect on luminance is limited to `limit_jnd` JNDs (paper §6, future work): a
+// sample of TF level ℓ and Phong factor s ∈ [0, 1] emits as if its level were ℓ − limit_jnd·(1 − s), so a
+// fully shadowed homogeneous slab shows exactly limit_jnd JNDs below its target. Headlight, two-sided.
+struct Shading {
+    bool enabled = false;
+    double limit_jnd = 30;
+    double ambient = 0.3, diffuse = 0.7, specular = 0.2, shininess = 24;
+};
+
+struct RenderSettings {
+    double step_voxels = 0.5;     // step along the ray, in units of the smallest voxel spacing
+    bool preintegrate = true;     // pre-integrated TFs (Engel et al. 2001) for DVR and sum
+    double early_termination = 1e-4;  // DVR: stop when the transmittance falls below this (0 = never)
+    bool empty_space_skipping = true;
+    Shading shading;
+    ProgressCallback progress;    // fraction of rows done; returning false cancels (throws Cancelled)
+};
+
+struct RenderResult {
+    Image luminance;          // cd/m² at the eye, L_black where nothing is seen
+    Image a_star, b_star;     // CIE a*, b* per pixel when the TF has chroma; empty otherwise
+    Image projected;          // max operators: the projected maximum of the operand (0 where no hit)
+    std::vector<std::uint8_t> hit;  // max operators: 1 where the ray met a non-padding sample
+    double seconds = 0;
+    double step_mm = 0;
+    std::uint64_t samples = 0;          // samples evaluated
+    std::uint64_t skipped_samples = 0;  // samples skipped by empty-space skipping / max bounds
+    size_t clipped_pixels = 0;          // sum: pixels above the display's peak (clamped)
+};
+
+class VolumeRenderer {
+public:
+    virtual ~VolumeRenderer() = default;
+    virtual std::string name() const = 0;
+    // Throws InputError for bad settings (step ≤ 0, …) and Cancelled when progress returns false.
+    virtual RenderResult render(const DerivedFields& fields, const RenderTables& tables, const Camera& camera,
+                                const RenderSettings& settings) = 0;
+};
+
+// Applies a (re-bound) TF to a max render's projected maxima without rendering again.
+Image applyMaxTf(const RenderResult& r, const RenderTables& tables);
+
+}  // namespace hdrvr
