@@ -60,6 +60,7 @@ double RenderTables::luminanceAtLevel(double lvl) const {
 double RenderTables::levelOf(double L) const { return jndTable().index(L) - jnd_min; }
 
 double RenderTables::extinctionForLevel(double lvl) const {
+    if (!(lvl > 0)) return 0.0;  // black: exactly transparent (not the GSDF round trip's 1e-19)
     const double T = std::max(0.0, luminanceAtLevel(lvl) - black_cd_m2);
     const double capped = std::min(T, cap_target_cd_m2);
     return -std::log1p(-capped / above_black_cd_m2) / reference_mm;
@@ -164,8 +165,9 @@ RenderTables bind(const TransferFunction& tf, const DisplayProfile& profile, Ope
                 if (T >= t.cap_target_cd_m2 && lvl > 0) ++capped;
                 return static_cast<float>(t.extinctionForLevel(lvl));
             }
-            case OperatorKind::Sum: return static_cast<float>(std::max(0.0, t.luminanceAtLevel(lvl) - t.black_cd_m2));
-            case OperatorKind::Max: return static_cast<float>(t.luminanceAtLevel(lvl));
+            case OperatorKind::Sum:
+                return lvl > 0 ? static_cast<float>(std::max(0.0, t.luminanceAtLevel(lvl) - t.black_cd_m2)) : 0.0f;
+            case OperatorKind::Max: return static_cast<float>(lvl > 0 ? t.luminanceAtLevel(lvl) : t.black_cd_m2);
         }
         return 0.0f;
     };

@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers for the render tests: built-in display profiles and small synthetic volumes.
+#include "hdr/error.h"
 #include "hdr/profile_json.h"
 #include "render/volume.h"
 
