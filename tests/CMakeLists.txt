@@ -15,6 +15,7 @@ function(hdrvr_add_test name)
 endfunction()
 
 add_subdirectory(hdr)
+add_subdirectory(render)
 if(HDRVR_FUZZ)
   add_subdirectory(fuzz)
 endif()
