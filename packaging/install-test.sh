@@ -52,7 +52,7 @@ in_root sh -c 'sed "s/\"name\": \"lcd-medical-800\"/\"name\": \"site-reading-roo
 in_root hdrvr display show site-reading-room-1 --json >/dev/null || fail "the site profile in /etc/hdrvr/displays is not found"
 sum_before=$(md5sum "$ROOT/etc/hdrvr/displays/site-reading-room-1.json" | cut -d' ' -f1)
 
-if in_root hdrvr render --help >/dev/null 2>&1; then
+if in_root hdrvr render --help 2>/dev/null | grep -q -- '--operator'; then
   step "hdrvr render (the built-in phantom)"
   in_root hdrvr render --out /tmp/render --json >/tmp/hdrvr-render.json || fail "hdrvr render"
 else

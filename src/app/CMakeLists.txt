@@ -11,8 +11,17 @@ add_executable(hdrvr
   cmd_present.cpp
   cmd_bench_present.cpp
 )
+# `hdrvr --version` states what it was built with; the versions come from the packages' CMake configs.
+find_package(OpenEXR CONFIG QUIET)
+find_package(DCMTK CONFIG QUIET)
+find_package(VTK CONFIG QUIET COMPONENTS CommonCore)
+find_package(Qt6 QUIET COMPONENTS Core)
+string(TIMESTAMP HDRVR_BUILD_DATE "%Y-%m-%d" UTC)  # honours SOURCE_DATE_EPOCH (reproducible builds)
+set(HDRVR_BUILT_WITH "VTK ${VTK_VERSION}, Qt ${Qt6_VERSION}, DCMTK ${DCMTK_VERSION}, OpenEXR ${OpenEXR_VERSION}")
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"
+  HDRVR_BUILD_DATE="${HDRVR_BUILD_DATE}"
+  HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
 target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 install(TARGETS hdrvr RUNTIME DESTINATION bin)

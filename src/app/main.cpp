@@ -11,7 +11,8 @@
 int main(int argc, char** argv) {
     using namespace hdrvr::cli;
     CLI::App app{"hdrvr — volume rendering for high-dynamic-range displays, with perceptual (JND) transfer functions"};
-    app.set_version_flag("--version", std::string("hdrvr ") + HDRVR_VERSION);
+    app.set_version_flag("--version", std::string("hdrvr ") + HDRVR_VERSION + " (built " + HDRVR_BUILD_DATE +
+                                          ")\nbuilt with " + HDRVR_BUILT_WITH);
     app.require_subcommand(1);
     Registry registry;
     addJndCommand(app, registry);
