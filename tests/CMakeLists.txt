@@ -15,3 +15,4 @@ function(hdrvr_add_test name)
 endfunction()
 
 add_subdirectory(hdr)
+add_subdirectory(dicom)

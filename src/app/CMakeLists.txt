@@ -8,9 +8,12 @@ add_executable(hdrvr
   cmd_jnd.cpp
   cmd_display.cpp
   cmd_bench.cpp
+  cmd_import.cpp
+  cmd_phantom.cpp
+  cmd_bench_import.cpp
 )
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::dicom hdrvr::nrrd CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 install(TARGETS hdrvr RUNTIME DESTINATION bin)

@@ -43,5 +43,8 @@ void printJson(const nlohmann::json& j);
 void addJndCommand(CLI::App& app, Registry& r);
 void addDisplayCommand(CLI::App& app, Registry& r);
 void addBenchCommand(CLI::App& app, Registry& r);  // parent of every `bench` benchmark
+void addImportCommand(CLI::App& app, Registry& r);
+void addPhantomCommand(CLI::App& app, Registry& r);
+void addBenchImportCommand(CLI::App& bench, Registry& r);
 
 }  // namespace hdrvr::cli

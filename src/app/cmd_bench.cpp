@@ -8,7 +8,7 @@ void addBenchCommand(CLI::App& app, Registry& r) {
     auto* bench = app.add_subcommand("bench", "Benchmarks: speed and accuracy figures against peers, measured in one run");
     bench->require_subcommand(1);
     // One line per benchmark family:
-    (void)r;
+    addBenchImportCommand(*bench, r);
 }
 
 }  // namespace hdrvr::cli

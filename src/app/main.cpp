@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     addJndCommand(app, registry);
     addDisplayCommand(app, registry);
     addBenchCommand(app, registry);
+    addImportCommand(app, registry);
+    addPhantomCommand(app, registry);
 
     try {
         app.parse(argc, argv);

@@ -1,1 +1,16 @@
-# hdrvr_dicom: the only DCMTK user (issue 3).
+# hdrvr_dicom: the only DCMTK user (issue 3). Scanning, grouping, loading, the head phantom.
+find_package(DCMTK REQUIRED CONFIG)
+
+add_library(hdrvr_dicom STATIC
+  dicom_header.cpp
+  stack_geometry.cpp
+  dcmtk_io.cpp
+  series_scanner.cpp
+  volume_loader.cpp
+  head_phantom.cpp
+)
+target_include_directories(hdrvr_dicom PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_dicom
+  PUBLIC hdrvr::volume Threads::Threads
+  PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog hdrvr::warnings)
+add_library(hdrvr::dicom ALIAS hdrvr_dicom)

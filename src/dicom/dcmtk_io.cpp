@@ -1,0 +1,388 @@
+// DCMTK 3.6.7: DcmFileFormat::loadFile with a small maxReadLength leaves big values (PixelData
+// fragments) on disk, so a header read costs a few KiB of I/O per file.
+#include "dicom/dcmtk_io.h"
+
+#include "hdr/error.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcdicdir.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcmetinf.h>
+#include <dcmtk/dcmdata/dcuid.h>
+#include <dcmtk/dcmdata/dcpixel.h>
+#include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmdata/dcxfer.h>
+#include <dcmtk/dcmjpeg/djdecode.h>
+#include <dcmtk/dcmjpls/djdecode.h>
+#include <dcmtk/oflog/oflog.h>
+
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+namespace hdrvr::dicom {
+
+namespace {
+
+constexpr Uint32 kHeaderMaxRead = 4096;
+
+void quietDcmtk() {
+    // DCMTK logs parse problems to stderr by default; library code never prints (STYLE.md §5).
+    OFLog::configure(OFLogger::FATAL_LOG_LEVEL);
+}
+
+std::string str(DcmItem* item, const DcmTagKey& key) {
+    OFString s;
+    if (item && item->findAndGetOFStringArray(key, s).good()) return std::string(s.c_str());
+    return {};
+}
+
+std::string tagName(const DcmTagKey& key) {
+    DcmTag t(key);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "(%04X,%04X)", key.getGroup(), key.getElement());
+    return std::string(t.getTagName()) + " " + buf;
+}
+
+// An integer attribute that may have been written with a wrong VR: US/SS/IS/… or text.
+std::optional<long> integer(DcmItem* item, const DcmTagKey& key, FrameHeader* h) {
+    if (!item) return std::nullopt;
+    DcmElement* e = nullptr;
+    if (item->findAndGetElement(key, e).bad() || !e || e->getLength() == 0) return std::nullopt;
+    Uint16 u16;
+    Sint16 s16;
+    Uint32 u32;
+    Sint32 s32;
+    if (e->getUint16(u16).good()) return u16;
+    if (e->getSint16(s16).good()) return s16;
+    if (e->getUint32(u32).good()) return static_cast<long>(u32);
+    if (e->getSint32(s32).good()) return s32;
+    OFString s;
+    if (e->getOFString(s, 0).good()) {
+        char* end = nullptr;
+        const long v = std::strtol(s.c_str(), &end, 10);
+        if (end != s.c_str()) return v;
+    }
+    if (h) h->warnings.push_back(tagName(key) + " has VR " + DcmVR(e->getVR()).getVRName() + " and no integer value");
+    return std::nullopt;
+}
+
+// Decimal string values; NaN/Inf or text that does not parse makes the whole attribute absent.
+template <size_t N>
+std::optional<std::array<double, N>> decimals(DcmItem* item, const DcmTagKey& key, FrameHeader* h) {
+    if (!item) return std::nullopt;
+    DcmElement* e = nullptr;
+    if (item->findAndGetElement(key, e).bad() || !e || e->getLength() == 0) return std::nullopt;
+    std::array<double, N> v{};
+    if (e->getVM() < N) {
+        if (h) h->warnings.push_back(tagName(key) + " has " + std::to_string(e->getVM()) + " values, expected " + std::to_string(N));
+        return std::nullopt;
+    }
+    for (size_t i = 0; i < N; ++i) {
+        OFString s;
+        Float64 f = 0;
+        if (e->getFloat64(f, static_cast<unsigned long>(i)).bad()) {
+            if (e->getOFString(s, static_cast<unsigned long>(i)).bad()) return std::nullopt;
+            char* end = nullptr;
+            f = std::strtod(s.c_str(), &end);
+            if (end == s.c_str()) {
+                if (h) h->warnings.push_back(tagName(key) + " value '" + s.c_str() + "' is not a number");
+                return std::nullopt;
+            }
+        }
+        if (!std::isfinite(f)) {
+            if (h) h->warnings.push_back(tagName(key) + " value " + std::to_string(i + 1) + " is not finite");
+            return std::nullopt;
+        }
+        v[i] = f;
+    }
+    return v;
+}
+
+std::optional<double> decimal(DcmItem* item, const DcmTagKey& key, FrameHeader* h) {
+    const auto v = decimals<1>(item, key, h);
+    return v ? std::optional<double>((*v)[0]) : std::nullopt;
+}
+
+DcmItem* subItem(DcmItem* item, const DcmTagKey& seq, int index = 0) {
+    DcmItem* out = nullptr;
+    if (item && item->findAndGetSequenceItem(seq, out, index).good()) return out;
+    return nullptr;
+}
+
+// A functional group's macro item, per-frame first, then shared (PS3.3 C.7.6.16).
+DcmItem* functionalGroup(DcmItem* perFrame, DcmItem* shared, const DcmTagKey& macro) {
+    if (DcmItem* m = subItem(perFrame, macro)) return m;
+    return subItem(shared, macro);
+}
+
+}  // namespace
+
+void registerDecoders() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        quietDcmtk();
+        DJDecoderRegistration::registerCodecs();
+        DJLSDecoderRegistration::registerCodecs();
+        DcmRLEDecoderRegistration::registerCodecs();
+    });
+}
+
+HeaderRead readFrameHeaders(const std::filesystem::path& file) {
+    registerDecoders();
+    HeaderRead out;
+    DcmFileFormat ff;
+    const OFCondition c = ff.loadFile(file.c_str(), EXS_Unknown, EGL_noChange, kHeaderMaxRead, ERM_autoDetect);
+    DcmDataset* ds = ff.getDataset();
+    if (c.bad()) {
+        // Tell "not DICOM at all" from "DICOM, but broken": a DICM preamble marks the latter.
+        char magic[4] = {};
+        if (std::FILE* fp = std::fopen(file.c_str(), "rb")) {
+            if (std::fseek(fp, 128, SEEK_SET) == 0 && std::fread(magic, 1, 4, fp) == 4 && std::memcmp(magic, "DICM", 4) == 0)
+                out.isDicom = true;
+            std::fclose(fp);
+        }
+        out.error = std::string(out.isDicom ? "broken DICOM file: " : "not DICOM (or unreadable): ") + c.text();
+        return out;
+    }
+    const std::string mediaClass = str(ff.getMetaInfo(), DCM_MediaStorageSOPClassUID);
+    if (mediaClass == UID_MediaStorageDirectoryStorage || ds->tagExists(DCM_DirectoryRecordSequence)) {
+        out.isDicom = true;
+        out.isDicomdir = true;
+        return out;
+    }
+    // A file with neither a meta header nor any image/identity attribute is not DICOM even if
+    // DCMTK's auto-detection parsed some bytes as elements.
+    if (!ds->tagExists(DCM_SOPInstanceUID) && !ds->tagExists(DCM_SeriesInstanceUID) && !ds->tagExists(DCM_PixelData) &&
+        !ds->tagExists(DCM_Rows)) {
+        out.error = "no DICOM image attributes (SOPInstanceUID, SeriesInstanceUID, Rows, PixelData)";
+        return out;
+    }
+    out.isDicom = true;
+    FrameHeader h;
+    h.path = file.string();
+    h.sopInstanceUid = str(ds, DCM_SOPInstanceUID);
+    h.sopClassUid = str(ds, DCM_SOPClassUID);
+    h.seriesUid = str(ds, DCM_SeriesInstanceUID);
+    h.modality = str(ds, DCM_Modality);
+    h.description = str(ds, DCM_SeriesDescription);
+    h.imageType = str(ds, DCM_ImageType);
+    h.patientName = str(ds, DCM_PatientName);
+    h.patientId = str(ds, DCM_PatientID);
+    h.transferSyntax = DcmXfer(ds->getOriginalXfer()).getXferID();
+    h.photometric = str(ds, DCM_PhotometricInterpretation);
+    h.seriesNumber = static_cast<int>(integer(ds, DCM_SeriesNumber, nullptr).value_or(0));
+    h.instanceNumber = static_cast<int>(integer(ds, DCM_InstanceNumber, nullptr).value_or(0));
+    h.acquisitionNumber = static_cast<int>(integer(ds, DCM_AcquisitionNumber, nullptr).value_or(0));
+    h.temporalPosition = static_cast<int>(integer(ds, DCM_TemporalPositionIdentifier, nullptr).value_or(0));
+    h.rows = static_cast<int>(integer(ds, DCM_Rows, &h).value_or(0));
+    h.columns = static_cast<int>(integer(ds, DCM_Columns, &h).value_or(0));
+    h.bitsAllocated = static_cast<int>(integer(ds, DCM_BitsAllocated, &h).value_or(0));
+    h.bitsStored = static_cast<int>(integer(ds, DCM_BitsStored, &h).value_or(h.bitsAllocated));
+    h.highBit = static_cast<int>(integer(ds, DCM_HighBit, &h).value_or(h.bitsStored - 1));
+    h.pixelRepresentation = static_cast<int>(integer(ds, DCM_PixelRepresentation, &h).value_or(0));
+    h.samplesPerPixel = static_cast<int>(integer(ds, DCM_SamplesPerPixel, &h).value_or(1));
+    h.framesInFile = static_cast<int>(integer(ds, DCM_NumberOfFrames, &h).value_or(1));
+    if (h.framesInFile > 65536) {
+        out.error = "NumberOfFrames " + std::to_string(h.framesInFile) + " is over the 65536 supported";
+        return out;
+    }
+    if (h.framesInFile < 1) {
+        h.warnings.push_back("NumberOfFrames " + std::to_string(h.framesInFile) + " is not positive; read as 1");
+        h.framesInFile = 1;
+    }
+    if (const auto pad = integer(ds, DCM_PixelPaddingValue, nullptr)) {
+        // US/SS ambiguity: DCMTK reads an SS value through getUint16 as its bit pattern.
+        long v = *pad;
+        if (h.pixelRepresentation == 1 && v > 32767 && h.bitsAllocated == 16) v -= 65536;
+        h.pixelPadding = static_cast<double>(v);
+    }
+    h.gantryTilt = decimal(ds, DCM_GantryDetectorTilt, &h);
+    h.sliceThickness = decimal(ds, DCM_SliceThickness, &h);
+    h.position = decimals<3>(ds, DCM_ImagePositionPatient, &h);
+    h.orientation = decimals<6>(ds, DCM_ImageOrientationPatient, &h);
+    h.pixelSpacing = decimals<2>(ds, DCM_PixelSpacing, &h);
+    if (const auto s = decimal(ds, DCM_RescaleSlope, &h)) h.rescaleSlope = *s;
+    if (const auto i = decimal(ds, DCM_RescaleIntercept, &h)) h.rescaleIntercept = *i;
+
+    DcmElement* pixel = nullptr;
+    if (ds->findAndGetElement(DCM_PixelData, pixel).good() && pixel) {
+        h.hasPixelData = true;
+        h.encapsulated = DcmXfer(ds->getOriginalXfer()).isEncapsulated();
+        if (!h.encapsulated) h.pixelDataBytes = pixel->getLength();
+    }
+    if (!h.hasPixelData) return out;  // DICOM without pixel data: counted by the caller
+
+    DcmItem* shared = subItem(ds, DCM_SharedFunctionalGroupsSequence);
+    DcmItem* firstPerFrame = subItem(ds, DCM_PerFrameFunctionalGroupsSequence);
+    const bool enhanced = shared || firstPerFrame;
+    std::optional<std::array<double, 1>> noOffsets;
+    const auto offsets = [&]() -> std::vector<double> {
+        std::vector<double> v;
+        DcmElement* e = nullptr;
+        if (ds->findAndGetElement(DCM_GridFrameOffsetVector, e).good() && e) {
+            for (unsigned long i = 0; i < e->getVM(); ++i) {
+                Float64 f;
+                if (e->getFloat64(f, i).good() && std::isfinite(f)) v.push_back(f);
+            }
+        }
+        return v;
+    }();
+    for (int f = 0; f < h.framesInFile; ++f) {
+        FrameHeader fh = h;
+        fh.frame = f;
+        if (enhanced) {
+            DcmItem* perFrame = subItem(ds, DCM_PerFrameFunctionalGroupsSequence, f);
+            if (DcmItem* m = functionalGroup(perFrame, shared, DCM_PlanePositionSequence))
+                fh.position = decimals<3>(m, DCM_ImagePositionPatient, &fh);
+            if (DcmItem* m = functionalGroup(perFrame, shared, DCM_PlaneOrientationSequence))
+                fh.orientation = decimals<6>(m, DCM_ImageOrientationPatient, &fh);
+            if (DcmItem* m = functionalGroup(perFrame, shared, DCM_PixelMeasuresSequence)) {
+                if (auto s = decimals<2>(m, DCM_PixelSpacing, &fh)) fh.pixelSpacing = s;
+                if (auto t = decimal(m, DCM_SliceThickness, &fh)) fh.sliceThickness = t;
+            }
+            if (DcmItem* m = functionalGroup(perFrame, shared, DCM_PixelValueTransformationSequence)) {
+                if (const auto s = decimal(m, DCM_RescaleSlope, &fh)) fh.rescaleSlope = *s;
+                if (const auto i = decimal(m, DCM_RescaleIntercept, &fh)) fh.rescaleIntercept = *i;
+            }
+            if (DcmItem* m = functionalGroup(perFrame, shared, DCM_FrameContentSequence)) {
+                fh.temporalPosition = static_cast<int>(integer(m, DCM_TemporalPositionIndex, nullptr).value_or(fh.temporalPosition));
+            }
+        } else if (h.framesInFile > 1 && fh.position && fh.orientation &&
+                   offsets.size() == static_cast<size_t>(h.framesInFile)) {
+            // RT Dose style: GridFrameOffsetVector along the slice normal (PS3.3 C.8.8.3.2).
+            const auto& o = *fh.orientation;
+            const std::array<double, 3> n{o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5], o[0] * o[4] - o[1] * o[3]};
+            for (int a = 0; a < 3; ++a) (*fh.position)[a] += offsets[f] * n[a];
+        } else if (h.framesInFile > 1) {
+            fh.position.reset();  // one position for many frames gives no stacking geometry
+        }
+        out.frames.push_back(std::move(fh));
+    }
+    (void)noOffsets;
+    return out;
+}
+
+DicomdirFiles readDicomdir(const std::filesystem::path& dicomdir) {
+    registerDecoders();
+    DicomdirFiles out;
+    DcmFileFormat ff;
+    if (ff.loadFile(dicomdir.c_str()).bad()) {
+        out.refused.push_back(dicomdir.string() + ": DICOMDIR not readable");
+        return out;
+    }
+    DcmSequenceOfItems* seq = nullptr;
+    if (ff.getDataset()->findAndGetSequence(DCM_DirectoryRecordSequence, seq).bad() || !seq) return out;
+    const auto root = std::filesystem::weakly_canonical(std::filesystem::absolute(dicomdir).parent_path());
+    for (unsigned long i = 0; i < seq->card(); ++i) {
+        DcmItem* rec = seq->getItem(i);
+        OFString id;
+        if (!rec || rec->findAndGetOFStringArray(DCM_ReferencedFileID, id).bad() || id.empty()) continue;
+        std::string rel(id.c_str());
+        for (char& ch : rel)
+            if (ch == '\\') ch = '/';
+        const std::filesystem::path p(rel);
+        bool climbs = false;
+        for (const auto& part : p)
+            if (part == "..") climbs = true;
+        if (p.is_absolute() || rel.front() == '/' || climbs) {
+            out.refused.push_back(std::string("DICOMDIR ReferencedFileID '") + id.c_str() +
+                                  "' points outside the media root (absolute or '..'); refused");
+            continue;
+        }
+        auto full = root / p;
+        if (!std::filesystem::exists(full)) {
+            // ISO 9660 media often upper-case names; try the lower-case spelling too.
+            std::string lower = rel;
+            for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+            if (std::filesystem::exists(root / lower)) full = root / lower;
+        }
+        out.files.push_back(full);
+    }
+    return out;
+}
+
+StoredPixels readStoredPixels(const std::filesystem::path& file, unsigned long long maxBytes) {
+    registerDecoders();
+    const std::string name = "DICOM file '" + file.string() + "'";
+    // Read the header first so an absurd Rows×Columns×Frames is refused before PixelData is loaded.
+    DcmFileFormat ff;
+    OFCondition c = ff.loadFile(file.c_str(), EXS_Unknown, EGL_noChange, kHeaderMaxRead, ERM_autoDetect);
+    if (c.bad()) throw InputError(name + ": not readable (" + c.text() + ")");
+    DcmDataset* ds = ff.getDataset();
+    StoredPixels px;
+    FrameHeader h;
+    px.rows = static_cast<int>(integer(ds, DCM_Rows, &h).value_or(0));
+    px.columns = static_cast<int>(integer(ds, DCM_Columns, &h).value_or(0));
+    px.frames = static_cast<int>(integer(ds, DCM_NumberOfFrames, &h).value_or(1));
+    px.samplesPerPixel = static_cast<int>(integer(ds, DCM_SamplesPerPixel, &h).value_or(1));
+    px.bitsAllocated = static_cast<int>(integer(ds, DCM_BitsAllocated, &h).value_or(0));
+    px.bitsStored = static_cast<int>(integer(ds, DCM_BitsStored, &h).value_or(px.bitsAllocated));
+    px.highBit = static_cast<int>(integer(ds, DCM_HighBit, &h).value_or(px.bitsStored - 1));
+    px.pixelRepresentation = static_cast<int>(integer(ds, DCM_PixelRepresentation, &h).value_or(0));
+    px.photometric = str(ds, DCM_PhotometricInterpretation);
+    const E_TransferSyntax xfer = ds->getOriginalXfer();
+    px.transferSyntax = DcmXfer(xfer).getXferID();
+    if (px.rows <= 0 || px.columns <= 0)
+        throw InputError(name + ": Rows×Columns " + std::to_string(px.rows) + "×" + std::to_string(px.columns) +
+                         " is not a positive image size");
+    if (px.frames < 1) px.frames = 1;
+    if (px.bitsAllocated != 8 && px.bitsAllocated != 16 && px.bitsAllocated != 32)
+        throw InputError(name + ": BitsAllocated " + std::to_string(px.bitsAllocated) + ", expected 8, 16 or 32");
+    if (px.bitsStored < 1 || px.bitsStored > px.bitsAllocated || px.highBit < px.bitsStored - 1 || px.highBit >= px.bitsAllocated)
+        throw InputError(name + ": BitsStored " + std::to_string(px.bitsStored) + " / HighBit " + std::to_string(px.highBit) +
+                         " do not fit BitsAllocated " + std::to_string(px.bitsAllocated));
+    const unsigned long long need = static_cast<unsigned long long>(px.rows) * px.columns * px.frames *
+                                    static_cast<unsigned long long>(px.samplesPerPixel) * (px.bitsAllocated / 8);
+    if (need > maxBytes)
+        throw InputError(name + ": Rows×Columns×Frames " + std::to_string(px.rows) + "×" + std::to_string(px.columns) + "×" +
+                         std::to_string(px.frames) + " needs " + std::to_string(need) + " bytes, over the limit of " +
+                         std::to_string(maxBytes));
+    if (xfer == EXS_JPEG2000LosslessOnly || xfer == EXS_JPEG2000 || xfer == EXS_JPEG2000MulticomponentLosslessOnly ||
+        xfer == EXS_JPEG2000Multicomponent)
+        throw InputError(name + ": transfer syntax " + transferSyntaxName(px.transferSyntax) +
+                         " has no decoder in this build (DCMTK's free codecs lack JPEG 2000)");
+    if (!ds->tagExists(DCM_PixelData)) throw InputError(name + ": no PixelData (7FE0,0010)");
+    ds->loadAllDataIntoMemory();
+    if (DcmXfer(xfer).isEncapsulated()) {
+        c = ds->chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
+        if (c.bad() || !ds->canWriteXfer(EXS_LittleEndianExplicit))
+            throw InputError(name + ": cannot decode transfer syntax " + transferSyntaxName(px.transferSyntax) + " (" +
+                             c.text() + ")");
+    }
+    DcmElement* pixel = nullptr;
+    if (ds->findAndGetElement(DCM_PixelData, pixel).bad() || !pixel) throw InputError(name + ": no PixelData (7FE0,0010)");
+    const Uint8* bytes = nullptr;
+    Uint16* words = nullptr;
+    if (pixel->getUint16Array(words).good() && words) {
+        bytes = reinterpret_cast<const Uint8*>(words);
+    } else {
+        Uint8* b = nullptr;
+        if (pixel->getUint8Array(b).bad() || !b) throw InputError(name + ": PixelData has no readable value");
+        bytes = b;
+    }
+    const unsigned long long have = pixel->getLength();
+    if (have < need)
+        throw InputError(name + ": PixelData has " + std::to_string(have) + " bytes, Rows×Columns×Frames×BitsAllocated " +
+                         std::to_string(px.rows) + "×" + std::to_string(px.columns) + "×" + std::to_string(px.frames) + "×" +
+                         std::to_string(px.bitsAllocated) + " needs " + std::to_string(need) + " (truncated file?)");
+    // DCMTK holds OW data in host byte order; this host is little-endian (checked at build time in
+    // the loader), so the bytes are already the Explicit VR Little Endian stream.
+    px.bytes.assign(bytes, bytes + have);
+    return px;
+}
+
+std::string transferSyntaxName(const std::string& uid) {
+    const DcmXfer x(uid.c_str());
+    if (x.getXfer() == EXS_Unknown) return uid;
+    return uid + " (" + x.getXferName() + ")";
+}
+
+bool isJpeg2000(const std::string& uid) {
+    const E_TransferSyntax x = DcmXfer(uid.c_str()).getXfer();
+    return x == EXS_JPEG2000LosslessOnly || x == EXS_JPEG2000 || x == EXS_JPEG2000MulticomponentLosslessOnly ||
+           x == EXS_JPEG2000Multicomponent;
+}
+
+}  // namespace hdrvr::dicom

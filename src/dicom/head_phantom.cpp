@@ -1,0 +1,166 @@
+#include "dicom/head_phantom.h"
+
+#include "dicom/series_scanner.h"
+#include "dicom/volume_loader.h"
+#include "hdr/error.h"
+#include "hdr/parallel.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcuid.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <unistd.h>
+
+namespace hdrvr::dicom {
+
+namespace {
+
+// Ellipsoid test: (x−cx)²/a² + … ≤ 1.
+double ell(double x, double y, double z, double cx, double cy, double cz, double a, double b, double c) {
+    const double dx = (x - cx) / a, dy = (y - cy) / b, dz = (z - cz) / c;
+    return dx * dx + dy * dy + dz * dz;
+}
+
+// Fixed UID root: "2.25." + a UUID written as one decimal integer (PS3.5 §B.2); the suffix digits
+// keep it a single integer component, unique per object.
+const char* kUidRoot = "2.25.2389104471625843370199411021";
+
+std::string uid(const char* kind, int k) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%s%s%04d", kUidRoot, kind, k);
+    return b;
+}
+
+}  // namespace
+
+float headPhantomHu(double x, double y, double z) {
+    // Tissue HU: typical values for head CT (air −1000, fat −100, CSF 5, white 28, grey 40,
+    // soft tissue/skin 50, diploë 600, cortical bone 1500, enamel/dentine ~2800).
+    // Head outline: ellipsoid 76 (L–R) × 96 (A–P) × 110 (S–I) mm semi-axes, centred at the origin;
+    // LPS, so anterior (face) is −y and superior is +z.
+    const double head = ell(x, y, z, 0, 0, 0, 76, 96, 110);
+    double hu = -1000;
+    if (head <= 1) {
+        hu = 50;                                                           // skin / scalp soft tissue
+        if (ell(x, y, z, 0, 0, 0, 73, 93, 107) <= 1) hu = -100;            // subcutaneous fat
+        if (ell(x, y, z, 0, 0, 0, 71, 91, 105) <= 1) hu = 1500;            // outer table of the skull
+        if (ell(x, y, z, 0, 0, 0, 69, 89, 103) <= 1) hu = 600;             // diploë
+        if (ell(x, y, z, 0, 0, 0, 67.5, 87.5, 101.5) <= 1) hu = 1500;      // inner table
+        if (ell(x, y, z, 0, 0, 0, 66, 86, 100) <= 1) {
+            hu = 5;                                                        // CSF in the subarachnoid space
+            if (ell(x, y, z, 0, 0, 0, 64, 84, 98) <= 1) hu = 40;           // grey matter
+            if (ell(x, y, z, 0, 2, 8, 52, 70, 78) <= 1) hu = 28;           // white matter
+            // Lateral ventricles: two tilted ellipsoids either side of the midline.
+            if (ell(x, y, z, -11, 5, 15, 7, 32, 12) <= 1 || ell(x, y, z, 11, 5, 15, 7, 32, 12) <= 1) hu = 5;
+        }
+        // Face and skull base below z = −40: soft tissue with bone, sinuses and teeth.
+        if (z < -40 && y < 10 && head <= 1 && ell(x, y, z, 0, 0, 0, 66, 86, 100) > 1) hu = 50;
+        // Frontal sinus: air in a bone shell, anterior and above the orbits.
+        if (ell(x, y, z, 0, -84, 30, 18, 8, 10) <= 1) hu = 1200;
+        if (ell(x, y, z, 0, -84, 30, 15, 5, 7) <= 1) hu = -1000;
+        // Maxillary sinuses: paired air cavities in bone, below the orbits.
+        for (const double side : {-28.0, 28.0}) {
+            if (ell(x, y, z, side, -52, -46, 17, 22, 15) <= 1) hu = 900;
+            if (ell(x, y, z, side, -52, -46, 14, 19, 12) <= 1) hu = -1000;
+        }
+        // Teeth: a dense horseshoe (upper dental arch) low and anterior, inside the 160 mm slab.
+        const double r = std::hypot(x / 34.0, (y + 30) / 36.0);
+        if (z > -76 && z < -62 && y < -40 && r > 0.82 && r < 1.0) hu = 2800;
+    }
+    return static_cast<float>(std::clamp(std::round(hu), -1024.0, 3071.0));
+}
+
+void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error("head phantom: cannot create folder '" + dir.string() + "': " + ec.message());
+    const int nx = spec.columns, ny = spec.rows, nz = spec.slices;
+    if (nx <= 0 || ny <= 0 || nz <= 0 || !(spec.pixel_mm > 0) || !(spec.slice_mm > 0))
+        throw Error("head phantom: size " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) +
+                    " and spacing must be positive");
+    const double x0 = -(nx - 1) * spec.pixel_mm / 2, y0 = -(ny - 1) * spec.pixel_mm / 2, z0 = -(nz - 1) * spec.slice_mm / 2;
+    std::vector<std::string> errors(static_cast<size_t>(nz));
+    parallelFor(0, nz, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
+        std::vector<Uint16> px(static_cast<size_t>(nx) * ny);
+        for (std::ptrdiff_t k = kb; k < ke; ++k) {
+            const double z = z0 + static_cast<double>(k) * spec.slice_mm;
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i)
+                    px[static_cast<size_t>(j) * nx + i] =
+                        static_cast<Uint16>(headPhantomHu(x0 + i * spec.pixel_mm, y0 + j * spec.pixel_mm, z) + 1024.0f);
+            DcmFileFormat ff;
+            DcmDataset* ds = ff.getDataset();
+            char pos[96], ps[64], th[32];
+            std::snprintf(pos, sizeof pos, "%.4f\\%.4f\\%.4f", x0, y0, z);
+            std::snprintf(ps, sizeof ps, "%.4f\\%.4f", spec.pixel_mm, spec.pixel_mm);
+            std::snprintf(th, sizeof th, "%.4f", spec.slice_mm);
+            const int kk = static_cast<int>(k);
+            ds->putAndInsertString(DCM_SOPClassUID, UID_CTImageStorage);
+            ds->putAndInsertString(DCM_SOPInstanceUID, uid(".3.", kk + 1).c_str());
+            ds->putAndInsertString(DCM_StudyInstanceUID, uid(".1.", 0).c_str());
+            ds->putAndInsertString(DCM_SeriesInstanceUID, uid(".2.", 0).c_str());
+            ds->putAndInsertString(DCM_FrameOfReferenceUID, uid(".4.", 0).c_str());
+            ds->putAndInsertString(DCM_ImageType, "ORIGINAL\\PRIMARY\\AXIAL");
+            ds->putAndInsertString(DCM_Modality, "CT");
+            ds->putAndInsertString(DCM_Manufacturer, "hdrvr");
+            ds->putAndInsertString(DCM_PatientName, "PHANTOM^HEAD");
+            ds->putAndInsertString(DCM_PatientID, "HDRVR-PHANTOM");
+            ds->putAndInsertString(DCM_StudyDescription, "hdrvr built-in head phantom");
+            ds->putAndInsertString(DCM_SeriesDescription, "HEAD PHANTOM 2.5MM");
+            ds->putAndInsertString(DCM_SeriesNumber, "1");
+            ds->putAndInsertString(DCM_InstanceNumber, std::to_string(kk + 1).c_str());
+            ds->putAndInsertString(DCM_AcquisitionNumber, "1");
+            ds->putAndInsertString(DCM_ImagePositionPatient, pos);
+            ds->putAndInsertString(DCM_ImageOrientationPatient, "1\\0\\0\\0\\1\\0");
+            ds->putAndInsertString(DCM_PixelSpacing, ps);
+            ds->putAndInsertString(DCM_SliceThickness, th);
+            ds->putAndInsertString(DCM_KVP, "120");
+            ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+            ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
+            ds->putAndInsertUint16(DCM_Rows, static_cast<Uint16>(ny));
+            ds->putAndInsertUint16(DCM_Columns, static_cast<Uint16>(nx));
+            ds->putAndInsertUint16(DCM_BitsAllocated, 16);
+            ds->putAndInsertUint16(DCM_BitsStored, 12);
+            ds->putAndInsertUint16(DCM_HighBit, 11);
+            ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+            ds->putAndInsertString(DCM_RescaleIntercept, "-1024");
+            ds->putAndInsertString(DCM_RescaleSlope, "1");
+            ds->putAndInsertString(DCM_RescaleType, "HU");
+            ds->putAndInsertString(DCM_WindowCenter, "40");
+            ds->putAndInsertString(DCM_WindowWidth, "400");
+            ds->putAndInsertUint16Array(DCM_PixelData, px.data(), static_cast<unsigned long>(px.size()));
+            char name[32];
+            std::snprintf(name, sizeof name, "CT%04d.dcm", kk + 1);
+            const auto file = dir / name;
+            const OFCondition c = ff.saveFile(file.c_str(), EXS_LittleEndianExplicit);
+            if (c.bad()) errors[static_cast<size_t>(k)] = "head phantom: cannot write '" + file.string() + "': " + c.text();
+        }
+    });
+    for (const auto& e : errors)
+        if (!e.empty()) throw Error(e);
+}
+
+Volume loadDefaultPhantom(const HeadPhantomSpec& spec) {
+    static std::atomic<int> counter{0};
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("hdrvr-phantom-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    struct Cleanup {
+        std::filesystem::path p;
+        ~Cleanup() {
+            std::error_code ec;
+            std::filesystem::remove_all(p, ec);
+        }
+    } cleanup{dir};
+    writeHeadPhantom(dir, spec);
+    const ScanReport scan = scanSeries(dir);
+    if (scan.series.size() != 1) throw Error("head phantom: read back " + std::to_string(scan.series.size()) + " series, expected 1");
+    return loadSeries(scan.series.front()).volume;
+}
+
+}  // namespace hdrvr::dicom

@@ -1,0 +1,313 @@
+#include "dicom/volume_loader.h"
+
+#include "dicom/dcmtk_io.h"
+#include "hdr/error.h"
+#include "hdr/parallel.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <set>
+
+namespace hdrvr::dicom {
+
+static_assert(std::endian::native == std::endian::little, "the pixel decoder reads DCMTK's host-order words as little-endian");
+
+namespace {
+
+std::string seriesName(const SeriesInfo& s) {
+    std::string n = "series " + std::to_string(s.number) + " '" + s.uid + "'";
+    if (s.stack) n += " stack " + std::to_string(s.stack);
+    return n;
+}
+
+std::string fmt(double v, int digits = 2) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%.*f", digits, v);
+    return b;
+}
+
+// Converts frame `f` of a decoded file into `out` (Rows×Columns floats) using that frame's header.
+void convertFrame(const StoredPixels& px, int f, const FrameHeader& h, bool invert, std::optional<float> paddingHu, float* out) {
+    const size_t n = static_cast<size_t>(px.rows) * px.columns;
+    const size_t bpp = static_cast<size_t>(px.bitsAllocated / 8);
+    const uint8_t* src = px.bytes.data() + static_cast<size_t>(f) * n * bpp;
+    const double slope = h.rescaleSlope, intercept = h.rescaleIntercept;
+    const long long maxStored = px.pixelRepresentation == 1 ? -1 : (1ll << px.bitsStored) - 1;
+    const bool hasPad = h.pixelPadding.has_value();
+    const long long pad = hasPad ? std::llround(*h.pixelPadding) : 0;
+    for (size_t p = 0; p < n; ++p) {
+        unsigned long long word = 0;
+        if (bpp == 1) word = src[p];
+        else if (bpp == 2) word = static_cast<unsigned long long>(src[2 * p]) | (static_cast<unsigned long long>(src[2 * p + 1]) << 8);
+        else {
+            uint32_t w;
+            std::memcpy(&w, src + 4 * p, 4);
+            word = w;
+        }
+        long long v = storedValue(word, px.bitsStored, px.highBit, px.pixelRepresentation);
+        if (hasPad && v == pad) {
+            out[p] = paddingHu ? *paddingHu : static_cast<float>(static_cast<double>(pad) * slope + intercept);
+            continue;
+        }
+        if (invert) v = px.pixelRepresentation == 1 ? -v - 1 : maxStored - v;
+        out[p] = static_cast<float>(static_cast<double>(v) * slope + intercept);
+    }
+}
+
+struct SliceSampler {
+    const Volume& src;
+    float fill;
+    // Bilinear sample of slice k at fractional (x, y) in voxel units; nullopt outside.
+    std::optional<float> operator()(int k, double x, double y) const {
+        const int w = src.dims[0], h = src.dims[1];
+        if (x < -1e-6 || y < -1e-6 || x > w - 1 + 1e-6 || y > h - 1 + 1e-6) return std::nullopt;
+        const int x0 = std::clamp(static_cast<int>(std::floor(x)), 0, std::max(0, w - 2));
+        const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, std::max(0, h - 2));
+        const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+        const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+        const float a = src.at(x0, y0, k), b = src.at(x1, y0, k), c = src.at(x0, y1, k), d = src.at(x1, y1, k);
+        if (src.padding && (src.isPadding(a) || src.isPadding(b) || src.isPadding(c) || src.isPadding(d))) {
+            // Nearest neighbour near padding, so padding never blends into tissue values.
+            const float nn = src.at(fx < 0.5 ? x0 : x1, fy < 0.5 ? y0 : y1, k);
+            return nn;
+        }
+        return static_cast<float>((1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d));
+    }
+};
+
+}  // namespace
+
+LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
+    const std::string name = seriesName(s);
+    const auto& frames = s.frames;
+    const auto& g = s.geometry;
+    if (frames.empty()) throw InputError(name + ": no frames to load");
+    const FrameHeader& f0 = frames.front();
+    for (const auto& f : frames) {
+        if (f.rows != f0.rows || f.columns != f0.columns)
+            throw InputError(name + ": '" + f.path + "' is " + std::to_string(f.columns) + "×" + std::to_string(f.rows) +
+                             ", expected " + std::to_string(f0.columns) + "×" + std::to_string(f0.rows));
+        if (f.samplesPerPixel != 1)
+            throw InputError(name + ": '" + f.path + "' has SamplesPerPixel " + std::to_string(f.samplesPerPixel) +
+                             " (" + f.photometric + "), expected 1 for a CT volume");
+    }
+    if (f0.rows <= 0 || f0.columns <= 0)
+        throw InputError(name + ": Rows×Columns " + std::to_string(f0.rows) + "×" + std::to_string(f0.columns) + " is not an image size");
+    const size_t n = frames.size();
+    const unsigned long long voxels = static_cast<unsigned long long>(f0.columns) * f0.rows * n;
+    if (voxels > opt.maxVoxels)
+        throw InputError(name + ": " + std::to_string(f0.columns) + "×" + std::to_string(f0.rows) + "×" + std::to_string(n) + " = " +
+                         std::to_string(voxels) + " voxels is over the limit of " + std::to_string(opt.maxVoxels));
+
+    if (n > 1) {
+        for (const auto& f : frames)
+            if (!f.position || !f.orientation)
+                throw InputError(name + ": '" + f.path + "' frame " + std::to_string(f.frame + 1) + " has no " +
+                                 (f.position ? "ImageOrientationPatient" : "ImagePositionPatient") +
+                                 ": a stack of " + std::to_string(n) + " frames cannot be ordered without it");
+        if (!g.hasGeometry) throw InputError(name + ": ImageOrientationPatient is degenerate (row and column cosines parallel or zero)");
+        for (size_t k = 0; k < g.gaps.size(); ++k)
+            if (!(g.gaps[k] > 1e-4))
+                throw InputError(name + ": slices " + std::to_string(k + 1) + " and " + std::to_string(k + 2) + " ('" + frames[k].path +
+                                 "', '" + frames[k + 1].path + "') lie at the same position " + fmt(g.along[k]) +
+                                 " mm on the normal: zero slice spacing");
+    }
+    LoadedVolume out;
+    LoadReport& rep = out.report;
+    rep.sourceSlices = static_cast<int>(n);
+    rep.sourcePositions_mm = g.along;
+    rep.transferSyntaxes = s.transferSyntaxes;
+    rep.headerGantryTiltDeg = f0.gantryTilt;
+    for (const auto& w : s.warnings) rep.warnings.push_back(w);
+
+    Volume raw;
+    raw.dims = {f0.columns, f0.rows, static_cast<int>(n)};
+    raw.modality = s.modality;
+    raw.description = s.description;
+    const bool ct = s.modality == "CT";
+    const bool mono1 = f0.photometric == "MONOCHROME1";
+    const bool invert = mono1 && !ct;
+    if (mono1)
+        rep.warnings.push_back(ct ? "MONOCHROME1: HU come from the modality LUT and are not inverted"
+                                  : "MONOCHROME1: stored values inverted so that higher means brighter");
+    std::optional<float> paddingHu;
+    if (f0.pixelPadding) {
+        paddingHu = static_cast<float>(*f0.pixelPadding * f0.rescaleSlope + f0.rescaleIntercept);
+        raw.padding = paddingHu;
+    }
+    {
+        std::set<std::pair<double, double>> rescales;
+        for (const auto& f : frames) rescales.insert({f.rescaleSlope, f.rescaleIntercept});
+        if (rescales.size() > 1)
+            rep.warnings.push_back(std::to_string(rescales.size()) + " different RescaleSlope/Intercept pairs: applied per file");
+    }
+    raw.hu.assign(voxels, 0.0f);
+
+    // Decode file by file (a multi-frame file once for all its frames), in parallel batches so
+    // progress and cancel are checked from this thread.
+    std::map<std::string, std::vector<size_t>> byFile;
+    std::vector<std::string> order;
+    for (size_t k = 0; k < n; ++k) {
+        auto& v = byFile[frames[k].path];
+        if (v.empty()) order.push_back(frames[k].path);
+        v.push_back(k);
+    }
+    const size_t slice = static_cast<size_t>(f0.columns) * f0.rows;
+    std::vector<std::string> errors(order.size());
+    const std::ptrdiff_t files = static_cast<std::ptrdiff_t>(order.size());
+    const std::ptrdiff_t batch = std::max<std::ptrdiff_t>(4, 4 * static_cast<std::ptrdiff_t>(workerCount()));
+    for (std::ptrdiff_t b = 0; b < files; b += batch) {
+        const std::ptrdiff_t e = std::min(files, b + batch);
+        parallelFor(b, e, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+            for (std::ptrdiff_t i = lo; i < hi; ++i) {
+                try {
+                    const auto& ks = byFile[order[i]];
+                    const FrameHeader& h = frames[ks.front()];
+                    const StoredPixels px = readStoredPixels(order[i], h.expectedPixelBytes() + 16);
+                    if (px.rows != f0.rows || px.columns != f0.columns)
+                        throw InputError("'" + order[i] + "': decoded " + std::to_string(px.columns) + "×" + std::to_string(px.rows) +
+                                         ", expected " + std::to_string(f0.columns) + "×" + std::to_string(f0.rows));
+                    for (size_t k : ks) {
+                        if (frames[k].frame >= px.frames)
+                            throw InputError("'" + order[i] + "': frame " + std::to_string(frames[k].frame + 1) + " of " +
+                                             std::to_string(px.frames) + " does not exist");
+                        convertFrame(px, frames[k].frame, frames[k], invert, paddingHu, raw.hu.data() + k * slice);
+                    }
+                } catch (const std::exception& ex) {
+                    errors[i] = ex.what();
+                }
+            }
+        });
+        for (std::ptrdiff_t i = b; i < e; ++i)
+            if (!errors[i].empty()) throw InputError(name + ": " + errors[i]);
+        if (opt.progress && !opt.progress(static_cast<double>(e) / static_cast<double>(files), "decode")) throw Cancelled();
+    }
+
+    // Geometry of the stored stack.
+    raw.spacing_mm = {g.columnSpacing, g.rowSpacing, n > 1 ? (g.uniform ? g.meanSpacing : g.sliceSpacing) : f0.sliceThickness.value_or(1.0)};
+    if (!(raw.spacing_mm[2] > 0)) raw.spacing_mm[2] = 1.0;
+    raw.axis = {g.row, g.column, g.normal};
+    if (f0.position) raw.origin_mm = *f0.position;
+    rep.gantryTiltDeg = g.tilted ? g.tiltDeg : 0.0;
+
+    const bool doTilt = g.tilted && opt.correctTilt;
+    const bool doUniform = !g.uniform && opt.resampleUniform && (!g.tilted || opt.correctTilt);
+    if (n > 1 && g.tilted && !opt.correctTilt) {
+        // Keep the sheared stack: the k axis is the stacking direction, spacing the mean 3-D step.
+        const auto& a = *frames.front().position;
+        const auto& z = *frames.back().position;
+        Vec3 step{(z[0] - a[0]) / static_cast<double>(n - 1), (z[1] - a[1]) / static_cast<double>(n - 1), (z[2] - a[2]) / static_cast<double>(n - 1)};
+        const double len = std::sqrt(dot(step, step));
+        raw.spacing_mm[2] = len;
+        raw.axis[2] = {step[0] / len, step[1] / len, step[2] / len};
+        rep.warnings.push_back("gantry tilt " + fmt(g.tiltDeg) + "° not corrected: the volume's axes are not orthogonal");
+        if (!g.uniform) rep.warnings.push_back("non-uniform spacing kept (tilt correction off)");
+    } else if (!g.uniform && !opt.resampleUniform) {
+        rep.warnings.push_back("non-uniform spacing not resampled: slices placed at " + fmt(raw.spacing_mm[2], 4) + " mm steps");
+    }
+
+    if (!(doTilt || doUniform) || n < 2) {
+        out.volume = std::move(raw);
+    } else {
+        // Resample onto the orthogonal grid (row, column, normal) through the first slice's origin.
+        const Vec3 p0 = *frames.front().position;
+        std::vector<double> u(n), w(n), sN(n);
+        for (size_t k = 0; k < n; ++k) {
+            const auto& p = *frames[k].position;
+            const Vec3 d{p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]};
+            u[k] = doTilt ? dot(d, g.row) : 0.0;
+            w[k] = doTilt ? dot(d, g.column) : 0.0;
+            sN[k] = g.along[k] - g.along[0];
+        }
+        const double dx = g.columnSpacing, dy = g.rowSpacing;
+        const double uMin = *std::min_element(u.begin(), u.end()), uMax = *std::max_element(u.begin(), u.end()) + (f0.columns - 1) * dx;
+        const double wMin = *std::min_element(w.begin(), w.end()), wMax = *std::max_element(w.begin(), w.end()) + (f0.rows - 1) * dy;
+        const double extent = sN.back();
+        const double dz = doUniform ? g.sliceSpacing : g.meanSpacing;
+        const int nk = std::max(2, static_cast<int>(std::lround(extent / dz)) + 1);
+        const double dzOut = extent / (nk - 1);
+        const int ni = static_cast<int>(std::lround((uMax - uMin) / dx)) + 1;
+        const int nj = static_cast<int>(std::lround((wMax - wMin) / dy)) + 1;
+        const unsigned long long outVoxels = static_cast<unsigned long long>(ni) * nj * nk;
+        if (outVoxels > opt.maxVoxels)
+            throw InputError(name + ": resampled grid " + std::to_string(ni) + "×" + std::to_string(nj) + "×" + std::to_string(nk) +
+                             " is over the limit of " + std::to_string(opt.maxVoxels) + " voxels");
+        float lo = std::numeric_limits<float>::max();
+        for (float v : raw.hu)
+            if (!raw.isPadding(v)) lo = std::min(lo, v);
+        const float fill = raw.padding ? *raw.padding : lo;
+        Volume vol;
+        vol.dims = {ni, nj, nk};
+        vol.spacing_mm = {dx, dy, dzOut};
+        vol.axis = {g.row, g.column, g.normal};
+        for (int a = 0; a < 3; ++a) vol.origin_mm[a] = p0[a] + uMin * g.row[a] + wMin * g.column[a];
+        vol.padding = raw.padding;
+        vol.modality = raw.modality;
+        vol.description = raw.description;
+        vol.hu.assign(outVoxels, fill);
+        SliceSampler sample{raw, fill};
+        std::vector<long long> filled(static_cast<size_t>(nk), 0);
+        const auto resampleSlice = [&](int k) {
+            const double z = k * dzOut;
+            size_t a = static_cast<size_t>(std::upper_bound(sN.begin(), sN.end(), z) - sN.begin());
+            a = a == 0 ? 0 : a - 1;
+            if (a >= n - 1) a = n - 2;
+            const double t = std::clamp((z - sN[a]) / (sN[a + 1] - sN[a]), 0.0, 1.0);
+            float* dst = vol.hu.data() + static_cast<size_t>(k) * ni * nj;
+            for (int j = 0; j < nj; ++j) {
+                const double wy = wMin + j * dy;
+                for (int i = 0; i < ni; ++i) {
+                    const double ux = uMin + i * dx;
+                    // Along the normal the output point lies between slices a and a+1; in each slice
+                    // its in-plane coordinates are the output's minus that slice's offset.
+                    const auto va = sample(static_cast<int>(a), (ux - u[a]) / dx, (wy - w[a]) / dy);
+                    const auto vb = sample(static_cast<int>(a + 1), (ux - u[a + 1]) / dx, (wy - w[a + 1]) / dy);
+                    float v;
+                    if (va && vb) {
+                        if (raw.padding && (raw.isPadding(*va) || raw.isPadding(*vb))) v = t < 0.5 ? *va : *vb;
+                        else v = static_cast<float>((1 - t) * *va + t * *vb);
+                    } else if (va && t < 0.5) v = *va;
+                    else if (vb && t >= 0.5) v = *vb;
+                    else {
+                        ++filled[k];
+                        continue;
+                    }
+                    dst[static_cast<size_t>(j) * ni + i] = v;
+                }
+            }
+        };
+        const int chunk = std::max(1, nk / 8);
+        for (int k0 = 0; k0 < nk; k0 += chunk) {
+            const int k1 = std::min(nk, k0 + chunk);
+            parallelFor(k0, k1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+                for (std::ptrdiff_t k = b; k < e; ++k) resampleSlice(static_cast<int>(k));
+            });
+            if (opt.progress && !opt.progress(static_cast<double>(k1) / nk, "resample")) throw Cancelled();
+        }
+        for (long long c : filled) rep.fillVoxels += c;
+        if (doTilt) {
+            rep.tiltCorrected = true;
+            rep.warnings.push_back("gantry tilt " + fmt(g.tiltDeg) + "° corrected: resampled onto an orthogonal " + std::to_string(ni) +
+                                   "×" + std::to_string(nj) + "×" + std::to_string(nk) + " grid, " + std::to_string(rep.fillVoxels) +
+                                   " voxels outside the scanned slices set to " + fmt(fill, 1));
+        }
+        if (doUniform) {
+            rep.resampled = true;
+            rep.warnings.push_back("non-uniform spacing: resampled linearly along the normal onto " + std::to_string(nk) + " slices at " +
+                                   fmt(dzOut, 4) + " mm (from " + std::to_string(n) + " slices)");
+        }
+        out.volume = std::move(vol);
+    }
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    for (float v : out.volume.hu)
+        if (!out.volume.isPadding(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    rep.huMin = lo <= hi ? lo : 0;
+    rep.huMax = lo <= hi ? hi : 0;
+    return out;
+}
+
+}  // namespace hdrvr::dicom

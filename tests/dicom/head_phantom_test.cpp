@@ -1,0 +1,64 @@
+// The built-in head phantom: written through DCMTK, read back through the importer, every voxel
+// equal to the analytic model; tissue classes present with their HU.
+#include "dicom/head_phantom.h"
+#include "dicom/series_scanner.h"
+#include "dicom/volume_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <unistd.h>
+
+namespace hdrvr::dicom {
+namespace {
+
+TEST(HeadPhantom, RoundTripsExactlyThroughDicom) {
+    const auto dir = std::filesystem::temp_directory_path() / ("hdrvr-phantom-test-" + std::to_string(::getpid()));
+    HeadPhantomSpec spec;
+    writeHeadPhantom(dir, spec);
+    const auto scan = scanSeries(dir);
+    ASSERT_EQ(scan.series.size(), 1u);
+    const auto& s = scan.series.front();
+    EXPECT_EQ(s.modality, "CT");
+    EXPECT_EQ(s.dims, (std::array<int, 3>{160, 160, 64}));
+    EXPECT_NEAR(s.spacing_mm[0], 1.25, 1e-6);
+    EXPECT_NEAR(s.spacing_mm[2], 2.5, 1e-6);
+    EXPECT_TRUE(s.warnings.empty());
+    const auto v = loadSeries(s).volume;
+    std::filesystem::remove_all(dir);
+    size_t wrong = 0;
+    std::map<float, size_t> classes;
+    for (int k = 0; k < v.dims[2]; ++k)
+        for (int j = 0; j < v.dims[1]; ++j)
+            for (int i = 0; i < v.dims[0]; ++i) {
+                const double x = v.origin_mm[0] + i * v.spacing_mm[0], y = v.origin_mm[1] + j * v.spacing_mm[1],
+                             z = v.origin_mm[2] + k * v.spacing_mm[2];
+                const float expected = headPhantomHu(x, y, z);
+                wrong += v.at(i, j, k) != expected;
+                classes[v.at(i, j, k)]++;
+            }
+    EXPECT_EQ(wrong, 0u);
+    // Air, fat, CSF, white and grey matter, skin, bone, teeth: all present in quantity.
+    for (float hu : {-1000.f, -100.f, 5.f, 28.f, 40.f, 50.f, 600.f, 1500.f, 2800.f})
+        EXPECT_GT(classes[hu], 100u) << "HU " << hu;
+}
+
+TEST(HeadPhantom, ModelHasSinusAirInsideTheHead) {
+    EXPECT_EQ(headPhantomHu(28, -52, -46), -1000);   // maxillary sinus
+    EXPECT_EQ(headPhantomHu(0, -84, 30), -1000);     // frontal sinus
+    EXPECT_EQ(headPhantomHu(11, 5, 15), 5);          // lateral ventricle
+    EXPECT_EQ(headPhantomHu(0, 0, 0), 28);           // white matter
+    EXPECT_EQ(headPhantomHu(0, 0, 200), -1000);      // outside
+    EXPECT_EQ(headPhantomHu(0, -63, -70), 2800);     // incisor
+}
+
+TEST(HeadPhantom, DefaultLoadsThroughTheImporter) {
+    const auto v = loadDefaultPhantom();
+    EXPECT_EQ(v.dims, (std::array<int, 3>{160, 160, 64}));
+    EXPECT_EQ(v.modality, "CT");
+    EXPECT_EQ(v.hu.size(), v.voxelCount());
+}
+
+}  // namespace
+}  // namespace hdrvr::dicom

@@ -1,0 +1,73 @@
+// NRRD writer and reader: geometry and values round-trip; bad headers are InputErrors.
+#include "hdr/error.h"
+#include "render/nrrd.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace hdrvr {
+namespace {
+
+std::filesystem::path tempFile(const std::string& name) {
+    return std::filesystem::temp_directory_path() / ("hdrvr-nrrd-" + std::to_string(::getpid()) + "-" + name);
+}
+
+TEST(Nrrd, RoundTripKeepsGeometryAndValues) {
+    Volume v;
+    v.dims = {3, 2, 2};
+    v.spacing_mm = {0.5, 0.75, 2.5};
+    v.origin_mm = {-10, 20.25, 300};
+    const double c = std::cos(18.5 * M_PI / 180), s = std::sin(18.5 * M_PI / 180);
+    v.axis = {{{1, 0, 0}, {0, c, -s}, {0, s, c}}};
+    v.hu = {-1024, 0, 1, 2, 3, 4, 5, 6, 7, 8, 3071, -0.5f};
+    v.padding = -2000;
+    v.modality = "CT";
+    const auto p = tempFile("rt.nrrd");
+    writeNrrd(p, v);
+    const auto r = readNrrd(p);
+    std::filesystem::remove(p);
+    EXPECT_EQ(r.dims, v.dims);
+    EXPECT_EQ(r.hu, v.hu);
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(r.spacing_mm[a], v.spacing_mm[a], 1e-12);  // written with 17 digits
+        EXPECT_NEAR(r.origin_mm[a], v.origin_mm[a], 1e-12);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.axis[a][c], v.axis[a][c], 1e-5);  // reader normalises
+    }
+    EXPECT_EQ(r.padding, v.padding);
+    EXPECT_EQ(r.modality, "CT");
+}
+
+TEST(Nrrd, ReadsBigEndianShortWithSpacings) {
+    const auto p = tempFile("be.nrrd");
+    {
+        std::ofstream out(p, std::ios::binary);
+        out << "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 1 1\nspacings: 3.2 3.2 1.5\nendian: big\nencoding: raw\n\n";
+        const unsigned char data[] = {0x01, 0x02, 0xFF, 0xFE};  // 258, −2
+        out.write(reinterpret_cast<const char*>(data), 4);
+    }
+    const auto v = readNrrd(p);
+    std::filesystem::remove(p);
+    EXPECT_EQ(v.hu, (std::vector<float>{258, -2}));
+    EXPECT_DOUBLE_EQ(v.spacing_mm[2], 1.5);
+}
+
+TEST(Nrrd, BadInputIsAnInputError) {
+    const auto p = tempFile("bad.nrrd");
+    for (const std::string header : {"P5\n", "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nencoding: raw\n\n",
+                                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n",
+                                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\nabc"}) {
+        std::ofstream(p, std::ios::binary) << header;
+        EXPECT_THROW(readNrrd(p), InputError) << header;
+    }
+    std::filesystem::remove(p);
+    Volume v;
+    v.dims = {2, 2, 2};
+    EXPECT_THROW(writeNrrd(p, v), InputError);  // no voxels
+}
+
+}  // namespace
+}  // namespace hdrvr
