@@ -304,6 +304,16 @@ DicomdirFiles readDicomdir(const std::filesystem::path& dicomdir) {
 }
 
 StoredPixels readStoredPixels(const std::filesystem::path& file, unsigned long long maxBytes) {
+    StoredPixels out;
+    visitStoredPixels(file, maxBytes, [&](const StoredPixels& info, const std::uint8_t* bytes, std::size_t size) {
+        out = info;
+        out.bytes.assign(bytes, bytes + size);
+    });
+    return out;
+}
+
+void visitStoredPixels(const std::filesystem::path& file, unsigned long long maxBytes,
+                       const std::function<void(const StoredPixels&, const std::uint8_t*, std::size_t)>& use) {
     registerDecoders();
     const std::string name = "DICOM file '" + file.string() + "'";
     // Read the header first so an absurd Rows×Columns×Frames is refused before PixelData is loaded.
@@ -369,8 +379,7 @@ StoredPixels readStoredPixels(const std::filesystem::path& file, unsigned long l
                          std::to_string(px.bitsAllocated) + " needs " + std::to_string(need) + " (truncated file?)");
     // DCMTK holds OW data in host byte order; this host is little-endian (checked at build time in
     // the loader), so the bytes are already the Explicit VR Little Endian stream.
-    px.bytes.assign(bytes, bytes + have);
-    return px;
+    use(px, bytes, static_cast<std::size_t>(have));
 }
 
 std::string transferSyntaxName(const std::string& uid) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,5 +44,10 @@ struct StoredPixels {
 // syntax has no decoder (JPEG 2000 is named as such), or when the pixel data is shorter than
 // Rows×Columns×Frames×BitsAllocated/8 claims. maxBytes bounds the decoded size (refused above it).
 StoredPixels readStoredPixels(const std::filesystem::path& file, unsigned long long maxBytes = 1ull << 32);
+
+// The same decode without the copy: `use` sees the pixel bytes (StoredPixels::bytes left empty)
+// while DCMTK still holds them. Throws as readStoredPixels does; `use` may throw too.
+void visitStoredPixels(const std::filesystem::path& file, unsigned long long maxBytes,
+                       const std::function<void(const StoredPixels& info, const std::uint8_t* bytes, std::size_t size)>& use);
 
 }  // namespace hdrvr::dicom

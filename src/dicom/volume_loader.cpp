@@ -31,26 +31,20 @@ std::string fmt(double v, int digits = 2) {
 }
 
 // Converts frame `f` of a decoded file into `out` (Rows×Columns floats) using that frame's header.
-void convertFrame(const StoredPixels& px, int f, const FrameHeader& h, bool invert, std::optional<float> paddingHu, float* out) {
-    const size_t n = static_cast<size_t>(px.rows) * px.columns;
-    const size_t bpp = static_cast<size_t>(px.bitsAllocated / 8);
-    const uint8_t* src = px.bytes.data() + static_cast<size_t>(f) * n * bpp;
+template <typename Word>
+void convertWords(const Word* src, size_t n, const StoredPixels& px, const FrameHeader& h, bool invert,
+                  std::optional<float> paddingHu, float* out) {
     const double slope = h.rescaleSlope, intercept = h.rescaleIntercept;
     const long long maxStored = px.pixelRepresentation == 1 ? -1 : (1ll << px.bitsStored) - 1;
     const bool hasPad = h.pixelPadding.has_value();
     const long long pad = hasPad ? std::llround(*h.pixelPadding) : 0;
+    const float padHu = paddingHu ? *paddingHu : static_cast<float>(static_cast<double>(pad) * slope + intercept);
     for (size_t p = 0; p < n; ++p) {
-        unsigned long long word = 0;
-        if (bpp == 1) word = src[p];
-        else if (bpp == 2) word = static_cast<unsigned long long>(src[2 * p]) | (static_cast<unsigned long long>(src[2 * p + 1]) << 8);
-        else {
-            uint32_t w;
-            std::memcpy(&w, src + 4 * p, 4);
-            word = w;
-        }
+        Word word;
+        std::memcpy(&word, src + p, sizeof(Word));  // little-endian host (static_assert above)
         long long v = storedValue(word, px.bitsStored, px.highBit, px.pixelRepresentation);
         if (hasPad && v == pad) {
-            out[p] = paddingHu ? *paddingHu : static_cast<float>(static_cast<double>(pad) * slope + intercept);
+            out[p] = padHu;
             continue;
         }
         if (invert) v = px.pixelRepresentation == 1 ? -v - 1 : maxStored - v;
@@ -58,26 +52,15 @@ void convertFrame(const StoredPixels& px, int f, const FrameHeader& h, bool inve
     }
 }
 
-struct SliceSampler {
-    const Volume& src;
-    float fill;
-    // Bilinear sample of slice k at fractional (x, y) in voxel units; nullopt outside.
-    std::optional<float> operator()(int k, double x, double y) const {
-        const int w = src.dims[0], h = src.dims[1];
-        if (x < -1e-6 || y < -1e-6 || x > w - 1 + 1e-6 || y > h - 1 + 1e-6) return std::nullopt;
-        const int x0 = std::clamp(static_cast<int>(std::floor(x)), 0, std::max(0, w - 2));
-        const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, std::max(0, h - 2));
-        const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-        const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
-        const float a = src.at(x0, y0, k), b = src.at(x1, y0, k), c = src.at(x0, y1, k), d = src.at(x1, y1, k);
-        if (src.padding && (src.isPadding(a) || src.isPadding(b) || src.isPadding(c) || src.isPadding(d))) {
-            // Nearest neighbour near padding, so padding never blends into tissue values.
-            const float nn = src.at(fx < 0.5 ? x0 : x1, fy < 0.5 ? y0 : y1, k);
-            return nn;
-        }
-        return static_cast<float>((1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d));
-    }
-};
+void convertFrame(const StoredPixels& px, const uint8_t* bytes, int f, const FrameHeader& h, bool invert,
+                  std::optional<float> paddingHu, float* out) {
+    const size_t n = static_cast<size_t>(px.rows) * px.columns;
+    const size_t bpp = static_cast<size_t>(px.bitsAllocated / 8);
+    const uint8_t* src = bytes + static_cast<size_t>(f) * n * bpp;
+    if (bpp == 1) convertWords(src, n, px, h, invert, paddingHu, out);
+    else if (bpp == 2) convertWords(reinterpret_cast<const uint16_t*>(src), n, px, h, invert, paddingHu, out);
+    else convertWords(reinterpret_cast<const uint32_t*>(src), n, px, h, invert, paddingHu, out);
+}
 
 }  // namespace
 
@@ -167,16 +150,17 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
                 try {
                     const auto& ks = byFile[order[i]];
                     const FrameHeader& h = frames[ks.front()];
-                    const StoredPixels px = readStoredPixels(order[i], h.expectedPixelBytes() + 16);
-                    if (px.rows != f0.rows || px.columns != f0.columns)
-                        throw InputError("'" + order[i] + "': decoded " + std::to_string(px.columns) + "×" + std::to_string(px.rows) +
-                                         ", expected " + std::to_string(f0.columns) + "×" + std::to_string(f0.rows));
-                    for (size_t k : ks) {
-                        if (frames[k].frame >= px.frames)
-                            throw InputError("'" + order[i] + "': frame " + std::to_string(frames[k].frame + 1) + " of " +
-                                             std::to_string(px.frames) + " does not exist");
-                        convertFrame(px, frames[k].frame, frames[k], invert, paddingHu, raw.hu.data() + k * slice);
-                    }
+                    visitStoredPixels(order[i], h.expectedPixelBytes() + 16, [&](const StoredPixels& px, const uint8_t* bytes, size_t) {
+                        if (px.rows != f0.rows || px.columns != f0.columns)
+                            throw InputError("'" + order[i] + "': decoded " + std::to_string(px.columns) + "×" + std::to_string(px.rows) +
+                                             ", expected " + std::to_string(f0.columns) + "×" + std::to_string(f0.rows));
+                        for (size_t k : ks) {
+                            if (frames[k].frame >= px.frames)
+                                throw InputError("'" + order[i] + "': frame " + std::to_string(frames[k].frame + 1) + " of " +
+                                                 std::to_string(px.frames) + " does not exist");
+                            convertFrame(px, bytes, frames[k].frame, frames[k], invert, paddingHu, raw.hu.data() + k * slice);
+                        }
+                    });
                 } catch (const std::exception& ex) {
                     errors[i] = ex.what();
                 }
@@ -249,34 +233,60 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         vol.modality = raw.modality;
         vol.description = raw.description;
         vol.hu.assign(outVoxels, fill);
-        SliceSampler sample{raw, fill};
         std::vector<long long> filled(static_cast<size_t>(nk), 0);
+        const int sw = f0.columns, sh = f0.rows;
+        // One output row from one source slice: in-plane offsets are whole-slice shifts, so the
+        // source x is i + cx for every i (one fractional weight per row) and y is fixed per row.
+        const auto sampleRow = [&](size_t src, double cx, double y, float* dst, unsigned char* ok) {
+            std::fill(ok, ok + ni, 0);
+            if (y < -1e-6 || y > sh - 1 + 1e-6) return;
+            const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, std::max(0, sh - 2));
+            const int y1 = std::min(y0 + 1, sh - 1);
+            const float fy = static_cast<float>(std::clamp(y - y0, 0.0, 1.0));
+            const double fl = std::floor(cx + 1e-9);
+            const int ix = static_cast<int>(fl);
+            const float fx = static_cast<float>(std::clamp(cx - fl, 0.0, 1.0));
+            const float* r0 = raw.hu.data() + (src * sh + y0) * static_cast<size_t>(sw);
+            const float* r1 = raw.hu.data() + (src * sh + y1) * static_cast<size_t>(sw);
+            const int iLo = std::max(0, -ix), iHi = std::min(ni - 1, sw - 1 - ix - (fx > 1e-6f ? 1 : 0));
+            for (int i = iLo; i <= iHi; ++i) {
+                const int x0 = i + ix, x1 = std::min(x0 + 1, sw - 1);
+                const float a00 = r0[x0], a10 = r0[x1], a01 = r1[x0], a11 = r1[x1];
+                if (raw.padding && (raw.isPadding(a00) || raw.isPadding(a10) || raw.isPadding(a01) || raw.isPadding(a11))) {
+                    // Nearest neighbour next to padding, so padding never blends into tissue.
+                    dst[i] = (fy < 0.5f ? r0 : r1)[fx < 0.5f ? x0 : x1];
+                } else {
+                    dst[i] = (1 - fy) * ((1 - fx) * a00 + fx * a10) + fy * ((1 - fx) * a01 + fx * a11);
+                }
+                ok[i] = 1;
+            }
+        };
         const auto resampleSlice = [&](int k) {
             const double z = k * dzOut;
             size_t a = static_cast<size_t>(std::upper_bound(sN.begin(), sN.end(), z) - sN.begin());
             a = a == 0 ? 0 : a - 1;
             if (a >= n - 1) a = n - 2;
-            const double t = std::clamp((z - sN[a]) / (sN[a + 1] - sN[a]), 0.0, 1.0);
-            float* dst = vol.hu.data() + static_cast<size_t>(k) * ni * nj;
+            const float t = static_cast<float>(std::clamp((z - sN[a]) / (sN[a + 1] - sN[a]), 0.0, 1.0));
+            const double cxA = (uMin - u[a]) / dx, cxB = (uMin - u[a + 1]) / dx;
+            std::vector<float> va(static_cast<size_t>(ni)), vb(static_cast<size_t>(ni));
+            std::vector<unsigned char> okA(static_cast<size_t>(ni)), okB(static_cast<size_t>(ni));
+            float* slab = vol.hu.data() + static_cast<size_t>(k) * ni * nj;
             for (int j = 0; j < nj; ++j) {
                 const double wy = wMin + j * dy;
+                sampleRow(a, cxA, (wy - w[a]) / dy, va.data(), okA.data());
+                sampleRow(a + 1, cxB, (wy - w[a + 1]) / dy, vb.data(), okB.data());
+                float* dst = slab + static_cast<size_t>(j) * ni;
                 for (int i = 0; i < ni; ++i) {
-                    const double ux = uMin + i * dx;
-                    // Along the normal the output point lies between slices a and a+1; in each slice
-                    // its in-plane coordinates are the output's minus that slice's offset.
-                    const auto va = sample(static_cast<int>(a), (ux - u[a]) / dx, (wy - w[a]) / dy);
-                    const auto vb = sample(static_cast<int>(a + 1), (ux - u[a + 1]) / dx, (wy - w[a + 1]) / dy);
-                    float v;
-                    if (va && vb) {
-                        if (raw.padding && (raw.isPadding(*va) || raw.isPadding(*vb))) v = t < 0.5 ? *va : *vb;
-                        else v = static_cast<float>((1 - t) * *va + t * *vb);
-                    } else if (va && t < 0.5) v = *va;
-                    else if (vb && t >= 0.5) v = *vb;
-                    else {
-                        ++filled[k];
-                        continue;
+                    if (okA[i] && okB[i]) {
+                        if (raw.padding && (raw.isPadding(va[i]) || raw.isPadding(vb[i]))) dst[i] = t < 0.5f ? va[i] : vb[i];
+                        else dst[i] = (1 - t) * va[i] + t * vb[i];
+                    } else if (okA[i] && t < 0.5f) {
+                        dst[i] = va[i];
+                    } else if (okB[i] && t >= 0.5f) {
+                        dst[i] = vb[i];
+                    } else {
+                        ++filled[static_cast<size_t>(k)];
                     }
-                    dst[static_cast<size_t>(j) * ni + i] = v;
                 }
             }
         };
