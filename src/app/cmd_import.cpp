@@ -57,14 +57,13 @@ void addImportCommand(CLI::App& app, Registry& r) {
     };
     auto o = std::make_shared<Opts>();
     sub->add_option("path", o->path, "Folder (scanned recursively), DICOMDIR or DICOM file")->required();
-    sub->add_option("--series", o->series, "Series to load: its UID (UID#stack for a split series) or its index in the list");
-    sub->add_option("--out", o->out, "Write the loaded series here as NRRD (LPS space directions, HU as float)");
+    auto* seriesOpt = sub->add_option("--series", o->series, "Series to load: its UID (UID#stack for a split series) or its index in the list");
+    sub->add_option("--out", o->out, "Write the loaded series here as NRRD (LPS space directions, HU as float)")->needs(seriesOpt);
     sub->add_flag("--json", o->json, "Print one JSON object");
     sub->add_flag("--show-phi", o->phi, "Show patient name and ID (hidden by default)");
     sub->add_flag("--no-tilt-correction", o->noTilt, "Keep a gantry-tilted stack sheared");
     sub->add_flag("--no-resample", o->noResample, "Keep non-uniform slice spacing as it is");
     r.add(sub, [o]() -> int {
-        if (!o->out.empty() && o->series.empty()) throw CLI::ValidationError("--out", "needs --series UID|INDEX");
         const auto scan = dicom::scanSeries(o->path, terminalProgress());
         if (o->series.empty()) {
             if (o->json) {
