@@ -2,6 +2,7 @@
 // fragments) on disk, so a header read costs a few KiB of I/O per file.
 #include "dicom/dcmtk_io.h"
 
+#include "dicom/jpeg2000_decoder.h"
 #include "hdr/error.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -11,6 +12,8 @@
 #include <dcmtk/dcmdata/dcmetinf.h>
 #include <dcmtk/dcmdata/dcuid.h>
 #include <dcmtk/dcmdata/dcpixel.h>
+#include <dcmtk/dcmdata/dcpixseq.h>
+#include <dcmtk/dcmdata/dcpxitem.h>
 #include <dcmtk/dcmdata/dcrledrg.h>
 #include <dcmtk/dcmdata/dcxfer.h>
 #include <dcmtk/dcmjpeg/djdecode.h>
@@ -115,6 +118,62 @@ DcmItem* subItem(DcmItem* item, const DcmTagKey& seq, int index = 0) {
 DcmItem* functionalGroup(DcmItem* perFrame, DcmItem* shared, const DcmTagKey& macro) {
     if (DcmItem* m = subItem(perFrame, macro)) return m;
     return subItem(shared, macro);
+}
+
+// JPEG 2000 through OpenJPEG: split the encapsulated fragments into frames (Basic Offset Table,
+// else one fragment per frame, else a new frame at each SOC+SIZ marker) and decode each.
+void decodeJpeg2000(DcmDataset* ds, const StoredPixels& px, const std::string& name, std::uint8_t* out) {
+    DcmElement* elem = nullptr;
+    if (ds->findAndGetElement(DCM_PixelData, elem).bad() || !elem) throw InputError(name + ": no PixelData (7FE0,0010)");
+    auto* pd = dynamic_cast<DcmPixelData*>(elem);
+    DcmPixelSequence* seq = nullptr;
+    if (!pd || pd->getEncapsulatedRepresentation(ds->getOriginalXfer(), nullptr, seq).bad() || !seq || seq->card() < 2)
+        throw InputError(name + ": JPEG 2000 PixelData has no fragments");
+    struct Fragment { const std::uint8_t* data; size_t size; size_t offset; };
+    std::vector<Fragment> fragments;
+    size_t offset = 0;
+    for (unsigned long i = 1; i < seq->card(); ++i) {
+        DcmPixelItem* item = nullptr;
+        Uint8* data = nullptr;
+        if (seq->getItem(item, i).bad() || !item) continue;
+        const size_t len = item->getLength();
+        if (len > 0 && (item->getUint8Array(data).bad() || !data)) throw InputError(name + ": JPEG 2000 fragment " + std::to_string(i) + " unreadable");
+        fragments.push_back({data, len, offset});
+        offset += 8 + len;  // item tag + length + value (PS3.5 A.4)
+    }
+    std::vector<size_t> starts;  // first fragment of each frame
+    DcmPixelItem* bot = nullptr;
+    Uint32* table = nullptr;
+    const int frames = px.frames;
+    if (seq->getItem(bot, 0).good() && bot && bot->getLength() == 4ul * static_cast<unsigned long>(frames) && frames > 1 &&
+        bot->getUint32Array(table).good() && table) {
+        for (int f = 0; f < frames; ++f) {
+            size_t k = 0;
+            while (k < fragments.size() && fragments[k].offset < table[f]) ++k;
+            starts.push_back(k);
+        }
+    } else if (static_cast<int>(fragments.size()) == frames) {
+        for (int f = 0; f < frames; ++f) starts.push_back(static_cast<size_t>(f));
+    } else if (frames == 1) {
+        starts.push_back(0);
+    } else {
+        for (size_t k = 0; k < fragments.size(); ++k)
+            if (fragments[k].size >= 4 && fragments[k].data[0] == 0xFF && fragments[k].data[1] == 0x4F && fragments[k].data[2] == 0xFF &&
+                fragments[k].data[3] == 0x51)
+                starts.push_back(k);
+    }
+    if (static_cast<int>(starts.size()) != frames)
+        throw InputError(name + ": JPEG 2000 PixelData splits into " + std::to_string(starts.size()) + " frames, NumberOfFrames is " +
+                         std::to_string(frames));
+    const size_t frameBytes = static_cast<size_t>(px.rows) * px.columns * static_cast<size_t>(px.bitsAllocated / 8);
+    for (int f = 0; f < frames; ++f) {
+        const size_t b = starts[static_cast<size_t>(f)], e = f + 1 < frames ? starts[static_cast<size_t>(f) + 1] : fragments.size();
+        std::vector<std::uint8_t> stream;
+        for (size_t k = b; k < e; ++k) stream.insert(stream.end(), fragments[k].data, fragments[k].data + fragments[k].size);
+        const std::string err =
+            decodeJpeg2000Frame(stream.data(), stream.size(), px.rows, px.columns, px.bitsAllocated, out + static_cast<size_t>(f) * frameBytes);
+        if (!err.empty()) throw InputError(name + ": frame " + std::to_string(f + 1) + ": " + err);
+    }
 }
 
 }  // namespace
@@ -349,12 +408,18 @@ void visitStoredPixels(const std::filesystem::path& file, unsigned long long max
         throw InputError(name + ": Rows×Columns×Frames " + std::to_string(px.rows) + "×" + std::to_string(px.columns) + "×" +
                          std::to_string(px.frames) + " needs " + std::to_string(need) + " bytes, over the limit of " +
                          std::to_string(maxBytes));
-    if (xfer == EXS_JPEG2000LosslessOnly || xfer == EXS_JPEG2000 || xfer == EXS_JPEG2000MulticomponentLosslessOnly ||
-        xfer == EXS_JPEG2000Multicomponent)
-        throw InputError(name + ": transfer syntax " + transferSyntaxName(px.transferSyntax) +
-                         " has no decoder in this build (DCMTK's free codecs lack JPEG 2000)");
     if (!ds->tagExists(DCM_PixelData)) throw InputError(name + ": no PixelData (7FE0,0010)");
     ds->loadAllDataIntoMemory();
+    if (xfer == EXS_JPEG2000MulticomponentLosslessOnly || xfer == EXS_JPEG2000Multicomponent)
+        throw InputError(name + ": transfer syntax " + transferSyntaxName(px.transferSyntax) + " (multi-component) is not supported");
+    if (xfer == EXS_JPEG2000LosslessOnly || xfer == EXS_JPEG2000) {
+        if (px.samplesPerPixel != 1)
+            throw InputError(name + ": JPEG 2000 with SamplesPerPixel " + std::to_string(px.samplesPerPixel) + " is not supported");
+        std::vector<std::uint8_t> decoded(need);
+        decodeJpeg2000(ds, px, name, decoded.data());
+        use(px, decoded.data(), decoded.size());
+        return;
+    }
     if (DcmXfer(xfer).isEncapsulated()) {
         c = ds->chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
         if (c.bad() || !ds->canWriteXfer(EXS_LittleEndianExplicit))

@@ -41,7 +41,7 @@ struct StoredPixels {
     std::vector<std::uint8_t> bytes;
 };
 // Throws hdrvr::InputError naming the file when it cannot be read or decoded, when its transfer
-// syntax has no decoder (JPEG 2000 is named as such), or when the pixel data is shorter than
+// syntax has no decoder (named in the message; JPEG 2000 goes through OpenJPEG), or when the pixel data is shorter than
 // Rows×Columns×Frames×BitsAllocated/8 claims. maxBytes bounds the decoded size (refused above it).
 StoredPixels readStoredPixels(const std::filesystem::path& file, unsigned long long maxBytes = 1ull << 32);
 

@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <set>
 #include <sstream>
 
@@ -70,19 +72,32 @@ TEST(ReadStoredPixels, PydicomTransferSyntaxesDecodeAlike) {
     EXPECT_GT(readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/JPEG-lossy.dcm").bytes.size(), 0u);
 }
 
-TEST(ReadStoredPixels, Jpeg2000IsRefusedNamingTheTransferSyntax) {
-    for (const char* f : {"JPEG2000.dcm", "MR_small_jp2klossless.dcm"}) {
-        SCOPED_TRACE(f);
-        try {
-            readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/" + f);
-            FAIL() << "expected InputError";
-        } catch (const InputError& e) {
-            const std::string m = e.what();
-            EXPECT_NE(m.find("1.2.840.10008.1.2.4.9"), std::string::npos) << m;
-            EXPECT_NE(m.find("JPEG 2000"), std::string::npos) << m;
-            EXPECT_NE(m.find(f), std::string::npos) << m;
-        }
+TEST(ReadStoredPixels, Jpeg2000DecodesThroughOpenJpeg) {
+    // pydicom's MR_small_jp2klossless is MR_small in J2K lossless (.90): identical stored values.
+    const auto ref = readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/MR_small.dcm");
+    const auto j2k = readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/MR_small_jp2klossless.dcm");
+    EXPECT_EQ(j2k.transferSyntax, "1.2.840.10008.1.2.4.90");
+    ASSERT_EQ(j2k.bytes.size(), ref.bytes.size());
+    EXPECT_TRUE(j2k.bytes == ref.bytes);
+    // JPEG2000.dcm (.91): decodes to its header's size.
+    const auto lossy = readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/JPEG2000.dcm");
+    EXPECT_EQ(lossy.transferSyntax, "1.2.840.10008.1.2.4.91");
+    EXPECT_EQ(lossy.bytes.size(), static_cast<size_t>(lossy.rows) * lossy.columns * lossy.frames * (lossy.bitsAllocated / 8));
+}
+
+TEST(ReadStoredPixels, UndecodableJpeg2000NamesTheFileAndFrame) {
+    // A codestream cut short: the error names the file and says what failed.
+    const auto src = sharedData() + "/pydicom_transfer_syntax_singles/MR_small_jp2klossless.dcm";
+    const auto tmp = std::filesystem::temp_directory_path() / ("hdrvr-j2k-cut-" + std::to_string(::getpid()) + ".dcm");
+    std::filesystem::copy_file(src, tmp, std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::resize_file(tmp, std::filesystem::file_size(tmp) - 2000);
+    try {
+        readStoredPixels(tmp);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(tmp.filename().string()), std::string::npos) << e.what();
     }
+    std::filesystem::remove(tmp);
 }
 
 TEST(ReadStoredPixels, TruncatedFileGivesAClearError) {
