@@ -35,10 +35,41 @@ void quietDcmtk() {
     OFLog::configure(OFLogger::FATAL_LOG_LEVEL);
 }
 
+// Elements some writers store as UN (gdcmconv does this for whole datasets): their value bytes are
+// the element's text (or binary, for US/SS/UL/SL) as the dictionary VR would encode them.
+std::optional<std::string> unknownVrBytes(DcmElement* e) {
+    if (!e || e->getVR() != EVR_UN) return std::nullopt;
+    Uint8* p = nullptr;
+    if (e->getLength() == 0) return std::string();
+    if (e->getUint8Array(p).bad() || !p) return std::nullopt;
+    return std::string(reinterpret_cast<const char*>(p), e->getLength());
+}
+
+std::string trimText(std::string s) {
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
+    while (!s.empty() && s.front() == ' ') s.erase(s.begin());
+    return s;
+}
+
 std::string str(DcmItem* item, const DcmTagKey& key) {
+    if (!item) return {};
+    DcmElement* e = nullptr;
+    if (item->findAndGetElement(key, e).good())
+        if (const auto raw = unknownVrBytes(e)) return trimText(*raw);
     OFString s;
-    if (item && item->findAndGetOFStringArray(key, s).good()) return std::string(s.c_str());
+    if (item->findAndGetOFStringArray(key, s).good()) return std::string(s.c_str());
     return {};
+}
+
+std::vector<std::string> splitValues(const std::string& text) {
+    std::vector<std::string> v;
+    size_t b = 0;
+    while (b <= text.size()) {
+        const size_t e = std::min(text.find('\\', b), text.size());
+        v.push_back(trimText(text.substr(b, e - b)));
+        b = e + 1;
+    }
+    return v;
 }
 
 std::string tagName(const DcmTagKey& key) {
@@ -53,6 +84,24 @@ std::optional<long> integer(DcmItem* item, const DcmTagKey& key, FrameHeader* h)
     if (!item) return std::nullopt;
     DcmElement* e = nullptr;
     if (item->findAndGetElement(key, e).bad() || !e || e->getLength() == 0) return std::nullopt;
+    if (const auto raw = unknownVrBytes(e)) {
+        const DcmEVR dict = DcmTag(key).getEVR();
+        const auto* b = reinterpret_cast<const unsigned char*>(raw->data());
+        if ((dict == EVR_US || dict == EVR_SS) && raw->size() >= 2) {
+            const unsigned v = b[0] | (b[1] << 8);
+            return dict == EVR_SS ? static_cast<long>(static_cast<int16_t>(v)) : static_cast<long>(v);
+        }
+        if ((dict == EVR_UL || dict == EVR_SL) && raw->size() >= 4) {
+            const uint32_t v = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<uint32_t>(b[3]) << 24);
+            return dict == EVR_SL ? static_cast<long>(static_cast<int32_t>(v)) : static_cast<long>(v);
+        }
+        const std::string t = trimText(*raw);
+        char* end = nullptr;
+        const long v = std::strtol(t.c_str(), &end, 10);
+        if (end != t.c_str()) return v;
+        if (h) h->warnings.push_back(tagName(key) + " has VR UN and no integer value");
+        return std::nullopt;
+    }
     Uint16 u16;
     Sint16 s16;
     Uint32 u32;
@@ -78,6 +127,22 @@ std::optional<std::array<double, N>> decimals(DcmItem* item, const DcmTagKey& ke
     DcmElement* e = nullptr;
     if (item->findAndGetElement(key, e).bad() || !e || e->getLength() == 0) return std::nullopt;
     std::array<double, N> v{};
+    if (const auto raw = unknownVrBytes(e)) {
+        const auto parts = splitValues(*raw);
+        if (parts.size() < N) {
+            if (h) h->warnings.push_back(tagName(key) + " (VR UN) has " + std::to_string(parts.size()) + " values, expected " + std::to_string(N));
+            return std::nullopt;
+        }
+        for (size_t i = 0; i < N; ++i) {
+            char* end = nullptr;
+            v[i] = std::strtod(parts[i].c_str(), &end);
+            if (end == parts[i].c_str() || !std::isfinite(v[i])) {
+                if (h) h->warnings.push_back(tagName(key) + " value '" + parts[i] + "' is not a finite number");
+                return std::nullopt;
+            }
+        }
+        return v;
+    }
     if (e->getVM() < N) {
         if (h) h->warnings.push_back(tagName(key) + " has " + std::to_string(e->getVM()) + " values, expected " + std::to_string(N));
         return std::nullopt;
@@ -99,6 +164,26 @@ std::optional<std::array<double, N>> decimals(DcmItem* item, const DcmTagKey& ke
             return std::nullopt;
         }
         v[i] = f;
+    }
+    return v;
+}
+
+// All values of a multi-valued DS/FD attribute; non-finite or unparsable values are left out.
+std::vector<double> decimalList(DcmItem* item, const DcmTagKey& key) {
+    std::vector<double> v;
+    DcmElement* e = nullptr;
+    if (!item || item->findAndGetElement(key, e).bad() || !e) return v;
+    if (const auto raw = unknownVrBytes(e)) {
+        for (const auto& part : splitValues(*raw)) {
+            char* end = nullptr;
+            const double f = std::strtod(part.c_str(), &end);
+            if (end != part.c_str() && std::isfinite(f)) v.push_back(f);
+        }
+        return v;
+    }
+    for (unsigned long i = 0; i < e->getVM(); ++i) {
+        Float64 f;
+        if (e->getFloat64(f, i).good() && std::isfinite(f)) v.push_back(f);
     }
     return v;
 }
@@ -276,18 +361,7 @@ HeaderRead readFrameHeaders(const std::filesystem::path& file) {
     DcmItem* shared = subItem(ds, DCM_SharedFunctionalGroupsSequence);
     DcmItem* firstPerFrame = subItem(ds, DCM_PerFrameFunctionalGroupsSequence);
     const bool enhanced = shared || firstPerFrame;
-    std::optional<std::array<double, 1>> noOffsets;
-    const auto offsets = [&]() -> std::vector<double> {
-        std::vector<double> v;
-        DcmElement* e = nullptr;
-        if (ds->findAndGetElement(DCM_GridFrameOffsetVector, e).good() && e) {
-            for (unsigned long i = 0; i < e->getVM(); ++i) {
-                Float64 f;
-                if (e->getFloat64(f, i).good() && std::isfinite(f)) v.push_back(f);
-            }
-        }
-        return v;
-    }();
+    const std::vector<double> offsets = decimalList(ds, DCM_GridFrameOffsetVector);
     for (int f = 0; f < h.framesInFile; ++f) {
         FrameHeader fh = h;
         fh.frame = f;
@@ -319,7 +393,6 @@ HeaderRead readFrameHeaders(const std::filesystem::path& file) {
         }
         out.frames.push_back(std::move(fh));
     }
-    (void)noOffsets;
     return out;
 }
 
@@ -444,6 +517,16 @@ void visitStoredPixels(const std::filesystem::path& file, unsigned long long max
                          std::to_string(px.bitsAllocated) + " needs " + std::to_string(need) + " (truncated file?)");
     // DCMTK holds OW data in host byte order; this host is little-endian (checked at build time in
     // the loader), so the bytes are already the Explicit VR Little Endian stream.
+    if (xfer == EXS_BigEndianExplicit && px.bitsAllocated == 32) {
+        // DCMTK swaps OW in 16-bit words; a 32-bit sample then has its halves in the wrong order.
+        std::vector<std::uint8_t> fixed(bytes, bytes + have);
+        for (size_t i = 0; i + 3 < fixed.size(); i += 4) {
+            std::swap(fixed[i], fixed[i + 2]);
+            std::swap(fixed[i + 1], fixed[i + 3]);
+        }
+        use(px, fixed.data(), fixed.size());
+        return;
+    }
     use(px, bytes, static_cast<std::size_t>(have));
 }
 

@@ -67,9 +67,29 @@ TEST(ReadStoredPixels, PydicomTransferSyntaxesDecodeAlike) {
         EXPECT_EQ(px.rows, ref.rows);
         EXPECT_TRUE(px.bytes == ref.bytes);
     }
+    // 32-bit RT Dose: implicit LE, RLE (stored all-UN by gdcmconv) and explicit big endian alike.
+    const auto dose = readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/rtdose.dcm");
+    EXPECT_EQ(dose.bitsAllocated, 32);
+    EXPECT_TRUE(readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/rtdose_rle.dcm").bytes == dose.bytes);
+    EXPECT_TRUE(readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/rtdose_expb.dcm").bytes == dose.bytes);
     // Deflate and 12-bit lossy JPEG decode too.
     EXPECT_GT(readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/image_dfl.dcm").bytes.size(), 0u);
     EXPECT_GT(readStoredPixels(sharedData() + "/pydicom_transfer_syntax_singles/JPEG-lossy.dcm").bytes.size(), 0u);
+}
+
+TEST(SeriesScanner, AllUnDatasetIsReadThroughTheDictionary) {
+    // gdcmconv wrote rtdose_rle.dcm with every element as UN: the scanner reads it like rtdose.dcm.
+    const auto a = scanSeries(sharedData() + "/pydicom_transfer_syntax_singles/rtdose.dcm");
+    const auto b = scanSeries(sharedData() + "/pydicom_transfer_syntax_singles/rtdose_rle.dcm");
+    ASSERT_EQ(a.series.size(), 1u);
+    ASSERT_EQ(b.series.size(), 1u);
+    EXPECT_EQ(b.series[0].modality, "RTDOSE");
+    EXPECT_EQ(b.series[0].uid, a.series[0].uid);
+    EXPECT_EQ(b.series[0].dims, a.series[0].dims);
+    EXPECT_EQ(b.series[0].spacing_mm, a.series[0].spacing_mm);
+    const auto va = loadSeries(a.series[0]).volume, vb = loadSeries(b.series[0]).volume;
+    EXPECT_TRUE(va.hu == vb.hu);
+    EXPECT_EQ(va.origin_mm, vb.origin_mm);
 }
 
 TEST(ReadStoredPixels, Jpeg2000DecodesThroughOpenJpeg) {
