@@ -50,5 +50,8 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r);
 // Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`.
 void writeExposurePreviews(const Image& luminance, const std::filesystem::path& dir, const std::string& stem,
                            nlohmann::json& files);
+void addImportCommand(CLI::App& app, Registry& r);
+void addPhantomCommand(CLI::App& app, Registry& r);
+void addBenchImportCommand(CLI::App& bench, Registry& r);
 
 }  // namespace hdrvr::cli
