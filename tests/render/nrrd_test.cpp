@@ -35,7 +35,7 @@ TEST(Nrrd, RoundTripKeepsGeometryAndValues) {
     for (int a = 0; a < 3; ++a) {
         EXPECT_NEAR(r.spacing_mm[a], v.spacing_mm[a], 1e-12);  // written with 17 digits
         EXPECT_NEAR(r.origin_mm[a], v.origin_mm[a], 1e-12);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.axis[a][c], v.axis[a][c], 1e-5);  // reader normalises
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.axis[a][k], v.axis[a][k], 1e-5);  // reader normalises
     }
     EXPECT_EQ(r.padding, v.padding);
     EXPECT_EQ(r.modality, "CT");
