@@ -16,3 +16,12 @@ target_link_libraries(hdrvr_dicom
   PUBLIC hdrvr::volume Threads::Threads
   PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::warnings)
 add_library(hdrvr::dicom ALIAS hdrvr_dicom)
+
+# Fuzzing build (tests/dicom/CMakeLists.txt): instrument the library for libFuzzer coverage.
+option(HDRVR_FUZZ "Build the libFuzzer target over DICOM parse-and-assemble (clang only)" OFF)
+if(HDRVR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HDRVR_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
+  endif()
+  target_compile_options(hdrvr_dicom PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()

@@ -9,3 +9,22 @@ hdrvr_add_test(dicom_tests
   LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit data)
 add_dependencies(dicom_tests hdrvr)  # import_cli_test runs the CLI
+
+# Fuzzing (optional, clang only): configure a separate build with
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DHDRVR_FUZZ=ON && ninja -C build-fuzz dicom_fuzz
+#   ctest --test-dir build-fuzz -L fuzz
+# The fuzz test runs for a bounded 20 s and is never part of the default test run. malloc_limit is
+# raised because DCMTK allocates (without touching) the value size a header claims before it finds
+# the file too short; that costs address space, not memory, and is not a finding.
+if(HDRVR_FUZZ)
+  add_executable(dicom_fuzz fuzz/dicom_fuzz.cpp)
+  target_link_libraries(dicom_fuzz PRIVATE hdrvr::dicom hdrvr::warnings)
+  target_compile_options(dicom_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(dicom_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  set(corpus ${CMAKE_BINARY_DIR}/fuzz_corpus)
+  file(MAKE_DIRECTORY ${corpus})
+  add_test(NAME dicom_fuzz
+    COMMAND dicom_fuzz -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=16384 -max_len=65536
+            ${corpus} ${HDRVR_SHARED_DATA}/pydicom_transfer_syntax_singles)
+  set_tests_properties(dicom_fuzz PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()
