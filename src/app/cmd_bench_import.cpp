@@ -1,6 +1,7 @@
 // hdrvr bench import [PATH]: scan + load of a DICOM series against dcm2niix converting the same
 // folder, in the same run. Without PATH: the largest series among the shared test data folders.
 #include "app/cli.h"
+#include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
@@ -57,10 +58,12 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
     auto path = std::make_shared<std::string>();
     auto repeats = std::make_shared<int>(3);
     auto json = std::make_shared<bool>(false);
+    auto scanFiles = std::make_shared<int>(1000);
     sub->add_option("path", *path, "DICOM folder (default: the largest series in the shared test data)");
     sub->add_option("--repeat", *repeats, "Timed runs of each (median reported); one warm-up run each first")->check(CLI::Range(1, 50));
     sub->add_flag("--json", *json, "Print one JSON object");
-    r.add(sub, [path, repeats, json]() -> int {
+    sub->add_option("--scan-files", *scanFiles, "Files in the generated folder whose listing (scan) is timed")->check(CLI::Range(2, 100000));
+    r.add(sub, [path, repeats, json, scanFiles]() -> int {
         const fs::path folder = path->empty() ? largestSharedSeries() : fs::path(*path);
         using Clock = std::chrono::steady_clock;
         const auto ours = [&] {
@@ -97,8 +100,28 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
         std::error_code ec;
         fs::remove_all(tmp, ec);
         const double ta = median(a), tb = havePeer ? median(b) : 0.0;
+        // Listing speed: a folder of 1000 small CT slices (the phantom at 64×64×1000), headers only.
+        const fs::path many = fs::temp_directory_path() / ("hdrvr-bench-scan-" + std::to_string(::getpid()));
+        dicom::HeadPhantomSpec spec;
+        spec.columns = spec.rows = 64;
+        spec.slices = *scanFiles;
+        spec.pixel_mm = 200.0 / 64;
+        spec.slice_mm = 160.0 / spec.slices;
+        dicom::writeHeadPhantom(many, spec);
+        std::vector<double> sc;
+        for (int i = 0; i < *repeats + 1; ++i) {
+            const auto t0 = Clock::now();
+            const auto scan = dicom::scanSeries(many);
+            const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+            if (i > 0) sc.push_back(t);  // the first run warms the page cache
+            if (scan.series.size() != 1 || scan.series.front().slices != spec.slices)
+                throw Error("bench import: scan of the " + std::to_string(spec.slices) + "-file folder found the wrong series");
+        }
+        fs::remove_all(many, ec);
+        const double tscan = median(sc);
         if (*json) {
-            nlohmann::json j = {{"folder", folder.string()}, {"dims", dims}, {"repeats", *repeats}, {"hdrvr_seconds", ta}};
+            nlohmann::json j = {{"folder", folder.string()}, {"dims", dims}, {"repeats", *repeats}, {"hdrvr_seconds", ta},
+                                {"scan_files", *scanFiles}, {"scan_seconds", tscan}};
             if (havePeer) {
                 j["dcm2niix_seconds"] = tb;
                 j["ratio_dcm2niix_over_hdrvr"] = tb / ta;
@@ -115,6 +138,8 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
                       << std::setprecision(2) << tb / ta << (tb > ta ? " (hdrvr faster)\n" : " (dcm2niix faster)\n");
         else
             std::cout << "dcm2niix not runnable (not on PATH?): no peer figure\n";
+        std::cout << "scan     " << *scanFiles << " files (headers only) " << std::setprecision(3) << tscan << " s, "
+                  << std::setprecision(0) << *scanFiles / tscan << " files/s\n";
         return kOk;
     });
 }

@@ -31,9 +31,16 @@ std::string fmt(double v, int digits = 2) {
 }
 
 // Converts frame `f` of a decoded file into `out` (Rows×Columns floats) using that frame's header.
+struct Range {
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    void add(const Range& o) { lo = std::min(lo, o.lo), hi = std::max(hi, o.hi); }
+};
+
+// Returns the range of the non-padding values written.
 template <typename Word>
-void convertWords(const Word* src, size_t n, const StoredPixels& px, const FrameHeader& h, bool invert,
-                  std::optional<float> paddingHu, float* out) {
+Range convertWords(const Word* src, size_t n, const StoredPixels& px, const FrameHeader& h, bool invert,
+                   std::optional<float> paddingHu, float* out) {
+    Range r;
     const double slope = h.rescaleSlope, intercept = h.rescaleIntercept;
     const long long maxStored = px.pixelRepresentation == 1 ? -1 : (1ll << px.bitsStored) - 1;
     const bool hasPad = h.pixelPadding.has_value();
@@ -48,18 +55,22 @@ void convertWords(const Word* src, size_t n, const StoredPixels& px, const Frame
             continue;
         }
         if (invert) v = px.pixelRepresentation == 1 ? -v - 1 : maxStored - v;
-        out[p] = static_cast<float>(static_cast<double>(v) * slope + intercept);
+        const float hu = static_cast<float>(static_cast<double>(v) * slope + intercept);
+        out[p] = hu;
+        r.lo = std::min(r.lo, hu);
+        r.hi = std::max(r.hi, hu);
     }
+    return r;
 }
 
-void convertFrame(const StoredPixels& px, const uint8_t* bytes, int f, const FrameHeader& h, bool invert,
-                  std::optional<float> paddingHu, float* out) {
+Range convertFrame(const StoredPixels& px, const uint8_t* bytes, int f, const FrameHeader& h, bool invert,
+                   std::optional<float> paddingHu, float* out) {
     const size_t n = static_cast<size_t>(px.rows) * px.columns;
     const size_t bpp = static_cast<size_t>(px.bitsAllocated / 8);
     const uint8_t* src = bytes + static_cast<size_t>(f) * n * bpp;
-    if (bpp == 1) convertWords(src, n, px, h, invert, paddingHu, out);
-    else if (bpp == 2) convertWords(reinterpret_cast<const uint16_t*>(src), n, px, h, invert, paddingHu, out);
-    else convertWords(reinterpret_cast<const uint32_t*>(src), n, px, h, invert, paddingHu, out);
+    if (bpp == 1) return convertWords(src, n, px, h, invert, paddingHu, out);
+    if (bpp == 2) return convertWords(reinterpret_cast<const uint16_t*>(src), n, px, h, invert, paddingHu, out);
+    return convertWords(reinterpret_cast<const uint32_t*>(src), n, px, h, invert, paddingHu, out);
 }
 
 }  // namespace
@@ -141,6 +152,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     }
     const size_t slice = static_cast<size_t>(f0.columns) * f0.rows;
     std::vector<std::string> errors(order.size());
+    std::vector<Range> fileRange(order.size());
     const std::ptrdiff_t files = static_cast<std::ptrdiff_t>(order.size());
     const std::ptrdiff_t batch = std::max<std::ptrdiff_t>(4, 4 * static_cast<std::ptrdiff_t>(workerCount()));
     for (std::ptrdiff_t b = 0; b < files; b += batch) {
@@ -158,7 +170,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
                             if (frames[k].frame >= px.frames)
                                 throw InputError("'" + order[i] + "': frame " + std::to_string(frames[k].frame + 1) + " of " +
                                                  std::to_string(px.frames) + " does not exist");
-                            convertFrame(px, bytes, frames[k].frame, frames[k], invert, paddingHu, raw.hu.data() + k * slice);
+                            fileRange[i].add(convertFrame(px, bytes, frames[k].frame, frames[k], invert, paddingHu, raw.hu.data() + k * slice));
                         }
                     });
                 } catch (const std::exception& ex) {
@@ -170,6 +182,9 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             if (!errors[i].empty()) throw InputError(name + ": " + errors[i]);
         if (opt.progress && !opt.progress(static_cast<double>(e) / static_cast<double>(files), "decode")) throw Cancelled();
     }
+
+    Range rawRange;
+    for (const auto& r : fileRange) rawRange.add(r);
 
     // Geometry of the stored stack.
     raw.spacing_mm = {g.columnSpacing, g.rowSpacing, n > 1 ? (g.uniform ? g.meanSpacing : g.sliceSpacing) : f0.sliceThickness.value_or(1.0)};
@@ -220,10 +235,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         if (outVoxels > opt.maxVoxels)
             throw InputError(name + ": resampled grid " + std::to_string(ni) + "×" + std::to_string(nj) + "×" + std::to_string(nk) +
                              " is over the limit of " + std::to_string(opt.maxVoxels) + " voxels");
-        float lo = std::numeric_limits<float>::max();
-        for (float v : raw.hu)
-            if (!raw.isPadding(v)) lo = std::min(lo, v);
-        const float fill = raw.padding ? *raw.padding : lo;
+        const float fill = raw.padding ? *raw.padding : (rawRange.lo <= rawRange.hi ? rawRange.lo : 0.0f);
         Volume vol;
         vol.dims = {ni, nj, nk};
         vol.spacing_mm = {dx, dy, dzOut};
@@ -234,6 +246,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         vol.description = raw.description;
         vol.hu.assign(outVoxels, fill);
         std::vector<long long> filled(static_cast<size_t>(nk), 0);
+        std::vector<Range> sliceRange(static_cast<size_t>(nk));
         const int sw = f0.columns, sh = f0.rows;
         // One output row from one source slice: in-plane offsets are whole-slice shifts, so the
         // source x is i + cx for every i (one fractional weight per row) and y is fixed per row.
@@ -270,6 +283,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             const double cxA = (uMin - u[a]) / dx, cxB = (uMin - u[a + 1]) / dx;
             std::vector<float> va(static_cast<size_t>(ni)), vb(static_cast<size_t>(ni));
             std::vector<unsigned char> okA(static_cast<size_t>(ni)), okB(static_cast<size_t>(ni));
+            float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
             float* slab = vol.hu.data() + static_cast<size_t>(k) * ni * nj;
             for (int j = 0; j < nj; ++j) {
                 const double wy = wMin + j * dy;
@@ -277,18 +291,23 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
                 sampleRow(a + 1, cxB, (wy - w[a + 1]) / dy, vb.data(), okB.data());
                 float* dst = slab + static_cast<size_t>(j) * ni;
                 for (int i = 0; i < ni; ++i) {
+                    float v;
                     if (okA[i] && okB[i]) {
-                        if (raw.padding && (raw.isPadding(va[i]) || raw.isPadding(vb[i]))) dst[i] = t < 0.5f ? va[i] : vb[i];
-                        else dst[i] = (1 - t) * va[i] + t * vb[i];
+                        if (raw.padding && (raw.isPadding(va[i]) || raw.isPadding(vb[i]))) v = t < 0.5f ? va[i] : vb[i];
+                        else v = (1 - t) * va[i] + t * vb[i];
                     } else if (okA[i] && t < 0.5f) {
-                        dst[i] = va[i];
+                        v = va[i];
                     } else if (okB[i] && t >= 0.5f) {
-                        dst[i] = vb[i];
+                        v = vb[i];
                     } else {
                         ++filled[static_cast<size_t>(k)];
+                        continue;
                     }
+                    dst[i] = v;
+                    if (!raw.isPadding(v)) lo = std::min(lo, v), hi = std::max(hi, v);
                 }
             }
+            sliceRange[static_cast<size_t>(k)] = Range{lo, hi};
         };
         const int chunk = std::max(1, nk / 8);
         for (int k0 = 0; k0 < nk; k0 += chunk) {
@@ -299,6 +318,9 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             if (opt.progress && !opt.progress(static_cast<double>(k1) / nk, "resample")) throw Cancelled();
         }
         for (long long c : filled) rep.fillVoxels += c;
+        rawRange = Range{};
+        for (const auto& r : sliceRange) rawRange.add(r);
+        if (rep.fillVoxels > 0 && !raw.padding) rawRange.add(Range{fill, fill});
         if (doTilt) {
             rep.tiltCorrected = true;
             rep.warnings.push_back("gantry tilt " + fmt(g.tiltDeg) + "° corrected: resampled onto an orthogonal " + std::to_string(ni) +
@@ -312,11 +334,8 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         }
         out.volume = std::move(vol);
     }
-    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-    for (float v : out.volume.hu)
-        if (!out.volume.isPadding(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    rep.huMin = lo <= hi ? lo : 0;
-    rep.huMax = lo <= hi ? hi : 0;
+    rep.huMin = rawRange.lo <= rawRange.hi ? rawRange.lo : 0;
+    rep.huMax = rawRange.lo <= rawRange.hi ? rawRange.hi : 0;
     return out;
 }
 
