@@ -287,8 +287,11 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             float* slab = vol.hu.data() + static_cast<size_t>(k) * ni * nj;
             for (int j = 0; j < nj; ++j) {
                 const double wy = wMin + j * dy;
-                sampleRow(a, cxA, (wy - w[a]) / dy, va.data(), okA.data());
-                sampleRow(a + 1, cxB, (wy - w[a + 1]) / dy, vb.data(), okB.data());
+                // On a source slice (a uniform stack: every output slice) one sample has weight 0.
+                if (t < 1 - 1e-6f) sampleRow(a, cxA, (wy - w[a]) / dy, va.data(), okA.data());
+                else std::fill(okA.begin(), okA.end(), 0);
+                if (t > 1e-6f) sampleRow(a + 1, cxB, (wy - w[a + 1]) / dy, vb.data(), okB.data());
+                else std::fill(okB.begin(), okB.end(), 0);
                 float* dst = slab + static_cast<size_t>(j) * ni;
                 for (int i = 0; i < ni; ++i) {
                     float v;
