@@ -342,6 +342,11 @@ HeaderRead readFrameHeaders(const std::filesystem::path& file) {
         if (h.pixelRepresentation == 1 && v > 32767 && h.bitsAllocated == 16) v -= 65536;
         h.pixelPadding = static_cast<double>(v);
     }
+    if (str(ds, DCM_LossyImageCompression) == "01") {
+        const std::string ratio = str(ds, DCM_LossyImageCompressionRatio);
+        h.warnings.push_back("lossy compressed (LossyImageCompression 01" + (ratio.empty() ? std::string() : ", ratio " + ratio) +
+                             "): HU are approximate");
+    }
     h.gantryTilt = decimal(ds, DCM_GantryDetectorTilt, &h);
     h.sliceThickness = decimal(ds, DCM_SliceThickness, &h);
     h.position = decimals<3>(ds, DCM_ImagePositionPatient, &h);

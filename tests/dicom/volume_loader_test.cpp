@@ -71,6 +71,8 @@ TEST(VolumeLoader, LossyJpeg12BitAppliesItsOwnInterceptPerFile) {
     const auto folder = sharedData() + kCompressed + "jpeg_extended_12bit_lossy_1.2.840.10008.1.2.4.51";
     const auto series = onlyVolume(folder);
     for (const auto& f : series.frames) EXPECT_DOUBLE_EQ(f.rescaleIntercept, -2047) << f.path;
+    EXPECT_TRUE(std::any_of(series.warnings.begin(), series.warnings.end(),
+                            [](const std::string& w) { return w.find("lossy compressed") != std::string::npos; }));
     const auto lossy = loadSeries(series).volume;
     const auto digest = readJson(sharedData() + kCompressed + "ref_lossy_decoded_by_dcmtk.digest.json");
     // dcmdjpeg + dcm2niix store HU + 2047: our decode must be that, bit for bit.
