@@ -139,7 +139,14 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         if (rescales.size() > 1)
             rep.warnings.push_back(std::to_string(rescales.size()) + " different RescaleSlope/Intercept pairs: applied per file");
     }
-    raw.hu.assign(voxels, 0.0f);
+    const bool doTilt = n > 1 && g.tilted && opt.correctTilt;
+    const bool doUniform = n > 1 && !g.uniform && opt.resampleUniform && (!g.tilted || opt.correctTilt);
+    // A stack that is resampled is decoded slice by slice into srcSlices while the output fills,
+    // and source slices are dropped once no output slice needs them: memory stays near the output
+    // volume's size. Otherwise frames decode straight into the volume.
+    const bool streaming = doTilt || doUniform;
+    std::vector<std::vector<float>> srcSlices(streaming ? n : 0);
+    if (!streaming) raw.hu.assign(voxels, 0.0f);
 
     // Decode file by file (a multi-frame file once for all its frames), in parallel batches so
     // progress and cancel are checked from this thread.
@@ -153,10 +160,16 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     const size_t slice = static_cast<size_t>(f0.columns) * f0.rows;
     std::vector<std::string> errors(order.size());
     std::vector<Range> fileRange(order.size());
-    const std::ptrdiff_t files = static_cast<std::ptrdiff_t>(order.size());
-    const std::ptrdiff_t batch = std::max<std::ptrdiff_t>(4, 4 * static_cast<std::ptrdiff_t>(workerCount()));
-    for (std::ptrdiff_t b = 0; b < files; b += batch) {
-        const std::ptrdiff_t e = std::min(files, b + batch);
+    std::vector<size_t> fileOf(n);
+    for (size_t i = 0; i < order.size(); ++i)
+        for (size_t k : byFile[order[i]]) fileOf[k] = i;
+    const auto destination = [&](size_t k) -> float* {
+        if (!streaming) return raw.hu.data() + k * slice;
+        srcSlices[k].resize(slice);
+        return srcSlices[k].data();
+    };
+    // Decodes files [b, e) of `order` in parallel; throws the first file's error.
+    const auto decodeFiles = [&](std::ptrdiff_t b, std::ptrdiff_t e) {
         parallelFor(b, e, [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
             for (std::ptrdiff_t i = lo; i < hi; ++i) {
                 try {
@@ -170,7 +183,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
                             if (frames[k].frame >= px.frames)
                                 throw InputError("'" + order[i] + "': frame " + std::to_string(frames[k].frame + 1) + " of " +
                                                  std::to_string(px.frames) + " does not exist");
-                            fileRange[i].add(convertFrame(px, bytes, frames[k].frame, frames[k], invert, paddingHu, raw.hu.data() + k * slice));
+                            fileRange[i].add(convertFrame(px, bytes, frames[k].frame, frames[k], invert, paddingHu, destination(k)));
                         }
                     });
                 } catch (const std::exception& ex) {
@@ -180,7 +193,15 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         });
         for (std::ptrdiff_t i = b; i < e; ++i)
             if (!errors[i].empty()) throw InputError(name + ": " + errors[i]);
-        if (opt.progress && !opt.progress(static_cast<double>(e) / static_cast<double>(files), "decode")) throw Cancelled();
+    };
+    const std::ptrdiff_t files = static_cast<std::ptrdiff_t>(order.size());
+    if (!streaming) {
+        const std::ptrdiff_t batch = std::max<std::ptrdiff_t>(4, 4 * static_cast<std::ptrdiff_t>(workerCount()));
+        for (std::ptrdiff_t b = 0; b < files; b += batch) {
+            const std::ptrdiff_t e = std::min(files, b + batch);
+            decodeFiles(b, e);
+            if (opt.progress && !opt.progress(static_cast<double>(e) / static_cast<double>(files), "decode")) throw Cancelled();
+        }
     }
 
     Range rawRange;
@@ -193,8 +214,6 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     if (f0.position) raw.origin_mm = *f0.position;
     rep.gantryTiltDeg = g.tilted ? g.tiltDeg : 0.0;
 
-    const bool doTilt = g.tilted && opt.correctTilt;
-    const bool doUniform = !g.uniform && opt.resampleUniform && (!g.tilted || opt.correctTilt);
     if (n > 1 && g.tilted && !opt.correctTilt) {
         // Keep the sheared stack: the k axis is the stacking direction, spacing the mean 3-D step.
         const auto& a = *frames.front().position;
@@ -209,7 +228,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         rep.warnings.push_back("non-uniform spacing not resampled: slices placed at " + fmt(raw.spacing_mm[2], 4) + " mm steps");
     }
 
-    if (!(doTilt || doUniform) || n < 2) {
+    if (!streaming) {
         out.volume = std::move(raw);
     } else {
         // Resample onto the orthogonal grid (row, column, normal) through the first slice's origin.
@@ -235,7 +254,6 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         if (outVoxels > opt.maxVoxels)
             throw InputError(name + ": resampled grid " + std::to_string(ni) + "×" + std::to_string(nj) + "×" + std::to_string(nk) +
                              " is over the limit of " + std::to_string(opt.maxVoxels) + " voxels");
-        const float fill = raw.padding ? *raw.padding : (rawRange.lo <= rawRange.hi ? rawRange.lo : 0.0f);
         Volume vol;
         vol.dims = {ni, nj, nk};
         vol.spacing_mm = {dx, dy, dzOut};
@@ -244,7 +262,8 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         vol.padding = raw.padding;
         vol.modality = raw.modality;
         vol.description = raw.description;
-        vol.hu.assign(outVoxels, fill);
+        // Voxels no source slice covers stay NaN until the data minimum is known, then get it.
+        vol.hu.assign(outVoxels, std::numeric_limits<float>::quiet_NaN());
         std::vector<long long> filled(static_cast<size_t>(nk), 0);
         std::vector<Range> sliceRange(static_cast<size_t>(nk));
         const int sw = f0.columns, sh = f0.rows;
@@ -259,8 +278,8 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             const double fl = std::floor(cx + 1e-9);
             const int ix = static_cast<int>(fl);
             const float fx = static_cast<float>(std::clamp(cx - fl, 0.0, 1.0));
-            const float* r0 = raw.hu.data() + (src * sh + y0) * static_cast<size_t>(sw);
-            const float* r1 = raw.hu.data() + (src * sh + y1) * static_cast<size_t>(sw);
+            const float* r0 = srcSlices[src].data() + static_cast<size_t>(y0) * static_cast<size_t>(sw);
+            const float* r1 = srcSlices[src].data() + static_cast<size_t>(y1) * static_cast<size_t>(sw);
             const int iLo = std::max(0, -ix), iHi = std::min(ni - 1, sw - 1 - ix - (fx > 1e-6f ? 1 : 0));
             for (int i = iLo; i <= iHi; ++i) {
                 const int x0 = i + ix, x1 = std::min(x0 + 1, sw - 1);
@@ -312,14 +331,44 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             }
             sliceRange[static_cast<size_t>(k)] = Range{lo, hi};
         };
-        const int chunk = std::max(1, nk / 8);
+        const auto sourceOf = [&](int k) {  // the lower source slice output slice k reads
+            size_t a = static_cast<size_t>(std::upper_bound(sN.begin(), sN.end(), k * dzOut) - sN.begin());
+            a = a == 0 ? 0 : a - 1;
+            return std::min(a, n - 2);
+        };
+        const int chunk = std::max(1, std::min(nk, static_cast<int>(2 * workerCount())));
+        std::vector<size_t> fileUpTo(n);
+        for (size_t k = 0; k < n; ++k) fileUpTo[k] = std::max(fileOf[k], k ? fileUpTo[k - 1] : 0);
+        std::ptrdiff_t decoded = 0;  // files [0, decoded) are in srcSlices
+        size_t released = 0;         // source slices [0, released) are freed
         for (int k0 = 0; k0 < nk; k0 += chunk) {
             const int k1 = std::min(nk, k0 + chunk);
+            // Every file holding a slice up to the last one this chunk reads (files of
+            // multi-frame series may interleave, hence the prefix maximum).
+            const std::ptrdiff_t needFile = static_cast<std::ptrdiff_t>(fileUpTo[sourceOf(k1 - 1) + 1]);
+            if (needFile >= decoded) {
+                decodeFiles(decoded, needFile + 1);
+                decoded = needFile + 1;
+            }
             parallelFor(k0, k1, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
                 for (std::ptrdiff_t k = b; k < e; ++k) resampleSlice(static_cast<int>(k));
             });
+            const size_t keepFrom = k1 < nk ? sourceOf(k1) : n;
+            for (; released < keepFrom; ++released)
+                if (fileOf[released] < static_cast<size_t>(decoded)) std::vector<float>().swap(srcSlices[released]);
             if (opt.progress && !opt.progress(static_cast<double>(k1) / nk, "resample")) throw Cancelled();
         }
+        Range decodedRange;
+        for (const auto& r : fileRange) decodedRange.add(r);
+        const float fill = raw.padding ? *raw.padding : (decodedRange.lo <= decodedRange.hi ? decodedRange.lo : 0.0f);
+        parallelFor(0, nk, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+            for (std::ptrdiff_t k = b; k < e; ++k) {
+                if (!filled[static_cast<size_t>(k)]) continue;
+                float* slab = vol.hu.data() + static_cast<size_t>(k) * ni * nj;
+                for (size_t v = 0; v < static_cast<size_t>(ni) * nj; ++v)
+                    if (std::isnan(slab[v])) slab[v] = fill;
+            }
+        });
         for (long long c : filled) rep.fillVoxels += c;
         rawRange = Range{};
         for (const auto& r : sliceRange) rawRange.add(r);
