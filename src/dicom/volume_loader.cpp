@@ -248,8 +248,10 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         const double dz = doUniform ? g.sliceSpacing : g.meanSpacing;
         const int nk = std::max(2, static_cast<int>(std::lround(extent / dz)) + 1);
         const double dzOut = extent / (nk - 1);
-        const int ni = static_cast<int>(std::lround((uMax - uMin) / dx)) + 1;
-        const int nj = static_cast<int>(std::lround((wMax - wMin) / dy)) + 1;
+        // Enough columns/rows to hold the whole sheared extent (as dcm2niix: 512 → 600 rows for
+        // 54 Philips slices at 18.5°).
+        const int ni = static_cast<int>(std::ceil((uMax - uMin) / dx - 1e-6)) + 1;
+        const int nj = static_cast<int>(std::ceil((wMax - wMin) / dy - 1e-6)) + 1;
         const unsigned long long outVoxels = static_cast<unsigned long long>(ni) * nj * nk;
         if (outVoxels > opt.maxVoxels)
             throw InputError(name + ": resampled grid " + std::to_string(ni) + "×" + std::to_string(nj) + "×" + std::to_string(nk) +

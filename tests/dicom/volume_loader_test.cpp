@@ -207,13 +207,29 @@ TEST(VolumeLoader, PhilipsTiltCorrectedMatchesDcm2niixGrid) {
     EXPECT_TRUE(lv.report.tiltCorrected);
     EXPECT_FALSE(lv.report.resampled);
     EXPECT_EQ(v.dims[0], 512);
-    // dcm2niix rounds the widened row count up (600); we span exactly the sheared extent (599).
-    EXPECT_NEAR(v.dims[1], digest["dim"][1].get<int>(), 1);
+    EXPECT_EQ(v.dims[1], digest["dim"][1].get<int>());  // 600 rows hold the sheared extent
     EXPECT_EQ(v.dims[2], digest["dim"][2].get<int>());
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(v.spacing_mm[a], digest["pixdim"][a].get<double>(), 0.001);
     // Only the digest is shared for this output: compare the stored-value range it gives.
     EXPECT_NEAR(lv.report.huMin, digest["stored_min"].get<double>() - 1024, 0.5);
     EXPECT_NEAR(lv.report.huMax, digest["stored_max"].get<double>() - 1024, 5.0);
+    // Same grid, same fill (−1024 HU outside the slab): the mean HU agrees within 1 HU.
+    double sum = 0;
+    for (float x : v.hu) sum += x;
+    const double mean = sum / static_cast<double>(v.hu.size());
+    EXPECT_NEAR(mean, digest["stored_mean"].get<double>() - 1024, 1.0) << "mean HU " << mean;
+}
+
+TEST(VolumeLoader, ResamplingReportsProgressAndCancels) {
+    const auto series = onlyVolume(sharedData() + "/ct_head_ge_tilt_varspacing/dicom");
+    LoadOptions o;
+    int calls = 0;
+    o.progress = [&](double, std::string_view stage) {
+        EXPECT_EQ(stage, "resample");
+        return ++calls < 2;
+    };
+    EXPECT_THROW(loadSeries(series, o), Cancelled);
+    EXPECT_EQ(calls, 2);
 }
 
 TEST(VolumeLoader, ProgressAndCancel) {
