@@ -4,6 +4,10 @@ add_library(hdrvr_hdr STATIC
   gsdf.cpp
   display_profile.cpp
   pq.cpp
+  measurements.cpp
+  characteristic_curve.cpp
+  conformance.cpp
+  calibration.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)

@@ -1,5 +1,6 @@
 #include "hdr/display_profile.h"
 
+#include "hdr/characteristic_curve.h"
 #include "hdr/error.h"
 #include "hdr/gsdf.h"
 
@@ -71,7 +72,32 @@ DisplayProfile::DisplayProfile(DisplayProfileSpec spec) : spec_(std::move(spec))
             if (i > 0 && !(ddl > p.table[i - 1].first && L > p.table[i - 1].second))
                 refuse(s, "panel.table[" + std::to_string(i) + "] (" + fmt(ddl) + ", " + fmt(L) +
                               ") does not increase in both ddl and luminance");
+            tableDdl_.push_back(ddl);
+            tableCdM2_.push_back(L);
         }
+        tableSlope_ = monotoneCubicSlopes(tableDdl_, tableCdM2_);
+    }
+    if (s.calibration) {
+        const auto& c = *s.calibration;
+        if (c.function != "gsdf" && c.function != "pq")
+            refuse(s, "calibration.function '" + c.function + "' is not one of: gsdf, pq");
+        if (c.input_bits < 1 || c.input_bits > 16)
+            refuse(s, "calibration.input_bits " + std::to_string(c.input_bits) + " is not in 1..16");
+        const size_t n = size_t(1) << c.input_bits;
+        if (c.lut.size() != n)
+            refuse(s, "calibration.lut has " + std::to_string(c.lut.size()) + " entries; expected 2^" +
+                          std::to_string(c.input_bits) + " = " + std::to_string(n));
+        const int maxOut = (1 << p.bits) - 1;
+        for (size_t i = 0; i < n; ++i) {
+            if (c.lut[i] < 0 || c.lut[i] > maxOut)
+                refuse(s, "calibration.lut[" + std::to_string(i) + "] " + std::to_string(c.lut[i]) +
+                              " is not a drive level in 0.." + std::to_string(maxOut));
+            if (i > 0 && c.lut[i] < c.lut[i - 1])
+                refuse(s, "calibration.lut[" + std::to_string(i) + "] " + std::to_string(c.lut[i]) +
+                              " is below the previous entry " + std::to_string(c.lut[i - 1]) + "; expected non-decreasing");
+        }
+        if (!c.display_class.empty() && c.display_class != "primary" && c.display_class != "secondary")
+            refuse(s, "calibration.class '" + c.display_class + "' is not one of: primary, secondary");
     }
     if (s.kind == DisplayKind::DualModulation) {
         requireFinitePositive(s, "panel.contrast", p.contrast, 1.0);
@@ -129,14 +155,13 @@ double DisplayProfile::panelOutput(double ddl) const {
             return std::clamp((L - minLuminance().cd_m2) / (spec_.peak_cd_m2 - spec_.black_cd_m2), 0.0, 1.0);
         }
         case PanelResponse::Model::Table: {
-            const auto& t = p.table;
-            const double x = std::clamp(ddl, t.front().first, t.back().first);
-            auto it = std::upper_bound(t.begin(), t.end(), x, [](double a, const auto& pt) { return a < pt.first; });
-            if (it == t.end()) return 1.0;
-            auto lo = std::prev(it);
-            const double f = (x - lo->first) / (it->first - lo->first);
-            const double L = lo->second + f * (it->second - lo->second);
-            return (L - t.front().second) / (t.back().second - t.front().second);
+            const auto& x = tableDdl_;
+            const double d = std::clamp(ddl, x.front(), x.back());
+            auto it = std::upper_bound(x.begin(), x.end(), d);
+            if (it == x.end()) return 1.0;
+            const size_t k = size_t(std::distance(x.begin(), it)) - 1;
+            const double L = monotoneCubicEval(x, tableCdM2_, tableSlope_, k, d);
+            return (L - tableCdM2_.front()) / (tableCdM2_.back() - tableCdM2_.front());
         }
     }
     return v;

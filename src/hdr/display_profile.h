@@ -30,7 +30,8 @@ struct PanelResponse {
     Model model = Model::Gamma;
     int bits = 8;
     double gamma = 2.2;  // Model::Gamma: relative output = (ddl / max)^gamma
-    // Model::Table: measured (ddl, cd/m²) pairs, strictly increasing in both, without ambient.
+    // Model::Table: measured (ddl, cd/m²) pairs, strictly increasing in both, without ambient;
+    // interpolated monotonically (Fritsch–Carlson, as characteristic_curve.h).
     std::vector<std::pair<double, double>> table;
     // Dual modulation: the panel's own on/off transmission ratio (its native contrast).
     double contrast = 1000.0;
@@ -56,6 +57,20 @@ struct PqSignal {
     bool narrow_range = false;  // ITU-R BT.2100 narrow (64…940 for 10 bit) or full range
 };
 
+// A lookup table applied before the panel (calibration.h builds it): input level
+// (0 … 2^input_bits − 1) → DDL (or, for "pq", corrected PQ code value) 0 … 2^panel.bits − 1.
+struct CalibrationLut {
+    std::string function = "gsdf";  // what the display follows through it: "gsdf" (PS3.14) or "pq" (ST 2084)
+    int input_bits = 8;
+    std::vector<int> lut;           // 2^input_bits entries, non-decreasing
+    std::string date;               // ISO 8601 UTC of the measurement
+    std::string measurements;       // the readings' source (file name)
+    std::string display_class;      // "primary", "secondary" or empty
+    std::optional<double> max_deviation_percent;            // of the readings, before calibration
+    std::optional<double> predicted_max_deviation_percent;  // through the LUT
+    friend bool operator==(const CalibrationLut&, const CalibrationLut&) = default;
+};
+
 // Everything a profile says, as read from JSON. Validated by DisplayProfile's constructor.
 struct DisplayProfileSpec {
     std::string name;
@@ -68,6 +83,7 @@ struct DisplayProfileSpec {
     PanelResponse panel;
     std::optional<Backlight> backlight;  // required for dual-modulation
     PqSignal pq;
+    std::optional<CalibrationLut> calibration;
 };
 
 class DisplayProfile {
@@ -103,6 +119,7 @@ public:
 
 private:
     DisplayProfileSpec spec_;
+    std::vector<double> tableDdl_, tableCdM2_, tableSlope_;  // Model::Table interpolation
     JndIndex jndMin_, jndMax_;
     int jndSteps_ = 0;
 };

@@ -163,6 +163,27 @@ DisplayProfile parseDisplayProfile(const std::string& text, const std::string& o
             }
             s.backlight = bl;
         }
+        if (top.has("calibration")) {
+            Fields c(doc.at("calibration"), "calibration", origin);
+            CalibrationLut cal;
+            cal.function = c.text("function");
+            cal.input_bits = c.integer("input_bits", 8);
+            cal.date = c.text("date", "");
+            cal.measurements = c.text("measurements", "");
+            cal.display_class = c.text("class", "");
+            if (c.has("max_deviation_percent")) cal.max_deviation_percent = c.number("max_deviation_percent");
+            if (c.has("predicted_max_deviation_percent"))
+                cal.predicted_max_deviation_percent = c.number("predicted_max_deviation_percent");
+            const json& t = c.get("lut");
+            if (!t.is_array()) c.fail("calibration.lut", "is not an array of drive levels");
+            cal.lut.reserve(t.size());
+            for (size_t i = 0; i < t.size(); ++i) {
+                if (!t[i].is_number_integer())
+                    c.fail("calibration.lut[" + std::to_string(i) + "]", "is " + t[i].dump() + "; expected an integer drive level");
+                cal.lut.push_back(t[i].get<int>());
+            }
+            s.calibration = std::move(cal);
+        }
         if (top.has("pq")) {
             Fields q(doc.at("pq"), "pq", origin);
             s.pq.bits = q.integer("bits", 10);
@@ -223,6 +244,19 @@ std::string displayProfileToJson(const DisplayProfile& profile) {
                           {"drive_bits", b.drive_bits},
                           {"leak", b.leak},
                           {"psf", psf}};
+    }
+    if (s.calibration) {
+        const auto& c = *s.calibration;
+        json cal;
+        cal["function"] = c.function;
+        cal["input_bits"] = c.input_bits;
+        if (!c.date.empty()) cal["date"] = c.date;
+        if (!c.measurements.empty()) cal["measurements"] = c.measurements;
+        if (!c.display_class.empty()) cal["class"] = c.display_class;
+        if (c.max_deviation_percent) cal["max_deviation_percent"] = *c.max_deviation_percent;
+        if (c.predicted_max_deviation_percent) cal["predicted_max_deviation_percent"] = *c.predicted_max_deviation_percent;
+        cal["lut"] = c.lut;
+        j["calibration"] = cal;
     }
     if (s.kind == DisplayKind::Pq)
         j["pq"] = {{"bits", s.pq.bits}, {"range", s.pq.narrow_range ? "narrow" : "full"}};

@@ -1,0 +1,161 @@
+#include "hdr/calibration.h"
+
+#include "hdr/error.h"
+#include "hdr/gsdf.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+namespace hdrvr {
+namespace {
+std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+void checkAmbient(Luminance a, const std::string& who) {
+    if (!(std::isfinite(a.cd_m2) && a.cd_m2 >= 0))
+        throw InputError(who + ": ambient " + fmt(a.cd_m2) + " cd/m² is not a finite value >= 0 cd/m²");
+}
+}  // namespace
+
+GsdfLut gsdfCalibrationLut(const CharacteristicCurve& curve, Luminance ambient, int inputBits) {
+    if (inputBits < 1 || inputBits > 16)
+        throw InputError("GSDF calibration: input bits " + std::to_string(inputBits) + " is not in 1..16 (8, 10 or 12)");
+    checkAmbient(ambient, "GSDF calibration");
+    GsdfLut lut;
+    lut.inputBits = inputBits;
+    lut.maxDdl = curve.maxDdl();
+    lut.ambient = ambient;
+    lut.jndMin = gsdfIndex({curve.black().cd_m2 + ambient.cd_m2}).value;
+    lut.jndMax = gsdfIndex({curve.peak().cd_m2 + ambient.cd_m2}).value;
+    const int n = 1 << inputBits;
+    lut.ddl.resize(n);
+    lut.target_cd_m2.resize(n);
+    for (int p = 0; p < n; ++p) {
+        const double j = lut.jndMin + (double(p) / (n - 1)) * (lut.jndMax - lut.jndMin);
+        const double atEye = gsdfLuminance({j}).cd_m2;
+        lut.target_cd_m2[p] = atEye;
+        lut.ddl[p] = curve.nearestDdl({atEye - ambient.cd_m2});
+    }
+    // The end points are black and peak by construction; pin them against rounding in J → L → J.
+    lut.ddl.front() = 0;
+    lut.ddl.back() = curve.maxDdl();
+    for (int p = 1; p < n; ++p) lut.ddl[p] = std::max(lut.ddl[p], lut.ddl[p - 1]);
+    return lut;
+}
+
+std::vector<int> tg18LuminanceLevels(int maxDdl, int count) {
+    if (maxDdl < 1 || count < 2)
+        throw InputError("TG18 levels: " + std::to_string(count) + " levels over DDL 0.." + std::to_string(maxDdl) +
+                         "; expected at least 2 levels and a maximum DDL >= 1");
+    std::vector<int> out;
+    for (int k = 0; k < count; ++k) {
+        const int d = int(std::lround(double(k) * maxDdl / (count - 1)));
+        if (out.empty() || d > out.back()) out.push_back(d);
+    }
+    return out;
+}
+
+std::vector<CurvePoint> predictedCalibratedLevels(const CharacteristicCurve& curve, const GsdfLut& lut, int count) {
+    const int maxInput = int(lut.ddl.size()) - 1;
+    std::vector<CurvePoint> out;
+    for (int p : tg18LuminanceLevels(maxInput, count)) out.push_back({double(p), curve.at(lut.ddl[p]).cd_m2});
+    return out;
+}
+
+DisplayProfile calibratedProfile(const std::string& name, const std::string& description, const CharacteristicCurve& curve,
+                                 const GsdfLut& lut, const CalibrationMetadata& meta) {
+    int bits = 0;
+    while (bits < 16 && (1 << bits) - 1 < curve.maxDdl()) ++bits;
+    if ((1 << bits) - 1 != curve.maxDdl())
+        throw InputError("calibrated profile '" + name + "': maximum DDL " + std::to_string(curve.maxDdl()) +
+                         " is not 2^n − 1; expected a panel of n bits (255, 1023, 4095 …)");
+    DisplayProfileSpec s;
+    s.name = name;
+    s.description = description;
+    s.kind = DisplayKind::Sdr;
+    s.black_cd_m2 = curve.black().cd_m2;
+    s.peak_cd_m2 = curve.peak().cd_m2;
+    s.ambient_cd_m2 = lut.ambient.cd_m2;
+    s.panel.model = PanelResponse::Model::Table;
+    s.panel.bits = bits;
+    for (const auto& p : curve.points()) s.panel.table.emplace_back(p.ddl, p.cd_m2);
+    CalibrationLut c;
+    c.function = "gsdf";
+    c.input_bits = lut.inputBits;
+    c.lut = lut.ddl;
+    c.date = meta.date;
+    c.measurements = meta.measurements;
+    c.display_class = toString(meta.displayClass);
+    c.max_deviation_percent = meta.maxDeviationPercent;
+    c.predicted_max_deviation_percent = meta.predictedMaxDeviationPercent;
+    s.calibration = std::move(c);
+    return DisplayProfile(std::move(s));
+}
+
+CalibrationSession::CalibrationSession(std::string displayName, std::optional<std::string> serial, int maxDdl,
+                                       Luminance ambient, DisplayClass displayClass, int levels)
+    : name_(std::move(displayName)), serial_(std::move(serial)), maxDdl_(maxDdl), ambient_(ambient), class_(displayClass) {
+    checkAmbient(ambient, "calibration session '" + name_ + "'");
+    pattern_ = tg18LuminanceLevels(maxDdl, levels);
+    readings_.assign(pattern_.size(), std::nullopt);
+}
+
+std::optional<int> CalibrationSession::nextDdl() const {
+    for (size_t i = 0; i < pattern_.size(); ++i)
+        if (!readings_[i]) return pattern_[i];
+    return std::nullopt;
+}
+
+void CalibrationSession::record(int ddl, Luminance emitted) {
+    const auto it = std::find(pattern_.begin(), pattern_.end(), ddl);
+    if (it == pattern_.end()) {
+        std::string valid;
+        for (int d : pattern_) valid += (valid.empty() ? "" : ", ") + std::to_string(d);
+        throw InputError("calibration session '" + name_ + "': DDL " + std::to_string(ddl) +
+                         " is not a pattern level; expected one of: " + valid);
+    }
+    if (!(std::isfinite(emitted.cd_m2) && emitted.cd_m2 >= 0))
+        throw InputError("calibration session '" + name_ + "': reading " + fmt(emitted.cd_m2) + " cd/m² at DDL " +
+                         std::to_string(ddl) + " is not a finite luminance >= 0 cd/m²");
+    readings_[size_t(it - pattern_.begin())] = emitted.cd_m2;
+}
+
+bool CalibrationSession::complete() const { return !nextDdl().has_value(); }
+
+MeasurementSet CalibrationSession::measurements() const {
+    MeasurementSet m;
+    m.origin = "session '" + name_ + "'";
+    m.maxDdl = maxDdl_;
+    m.ambient_cd_m2 = ambient_.cd_m2;
+    for (size_t i = 0; i < pattern_.size(); ++i)
+        if (readings_[i]) m.readings.push_back({pattern_[i], {*readings_[i]}, 0});
+    return m;
+}
+
+std::optional<ConformanceReport> CalibrationSession::conformance() const {
+    std::vector<CurvePoint> pts;
+    for (size_t i = 0; i < pattern_.size(); ++i)
+        if (readings_[i]) pts.push_back({double(pattern_[i]), *readings_[i]});
+    if (pts.size() < 2 || pts.front().ddl != 0) return std::nullopt;
+    for (size_t i = 1; i < pts.size(); ++i)
+        if (!(pts[i].cd_m2 > pts[i - 1].cd_m2)) return std::nullopt;  // not monotone (yet): no chart
+    // Partial sessions: the JND scale spans the levels read so far.
+    return assessConformance(pts, pts.back().ddl, ambient_, class_);
+}
+
+std::string utcTimestamp() {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+}  // namespace hdrvr

@@ -1,0 +1,181 @@
+#include "hdr/measurements.h"
+
+#include "hdr/error.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace hdrvr {
+namespace {
+
+std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+[[noreturn]] void fail(const std::string& origin, int line, const std::string& what) {
+    throw InputError("measurements " + origin + (line > 0 ? ", line " + std::to_string(line) : std::string()) + ": " +
+                     what);
+}
+
+// Whole-token number parse: "12abc" and "" are refused; "nan"/"inf" parse (and are refused later
+// with a clearer message).
+std::optional<double> number(const std::string& tok) {
+    if (tok.empty()) return std::nullopt;
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(tok.c_str(), &end);
+    if (end != tok.c_str() + tok.size() || errno == ERANGE) return std::nullopt;
+    return v;
+}
+
+std::vector<std::string> tokens(std::string line) {
+    for (char& c : line)
+        if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream in(line);
+    std::vector<std::string> out;
+    for (std::string t; in >> t;) out.push_back(t);
+    return out;
+}
+
+std::string stripComment(const std::string& line) {
+    const auto hash = line.find('#');
+    return hash == std::string::npos ? line : line.substr(0, hash);
+}
+
+// One `ddl value` pair; checks its own values (not the order).
+Reading readingFrom(const std::string& origin, int lineNo, const std::string& ddlTok, const std::string& lumTok) {
+    const auto d = number(ddlTok);
+    if (!d) fail(origin, lineNo, "DDL '" + ddlTok + "' is not a number; expected an integer driving level");
+    if (!std::isfinite(*d) || *d < 0 || *d != std::floor(*d) || *d > 65535)
+        fail(origin, lineNo, "DDL " + ddlTok + " is not an integer driving level in 0..65535");
+    const auto L = number(lumTok);
+    if (!L) fail(origin, lineNo, "luminance '" + lumTok + "' is not a number; expected cd/m² >= 0");
+    if (std::isnan(*L)) fail(origin, lineNo, "luminance " + lumTok + " is NaN; expected a finite value >= 0 cd/m²");
+    if (!std::isfinite(*L)) fail(origin, lineNo, "luminance " + lumTok + " is infinite; expected a finite value >= 0 cd/m²");
+    if (*L < 0) fail(origin, lineNo, "luminance " + fmt(*L) + " cd/m² is negative; expected a value >= 0 cd/m²");
+    return {static_cast<int>(*d), {*L}, lineNo};
+}
+
+// Order, count and range checks shared by both formats.
+void checkSet(const MeasurementSet& m) {
+    if (m.readings.empty()) fail(m.origin, 0, "no readings found; expected `ddl, cd/m²` pairs");
+    if (m.readings.size() == 1)
+        fail(m.origin, m.readings[0].line,
+             "only one reading (DDL " + std::to_string(m.readings[0].ddl) +
+                 "); expected at least two (black and peak) and typically 18 (TG18-LN levels)");
+    for (size_t i = 0; i < m.readings.size(); ++i) {
+        const auto& r = m.readings[i];
+        if (r.ddl > m.maxDdl)
+            fail(m.origin, r.line,
+                 "DDL " + std::to_string(r.ddl) + " is beyond the maximum DDL " + std::to_string(m.maxDdl));
+        if (i == 0) continue;
+        const auto& p = m.readings[i - 1];
+        if (r.ddl <= p.ddl)
+            fail(m.origin, r.line,
+                 "DDL " + std::to_string(r.ddl) + " does not increase (previous reading, line " +
+                     std::to_string(p.line) + ", is DDL " + std::to_string(p.ddl) +
+                     "); expected readings in increasing DDL order");
+        if (!(r.emitted.cd_m2 > p.emitted.cd_m2))
+            fail(m.origin, r.line,
+                 "luminance " + fmt(r.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(r.ddl) +
+                     " is not above " + fmt(p.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(p.ddl) + " (line " +
+                     std::to_string(p.line) + "); expected a strictly increasing (monotone) response");
+    }
+}
+
+}  // namespace
+
+int impliedMaxDdl(int lastDdl) {
+    for (int n = 1; n <= 16; ++n)
+        if (lastDdl <= (1 << n) - 1) return (1 << n) - 1;
+    return 65535;
+}
+
+MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin) {
+    MeasurementSet m;
+    m.origin = origin;
+    std::istringstream in(text);
+    int lineNo = 0;
+    bool sawData = false;
+    for (std::string raw; std::getline(in, raw);) {
+        ++lineNo;
+        const auto t = tokens(stripComment(raw));
+        if (t.empty()) continue;
+        if (t.size() != 2)
+            fail(origin, lineNo, "'" + raw + "' has " + std::to_string(t.size()) + " fields; expected `ddl,cd_m2`");
+        if (!sawData && !number(t[0]) && !number(t[1])) {  // a header line such as `ddl,cd_m2`
+            sawData = true;
+            continue;
+        }
+        sawData = true;
+        m.readings.push_back(readingFrom(origin, lineNo, t[0], t[1]));
+    }
+    m.maxDdl = m.readings.empty() ? 0 : impliedMaxDdl(m.readings.back().ddl);
+    checkSet(m);
+    return m;
+}
+
+MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::string& origin) {
+    MeasurementSet m;
+    m.origin = origin;
+    std::optional<int> maxDdl;
+    std::istringstream in(text);
+    int lineNo = 0;
+    for (std::string raw; std::getline(in, raw);) {
+        ++lineNo;
+        const auto t = tokens(stripComment(raw));
+        if (t.empty()) continue;
+        if (t.size() != 2)
+            fail(origin, lineNo, "'" + raw + "' has " + std::to_string(t.size()) +
+                                     " fields; expected `max N`, `amb L`, `lum L`, `ord N` or `DDL value`");
+        const std::string& key = t[0];
+        if (key == "max") {
+            const auto v = number(t[1]);
+            if (!v || *v != std::floor(*v) || *v < 1 || *v > 65535)
+                fail(origin, lineNo, "max '" + t[1] + "' is not an integer DDL in 1..65535");
+            maxDdl = static_cast<int>(*v);
+        } else if (key == "amb") {
+            const auto v = number(t[1]);
+            if (!v || !std::isfinite(*v) || *v < 0)
+                fail(origin, lineNo, "amb '" + t[1] + "' is not a finite ambient luminance >= 0 cd/m²");
+            m.ambient_cd_m2 = *v;
+        } else if (key == "lum") {
+            fail(origin, lineNo,
+                 "has an illumination (`lum`) line: a hardcopy (printer/scanner) file with optical densities; "
+                 "expected a monitor or camera characteristic file in cd/m²");
+        } else if (key == "ord") {
+            // DCMTK's polynomial-fit order; hdrvr always interpolates monotonically (characteristic_curve.h).
+        } else if (key == "count" || key == "xMax" || key == "yMax") {
+            fail(origin, lineNo, "has a '" + key +
+                                     "' line: a DCMTK presentation LUT file, not a characteristic file; expected "
+                                     "`max N` and `DDL cd/m²` pairs");
+        } else {
+            if (!number(key))
+                fail(origin, lineNo, "keyword '" + key + "' is unknown; expected max, amb, lum, ord or a DDL");
+            if (!maxDdl)
+                fail(origin, lineNo, "reading before the `max` line; expected `max N` first (as DCMTK requires)");
+            m.readings.push_back(readingFrom(origin, lineNo, t[0], t[1]));
+        }
+    }
+    if (!maxDdl) fail(origin, 0, "no `max N` line; expected the maximum DDL before the readings");
+    m.maxDdl = *maxDdl;
+    checkSet(m);
+    return m;
+}
+
+MeasurementSet readMeasurements(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError("measurements " + file.string() + ": cannot be opened for reading");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    if (file.extension() == ".lut") return parseDcmtkCharacteristic(text, file.string());
+    return parseMeasurementsCsv(text, file.string());
+}
+
+}  // namespace hdrvr
