@@ -8,6 +8,10 @@ add_library(hdrvr_hdr STATIC
   characteristic_curve.cpp
   conformance.cpp
   calibration.cpp
+  plot.cpp
+  conformance_plot.cpp
+  pq_calibration.cpp
+  backlight_psf_fit.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)
@@ -20,6 +24,7 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 add_library(hdrvr_hdr_io STATIC
   profile_json.cpp
+  calibration_json.cpp
 )
 target_link_libraries(hdrvr_hdr_io PUBLIC hdrvr_hdr PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::hdr_io ALIAS hdrvr_hdr_io)

@@ -1,6 +1,7 @@
 // Display calibration: readers, characteristic curve, GSDF LUT against DCMTK's dcmdspfn, synthetic
 // displays through the conformance report, calibrated profiles and the session state.
 #include "hdr/calibration.h"
+#include "hdr/calibration_json.h"
 #include "hdr/characteristic_curve.h"
 #include "hdr/conformance.h"
 #include "hdr/error.h"
@@ -9,6 +10,7 @@
 #include "hdr/profile_json.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -485,4 +487,41 @@ TEST(CalibrationSession, DrivesAnInteractiveMeasurement) {
     EXPECT_EQ(tg18LuminanceLevels(1023).at(1), 60);
     EXPECT_EQ(tg18LuminanceLevels(4095).at(17), 4095);
     EXPECT_EQ(utcTimestamp().size(), 20u);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Report and QA history as JSON
+
+TEST(CalibrationJson, ReportAndAppendedHistory) {
+    const auto pts = sample([](double d) { return 0.5 + 299.5 * std::pow(d / 255, 2.2); }, 255);
+    const auto r = assessConformance(pts, 255, {0.1}, DisplayClass::Primary);
+    const auto j = nlohmann::json::parse(conformanceReportToJson(r, &r));
+    EXPECT_EQ(j["pass"], false);
+    EXPECT_DOUBLE_EQ(j["max_deviation_percent"].get<double>(), r.maxDeviationPercent);
+    EXPECT_DOUBLE_EQ(j["luminance_ratio"].get<double>(), r.luminanceRatio);
+    EXPECT_EQ(j["jnd_steps"], r.jndSteps);
+    EXPECT_EQ(j["steps"].size(), 17u);
+    EXPECT_TRUE(j.contains("calibrated_prediction"));
+    EXPECT_TRUE(j["rules"].contains("ambient"));
+
+    const fs::path history = scratch("qa/history.jsonl");
+    fs::remove(history);
+    std::vector<Reading> readings;
+    for (const auto& p : pts) readings.push_back({int(p.ddl), {p.cd_m2}, 0});
+    SessionRecord rec{"2026-12-12T10:00:00Z", "room-2", std::string("SN 7"), "m.csv", {0.1}, readings, r, 3.2, "p.json"};
+    appendSessionRecord(history, rec);
+    rec.serial.reset();
+    rec.date = "2026-12-13T10:00:00Z";
+    appendSessionRecord(history, rec);
+    std::ifstream in(history);
+    std::vector<nlohmann::json> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[0]["serial"], "SN 7");
+    EXPECT_TRUE(lines[1]["serial"].is_null());
+    EXPECT_EQ(lines[1]["date"], "2026-12-13T10:00:00Z");
+    EXPECT_EQ(lines[0]["readings"].size(), 18u);
+    EXPECT_EQ(lines[0]["readings"][1][0], 15);
+    EXPECT_EQ(lines[0]["result"]["pass"], false);
+    EXPECT_THROW(appendSessionRecord("/proc/hdrvr-no/history.jsonl", rec), Error);
 }
