@@ -98,6 +98,37 @@ DisplayProfile calibratedProfile(const std::string& name, const std::string& des
     return DisplayProfile(std::move(s));
 }
 
+DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const std::string& name,
+                                               const BacklightPsfFit& psf, const CharacteristicCurve* panel) {
+    if (base.kind() != DisplayKind::DualModulation || !base.spec().backlight)
+        throw InputError("display profile '" + base.name() + "' is " + toString(base.kind()) +
+                         "; expected a dual-modulation profile to take the backlight geometry from");
+    DisplayProfileSpec s = base.spec();
+    s.name = name;
+    s.description = "measured backlight PSF (sigma " + fmt(psf.sigma) + " spacings)" +
+                    (panel ? " and panel response" : "") + "; from " + base.name();
+    auto& b = *s.backlight;
+    b.psf_sigma = psf.sigma;
+    b.psf_radial = psf.radial;
+    b.psf_radial_step = psf.radialStep;
+    if (panel) {
+        int bits = 0;
+        while (bits < 16 && (1 << bits) - 1 < panel->maxDdl()) ++bits;
+        if ((1 << bits) - 1 != panel->maxDdl())
+            throw InputError("dual-modulation profile '" + name + "': panel maximum DDL " +
+                             std::to_string(panel->maxDdl()) + " is not 2^n − 1");
+        s.panel.model = PanelResponse::Model::Table;
+        s.panel.bits = bits;
+        s.panel.table.clear();
+        for (const auto& p : panel->points()) s.panel.table.emplace_back(p.ddl, p.cd_m2);
+        s.peak_cd_m2 = panel->peak().cd_m2;
+        if (panel->black().cd_m2 > 0) s.panel.contrast = panel->peak().cd_m2 / panel->black().cd_m2;
+        s.black_cd_m2 = std::min(s.black_cd_m2, 0.5 * s.peak_cd_m2);
+    }
+    s.calibration.reset();
+    return DisplayProfile(std::move(s));
+}
+
 CalibrationSession::CalibrationSession(std::string displayName, std::optional<std::string> serial, int maxDdl,
                                        Luminance ambient, DisplayClass displayClass, int levels)
     : name_(std::move(displayName)), serial_(std::move(serial)), maxDdl_(maxDdl), ambient_(ambient), class_(displayClass) {

@@ -4,10 +4,12 @@
 // levels to measure; the calibrated display profile; and a session record for the site's QA history.
 // Everything a GUI needs to drive an interactive session lives here (CalibrationSession); the CLI
 // (`hdrvr calibrate`) and the viewer call the same functions.
+#include "hdr/backlight_psf_fit.h"
 #include "hdr/characteristic_curve.h"
 #include "hdr/conformance.h"
 #include "hdr/display_profile.h"
 #include "hdr/measurements.h"
+#include "hdr/pq_calibration.h"
 
 #include <optional>
 #include <string>
@@ -53,6 +55,14 @@ struct CalibrationMetadata {
 };
 DisplayProfile calibratedProfile(const std::string& name, const std::string& description, const CharacteristicCurve& curve,
                                  const GsdfLut& lut, const CalibrationMetadata& meta);
+
+// A dual-modulation display's measured profile: `base` (its backlight geometry, primaries …) with the
+// fitted PSF (backlight.psf: sigma and the radial profile, r = i·radialStep) and, when given, the panel
+// readings taken at full backlight: panel response `table`, peak = the reading at the maximum DDL,
+// panel.contrast = peak / the reading at DDL 0. Throws InputError when base is not dual-modulation or
+// the result does not validate.
+DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const std::string& name,
+                                               const BacklightPsfFit& psf, const CharacteristicCurve* panelAtFullBacklight);
 
 // An interactive calibration session's state. The GUI shows patternDdls() one at a time (uniform
 // patch on a surround, TG18-LN style), types each reading into record(), and redraws the chart from
@@ -100,8 +110,10 @@ struct SessionRecord {
     std::string measurements;  // source, when read from a file
     Luminance ambient;
     std::vector<Reading> readings;
-    ConformanceReport result;  // of the readings
+    std::optional<ConformanceReport> result;  // GSDF conformance of the readings
     std::optional<double> predictedMaxDeviationPercent;
+    std::optional<PqTrackingReport> pqTracking;  // PQ monitors: tracking of ST 2084
+    std::optional<BacklightPsfFit> psf;          // dual modulation: the fitted backlight PSF
     std::string profile;       // where the calibrated profile was written (empty if none)
 };
 

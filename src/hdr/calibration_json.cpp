@@ -64,17 +64,67 @@ std::string conformanceReportToJson(const ConformanceReport& measured, const Con
     return j.dump(2) + "\n";
 }
 
+namespace {
+json pqJson(const PqTrackingReport& r) {
+    json pts = json::array();
+    for (const auto& p : r.points)
+        pts.push_back({{"code", p.code},
+                       {"signal", p.signal},
+                       {"target_cd_m2", p.target.cd_m2},
+                       {"measured_cd_m2", p.measured.cd_m2},
+                       {"error_percent", p.errorPercent},
+                       {"error_jnd", p.errorJnd},
+                       {"clipped", p.clipped}});
+    return {{"pass", r.pass},
+            {"tolerance_jnd", kPqTrackingToleranceJnd},
+            {"max_error_jnd", r.maxAbsErrorJnd},
+            {"mean_error_jnd", r.meanAbsErrorJnd},
+            {"max_error_percent", r.maxAbsErrorPercent},
+            {"clipped", r.clippedCount},
+            {"bits", r.bits},
+            {"range", r.narrowRange ? "narrow" : "full"},
+            {"black_cd_m2", r.black.cd_m2},
+            {"peak_cd_m2", r.peak.cd_m2},
+            {"ambient_cd_m2", r.ambient.cd_m2},
+            {"points", pts}};
+}
+}  // namespace
+
+std::string pqTrackingReportToJson(const PqTrackingReport& measured, const PqTrackingReport* corrected) {
+    json j = pqJson(measured);
+    j["rule"] = "hdrvr: every code the display can show within 2 JND (at the eye) of SMPTE ST 2084; codes whose "
+                "target is outside the display's black..peak are counted as clipped";
+    if (corrected) j["corrected_prediction"] = pqJson(*corrected);
+    return j.dump(2) + "\n";
+}
+
 std::string sessionRecordToJson(const SessionRecord& r) {
     json readings = json::array();
     for (const auto& x : r.readings) readings.push_back({x.ddl, x.emitted.cd_m2});
-    json result = {{"pass", r.result.pass},
-                   {"class", toString(r.result.displayClass)},
-                   {"max_deviation_percent", r.result.maxDeviationPercent},
-                   {"failing_steps", r.result.failingSteps},
-                   {"luminance_ratio", num(r.result.luminanceRatio)},
-                   {"ambient_to_black", num(r.result.ambientToBlack)},
-                   {"jnd_steps", r.result.jndSteps}};
-    if (r.predictedMaxDeviationPercent) result["predicted_max_deviation_percent"] = *r.predictedMaxDeviationPercent;
+    json result = json::object();
+    bool pass = true;
+    if (r.result) {
+        pass = pass && r.result->pass;
+        result["gsdf"] = {{"pass", r.result->pass},
+                          {"class", toString(r.result->displayClass)},
+                          {"max_deviation_percent", r.result->maxDeviationPercent},
+                          {"failing_steps", r.result->failingSteps},
+                          {"luminance_ratio", num(r.result->luminanceRatio)},
+                          {"ambient_to_black", num(r.result->ambientToBlack)},
+                          {"jnd_steps", r.result->jndSteps}};
+        if (r.predictedMaxDeviationPercent)
+            result["gsdf"]["predicted_max_deviation_percent"] = *r.predictedMaxDeviationPercent;
+    }
+    if (r.pqTracking) {
+        pass = pass && r.pqTracking->pass;
+        result["pq"] = {{"pass", r.pqTracking->pass},
+                        {"max_error_jnd", r.pqTracking->maxAbsErrorJnd},
+                        {"mean_error_jnd", r.pqTracking->meanAbsErrorJnd},
+                        {"clipped", r.pqTracking->clippedCount}};
+    }
+    if (r.psf)
+        result["psf"] = {{"sigma", r.psf->sigma}, {"rms_residual", r.psf->rmsResidual}, {"peak_cd_m2", r.psf->peak_cd_m2}};
+    result["pass"] = pass;
     json j = {{"date", r.date},
               {"display", r.displayName},
               {"serial", r.serial ? json(*r.serial) : json(nullptr)},

@@ -4,6 +4,7 @@
 // history is a plain text file that grows and that any tool can read line by line.
 #include "hdr/calibration.h"
 #include "hdr/conformance.h"
+#include "hdr/pq_calibration.h"
 
 #include <filesystem>
 #include <string>
@@ -13,6 +14,10 @@ namespace hdrvr {
 // One JSON object: pass, max_deviation_percent, luminance_ratio, jnd_steps, the rules used, every
 // step; with `predicted`, a "calibrated_prediction" object of the same shape.
 std::string conformanceReportToJson(const ConformanceReport& measured, const ConformanceReport* predicted = nullptr);
+
+// PQ tracking report: pass, max_error_jnd, mean_error_jnd, max_error_percent, clipped, every point;
+// with `corrected`, a "corrected_prediction" object of the same shape.
+std::string pqTrackingReportToJson(const PqTrackingReport& measured, const PqTrackingReport* corrected = nullptr);
 
 // One line of compact JSON (no newline): date, display, serial, readings, result.
 std::string sessionRecordToJson(const SessionRecord& record);

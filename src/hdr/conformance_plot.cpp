@@ -1,6 +1,7 @@
 #include "hdr/conformance_plot.h"
 
 #include "hdr/gsdf.h"
+#include "hdr/pq.h"
 
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,32 @@ LinePlot conformanceDeviationPlot(const ConformanceReport& m, const ConformanceR
     plot.addLabel(std::string("- - TOLERANCE +/-") + (m.tolerancePercent == 10 ? "10" : "20") + "%", kTolerance);
     plot.addLabel("MEASURED", kMeasured);
     if (p) plot.addLabel("CALIBRATED (PREDICTED)", kPredicted);
+    return plot;
+}
+
+LinePlot pqTrackingPlot(const PqTrackingReport& m, const PqTrackingReport* c, int width, int height) {
+    LinePlot plot(width, height);
+    const double maxCode = double((1 << m.bits) - 1);
+    const double lo = std::max(1e-4, std::min(m.black.cd_m2, 0.01)), hi = std::max(m.peak.cd_m2, 1.0);
+    plot.setRange(0, maxCode, std::pow(10.0, std::floor(std::log10(lo))), std::pow(10.0, std::ceil(std::log10(hi * 1.0001))),
+                  true);
+    PlotSeries target{{}, kTarget, true, false, true};
+    for (int i = 0; i <= 512; ++i) {
+        const double code = maxCode * i / 512.0;
+        target.points.emplace_back(code, pqDecode(pqSignalFromCode(code, m.bits, m.narrowRange)).cd_m2);
+    }
+    plot.add(target);
+    const auto series = [](const PqTrackingReport& r) {
+        std::vector<std::pair<double, double>> out;
+        for (const auto& p : r.points) out.emplace_back(p.code, p.measured.cd_m2);
+        return out;
+    };
+    plot.add({series(m), kMeasured, true, true, false});
+    if (c) plot.add({series(*c), kPredicted, true, true, false});
+    plot.addLabel("L (CD/M2) VS PQ CODE", kTarget);
+    plot.addLabel("- - ST 2084 TARGET", kTarget);
+    plot.addLabel("MEASURED", kMeasured);
+    if (c) plot.addLabel("CORRECTED (PREDICTED)", kPredicted);
     return plot;
 }
 

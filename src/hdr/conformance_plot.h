@@ -6,6 +6,7 @@
 //    with the class tolerance (±10 % / ±20 %, red dashed) — measured (blue), predicted (green).
 #include "hdr/conformance.h"
 #include "hdr/plot.h"
+#include "hdr/pq_calibration.h"
 
 namespace hdrvr {
 
@@ -13,5 +14,10 @@ LinePlot conformanceResponsePlot(const ConformanceReport& measured, const Confor
                                  int width = 720, int height = 480);
 LinePlot conformanceDeviationPlot(const ConformanceReport& measured, const ConformanceReport* predicted = nullptr,
                                   int width = 720, int height = 480);
+
+// PQ tracking: luminance (log) against code value — the ST 2084 target (black, dashed), the
+// measured readings (blue) and, when given, the response through the correction LUT (green).
+LinePlot pqTrackingPlot(const PqTrackingReport& measured, const PqTrackingReport* corrected = nullptr, int width = 720,
+                        int height = 480);
 
 }  // namespace hdrvr

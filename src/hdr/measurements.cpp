@@ -62,6 +62,25 @@ Reading readingFrom(const std::string& origin, int lineNo, const std::string& dd
 }
 
 // Order, count and range checks shared by both formats.
+// A plateau at the top: from the first reading after which every reading is within 1 % of the
+// peak, and only when the luminance stops increasing there (the display clips; photometer noise
+// goes up and down). The plateau's first reading stays as the response's top; the rest move to
+// `clipped`.
+void moveClippedTop(MeasurementSet& m) {
+    const size_t n = m.readings.size();
+    if (n < 3) return;
+    double peak = 0;
+    for (const auto& r : m.readings) peak = std::max(peak, r.emitted.cd_m2);
+    size_t k = n;
+    while (k > 0 && std::abs(m.readings[k - 1].emitted.cd_m2 - peak) <= 0.01 * peak) --k;
+    if (k + 1 >= n) return;  // no plateau of two or more readings
+    bool stalls = false;
+    for (size_t j = k + 1; j < n; ++j) stalls = stalls || !(m.readings[j].emitted.cd_m2 > m.readings[j - 1].emitted.cd_m2);
+    if (!stalls) return;
+    m.clipped.assign(m.readings.begin() + long(k + 1), m.readings.end());
+    m.readings.resize(k + 1);
+}
+
 void checkSet(const MeasurementSet& m) {
     if (m.readings.empty()) fail(m.origin, 0, "no readings found; expected `ddl, cd/m²` pairs");
     if (m.readings.size() == 1)
@@ -96,7 +115,7 @@ int impliedMaxDdl(int lastDdl) {
     return 65535;
 }
 
-MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin) {
+MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin, MonotoneRule rule) {
     MeasurementSet m;
     m.origin = origin;
     std::istringstream in(text);
@@ -116,11 +135,12 @@ MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& 
         m.readings.push_back(readingFrom(origin, lineNo, t[0], t[1]));
     }
     m.maxDdl = m.readings.empty() ? 0 : impliedMaxDdl(m.readings.back().ddl);
+    if (rule == MonotoneRule::AllowClippedTop) moveClippedTop(m);
     checkSet(m);
     return m;
 }
 
-MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::string& origin) {
+MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::string& origin, MonotoneRule rule) {
     MeasurementSet m;
     m.origin = origin;
     std::optional<int> maxDdl;
@@ -164,18 +184,19 @@ MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::stri
     }
     if (!maxDdl) fail(origin, 0, "no `max N` line; expected the maximum DDL before the readings");
     m.maxDdl = *maxDdl;
+    if (rule == MonotoneRule::AllowClippedTop) moveClippedTop(m);
     checkSet(m);
     return m;
 }
 
-MeasurementSet readMeasurements(const std::filesystem::path& file) {
+MeasurementSet readMeasurements(const std::filesystem::path& file, MonotoneRule rule) {
     std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError("measurements " + file.string() + ": cannot be opened for reading");
     std::ostringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
-    if (file.extension() == ".lut") return parseDcmtkCharacteristic(text, file.string());
-    return parseMeasurementsCsv(text, file.string());
+    if (file.extension() == ".lut") return parseDcmtkCharacteristic(text, file.string(), rule);
+    return parseMeasurementsCsv(text, file.string(), rule);
 }
 
 }  // namespace hdrvr

@@ -34,17 +34,27 @@ struct MeasurementSet {
     std::vector<Reading> readings;    // increasing DDL, strictly increasing luminance
     int maxDdl = 0;                   // `max` of a .lut; for CSV the smallest 2^n − 1 >= the last DDL
     std::optional<double> ambient_cd_m2;  // `amb` of a .lut
+    // With MonotoneRule::AllowClippedTop: readings at the top that stay at the peak (within 1 %) —
+    // a PQ monitor clipping the codes above its peak — moved here from `readings`.
+    std::vector<Reading> clipped;
+};
+
+enum class MonotoneRule {
+    Strict,           // luminance strictly increases with DDL (display calibration)
+    AllowClippedTop,  // … except a plateau at the peak, within 1 %, at the top (PQ monitors)
 };
 
 // The smallest 2^n − 1 (n = 1..16) that is >= ddl: the driving-level range a CSV implies.
 int impliedMaxDdl(int lastDdl);
 
 // Parse from text; `origin` names the source in messages. Throw InputError.
-MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin);
-MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::string& origin);
+MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin,
+                                    MonotoneRule rule = MonotoneRule::Strict);
+MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::string& origin,
+                                        MonotoneRule rule = MonotoneRule::Strict);
 
 // Read a file; `.lut` is read as a DCMTK characteristic file, anything else as CSV. Throws InputError
 // when the file cannot be read or is malformed.
-MeasurementSet readMeasurements(const std::filesystem::path& file);
+MeasurementSet readMeasurements(const std::filesystem::path& file, MonotoneRule rule = MonotoneRule::Strict);
 
 }  // namespace hdrvr

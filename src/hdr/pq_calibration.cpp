@@ -23,7 +23,9 @@ PqTrackingReport assessPqTracking(const MeasurementSet& m, int bits, bool narrow
     r.peak = m.readings.back().emitted;
     double sum = 0;
     int n = 0;
-    for (const auto& x : m.readings) {
+    std::vector<Reading> all = m.readings;
+    all.insert(all.end(), m.clipped.begin(), m.clipped.end());
+    for (const auto& x : all) {
         if (x.ddl > maxCode)
             throw InputError("PQ tracking " + m.origin + ", line " + std::to_string(x.line) + ": code " +
                              std::to_string(x.ddl) + " is beyond the " + std::to_string(bits) + "-bit maximum " +
@@ -34,7 +36,7 @@ PqTrackingReport assessPqTracking(const MeasurementSet& m, int bits, bool narrow
         p.target = pqDecode(p.signal);
         p.measured = x.emitted;
         // Half a percent of slack at the ends: a display at its own black or peak is not "tracking badly".
-        p.clipped = p.target.cd_m2 < r.black.cd_m2 * 1.005 || p.target.cd_m2 > r.peak.cd_m2 * 0.995;
+        p.clipped = p.target.cd_m2 < r.black.cd_m2 * 1.005 || p.target.cd_m2 > r.peak.cd_m2 * 0.995 || x.ddl > m.readings.back().ddl;
         p.errorPercent = p.target.cd_m2 > 0 ? 100.0 * (p.measured.cd_m2 - p.target.cd_m2) / p.target.cd_m2 : 0.0;
         p.errorJnd = gsdfIndex({p.measured.cd_m2 + ambient.cd_m2}).value - gsdfIndex({p.target.cd_m2 + ambient.cd_m2}).value;
         if (p.clipped) {
@@ -48,6 +50,7 @@ PqTrackingReport assessPqTracking(const MeasurementSet& m, int bits, bool narrow
         r.points.push_back(p);
     }
     r.meanAbsErrorJnd = n ? sum / n : 0.0;
+    r.pass = r.maxAbsErrorJnd <= kPqTrackingToleranceJnd;
     return r;
 }
 
@@ -62,6 +65,15 @@ std::vector<int> pqCorrectionLut(const CharacteristicCurve& curve, int bits, boo
     }
     for (int c = 1; c < n; ++c) lut[c] = std::max(lut[c], lut[c - 1]);
     return lut;
+}
+
+MeasurementSet pqCorrectedReadings(const MeasurementSet& readings, const CharacteristicCurve& curve, const std::vector<int>& lut) {
+    MeasurementSet out = readings;
+    for (auto& r : out.readings) {
+        const size_t c = std::min(size_t(std::max(r.ddl, 0)), lut.size() - 1);
+        r.emitted = curve.at(lut[c]);
+    }
+    return out;
 }
 
 DisplayProfile pqCalibratedProfile(const std::string& name, const std::string& description, const CharacteristicCurve& curve,

@@ -16,6 +16,11 @@
 
 namespace hdrvr {
 
+// hdrvr's own criterion (ST 2084 sets none for displays): a monitor tracks PQ when every code value
+// it can show lands within 2 JND of its target — 10-bit PQ steps are about 0.5–1 JND apart over most
+// of the range, so this allows quantization plus a JND of error.
+inline constexpr double kPqTrackingToleranceJnd = 2.0;
+
 struct PqTrackingPoint {
     int code = 0;
     double signal = 0;       // E', 0..1
@@ -35,14 +40,20 @@ struct PqTrackingReport {
     double maxAbsErrorJnd = 0;      // over points not clipped
     double meanAbsErrorJnd = 0;
     double maxAbsErrorPercent = 0;
+    bool pass = false;              // maxAbsErrorJnd <= kPqTrackingToleranceJnd
 };
 
-// Throws InputError when bits is not 8..16 or a code value is beyond 2^bits − 1.
+// Readings and, as clipped points, readings.clipped (MonotoneRule::AllowClippedTop). Throws InputError
+// when bits is not 8..16 or a code value is beyond 2^bits − 1.
 PqTrackingReport assessPqTracking(const MeasurementSet& readings, int bits, bool narrowRange, Luminance ambient);
 
 // Input code → code to send, for every code (2^bits entries): the code whose measured luminance
 // (curve: code → emitted cd/m²) is nearest to the ST 2084 target, clamped into black … peak.
 std::vector<int> pqCorrectionLut(const CharacteristicCurve& curve, int bits, bool narrowRange);
+
+// What the monitor will show through the correction LUT at the measured codes: code c shows
+// curve.at(lut[c]). Same origin and codes as `readings`.
+MeasurementSet pqCorrectedReadings(const MeasurementSet& readings, const CharacteristicCurve& curve, const std::vector<int>& lut);
 
 // The PQ monitor's profile: kind pq, panel table = the readings, pq bits/range, and the correction
 // LUT as calibration function "pq". Throws InputError as DisplayProfile does.

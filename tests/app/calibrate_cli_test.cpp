@@ -1,4 +1,7 @@
 // `hdrvr calibrate` end to end, through the real executable: outputs, exit codes, QA history.
+#include "hdr/image_io.h"
+#include "hdr/pq.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -21,7 +24,7 @@ struct CliRun {
     std::string out, err;
 };
 
-CliRun hdrvr(const std::string& args) {
+CliRun runHdrvr(const std::string& args) {
     const fs::path errFile = fs::temp_directory_path() / ("hdrvr_calibrate_err_" + std::to_string(::getpid()));
     const std::string cmd = std::string(HDRVR_BIN_DIR) + "/hdrvr " + args + " 2>" + errFile.string();
     CliRun r;
@@ -56,7 +59,7 @@ const std::string kMonitorLut = std::string(HDRVR_DCMTK_DATA) + "/monitor.lut";
 
 TEST(CalibrateCli, DcmtkMonitorFileGivesProfileReportPlotsAndHistory) {
     const fs::path dir = tempDir("monitor");
-    const CliRun r = hdrvr("calibrate --measurements " + kMonitorLut + " --class secondary --out " + dir.string() +
+    const CliRun r = runHdrvr("calibrate --measurements " + kMonitorLut + " --class secondary --out " + dir.string() +
                         " --bits 10 --name dcmtk-monitor --serial 'SN 42' --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
@@ -73,7 +76,7 @@ TEST(CalibrateCli, DcmtkMonitorFileGivesProfileReportPlotsAndHistory) {
     EXPECT_EQ(profile["calibration"]["lut"].size(), 1024u);
     EXPECT_EQ(profile["panel"]["response"], "table");
     // The written profile is a valid profile for the rest of hdrvr.
-    const CliRun show = hdrvr("display show " + (dir / "profile.json").string() + " --json");
+    const CliRun show = runHdrvr("display show " + (dir / "profile.json").string() + " --json");
     ASSERT_EQ(show.code, 0) << show.err;
     EXPECT_EQ(nlohmann::json::parse(show.out)["jnd_steps"], 418);
     // PNG signature.
@@ -84,7 +87,7 @@ TEST(CalibrateCli, DcmtkMonitorFileGivesProfileReportPlotsAndHistory) {
     // A second session appends to the given history.
     const fs::path history = dir / "site" / "history.jsonl";
     for (int i = 0; i < 2; ++i)
-        ASSERT_EQ(hdrvr("calibrate --measurements " + kMonitorLut + " --ambient 0.05 --out " + dir.string() +
+        ASSERT_EQ(runHdrvr("calibrate --measurements " + kMonitorLut + " --ambient 0.05 --out " + dir.string() +
                         " --history " + history.string()).code, 0);
     std::ifstream in(history);
     int lines = 0;
@@ -109,7 +112,7 @@ TEST(CalibrateCli, SyntheticPanelsPassAndFail) {
             f << d << "," << 0.5 + 299.5 * std::pow(d / 255.0, 2.2) << "\n";
         }
     }
-    const CliRun g = hdrvr("calibrate --measurements " + (dir / "gamma.csv").string() + " --ambient 0.1 --class primary --out " +
+    const CliRun g = runHdrvr("calibrate --measurements " + (dir / "gamma.csv").string() + " --ambient 0.1 --class primary --out " +
                         (dir / "g").string() + " --json");
     ASSERT_EQ(g.code, 0) << g.err;
     const auto jg = nlohmann::json::parse(g.out);
@@ -126,7 +129,7 @@ TEST(CalibrateCli, SyntheticPanelsPassAndFail) {
             f << s["level_high"].get<double>() << "," << s["cd_m2_high"].get<double>() - 0.1 << "\n";
         }
     }
-    const CliRun c = hdrvr("calibrate --measurements " + (dir / "calibrated.csv").string() + " --ambient 0.1 --out " +
+    const CliRun c = runHdrvr("calibrate --measurements " + (dir / "calibrated.csv").string() + " --ambient 0.1 --out " +
                         (dir / "c").string() + " --json");
     ASSERT_EQ(c.code, 0) << c.err;
     EXPECT_EQ(nlohmann::json::parse(c.out)["pass"], true);
@@ -135,16 +138,75 @@ TEST(CalibrateCli, SyntheticPanelsPassAndFail) {
 TEST(CalibrateCli, ErrorsHaveDocumentedCodes) {
     const fs::path dir = tempDir("errors");
     std::ofstream(dir / "bad.csv") << "0,0.5\n128,nan\n255,300\n";
-    const CliRun bad = hdrvr("calibrate --measurements " + (dir / "bad.csv").string() + " --ambient 0 --out " + (dir / "o").string());
+    const CliRun bad = runHdrvr("calibrate --measurements " + (dir / "bad.csv").string() + " --ambient 0 --out " + (dir / "o").string());
     EXPECT_EQ(bad.code, 3);
     EXPECT_NE(bad.err.find("line 2: luminance nan is NaN"), std::string::npos) << bad.err;
     EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1);
     std::ofstream(dir / "ok.csv") << "0,0.5\n51,10\n102,50\n153,110\n204,200\n255,300\n";
-    const CliRun noAmbient = hdrvr("calibrate --measurements " + (dir / "ok.csv").string() + " --out " + (dir / "o").string());
+    const CliRun noAmbient = runHdrvr("calibrate --measurements " + (dir / "ok.csv").string() + " --out " + (dir / "o").string());
     EXPECT_EQ(noAmbient.code, 2);
     EXPECT_NE(noAmbient.err.find("--ambient"), std::string::npos);
-    const CliRun badClass = hdrvr("calibrate --measurements " + (dir / "ok.csv").string() + " --ambient 0 --class tertiary --out x");
+    const CliRun badClass = runHdrvr("calibrate --measurements " + (dir / "ok.csv").string() + " --ambient 0 --class tertiary --out x");
     EXPECT_EQ(badClass.code, 2);
-    const CliRun cannotWrite = hdrvr("calibrate --measurements " + (dir / "ok.csv").string() + " --ambient 0 --out /proc/hdrvr");
+    const CliRun cannotWrite = runHdrvr("calibrate --measurements " + (dir / "ok.csv").string() + " --ambient 0 --out /proc/hdrvr");
     EXPECT_EQ(cannotWrite.code, 4) << cannotWrite.err;
+}
+
+// An HDR10 monitor 10 % too bright, clipping at 1000 cd/m²: tracking fails, the correction brings it
+// within the tolerance; the profile is a PQ profile with the correction LUT.
+TEST(CalibrateCli, PqMonitorTrackingAndCorrection) {
+    const fs::path dir = tempDir("pq");
+    {
+        std::ofstream f(dir / "hdr10.csv");
+        f << "code,cd_m2\n";
+        for (int c = 0; c <= 1023; c += (c == 1008 ? 15 : 16)) {
+            const double t = hdrvr::pqDecode(hdrvr::pqSignalFromCode(c, 10, false)).cd_m2;
+            f << c << "," << std::clamp(1.1 * t, 0.005, 1000.0) << "\n";
+        }
+    }
+    const CliRun r = runHdrvr("calibrate --pq --measurements " + (dir / "hdr10.csv").string() + " --ambient 0.05 --out " +
+                           (dir / "o").string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["pass"], false);
+    EXPECT_GT(j["max_error_jnd"].get<double>(), 2.0);
+    EXPECT_LT(j["corrected_max_error_jnd"].get<double>(), 2.0);
+    EXPECT_GT(j["clipped"].get<int>(), 10);
+    EXPECT_TRUE(fs::is_regular_file(dir / "o" / "pq_tracking.png"));
+    const auto profile = readJson(dir / "o" / "profile.json");
+    EXPECT_EQ(profile["kind"], "pq");
+    EXPECT_EQ(profile["calibration"]["function"], "pq");
+    EXPECT_EQ(profile["calibration"]["lut"].size(), 1024u);
+    EXPECT_EQ(runHdrvr("display show " + (dir / "o" / "profile.json").string() + " --json").code, 0);
+}
+
+// Dual modulation: the PSF from an EXR capture of one LED, the panel from readings at full backlight.
+TEST(CalibrateCli, DualModulationPsfFromExr) {
+    const fs::path dir = tempDir("dual");
+    hdrvr::Image led(200, 160, 1);
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 200; ++x) {
+            const double r = std::hypot(x - 101.5, y - 79.0) / 18.0;  // 18 px between LEDs
+            led.at(x, y) = float(1.5 + 3000.0 * std::exp(-0.5 * r * r / (1.2 * 1.2)));
+        }
+    hdrvr::writeExr(dir / "led.exr", led);
+    {
+        std::ofstream f(dir / "panel.csv");
+        for (int k = 0; k < 18; ++k) {
+            const int d = int(std::lround(k * 255.0 / 17));
+            f << d << "," << 0.01 + 8000.0 * std::pow(d / 255.0, 2.2) << "\n";
+        }
+    }
+    const CliRun r = runHdrvr("calibrate --dual-modulation hdr-led-8500 --psf-capture " + (dir / "led.exr").string() +
+                           " --led-spacing 18 --measurements " + (dir / "panel.csv").string() + " --ambient 0.01 --out " +
+                           (dir / "o").string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NEAR(nlohmann::json::parse(r.out)["psf_sigma"].get<double>(), 1.2, 0.012);
+    const auto profile = readJson(dir / "o" / "profile.json");
+    EXPECT_EQ(profile["kind"], "dual-modulation");
+    EXPECT_NEAR(profile["backlight"]["psf"]["radial"][4].get<double>(), std::exp(-0.5 / (1.2 * 1.2)), 0.02);  // r = 1
+    EXPECT_EQ(profile["panel"]["response"], "table");
+    EXPECT_EQ(runHdrvr("display show " + (dir / "o" / "profile.json").string() + " --json").code, 0);
+    EXPECT_EQ(runHdrvr("calibrate --dual-modulation hdr-led-8500 --measurements " + (dir / "panel.csv").string() +
+                    " --ambient 0 --out " + (dir / "p").string()).code, 2);
 }

@@ -1,12 +1,17 @@
 // Backlight PSF fit on synthetic captures of one lit LED.
 #include "hdr/backlight_psf_fit.h"
 
+#include "hdr/calibration.h"
 #include "hdr/error.h"
+#include "hdr/image_io.h"
+#include "hdr/profile_json.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
+#include <unistd.h>
 
 using namespace hdrvr;
 
@@ -73,4 +78,31 @@ TEST(BacklightPsfFit, RefusesBadCaptures) {
     nan.at(3, 5) = std::nanf("");
     EXPECT_NE(msg(nan, 4).find("pixel (3, 5) is nan"), std::string::npos);
     EXPECT_NE(msg(Image(32, 32, 1, 0.0f), 0).find("LED spacing 0 px"), std::string::npos);
+}
+
+// The capture as the CLI gets it: an EXR in cd/m² (written and read with hdrvr's image I/O), fitted,
+// and put into a dual-modulation profile that loads back identically.
+TEST(BacklightPsfFit, FromExrIntoADualModulationProfile) {
+    const auto g = [](double r) { return std::exp(-0.5 * r * r / (0.9 * 0.9)); };
+    const Image img = capture(160, 120, 80.2, 60.7, 14.0, g, 4000.0, 2.0, 0.005);
+    const auto file = std::filesystem::temp_directory_path() / ("hdrvr_psf_" + std::to_string(::getpid()) + ".exr");
+    writeExr(file, img);
+    const ExrImage back = readExr(file);
+    std::filesystem::remove(file);
+    const auto fit = fitBacklightPsf(back.luminance, 14.0);
+    EXPECT_NEAR(fit.sigma, 0.9, 0.01 * 0.9);
+    const ProfileLibrary lib({std::filesystem::path(HDRVR_SOURCE_RESOURCES) / "displays"});
+    std::vector<CurvePoint> panel;
+    for (int d = 0; d <= 255; d += 15) panel.push_back({double(d), 0.004 + 4000.0 * std::pow(d / 255.0, 2.2)});
+    const CharacteristicCurve curve(panel, 255, "panel.csv");
+    const auto p = dualModulationCalibratedProfile(lib.load("hdr-led-8500"), "led-measured", fit, &curve);
+    EXPECT_EQ(p.kind(), DisplayKind::DualModulation);
+    EXPECT_EQ(p.spec().backlight->cols, 46);
+    EXPECT_DOUBLE_EQ(p.spec().backlight->psf_sigma, fit.sigma);
+    EXPECT_EQ(p.spec().backlight->psf_radial, fit.radial);
+    EXPECT_DOUBLE_EQ(p.peak().cd_m2, 4000.004);
+    EXPECT_NEAR(p.spec().panel.contrast, 4000.004 / 0.004, 1e-6);
+    const auto q = parseDisplayProfile(displayProfileToJson(p), "round-trip");
+    EXPECT_EQ(displayProfileToJson(q), displayProfileToJson(p));
+    EXPECT_THROW(dualModulationCalibratedProfile(lib.load("lcd-medical-800"), "x", fit, nullptr), InputError);
 }

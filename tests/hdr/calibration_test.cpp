@@ -508,7 +508,7 @@ TEST(CalibrationJson, ReportAndAppendedHistory) {
     fs::remove(history);
     std::vector<Reading> readings;
     for (const auto& p : pts) readings.push_back({int(p.ddl), {p.cd_m2}, 0});
-    SessionRecord rec{"2026-12-12T10:00:00Z", "room-2", std::string("SN 7"), "m.csv", {0.1}, readings, r, 3.2, "p.json"};
+    SessionRecord rec{"2026-12-12T10:00:00Z", "room-2", std::string("SN 7"), "m.csv", {0.1}, readings, r, 3.2, {}, {}, "p.json"};
     appendSessionRecord(history, rec);
     rec.serial.reset();
     rec.date = "2026-12-13T10:00:00Z";
@@ -523,5 +523,8 @@ TEST(CalibrationJson, ReportAndAppendedHistory) {
     EXPECT_EQ(lines[0]["readings"].size(), 18u);
     EXPECT_EQ(lines[0]["readings"][1][0], 15);
     EXPECT_EQ(lines[0]["result"]["pass"], false);
+    EXPECT_EQ(lines[0]["result"]["gsdf"]["pass"], false);
+    EXPECT_DOUBLE_EQ(lines[0]["result"]["gsdf"]["predicted_max_deviation_percent"].get<double>(), 3.2);
+    EXPECT_EQ(lines[0]["profile"], "p.json");
     EXPECT_THROW(appendSessionRecord("/proc/hdrvr-no/history.jsonl", rec), Error);
 }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -90,4 +91,28 @@ TEST(PqTracking, RefusesCodesBeyondTheBitDepth) {
         EXPECT_NE(std::string(e.what()).find("m.csv, line 3: code 300 is beyond the 8-bit maximum 255"), std::string::npos)
             << e.what();
     }
+}
+
+// A PQ monitor's readings plateau at its peak above the code that reaches it: refused for display
+// calibration, accepted as a clipped top for PQ tracking.
+TEST(PqTracking, ClippedTopIsAcceptedOnlyWhenAskedFor) {
+    std::string csv = "code,cd_m2\n";
+    for (int c = 0; c <= 1023; c += 32) {
+        const double t = pqDecode(pqSignalFromCode(c, 10, false)).cd_m2;
+        csv += std::to_string(c) + "," + std::to_string(std::clamp(t, 0.005, 1000.0) * (t > 1000 ? (c % 64 ? 1.002 : 0.999) : 1.0)) + "\n";
+    }
+    csv += "1023,1000.5\n";
+    EXPECT_THROW(parseMeasurementsCsv(csv, "pq.csv"), InputError);
+    const auto m = parseMeasurementsCsv(csv, "pq.csv", MonotoneRule::AllowClippedTop);
+    EXPECT_EQ(m.maxDdl, 1023);
+    ASSERT_FALSE(m.clipped.empty());
+    EXPECT_EQ(m.clipped.back().ddl, 1023);
+    EXPECT_LE(m.readings.back().ddl, 769 + 32);  // 1000 cd/m² is code 769
+    const auto r = assessPqTracking(m, 10, false, {0.0});
+    EXPECT_EQ(r.points.size(), m.readings.size() + m.clipped.size());
+    EXPECT_GE(r.clippedCount, int(m.clipped.size()));
+    EXPECT_TRUE(r.pass);
+    // A dip that rises again is not a clipped top: still refused.
+    EXPECT_THROW(parseMeasurementsCsv("0,0.01\n100,5\n200,50\n300,49.9\n400,300\n", "dip.csv", MonotoneRule::AllowClippedTop),
+                 InputError);
 }
