@@ -124,8 +124,7 @@ int runCalibrate(const CalibrateOptions& o) {
     nlohmann::json summary;
 
     if (o.pq) {
-        int bits = 0;
-        while (bits < 16 && (1 << bits) - 1 < m.maxDdl) ++bits;
+        const int bits = bitsOfMaxDdl(m.maxDdl);
         const bool narrow = o.pqRange == "narrow";
         const PqTrackingReport measured = assessPqTracking(m, bits, narrow, amb);
         const auto lut = pqCorrectionLut(curve, bits, narrow);

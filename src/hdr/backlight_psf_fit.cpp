@@ -1,29 +1,22 @@
 #include "hdr/backlight_psf_fit.h"
 
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 namespace hdrvr {
-namespace {
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-}  // namespace
-
 BacklightPsfFit fitBacklightPsf(const Image& img, double spacingPx, double radialStep, double maxRadius) {
     const std::string who = "backlight PSF capture";
     if (img.empty() || img.width < 8 || img.height < 8)
         throw InputError(who + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
                          " pixels; expected at least 8x8");
     if (!(spacingPx > 0 && std::isfinite(spacingPx)))
-        throw InputError(who + ": LED spacing " + fmt(spacingPx) + " px is not a positive number of pixels");
+        throw InputError(who + ": LED spacing " + formatNumber(spacingPx) + " px is not a positive number of pixels");
     if (!(radialStep > 0) || !(maxRadius > radialStep))
-        throw InputError(who + ": radial step " + fmt(radialStep) + " / max radius " + fmt(maxRadius) +
+        throw InputError(who + ": radial step " + formatNumber(radialStep) + " / max radius " + formatNumber(maxRadius) +
                          " spacings; expected 0 < step < max radius");
     const int W = img.width, H = img.height;
     const auto v = [&](int x, int y) { return double(img.at(x, y, 0)); };
@@ -31,7 +24,7 @@ BacklightPsfFit fitBacklightPsf(const Image& img, double spacingPx, double radia
         for (int x = 0; x < W; ++x)
             if (!std::isfinite(v(x, y)) || v(x, y) < 0)
                 throw InputError(who + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is " +
-                                 fmt(v(x, y)) + "; expected a finite luminance >= 0 cd/m²");
+                                 formatNumber(v(x, y)) + "; expected a finite luminance >= 0 cd/m²");
     BacklightPsfFit fit;
     fit.radialStep = radialStep;
     // Background: median of a 2-pixel border.
@@ -52,8 +45,8 @@ BacklightPsfFit fitBacklightPsf(const Image& img, double spacingPx, double radia
             if (s > best) best = s, bx = x, by = y;
         }
     if (!(best / 9 > fit.background_cd_m2 * 1.05 + 1e-12))
-        throw InputError(who + ": brightest spot " + fmt(best / 9) + " cd/m² is not above the border's " +
-                         fmt(fit.background_cd_m2) + " cd/m²; expected one lit LED");
+        throw InputError(who + ": brightest spot " + formatNumber(best / 9) + " cd/m² is not above the border's " +
+                         formatNumber(fit.background_cd_m2) + " cd/m²; expected one lit LED");
     // Centroid of the light above background within two spacings of the current estimate, iterated
     // until it settles (a window off-centre biases the centroid towards itself; iterating removes it).
     double cx = bx, cy = by;

@@ -1,6 +1,7 @@
 #include "hdr/calibration.h"
 
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 #include "hdr/gsdf.h"
 
 #include <algorithm>
@@ -12,14 +13,9 @@
 
 namespace hdrvr {
 namespace {
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
 void checkAmbient(Luminance a, const std::string& who) {
     if (!(std::isfinite(a.cd_m2) && a.cd_m2 >= 0))
-        throw InputError(who + ": ambient " + fmt(a.cd_m2) + " cd/m² is not a finite value >= 0 cd/m²");
+        throw InputError(who + ": ambient " + formatNumber(a.cd_m2) + " cd/m² is not a finite value >= 0 cd/m²");
 }
 }  // namespace
 
@@ -70,8 +66,7 @@ std::vector<CurvePoint> predictedCalibratedLevels(const CharacteristicCurve& cur
 
 DisplayProfile calibratedProfile(const std::string& name, const std::string& description, const CharacteristicCurve& curve,
                                  const GsdfLut& lut, const CalibrationMetadata& meta) {
-    int bits = 0;
-    while (bits < 16 && (1 << bits) - 1 < curve.maxDdl()) ++bits;
+    const int bits = bitsOfMaxDdl(curve.maxDdl());
     if ((1 << bits) - 1 != curve.maxDdl())
         throw InputError("calibrated profile '" + name + "': maximum DDL " + std::to_string(curve.maxDdl()) +
                          " is not 2^n − 1; expected a panel of n bits (255, 1023, 4095 …)");
@@ -105,15 +100,14 @@ DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const
                          "; expected a dual-modulation profile to take the backlight geometry from");
     DisplayProfileSpec s = base.spec();
     s.name = name;
-    s.description = "measured backlight PSF (sigma " + fmt(psf.sigma) + " spacings)" +
+    s.description = "measured backlight PSF (sigma " + formatNumber(psf.sigma) + " spacings)" +
                     (panel ? " and panel response" : "") + "; from " + base.name();
     auto& b = *s.backlight;
     b.psf_sigma = psf.sigma;
     b.psf_radial = psf.radial;
     b.psf_radial_step = psf.radialStep;
     if (panel) {
-        int bits = 0;
-        while (bits < 16 && (1 << bits) - 1 < panel->maxDdl()) ++bits;
+        const int bits = bitsOfMaxDdl(panel->maxDdl());
         if ((1 << bits) - 1 != panel->maxDdl())
             throw InputError("dual-modulation profile '" + name + "': panel maximum DDL " +
                              std::to_string(panel->maxDdl()) + " is not 2^n − 1");
@@ -152,7 +146,7 @@ void CalibrationSession::record(int ddl, Luminance emitted) {
                          " is not a pattern level; expected one of: " + valid);
     }
     if (!(std::isfinite(emitted.cd_m2) && emitted.cd_m2 >= 0))
-        throw InputError("calibration session '" + name_ + "': reading " + fmt(emitted.cd_m2) + " cd/m² at DDL " +
+        throw InputError("calibration session '" + name_ + "': reading " + formatNumber(emitted.cd_m2) + " cd/m² at DDL " +
                          std::to_string(ddl) + " is not a finite luminance >= 0 cd/m²");
     readings_[size_t(it - pattern_.begin())] = emitted.cd_m2;
 }

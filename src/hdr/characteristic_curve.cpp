@@ -1,6 +1,7 @@
 #include "hdr/characteristic_curve.h"
 
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +10,8 @@
 namespace hdrvr {
 namespace {
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
 
-std::string pointText(const CurvePoint& p) { return "(DDL " + fmt(p.ddl) + ", " + fmt(p.cd_m2) + " cd/m²)"; }
+std::string pointText(const CurvePoint& p) { return "(DDL " + formatNumber(p.ddl) + ", " + formatNumber(p.cd_m2) + " cd/m²)"; }
 
 std::vector<CurvePoint> pointsOf(const MeasurementSet& m) {
     std::vector<CurvePoint> out;
@@ -82,15 +78,15 @@ CharacteristicCurve::CharacteristicCurve(std::vector<CurvePoint> points, int max
         throw InputError(who + "too sparse: " + std::to_string(points_.size()) + " readings; expected at least " +
                          std::to_string(kMinReadings) + " (TG18-LN measures 18)");
     if (points_.front().ddl != 0 || points_.back().ddl != maxDdl_)
-        throw InputError(who + "readings span DDL " + fmt(points_.front().ddl) + ".." + fmt(points_.back().ddl) +
+        throw InputError(who + "readings span DDL " + formatNumber(points_.front().ddl) + ".." + formatNumber(points_.back().ddl) +
                          "; expected them to include black (DDL 0) and peak (DDL " + std::to_string(maxDdl_) + ")");
     const double maxGap = kMaxGapFraction * maxDdl_;
     for (size_t i = 1; i < points_.size(); ++i)
         if (points_[i].ddl - points_[i - 1].ddl > maxGap)
             bad.append(" ").append(pointText(points_[i - 1])).append(" → ").append(pointText(points_[i])).append(";");
     if (!bad.empty())
-        throw InputError(who + "too sparse: gaps wider than " + fmt(maxGap) + " DDL (" +
-                         fmt(100 * kMaxGapFraction) + "% of the range) between" + bad.substr(0, bad.size() - 1));
+        throw InputError(who + "too sparse: gaps wider than " + formatNumber(maxGap) + " DDL (" +
+                         formatNumber(100 * kMaxGapFraction) + "% of the range) between" + bad.substr(0, bad.size() - 1));
     for (const auto& p : points_) {
         x_.push_back(p.ddl);
         y_.push_back(p.cd_m2);

@@ -1,6 +1,7 @@
 #include "hdr/conformance.h"
 
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 #include "hdr/gsdf.h"
 
 #include <algorithm>
@@ -9,11 +10,6 @@
 
 namespace hdrvr {
 namespace {
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
 // TG18 §4.3.3: contrast per JND between two luminances J apart.
 double contrastPerJnd(double La, double Lb, double dj) { return 2.0 * (Lb - La) / ((Lb + La) * dj); }
 }  // namespace
@@ -34,14 +30,14 @@ ConformanceReport assessConformance(const std::vector<CurvePoint>& levels, doubl
     if (levels.size() < 2)
         throw InputError("conformance: " + std::to_string(levels.size()) + " measured levels; expected at least 2");
     if (levels.front().ddl != 0 || levels.back().ddl != maxLevel)
-        throw InputError("conformance: measured levels span " + fmt(levels.front().ddl) + ".." +
-                         fmt(levels.back().ddl) + "; expected 0.." + fmt(maxLevel));
+        throw InputError("conformance: measured levels span " + formatNumber(levels.front().ddl) + ".." +
+                         formatNumber(levels.back().ddl) + "; expected 0.." + formatNumber(maxLevel));
     for (size_t i = 1; i < levels.size(); ++i)
         if (!(levels[i].ddl > levels[i - 1].ddl))
-            throw InputError("conformance: level " + fmt(levels[i].ddl) + " does not increase after " +
-                             fmt(levels[i - 1].ddl));
+            throw InputError("conformance: level " + formatNumber(levels[i].ddl) + " does not increase after " +
+                             formatNumber(levels[i - 1].ddl));
     if (!(std::isfinite(ambient.cd_m2) && ambient.cd_m2 >= 0))
-        throw InputError("conformance: ambient " + fmt(ambient.cd_m2) + " cd/m² is not a finite value >= 0");
+        throw InputError("conformance: ambient " + formatNumber(ambient.cd_m2) + " cd/m² is not a finite value >= 0");
 
     ConformanceReport r;
     r.displayClass = cls;

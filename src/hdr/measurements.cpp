@@ -1,6 +1,7 @@
 #include "hdr/measurements.h"
 
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 
 #include <cerrno>
 #include <cmath>
@@ -11,11 +12,6 @@
 namespace hdrvr {
 namespace {
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
 
 [[noreturn]] void fail(const std::string& origin, int line, const std::string& what) {
     throw InputError("measurements " + origin + (line > 0 ? ", line " + std::to_string(line) : std::string()) + ": " +
@@ -57,7 +53,7 @@ Reading readingFrom(const std::string& origin, int lineNo, const std::string& dd
     if (!L) fail(origin, lineNo, "luminance '" + lumTok + "' is not a number; expected cd/m² >= 0");
     if (std::isnan(*L)) fail(origin, lineNo, "luminance " + lumTok + " is NaN; expected a finite value >= 0 cd/m²");
     if (!std::isfinite(*L)) fail(origin, lineNo, "luminance " + lumTok + " is infinite; expected a finite value >= 0 cd/m²");
-    if (*L < 0) fail(origin, lineNo, "luminance " + fmt(*L) + " cd/m² is negative; expected a value >= 0 cd/m²");
+    if (*L < 0) fail(origin, lineNo, "luminance " + formatNumber(*L) + " cd/m² is negative; expected a value >= 0 cd/m²");
     return {static_cast<int>(*d), {*L}, lineNo};
 }
 
@@ -101,8 +97,8 @@ void checkSet(const MeasurementSet& m) {
                      "); expected readings in increasing DDL order");
         if (!(r.emitted.cd_m2 > p.emitted.cd_m2))
             fail(m.origin, r.line,
-                 "luminance " + fmt(r.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(r.ddl) +
-                     " is not above " + fmt(p.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(p.ddl) + " (line " +
+                 "luminance " + formatNumber(r.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(r.ddl) +
+                     " is not above " + formatNumber(p.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(p.ddl) + " (line " +
                      std::to_string(p.line) + "); expected a strictly increasing (monotone) response");
     }
 }
@@ -113,6 +109,12 @@ int impliedMaxDdl(int lastDdl) {
     for (int n = 1; n <= 16; ++n)
         if (lastDdl <= (1 << n) - 1) return (1 << n) - 1;
     return 65535;
+}
+
+int bitsOfMaxDdl(int maxDdl) {
+    int bits = 0;
+    while (bits < 16 && (1 << bits) - 1 < maxDdl) ++bits;
+    return bits;
 }
 
 MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin, MonotoneRule rule) {

@@ -46,6 +46,8 @@ enum class MonotoneRule {
 
 // The smallest 2^n − 1 (n = 1..16) that is >= ddl: the driving-level range a CSV implies.
 int impliedMaxDdl(int lastDdl);
+// The bits n of a driving-level range: the smallest n (0..16) with 2^n − 1 >= maxDdl.
+int bitsOfMaxDdl(int maxDdl);
 
 // Parse from text; `origin` names the source in messages. Throw InputError.
 MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin,
