@@ -57,6 +57,21 @@ std::vector<int> tg18LuminanceLevels(int maxDdl, int count) {
     return out;
 }
 
+std::vector<std::uint16_t> tg18LnPattern(int width, int height, int ddl, int maxDdl) {
+    if (width < 16 || height < 16 || width > 16384 || height > 16384)
+        throw InputError("TG18-LN pattern: size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " is not within 16x16..16384x16384 pixels");
+    if (maxDdl < 1 || maxDdl > 65535 || ddl < 0 || ddl > maxDdl)
+        throw InputError("TG18-LN pattern: DDL " + std::to_string(ddl) + " is not in 0.." + std::to_string(maxDdl));
+    const auto surround = std::uint16_t(std::lround(0.2 * maxDdl));
+    std::vector<std::uint16_t> px(size_t(width) * height, surround);
+    const int side = int(std::lround(std::sqrt(0.1 * double(width) * height)));
+    const int x0 = (width - side) / 2, y0 = (height - side) / 2;
+    for (int y = std::max(0, y0); y < std::min(height, y0 + side); ++y)
+        for (int x = std::max(0, x0); x < std::min(width, x0 + side); ++x) px[size_t(y) * width + x] = std::uint16_t(ddl);
+    return px;
+}
+
 std::vector<CurvePoint> predictedCalibratedLevels(const CharacteristicCurve& curve, const GsdfLut& lut, int count) {
     const int maxInput = int(lut.ddl.size()) - 1;
     std::vector<CurvePoint> out;

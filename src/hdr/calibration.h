@@ -11,6 +11,7 @@
 #include "hdr/measurements.h"
 #include "hdr/pq_calibration.h"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,13 @@ GsdfLut gsdfCalibrationLut(const CharacteristicCurve& curve, Luminance ambient, 
 // The levels of a TG18-LN style luminance-response measurement: `count` DDLs (18 in TG18-LN) evenly
 // spread over 0 … maxDdl, rounded, first 0, last maxDdl. For 8 bit: 0, 15, 30, … 255.
 std::vector<int> tg18LuminanceLevels(int maxDdl, int count = 18);
+
+// A TG18-LN style test pattern of DDLs (row-major, width·height): a uniform surround at 20 % of the
+// maximum DDL and a centred square measurement patch at `ddl` covering 10 % of the area (AAPM TG18
+// §4.3.3 / the TG18-LN patterns: the surround keeps the display's and the eye's adaptation constant
+// while the photometer reads the patch). Throws InputError when the size is below 16×16 or ddl is not
+// in 0..maxDdl.
+std::vector<std::uint16_t> tg18LnPattern(int width, int height, int ddl, int maxDdl);
 
 // The calibrated display's predicted response at the TG18 levels of its *input*: input level p shows
 // curve.at(lut.ddl[p]). Feeds assessConformance to predict what a re-measurement will show (the
@@ -69,7 +77,7 @@ DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const
 // conformance() as readings come in; finish() builds the LUT and profile once complete().
 class CalibrationSession {
 public:
-    // Throws InputError on a bad class name, maxDdl < 1 or negative ambient.
+    // Throws InputError on maxDdl < 1, fewer than 2 levels or a negative ambient.
     CalibrationSession(std::string displayName, std::optional<std::string> serial, int maxDdl, Luminance ambient,
                        DisplayClass displayClass, int levels = 18);
 

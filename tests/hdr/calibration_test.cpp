@@ -484,6 +484,15 @@ TEST(CalibrationSession, DrivesAnInteractiveMeasurement) {
     EXPECT_EQ(c.points().size(), 18u);
     EXPECT_NE(errorOf([&] { s.record(16, {3}); }).find("DDL 16 is not a pattern level; expected one of: 0, 15, 30"), std::string::npos);
     EXPECT_NE(errorOf([&] { s.record(15, {-1}); }).find("reading -1 cd/m² at DDL 15"), std::string::npos);
+    // The pattern a GUI shows for each level: 20 % surround, centred patch of 10 % of the area.
+    const auto pat = tg18LnPattern(640, 400, 255, 255);
+    ASSERT_EQ(pat.size(), 640u * 400u);
+    const size_t patch = size_t(std::count(pat.begin(), pat.end(), std::uint16_t(255)));
+    EXPECT_NEAR(double(patch) / pat.size(), 0.10, 0.002);
+    EXPECT_EQ(pat[0], 51);
+    EXPECT_EQ(pat[200 * 640 + 320], 255);
+    EXPECT_EQ(tg18LnPattern(64, 64, 0, 1023)[0], 205);
+    EXPECT_NE(errorOf([] { tg18LnPattern(64, 64, 300, 255); }).find("DDL 300 is not in 0..255"), std::string::npos);
     EXPECT_EQ(tg18LuminanceLevels(1023).at(1), 60);
     EXPECT_EQ(tg18LuminanceLevels(4095).at(17), 4095);
     EXPECT_EQ(utcTimestamp().size(), 20u);
