@@ -79,6 +79,11 @@ TEST(CalibrateCli, DcmtkMonitorFileGivesProfileReportPlotsAndHistory) {
     const CliRun show = runHdrvr("display show " + (dir / "profile.json").string() + " --json");
     ASSERT_EQ(show.code, 0) << show.err;
     EXPECT_EQ(nlohmann::json::parse(show.out)["jnd_steps"], 418);
+    // … and `present` drives it through its measured panel table (the forward model of its error report).
+    const CliRun present = runHdrvr("present -p " + (dir / "profile.json").string() + " -o " + (dir / "present").string() +
+                                    " --size 160x90 --no-previews --json");
+    ASSERT_EQ(present.code, 0) << present.err;
+    EXPECT_EQ(nlohmann::json::parse(present.out)["jnd_steps"], 418);
     // PNG signature.
     std::ifstream png(dir / "response.png", std::ios::binary);
     std::array<char, 8> sig{};
