@@ -13,6 +13,7 @@ add_executable(hdrvr
   cmd_import.cpp
   cmd_phantom.cpp
   cmd_bench_import.cpp
+  cmd_calibrate.cpp
 )
 # `hdrvr --version` states what it was built with; the versions come from the packages' CMake configs.
 find_package(OpenEXR CONFIG QUIET)

@@ -45,6 +45,7 @@ void addJndCommand(CLI::App& app, Registry& r);
 void addDisplayCommand(CLI::App& app, Registry& r);
 void addPresentCommand(CLI::App& app, Registry& r);
 void addTonemapCommand(CLI::App& app, Registry& r);
+void addCalibrateCommand(CLI::App& app, Registry& r);
 void addBenchCommand(CLI::App& app, Registry& r);  // parent of every `bench` benchmark
 void addBenchPresentCommand(CLI::App& bench, Registry& r);
 // Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`.

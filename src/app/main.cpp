@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     addDisplayCommand(app, registry);
     addPresentCommand(app, registry);
     addTonemapCommand(app, registry);
+    addCalibrateCommand(app, registry);
     addBenchCommand(app, registry);
     addImportCommand(app, registry);
     addPhantomCommand(app, registry);

@@ -9,6 +9,14 @@ add_library(hdrvr_hdr STATIC
   tone_map.cpp
   test_images.cpp
   present.cpp
+  measurements.cpp
+  characteristic_curve.cpp
+  conformance.cpp
+  calibration.cpp
+  plot.cpp
+  conformance_plot.cpp
+  pq_calibration.cpp
+  backlight_psf_fit.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)
@@ -23,6 +31,7 @@ add_library(hdrvr_hdr_io STATIC
   profile_json.cpp
   image_io.cpp
   present_io.cpp
+  calibration_json.cpp
 )
 target_link_libraries(hdrvr_hdr_io PUBLIC hdrvr_hdr PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::hdr_io ALIAS hdrvr_hdr_io)
