@@ -39,8 +39,8 @@ GsdfLut gsdfCalibrationLut(const CharacteristicCurve& curve, Luminance ambient, 
 std::vector<int> tg18LuminanceLevels(int maxDdl, int count = 18);
 
 // A TG18-LN style test pattern of DDLs (row-major, width·height): a uniform surround at 20 % of the
-// maximum DDL and a centred square measurement patch at `ddl` covering 10 % of the area (AAPM TG18
-// §4.3.3 / the TG18-LN patterns: the surround keeps the display's and the eye's adaptation constant
+// maximum DDL and a centred square measurement patch at `ddl` covering 10 % of the area (AAPM TG18's
+// TG18-LN patterns: the surround keeps the display's and the eye's adaptation constant
 // while the photometer reads the patch). Throws InputError when the size is below 16×16 or ddl is not
 // in 0..maxDdl.
 std::vector<std::uint16_t> tg18LnPattern(int width, int height, int ddl, int maxDdl);

@@ -51,7 +51,7 @@ json reportJson(const ConformanceReport& r) {
 }
 
 json rules() {
-    return {{"contrast_response", "AAPM TG18 §4.3.3: dL/L per JND within ±10 % (primary) / ±20 % (secondary) of the GSDF"},
+    return {{"contrast_response", "AAPM TG18 luminance response: dL/L per JND within ±10 % (primary) / ±20 % (secondary) of the GSDF"},
             {"luminance_ratio", "AAPM TG18: L'max/L'min >= 250 (primary) / 100 (secondary), ambient included"},
             {"ambient", "AAPM TG270: L_amb <= L_min/1.5 (decides pass); TG18's L_amb < L_min/4 reported as ambient_tg18_ok"}};
 }

@@ -10,7 +10,7 @@
 
 namespace hdrvr {
 namespace {
-// TG18 §4.3.3: contrast per JND between two luminances J apart.
+// TG18 luminance response: contrast per JND between two luminances J apart.
 double contrastPerJnd(double La, double Lb, double dj) { return 2.0 * (Lb - La) / ((Lb + La) * dj); }
 }  // namespace
 

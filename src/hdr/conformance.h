@@ -1,24 +1,26 @@
 #pragma once
 // Conformance of a display's measured luminance response with the DICOM GSDF, in the terms of
-// acceptance testing (AAPM TG18, Samei et al., Med. Phys. 32(4):1205, 2005, §4.3 "luminance
-// response"; ACR–AAPM–SIIM Technical Standard for Electronic Practice of Medical Imaging).
+// acceptance testing (AAPM TG18, Samei et al., Med. Phys. 32(4):1205, 2005, luminance-response
+// test; ACR–AAPM–SIIM Technical Standard for Electronic Practice of Medical Imaging).
 //
-// Contrast response (TG18 §4.3.3): for neighbouring measured levels i, i+1 with luminance at the eye
-// L'ᵢ (emitted + ambient) and the JND indices Jᵢ they ought to have — spread evenly between
+// Contrast response (TG18 luminance response): for neighbouring measured levels i, i+1 with
+// luminance at the eye L'ᵢ (emitted + ambient) and the JND indices Jᵢ they ought to have — spread evenly between
 // J(L'min) and J(L'max) in proportion to their input level, which is what a GSDF-calibrated display
 // does —
 //     δᵢ = 2 (L'ᵢ₊₁ − L'ᵢ) / ((L'ᵢ₊₁ + L'ᵢ) (Jᵢ₊₁ − Jᵢ))          (dL/L per JND)
 // and the GSDF's own δ for the same J pair from gsdfLuminance. The deviation is (δmeas − δGSDF)/δGSDF;
 // a display conforms when every step is within ±10 % (primary: diagnostic) or ±20 % (secondary:
-// clinical review) — TG18 Table 5, as the ACR–AAPM–SIIM standard repeats it.
+// clinical review) — TG18's acceptance criteria, as the ACR–AAPM–SIIM standard repeats them.
 //
 // Luminance ratio L'max/L'min (ambient included): at least 250 for primary and 100 for secondary
-// displays (TG18 Table 5; the ACR–AAPM–SIIM standard's "at least 250").
+// displays (TG18's acceptance criteria; the ACR–AAPM–SIIM standard's "at least 250").
 //
-// Ambient against black: the rule hdrvr uses is AAPM TG270 (Bevins et al., 2019) §3: the reflected
+// Ambient against black: the rule hdrvr uses is AAPM TG270 (Bevins et al., 2019): the reflected
 // ambient luminance L_amb should not exceed L_min/1.5 (L_min: the display's own black, ambient
 // excluded), so that ambient light does not eat the darkest JNDs. TG18's stricter advice
-// (L_amb < L_min/4, TG18 §4.2.3) is reported alongside as `ambient_tg18_ok` but does not decide `pass`.
+// (L_amb < L_min/4) is reported alongside as `ambient_tg18_ok` but does not decide `pass`.
+// Section numbers are not cited: these rules were taken from the reports' summaries and have not been
+// checked against the clause text.
 #include "hdr/characteristic_curve.h"
 #include "hdr/units.h"
 

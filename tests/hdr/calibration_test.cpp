@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace hdrvr;
@@ -28,11 +29,23 @@ namespace {
 const fs::path kDcmtkData = HDRVR_DCMTK_DATA;
 const std::string kDcmdspfn = HDRVR_DCMDSPFN;
 
+fs::path scratchDir() { return fs::temp_directory_path() / ("hdrvr_calibration_test_" + std::to_string(::getpid())); }
+
 fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("hdrvr_calibration_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / name;
+    const fs::path f = scratchDir() / name;
+    fs::create_directories(f.parent_path());
+    return f;
 }
+
+// The scratch folder goes when the tests end.
+class ScratchCleanup : public ::testing::Environment {
+public:
+    void TearDown() override {
+        std::error_code ec;
+        fs::remove_all(scratchDir(), ec);
+    }
+};
+[[maybe_unused]] const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 std::string errorOf(const std::function<void()>& f) {
     try {
