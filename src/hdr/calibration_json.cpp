@@ -1,6 +1,7 @@
 #include "hdr/calibration_json.h"
 
 #include "hdr/error.h"
+#include "hdr/gsdf.h"
 
 #include <nlohmann/json.hpp>
 
@@ -75,7 +76,10 @@ json pqJson(const PqTrackingReport& r) {
                        {"error_percent", p.errorPercent},
                        {"error_jnd", p.errorJnd},
                        {"clipped", p.clipped}});
+    const double lmin = r.black.cd_m2 + r.ambient.cd_m2, lmax = r.peak.cd_m2 + r.ambient.cd_m2;
     return {{"pass", r.pass},
+            {"luminance_ratio", num(lmax / lmin)},
+            {"jnd_steps", int(std::floor(gsdfIndex({lmax}).value - gsdfIndex({lmin}).value))},
             {"tolerance_jnd", kPqTrackingToleranceJnd},
             {"max_error_jnd", r.maxAbsErrorJnd},
             {"mean_error_jnd", r.meanAbsErrorJnd},

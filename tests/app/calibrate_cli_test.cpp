@@ -178,6 +178,10 @@ TEST(CalibrateCli, PqMonitorTrackingAndCorrection) {
     EXPECT_LT(j["corrected_max_error_jnd"].get<double>(), 2.0);
     EXPECT_GT(j["clipped"].get<int>(), 10);
     EXPECT_TRUE(fs::is_regular_file(dir / "o" / "pq_tracking.png"));
+    const auto report = readJson(dir / "o" / "report.json");
+    EXPECT_NEAR(report["luminance_ratio"].get<double>(), 1000.05 / 0.055, 1.0);
+    EXPECT_GT(report["jnd_steps"].get<int>(), 700);
+    EXPECT_LT(report["corrected_prediction"]["max_error_jnd"].get<double>(), 2.0);
     const auto profile = readJson(dir / "o" / "profile.json");
     EXPECT_EQ(profile["kind"], "pq");
     EXPECT_EQ(profile["calibration"]["function"], "pq");
