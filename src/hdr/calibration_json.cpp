@@ -1,6 +1,7 @@
 #include "hdr/calibration_json.h"
 
 #include "hdr/error.h"
+#include "hdr/gsdf.h"
 
 #include <nlohmann/json.hpp>
 
@@ -51,7 +52,7 @@ json reportJson(const ConformanceReport& r) {
 }
 
 json rules() {
-    return {{"contrast_response", "AAPM TG18 §4.3.3: dL/L per JND within ±10 % (primary) / ±20 % (secondary) of the GSDF"},
+    return {{"contrast_response", "AAPM TG18 luminance response: dL/L per JND within ±10 % (primary) / ±20 % (secondary) of the GSDF"},
             {"luminance_ratio", "AAPM TG18: L'max/L'min >= 250 (primary) / 100 (secondary), ambient included"},
             {"ambient", "AAPM TG270: L_amb <= L_min/1.5 (decides pass); TG18's L_amb < L_min/4 reported as ambient_tg18_ok"}};
 }
@@ -75,7 +76,10 @@ json pqJson(const PqTrackingReport& r) {
                        {"error_percent", p.errorPercent},
                        {"error_jnd", p.errorJnd},
                        {"clipped", p.clipped}});
+    const double lmin = r.black.cd_m2 + r.ambient.cd_m2, lmax = r.peak.cd_m2 + r.ambient.cd_m2;
     return {{"pass", r.pass},
+            {"luminance_ratio", num(lmax / lmin)},
+            {"jnd_steps", int(std::floor(gsdfIndex({lmax}).value - gsdfIndex({lmin}).value))},
             {"tolerance_jnd", kPqTrackingToleranceJnd},
             {"max_error_jnd", r.maxAbsErrorJnd},
             {"mean_error_jnd", r.meanAbsErrorJnd},
