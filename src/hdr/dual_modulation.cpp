@@ -16,7 +16,7 @@ double equivalentSigma(const Backlight& b) {
     if (b.psf_radial.empty()) return b.psf_sigma;
     double m0 = 0, m2 = 0;
     for (size_t i = 0; i < b.psf_radial.size(); ++i) {
-        const double r = (i + 0.5) * b.psf_radial_step;
+        const double r = i * b.psf_radial_step;  // display_profile.h: weight i sits at radius i·step
         m0 += b.psf_radial[i] * r;
         m2 += b.psf_radial[i] * r * r * r;
     }
