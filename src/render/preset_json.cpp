@@ -41,7 +41,22 @@ TransferFunction Preset::forDisplay(const DisplayProfile& profile) const {
     return out;
 }
 
+namespace {
+Preset presetFromJson(const std::string& text, const std::string& origin);
+}  // namespace
+
 Preset parsePreset(const std::string& text, const std::string& origin) {
+    // A field of the wrong JSON type (a "name" that is an array, say) surfaces from nlohmann as a
+    // type_error wherever it is read; it is bad input like any other (found by fuzz_preset).
+    try {
+        return presetFromJson(text, origin);
+    } catch (const json::exception& e) {
+        throw InputError("preset '" + origin + "': a field has the wrong type (" + std::string(e.what()) + ")");
+    }
+}
+
+namespace {
+Preset presetFromJson(const std::string& text, const std::string& origin) {
     json j;
     try {
         j = json::parse(text);
@@ -90,6 +105,7 @@ Preset parsePreset(const std::string& text, const std::string& origin) {
     }
     return p;
 }
+}  // namespace
 
 Preset loadPreset(const std::filesystem::path& file) {
     std::ifstream in(file);

@@ -18,3 +18,5 @@ function(hdrvr_add_fuzzer name)
 endfunction()
 
 hdrvr_add_fuzzer(fuzz_display_profile SOURCES fuzz_display_profile.cpp LIBS hdrvr::hdr hdrvr::hdr_io)
+hdrvr_add_fuzzer(fuzz_measurements SOURCES fuzz_measurements.cpp LIBS hdrvr::hdr hdrvr::hdr_io)
+hdrvr_add_fuzzer(fuzz_preset SOURCES fuzz_preset.cpp LIBS hdrvr::render_io)

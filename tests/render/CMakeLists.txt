@@ -3,5 +3,5 @@ hdrvr_add_test(render_tests
           stiff_cases_test.cpp camera_test.cpp
   LIBS hdrvr::render hdrvr::hdr_io LABELS unit)
 hdrvr_add_test(render_io_tests
-  SOURCES raw_volume_test.cpp preset_json_test.cpp
+  SOURCES raw_volume_test.cpp preset_json_test.cpp preset_regression_test.cpp
   LIBS hdrvr::render_io hdrvr::hdr_io LABELS unit)
