@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -36,6 +37,13 @@ struct TempDir {
         fs::remove_all(path, ec);
     }
 };
+
+// "s<k>.dcm" (snprintf: GCC 12 warns falsely, -Wrestrict, on literal + std::string chains).
+std::string sliceName(int k) {
+    char b[32];
+    std::snprintf(b, sizeof b, "s%d.dcm", k);
+    return b;
+}
 
 // An 8×8 signed CT slice at z; `edit` changes the dataset before it is saved.
 void writeSlice(const fs::path& file, double z, int index, const std::function<void(DcmDataset&)>& edit = {}) {
@@ -70,7 +78,7 @@ void writeSlice(const fs::path& file, double z, int index, const std::function<v
 
 void writeStack(const fs::path& dir, int n, const std::function<void(DcmDataset&, int)>& edit = {}) {
     for (int k = 0; k < n; ++k)
-        writeSlice(dir / ("s" + std::to_string(k) + ".dcm"), 2.0 * k, k, [&](DcmDataset& d) {
+        writeSlice(dir / sliceName(k), 2.0 * k, k, [&](DcmDataset& d) {
             if (edit) edit(d, k);
         });
 }
@@ -290,7 +298,7 @@ TEST(Malformed, PerFileRescaleAndMissingSliceResampled) {
     TempDir t;
     // Slices at 0, 2, 4, 8 mm (6 missing), intercept differing in slice 3.
     for (int k : {0, 1, 2, 4})
-        writeSlice(t.path / ("s" + std::to_string(k) + ".dcm"), 2.0 * k, k, [&](DcmDataset& d) {
+        writeSlice(t.path / sliceName(k), 2.0 * k, k, [&](DcmDataset& d) {
             if (k == 4) d.putAndInsertString(DCM_RescaleIntercept, "-24");
         });
     const auto r = scanSeries(t.path);

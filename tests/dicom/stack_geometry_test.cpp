@@ -5,9 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace hdrvr::dicom {
 namespace {
+
+// "<prefix><k>" (snprintf: GCC 12 warns falsely, -Wrestrict, on literal + std::string chains).
+std::string uid(const char* prefix, int k) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%d", prefix, k);
+    return b;
+}
 
 FrameHeader frame(const std::string& sop, double z, double y = 0) {
     FrameHeader f;
@@ -40,7 +48,7 @@ TEST(StackGeometry, SortsByPositionOnTheNormalNotByInstanceNumber) {
 TEST(StackGeometry, TiltAngleFromShearedPositions) {
     // Each slice shifted 1 mm along +y per 2 mm in z: atan(1/2) = 26.565°.
     std::vector<FrameHeader> v;
-    for (int k = 0; k < 5; ++k) v.push_back(frame("s" + std::to_string(k), 2.0 * k, 1.0 * k));
+    for (int k = 0; k < 5; ++k) v.push_back(frame(uid("s", k), 2.0 * k, 1.0 * k));
     const auto g = sortAndMeasureStack(v);
     EXPECT_TRUE(g.tilted);
     EXPECT_NEAR(g.tiltDeg, std::atan(0.5) * 180 / M_PI, 1e-9);
@@ -60,7 +68,7 @@ TEST(GroupSeries, TemporalPositionsSplitRepeatedStacks) {
     std::vector<FrameHeader> v;
     for (int t = 1; t <= 2; ++t)
         for (int k = 0; k < 3; ++k) {
-            auto f = frame("t" + std::to_string(t) + "k" + std::to_string(k), 2.0 * k);
+            auto f = frame(uid("t", t * 100 + k), 2.0 * k);
             f.temporalPosition = t;
             v.push_back(f);
         }

@@ -21,8 +21,8 @@ TEST(Nrrd, RoundTripKeepsGeometryAndValues) {
     v.dims = {3, 2, 2};
     v.spacing_mm = {0.5, 0.75, 2.5};
     v.origin_mm = {-10, 20.25, 300};
-    const double c = std::cos(18.5 * M_PI / 180), s = std::sin(18.5 * M_PI / 180);
-    v.axis = {{{1, 0, 0}, {0, c, -s}, {0, s, c}}};
+    const double cs = std::cos(18.5 * M_PI / 180), sn = std::sin(18.5 * M_PI / 180);
+    v.axis = {{{1, 0, 0}, {0, cs, -sn}, {0, sn, cs}}};
     v.hu = {-1024, 0, 1, 2, 3, 4, 5, 6, 7, 8, 3071, -0.5f};
     v.padding = -2000;
     v.modality = "CT";
