@@ -7,7 +7,7 @@ hdrvr_add_test(dicom_tests
   SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp malformed_test.cpp head_phantom_test.cpp
           stack_geometry_test.cpp import_cli_test.cpp ../render/nrrd_test.cpp
   LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
-  LABELS unit data)
+  LABELS unit)
 add_dependencies(dicom_tests hdrvr)  # import_cli_test runs the CLI
 
 # Fuzzing (optional, clang only): configure a separate build with
