@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cctype>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -157,17 +159,54 @@ Volume readNrrd(const std::filesystem::path& path) {
     if (keys.count("modality")) v.modality = keys["modality"];
 
     std::vector<char> raw(v.voxelCount() * t->second.bytes);
-    std::ifstream detached;
-    std::istream* data = &in;
+    // Data: attached, one detached file, a printf pattern "name.%d min max step", or "LIST"
+    // followed by one file name per line (NRRD0004 "data file").
+    std::vector<std::filesystem::path> parts;
     if (fields.count("data file") || fields.count("datafile")) {
-        const std::string name = fields.count("data file") ? fields["data file"] : fields["datafile"];
-        detached.open(path.parent_path() / name, std::ios::binary);
-        if (!detached) throw InputError("NRRD '" + path.string() + "': cannot open data file '" + name + "'");
-        data = &detached;
+        const std::string spec = fields.count("data file") ? fields["data file"] : fields["datafile"];
+        if (spec.rfind("LIST", 0) == 0) {
+            while (std::getline(in, line)) {
+                line = trim(line);
+                if (!line.empty()) parts.push_back(path.parent_path() / line);
+            }
+        } else if (spec.find('%') != std::string::npos) {
+            std::istringstream f(spec);
+            std::string pattern;
+            long first = 0, last = 0, step = 1;
+            f >> pattern;
+            // The pattern goes to snprintf: allow exactly one %d conversion (optionally %0Nd / %Nd).
+            const auto pct = pattern.find('%');
+            size_t e = pct + 1;
+            while (e < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[e]))) ++e;
+            const bool oneIntConversion = pct != std::string::npos && e < pattern.size() && pattern[e] == 'd' &&
+                                          pattern.find('%', pct + 1) == std::string::npos && e - pct <= 4;
+            if (!(f >> first >> last >> step) || !oneIntConversion || step == 0 || (last - first) / step < 0 ||
+                (last - first) / step > 100000)
+                throw InputError("NRRD '" + path.string() + "': bad 'data file' pattern '" + spec +
+                                 "', expected 'name%d first last step'");
+            for (long k = first; step > 0 ? k <= last : k >= last; k += step) {
+                char name[1024];
+                std::snprintf(name, sizeof name, pattern.c_str(), static_cast<int>(k));
+                parts.push_back(path.parent_path() / name);
+            }
+        } else {
+            parts.push_back(path.parent_path() / spec);
+        }
     }
-    data->read(raw.data(), static_cast<std::streamsize>(raw.size()));
-    if (static_cast<size_t>(data->gcount()) != raw.size())
-        throw InputError("NRRD '" + path.string() + "': data has " + std::to_string(data->gcount()) + " bytes, expected " +
+    size_t got = 0;
+    if (parts.empty()) {
+        in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
+        got = static_cast<size_t>(in.gcount());
+    } else {
+        for (const auto& part : parts) {
+            std::ifstream d(part, std::ios::binary);
+            if (!d) throw InputError("NRRD '" + path.string() + "': cannot open data file '" + part.string() + "'");
+            d.read(raw.data() + got, static_cast<std::streamsize>(raw.size() - got));
+            got += static_cast<size_t>(d.gcount());
+        }
+    }
+    if (got != raw.size())
+        throw InputError("NRRD '" + path.string() + "': data has " + std::to_string(got) + " bytes, expected " +
                          std::to_string(raw.size()));
     v.hu.resize(v.voxelCount());
     switch (t->second.code) {

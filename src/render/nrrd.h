@@ -12,7 +12,8 @@ namespace hdrvr {
 // cannot be written, and hdrvr::InputError when the volume's dims and voxel count disagree.
 void writeNrrd(const std::filesystem::path& path, const Volume& volume);
 
-// Reads a 3-D scalar NRRD with raw encoding (attached, or detached through a single `data file`),
+// Reads a 3-D scalar NRRD with raw encoding (attached, or detached: one `data file`, a
+// "name.%d first last step" pattern, or LIST),
 // type int8/uint8/int16/uint16/int32/uint32/float/double, either endianness; values are converted to
 // float. Without `space directions` the axes are the identity and `spacings` (default 1 mm) is used.
 // Throws hdrvr::InputError naming the file and the field that is missing or unsupported.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -55,11 +56,23 @@ TEST(Nrrd, ReadsBigEndianShortWithSpacings) {
     EXPECT_DOUBLE_EQ(v.spacing_mm[2], 1.5);
 }
 
+TEST(Nrrd, ReadsVtkHeadsqThroughItsDataFilePattern) {
+    // Shared data (MANIFEST.md vol_vtk_headsq): 93 slices quarter.1 … quarter.93, int16 LE, 0..3926.
+    const auto v = readNrrd(std::string(HDRVR_SHARED_DATA) + "/vol_vtk_headsq/quarter.nhdr");
+    EXPECT_EQ(v.dims, (std::array<int, 3>{64, 64, 93}));
+    EXPECT_DOUBLE_EQ(v.spacing_mm[0], 3.2);
+    EXPECT_DOUBLE_EQ(v.spacing_mm[2], 1.5);
+    EXPECT_EQ(*std::min_element(v.hu.begin(), v.hu.end()), 0.0f);
+    EXPECT_EQ(*std::max_element(v.hu.begin(), v.hu.end()), 3926.0f);
+}
+
 TEST(Nrrd, BadInputIsAnInputError) {
     const auto p = tempFile("bad.nrrd");
     for (const std::string header : {"P5\n", "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nencoding: raw\n\n",
                                      "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n",
-                                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\nabc"}) {
+                                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\nabc",
+                                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: x%s%n 1 2 1\n\n",
+                                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: x%d 5 1 1\n\n"}) {
         std::ofstream(p, std::ios::binary) << header;
         EXPECT_THROW(readNrrd(p), InputError) << header;
     }
