@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace hdrvr::cli {
@@ -18,6 +19,14 @@ namespace hdrvr::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// CPU seconds (user + system) used so far by this process or by its waited-for children: a figure
+// that, unlike wall time, does not grow when other jobs share the cores.
+double cpuSeconds(int who) {
+    rusage u{};
+    getrusage(who, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -66,7 +75,9 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
     r.add(sub, [path, repeats, json, scanFiles]() -> int {
         const fs::path folder = path->empty() ? largestSharedSeries() : fs::path(*path);
         using Clock = std::chrono::steady_clock;
+        std::vector<double> cpuA, cpuB;
         const auto ours = [&] {
+            const double c0 = cpuSeconds(RUSAGE_SELF);
             const auto t0 = Clock::now();
             const auto scan = dicom::scanSeries(folder);
             if (scan.series.empty()) throw InputError("bench import: no series in '" + folder.string() + "'");
@@ -74,6 +85,7 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
                                              [](const auto& a, const auto& b) { return a.slices < b.slices; });
             const auto loaded = dicom::loadSeries(*it);
             const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+            cpuA.push_back(cpuSeconds(RUSAGE_SELF) - c0);
             return std::make_pair(s, loaded.volume.dims);
         };
         const fs::path tmp = fs::temp_directory_path() / ("hdrvr-bench-dcm2niix-" + std::to_string(::getpid()));
@@ -82,13 +94,17 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
         const auto peer = [&] {
             fs::remove_all(tmp);
             fs::create_directories(tmp);
+            const double c0 = cpuSeconds(RUSAGE_CHILDREN);
             const auto t0 = Clock::now();
             const int rc = std::system(cmd.c_str());
             const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+            cpuB.push_back(cpuSeconds(RUSAGE_CHILDREN) - c0);
             return rc == 0 ? s : -1.0;
         };
         ours();
         const bool havePeer = peer() >= 0;
+        cpuA.clear();
+        cpuB.clear();
         std::vector<double> a, b;
         std::array<int, 3> dims{};
         for (int i = 0; i < *repeats; ++i) {
@@ -122,7 +138,9 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
         if (*json) {
             nlohmann::json j = {{"folder", folder.string()}, {"dims", dims}, {"repeats", *repeats}, {"hdrvr_seconds", ta},
                                 {"scan_files", *scanFiles}, {"scan_seconds", tscan}};
+            j["hdrvr_cpu_seconds"] = median(cpuA);
             if (havePeer) {
+                j["dcm2niix_cpu_seconds"] = median(cpuB);
                 j["dcm2niix_seconds"] = tb;
                 j["ratio_dcm2niix_over_hdrvr"] = tb / ta;
             } else {
@@ -132,10 +150,12 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
             return kOk;
         }
         std::cout << "folder   " << folder.string() << "\nvolume   " << dims[0] << "x" << dims[1] << "x" << dims[2]
-                  << "\nhdrvr    scan+load " << std::fixed << std::setprecision(3) << ta << " s (median of " << *repeats << ")\n";
+                  << "\nhdrvr    scan+load " << std::fixed << std::setprecision(3) << ta << " s wall, " << median(cpuA)
+                  << " s CPU (medians of " << *repeats << ")\n";
         if (havePeer)
-            std::cout << "dcm2niix convert   " << tb << " s (median of " << *repeats << ")\nratio    dcm2niix/hdrvr = "
-                      << std::setprecision(2) << tb / ta << (tb > ta ? " (hdrvr faster)\n" : " (dcm2niix faster)\n");
+            std::cout << "dcm2niix convert   " << tb << " s wall, " << median(cpuB) << " s CPU (medians of " << *repeats
+                      << ")\nratio    dcm2niix/hdrvr = " << std::setprecision(2) << tb / ta << " wall, " << median(cpuB) / median(cpuA)
+                      << " CPU" << (tb > ta ? " (hdrvr faster)\n" : " (dcm2niix faster)\n");
         else
             std::cout << "dcm2niix not runnable (not on PATH?): no peer figure\n";
         std::cout << "scan     " << *scanFiles << " files (headers only) " << std::setprecision(3) << tscan << " s, "

@@ -10,7 +10,11 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <set>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 namespace hdrvr::dicom {
 
@@ -22,6 +26,21 @@ std::string seriesName(const SeriesInfo& s) {
     std::string n = "series " + std::to_string(s.number) + " '" + s.uid + "'";
     if (s.stack) n += " stack " + std::to_string(s.stack);
     return n;
+}
+
+// Sizes `v` to n floats set to `value`. On Linux the storage is first reserved and advised for
+// transparent huge pages before it is touched: a 60 MB volume then costs ~30 page faults instead
+// of ~15000, which was a third of the load time (perf, Debian 12 with THP in madvise mode).
+void allocateVoxels(std::vector<float>& v, size_t n, float value) {
+    v.clear();
+    v.reserve(n);
+#ifdef __linux__
+    constexpr uintptr_t kHuge = 2u << 20;
+    const auto begin = reinterpret_cast<uintptr_t>(v.data());
+    const uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1), hi = (begin + n * sizeof(float)) & ~(kHuge - 1);
+    if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+    v.assign(n, value);
 }
 
 std::string fmt(double v, int digits = 2) {
@@ -146,7 +165,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     // volume's size. Otherwise frames decode straight into the volume.
     const bool streaming = doTilt || doUniform;
     std::vector<std::vector<float>> srcSlices(streaming ? n : 0);
-    if (!streaming) raw.hu.assign(voxels, 0.0f);
+    if (!streaming) allocateVoxels(raw.hu, voxels, 0.0f);
 
     // Decode file by file (a multi-frame file once for all its frames), in parallel batches so
     // progress and cancel are checked from this thread.
@@ -163,8 +182,19 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     std::vector<size_t> fileOf(n);
     for (size_t i = 0; i < order.size(); ++i)
         for (size_t k : byFile[order[i]]) fileOf[k] = i;
+    // Freed source slices are recycled, so streaming touches fresh memory only for the few slices
+    // in flight (fresh pages cost a page fault each).
+    std::vector<std::vector<float>> spare;
+    std::mutex spareMutex;
     const auto destination = [&](size_t k) -> float* {
         if (!streaming) return raw.hu.data() + k * slice;
+        {
+            std::lock_guard<std::mutex> lock(spareMutex);
+            if (!spare.empty()) {
+                srcSlices[k] = std::move(spare.back());
+                spare.pop_back();
+            }
+        }
         srcSlices[k].resize(slice);
         return srcSlices[k].data();
     };
@@ -265,7 +295,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         vol.modality = raw.modality;
         vol.description = raw.description;
         // Voxels no source slice covers stay NaN until the data minimum is known, then get it.
-        vol.hu.assign(outVoxels, std::numeric_limits<float>::quiet_NaN());
+        allocateVoxels(vol.hu, outVoxels, std::numeric_limits<float>::quiet_NaN());
         std::vector<long long> filled(static_cast<size_t>(nk), 0);
         std::vector<Range> sliceRange(static_cast<size_t>(nk));
         const int sw = f0.columns, sh = f0.rows;
@@ -357,7 +387,8 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             });
             const size_t keepFrom = k1 < nk ? sourceOf(k1) : n;
             for (; released < keepFrom; ++released)
-                if (fileOf[released] < static_cast<size_t>(decoded)) std::vector<float>().swap(srcSlices[released]);
+                if (fileOf[released] < static_cast<size_t>(decoded) && !srcSlices[released].empty())
+                    spare.push_back(std::move(srcSlices[released]));  // no decode runs here: no lock needed
             if (opt.progress && !opt.progress(static_cast<double>(k1) / nk, "resample")) throw Cancelled();
         }
         Range decodedRange;
