@@ -12,7 +12,7 @@ hdrvr_add_test(dicom_tests
   SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp malformed_test.cpp head_phantom_test.cpp
           stack_geometry_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
   LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
-  LABELS unit data)
+  LABELS unit)
 if(HDRVR_WITH_APP)
   add_dependencies(dicom_tests hdrvr)  # import_cli_test runs the CLI
 endif()
