@@ -1,5 +1,12 @@
-# The hdrvr command-line tool (thin over the libraries). The Qt viewer joins it here later.
+# The hdrvr command-line tool (thin over the libraries) and the Qt viewer (viewer/).
 find_package(CLI11 REQUIRED CONFIG)
+
+# Resource folders (display profiles), shared by the CLI and the viewer; standard library only.
+add_library(hdrvr_app_resources STATIC resources.cpp)
+target_include_directories(hdrvr_app_resources PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(hdrvr_app_resources PRIVATE HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
+target_link_libraries(hdrvr_app_resources PRIVATE hdrvr::warnings)
+add_library(hdrvr::app_resources ALIAS hdrvr_app_resources)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 
 add_executable(hdrvr
@@ -14,5 +21,7 @@ add_executable(hdrvr
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 install(TARGETS hdrvr RUNTIME DESTINATION bin)
+
+add_subdirectory(viewer)

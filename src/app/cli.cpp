@@ -1,50 +1,16 @@
 #include "app/cli.h"
+#include "app/resources.h"
 
 #include <cstdlib>
 #include <iostream>
 #include <unistd.h>
 
-#ifndef HDRVR_SOURCE_RESOURCES
-#define HDRVR_SOURCE_RESOURCES ""
-#endif
-
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
-namespace {
-fs::path executableDir() {
-    std::error_code ec;
-    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-    return ec ? fs::path() : p.parent_path();
-}
-}  // namespace
+fs::path resourceFolder() { return app::resourceFolder(); }
 
-fs::path resourceFolder() {
-    std::error_code ec;
-    const fs::path installed = executableDir() / ".." / "share" / "hdrvr";
-    if (fs::is_directory(installed / "displays", ec)) return fs::weakly_canonical(installed, ec);
-    return fs::path(HDRVR_SOURCE_RESOURCES);
-}
-
-std::vector<fs::path> displayFolders() {
-    std::vector<fs::path> out;
-    if (const char* p = std::getenv("HDRVR_DISPLAY_PATH")) {
-        std::string s(p);
-        size_t start = 0;
-        while (start <= s.size()) {
-            const size_t end = s.find(':', start);
-            const std::string part = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
-            if (!part.empty()) out.emplace_back(part);
-            if (end == std::string::npos) break;
-            start = end + 1;
-        }
-    }
-    if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) out.push_back(fs::path(x) / "hdrvr" / "displays");
-    else if (const char* h = std::getenv("HOME"); h && *h) out.push_back(fs::path(h) / ".config" / "hdrvr" / "displays");
-    out.emplace_back("/etc/hdrvr/displays");
-    out.push_back(resourceFolder() / "displays");
-    return out;
-}
+std::vector<fs::path> displayFolders() { return app::displayFolders(); }
 
 ProfileLibrary profileLibrary() { return ProfileLibrary(displayFolders()); }
 

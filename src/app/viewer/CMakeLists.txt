@@ -1,0 +1,42 @@
+# hdrvr-viewer: the Qt6 workstation (issue 6). src/app is the only place that includes Qt.
+# hdrvr_viewer_core holds every widget and the render controller, so the GUI tests drive the same
+# code the executable runs; the executable is main() and the --bench-tf-edit benchmark.
+find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets Test Concurrent)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+
+add_library(hdrvr_viewer_core STATIC
+  display_image.cpp
+  render_controller.cpp
+  render_view.cpp
+  tf_editor.cpp
+  slice_view.cpp
+  volume_import.cpp
+  import_dialog.cpp
+  synthetic_head.cpp
+  output_window.cpp
+  preset_io.cpp
+  main_window.cpp
+)
+set_target_properties(hdrvr_viewer_core PROPERTIES AUTOMOC ON)
+target_include_directories(hdrvr_viewer_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_viewer_core
+  PUBLIC hdrvr::render hdrvr::render_io hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources
+         Qt6::Widgets Qt6::Concurrent
+  PRIVATE nlohmann_json::nlohmann_json hdrvr::warnings)
+
+# The DICOM importer (issue 3) when its library is part of the build; otherwise the viewer imports
+# the raw classic volumes (Stanford CT head folder, FILE:WxHxD:TYPE) and defaults to a synthetic head.
+if(TARGET hdrvr::dicom)
+  target_sources(hdrvr_viewer_core PRIVATE volume_import_dicom.cpp)
+  target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::dicom)
+  target_compile_definitions(hdrvr_viewer_core PUBLIC HDRVR_VIEWER_DICOM=1)
+else()
+  target_sources(hdrvr_viewer_core PRIVATE volume_import_raw.cpp)
+endif()
+add_library(hdrvr::viewer_core ALIAS hdrvr_viewer_core)
+
+add_executable(hdrvr-viewer viewer_main.cpp bench_tf_edit.cpp)
+set_target_properties(hdrvr-viewer PROPERTIES AUTOMOC ON)
+target_compile_definitions(hdrvr-viewer PRIVATE HDRVR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hdrvr-viewer PRIVATE hdrvr::viewer_core hdrvr::warnings)
+install(TARGETS hdrvr-viewer RUNTIME DESTINATION bin)

@@ -1,0 +1,899 @@
+#include "app/viewer/main_window.h"
+
+#include "app/resources.h"
+#include "app/viewer/import_dialog.h"
+#include "app/viewer/output_window.h"
+#include "app/viewer/preset_io.h"
+#include "app/viewer/render_view.h"
+#include "app/viewer/tf_editor.h"
+
+#include "hdr/error.h"
+#include "hdr/image_io.h"
+#include "hdr/present.h"
+#include "hdr/present_io.h"
+#include "hdr/tone_map.h"
+#include "render/auto_tf.h"
+#include "render/cpu_raycaster.h"
+#include "render/preset_json.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScreen>
+#include <QSettings>
+#include <QSlider>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrent>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hdrvr::viewer {
+
+namespace {
+const Operator kOperators[] = {Operator::Dvr,      Operator::SumValue, Operator::SumGradient, Operator::SumProduct,
+                               Operator::MaxValue, Operator::MaxGradient, Operator::MaxProduct};
+
+QString operatorTitle(Operator op) {
+    switch (op) {
+    case Operator::Dvr: return QObject::tr("DVR (emission–absorption)");
+    case Operator::SumValue: return QObject::tr("Sum of value");
+    case Operator::SumGradient: return QObject::tr("Sum of gradient");
+    case Operator::SumProduct: return QObject::tr("Sum of value × gradient");
+    case Operator::MaxValue: return QObject::tr("Max of value (MIP)");
+    case Operator::MaxGradient: return QObject::tr("Max of gradient");
+    case Operator::MaxProduct: return QObject::tr("Max of value × gradient");
+    }
+    return {};
+}
+
+PiecewiseLinear scaleLevels(PiecewiseLinear f, double s) {
+    for (auto& p : f.points) p.y *= s;
+    return f;
+}
+
+struct WlPreset {
+    const char* name;
+    double window, level;
+};
+const WlPreset kWlPresets[] = {{"Soft tissue", 400, 40}, {"Brain", 80, 40},    {"Bone", 2000, 500},
+                               {"Lung", 1500, -600},     {"Subdural", 200, 75}};
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), library_(app::displayFolders()),
+      controller_(std::make_unique<RenderController>(std::make_unique<CpuRaycaster>())) {
+    setObjectName("hdrvrMainWindow");
+    // Display profiles: the HDR target (default the projector-backlit display of the paper) and the
+    // ordinary screen this window runs on (the preview tone maps to it).
+    const auto names = library_.names();
+    if (names.empty()) throw InputError("viewer: no display profiles found in the resource folders");
+    auto pick = [&](const std::string& want) {
+        return std::find(names.begin(), names.end(), want) != names.end() ? want : names.front();
+    };
+    profile_ = std::make_shared<const DisplayProfile>(library_.load(pick("hdr-projector-2700")));
+    screenProfile_ = std::make_shared<const DisplayProfile>(library_.load(pick("lcd-desktop-300")));
+
+    connect(controller_.get(), &RenderController::finished, this, &MainWindow::onRendered);
+    connect(controller_.get(), &RenderController::progress, this, [this](quint64 id, double f) {
+        if (id != controller_->latestId()) return;
+        progress_->setVisible(true);
+        progress_->setValue(int(f * 1000));
+        cancelButton_->setEnabled(true);
+        view_->setProgress(f);
+    });
+    connect(controller_.get(), &RenderController::failed, this, [this](quint64, QString msg) {
+        progress_->setVisible(false);
+        view_->setProgress(-1);
+        showError(msg);
+        emit renderFailed(msg);
+    });
+    connect(controller_.get(), &RenderController::cancelled, this, [this](quint64 id) {
+        if (id >= controller_->latestId() && !controller_->busy()) {
+            progress_->setVisible(false);
+            view_->setProgress(-1);
+        }
+    });
+    buildUi();
+    buildMenus();
+    restoreSettings();
+    setAcceptDrops(true);
+    refreshBudget();
+    refreshTitle();
+}
+
+MainWindow::~MainWindow() {
+    controller_->cancel();
+    controller_->waitForDone();
+    outputWatcher_.waitForFinished();
+}
+
+void MainWindow::buildUi() {
+    // Central: the 3D view beside the three slice views.
+    auto* central = new QSplitter(Qt::Horizontal);
+    view_ = new RenderView;
+    central->addWidget(view_);
+    auto* sliceColumn = new QSplitter(Qt::Vertical);
+    const SliceAxis axes[3] = {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal};
+    for (int i = 0; i < 3; ++i) {
+        slices_[i] = new SliceView(axes[i]);
+        sliceColumn->addWidget(slices_[i]);
+        connect(slices_[i], &SliceView::windowLevelDragged, this, [this](WindowLevel wl) {
+            windowBox_->setValue(wl.window);
+            levelBox_->setValue(wl.level);
+        });
+    }
+    central->addWidget(sliceColumn);
+    central->setStretchFactor(0, 3);
+    central->setStretchFactor(1, 1);
+    setCentralWidget(central);
+    connect(view_, &RenderView::cameraChanged, this, [this](bool preview) { requestRender(preview); });
+
+    // Rendering and display controls.
+    auto* controls = new QWidget;
+    auto* form = new QFormLayout(controls);
+    operatorBox_ = new QComboBox;
+    for (Operator op : kOperators) operatorBox_->addItem(operatorTitle(op), QString(toString(op)));
+    form->addRow(tr("Operator"), operatorBox_);
+    profileBox_ = new QComboBox;
+    for (const auto& n : library_.names()) profileBox_->addItem(QString::fromStdString(n));
+    profileBox_->setCurrentText(QString::fromStdString(profile_->name()));
+    form->addRow(tr("Display"), profileBox_);
+    budgetValue_ = new QLabel;
+    budgetValue_->setWordWrap(true);
+    form->addRow(tr("JND budget"), budgetValue_);
+    toneMapBox_ = new QComboBox;
+    toneMapBox_->addItem(tr("Log-linear (f-stops)"), "log-linear");
+    toneMapBox_->addItem(tr("JND range"), "jnd-range");
+    form->addRow(tr("Tone map"), toneMapBox_);
+    auto* expRow = new QHBoxLayout;
+    exposureSlider_ = new QSlider(Qt::Horizontal);
+    exposureSlider_->setRange(-32, 32);  // quarter stops, −8 … +8
+    exposureSlider_->setPageStep(4);
+    exposureLabel_ = new QLabel;
+    exposureLabel_->setMinimumWidth(70);
+    expRow->addWidget(exposureSlider_, 1);
+    expRow->addWidget(exposureLabel_);
+    form->addRow(tr("Exposure"), expRow);
+    screenBox_ = new QComboBox;
+    for (const auto& n : library_.names()) screenBox_->addItem(QString::fromStdString(n));
+    screenBox_->setCurrentText(QString::fromStdString(screenProfile_->name()));
+    screenBox_->setToolTip(tr("The display profile of the screen this window is on (the preview tone maps to it)"));
+    form->addRow(tr("Preview screen"), screenBox_);
+    sizeBox_ = new QSpinBox;
+    sizeBox_->setRange(64, 2048);
+    sizeBox_->setSingleStep(64);
+    sizeBox_->setSuffix(" px");
+    sizeBox_->setValue(renderSize_);
+    form->addRow(tr("Image size"), sizeBox_);
+    shadingBox_ = new QCheckBox(tr("Shading limited to 30 JND"));
+    form->addRow(QString(), shadingBox_);
+    renderInfo_ = new QLabel;
+    renderInfo_->setWordWrap(true);
+    renderInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    form->addRow(tr("Render"), renderInfo_);
+    volumeInfo_ = new QLabel;
+    volumeInfo_->setWordWrap(true);
+    form->addRow(tr("Volume"), volumeInfo_);
+
+    // Window/level for the slice views.
+    windowBox_ = new QDoubleSpinBox;
+    windowBox_->setRange(1, 10000);
+    windowBox_->setDecimals(0);
+    windowBox_->setSuffix(" HU");
+    windowBox_->setValue(400);
+    levelBox_ = new QDoubleSpinBox;
+    levelBox_->setRange(-2000, 5000);
+    levelBox_->setDecimals(0);
+    levelBox_->setSuffix(" HU");
+    levelBox_->setValue(40);
+    wlPresetBox_ = new QComboBox;
+    wlPresetBox_->addItem(tr("Preset…"));
+    for (const auto& p : kWlPresets) wlPresetBox_->addItem(tr(p.name));
+    auto* wlRow = new QHBoxLayout;
+    wlRow->addWidget(new QLabel(tr("W")));
+    wlRow->addWidget(windowBox_);
+    wlRow->addWidget(new QLabel(tr("L")));
+    wlRow->addWidget(levelBox_);
+    form->addRow(tr("Slices"), wlRow);
+    form->addRow(QString(), wlPresetBox_);
+
+    auto* controlsDock = new QDockWidget(tr("Rendering"), this);
+    controlsDock->setObjectName("renderingDock");
+    controlsDock->setWidget(controls);
+    addDockWidget(Qt::LeftDockWidgetArea, controlsDock);
+
+    // Transfer-function editor and its buttons.
+    auto* tfPanel = new QWidget;
+    auto* tfLayout = new QVBoxLayout(tfPanel);
+    editor_ = new TfEditor;
+    tfLayout->addWidget(editor_, 1);
+    auto* buttons = new QHBoxLayout;
+    channelBox_ = new QComboBox;
+    channelBox_->addItem(tr("Level (JND)"));
+    channelBox_->addItem(tr("Chroma a*"));
+    channelBox_->addItem(tr("Chroma b*"));
+    auto* ramp = new QPushButton(tr("Linear ramp"));
+    auto* equalize = new QPushButton(tr("Equalize histogram"));
+    equalize->setObjectName("equalizeButton");
+    equalize->setToolTip(tr("JND-space histogram equalization: data space for the sum operators and DVR, "
+                            "image space (projected maxima) for the max operators"));
+    fcBox_ = new QCheckBox(tr("Focus+context"));
+    budgetSlider_ = new QSlider(Qt::Horizontal);
+    budgetSlider_->setRange(0, profile_->jndSteps() - 1);
+    budgetSlider_->setValue(int(budget_));
+    budgetSlider_->setMinimumWidth(140);
+    budgetLabel_ = new QLabel;
+    budgetLabel_->setMinimumWidth(90);
+    auto* loadP = new QPushButton(tr("Load preset…"));
+    auto* saveP = new QPushButton(tr("Save preset…"));
+    auto* clearChroma = new QPushButton(tr("No chroma"));
+    buttons->addWidget(channelBox_);
+    buttons->addWidget(clearChroma);
+    buttons->addWidget(ramp);
+    buttons->addWidget(equalize);
+    buttons->addSpacing(12);
+    buttons->addWidget(fcBox_);
+    buttons->addWidget(new QLabel(tr("context budget")));
+    buttons->addWidget(budgetSlider_);
+    buttons->addWidget(budgetLabel_);
+    buttons->addStretch(1);
+    buttons->addWidget(loadP);
+    buttons->addWidget(saveP);
+    tfLayout->addLayout(buttons);
+    auto* tfDock = new QDockWidget(tr("Transfer function"), this);
+    tfDock->setObjectName("tfDock");
+    tfDock->setWidget(tfPanel);
+    addDockWidget(Qt::BottomDockWidgetArea, tfDock);
+
+    // Status bar: the display's budget always visible, progress and cancel.
+    budgetStatus_ = new QLabel;
+    progress_ = new QProgressBar;
+    progress_->setRange(0, 1000);
+    progress_->setMaximumWidth(220);
+    progress_->setVisible(false);
+    cancelButton_ = new QPushButton(tr("Cancel"));
+    cancelButton_->setEnabled(false);
+    statusBar()->addPermanentWidget(progress_);
+    statusBar()->addPermanentWidget(cancelButton_);
+    statusBar()->addPermanentWidget(budgetStatus_);
+
+    connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[i]); });
+    connect(profileBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setProfile(n); });
+    connect(toneMapBox_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { setToneMap(i == 0 ? ToneMap::LogLinear : ToneMap::JndRange); });
+    connect(exposureSlider_, &QSlider::valueChanged, this, [this](int v) { setExposure(v / 4.0); });
+    connect(screenBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) {
+        try {
+            screenProfile_ = std::make_shared<const DisplayProfile>(library_.load(n.toStdString()));
+            refreshDisplayed();
+        } catch (const std::exception& e) {
+            showError(QString::fromStdString(e.what()));
+        }
+    });
+    connect(sizeBox_, &QSpinBox::valueChanged, this, [this](int v) { setRenderSize(v); });
+    connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
+        shading_ = on;
+        requestRender(false);
+    });
+    auto applyWl = [this] {
+        for (auto* s : slices_) s->setWindowLevel({windowBox_->value(), levelBox_->value()});
+    };
+    connect(windowBox_, &QDoubleSpinBox::valueChanged, this, applyWl);
+    connect(levelBox_, &QDoubleSpinBox::valueChanged, this, applyWl);
+    connect(wlPresetBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        if (i <= 0) return;
+        windowBox_->setValue(kWlPresets[i - 1].window);
+        levelBox_->setValue(kWlPresets[i - 1].level);
+        wlPresetBox_->setCurrentIndex(0);
+    });
+    connect(channelBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        editor_->setChannel(static_cast<TfEditor::Channel>(i));
+        if (i != 0) tfChanged(false);  // a new chroma channel starts neutral: render with it
+    });
+    connect(clearChroma, &QPushButton::clicked, this, [this] {
+        TransferFunction tf = userTf();
+        tf.a_star.reset();
+        tf.b_star.reset();
+        channelBox_->setCurrentIndex(0);
+        setUserTf(tf);
+    });
+    connect(editor_, &TfEditor::edited, this, [this](bool dragging) { tfChanged(dragging); });
+    connect(ramp, &QPushButton::clicked, this, &MainWindow::applyLinearRamp);
+    connect(equalize, &QPushButton::clicked, this, &MainWindow::applyHistogramEqualization);
+    connect(fcBox_, &QCheckBox::toggled, this, &MainWindow::setFocusContext);
+    connect(budgetSlider_, &QSlider::valueChanged, this, [this](int v) { setContextBudget(v); });
+    connect(budgetSlider_, &QSlider::sliderReleased, this, [this] { requestRender(false); });
+    connect(loadP, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getOpenFileName(this, tr("Load TF preset"), {}, tr("Presets (*.json)"));
+        if (!f.isEmpty()) loadPreset(f);
+    });
+    connect(saveP, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getSaveFileName(this, tr("Save TF preset"), "preset.json", tr("Presets (*.json)"));
+        if (!f.isEmpty()) savePresetTo(f);
+    });
+    connect(cancelButton_, &QPushButton::clicked, this, [this] {
+        controller_->cancel();
+        progress_->setVisible(false);
+        view_->setProgress(-1);
+        cancelButton_->setEnabled(false);
+        statusBar()->showMessage(tr("Render cancelled"), 3000);
+    });
+    budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+    exposureLabel_->setText(tr("%1 stops").arg(exposure_, 0, 'f', 2));
+}
+
+void MainWindow::buildMenus() {
+    auto* file = menuBar()->addMenu(tr("&File"));
+    auto* open = file->addAction(tr("&Open folder or DICOMDIR…"), this, [this] { showImport(); });
+    open->setShortcut(QKeySequence::Open);
+    file->addAction(tr("Open built-in &phantom"), this, &MainWindow::openDefaultVolume);
+    file->addSeparator();
+    auto* exr = file->addAction(tr("Save luminance &EXR…"), this, [this] {
+        const QString f = QFileDialog::getSaveFileName(this, tr("Save luminance"), "luminance.exr", "EXR (*.exr)");
+        if (!f.isEmpty()) saveLuminanceExr(f);
+    });
+    exr->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+    auto* png = file->addAction(tr("Save preview &PNG…"), this, [this] {
+        const QString f = QFileDialog::getSaveFileName(this, tr("Save preview"), "preview.png", "PNG (*.png)");
+        if (!f.isEmpty()) savePreviewPng(f);
+    });
+    png->setShortcut(QKeySequence::Save);
+    auto* present = file->addAction(tr("Save display &outputs…"), this, [this] {
+        const QString d = QFileDialog::getExistingDirectory(this, tr("Folder for the display outputs"));
+        if (!d.isEmpty()) savePresentOutputs(d);
+    });
+    present->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
+    file->addSeparator();
+    file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
+
+    auto* view = menuBar()->addMenu(tr("&View"));
+    view->addAction(tr("&Reset camera"), this, [this] { view_->resetCamera(); })->setShortcut(QKeySequence(Qt::Key_Home));
+    auto* out = view->addAction(tr("&Output window on screen…"), this, [this] {
+        openOutputWindow(QGuiApplication::screens().size() > 1 ? 1 : 0);
+    });
+    out->setShortcut(QKeySequence(Qt::Key_F11));
+    view->addAction(tr("Exposure +1 stop"), this, [this] { setExposure(exposure_ + 1); })->setShortcut(QKeySequence(Qt::Key_BracketRight));
+    view->addAction(tr("Exposure −1 stop"), this, [this] { setExposure(exposure_ - 1); })->setShortcut(QKeySequence(Qt::Key_BracketLeft));
+    view->addAction(tr("Toggle tone map"), this, [this] {
+        setToneMap(toneMap_ == ToneMap::LogLinear ? ToneMap::JndRange : ToneMap::LogLinear);
+    })->setShortcut(QKeySequence(Qt::Key_T));
+    view->addSeparator();
+    phiAction_ = view->addAction(tr("Show patient identity in the title"));
+    phiAction_->setCheckable(true);
+    connect(phiAction_, &QAction::toggled, this, &MainWindow::setShowPatientIdentity);
+
+    auto* render = menuBar()->addMenu(tr("&Render"));
+    for (int i = 0; i < 7; ++i) {
+        const Operator op = kOperators[i];
+        render->addAction(operatorTitle(op), this, [this, op] { setOperator(op); })
+            ->setShortcut(QKeySequence(Qt::CTRL | (Qt::Key_1 + i)));
+    }
+    render->addSeparator();
+    render->addAction(tr("Linear ramp"), this, &MainWindow::applyLinearRamp)->setShortcut(QKeySequence(Qt::Key_L));
+    render->addAction(tr("Equalize histogram"), this, &MainWindow::applyHistogramEqualization)
+        ->setShortcut(QKeySequence(Qt::Key_H));
+    render->addAction(tr("Toggle focus+context"), this, [this] { fcBox_->toggle(); })->setShortcut(QKeySequence(Qt::Key_F));
+    render->addAction(tr("Cancel render"), this, [this] { cancelButton_->click(); })->setShortcut(QKeySequence(Qt::Key_Escape));
+
+    auto* tb = addToolBar(tr("Main"));
+    tb->setObjectName("mainToolBar");
+    tb->addAction(open);
+    tb->addAction(exr);
+    tb->addAction(png);
+    tb->addAction(present);
+    tb->addAction(out);
+    tb->addSeparator();
+    auto* budget = new QLabel;
+    budget->setObjectName("toolbarBudget");
+    budget->setContentsMargins(8, 0, 8, 0);
+    tb->addWidget(budget);
+    connect(this, &MainWindow::volumeOpened, budget, [budget, this] { budget->setText(budgetText()); });
+    connect(profileBox_, &QComboBox::currentTextChanged, budget, [budget, this] { budget->setText(budgetText()); });
+    budget->setText(budgetText());
+}
+
+void MainWindow::restoreSettings() {
+    QSettings s;
+    restoreGeometry(s.value("window/geometry").toByteArray());
+    restoreState(s.value("window/state").toByteArray());
+    const QString profile = s.value("display/profile").toString();
+    if (!profile.isEmpty() && profileBox_->findText(profile) >= 0) profileBox_->setCurrentText(profile);
+    const QString screen = s.value("display/screen").toString();
+    if (!screen.isEmpty() && screenBox_->findText(screen) >= 0) screenBox_->setCurrentText(screen);
+    const QString op = s.value("render/operator").toString();
+    const int opIndex = operatorBox_->findData(op);
+    if (opIndex >= 0) {
+        op_ = kOperators[opIndex];
+        operatorBox_->blockSignals(true);
+        operatorBox_->setCurrentIndex(opIndex);
+        operatorBox_->blockSignals(false);
+    }
+    toneMapBox_->setCurrentIndex(s.value("view/toneMap").toString() == "jnd-range" ? 1 : 0);
+    exposureSlider_->setValue(int(std::lround(s.value("view/exposure", 0.0).toDouble() * 4)));
+    sizeBox_->setValue(s.value("render/size", renderSize_).toInt());
+    phiAction_->setChecked(s.value("privacy/showPatientIdentity", false).toBool());
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    QSettings s;
+    s.setValue("window/geometry", saveGeometry());
+    s.setValue("window/state", saveState());
+    s.setValue("display/profile", QString::fromStdString(profile_->name()));
+    s.setValue("display/screen", QString::fromStdString(screenProfile_->name()));
+    s.setValue("render/operator", QString(toString(op_)));
+    s.setValue("view/toneMap", QString(toString(toneMap_)));
+    s.setValue("view/exposure", exposure_);
+    s.setValue("render/size", renderSize_);
+    s.setValue("privacy/showPatientIdentity", showPhi_);
+    controller_->cancel();
+    if (output_) output_->close();
+    QMainWindow::closeEvent(e);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+    if (e->mimeData()->hasUrls() && !e->mimeData()->urls().isEmpty() && e->mimeData()->urls().front().isLocalFile())
+        e->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+    const auto urls = e->mimeData()->urls();
+    if (!urls.isEmpty()) showImport(urls.front().toLocalFile());
+}
+
+ImportDialog* MainWindow::showImport(const QString& path) {
+    if (!import_) {
+        import_ = new ImportDialog(this);
+        connect(import_, &ImportDialog::loaded, this, &MainWindow::openVolume);
+        connect(import_, &ImportDialog::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+    }
+    import_->show();
+    import_->raise();
+    if (!path.isEmpty()) import_->scan(path);
+    return import_;
+}
+
+void MainWindow::openDefaultVolume() {
+    try {
+        openVolume(std::make_shared<const LoadedSeries>(defaultVolume()));
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
+    if (!series || !series->volume) return;
+    try {
+        auto fields = std::make_shared<const DerivedFields>(series->volume);
+        controller_->cancel();
+        volume_ = series->volume;
+        fields_ = fields;
+        patientName_ = series->patientName;
+        patientId_ = series->patientId;
+        seriesLabel_ = series->label;
+        tfs_.clear();
+        last_.reset();
+        lastFull_.reset();
+        pendingImageEqualize_ = false;
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+        return;
+    }
+    // Window/level: soft tissue for CT in HU, the data range otherwise.
+    const Field& value = fields_->field(Operand::Value);
+    if (value.min < -500) {
+        windowBox_->setValue(400);
+        levelBox_->setValue(40);
+    } else {
+        windowBox_->setValue(std::max(1.0, value.max - value.min));
+        levelBox_->setValue(0.5 * (value.max + value.min));
+    }
+    for (auto* s : slices_) {
+        s->setWindowLevel({windowBox_->value(), levelBox_->value()});
+        s->setVolume(volume_);
+    }
+    const auto& v = *volume_;
+    QString info = QString("%1 × %2 × %3 voxels, %4 × %5 × %6 mm")
+                       .arg(v.dims[0]).arg(v.dims[1]).arg(v.dims[2])
+                       .arg(v.spacing_mm[0], 0, 'g', 3).arg(v.spacing_mm[1], 0, 'g', 3).arg(v.spacing_mm[2], 0, 'g', 3);
+    if (!series->warnings.empty()) info += tr("\n%1 import warning(s): %2").arg(series->warnings.size())
+                                               .arg(QString::fromStdString(series->warnings.front()));
+    volumeInfo_->setText(info);
+    refreshTitle();
+    refreshEditor();
+    emit volumeOpened();
+    requestRender(false);
+}
+
+void MainWindow::refreshTitle() {
+    QString t = "hdrvr-viewer";
+    if (volume_) {
+        QString what = QString::fromStdString(volume_->description.empty() ? seriesLabel_ : volume_->description);
+        if (!volume_->modality.empty()) what += " [" + QString::fromStdString(volume_->modality) + "]";
+        t += " — " + what;
+        // Patient identity only when the user has asked for it (privacy by default).
+        if (showPhi_ && (!patientName_.empty() || !patientId_.empty()))
+            t += " — " + QString::fromStdString(patientName_) + " (" + QString::fromStdString(patientId_) + ")";
+    }
+    setWindowTitle(t);
+}
+
+void MainWindow::setShowPatientIdentity(bool on) {
+    showPhi_ = on;
+    if (phiAction_ && phiAction_->isChecked() != on) phiAction_->setChecked(on);
+    refreshTitle();
+}
+
+QString MainWindow::budgetText() const {
+    const auto& p = *profile_;
+    return tr("%1 · %2 · %3–%4 cd/m² · %5 JND")
+        .arg(QString::fromStdString(p.name()), toString(p.kind()))
+        .arg(p.minLuminance().cd_m2, 0, 'g', 3)
+        .arg(p.maxLuminance().cd_m2, 0, 'f', 0)
+        .arg(p.jndSteps());
+}
+
+void MainWindow::refreshBudget() {
+    budgetStatus_->setText(budgetText());
+    const auto& p = *profile_;
+    budgetValue_->setText(tr("<b>%1 JND</b> (GSDF index %2 … %3)")
+                              .arg(p.jndSteps())
+                              .arg(p.jndMin().value, 0, 'f', 1)
+                              .arg(p.jndMax().value, 0, 'f', 1));
+}
+
+SliceView* MainWindow::sliceView(SliceAxis a) const { return slices_[static_cast<int>(a)]; }
+
+TransferFunction MainWindow::defaultTf(Operator op) const {
+    const Operand o = operandOf(op);
+    const Field& f = fields_->field(o);
+    const double top = profile_->jndSteps();
+    // DVR: a ramp over the upper 70 % of the value range (bone and contrast for CT); the sums and
+    // maxima: the paper's baseline ramp over the whole operand range. A middle point gives a handle.
+    const double lo = op == Operator::Dvr ? f.min + 0.3 * (f.max - f.min) : f.min;
+    const double hi = f.max > lo ? f.max : lo + 1;
+    TransferFunction tf = linearRamp(o, lo, hi, top);
+    if (tf.level.points.size() == 2)
+        tf.level.points.insert(tf.level.points.begin() + 1, {0.5 * (lo + hi), 0.5 * top});
+    return tf;
+}
+
+const TransferFunction& MainWindow::userTf() const {
+    static const TransferFunction empty;
+    const auto it = tfs_.find(op_);
+    return it == tfs_.end() ? empty : it->second;
+}
+
+void MainWindow::setUserTf(const TransferFunction& tf) {
+    tfs_[op_] = tf;
+    editor_->setTransferFunction(tf);
+    requestRender(false);
+}
+
+void MainWindow::refreshEditor() {
+    if (!fields_) return;
+    if (!tfs_.count(op_)) tfs_[op_] = defaultTf(op_);
+    editor_->setDisplay(profile_);
+    editor_->setHistogram(fields_->histogram(operandOf(op_), 256));
+    editor_->setTransferFunction(tfs_[op_]);
+    editor_->setChannel(static_cast<TfEditor::Channel>(channelBox_->currentIndex()));
+    const bool fcAllowed = kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value;
+    fcBox_->setEnabled(fcAllowed);
+    budgetSlider_->setEnabled(fcAllowed && focusContext_);
+    editor_->setContextBudget(fcAllowed && focusContext_ ? std::optional<double>(budget_) : std::nullopt);
+}
+
+void MainWindow::tfChanged(bool dragging) {
+    tfs_[op_] = editor_->transferFunction();
+    requestRender(dragging);
+}
+
+void MainWindow::setOperator(Operator op) {
+    const int i = int(std::find(std::begin(kOperators), std::end(kOperators), op) - std::begin(kOperators));
+    if (operatorBox_->currentIndex() != i) {
+        operatorBox_->blockSignals(true);
+        operatorBox_->setCurrentIndex(i);
+        operatorBox_->blockSignals(false);
+    }
+    op_ = op;
+    refreshEditor();
+    requestRender(false);
+}
+
+void MainWindow::setProfile(const QString& name) {
+    std::shared_ptr<const DisplayProfile> p;
+    try {
+        p = std::make_shared<const DisplayProfile>(library_.load(name.toStdString()));
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+        return;
+    }
+    // TFs keep their fraction of the JND budget when the display changes (like presets do).
+    const double s = double(p->jndSteps()) / std::max(1, profile_->jndSteps());
+    for (auto& [op, tf] : tfs_) tf.level = scaleLevels(tf.level, s);
+    budget_ = std::min(budget_ * s, double(p->jndSteps() - 1));
+    profile_ = p;
+    if (profileBox_->currentText() != name) {
+        profileBox_->blockSignals(true);
+        profileBox_->setCurrentText(name);
+        profileBox_->blockSignals(false);
+    }
+    budgetSlider_->blockSignals(true);
+    budgetSlider_->setRange(0, p->jndSteps() - 1);
+    budgetSlider_->setValue(int(std::lround(budget_)));
+    budgetSlider_->blockSignals(false);
+    budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+    lastFull_.reset();
+    refreshBudget();
+    refreshEditor();
+    requestRender(false);
+}
+
+void MainWindow::setToneMap(ToneMap t) {
+    toneMap_ = t;
+    if (toneMapBox_->currentIndex() != (t == ToneMap::LogLinear ? 0 : 1))
+        toneMapBox_->setCurrentIndex(t == ToneMap::LogLinear ? 0 : 1);
+    exposureSlider_->setEnabled(t == ToneMap::LogLinear);
+    refreshDisplayed();
+}
+
+void MainWindow::setExposure(double stops) {
+    exposure_ = std::clamp(stops, -8.0, 8.0);
+    const int v = int(std::lround(exposure_ * 4));
+    if (exposureSlider_->value() != v) exposureSlider_->setValue(v);
+    exposureLabel_->setText(tr("%1%2 stops").arg(exposure_ > 0 ? "+" : "").arg(exposure_, 0, 'f', 2));
+    refreshDisplayed();
+}
+
+void MainWindow::setRenderSize(int px) {
+    renderSize_ = std::clamp(px, 32, 4096);
+    if (sizeBox_->value() != renderSize_) sizeBox_->setValue(renderSize_);
+    requestRender(false);
+}
+
+void MainWindow::applyLinearRamp() {
+    if (!fields_) return;
+    TransferFunction tf = linearRamp(*fields_, operandOf(op_), *profile_);
+    const TransferFunction& old = userTf();
+    tf.a_star = old.a_star;
+    tf.b_star = old.b_star;
+    setUserTf(tf);
+}
+
+void MainWindow::applyHistogramEqualization() {
+    if (!fields_) return;
+    const TransferFunction& old = userTf();
+    TransferFunction tf;
+    if (kindOf(op_) == OperatorKind::Max) {
+        // Image space: the histogram of the projected maxima of the current view (auto_tf.h).
+        if (!lastFull_ || lastFull_->op != op_ || lastFull_->profile != profile_) {
+            pendingImageEqualize_ = true;
+            requestRender(false);
+            return;
+        }
+        tf = jndHistogramEqualizeProjected(lastFull_->result, operandOf(op_), *profile_);
+    } else {
+        tf = jndHistogramEqualize(*fields_, operandOf(op_), *profile_);
+    }
+    pendingImageEqualize_ = false;
+    tf.a_star = old.a_star;
+    tf.b_star = old.b_star;
+    setUserTf(tf);
+}
+
+void MainWindow::setFocusContext(bool on) {
+    focusContext_ = on;
+    if (fcBox_->isChecked() != on) {
+        fcBox_->blockSignals(true);
+        fcBox_->setChecked(on);
+        fcBox_->blockSignals(false);
+    }
+    refreshEditor();
+    requestRender(false);
+}
+
+void MainWindow::setContextBudget(double jnd) {
+    budget_ = std::clamp(jnd, 0.0, double(profile_->jndSteps() - 1));
+    budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+    if (budgetSlider_->value() != int(std::lround(budget_))) {
+        budgetSlider_->blockSignals(true);
+        budgetSlider_->setValue(int(std::lround(budget_)));
+        budgetSlider_->blockSignals(false);
+    }
+    refreshEditor();
+    requestRender(budgetSlider_->isSliderDown());
+}
+
+void MainWindow::loadPreset(const QString& file) {
+    try {
+        const Preset p = hdrvr::loadPreset(file.toStdString());
+        op_ = p.op;
+        const int i = int(std::find(std::begin(kOperators), std::end(kOperators), p.op) - std::begin(kOperators));
+        operatorBox_->blockSignals(true);
+        operatorBox_->setCurrentIndex(i);
+        operatorBox_->blockSignals(false);
+        tfs_[op_] = p.forDisplay(*profile_);
+        if (p.context_budget_fraction) {
+            budget_ = *p.context_budget_fraction * profile_->jndSteps();
+            focusContext_ = true;
+        } else {
+            focusContext_ = false;
+        }
+        fcBox_->blockSignals(true);
+        fcBox_->setChecked(focusContext_);
+        fcBox_->blockSignals(false);
+        setContextBudget(budget_);
+        refreshEditor();
+        requestRender(false);
+        statusBar()->showMessage(tr("Preset '%1' loaded").arg(QString::fromStdString(p.name)), 5000);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::savePresetTo(const QString& file) {
+    try {
+        const bool fc = focusContext_ && fcBox_->isEnabled();
+        const Preset p = makePreset(QFileInfo(file).completeBaseName().toStdString(), op_, userTf(), *profile_,
+                                    fc ? std::optional<double>(budget_) : std::nullopt);
+        savePreset(p, file.toStdString());
+        statusBar()->showMessage(tr("Preset saved to %1").arg(file), 5000);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::requestRender(bool preview) {
+    if (!fields_) return;
+    if (!tfs_.count(op_)) tfs_[op_] = defaultTf(op_);
+    RenderJob job;
+    job.fields = fields_;
+    job.profile = profile_;
+    job.op = op_;
+    job.tf = tfs_[op_];
+    job.preview = preview;
+    if (focusContext_ && kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value) {
+        FocusContextOptions fc;
+        fc.budget_jnd = budget_;
+        job.focusContext = fc;
+    }
+    job.camera = view_->camera();
+    // Level of detail: a third of the size and a 4× coarser step while interacting.
+    const int size = preview ? std::max(32, renderSize_ / 3) : renderSize_;
+    job.camera.width = job.camera.height = size;
+    job.settings.step_voxels = preview ? 2.0 : 0.5;
+    job.settings.shading.enabled = shading_;
+    controller_->submit(std::move(job));
+    cancelButton_->setEnabled(true);
+}
+
+void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
+    last_ = out;
+    if (!out->preview) lastFull_ = out;
+    progress_->setVisible(false);
+    cancelButton_->setEnabled(controller_->busy());
+    view_->setProgress(-1);
+    lastError_.clear();
+    const auto& r = out->result;
+    renderInfo_->setText(tr("%1 %2×%3 px, %4 s%5%6")
+                             .arg(out->preview ? tr("preview") : tr("full"))
+                             .arg(r.luminance.width).arg(r.luminance.height)
+                             .arg(out->seconds, 0, 'f', 3)
+                             .arg(out->reusedMaxima ? tr(" (TF on projected maxima)") : QString())
+                             .arg(r.clipped_pixels ? tr(", %1 px clipped").arg(r.clipped_pixels) : QString()));
+    if (pendingImageEqualize_ && !out->preview && kindOf(out->op) == OperatorKind::Max && out->op == op_) {
+        applyHistogramEqualization();  // re-renders with the equalized TF (on the maxima just projected)
+        return;
+    }
+    refreshDisplayed();
+    refreshOutputWindow();
+    emit imageUpdated(out->preview);
+}
+
+void MainWindow::refreshDisplayed() {
+    if (!last_) return;
+    const auto& r = last_->result;
+    displayed_ = previewImage(r.luminance, r.a_star, r.b_star, *screenProfile_, toneMap_, exposure_);
+    const auto [lo, hi] = finiteRange(r.luminance);
+    view_->setImage(displayed_, tr("%1 · %2\n%3–%4 cd/m² · %5%6")
+                                    .arg(operatorTitle(last_->op), QString::fromStdString(last_->profile->name()))
+                                    .arg(lo, 0, 'g', 3).arg(hi, 0, 'g', 4)
+                                    .arg(toneMap_ == ToneMap::LogLinear
+                                             ? tr("log-linear %1%2 stops").arg(exposure_ > 0 ? "+" : "").arg(exposure_)
+                                             : tr("JND range"))
+                                    .arg(last_->preview ? tr(" · preview") : QString()));
+}
+
+OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
+    if (!output_) output_ = new OutputWindow(nullptr);
+    const auto screens = QGuiApplication::screens();
+    QScreen* screen = screenIndex >= 0 && screenIndex < screens.size() ? screens[screenIndex] : nullptr;
+    output_->showOn(screen ? screen : (screens.isEmpty() ? nullptr : screens.back()));
+    refreshOutputWindow();
+    return output_;
+}
+
+void MainWindow::refreshOutputWindow() {
+    if (!output_ || !output_->isVisible() || !lastFull_) return;
+    // The display processing (dual-modulation factorization, PQ) runs off the GUI thread.
+    auto out = lastFull_;
+    auto profile = out->profile;
+    QPointer<OutputWindow> win(output_);
+    outputWatcher_.waitForFinished();
+    outputWatcher_.setFuture(QtConcurrent::run([out, profile, win] {
+        try {
+            PresentOptions o;
+            o.jnd_range_map = profile->kind() == DisplayKind::Sdr;
+            auto frame = std::make_shared<DisplayFrame>(presentFrame(out->result.luminance, *profile, o));
+            QMetaObject::invokeMethod(win, [win, frame, profile] { if (win) win->setFrame(*frame, *profile); });
+        } catch (const std::exception&) {
+        }
+    }));
+}
+
+void MainWindow::saveLuminanceExr(const QString& file) {
+    if (!lastFull_) return showError(tr("nothing rendered yet"));
+    try {
+        writeExr(file.toStdString(), lastFull_->result.luminance);
+        statusBar()->showMessage(tr("Saved %1").arg(file), 5000);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::savePreviewPng(const QString& file) {
+    if (displayed_.isNull()) return showError(tr("nothing rendered yet"));
+    if (!displayed_.save(file, "PNG")) return showError(tr("cannot write '%1'").arg(file));
+    statusBar()->showMessage(tr("Saved %1").arg(file), 5000);
+}
+
+QString MainWindow::savePresentOutputs(const QString& dir) {
+    if (!lastFull_) {
+        showError(tr("nothing rendered yet"));
+        return {};
+    }
+    try {
+        QApplication::setOverrideCursor(Qt::WaitCursor);
+        PresentOptions o;
+        o.jnd_range_map = profile_->kind() == DisplayKind::Sdr;
+        const DisplayFrame frame = presentFrame(lastFull_->result.luminance, *lastFull_->profile, o);
+        const std::string report = writeDisplayFrame(frame, *lastFull_->profile, dir.toStdString());
+        writeExr((std::filesystem::path(dir.toStdString()) / "luminance.exr"), lastFull_->result.luminance);
+        QApplication::restoreOverrideCursor();
+        statusBar()->showMessage(tr("Display outputs written to %1 (JND error p99 %2)")
+                                     .arg(dir).arg(frame.jnd_error_stats.p99, 0, 'f', 2), 8000);
+        return QString::fromStdString(report);
+    } catch (const std::exception& e) {
+        QApplication::restoreOverrideCursor();
+        showError(QString::fromStdString(e.what()));
+        return {};
+    }
+}
+
+void MainWindow::showError(const QString& message) {
+    lastError_ = message;
+    statusBar()->showMessage(message, 10000);
+}
+
+}  // namespace hdrvr::viewer

@@ -1,0 +1,161 @@
+#pragma once
+// hdrvr-viewer's main window: the 3D view, three orthogonal slice views, the TF editor and the
+// rendering / display controls, the import dialog, the output window and the savers. Rendering runs
+// on RenderController's worker; the window only tone-maps and paints what comes back.
+// moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
+#ifndef Q_MOC_RUN
+#include "app/viewer/display_image.h"
+#include "app/viewer/render_controller.h"
+#include "app/viewer/slice_view.h"
+#include "app/viewer/volume_import.h"
+#include "hdr/profile_json.h"
+#include <map>
+#include <memory>
+#include <optional>
+#endif
+
+
+#include <QFutureWatcher>
+#include <QMainWindow>
+
+
+class QComboBox;
+class QLabel;
+class QSlider;
+class QCheckBox;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QDoubleSpinBox;
+class QAction;
+
+namespace hdrvr::viewer {
+
+class RenderView;
+class TfEditor;
+class ImportDialog;
+class OutputWindow;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    // Data
+    void openVolume(std::shared_ptr<const LoadedSeries> series);
+    void openDefaultVolume();
+    ImportDialog* showImport(const QString& path = {});
+    const Volume* volume() const { return volume_.get(); }
+
+    // Rendering and display choices (the same slots the widgets drive).
+    void setOperator(Operator op);
+    Operator currentOperator() const { return op_; }
+    void setProfile(const QString& name);
+    const DisplayProfile& profile() const { return *profile_; }
+    const DisplayProfile& screenProfile() const { return *screenProfile_; }
+    void setToneMap(ToneMap t);
+    void setExposure(double stops);
+    double exposure() const { return exposure_; }
+    void setRenderSize(int pixels);  // full-quality image size (square); previews are a third of it
+    int renderSize() const { return renderSize_; }
+
+    // Transfer function
+    const TransferFunction& userTf() const;
+    void setUserTf(const TransferFunction& tf);
+    void applyLinearRamp();
+    void applyHistogramEqualization();  // data space for sum/DVR, image space for max
+    void setFocusContext(bool on);
+    void setContextBudget(double jnd);
+    bool focusContext() const { return focusContext_; }
+    double contextBudget() const { return budget_; }
+    void loadPreset(const QString& file);
+    void savePresetTo(const QString& file);
+
+    // Output
+    OutputWindow* openOutputWindow(int screenIndex = -1);
+    void saveLuminanceExr(const QString& file);
+    void savePreviewPng(const QString& file);
+    QString savePresentOutputs(const QString& dir);  // report.json text
+
+    // For tests and the benchmark
+    void requestRender(bool preview);
+    std::shared_ptr<const RenderOutput> lastOutput() const { return last_; }
+    const QImage& displayedImage() const { return displayed_; }
+    RenderView* renderView() const { return view_; }
+    TfEditor* tfEditor() const { return editor_; }
+    SliceView* sliceView(SliceAxis a) const;
+    OutputWindow* outputWindow() const { return output_; }
+    QString budgetText() const;
+    QString lastError() const { return lastError_; }
+    bool rendering() const { return controller_->busy(); }
+    quint64 latestRenderId() const { return controller_->latestId(); }
+    RenderController* controller() const { return controller_.get(); }
+    void setShowPatientIdentity(bool on);
+
+signals:
+    void imageUpdated(bool preview);
+    void renderFailed(QString message);
+    void volumeOpened();
+
+protected:
+    void closeEvent(QCloseEvent*) override;
+    void dragEnterEvent(QDragEnterEvent*) override;
+    void dropEvent(QDropEvent*) override;
+
+private:
+    void buildUi();
+    void buildMenus();
+    void restoreSettings();
+    void onRendered(std::shared_ptr<const RenderOutput> out);
+    void refreshDisplayed();
+    void refreshEditor();
+    void refreshTitle();
+    void refreshBudget();
+    void refreshOutputWindow();
+    TransferFunction defaultTf(Operator op) const;
+    void tfChanged(bool dragging);
+    void showError(const QString& message);
+
+    // State
+    ProfileLibrary library_;
+    std::shared_ptr<const DisplayProfile> profile_, screenProfile_;
+    std::shared_ptr<const Volume> volume_;
+    std::shared_ptr<const DerivedFields> fields_;
+    std::string patientName_, patientId_, seriesLabel_;
+    bool showPhi_ = false;
+    Operator op_ = Operator::Dvr;
+    std::map<Operator, TransferFunction> tfs_;
+    bool focusContext_ = false;
+    double budget_ = 400;
+    bool pendingImageEqualize_ = false;
+    ToneMap toneMap_ = ToneMap::LogLinear;
+    double exposure_ = 0;
+    int renderSize_ = 384;
+    bool shading_ = false;
+    std::unique_ptr<RenderController> controller_;
+    std::shared_ptr<const RenderOutput> last_, lastFull_;
+    QImage displayed_;
+    QString lastError_;
+    QFutureWatcher<void> outputWatcher_;
+
+    // Widgets
+    RenderView* view_ = nullptr;
+    TfEditor* editor_ = nullptr;
+    SliceView* slices_[3] = {nullptr, nullptr, nullptr};
+    ImportDialog* import_ = nullptr;
+    OutputWindow* output_ = nullptr;
+    QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
+              *screenBox_ = nullptr, *wlPresetBox_ = nullptr;
+    QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,
+           *renderInfo_ = nullptr, *volumeInfo_ = nullptr;
+    QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;
+    QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr;
+    QProgressBar* progress_ = nullptr;
+    QPushButton* cancelButton_ = nullptr;
+    QSpinBox* sizeBox_ = nullptr;
+    QDoubleSpinBox *windowBox_ = nullptr, *levelBox_ = nullptr;
+    QAction* phiAction_ = nullptr;
+};
+
+}  // namespace hdrvr::viewer

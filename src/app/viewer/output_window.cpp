@@ -1,0 +1,56 @@
+#include "app/viewer/output_window.h"
+
+#include "app/viewer/display_image.h"
+
+#include <QKeyEvent>
+#include <QPainter>
+#include <QScreen>
+#include <QWindow>
+
+namespace hdrvr::viewer {
+
+OutputWindow::OutputWindow(QWidget* parent) : QWidget(parent, Qt::Window | Qt::FramelessWindowHint) {
+    setWindowTitle(tr("hdrvr output"));
+    setAttribute(Qt::WA_OpaquePaintEvent);
+    setCursor(Qt::BlankCursor);
+}
+
+void OutputWindow::setFrame(const DisplayFrame& frame, const DisplayProfile& profile) {
+    image_ = outputImage(frame);
+    backlight_ = frame.kind == DisplayKind::DualModulation && profile.spec().backlight
+                     ? backlightImage(frame, profile.spec().backlight->drive_bits)
+                     : QImage();
+    update();
+}
+
+void OutputWindow::setShowBacklightInset(bool on) {
+    inset_ = on;
+    update();
+}
+
+void OutputWindow::showOn(QScreen* screen) {
+    if (screen) {
+        if (!windowHandle()) create();
+        windowHandle()->setScreen(screen);
+        setGeometry(screen->geometry());
+    }
+    showFullScreen();
+    raise();
+}
+
+void OutputWindow::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    p.fillRect(rect(), Qt::black);
+    if (image_.isNull()) return;
+    // 1:1 pixels, centred: the drive values reach the display unchanged.
+    const QPoint at((width() - image_.width()) / 2, (height() - image_.height()) / 2);
+    p.drawImage(at, image_);
+    if (inset_ && !backlight_.isNull()) p.drawImage(QRect(0, 0, backlight_.width() * 4, backlight_.height() * 4), backlight_);
+}
+
+void OutputWindow::keyPressEvent(QKeyEvent* e) {
+    if (e->key() == Qt::Key_Escape) close();
+    else QWidget::keyPressEvent(e);
+}
+
+}  // namespace hdrvr::viewer

@@ -1,0 +1,107 @@
+#include "app/viewer/render_controller.h"
+
+#include "hdr/error.h"
+
+#include <QMetaObject>
+#include <QtConcurrent/QtConcurrent>
+
+#include <chrono>
+
+namespace hdrvr::viewer {
+
+namespace {
+bool sameView(const Camera& a, const Camera& b) {
+    return a.projection == b.projection && a.azimuth_deg == b.azimuth_deg && a.elevation_deg == b.elevation_deg &&
+           a.zoom == b.zoom && a.fov_deg == b.fov_deg && a.width == b.width && a.height == b.height;
+}
+}  // namespace
+
+RenderController::RenderController(std::unique_ptr<VolumeRenderer> renderer, QObject* parent)
+    : QObject(parent), renderer_(std::move(renderer)) {
+    // One worker: a newer job waits for the cancelled one to unwind (a few rows of work).
+    pool_.setMaxThreadCount(1);
+    qRegisterMetaType<std::shared_ptr<const hdrvr::viewer::RenderOutput>>();
+}
+
+RenderController::~RenderController() {
+    cancel();
+    pool_.waitForDone();
+}
+
+QString RenderController::rendererName() const { return QString::fromStdString(renderer_->name()); }
+
+std::uint64_t RenderController::submit(RenderJob job) {
+    const std::uint64_t id = ++latest_;
+    ++running_;
+    (void)QtConcurrent::run(&pool_, [this, id, job = std::move(job)]() mutable { run(id, std::move(job)); });
+    return id;
+}
+
+void RenderController::cancel() { ++latest_; }
+
+void RenderController::run(std::uint64_t id, RenderJob job) {
+    struct Done {
+        std::atomic<int>& n;
+        ~Done() { --n; }
+    } done{running_};
+    if (id != latest_.load()) {  // superseded before it started
+        QMetaObject::invokeMethod(this, [this, id] { emit cancelled(id); }, Qt::QueuedConnection);
+        return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto out = std::make_shared<RenderOutput>();
+    out->id = id;
+    out->preview = job.preview;
+    out->op = job.op;
+    out->camera = job.camera;
+    out->profile = job.profile;
+    auto lastEmit = std::chrono::steady_clock::now();
+    job.settings.progress = [this, id, &lastEmit](double f, std::string_view) {
+        if (id != latest_.load()) return false;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - lastEmit > std::chrono::milliseconds(50) || f >= 1.0) {
+            lastEmit = now;
+            QMetaObject::invokeMethod(this, [this, id, f] { emit progress(id, f); }, Qt::QueuedConnection);
+        }
+        return true;
+    };
+    try {
+        out->tf = job.focusContext ? focusContextRemap(job.tf, *job.fields, *job.profile, *job.focusContext) : job.tf;
+        out->tables = bind(out->tf, *job.profile, job.op, *job.fields, job.bind);
+        std::shared_ptr<const RenderOutput> previous;
+        if (kindOf(job.op) == OperatorKind::Max) {
+            std::lock_guard lock(cacheMutex_);
+            if (lastMax_ && lastMaxFields_ == job.fields && lastMax_->op == job.op &&
+                sameView(lastMax_->camera, job.camera) && !job.preview)
+                previous = lastMax_;
+        }
+        if (previous) {
+            out->result = previous->result;
+            out->result.luminance = applyMaxTf(previous->result, out->tables);
+            out->reusedMaxima = true;
+        } else {
+            out->result = renderer_->render(*job.fields, out->tables, job.camera, job.settings);
+        }
+        if (kindOf(job.op) == OperatorKind::Max && !job.preview && !out->reusedMaxima) {
+            std::lock_guard lock(cacheMutex_);
+            lastMax_ = out;
+            lastMaxFields_ = job.fields;
+        }
+    } catch (const Cancelled&) {
+        QMetaObject::invokeMethod(this, [this, id] { emit cancelled(id); }, Qt::QueuedConnection);
+        return;
+    } catch (const std::exception& e) {
+        const QString msg = QString::fromStdString(e.what());
+        QMetaObject::invokeMethod(this, [this, id, msg] { if (id == latest_.load()) emit failed(id, msg); },
+                                  Qt::QueuedConnection);
+        return;
+    }
+    out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::shared_ptr<const RenderOutput> result = out;
+    QMetaObject::invokeMethod(this, [this, result] {
+        if (result->id == latest_.load()) emit finished(result);
+        else emit cancelled(result->id);
+    }, Qt::QueuedConnection);
+}
+
+}  // namespace hdrvr::viewer

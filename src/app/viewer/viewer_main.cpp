@@ -1,0 +1,66 @@
+// hdrvr-viewer: the Qt6 workstation. `hdrvr-viewer [PATH]` opens a folder, DICOMDIR or file (the
+// series browser; a single loadable series opens directly); with no PATH the built-in phantom.
+#include "app/viewer/bench_tf_edit.h"
+#include "app/viewer/import_dialog.h"
+#include "app/viewer/main_window.h"
+
+#include "hdr/error.h"
+#include "render/operators.h"
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QTimer>
+
+#include <cstdio>
+
+#ifndef HDRVR_VERSION
+#define HDRVR_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName("hdrvr");
+    QApplication::setApplicationName("hdrvr-viewer");
+    QApplication::setApplicationVersion(HDRVR_VERSION);
+
+    QCommandLineParser cl;
+    cl.setApplicationDescription("hdrvr-viewer — volume rendering for HDR displays with JND-space transfer functions");
+    cl.addHelpOption();
+    cl.addVersionOption();
+    cl.addPositionalArgument("path", "DICOM folder, DICOMDIR, file, Stanford CT head folder or FILE:WxHxD:TYPE");
+    QCommandLineOption profile("profile", "Display profile (name or .json).", "name");
+    QCommandLineOption op("operator", "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product.", "name");
+    QCommandLineOption size("size", "Full-quality image size in pixels (square).", "px");
+    QCommandLineOption bench("bench-tf-edit", "Benchmark: time from a TF edit to the updated image (preview and full), then exit.");
+    QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
+    QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
+                                "list", "dvr,sum-value,max-value");
+    cl.addOptions({profile, op, size, bench, repeats, benchOps});
+    cl.process(app);
+
+    try {
+        hdrvr::viewer::MainWindow w;
+        if (cl.isSet(profile)) w.setProfile(cl.value(profile));
+        if (cl.isSet(op)) w.setOperator(hdrvr::parseOperator(cl.value(op).toStdString()));
+        if (cl.isSet(size)) w.setRenderSize(cl.value(size).toInt());
+        w.show();
+        if (cl.isSet(bench)) {
+            w.openDefaultVolume();
+            return hdrvr::viewer::runTfEditBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));
+        }
+        const QStringList args = cl.positionalArguments();
+        if (args.isEmpty()) {
+            w.openDefaultVolume();
+        } else {
+            auto* dialog = w.showImport();
+            QObject::connect(dialog, &hdrvr::viewer::ImportDialog::scanned, dialog, [dialog](int n) {
+                if (n == 1) dialog->load(0);
+            });
+            dialog->scan(args.front());
+        }
+        return app.exec();
+    } catch (const hdrvr::Error& e) {
+        std::fprintf(stderr, "hdrvr-viewer: %s\n", e.what());
+        return 3;
+    }
+}

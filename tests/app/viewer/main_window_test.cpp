@@ -1,0 +1,360 @@
+// Drives the real main window: load a volume, switch operators, drag a TF control point and measure
+// the change in JND, auto TFs and focus+context, exposure, the output window, the savers, settings
+// and privacy. Screenshots of the window go to build/artifacts/.
+#include "qt_test_env.h"
+
+#include "app/viewer/display_image.h"
+#include "app/viewer/main_window.h"
+#include "app/viewer/output_window.h"
+#include "app/viewer/render_view.h"
+#include "app/viewer/synthetic_head.h"
+#include "app/viewer/tf_editor.h"
+
+#include "hdr/gsdf.h"
+#include "hdr/image_io.h"
+#include "hdr/present.h"
+#include "render/auto_tf.h"
+
+#include <QApplication>
+#include <QFile>
+#include <QMouseEvent>
+#include <QSettings>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+using namespace hdrvr;
+using namespace hdrvr::viewer;
+using viewer_test::waitFor;
+using viewer_test::waitForFullRender;
+
+namespace {
+
+std::shared_ptr<const LoadedSeries> smallHead(int n = 48) {
+    auto s = std::make_shared<LoadedSeries>();
+    s->volume = std::make_shared<Volume>(syntheticHead(n));
+    s->label = "synthetic head";
+    s->patientName = "DOE^JANE";
+    s->patientId = "PID-4711";
+    return s;
+}
+
+void mouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
+    QApplication::sendEvent(w, &e);
+}
+
+// Drags point `index` of the editor's current channel by (dx, dy) pixels with real mouse events.
+void dragPoint(TfEditor* ed, int index, QPointF delta) {
+    const QPointF p = ed->pointPosition(index);
+    mouse(ed, QEvent::MouseButtonPress, p, Qt::LeftButton, Qt::LeftButton);
+    mouse(ed, QEvent::MouseMove, p + delta * 0.5, Qt::NoButton, Qt::LeftButton);
+    mouse(ed, QEvent::MouseMove, p + delta, Qt::NoButton, Qt::LeftButton);
+    mouse(ed, QEvent::MouseButtonRelease, p + delta, Qt::LeftButton, Qt::NoButton);
+}
+
+std::vector<double> jndImage(const Image& L) {
+    std::vector<double> j(L.pixels());
+    for (size_t i = 0; i < j.size(); ++i) j[i] = jndTable().index(L.data[i]);
+    return j;
+}
+
+class MainWindowTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        QSettings().clear();
+        w = std::make_unique<MainWindow>();
+        w->resize(1400, 900);
+        w->setRenderSize(128);
+        w->show();
+        w->openVolume(smallHead());
+        ASSERT_TRUE(waitForFullRender(*w)) << "no full render of the synthetic head within 60 s";
+    }
+    void TearDown() override {
+        if (w) w->close();
+        w.reset();
+    }
+    void screenshot(const QString& name) {
+        QCoreApplication::processEvents();
+        EXPECT_TRUE(w->grab().save(viewer_test::artifactPath(name))) << name.toStdString();
+    }
+    std::unique_ptr<MainWindow> w;
+};
+
+TEST_F(MainWindowTest, OpensAVolumeAndShowsItInAllViews) {
+    auto out = w->lastOutput();
+    ASSERT_TRUE(out);
+    EXPECT_EQ(out->result.luminance.width, 128);
+    EXPECT_EQ(out->op, Operator::Dvr);
+    const auto [lo, hi] = std::pair(out->tables.black_cd_m2, out->tables.peak_cd_m2);
+    double brightest = 0;
+    for (float v : out->result.luminance.data) brightest = std::max(brightest, double(v));
+    EXPECT_GT(brightest, lo * 10) << "the head should be visible above the display's black";
+    EXPECT_LE(brightest, hi * (1 + 1e-6));
+    EXPECT_FALSE(w->displayedImage().isNull());
+    EXPECT_EQ(w->renderView()->image().width(), 128);
+    for (auto a : {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal})
+        EXPECT_FALSE(w->sliceView(a)->image().isNull()) << toString(a);
+    // The display's JND budget is on screen.
+    EXPECT_TRUE(w->budgetText().contains(QString::number(w->profile().jndSteps()) + " JND"));
+    screenshot("viewer_main_dvr.png");
+}
+
+TEST_F(MainWindowTest, EveryOperatorRenders) {
+    for (Operator op : {Operator::SumValue, Operator::SumGradient, Operator::SumProduct, Operator::MaxValue,
+                        Operator::MaxGradient, Operator::MaxProduct, Operator::Dvr}) {
+        w->setOperator(op);
+        ASSERT_TRUE(waitForFullRender(*w)) << toString(op);
+        auto out = w->lastOutput();
+        EXPECT_EQ(out->op, op);
+        EXPECT_EQ(w->tfEditor()->transferFunction().operand, operandOf(op)) << toString(op);
+        // Something of the head is visible: the brightest pixel is at least 50 JND above black.
+        double jmax = 0;
+        for (float v : out->result.luminance.data) jmax = std::max(jmax, jndTable().index(v));
+        EXPECT_GT(jmax - out->tables.jnd_min, 50.0) << toString(op);
+        if (op == Operator::MaxValue) screenshot("viewer_main_mip.png");
+        if (op == Operator::SumGradient) screenshot("viewer_main_sum_gradient.png");
+    }
+}
+
+TEST_F(MainWindowTest, RaisingAControlPointBrightensWhereTheTfWentUp) {
+    // Max of value: pixel = L(level(projected max)), so raising the TF's middle point raises exactly the
+    // pixels whose projected maximum lies between the neighbouring points.
+    w->setOperator(Operator::MaxValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto before = w->lastOutput();
+    TfEditor* ed = w->tfEditor();
+    ASSERT_EQ(ed->pointCount(), 3);
+    const auto pts = ed->transferFunction().level.points;
+    const double yBefore = pts[1].y;
+
+    dragPoint(ed, 1, QPointF(0, -40));
+    // The drag itself gives a preview first (level of detail), then the full render.
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto after = w->lastOutput();
+    const double yAfter = ed->transferFunction().level.points[1].y;
+    ASSERT_GT(yAfter, yBefore + 20) << "the drag should have raised the point by ~40 px worth of JND";
+    EXPECT_DOUBLE_EQ(ed->transferFunction().level.points[1].x, pts[1].x) << "a vertical drag keeps x";
+
+    const auto jb = jndImage(before->result.luminance), ja = jndImage(after->result.luminance);
+    ASSERT_EQ(jb.size(), ja.size());
+    size_t inside = 0, outside = 0;
+    double minGainInside = 1e9, maxChangeOutside = 0;
+    for (size_t i = 0; i < jb.size(); ++i) {
+        if (!before->result.hit[i]) continue;
+        const double x = before->result.projected.data[i];
+        // Expected gain: (yAfter − yBefore) · hat(x), the hat function of the middle point.
+        const double hat = x <= pts[1].x ? (x - pts[0].x) / (pts[1].x - pts[0].x) : (pts[2].x - x) / (pts[2].x - pts[1].x);
+        if (hat > 0.2 && hat < 1.0) {
+            ++inside;
+            minGainInside = std::min(minGainInside, ja[i] - jb[i]);
+            const double expected = (yAfter - yBefore) * hat;
+            EXPECT_NEAR(ja[i] - jb[i], expected, 0.25 + 0.01 * expected) << "pixel " << i << " projected " << x;
+        } else if (hat <= 0) {
+            ++outside;
+            maxChangeOutside = std::max(maxChangeOutside, std::abs(ja[i] - jb[i]));
+        }
+    }
+    EXPECT_GT(inside, 100u) << "pixels whose maximum is under the raised segment";
+    EXPECT_GT(minGainInside, 0.2 * (yAfter - yBefore) - 0.25);
+    EXPECT_LT(maxChangeOutside, 0.25) << "pixels outside the edited segment stay within 0.25 JND";
+    EXPECT_TRUE(after->reusedMaxima) << "a TF edit of a max operator re-applies the TF to the projected maxima";
+    screenshot("viewer_main_tf_raised.png");
+}
+
+TEST_F(MainWindowTest, RaisingAControlPointNeverDarkensASum) {
+    w->setOperator(Operator::SumValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto before = w->lastOutput();
+    dragPoint(w->tfEditor(), 1, QPointF(0, -50));
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto after = w->lastOutput();
+    const auto jb = jndImage(before->result.luminance), ja = jndImage(after->result.luminance);
+    double gain = 0, worst = 0;
+    for (size_t i = 0; i < jb.size(); ++i) {
+        gain += ja[i] - jb[i];
+        worst = std::min(worst, ja[i] - jb[i]);
+    }
+    EXPECT_GT(gain / double(jb.size()), 1.0) << "mean gain in JND";
+    EXPECT_GT(worst, -0.25) << "a sum is monotone in the TF: no pixel darker by more than 0.25 JND";
+}
+
+TEST_F(MainWindowTest, DraggingGivesAPreviewThenFullQuality) {
+    TfEditor* ed = w->tfEditor();
+    const QPointF p = ed->pointPosition(1);
+    int previews = 0, fulls = 0;
+    auto c = QObject::connect(w.get(), &MainWindow::imageUpdated, [&](bool preview) { (preview ? previews : fulls)++; });
+    mouse(ed, QEvent::MouseButtonPress, p, Qt::LeftButton, Qt::LeftButton);
+    mouse(ed, QEvent::MouseMove, p + QPointF(0, -30), Qt::NoButton, Qt::LeftButton);
+    ASSERT_TRUE(waitFor([&] { return previews > 0; }));
+    EXPECT_EQ(w->lastOutput()->result.luminance.width, 128 / 3);
+    mouse(ed, QEvent::MouseButtonRelease, p + QPointF(0, -30), Qt::LeftButton, Qt::NoButton);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_GE(fulls, 1);
+    EXPECT_EQ(w->lastOutput()->result.luminance.width, 128);
+    QObject::disconnect(c);
+}
+
+TEST_F(MainWindowTest, RotatingTheViewChangesTheCameraWithPreviews) {
+    RenderView* v = w->renderView();
+    const QPointF c = v->rect().center();
+    mouse(v, QEvent::MouseButtonPress, c, Qt::LeftButton, Qt::LeftButton);
+    mouse(v, QEvent::MouseMove, c + QPointF(60, 20), Qt::NoButton, Qt::LeftButton);
+    EXPECT_DOUBLE_EQ(v->camera().azimuth_deg, -30.0);
+    EXPECT_DOUBLE_EQ(v->camera().elevation_deg, 10.0);
+    ASSERT_TRUE(waitFor([&] { return w->lastOutput()->preview; }));
+    mouse(v, QEvent::MouseButtonRelease, c + QPointF(60, 20), Qt::LeftButton, Qt::NoButton);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_DOUBLE_EQ(w->lastOutput()->camera.azimuth_deg, -30.0);
+    v->resetCamera();
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_DOUBLE_EQ(w->lastOutput()->camera.azimuth_deg, 0.0);
+}
+
+TEST_F(MainWindowTest, HistogramEqualizationInDataAndImageSpace) {
+    // Sum: data space, exactly the library's equalization of the operand histogram.
+    w->setOperator(Operator::SumValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    w->applyHistogramEqualization();
+    ASSERT_TRUE(waitForFullRender(*w));
+    DerivedFields fields(std::make_shared<Volume>(*w->volume()));
+    const auto expected = jndHistogramEqualize(fields, Operand::Value, w->profile());
+    ASSERT_EQ(w->userTf().level.points.size(), expected.level.points.size());
+    for (size_t i = 0; i < expected.level.points.size(); ++i)
+        EXPECT_NEAR(w->userTf().level.points[i].y, expected.level.points[i].y, 1e-9) << i;
+
+    // Max: image space, the equalization of the projected maxima of the view on screen; the image then
+    // shows each pixel at the equalized level of its projected maximum (within 0.25 JND).
+    w->setOperator(Operator::MaxValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto view = w->lastOutput();
+    w->applyHistogramEqualization();
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto projected = jndHistogramEqualizeProjected(view->result, Operand::Value, w->profile());
+    ASSERT_EQ(w->userTf().level.points.size(), projected.level.points.size());
+    for (size_t i = 0; i < projected.level.points.size(); ++i)
+        EXPECT_NEAR(w->userTf().level.points[i].y, projected.level.points[i].y, 1e-9) << i;
+    auto out = w->lastOutput();
+    size_t hits = 0;
+    for (size_t i = 0; i < out->result.hit.size(); ++i) {
+        if (!out->result.hit[i]) continue;
+        ++hits;
+        const double want = projected.level(view->result.projected.data[i]);
+        ASSERT_NEAR(out->tables.levelOf(out->result.luminance.data[i]), want, 0.25) << "pixel " << i;
+    }
+    EXPECT_GT(hits, 1000u);
+    screenshot("viewer_main_mip_equalized.png");
+}
+
+TEST_F(MainWindowTest, FocusPlusContextUsesTheBudgetSlider) {
+    w->setFocusContext(true);
+    ASSERT_TRUE(waitForFullRender(*w));
+    auto out = w->lastOutput();
+    ASSERT_TRUE(out->tf.context.has_value());
+    EXPECT_DOUBLE_EQ(out->tf.context->budget, 400.0) << "the paper's default context budget";
+    EXPECT_TRUE(out->tables.context);
+    // The focus is mapped into budget … jnd_steps: the user TF's top lands at the top.
+    EXPECT_NEAR(out->tf.level.points.back().y, w->profile().jndSteps(), 1e-6);
+    screenshot("viewer_main_focus_context.png");
+    w->setContextBudget(200);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_DOUBLE_EQ(w->lastOutput()->tf.context->budget, 200.0);
+    w->setFocusContext(false);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_FALSE(w->lastOutput()->tf.context.has_value());
+}
+
+TEST_F(MainWindowTest, ExposureAndToneMapChangeOnlyThePreview) {
+    const auto id = w->lastOutput()->id;
+    w->setToneMap(ToneMap::LogLinear);
+    w->setExposure(0);
+    const double g0 = meanGrey(w->displayedImage());
+    w->setExposure(2);
+    const double g2 = meanGrey(w->displayedImage());
+    w->setExposure(4);
+    const double g4 = meanGrey(w->displayedImage());
+    EXPECT_LT(g0, g2);
+    EXPECT_LT(g2, g4);
+    w->setToneMap(ToneMap::JndRange);
+    const double gj = meanGrey(w->displayedImage());
+    EXPECT_NE(gj, g4);
+    EXPECT_EQ(w->lastOutput()->id, id) << "exposure and tone map do not render again";
+    w->setToneMap(ToneMap::LogLinear);
+    w->setExposure(2);
+    screenshot("viewer_main_exposure_plus2.png");
+}
+
+TEST_F(MainWindowTest, OutputWindowShowsTheDisplayProfileOutput) {
+    // Dual modulation: the panel drive image at the render's size, and the backlight drive values.
+    OutputWindow* out = w->openOutputWindow(0);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(waitFor([&] { return !out->image().isNull(); }, 30000));
+    EXPECT_TRUE(out->isVisible());
+    EXPECT_EQ(out->image().width(), 128);
+    EXPECT_FALSE(out->backlight().isNull());
+    EXPECT_TRUE(out->grab().save(viewer_test::artifactPath("viewer_output_window_dual.png")));
+
+    // HDR10: PQ code values, exactly those of the display processing, 10 bits per channel.
+    w->setProfile("hdr10-pq-1000");
+    ASSERT_TRUE(waitForFullRender(*w));
+    ASSERT_TRUE(waitFor([&] { return out->image().format() == QImage::Format_RGB30; }, 30000));
+    const DisplayFrame frame = presentFrame(w->lastOutput()->result.luminance, w->profile());
+    const QImage& img = out->image();
+    for (int y = 0; y < img.height(); y += 7)
+        for (int x = 0; x < img.width(); x += 7) {
+            const quint32 px = reinterpret_cast<const quint32*>(img.constScanLine(y))[x];
+            ASSERT_EQ(px & 0x3FF, frame.panel_drive[size_t(y) * img.width() + x]) << x << "," << y;
+        }
+    out->close();
+}
+
+TEST_F(MainWindowTest, SavesExrPngAndTheDisplayOutputs) {
+    const std::filesystem::path dir = viewer_test::tempDir().toStdString();
+    w->saveLuminanceExr(QString::fromStdString((dir / "l.exr").string()));
+    const ExrImage exr = readExr(dir / "l.exr");
+    ASSERT_EQ(exr.luminance.pixels(), w->lastOutput()->result.luminance.pixels());
+    for (size_t i = 0; i < exr.luminance.pixels(); i += 37)
+        EXPECT_FLOAT_EQ(exr.luminance.data[i], w->lastOutput()->result.luminance.data[i]);
+    w->savePreviewPng(QString::fromStdString((dir / "p.png").string()));
+    EXPECT_EQ(QImage(QString::fromStdString((dir / "p.png").string())).width(), 128);
+    const QString report = w->savePresentOutputs(QString::fromStdString((dir / "present").string()));
+    EXPECT_TRUE(report.contains("jnd_error")) << report.toStdString();
+    for (const char* f : {"backlight.png", "panel.png", "simulated.exr", "jnd_error.exr", "report.json", "luminance.exr"})
+        EXPECT_TRUE(std::filesystem::exists(dir / "present" / f)) << f;
+    // An unwritable place is an error message, not a crash.
+    w->saveLuminanceExr("/proc/hdrvr-no-such-dir/l.exr");
+    EXPECT_FALSE(w->lastError().isEmpty());
+}
+
+TEST_F(MainWindowTest, NoPatientIdentityInTheTitleUnlessAskedFor) {
+    EXPECT_FALSE(w->windowTitle().contains("DOE")) << w->windowTitle().toStdString();
+    EXPECT_FALSE(w->windowTitle().contains("PID-4711"));
+    w->setShowPatientIdentity(true);
+    EXPECT_TRUE(w->windowTitle().contains("DOE^JANE"));
+    w->setShowPatientIdentity(false);
+    EXPECT_FALSE(w->windowTitle().contains("DOE"));
+}
+
+TEST_F(MainWindowTest, SettingsPersistAcrossSessions) {
+    w->setProfile("hdr-led-8500");
+    w->setOperator(Operator::MaxGradient);
+    w->setExposure(1.5);
+    w->close();
+    w.reset();
+    MainWindow again;
+    EXPECT_EQ(again.profile().name(), "hdr-led-8500");
+    EXPECT_EQ(again.currentOperator(), Operator::MaxGradient);
+    EXPECT_DOUBLE_EQ(again.exposure(), 1.5);
+}
+
+TEST_F(MainWindowTest, ChangingTheDisplayKeepsTheTfsFractionOfTheBudget) {
+    const double before = w->userTf().level.points.back().y / w->profile().jndSteps();
+    w->setProfile("lcd-desktop-300");
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_NEAR(w->userTf().level.points.back().y / w->profile().jndSteps(), before, 1e-12);
+    EXPECT_LE(w->lastOutput()->tables.peak_cd_m2, w->profile().maxLuminance().cd_m2 + 1e-9);
+}
+
+}  // namespace

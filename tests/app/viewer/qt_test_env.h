@@ -1,0 +1,23 @@
+#pragma once
+// Shared helpers for the viewer's GUI tests: one QApplication for the test binary (xcb, an X server
+// is required: the suite runs under xvfb-run), settings in a private folder, artifact paths.
+#include <QString>
+
+#include <functional>
+
+namespace hdrvr::viewer {
+class MainWindow;
+}
+
+namespace viewer_test {
+
+// Processes events until `done` holds or `ms` pass; returns whether it held.
+bool waitFor(const std::function<bool()>& done, int ms = 60000);
+// Waits until the window shows the full-quality result of its latest render request.
+bool waitForFullRender(hdrvr::viewer::MainWindow& w, int ms = 60000);
+// build/artifacts/<name>, the folder created.
+QString artifactPath(const QString& name);
+// A fresh temporary folder for one test (removed at exit).
+QString tempDir();
+
+}  // namespace viewer_test
