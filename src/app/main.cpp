@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
     addPresentCommand(app, registry);
     addTonemapCommand(app, registry);
     addBenchCommand(app, registry);
+    addImportCommand(app, registry);
+    addPhantomCommand(app, registry);
 
     try {
         app.parse(argc, argv);
