@@ -16,6 +16,7 @@ add_library(hdrvr_viewer_core STATIC
   output_window.cpp
   preset_io.cpp
   main_window.cpp
+  workstation_style.cpp
 )
 set_target_properties(hdrvr_viewer_core PROPERTIES AUTOMOC ON)
 target_include_directories(hdrvr_viewer_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

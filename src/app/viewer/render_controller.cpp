@@ -19,7 +19,10 @@ bool sameView(const Camera& a, const Camera& b) {
 RenderController::RenderController(std::unique_ptr<VolumeRenderer> renderer, QObject* parent)
     : QObject(parent), renderer_(std::move(renderer)) {
     // One worker: a newer job waits for the cancelled one to unwind (a few rows of work).
+    // The thread never expires, so a renderer that owns an OpenGL context (VtkGpuRenderer) is always
+    // called from the same thread.
     pool_.setMaxThreadCount(1);
+    pool_.setExpiryTimeout(-1);
     qRegisterMetaType<std::shared_ptr<const hdrvr::viewer::RenderOutput>>();
 }
 

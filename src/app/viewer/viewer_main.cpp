@@ -3,6 +3,7 @@
 #include "app/viewer/bench_tf_edit.h"
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window.h"
+#include "app/viewer/workstation_style.h"
 
 #include "hdr/error.h"
 #include "render/operators.h"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
     QApplication::setOrganizationName("hdrvr");
     QApplication::setApplicationName("hdrvr-viewer");
     QApplication::setApplicationVersion(HDRVR_VERSION);
+    hdrvr::viewer::applyWorkstationStyle(app);
 
     QCommandLineParser cl;
     cl.setApplicationDescription("hdrvr-viewer — volume rendering for HDR displays with JND-space transfer functions");

@@ -1,6 +1,7 @@
 #include "qt_test_env.h"
 
 #include "app/viewer/main_window.h"
+#include "app/viewer/workstation_style.h"
 
 #include <QApplication>
 #include <QDir>
@@ -33,6 +34,7 @@ public:
         ASSERT_TRUE(std::getenv("DISPLAY") || std::string(std::getenv("QT_QPA_PLATFORM")) != "xcb")
             << "the viewer's GUI tests need an X server: run them under xvfb-run (ctest label 'xserver')";
         app_ = std::make_unique<QApplication>(argc, argv);
+        hdrvr::viewer::applyWorkstationStyle(*app_);
         QApplication::setOrganizationName("hdrvr-test");
         QApplication::setApplicationName("hdrvr-viewer-test");
         QStandardPaths::setTestModeEnabled(true);
@@ -50,7 +52,18 @@ private:
     std::unique_ptr<QTemporaryDir> settings_;
 };
 
+// Every test starts from empty preferences (a window closed by one test saves its settings).
+class ClearSettings : public ::testing::EmptyTestEventListener {
+    void OnTestStart(const ::testing::TestInfo&) override {
+        if (QCoreApplication::instance()) QSettings().clear();
+    }
+};
+
 [[maybe_unused]] ::testing::Environment* const env = ::testing::AddGlobalTestEnvironment(new QtEnvironment);
+[[maybe_unused]] const bool listener = [] {
+    ::testing::UnitTest::GetInstance()->listeners().Append(new ClearSettings);
+    return true;
+}();
 }  // namespace
 
 bool waitFor(const std::function<bool()>& done, int ms) {
