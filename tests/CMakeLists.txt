@@ -16,3 +16,4 @@ endfunction()
 
 add_subdirectory(hdr)
 add_subdirectory(render)
+add_subdirectory(render/vtk)

@@ -1,0 +1,221 @@
+#include "render/vtk/exact_raycast_glsl.h"
+
+// Data layout (one R32F 3D texture, VTK's in_volume[0], read with texelFetch only, so no filtering
+// or normalisation by the GPU can change a value):
+//  - blocks of (nx + 2)·(ny + 2)·(nz + 2) texels: voxel (i, j, k) of a field at texel
+//    (i + 1, j + 1, zoff + k + 1), the one-texel shell a copy of the border (it only enlarges the box
+//    VTK rasterises, so that every pixel whose ray meets the voxel box [−0.5, n − 0.5] gets a fragment).
+//    Block 0: the operand field; at hd_zG the gradient magnitude (focus+context); at hd_zM the
+//    padding mask (1 = padding).
+//  - from slice hd_zT: the tables, row r node i at linear index r·hd_N + i (x fastest, then y, then z).
+// Uniforms (vtkUniforms, set per render): the camera in voxel coordinates of the operand field.
+
+namespace hdrvr::vtkglsl {
+
+const char* const kDeclarations = R"GLSL(
+vec4 hd_result = vec4(0.0, 0.0, 0.0, 1.0);
+
+float hd_vox(int i, int j, int k) { return texelFetch(in_volume[0], ivec3(i + 1, j + 1, k + 1), 0).r; }
+
+// Trilinear, clamped to the voxel centres (CpuRaycaster's Grid::sample, float arithmetic in the same order).
+float hd_sample(vec3 p, int zoff) {
+  vec3 n1 = hd_dims - vec3(1.0);
+  p = clamp(p, vec3(0.0), n1);
+  ivec3 a = ivec3(p);
+  ivec3 b = min(a + ivec3(1), ivec3(n1));
+  vec3 f = p - vec3(a);
+  int za = a.z + zoff, zb = b.z + zoff;
+  float d000 = hd_vox(a.x, a.y, za), d100 = hd_vox(b.x, a.y, za);
+  float d010 = hd_vox(a.x, b.y, za), d110 = hd_vox(b.x, b.y, za);
+  float d001 = hd_vox(a.x, a.y, zb), d101 = hd_vox(b.x, a.y, zb);
+  float d011 = hd_vox(a.x, b.y, zb), d111 = hd_vox(b.x, b.y, zb);
+  float c00 = d000 + f.x * (d100 - d000);
+  float c10 = d010 + f.x * (d110 - d010);
+  float c01 = d001 + f.x * (d101 - d001);
+  float c11 = d011 + f.x * (d111 - d011);
+  float c0 = c00 + f.y * (c10 - c00), c1 = c01 + f.y * (c11 - c01);
+  return c0 + f.z * (c1 - c0);
+}
+
+// DerivedFields::isPaddingAt: the nearest voxel (coordinates clamped).
+bool hd_isPad(vec3 p) {
+  ivec3 i = clamp(ivec3(floor(p + vec3(0.5))), ivec3(0), ivec3(hd_dims) - ivec3(1));
+  return hd_vox(i.x, i.y, i.z + hd_zM) > 0.5;
+}
+
+float hd_tab(int row, int i) {
+  int L = row * hd_N + i;
+  int per = hd_TW * hd_TH;
+  int z = L / per;
+  int r = L - z * per;
+  return texelFetch(in_volume[0], ivec3(r - (r / hd_TW) * hd_TW, r / hd_TW, hd_zT + z), 0).r;
+}
+
+// Table1D::at.
+float hd_at(int row, float x0, float dx, float x) {
+  float u = (x - x0) / dx;
+  if (!(u > 0.0)) return hd_tab(row, 0);
+  float last = float(hd_N - 1);
+  if (u >= last) return hd_tab(row, hd_N - 1);
+  int i = int(u);
+  float f = u - float(i);
+  float y0 = hd_tab(row, i);
+  return y0 + f * (hd_tab(row, i + 1) - y0);
+}
+
+// IntegralTable::mean over the value grid for rows rq (integrand), rq+1, rq+2 (antiderivative at the
+// nodes, hi + lo floats). Within one cell (or beyond one end) the mean of the linear integrand is its
+// value at the midpoint; across cells: the partial cells at both ends plus the node-to-node difference
+// of the antiderivative, so no difference of two large floats is taken over a short interval.
+float hd_mean(int rq, float a, float b) {
+  float dx = hd_dx, x0 = hd_x0;
+  float lo = min(a, b), hi = max(a, b);
+  float d = hi - lo;
+  float last = float(hd_N - 1);
+  float ua = (lo - x0) / dx, ub = (hi - x0) / dx;
+  bool same = d < 1e-6 * dx || (ua <= 0.0 && ub <= 0.0) || (ua >= last && ub >= last) ||
+              (ua > 0.0 && ub < last && int(ua) == int(ub));
+  if (same) return hd_at(rq, x0, dx, 0.5 * (lo + hi));
+  float head, tail;
+  int jA, jB;
+  if (ua <= 0.0) {
+    head = -ua * dx * hd_tab(rq, 0);
+    jA = 0;
+  } else {
+    int i = int(ua);
+    float f = ua - float(i);
+    float q0 = hd_tab(rq, i), q1 = hd_tab(rq, i + 1);
+    head = (1.0 - f) * dx * (q0 + (q1 - q0) * 0.5 * (1.0 + f));
+    jA = i + 1;
+  }
+  if (ub >= last) {
+    tail = (ub - last) * dx * hd_tab(rq, hd_N - 1);
+    jB = hd_N - 1;
+  } else {
+    int i = int(ub);
+    float f = ub - float(i);
+    float q0 = hd_tab(rq, i), q1 = hd_tab(rq, i + 1);
+    tail = f * dx * (q0 + (q1 - q0) * 0.5 * f);
+    jB = i;
+  }
+  float mid = (hd_tab(rq + 1, jB) - hd_tab(rq + 1, jA)) + (hd_tab(rq + 2, jB) - hd_tab(rq + 2, jA));
+  return (head + mid + tail) / d;
+}
+
+// 1 − exp(−x) without the cancellation of float exp near 1 (the CPU's −expm1(−x)).
+float hd_oneMinusExp(float x) {
+  if (x < 1e-2) return x * (1.0 - x * (0.5 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x * (1.0 / 120.0)))));
+  return 1.0 - exp(-x);
+}
+
+void hd_castRay() {
+  float W = hd_size.x, H = hd_size.y;
+  float px = gl_FragCoord.x, py = H - gl_FragCoord.y;  // pixel centres; CPU rows run downwards
+  float u = (2.0 * px / W - 1.0) * (W / H);
+  float v = 1.0 - 2.0 * py / H;
+  vec3 o, dv;
+  if (hd_persp != 0) {
+    o = hd_E;
+    dv = (hd_F + u * hd_R + v * hd_U) / sqrt(1.0 + (u * hd_t) * (u * hd_t) + (v * hd_t) * (v * hd_t));
+  } else {
+    o = hd_E + u * hd_R + v * hd_U;
+    dv = hd_F;
+  }
+  hd_result = vec4(0.0, 0.0, 0.0, 1.0);
+  // Slab intersection with the voxel box [−0.5, n − 0.5].
+  float t0 = 0.0, t1 = 3.0e38;
+  bool miss = false;
+  for (int d = 0; d < 3; ++d) {
+    float lo = -0.5, hi = hd_dims[d] - 0.5;
+    if (abs(dv[d]) < 1e-30) {
+      if (o[d] < lo || o[d] > hi) miss = true;
+      continue;
+    }
+    float ta = (lo - o[d]) / dv[d], tb = (hi - o[d]) / dv[d];
+    if (ta > tb) { float s = ta; ta = tb; tb = s; }
+    t0 = max(t0, ta);
+    t1 = min(t1, tb);
+  }
+  if (miss || !(t1 > t0)) return;
+  float h = hd_h;
+  int nSeg = max(1, int(ceil((t1 - t0) / h - 1e-5)));
+  float T = 1.0, I = 0.0, wsum = 0.0, wa = 0.0, wb = 0.0, acc = 0.0;
+  float maxX = 0.0, xf = 0.0;
+  bool hit = false, haveFront = false;
+  for (int k = 0; k < nSeg; ++k) {
+    float ta = t0 + float(k) * h;
+    float tb = min(t0 + float(k + 1) * h, t1);
+    float ds = tb - ta;
+    vec3 p = o + (0.5 * (ta + tb)) * dv;
+    bool pad = hd_padding != 0 && hd_isPad(p);
+    if (hd_kind == 2) {
+      if (!pad) {
+        float xv = hd_sample(p, 0);
+        if (!hit || xv > maxX) maxX = xv;
+        hit = true;
+      }
+      continue;
+    }
+    float q = 0.0, qa = 0.0, qb = 0.0;
+    if (hd_preint != 0) {
+      if (!haveFront) xf = hd_sample(o + ta * dv, 0);
+      float xb = hd_sample(o + tb * dv, 0);
+      if (!pad) {
+        q = hd_mean(0, xf, xb);
+        if (hd_chroma != 0 && q > 0.0) {
+          qa = hd_mean(5, xf, xb) / q;
+          qb = hd_mean(8, xf, xb) / q;
+        }
+      }
+      xf = xb;
+      haveFront = true;
+    } else if (!pad) {
+      float xm = hd_sample(p, 0);
+      q = hd_at(0, hd_x0, hd_dx, xm);
+      if (hd_context != 0 && !(q > 0.0)) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
+      if (hd_chroma != 0) {
+        qa = hd_at(3, hd_x0, hd_dx, xm);
+        qb = hd_at(4, hd_x0, hd_dx, xm);
+      }
+    }
+    if (!(q > 0.0)) continue;
+    if (hd_kind == 0) {
+      float alpha = hd_oneMinusExp(q * ds);
+      float wgt = T * alpha;
+      I += wgt;
+      wsum += wgt;
+      wa += wgt * qa;
+      wb += wgt * qb;
+      T *= 1.0 - alpha;
+      if (T < hd_eps) break;
+    } else {
+      float wgt = q * ds;
+      acc += wgt;
+      wsum += wgt;
+      wa += wgt * qa;
+      wb += wgt * qb;
+    }
+  }
+  if (hd_kind == 0) hd_result.r = I;
+  else if (hd_kind == 1) hd_result.r = acc;
+  else {
+    hd_result.r = hit ? maxX : 0.0;
+    hd_result.g = hit ? 1.0 : 0.0;
+  }
+  if (hd_chroma != 0 && hd_kind != 2 && wsum > 0.0) {
+    hd_result.g = wa / wsum;
+    hd_result.b = wb / wsum;
+  }
+}
+)GLSL";
+
+const char* const kCastRay = R"GLSL(
+  hd_castRay();
+  g_exit = true;
+)GLSL";
+
+const char* const kWriteResult = R"GLSL(
+  gl_FragData[0] = hd_result;
+)GLSL";
+
+}  // namespace hdrvr::vtkglsl

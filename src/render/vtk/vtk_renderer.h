@@ -1,0 +1,71 @@
+#pragma once
+// The VTK GPU render path (issue 5): the VolumeRenderer interface on vtkGPUVolumeRayCastMapper.
+//
+// VTK rasterises the volume's bounding box and launches one fragment per pixel; a shader replacement
+// then integrates the ray exactly as the CPU reference does (cpu_raycaster.h): the same camera rays
+// through pixel centres, the same voxel box [−0.5, n − 0.5], the same steps of Δs mm with midpoint or
+// pre-integrated sampling, clamped trilinear interpolation, α = 1 − exp(−σ·Δs), the same sum and max,
+// focus+context and early termination, reading the bound tables (RenderTables) from the same
+// nodes. The result leaves the GPU through a render pass into an RGBA32F target read back as floats
+// (never an 8-bit framebuffer), and is mapped to cd/m² with the tables' black and peak on the CPU.
+//
+// Not supported (InputError): Phong shading (RenderSettings::shading). Empty-space skipping is a
+// CPU-side optimisation that changes no pixel; the GPU path does not skip.
+//
+// Needs an X server (Xvfb works: Mesa llvmpipe) — toolchain.md §2. Not thread-safe: one renderer
+// owns one OpenGL context; call it from one thread. No VTK header is included here (pimpl).
+#include "render/volume_renderer.h"
+
+#include <atomic>
+#include <functional>
+#include <memory>
+
+namespace hdrvr {
+
+class VtkGpuRenderer final : public VolumeRenderer {
+public:
+    VtkGpuRenderer();
+    ~VtkGpuRenderer() override;
+    VtkGpuRenderer(const VtkGpuRenderer&) = delete;
+    VtkGpuRenderer& operator=(const VtkGpuRenderer&) = delete;
+
+    std::string name() const override { return "vtk-gpu"; }
+    // Throws InputError for bad settings (as the CPU renderer) or shading, Cancelled when progress
+    // returns false or cancel() was called, Error when OpenGL cannot render (no X server, shader
+    // compile failure).
+    RenderResult render(const DerivedFields& fields, const RenderTables& tables, const Camera& camera,
+                        const RenderSettings& settings) override;
+
+    // Interactive use (the Qt viewer).
+    // Level of detail: while `interacting` is set, images are rendered `factor`× smaller per axis
+    // (and the step `factor`× coarser, at most 4 voxels) and enlarged by pixel replication to the
+    // camera's size; set it back to false for the full-quality image when the camera stops.
+    void setInteracting(bool interacting, int factor = 4);
+    bool interacting() const { return interacting_; }
+    // Called after every successful render with the result (on the rendering thread).
+    void setRenderCallback(std::function<void(const RenderResult&)> callback) { callback_ = std::move(callback); }
+    // Requests cancellation of the current/next render from any thread: render() throws Cancelled
+    // at its next check (before upload, before drawing, after read-back). Cleared when it throws.
+    void cancel() { cancel_ = true; }
+
+    // Seconds of the last render spent on upload, GPU draw + read-back.
+    double lastUploadSeconds() const { return uploadSeconds_; }
+    double lastDrawSeconds() const { return drawSeconds_; }
+    // OpenGL renderer string of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"); empty before
+    // the first render.
+    std::string glRenderer() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    bool interacting_ = false;
+    int lodFactor_ = 4;
+    std::function<void(const RenderResult&)> callback_;
+    std::atomic<bool> cancel_{false};
+    double uploadSeconds_ = 0, drawSeconds_ = 0;
+};
+
+// Factory for the CLI (`--renderer gpu`) and the viewer.
+std::unique_ptr<VolumeRenderer> makeVtkRenderer();
+
+}  // namespace hdrvr

@@ -1,0 +1,236 @@
+// The VTK GPU render path against the CPU reference (issue 5): for every operator, on a synthetic
+// CT-head-like volume (anisotropic, rotated, with padding) and on the Stanford CT head, at 512×512, the
+// GPU luminance image matches the CPU reference within 1 JND at p99 and 3 JND max, with no NaN/Inf.
+// Needs an X server (CTest label `xserver`; the README's test command runs ctest under xvfb-run).
+// Each comparison prints its figures: "[gpu-vs-cpu] <scene> <case>: p99 … max … mean … JND".
+#include "hdr/error.h"
+#include "hdr/jnd_error.h"
+#include "render/auto_tf.h"
+#include "render/cpu_raycaster.h"
+#include "render/image_compare.h"
+#include "render/raw_volume.h"
+#include "render/vtk/vtk_renderer.h"
+#include "../test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+namespace hdrvr {
+namespace {
+
+// One renderer (one OpenGL context, one compiled shader) for the whole suite.
+VtkGpuRenderer& gpu() {
+    static VtkGpuRenderer r;
+    return r;
+}
+
+// A synthetic CT head (HU): air, a padded field of view (outside a cylinder, −2048), soft tissue with
+// a smooth texture, a skull shell, ventricles; 1 × 1 × 2 mm voxels, axes rotated 12° about z.
+std::shared_ptr<Volume> syntheticHead(int n = 112, int nz = 56) {
+    auto v = std::make_shared<Volume>();
+    v->dims = {n, n, nz};
+    v->spacing_mm = {1.0, 1.0, 2.0};
+    v->origin_mm = {-57.0, -61.0, 15.0};
+    const double a = 12 * std::numbers::pi / 180;
+    v->axis = {{{std::cos(a), std::sin(a), 0}, {-std::sin(a), std::cos(a), 0}, {0, 0, 1}}};
+    v->padding = -2048.0f;
+    v->hu.resize(v->voxelCount());
+    const double cx = 0.5 * (n - 1), cy = 0.5 * (n - 1), cz = 0.5 * (nz - 1) * 2.0;
+    auto smooth = [](double e0, double e1, double x) {
+        const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+        return t * t * (3 - 2 * t);
+    };
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const double x = i - cx, y = j - cy, z = k * 2.0 - cz;
+                float hu;
+                if (x * x + y * y > std::pow(0.49 * n, 2)) {
+                    hu = -2048.0f;  // outside the scanned field
+                } else {
+                    const double r = std::sqrt(std::pow(x / (0.40 * n), 2) + std::pow(y / (0.45 * n), 2) +
+                                               std::pow(z / (0.42 * nz * 2.0), 2));
+                    const double tissue = 40 + 25 * std::sin(x / 6.0) * std::cos(y / 8.0) + 10 * std::sin(z / 5.0);
+                    double val = -1000 + (tissue + 1000) * (1 - smooth(0.97, 1.0, r));
+                    const double bone = smooth(0.86, 0.89, r) * (1 - smooth(0.94, 0.97, r));
+                    val += bone * (1250 + 150 * std::sin(3 * std::atan2(y, x)) - tissue);
+                    const double rv = std::sqrt(std::pow((std::abs(x) - 0.12 * n) / (0.07 * n), 2) +
+                                                std::pow(y / (0.2 * n), 2) + std::pow(z / (0.15 * nz * 2.0), 2));
+                    val += (1 - smooth(0.8, 1.0, rv)) * (10 - tissue);
+                    hu = static_cast<float>(val);
+                }
+                v->hu[v->index(i, j, k)] = hu;
+            }
+    v->description = "synthetic CT head";
+    return v;
+}
+
+std::shared_ptr<Volume> stanfordHead() {
+    const std::filesystem::path dir = std::filesystem::path(HDRVR_SHARED_DATA) / "vol_stanford_cthead";
+    if (!isStanfordCtHeadFolder(dir)) return nullptr;
+    return std::make_shared<Volume>(readStanfordCtHead(dir));
+}
+
+struct Compared {
+    JndError err;
+    RenderResult cpu, gpu;
+};
+
+// Renders both and compares; prints the figures.
+Compared compare(const std::string& label, const DerivedFields& fields, const RenderTables& t, const Camera& cam,
+                 const RenderSettings& s) {
+    Compared c;
+    CpuRaycaster cpu;
+    c.cpu = cpu.render(fields, t, cam, s);
+    c.gpu = gpu().render(fields, t, cam, s);
+    c.err = compareInJnd(c.gpu.luminance, c.cpu.luminance);
+    std::printf("[gpu-vs-cpu] %s: p99 %.4f max %.4f mean %.5f JND (worst at %d,%d), non-finite %zu; cpu %.3f s, gpu %.3f s "
+                "(draw %.3f s)\n",
+                label.c_str(), c.err.p99, c.err.max, c.err.mean, c.err.worst_x, c.err.worst_y,
+                nonFiniteCount(c.gpu.luminance), c.cpu.seconds, c.gpu.seconds, gpu().lastDrawSeconds());
+    EXPECT_EQ(nonFiniteCount(c.gpu.luminance), 0u) << label;
+    EXPECT_LE(c.err.p99, 1.0) << label;
+    EXPECT_LE(c.err.max, 3.0) << label;
+    EXPECT_EQ(c.err.nonfinite, 0u) << label;
+    return c;
+}
+
+Camera camera512(double az = 0, double el = 0, Camera::Projection p = Camera::Projection::Orthographic) {
+    Camera c;
+    c.width = c.height = 512;
+    c.azimuth_deg = az;
+    c.elevation_deg = el;
+    c.projection = p;
+    c.zoom = 1.1;
+    return c;
+}
+
+// The operator cases run on both volumes. `lo`/`hi`: the DVR ramp over the value.
+void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, double dvrLo, double dvrHi,
+                      double step) {
+    const auto p = test::profile();
+    DerivedFields fields(vol);
+    RenderSettings s;
+    s.step_voxels = step;
+    const Camera cam = camera512(25, 15);
+    const double top = p.jndSteps();
+    {
+        SCOPED_TRACE("dvr");
+        const auto tf = linearRamp(Operand::Value, dvrLo, dvrHi, 0.9 * top);
+        const auto t = bind(tf, p, Operator::Dvr, fields);
+        compare(scene + " dvr (pre-integrated)", fields, t, cam, s);
+        RenderSettings mid = s;
+        mid.preintegrate = false;
+        compare(scene + " dvr (midpoint)", fields, t, cam, mid);
+        compare(scene + " dvr perspective", fields, t, camera512(-40, 30, Camera::Projection::Perspective), s);
+    }
+    {
+        SCOPED_TRACE("dvr chroma");
+        auto tf = linearRamp(Operand::Value, dvrLo, dvrHi, 0.9 * top);
+        tf.a_star = PiecewiseLinear{{{dvrLo, 0.0}, {dvrHi, 40.0}}};
+        tf.b_star = PiecewiseLinear{{{dvrLo, 30.0}, {dvrHi, -20.0}}};
+        const auto t = bind(tf, p, Operator::Dvr, fields);
+        const auto c = compare(scene + " dvr chroma", fields, t, cam, s);
+        double worst = 0;
+        for (size_t i = 0; i < c.cpu.a_star.data.size(); ++i)
+            worst = std::max({worst, std::abs(double(c.cpu.a_star.data[i]) - c.gpu.a_star.data[i]),
+                              std::abs(double(c.cpu.b_star.data[i]) - c.gpu.b_star.data[i])});
+        std::printf("[gpu-vs-cpu] %s dvr chroma: max |Δa*|,|Δb*| %.4f\n", scene.c_str(), worst);
+        EXPECT_LE(worst, 0.5) << "a*/b* differ by more than 0.5 (ΔE*ab units)";
+    }
+    for (Operator op : {Operator::SumValue, Operator::SumGradient, Operator::SumProduct}) {
+        SCOPED_TRACE(toString(op));
+        const auto tf = jndHistogramEqualize(fields, operandOf(op), p);
+        BindOptions bo;
+        bo.sum_normalization = SumNormalization::ImageMax;
+        compare(scene + " " + toString(op), fields, bind(tf, p, op, fields, bo), cam, s);
+    }
+    for (Operator op : {Operator::MaxValue, Operator::MaxGradient, Operator::MaxProduct}) {
+        SCOPED_TRACE(toString(op));
+        const auto tf = linearRamp(fields, operandOf(op), p);
+        const auto c = compare(scene + " " + toString(op), fields, bind(tf, p, op, fields), cam, s);
+        // Image-space histogram equalization from each path's own projected maxima, applied with applyMaxTf.
+        const auto eqCpu = bind(jndHistogramEqualizeProjected(c.cpu, operandOf(op), p), p, op, fields);
+        const auto eqGpu = bind(jndHistogramEqualizeProjected(c.gpu, operandOf(op), p), p, op, fields);
+        const JndError e = compareInJnd(applyMaxTf(c.gpu, eqGpu), applyMaxTf(c.cpu, eqCpu));
+        std::printf("[gpu-vs-cpu] %s %s equalized (image space): p99 %.4f max %.4f JND\n", scene.c_str(),
+                    toString(op), e.p99, e.max);
+        EXPECT_LE(e.p99, 1.0);
+        EXPECT_LE(e.max, 3.0);
+        size_t hitDiff = 0;
+        for (size_t i = 0; i < c.cpu.hit.size(); ++i) hitDiff += c.cpu.hit[i] != c.gpu.hit[i];
+        EXPECT_LE(hitDiff, c.cpu.hit.size() / 1000) << "hit masks differ in " << hitDiff << " pixels";
+    }
+    {
+        SCOPED_TRACE("focus+context");
+        const auto user = linearRamp(Operand::Value, dvrLo, dvrHi, top);
+        const auto tf = focusContextRemap(user, fields, p);
+        compare(scene + " dvr focus+context", fields, bind(tf, p, Operator::Dvr, fields), cam, s);
+        compare(scene + " sum-value focus+context", fields, bind(tf, p, Operator::SumValue, fields), cam, s);
+    }
+}
+
+TEST(VtkGpuRenderer, MatchesCpuOnSyntheticHead) {
+    runOperatorSuite("synthetic", syntheticHead(), 200, 1500, 0.5);
+}
+
+TEST(VtkGpuRenderer, MatchesCpuOnStanfordCtHead) {
+    auto vol = stanfordHead();
+    if (!vol) GTEST_SKIP() << "the Stanford CT head is not in " HDRVR_SHARED_DATA "/vol_stanford_cthead";
+    // Step 1 voxel (1 mm) to keep the CPU reference fast; both paths use the same step.
+    runOperatorSuite("cthead", vol, 1300, 2600, 1.0);
+}
+
+TEST(VtkGpuRenderer, LevelOfDetailCancelAndCallback) {
+    const auto p = test::profile();
+    DerivedFields fields(syntheticHead(48, 24));
+    const auto t = bind(linearRamp(Operand::Value, 200, 1500, 500), p, Operator::Dvr, fields);
+    Camera cam = camera512();
+    cam.width = cam.height = 128;
+    RenderSettings s;
+    int calls = 0;
+    gpu().setRenderCallback([&](const RenderResult& r) {
+        ++calls;
+        EXPECT_EQ(r.luminance.width, 128);
+    });
+    gpu().setInteracting(true, 4);
+    const RenderResult coarse = gpu().render(fields, t, cam, s);
+    gpu().setInteracting(false);
+    const RenderResult fine = gpu().render(fields, t, cam, s);
+    EXPECT_EQ(calls, 2);
+    EXPECT_EQ(coarse.luminance.width, 128);
+    EXPECT_GT(coarse.step_mm, fine.step_mm);
+    // Pixel replication: every 4×4 block of the coarse image is constant.
+    EXPECT_EQ(coarse.luminance.at(4, 8), coarse.luminance.at(7, 11));
+    gpu().setRenderCallback({});
+    gpu().cancel();
+    EXPECT_THROW(gpu().render(fields, t, cam, s), Cancelled);
+    RenderSettings stop = s;
+    stop.progress = [](double f, std::string_view) { return f < 0.5; };
+    EXPECT_THROW(gpu().render(fields, t, cam, stop), Cancelled);
+    // After a cancel the next render works and matches.
+    const RenderResult again = gpu().render(fields, t, cam, s);
+    EXPECT_EQ(again.luminance.data, fine.luminance.data);
+}
+
+TEST(VtkGpuRenderer, RejectsBadSettings) {
+    const auto p = test::profile();
+    DerivedFields fields(syntheticHead(16, 8));
+    const auto t = bind(linearRamp(Operand::Value, 200, 1500, 500), p, Operator::Dvr, fields);
+    RenderSettings s;
+    s.step_voxels = 0;
+    EXPECT_THROW(gpu().render(fields, t, camera512(), s), InputError);
+    s.step_voxels = 0.5;
+    s.shading.enabled = true;
+    EXPECT_THROW(gpu().render(fields, t, camera512(), s), InputError);
+    Camera bad = camera512();
+    bad.zoom = 0;
+    EXPECT_THROW(gpu().render(fields, t, bad, RenderSettings{}), InputError);
+}
+
+}  // namespace
+}  // namespace hdrvr
