@@ -15,6 +15,9 @@
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 #include "render/preset_json.h"
+#ifdef HDRVR_VIEWER_VTK
+#include "render/vtk/vtk_renderer.h"
+#endif
 
 #include <QAction>
 #include <QApplication>
@@ -127,6 +130,8 @@ MainWindow::~MainWindow() {
     controller_->cancel();
     controller_->waitForDone();
     outputWatcher_.waitForFinished();
+    delete output_;
+    delete backlight_;
 }
 
 void MainWindow::buildUi() {
@@ -181,6 +186,10 @@ void MainWindow::buildUi() {
     screenBox_->setCurrentText(QString::fromStdString(screenProfile_->name()));
     screenBox_->setToolTip(tr("The display profile of the screen this window is on (the preview tone maps to it)"));
     form->addRow(tr("Preview screen"), screenBox_);
+    rendererBox_ = new QComboBox;
+    for (const QString& n : rendererNames()) rendererBox_->addItem(n);
+    rendererBox_->setToolTip(tr("cpu-raycaster: the CPU reference; vtk-gpu: the VTK GPU path (same integral)"));
+    form->addRow(tr("Renderer"), rendererBox_);
     sizeBox_ = new QSpinBox;
     sizeBox_->setRange(64, 2048);
     sizeBox_->setSingleStep(64);
@@ -274,6 +283,7 @@ void MainWindow::buildUi() {
     progress_->setMaximumWidth(220);
     progress_->setVisible(false);
     cancelButton_ = new QPushButton(tr("Cancel"));
+    cancelButton_->setObjectName("cancelRenderButton");
     cancelButton_->setEnabled(false);
     statusBar()->addPermanentWidget(progress_);
     statusBar()->addPermanentWidget(cancelButton_);
@@ -292,6 +302,7 @@ void MainWindow::buildUi() {
             showError(QString::fromStdString(e.what()));
         }
     });
+    connect(rendererBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setRenderer(n); });
     connect(sizeBox_, &QSpinBox::valueChanged, this, [this](int v) { setRenderSize(v); });
     connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
         shading_ = on;
@@ -374,6 +385,8 @@ void MainWindow::buildMenus() {
         openOutputWindow(QGuiApplication::screens().size() > 1 ? 1 : 0);
     });
     out->setShortcut(QKeySequence(Qt::Key_F11));
+    view->addAction(tr("&Backlight window on screen…"), this, [this] { openBacklightWindow(QGuiApplication::screens().size() > 2 ? 2 : 0); })
+        ->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F11));
     view->addAction(tr("Exposure +1 stop"), this, [this] { setExposure(exposure_ + 1); })->setShortcut(QKeySequence(Qt::Key_BracketRight));
     view->addAction(tr("Exposure −1 stop"), this, [this] { setExposure(exposure_ - 1); })->setShortcut(QKeySequence(Qt::Key_BracketLeft));
     view->addAction(tr("Toggle tone map"), this, [this] {
@@ -433,6 +446,8 @@ void MainWindow::restoreSettings() {
     toneMapBox_->setCurrentIndex(s.value("view/toneMap").toString() == "jnd-range" ? 1 : 0);
     exposureSlider_->setValue(int(std::lround(s.value("view/exposure", 0.0).toDouble() * 4)));
     sizeBox_->setValue(s.value("render/size", renderSize_).toInt());
+    const QString renderer = s.value("render/renderer").toString();
+    if (rendererNames().contains(renderer)) setRenderer(renderer);
     phiAction_->setChecked(s.value("privacy/showPatientIdentity", false).toBool());
 }
 
@@ -446,9 +461,11 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     s.setValue("view/toneMap", QString(toString(toneMap_)));
     s.setValue("view/exposure", exposure_);
     s.setValue("render/size", renderSize_);
+    s.setValue("render/renderer", controller_->rendererName());
     s.setValue("privacy/showPatientIdentity", showPhi_);
     controller_->cancel();
     if (output_) output_->close();
+    if (backlight_) backlight_->close();
     QMainWindow::closeEvent(e);
 }
 
@@ -666,6 +683,32 @@ void MainWindow::setExposure(double stops) {
     refreshDisplayed();
 }
 
+QStringList MainWindow::rendererNames() {
+    QStringList names{"cpu-raycaster"};
+#ifdef HDRVR_VIEWER_VTK
+    names << "vtk-gpu";
+#endif
+    return names;
+}
+
+void MainWindow::setRenderer(const QString& name) {
+    if (name == controller_->rendererName()) return;
+    std::unique_ptr<VolumeRenderer> r;
+    if (name == "cpu-raycaster") r = std::make_unique<CpuRaycaster>();
+#ifdef HDRVR_VIEWER_VTK
+    else if (name == "vtk-gpu") r = makeVtkRenderer();
+#endif
+    if (!r) return showError(tr("renderer '%1' is not in this build (%2)").arg(name, rendererNames().join(", ")));
+    controller_->setRenderer(std::move(r));
+    if (rendererBox_->currentText() != name) {
+        rendererBox_->blockSignals(true);
+        rendererBox_->setCurrentText(name);
+        rendererBox_->blockSignals(false);
+    }
+    lastFull_.reset();
+    requestRender(false);
+}
+
 void MainWindow::setRenderSize(int px) {
     renderSize_ = std::clamp(px, 32, 4096);
     if (sizeBox_->value() != renderSize_) sizeBox_->setValue(renderSize_);
@@ -796,8 +839,8 @@ void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
     view_->setProgress(-1);
     lastError_.clear();
     const auto& r = out->result;
-    renderInfo_->setText(tr("%1 %2×%3 px, %4 s%5%6")
-                             .arg(out->preview ? tr("preview") : tr("full"))
+    renderInfo_->setText(tr("%1 %2 %3×%4 px, %5 s%6%7")
+                             .arg(QString::fromStdString(out->renderer), out->preview ? tr("preview") : tr("full"))
                              .arg(r.luminance.width).arg(r.luminance.height)
                              .arg(out->seconds, 0, 'f', 3)
                              .arg(out->reusedMaxima ? tr(" (TF on projected maxima)") : QString())
@@ -826,7 +869,7 @@ void MainWindow::refreshDisplayed() {
 }
 
 OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
-    if (!output_) output_ = new OutputWindow(nullptr);
+    if (!output_) output_ = new OutputWindow(OutputWindow::Content::Display);
     const auto screens = QGuiApplication::screens();
     QScreen* screen = screenIndex >= 0 && screenIndex < screens.size() ? screens[screenIndex] : nullptr;
     output_->showOn(screen ? screen : (screens.isEmpty() ? nullptr : screens.back()));
@@ -834,19 +877,32 @@ OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
     return output_;
 }
 
+OutputWindow* MainWindow::openBacklightWindow(int screenIndex) {
+    if (!backlight_) backlight_ = new OutputWindow(OutputWindow::Content::Backlight);
+    const auto screens = QGuiApplication::screens();
+    QScreen* screen = screenIndex >= 0 && screenIndex < screens.size() ? screens[screenIndex] : nullptr;
+    backlight_->showOn(screen ? screen : (screens.isEmpty() ? nullptr : screens.front()));
+    refreshOutputWindow();
+    return backlight_;
+}
+
 void MainWindow::refreshOutputWindow() {
-    if (!output_ || !output_->isVisible() || !lastFull_) return;
+    const bool display = output_ && output_->isVisible(), backlight = backlight_ && backlight_->isVisible();
+    if (!(display || backlight) || !lastFull_) return;
     // The display processing (dual-modulation factorization, PQ) runs off the GUI thread.
     auto out = lastFull_;
     auto profile = out->profile;
-    QPointer<OutputWindow> win(output_);
+    QPointer<OutputWindow> win(output_), bl(backlight_);
     outputWatcher_.waitForFinished();
-    outputWatcher_.setFuture(QtConcurrent::run([out, profile, win] {
+    outputWatcher_.setFuture(QtConcurrent::run([out, profile, win, bl] {
         try {
             PresentOptions o;
             o.jnd_range_map = profile->kind() == DisplayKind::Sdr;
             auto frame = std::make_shared<DisplayFrame>(presentFrame(out->result.luminance, *profile, o));
-            QMetaObject::invokeMethod(win, [win, frame, profile] { if (win) win->setFrame(*frame, *profile); });
+            QMetaObject::invokeMethod(qApp, [win, bl, frame, profile] {
+                if (win) win->setFrame(*frame, *profile);
+                if (bl) bl->setFrame(*frame, *profile);
+            });
         } catch (const std::exception&) {
         }
     }));

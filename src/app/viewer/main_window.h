@@ -57,6 +57,10 @@ public:
     void setToneMap(ToneMap t);
     void setExposure(double stops);
     double exposure() const { return exposure_; }
+    // Renderers this build offers: "cpu-raycaster", and "vtk-gpu" when built with src/render/vtk.
+    static QStringList rendererNames();
+    void setRenderer(const QString& name);
+    QString rendererName() const { return controller_->rendererName(); }
     void setRenderSize(int pixels);  // full-quality image size (square); previews are a third of it
     int renderSize() const { return renderSize_; }
 
@@ -74,6 +78,9 @@ public:
 
     // Output
     OutputWindow* openOutputWindow(int screenIndex = -1);
+    // Dual modulation: the backlight drive values full-screen on another screen (the projector).
+    OutputWindow* openBacklightWindow(int screenIndex = -1);
+    OutputWindow* backlightWindow() const { return backlight_; }
     void saveLuminanceExr(const QString& file);
     void savePreviewPng(const QString& file);
     QString savePresentOutputs(const QString& dir);  // report.json text
@@ -145,8 +152,9 @@ private:
     SliceView* slices_[3] = {nullptr, nullptr, nullptr};
     ImportDialog* import_ = nullptr;
     OutputWindow* output_ = nullptr;
+    OutputWindow* backlight_ = nullptr;
     QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
-              *screenBox_ = nullptr, *wlPresetBox_ = nullptr;
+              *screenBox_ = nullptr, *wlPresetBox_ = nullptr, *rendererBox_ = nullptr;
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,
            *renderInfo_ = nullptr, *volumeInfo_ = nullptr;
     QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;

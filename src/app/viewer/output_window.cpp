@@ -9,17 +9,18 @@
 
 namespace hdrvr::viewer {
 
-OutputWindow::OutputWindow(QWidget* parent) : QWidget(parent, Qt::Window | Qt::FramelessWindowHint) {
-    setWindowTitle(tr("hdrvr output"));
+OutputWindow::OutputWindow(Content content, QWidget* parent)
+    : QWidget(parent, Qt::Window | Qt::FramelessWindowHint), content_(content) {
+    setWindowTitle(content == Content::Display ? tr("hdrvr output") : tr("hdrvr backlight"));
     setAttribute(Qt::WA_OpaquePaintEvent);
     setCursor(Qt::BlankCursor);
 }
 
 void OutputWindow::setFrame(const DisplayFrame& frame, const DisplayProfile& profile) {
-    image_ = outputImage(frame);
     backlight_ = frame.kind == DisplayKind::DualModulation && profile.spec().backlight
                      ? backlightImage(frame, profile.spec().backlight->drive_bits)
                      : QImage();
+    image_ = content_ == Content::Display ? outputImage(frame) : backlight_;
     update();
 }
 

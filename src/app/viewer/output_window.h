@@ -20,7 +20,12 @@ namespace hdrvr::viewer {
 class OutputWindow : public QWidget {
     Q_OBJECT
 public:
-    explicit OutputWindow(QWidget* parent = nullptr);
+    // Display: what the display's panel (or PQ / sdr input) gets. Backlight: a dual-modulation
+    // display's backlight drive values at the backlight's own raster (for a projector backlight, the
+    // projector's screen; for an LED grid, a controller that reads the grid from a screen).
+    enum class Content { Display, Backlight };
+    explicit OutputWindow(Content content = Content::Display, QWidget* parent = nullptr);
+    Content content() const { return content_; }
     void setFrame(const DisplayFrame& frame, const DisplayProfile& profile);
     const QImage& image() const { return image_; }
     const QImage& backlight() const { return backlight_; }
@@ -34,6 +39,7 @@ protected:
     void keyPressEvent(QKeyEvent*) override;
 
 private:
+    Content content_;
     QImage image_, backlight_;
     bool inset_ = false;
 };

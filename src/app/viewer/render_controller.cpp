@@ -17,7 +17,7 @@ bool sameView(const Camera& a, const Camera& b) {
 }  // namespace
 
 RenderController::RenderController(std::unique_ptr<VolumeRenderer> renderer, QObject* parent)
-    : QObject(parent), renderer_(std::move(renderer)) {
+    : QObject(parent), renderer_(std::move(renderer)), name_(QString::fromStdString(renderer_->name())) {
     // One worker: a newer job waits for the cancelled one to unwind (a few rows of work).
     // The thread never expires, so a renderer that owns an OpenGL context (VtkGpuRenderer) is always
     // called from the same thread.
@@ -28,10 +28,24 @@ RenderController::RenderController(std::unique_ptr<VolumeRenderer> renderer, QOb
 
 RenderController::~RenderController() {
     cancel();
+    (void)QtConcurrent::run(&pool_, [this] {
+        std::lock_guard lock(cacheMutex_);
+        lastMax_.reset();
+        renderer_.reset();  // on the worker thread, where its OpenGL context (if any) is current
+    });
     pool_.waitForDone();
 }
 
-QString RenderController::rendererName() const { return QString::fromStdString(renderer_->name()); }
+void RenderController::setRenderer(std::unique_ptr<VolumeRenderer> renderer) {
+    cancel();
+    name_ = QString::fromStdString(renderer->name());
+    std::shared_ptr<VolumeRenderer> next(std::move(renderer));
+    (void)QtConcurrent::run(&pool_, [this, next] {
+        std::lock_guard lock(cacheMutex_);
+        lastMax_.reset();
+        renderer_ = next;
+    });
+}
 
 std::uint64_t RenderController::submit(RenderJob job) {
     const std::uint64_t id = ++latest_;
@@ -58,6 +72,7 @@ void RenderController::run(std::uint64_t id, RenderJob job) {
     out->op = job.op;
     out->camera = job.camera;
     out->profile = job.profile;
+    out->renderer = renderer_->name();
     auto lastEmit = std::chrono::steady_clock::now();
     job.settings.progress = [this, id, &lastEmit](double f, std::string_view) {
         if (id != latest_.load()) return false;

@@ -43,6 +43,7 @@ struct RenderJob {
 struct RenderOutput {
     std::uint64_t id = 0;
     bool preview = false;
+    std::string renderer;    // VolumeRenderer::name() of the renderer that made it
     Operator op = Operator::Dvr;
     Camera camera;
     RenderResult result;
@@ -65,7 +66,10 @@ public:
     void cancel();  // cancels the job in flight; nothing is delivered for it
     bool busy() const { return running_.load() > 0; }
     std::uint64_t latestId() const { return latest_.load(); }
-    QString rendererName() const;
+    QString rendererName() const { return name_; }
+    // Replaces the renderer. The old one is destroyed and the new one used only on the worker thread
+    // (a renderer that owns an OpenGL context must stay on one thread).
+    void setRenderer(std::unique_ptr<VolumeRenderer> renderer);
     void waitForDone() { pool_.waitForDone(); }
 
 signals:
@@ -77,7 +81,8 @@ signals:
 private:
     void run(std::uint64_t id, RenderJob job);
 
-    std::unique_ptr<VolumeRenderer> renderer_;
+    std::shared_ptr<VolumeRenderer> renderer_;  // touched on the worker thread only
+    QString name_;
     QThreadPool pool_;
     std::atomic<std::uint64_t> latest_{0};
     std::atomic<int> running_{0};

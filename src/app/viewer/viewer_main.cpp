@@ -3,6 +3,7 @@
 #include "app/viewer/bench_tf_edit.h"
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window.h"
+#include "app/viewer/volume_import.h"
 #include "app/viewer/workstation_style.h"
 
 #include "hdr/error.h"
@@ -46,11 +47,21 @@ int main(int argc, char** argv) {
         if (cl.isSet(op)) w.setOperator(hdrvr::parseOperator(cl.value(op).toStdString()));
         if (cl.isSet(size)) w.setRenderSize(cl.value(size).toInt());
         w.show();
+        const QStringList args = cl.positionalArguments();
         if (cl.isSet(bench)) {
-            w.openDefaultVolume();
+            // The benchmark's volume: PATH (its first volume series, loaded before timing) or the phantom.
+            if (args.isEmpty()) {
+                w.openDefaultVolume();
+            } else {
+                const auto scan = hdrvr::viewer::scanForSeries(args.front().toStdString());
+                int pick = -1;
+                for (int i = 0; i < int(scan.series.size()) && pick < 0; ++i)
+                    if (scan.series[i].kind == "volume" || scan.series[i].kind == "raw") pick = i;
+                if (pick < 0) throw hdrvr::InputError("bench: no volume series in '" + args.front().toStdString() + "'");
+                w.openVolume(std::make_shared<const hdrvr::viewer::LoadedSeries>(hdrvr::viewer::loadScannedSeries(scan, pick)));
+            }
             return hdrvr::viewer::runTfEditBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));
         }
-        const QStringList args = cl.positionalArguments();
         if (args.isEmpty()) {
             w.openDefaultVolume();
         } else {

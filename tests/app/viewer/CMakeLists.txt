@@ -7,3 +7,6 @@ hdrvr_add_test(viewer_tests
   LIBS hdrvr::viewer_core Qt6::Test
   LABELS xserver)
 target_compile_definitions(viewer_tests PRIVATE HDRVR_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/artifacts")
+if(TARGET hdrvr::render_vtk)
+  vtk_module_autoinit(TARGETS viewer_tests MODULES ${HDRVR_VTK_LIBRARIES})
+endif()

@@ -129,6 +129,26 @@ TEST(ImportDialogDicom, OpensTheSharedPhilipsSeriesAndPicksTheVolume) {
     EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_main_philips_ct_mip.png")));
 }
 
+TEST(ImportDialogDicom, LoadingCanBeCancelled) {
+    const auto folder = kData / "ct_head_philips_mixed_series" / "dicom";
+    if (!std::filesystem::exists(folder)) GTEST_SKIP() << "shared data " << folder << " absent";
+    ImportDialog d;
+    int series = -1;
+    QObject::connect(&d, &ImportDialog::scanned, [&](int n) { series = n; });
+    d.scan(QString::fromStdString(folder.string()));
+    ASSERT_TRUE(waitFor([&] { return series >= 0; }, 120000));
+    QString error;
+    bool loaded = false;
+    QObject::connect(&d, &ImportDialog::failed, [&](QString m) { error = m; });
+    QObject::connect(&d, &ImportDialog::loaded, [&](auto) { loaded = true; });
+    d.load(d.table()->currentRow());
+    d.cancel();  // before the loader's first progress report (decoding 28 slices takes far longer)
+    ASSERT_TRUE(waitFor([&] { return loaded || !error.isEmpty(); }, 120000));
+    EXPECT_FALSE(loaded);
+    EXPECT_EQ(error, "Loading cancelled");
+    EXPECT_FALSE(d.busy());
+}
+
 TEST(ImportDialogDicom, BrokenFilesAreSkippedWithTheirReason) {
     const auto folder = kData / "ct_head_philips_mixed_series" / "dicom";
     if (!std::filesystem::exists(folder)) GTEST_SKIP() << "shared data " << folder << " absent";

@@ -18,6 +18,7 @@
 #include <QApplication>
 #include <QFile>
 #include <QMouseEvent>
+#include <QPushButton>
 #include <QSettings>
 
 #include <gtest/gtest.h>
@@ -197,6 +198,22 @@ TEST_F(MainWindowTest, DraggingGivesAPreviewThenFullQuality) {
     QObject::disconnect(c);
 }
 
+TEST_F(MainWindowTest, TheCancelButtonStopsARender) {
+    const auto before = w->lastOutput();
+    int updates = 0;
+    auto c = QObject::connect(w.get(), &MainWindow::imageUpdated, [&](bool) { ++updates; });
+    w->setRenderSize(1536);  // seconds of work on two cores
+    ASSERT_TRUE(w->rendering());
+    auto* cancel = w->findChild<QPushButton*>("cancelRenderButton");
+    ASSERT_TRUE(cancel);
+    cancel->click();
+    ASSERT_TRUE(waitFor([&] { return !w->rendering(); }));
+    QCoreApplication::processEvents();
+    EXPECT_EQ(updates, 0) << "a cancelled render is never shown";
+    EXPECT_EQ(w->lastOutput(), before);
+    QObject::disconnect(c);
+}
+
 TEST_F(MainWindowTest, RotatingTheViewChangesTheCameraWithPreviews) {
     RenderView* v = w->renderView();
     const QPointF c = v->rect().center();
@@ -295,6 +312,19 @@ TEST_F(MainWindowTest, OutputWindowShowsTheDisplayProfileOutput) {
     EXPECT_EQ(out->image().width(), 128);
     EXPECT_FALSE(out->backlight().isNull());
     EXPECT_TRUE(out->grab().save(viewer_test::artifactPath("viewer_output_window_dual.png")));
+    // The backlight window: the backlight drive values 1:1 at the backlight's raster.
+    OutputWindow* bl = w->openBacklightWindow(0);
+    ASSERT_TRUE(waitFor([&] { return !bl->image().isNull(); }, 30000));
+    {
+        const DisplayFrame dual = presentFrame(w->lastOutput()->result.luminance, w->profile());
+        ASSERT_EQ(bl->image().width(), dual.backlight_cols);
+        ASSERT_EQ(bl->image().height(), dual.backlight_rows);
+        ASSERT_EQ(w->profile().spec().backlight->drive_bits, 8);
+        for (int y = 0; y < dual.backlight_rows; y += 31)
+            for (int x = 0; x < dual.backlight_cols; x += 29)
+                ASSERT_EQ(bl->image().constScanLine(y)[x], dual.backlight_drive[size_t(y) * dual.backlight_cols + x]);
+    }
+    bl->close();
 
     // HDR10: PQ code values, exactly those of the display processing, 10 bits per channel.
     w->setProfile("hdr10-pq-1000");
@@ -358,3 +388,30 @@ TEST_F(MainWindowTest, ChangingTheDisplayKeepsTheTfsFractionOfTheBudget) {
 }
 
 }  // namespace
+
+#ifdef HDRVR_VIEWER_VTK
+namespace {
+TEST_F(MainWindowTest, TheVtkGpuRendererAgreesWithTheCpuReferenceInTheViewer) {
+    w->setRenderSize(64);
+    w->setOperator(Operator::MaxValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto cpu = w->lastOutput();
+    EXPECT_EQ(cpu->renderer, "cpu-raycaster");
+    w->setRenderer("vtk-gpu");
+    ASSERT_TRUE(waitFor([&] { return w->lastOutput()->renderer == "vtk-gpu" || !w->lastError().isEmpty(); }, 120000));
+    ASSERT_TRUE(w->lastError().isEmpty()) << w->lastError().toStdString();
+    ASSERT_TRUE(waitForFullRender(*w, 120000));
+    const auto gpu = w->lastOutput();
+    ASSERT_EQ(gpu->renderer, "vtk-gpu");
+    const auto jc = jndImage(cpu->result.luminance), jg = jndImage(gpu->result.luminance);
+    ASSERT_EQ(jc.size(), jg.size());
+    std::vector<double> d(jc.size());
+    for (size_t i = 0; i < d.size(); ++i) d[i] = std::abs(jc[i] - jg[i]);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    EXPECT_LT(d[d.size() / 2], 0.5) << "median |ΔJND| between the GPU path and the CPU reference";
+    screenshot("viewer_main_vtk_gpu_mip.png");
+    w->setRenderer("cpu-raycaster");
+    ASSERT_TRUE(waitForFullRender(*w));
+}
+}  // namespace
+#endif
