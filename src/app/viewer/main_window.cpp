@@ -130,6 +130,7 @@ MainWindow::~MainWindow() {
     controller_->cancel();
     controller_->waitForDone();
     outputWatcher_.waitForFinished();
+    fieldsWatcher_.waitForFinished();
     delete output_;
     delete backlight_;
 }
@@ -541,6 +542,13 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     refreshEditor();
     emit volumeOpened();
     requestRender(false);
+    // The gradient and product fields (the other operators' operands) are computed in the background,
+    // so switching the operator later does not compute them on the GUI thread.
+    fieldsWatcher_.waitForFinished();
+    fieldsWatcher_.setFuture(QtConcurrent::run([f = fields_] {
+        f->field(Operand::Gradient);
+        f->field(Operand::Product);
+    }));
 }
 
 void MainWindow::refreshTitle() {

@@ -144,7 +144,7 @@ private:
     std::shared_ptr<const RenderOutput> last_, lastFull_;
     QImage displayed_;
     QString lastError_;
-    QFutureWatcher<void> outputWatcher_;
+    QFutureWatcher<void> outputWatcher_, fieldsWatcher_;
 
     // Widgets
     RenderView* view_ = nullptr;

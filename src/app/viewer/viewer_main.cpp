@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
                                 "list", "dvr,sum-value,max-value");
     cl.addOptions({profile, op, size, bench, repeats, benchOps});
     cl.process(app);
+    // The benchmark runs with default preferences and never touches the user's.
+    if (cl.isSet(bench)) QApplication::setApplicationName("hdrvr-viewer-bench");
 
     try {
         hdrvr::viewer::MainWindow w;
