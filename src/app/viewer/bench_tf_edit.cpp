@@ -47,7 +47,8 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int runTfEditBenchmark(MainWindow& w, int repeats, const QString& operators) {
-    std::string json = "{\"benchmark\": \"tf-edit\", \"size\": " + std::to_string(w.renderSize()) +
+    std::string json = "{\"benchmark\": \"tf-edit\", \"renderer\": \"" + w.rendererName().toStdString() +
+                       "\", \"size\": " + std::to_string(w.renderSize()) +
                        ", \"preview_size\": " + std::to_string(std::max(32, w.renderSize() / 3)) +
                        ", \"threads\": " + std::to_string(QThread::idealThreadCount()) + ", \"operators\": [";
     bool first = true;

@@ -33,12 +33,13 @@ int main(int argc, char** argv) {
     cl.addPositionalArgument("path", "DICOM folder, DICOMDIR, file, Stanford CT head folder or FILE:WxHxD:TYPE");
     QCommandLineOption profile("profile", "Display profile (name or .json).", "name");
     QCommandLineOption op("operator", "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product.", "name");
+    QCommandLineOption renderer("renderer", "cpu-raycaster or vtk-gpu (when built with VTK).", "name");
     QCommandLineOption size("size", "Full-quality image size in pixels (square).", "px");
     QCommandLineOption bench("bench-tf-edit", "Benchmark: time from a TF edit to the updated image (preview and full), then exit.");
     QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
                                 "list", "dvr,sum-value,max-value");
-    cl.addOptions({profile, op, size, bench, repeats, benchOps});
+    cl.addOptions({profile, op, renderer, size, bench, repeats, benchOps});
     cl.process(app);
     // The benchmark runs with default preferences and never touches the user's.
     if (cl.isSet(bench)) QApplication::setApplicationName("hdrvr-viewer-bench");
@@ -48,6 +49,12 @@ int main(int argc, char** argv) {
         if (cl.isSet(profile)) w.setProfile(cl.value(profile));
         if (cl.isSet(op)) w.setOperator(hdrvr::parseOperator(cl.value(op).toStdString()));
         if (cl.isSet(size)) w.setRenderSize(cl.value(size).toInt());
+        if (cl.isSet(renderer)) {
+            if (!hdrvr::viewer::MainWindow::rendererNames().contains(cl.value(renderer)))
+                throw hdrvr::InputError("--renderer '" + cl.value(renderer).toStdString() + "' is not one of " +
+                                        hdrvr::viewer::MainWindow::rendererNames().join(", ").toStdString());
+            w.setRenderer(cl.value(renderer));
+        }
         w.show();
         const QStringList args = cl.positionalArguments();
         if (cl.isSet(bench)) {
