@@ -184,12 +184,15 @@ TEST(ImportDialogDicom, BrokenFilesAreSkippedWithTheirReason) {
 
 TEST(ImportDialogDicom, TheDefaultVolumeIsTheBuiltInPhantomReadThroughTheImporter) {
     MainWindow w;
-    w.setRenderSize(64);
+    w.resize(1400, 900);
+    w.setRenderSize(256);
+    w.show();
     w.openDefaultVolume();
     ASSERT_TRUE(w.volume());
     EXPECT_EQ(w.volume()->modality, "CT");
     EXPECT_GT(w.volume()->dims[2], 1);
     ASSERT_TRUE(viewer_test::waitForFullRender(w));
+    EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_main_phantom_dvr.png")));
 }
 
 }  // namespace
