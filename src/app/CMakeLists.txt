@@ -1,5 +1,12 @@
-# The hdrvr command-line tool (thin over the libraries). The Qt viewer joins it here later.
+# The hdrvr command-line tool (thin over the libraries) and the Qt viewer (viewer/).
 find_package(CLI11 REQUIRED CONFIG)
+
+# Resource folders (display profiles), shared by the CLI and the viewer; standard library only.
+add_library(hdrvr_app_resources STATIC resources.cpp)
+target_include_directories(hdrvr_app_resources PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(hdrvr_app_resources PRIVATE HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
+target_link_libraries(hdrvr_app_resources PRIVATE hdrvr::warnings)
+add_library(hdrvr::app_resources ALIAS hdrvr_app_resources)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 
 add_executable(hdrvr
@@ -27,5 +34,9 @@ target_compile_definitions(hdrvr PRIVATE
   HDRVR_BUILD_DATE="${HDRVR_BUILD_DATE}"
   HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::dicom hdrvr::nrrd CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::dicom hdrvr::nrrd CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 install(TARGETS hdrvr RUNTIME DESTINATION bin)
+
+if(HDRVR_WITH_QT)
+  add_subdirectory(viewer)
+endif()

@@ -5,3 +5,6 @@ find_path(HDRVR_DCMTK_DATA monitor.lut PATHS /usr/share/dcmtk /usr/local/share/d
 hdrvr_add_test(calibrate_cli_tests SOURCES calibrate_cli_test.cpp LIBS hdrvr::hdr hdrvr::hdr_io nlohmann_json::nlohmann_json LABELS cli)
 target_compile_definitions(calibrate_cli_tests PRIVATE HDRVR_DCMTK_DATA="${HDRVR_DCMTK_DATA}")
 add_dependencies(calibrate_cli_tests hdrvr)
+if(HDRVR_WITH_QT)
+  add_subdirectory(viewer)
+endif()
