@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
     QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
                                 "list", "dvr,sum-value,max-value");
-    cl.addOptions({profile, op, renderer, size, bench, repeats, benchOps});
+    QCommandLineOption smoke("smoke-test", "Start, open the built-in phantom, render one full-quality frame, exit 0 (install checks).");
+    cl.addOptions({profile, op, renderer, size, bench, repeats, benchOps, smoke});
     cl.process(app);
     // The benchmark runs with default preferences and never touches the user's.
     if (cl.isSet(bench)) QApplication::setApplicationName("hdrvr-viewer-bench");
@@ -70,6 +71,21 @@ int main(int argc, char** argv) {
                 w.openVolume(std::make_shared<const hdrvr::viewer::LoadedSeries>(hdrvr::viewer::loadScannedSeries(scan, pick)));
             }
             return hdrvr::viewer::runTfEditBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));
+        }
+        if (cl.isSet(smoke)) {
+            // Exit 0 on the first full-quality frame, 1 on a render failure, 2 after 120 s with neither.
+            QObject::connect(&w, &hdrvr::viewer::MainWindow::imageUpdated, &app, [](bool preview) {
+                if (!preview) QApplication::exit(0);
+            });
+            QObject::connect(&w, &hdrvr::viewer::MainWindow::renderFailed, &app, [](const QString& m) {
+                std::fprintf(stderr, "hdrvr-viewer: render failed: %s\n", m.toUtf8().constData());
+                QApplication::exit(1);
+            });
+            QTimer::singleShot(120000, &app, [] { QApplication::exit(2); });
+            w.openDefaultVolume();
+            const int rc = app.exec();
+            std::printf("hdrvr-viewer: smoke test %s\n", rc == 0 ? "passed" : "failed");
+            return rc;
         }
         if (args.isEmpty()) {
             w.openDefaultVolume();
