@@ -10,9 +10,12 @@ add_executable(hdrvr
   cmd_bench.cpp
   cmd_present.cpp
   cmd_bench_present.cpp
+  cmd_render.cpp
+  cmd_bench_accuracy.cpp
 )
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"
-  HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+  HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
+  HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::render hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 install(TARGETS hdrvr RUNTIME DESTINATION bin)

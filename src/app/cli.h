@@ -47,6 +47,8 @@ void addPresentCommand(CLI::App& app, Registry& r);
 void addTonemapCommand(CLI::App& app, Registry& r);
 void addBenchCommand(CLI::App& app, Registry& r);  // parent of every `bench` benchmark
 void addBenchPresentCommand(CLI::App& bench, Registry& r);
+void addRenderCommand(CLI::App& app, Registry& r);
+void addBenchAccuracyCommand(CLI::App& bench, Registry& r);
 // Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`.
 void writeExposurePreviews(const Image& luminance, const std::filesystem::path& dir, const std::string& stem,
                            nlohmann::json& files);

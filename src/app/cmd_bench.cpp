@@ -9,6 +9,7 @@ void addBenchCommand(CLI::App& app, Registry& r) {
     bench->require_subcommand(1);
     // One line per benchmark family:
     addBenchPresentCommand(*bench, r);
+    addBenchAccuracyCommand(*bench, r);
 }
 
 }  // namespace hdrvr::cli

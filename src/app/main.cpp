@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     addDisplayCommand(app, registry);
     addPresentCommand(app, registry);
     addTonemapCommand(app, registry);
+    addRenderCommand(app, registry);
     addBenchCommand(app, registry);
 
     try {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace hdrvr {
@@ -66,7 +67,9 @@ AnalyticScene distanceScene(const DisplayProfile& p, Shape shape, double optical
     const double maxChord = shape == Shape::Slab ? 0.5 * n : 2 * R;
     s.extinction_per_mm = opticalDepth / maxChord;
     s.optical_depth = opticalDepth;
-    s.name = std::string(shape == Shape::Slab ? "slab" : "sphere") + " tau=" + std::to_string(opticalDepth).substr(0, 6);
+    char tauText[32];
+    std::snprintf(tauText, sizeof tauText, "%g", opticalDepth);
+    s.name = std::string(shape == Shape::Slab ? "slab" : "sphere") + "-tau" + tauText;
     // The level whose extinction is σ for D_ref = the largest chord: L_A·(1 − e^{−τ}) above black.
     s.bind.reference_mm = maxChord;
     s.bind.table_size = 4096;
@@ -97,7 +100,7 @@ AnalyticScene constantCubeScene(const DisplayProfile& p, Operator op, double lev
     s.volume = cube(n);
     std::fill(s.volume->hu.begin(), s.volume->hu.end(), 100.0f);
     s.op = op;
-    s.name = std::string("cube ") + toString(op);
+    s.name = std::string("cube-") + (kindOf(op) == OperatorKind::Sum ? "sum" : "max");
     s.tf.operand = Operand::Value;
     s.tf.level.points = {{100.0, std::min(level, p.jndMax().value - p.jndMin().value)}};
     s.bind.reference_mm = 2.0 * n;

@@ -102,6 +102,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     const bool context = t.context && !isMax;
     const bool preint = s.preintegrate && !isMax && !context;
     const bool chroma = t.chroma;
+    const bool split = s.split_at_cells;
 
     const Grid g(fields.field(t.operand), vol);
     const Grid* gv = nullptr;  // value field (shading normals)
@@ -227,47 +228,52 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
                     bool hit = false, haveFront = false;
                     float xf = 0;
                     Vec3 p;
-                    for (std::int64_t k = 0; k < nSeg;) {
-                        const double ta = t0 + double(k) * h;
-                        const double tb = std::min(t0 + double(k + 1) * h, t1);
-                        const double ds = tb - ta;
-                        if (mc) {
-                            pos(ta, p);
-                            const auto c = cellOf(p);
-                            const size_t ci = mc->index(c[0], c[1], c[2]);
-                            const bool empty = isMax ? (hit && mc->max[ci] <= maxX) : emptyCell[ci] != 0;
-                            if (empty) {
-                                const auto kNew = static_cast<std::int64_t>(std::floor((cellExit(p, c, ta) - t0) / h));
-                                if (kNew > k) {
-                                    skipped += std::uint64_t(std::min(kNew, nSeg) - k);
-                                    k = kNew;
-                                    haveFront = false;
-                                    continue;
-                                }
+                    // Trilinear interpolation is only C0 across the planes through voxel centres
+                    // (integer coordinates): with split_at_cells every step is cut there, so each piece
+                    // lies in one cell, where the field along the ray is a smooth cubic.
+                    double tNext[3], tStep[3];
+                    auto syncPlanes = [&](double tt) {
+                        for (int d = 0; d < 3; ++d) {
+                            if (!split || std::abs(dv[d]) < 1e-12 || vol.dims[d] == 1) {
+                                tNext[d] = tStep[d] = std::numeric_limits<double>::infinity();
+                                continue;
                             }
+                            const double pd = o[d] + tt * dv[d];
+                            const double next = dv[d] > 0 ? std::floor(pd) + 1 : std::ceil(pd) - 1;
+                            tNext[d] = tt + (next - pd) / dv[d];
+                            tStep[d] = 1.0 / std::abs(dv[d]);
                         }
+                    };
+                    syncPlanes(t0);
+                    // One piece [a, b]: returns true when the ray terminates early.
+                    auto piece = [&](double a, double b, bool planeAtB) -> bool {
+                        const double ds = b - a;
                         ++samples;
-                        const double tm = 0.5 * (ta + tb);
-                        pos(tm, p);
+                        pos(0.5 * (a + b), p);
                         const bool pad = fields.hasPadding() && fields.isPaddingAt(p[0], p[1], p[2]);
                         if (isMax) {
                             if (!pad) {
-                                const float xv = g.sample(p[0], p[1], p[2]);
+                                float xv = g.sample(p[0], p[1], p[2]);
+                                if (planeAtB) {  // the kink itself: where a maximum between cells sits
+                                    Vec3 pb;
+                                    pos(b, pb);
+                                    xv = std::max(xv, g.sample(pb[0], pb[1], pb[2]));
+                                    ++samples;
+                                }
                                 if (!hit || xv > maxX) maxX = xv;
                                 hit = true;
                             }
-                            ++k;
-                            continue;
+                            return false;
                         }
                         double q = 0, qa = 0, qb = 0, xmid = 0;
                         if (preint) {
                             if (!haveFront) {
                                 Vec3 pa;
-                                pos(ta, pa);
+                                pos(a, pa);
                                 xf = g.sample(pa[0], pa[1], pa[2]);
                             }
                             Vec3 pb;
-                            pos(tb, pb);
+                            pos(b, pb);
                             const float xb = g.sample(pb[0], pb[1], pb[2]);
                             if (!pad) {
                                 q = t.quantity_integral.mean(xf, xb);
@@ -288,29 +294,61 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
                                 qb = t.b_star.at(xmid);
                             }
                         }
-                        ++k;
-                        if (!(q > 0)) continue;
+                        if (!(q > 0)) return false;
                         const double m = shading ? shadeAt(p, t.level.at(xmid)) : 1.0;
+                        const double wgt = isDvr ? T * -std::expm1(-q * ds) * m : q * ds * m;
                         if (isDvr) {
-                            const double alpha = -std::expm1(-q * ds);
-                            const double wgt = T * alpha * m;
                             I += wgt;
-                            if (chroma) {
-                                wsum += wgt;
-                                wa += wgt * qa;
-                                wb += wgt * qb;
-                            }
-                            T *= 1 - alpha;
-                            if (T < eps) break;
+                            T *= std::exp(-q * ds);
                         } else {
-                            const double wgt = q * ds * m;
                             acc += wgt;
-                            if (chroma) {
-                                wsum += wgt;
-                                wa += wgt * qa;
-                                wb += wgt * qb;
+                        }
+                        if (chroma) {
+                            wsum += wgt;
+                            wa += wgt * qa;
+                            wb += wgt * qb;
+                        }
+                        return isDvr && T < eps;
+                    };
+                    bool done = false;
+                    for (std::int64_t k = 0; k < nSeg && !done;) {
+                        const double ta = t0 + double(k) * h;
+                        const double tb = std::min(t0 + double(k + 1) * h, t1);
+                        if (mc) {
+                            pos(ta, p);
+                            const auto c = cellOf(p);
+                            const size_t ci = mc->index(c[0], c[1], c[2]);
+                            const bool empty = isMax ? (hit && mc->max[ci] <= maxX) : emptyCell[ci] != 0;
+                            if (empty) {
+                                const auto kNew = static_cast<std::int64_t>(std::floor((cellExit(p, c, ta) - t0) / h));
+                                if (kNew > k) {
+                                    skipped += std::uint64_t(std::min(kNew, nSeg) - k);
+                                    k = kNew;
+                                    haveFront = false;
+                                    if (split) syncPlanes(t0 + double(k) * h);
+                                    continue;
+                                }
                             }
                         }
+                        double a = ta;
+                        for (;;) {
+                            int axis = 0;
+                            if (tNext[1] < tNext[axis]) axis = 1;
+                            if (tNext[2] < tNext[axis]) axis = 2;
+                            if (split && tNext[axis] < tb - 1e-9 * h) {
+                                const double b = std::max(a, tNext[axis]);
+                                tNext[axis] += tStep[axis];
+                                if (b - a > 1e-9 * h && piece(a, b, true)) {
+                                    done = true;
+                                    break;
+                                }
+                                a = b;
+                                continue;
+                            }
+                            if (piece(a, tb, false)) done = true;
+                            break;
+                        }
+                        ++k;
                     }
                     const size_t pix = size_t(y) * W + x;
                     if (isDvr) {

@@ -25,10 +25,15 @@ struct Shading {
 };
 
 struct RenderSettings {
-    double step_voxels = 0.5;     // step along the ray, in units of the smallest voxel spacing
+    // Step along the ray, in units of the smallest voxel spacing. 0.25 is the default quality: the
+    // fastest setting that stays under 0.5 JND p99 on every scene of `hdrvr bench accuracy`.
+    double step_voxels = 0.25;
     bool preintegrate = true;     // pre-integrated TFs (Engel et al. 2001) for DVR and sum
     double early_termination = 1e-4;  // DVR: stop when the transmittance falls below this (0 = never)
     bool empty_space_skipping = true;
+    // Cut steps where the ray crosses a plane through voxel centres (where trilinear interpolation has
+    // its kinks): more samples, but O(h²) instead of O(h) convergence on sharp data (see bench accuracy).
+    bool split_at_cells = true;
     Shading shading;
     ProgressCallback progress;    // fraction of rows done; returning false cancels (throws Cancelled)
 };

@@ -44,7 +44,7 @@ TEST(CpuRaycaster, SlabMatchesClosedFormAtEveryOpticalDepth) {
 }
 
 TEST(CpuRaycaster, SphereMatchesClosedFormPreintegrated) {
-    // Tolerance: p99 < 0.5 JND, max < 1 JND with pre-integration at the default step (0.5 voxel), rim
+    // Tolerance: p99 < 0.5 JND, max < 1 JND with pre-integration at the default step (0.25 voxel), rim
     // pixels (chord < 8 voxels) excluded; plain sampling of a hard-edged TF only within 5 JND p99 (its
     // error is the step position of the surface crossing, which the accuracy benchmark tabulates).
     const auto p = test::profile();

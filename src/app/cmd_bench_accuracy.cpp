@@ -1,0 +1,247 @@
+// hdrvr bench accuracy: the CPU renderer's error in JND against closed forms (slab, sphere, constant
+// cube) and against a converged reference (the Stanford CT head, step 1/32 voxel), for a range of step
+// sizes, plain versus pre-integrated sampling (Engel et al. 2001), with render times. Prints a table,
+// writes accuracy.csv and accuracy.png (p99 JND error against seconds, log-log) into --out.
+#include "app/cli.h"
+#include "app/render_input.h"
+#include "hdr/error.h"
+#include "hdr/image_io.h"
+#include "hdr/parallel.h"
+#include "render/analytic_scenes.h"
+#include "render/auto_tf.h"
+#include "render/cpu_raycaster.h"
+#include "render/image_compare.h"
+#include "render/tf_plot.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+namespace hdrvr::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Case {
+    std::string scene, op;
+    std::shared_ptr<DerivedFields> fields;
+    RenderTables tables;
+    Camera camera;
+    Image reference;
+    std::vector<std::uint8_t> mask;
+    bool analytic = true;
+};
+
+struct Row {
+    std::string scene, op, sampling;
+    double step = 0, seconds = 0;
+    std::uint64_t samples = 0;
+    JndErrorStats err;
+    bool isDefault = false;
+};
+
+RenderResult timed(CpuRaycaster& rc, const Case& c, const RenderSettings& s, int reps) {
+    RenderResult best;
+    for (int i = 0; i < reps; ++i) {
+        RenderResult r = rc.render(*c.fields, c.tables, c.camera, s);
+        if (i == 0 || r.seconds < best.seconds) best = std::move(r);
+    }
+    return best;
+}
+
+}  // namespace
+
+void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
+    struct Opts {
+        std::string profile = "hdr-projector-2700", out = "bench-accuracy", head;
+        int headSize = 160, reps = 3;
+        std::vector<double> steps{2, 1, 0.5, 0.25, 0.125};
+        bool json = false, noHead = false;
+    };
+    auto o = std::make_shared<Opts>();
+    o->head = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
+    auto* sub = bench.add_subcommand("accuracy", "JND error against closed forms and a converged CT reference, against render time");
+    sub->add_option("--profile,-p", o->profile, "Display profile the errors are measured on")->capture_default_str();
+    sub->add_option("--out,-o", o->out, "Folder for accuracy.csv and accuracy.png")->capture_default_str();
+    sub->add_option("--head", o->head, "Stanford CT head folder")->capture_default_str();
+    sub->add_option("--head-size", o->headSize, "CT head image size (square)")->capture_default_str();
+    sub->add_option("--steps", o->steps, "Step sizes in voxels")->capture_default_str();
+    sub->add_option("--reps", o->reps, "Timing repetitions (best of)")->capture_default_str();
+    sub->add_flag("--no-head", o->noHead, "Analytic scenes only");
+    sub->add_flag("--json", o->json, "Print the rows as one JSON object");
+    r.add(sub, [o]() -> int {
+        const auto profile = profileLibrary().load(o->profile);
+        std::vector<Case> cases;
+        auto addAnalytic = [&](AnalyticScene s) {
+            Case c;
+            c.scene = s.name;
+            c.op = toString(s.op);
+            c.fields = std::make_shared<DerivedFields>(s.volume);
+            c.tables = bind(s.tf, profile, s.op, *c.fields, s.bind);
+            computeExpected(s, c.tables);
+            c.camera = s.camera;
+            c.reference = s.expected;
+            c.mask = s.mask;
+            cases.push_back(std::move(c));
+        };
+        for (double tau : {0.1, 1.0, 8.0, 64.0}) addAnalytic(slabScene(profile, tau, 48, 48));
+        for (double tau : {0.1, 1.0, 8.0, 64.0}) addAnalytic(sphereScene(profile, tau, 64, 64));
+        addAnalytic(constantCubeScene(profile, Operator::SumValue, 600, 24, 48));
+        addAnalytic(constantCubeScene(profile, Operator::MaxValue, 600, 24, 48));
+
+        CpuRaycaster rc;
+        if (!o->noHead) {
+            const RenderInput in = resolveRenderInput(o->head, "");
+            auto fields = std::make_shared<DerivedFields>(in.volume);
+            // Stanford CT head values ≈ HU + 1024: faint soft tissue, bright bone (levels in JND).
+            const double steps = profile.jndSteps();
+            TransferFunction dvr;
+            dvr.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
+            Camera cam;
+            cam.width = cam.height = o->headSize;
+            cam.elevation_deg = 10;
+            cam.azimuth_deg = 30;
+            struct HeadOp { Operator op; TransferFunction tf; };
+            for (const HeadOp& h : {HeadOp{Operator::Dvr, dvr}, HeadOp{Operator::SumValue, linearRamp(*fields, Operand::Value, profile)},
+                                    HeadOp{Operator::MaxValue, linearRamp(*fields, Operand::Value, profile)}}) {
+                Case c;
+                c.scene = "ct-head";
+                c.op = toString(h.op);
+                c.fields = fields;
+                c.tables = bind(h.tf, profile, h.op, *fields);
+                c.camera = cam;
+                c.analytic = false;
+                RenderSettings ref;
+                ref.step_voxels = 1.0 / 32;
+                ref.early_termination = 0;
+                ref.preintegrate = true;
+                c.reference = rc.render(*fields, c.tables, cam, ref).luminance;
+                cases.push_back(std::move(c));
+            }
+        }
+
+        std::vector<Row> rows;
+        const RenderSettings defaults;
+        for (const Case& c : cases) {
+            const bool isMax = c.tables.kind == OperatorKind::Max;
+            for (bool pre : {false, true}) {
+                if (isMax && pre) continue;  // max has no pre-integration
+                for (double step : o->steps) {
+                    RenderSettings s;
+                    s.step_voxels = step;
+                    s.preintegrate = pre;
+                    const RenderResult res = timed(rc, c, s, c.analytic ? o->reps : 1);
+                    Row row;
+                    row.scene = c.scene;
+                    row.op = c.op;
+                    row.sampling = isMax ? "max" : pre ? "preintegrated" : "plain";
+                    row.step = step;
+                    row.seconds = res.seconds;
+                    row.samples = res.samples;
+                    row.err = jndDifference(res.luminance, c.reference, c.mask.empty() ? nullptr : &c.mask);
+                    row.isDefault = step == defaults.step_voxels && (pre == defaults.preintegrate || isMax);
+                    rows.push_back(row);
+                }
+            }
+        }
+
+        // The default's verdict and the best trade-off: the fastest setting (by CT head time, else by
+        // total time) whose p99 stays under 0.5 JND on every scene.
+        std::map<std::pair<std::string, double>, std::pair<double, double>> bySetting;  // → worst p99, seconds
+        bool defaultOk = true;
+        double defaultWorst = 0;
+        for (const Row& row : rows) {
+            const std::string mode = row.sampling == "max" ? "any" : row.sampling;
+            for (const std::string& m : row.sampling == "max" ? std::vector<std::string>{"plain", "preintegrated"}
+                                                               : std::vector<std::string>{mode}) {
+                auto& e = bySetting[{m, row.step}];
+                e.first = std::max(e.first, row.err.p99);
+                e.second += row.seconds;
+            }
+            if (row.isDefault) {
+                defaultWorst = std::max(defaultWorst, row.err.p99);
+                defaultOk = defaultOk && row.err.p99 < 0.5;
+            }
+        }
+        std::string best = "none";
+        double bestTime = 1e300;
+        for (const auto& [key, v] : bySetting)
+            if (v.first < 0.5 && v.second < bestTime) {
+                bestTime = v.second;
+                best = key.first + " step " + std::to_string(key.second).substr(0, 5) + " voxel";
+            }
+
+        try {
+            fs::create_directories(o->out);
+            std::ofstream csv(fs::path(o->out) / "accuracy.csv");
+            csv << "scene,operator,sampling,step_voxels,seconds,samples,jnd_mean,jnd_p99,jnd_max,default\n";
+            for (const Row& row : rows)
+                csv << row.scene << "," << row.op << "," << row.sampling << "," << row.step << "," << row.seconds << ","
+                    << row.samples << "," << row.err.mean << "," << row.err.p99 << "," << row.err.max << ","
+                    << (row.isDefault ? 1 : 0) << "\n";
+            // Plot: p99 against seconds; analytic scenes (worst p99, summed time) and the CT head DVR.
+            PlotSeries aPlain{{}, {}, 230, 120, 0}, aPre{{}, {}, 0, 90, 230}, hPlain{{}, {}, 200, 0, 0}, hPre{{}, {}, 0, 0, 140};
+            for (double step : o->steps) {
+                double tp = 0, tq = 0, ep = 0, eq = 0;
+                for (const Row& row : rows) {
+                    if (row.step != step || row.scene == "ct-head" || row.sampling == "max") continue;
+                    (row.sampling == "plain" ? tp : tq) += row.seconds;
+                    auto& e = row.sampling == "plain" ? ep : eq;
+                    e = std::max(e, row.err.p99);
+                }
+                aPlain.x.push_back(tp);
+                aPlain.y.push_back(std::max(ep, 1e-4));
+                aPre.x.push_back(tq);
+                aPre.y.push_back(std::max(eq, 1e-4));
+                for (const Row& row : rows)
+                    if (row.step == step && row.scene == "ct-head" && row.op == "dvr") {
+                        auto& s = row.sampling == "plain" ? hPlain : hPre;
+                        s.x.push_back(row.seconds);
+                        s.y.push_back(std::max(row.err.p99, 1e-4));
+                    }
+            }
+            const Canvas plot = plotLogLog({aPlain, aPre, hPlain, hPre}, 0.5);
+            writePng8(fs::path(o->out) / "accuracy.png", plot.width, plot.height, 3, plot.rgb);
+        } catch (const Error& e) {
+            std::cerr << "hdrvr: " << e.what() << "\n";
+            return kOutput;
+        }
+
+        if (o->json) {
+            nlohmann::json j;
+            j["profile"] = profile.name();
+            j["rows"] = nlohmann::json::array();
+            for (const Row& row : rows)
+                j["rows"].push_back({{"scene", row.scene}, {"operator", row.op}, {"sampling", row.sampling},
+                                     {"step_voxels", row.step}, {"seconds", row.seconds}, {"samples", row.samples},
+                                     {"jnd_error", {{"mean", row.err.mean}, {"p99", row.err.p99}, {"max", row.err.max}}},
+                                     {"default", row.isDefault}});
+            j["default_ok"] = defaultOk;
+            j["default_worst_p99"] = defaultWorst;
+            j["best_tradeoff"] = best;
+            printJson(j);
+            return defaultOk ? kOk : kInternal;
+        }
+        std::cout << "bench accuracy on " << profile.name() << " (" << workerCount() << " threads); JND error against "
+                  << "closed form (analytic) or step 1/32 voxel (ct-head)\n";
+        std::cout << std::left << std::setw(14) << "scene" << std::setw(11) << "operator" << std::setw(14) << "sampling"
+                  << std::right << std::setw(7) << "step" << std::setw(10) << "ms" << std::setw(10) << "mean" << std::setw(10)
+                  << "p99" << std::setw(10) << "max" << "\n";
+        for (const Row& row : rows)
+            std::cout << std::left << std::setw(14) << row.scene << std::setw(11) << row.op << std::setw(14) << row.sampling
+                      << std::right << std::fixed << std::setprecision(3) << std::setw(7) << row.step << std::setprecision(2)
+                      << std::setw(10) << row.seconds * 1e3 << std::setprecision(4) << std::setw(10) << row.err.mean
+                      << std::setw(10) << row.err.p99 << std::setw(10) << row.err.max << (row.isDefault ? "  *" : "") << "\n";
+        std::cout << "default (* step " << defaults.step_voxels << " voxel, "
+                  << (defaults.preintegrate ? "pre-integrated" : "plain") << "): worst p99 " << std::setprecision(3)
+                  << defaultWorst << " JND — " << (defaultOk ? "under" : "NOT under") << " 0.5 JND on every scene\n"
+                  << "best trade-off (fastest with p99 < 0.5 JND everywhere): " << best << "\n"
+                  << "wrote " << (fs::path(o->out) / "accuracy.csv").string() << ", accuracy.png\n";
+        return defaultOk ? kOk : kInternal;
+    });
+}
+
+}  // namespace hdrvr::cli

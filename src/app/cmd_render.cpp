@@ -1,0 +1,244 @@
+// hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET.json --profile P --out DIR
+#include "app/cli.h"
+#include "app/render_input.h"
+#include "hdr/error.h"
+#include "hdr/image_io.h"
+#include "hdr/present_io.h"
+#include "render/auto_tf.h"
+#include "render/chroma.h"
+#include "render/cpu_raycaster.h"
+#include "render/image_compare.h"
+#include "render/preset_json.h"
+#include "render/raw_volume.h"
+#include "render/tf_plot.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+namespace hdrvr::cli {
+namespace fs = std::filesystem;
+
+RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec) {
+    // The one place that turns the command line's INPUT into a Volume. The DICOM importer (folders,
+    // DICOMDIR), NRRD and the built-in phantom join here when the DICOM branch is merged.
+    RenderInput in;
+    if (!rawSpec.empty()) {
+        in.volume = std::make_shared<Volume>(readRawVolume(parseRawVolumeSpec(rawSpec)));
+        in.source = "raw:" + rawSpec;
+        return in;
+    }
+    if (input.empty())
+        throw InputError("render: no INPUT; give a Stanford CT head folder (CThead.1 …) or --raw FILE:WxHxD:TYPE[:SXxSYxSZ] "
+                         "(the built-in phantom comes with the DICOM importer)");
+    if (isStanfordCtHeadFolder(input)) {
+        in.volume = std::make_shared<Volume>(readStanfordCtHead(input));
+        in.source = input;
+        return in;
+    }
+    throw InputError("render: INPUT '" + input + "' is not a volume hdrvr can read yet; expected a Stanford CT head folder "
+                     "or --raw FILE:WxHxD:TYPE[:SXxSYxSZ] (DICOM folders and NRRD come with the DICOM importer)");
+}
+
+namespace {
+
+std::pair<int, int> parseImageSize(const std::string& s) {
+    int w = 0, h = 0;
+    char x = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 || w > 16384 || h > 16384)
+        throw InputError("--size '" + s + "' is not WIDTHxHEIGHT with both in 1..16384");
+    return {w, h};
+}
+
+struct Opts {
+    std::string input, raw, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
+    double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
+    std::string focus;  // LO:HI value range for focus-context
+    bool perspective = false, plain = false, json = false, sumMax = false;
+};
+
+// The user TF that selects the focus for focus-context: a JND ramp over LO … HI (value units), zero
+// elsewhere; without --focus, from the Otsu threshold of the value histogram to the maximum.
+TransferFunction focusSelection(const Opts& o, const DerivedFields& f, const DisplayProfile& p) {
+    double lo = 0, hi = 0;
+    if (!o.focus.empty()) {
+        if (std::sscanf(o.focus.c_str(), "%lf:%lf", &lo, &hi) != 2 || !(hi > lo))
+            throw InputError("--focus '" + o.focus + "' is not LO:HI with LO < HI (value units)");
+    } else {
+        const auto r = contextGradientRange(f.histogram(Operand::Value, 256));  // Otsu of the values
+        lo = r.lo;
+        hi = f.field(Operand::Value).max;
+        if (!(hi > lo)) hi = lo + 1;
+    }
+    TransferFunction user;
+    user.operand = Operand::Value;
+    const double w = 1e-6 * (hi - lo);
+    user.level.points = {{lo - w, 0.0}, {lo, 1.0}, {hi, double(p.jndSteps())}, {hi + w, 0.0}};
+    return user;
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, Registry& r) {
+    auto o = std::make_shared<Opts>();
+    auto* sub = app.add_subcommand("render", "Render a CT volume to absolute luminance with a JND-space transfer function, "
+                                             "and present it on a display");
+    sub->add_option("input", o->input, "Volume: a Stanford CT head folder (CThead.1 …)");
+    sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (TYPE uint8, uint16le/be, int16le/be, float32le; .gz ok)");
+    sub->add_option("--operator", o->op, "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product")
+        ->capture_default_str();
+    sub->add_option("--tf", o->tf, "ramp (JND-linear), auto (JND histogram equalization), focus-context, or PRESET.json")
+        ->capture_default_str();
+    sub->add_option("--profile,-p", o->profile, "Display profile name or JSON file")->capture_default_str();
+    sub->add_option("--out,-o", o->out, "Output folder")->capture_default_str();
+    sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+    sub->add_option("--azimuth", o->azimuth, "Degrees about the superior axis (0: frontal view)")->capture_default_str();
+    sub->add_option("--elevation", o->elevation, "Degrees towards superior")->capture_default_str();
+    sub->add_option("--zoom", o->zoom, "1 fits the volume")->capture_default_str();
+    sub->add_flag("--perspective", o->perspective, "Perspective instead of orthographic projection");
+    sub->add_option("--step", o->step, "Ray step in units of the smallest voxel spacing")->capture_default_str();
+    sub->add_flag("--plain", o->plain, "Plain sampling instead of pre-integrated transfer functions");
+    sub->add_option("--reference-mm", o->reference, "Reference length D_ref in mm (0: dvr 10 mm, sum the volume diagonal)")
+        ->capture_default_str();
+    sub->add_flag("--sum-normalize-max", o->sumMax, "sum: scale the brightest pixel to the TF's top level instead of D_ref");
+    sub->add_option("--shading", o->shading, "Phong shading limited to this many JNDs (0: off)")->capture_default_str();
+    sub->add_option("--focus", o->focus, "focus-context: value range LO:HI of the focus (default: Otsu threshold … max)");
+    sub->add_option("--context-budget", o->budget, "focus-context: JNDs reserved for context")->capture_default_str();
+    sub->add_flag("--json", o->json, "Print report.json on stdout");
+    r.add(sub, [o]() -> int {
+        const auto profile = profileLibrary().load(o->profile);
+        const Operator op = parseOperator(o->op);
+        const auto [w, h] = parseImageSize(o->size);
+        const RenderInput in = resolveRenderInput(o->input, o->raw);
+        DerivedFields fields(in.volume);
+        const Operand operand = operandOf(op);
+
+        BindOptions bo;
+        bo.reference_mm = o->reference;
+        if (o->sumMax) bo.sum_normalization = SumNormalization::ImageMax;
+        TransferFunction tf;
+        std::string tfName = o->tf;
+        bool equalizeProjected = false;
+        if (o->tf == "ramp") {
+            tf = linearRamp(fields, operand, profile);
+        } else if (o->tf == "auto") {
+            if (kindOf(op) == OperatorKind::Max) {
+                tf = linearRamp(fields, operand, profile);  // replaced after projection (image space)
+                equalizeProjected = true;
+            } else {
+                tf = jndHistogramEqualize(fields, operand, profile);
+            }
+        } else if (o->tf == "focus-context") {
+            if (kindOf(op) == OperatorKind::Max)
+                throw InputError("--tf focus-context applies to dvr and sum-value, not " + o->op);
+            FocusContextOptions fo;
+            fo.budget_jnd = o->budget;
+            tf = focusContextRemap(focusSelection(*o, fields, profile), fields, profile, fo);
+        } else {
+            const Preset preset = loadPreset(o->tf);
+            if (preset.op != op)
+                throw InputError("preset '" + o->tf + "' is for operator " + toString(preset.op) + ", not " + o->op);
+            tf = preset.forDisplay(profile);
+            if (preset.reference_mm > 0 && o->reference == 0) bo.reference_mm = preset.reference_mm;
+            if (preset.context_budget_fraction) {
+                FocusContextOptions fo;
+                fo.budget_jnd = std::round(*preset.context_budget_fraction * profile.jndSteps());
+                tf = focusContextRemap(tf, fields, profile, fo);
+            }
+            tfName = preset.name;
+        }
+        RenderTables tables = bind(tf, profile, op, fields, bo);
+
+        Camera cam;
+        cam.width = w;
+        cam.height = h;
+        cam.azimuth_deg = o->azimuth;
+        cam.elevation_deg = o->elevation;
+        cam.zoom = o->zoom;
+        if (o->perspective) cam.projection = Camera::Projection::Perspective;
+        RenderSettings rs;
+        rs.step_voxels = o->step;
+        rs.preintegrate = !o->plain;
+        if (o->shading > 0) {
+            rs.shading.enabled = true;
+            rs.shading.limit_jnd = o->shading;
+        }
+        CpuRaycaster renderer;
+        RenderResult res = renderer.render(fields, tables, cam, rs);
+        if (equalizeProjected) {
+            tf = jndHistogramEqualizeProjected(res, operand, profile);
+            tables = bind(tf, profile, op, fields, bo);
+            res.luminance = applyMaxTf(res, tables);
+        }
+
+        const fs::path dir(o->out);
+        std::string text;
+        try {
+            fs::create_directories(dir);
+            Image rgb;
+            if (!res.a_star.empty()) rgb = labChromaToLinearRgb(res.luminance, res.a_star, res.b_star, tables.peak_cd_m2);
+            writeExr(dir / "luminance.exr", res.luminance, rgb.empty() ? nullptr : &rgb);
+            const DisplayFrame frame = presentFrame(res.luminance, profile);
+            text = writeDisplayFrame(frame, profile, dir);
+            nlohmann::json report = nlohmann::json::parse(text);
+            nlohmann::json files = report["files"];
+            files.push_back("luminance.exr");
+            writeExposurePreviews(res.luminance, dir, "preview", files);
+            std::ofstream(dir / "tf.json") << transferFunctionToJson(tf, op, profile, tables) << "\n";
+            files.push_back("tf.json");
+            const Histogram hist = fields.histogram(operand, 256);
+            const Canvas plot = plotTfOverHistogram(hist, tf, tables.level_max);
+            writePng8(dir / "tf_histogram.png", plot.width, plot.height, 3, plot.rgb);
+            files.push_back("tf_histogram.png");
+            report["files"] = files;
+            const JndUsage use = jndUsage(res.luminance, profile);
+            report["input"] = in.source;
+            report["render"] = {
+                {"renderer", renderer.name()},
+                {"operator", toString(op)},
+                {"tf", tfName},
+                {"seconds", res.seconds},
+                {"step_mm", res.step_mm},
+                {"steps", res.samples},
+                {"skipped_steps", res.skipped_samples},
+                {"preintegrated", rs.preintegrate && kindOf(op) != OperatorKind::Max && !tables.context},
+                {"reference_mm", tables.reference_mm},
+                {"clipped_pixels", res.clipped_pixels},
+                {"volume", {{"dims", in.volume->dims}, {"spacing_mm", in.volume->spacing_mm}}},
+                {"camera", {{"width", w}, {"height", h}, {"azimuth_deg", o->azimuth}, {"elevation_deg", o->elevation},
+                            {"zoom", o->zoom}, {"projection", o->perspective ? "perspective" : "orthographic"}}},
+                {"jnd_min", profile.jndMin().value},
+                {"jnd_max", profile.jndMax().value},
+                {"jnd_steps", profile.jndSteps()},
+                {"jnd_used", {{"level_min", use.level_min}, {"level_max", use.level_max}, {"span_jnd", use.span_jnd},
+                              {"distinct_levels", use.distinct_levels},
+                              {"fraction_of_display", use.span_jnd / profile.jndSteps()}}},
+            };
+            text = report.dump(2) + "\n";
+            std::ofstream(dir / "report.json") << text;
+        } catch (const InputError&) {
+            throw;
+        } catch (const Error& e) {
+            std::cerr << "hdrvr: " << e.what() << "\n";
+            return kOutput;
+        } catch (const fs::filesystem_error& e) {
+            std::cerr << "hdrvr: " << e.what() << "\n";
+            return kOutput;
+        }
+        if (o->json) {
+            std::cout << text;
+        } else {
+            const JndUsage use = jndUsage(res.luminance, profile);
+            std::cout << std::fixed << std::setprecision(3) << "render " << in.source << " " << toString(op) << " tf " << tfName
+                      << " → " << dir.string() << "/\n  " << w << "x" << h << " in " << res.seconds << " s, " << res.samples
+                      << " steps (" << res.skipped_samples << " skipped), step " << res.step_mm << " mm\n"
+                      << std::setprecision(1) << "  uses " << use.span_jnd << " of " << profile.jndSteps() << " JNDs of "
+                      << profile.name() << " (levels " << use.level_min << " … " << use.level_max << ", "
+                      << use.distinct_levels << " distinct)\n";
+        }
+        return kOk;
+    });
+}
+
+}  // namespace hdrvr::cli

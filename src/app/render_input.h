@@ -1,0 +1,19 @@
+#pragma once
+// Where `hdrvr render` (and the benchmarks) get their volume from: one function, so the DICOM importer,
+// NRRD and the built-in phantom plug in at one place.
+#include "render/volume.h"
+
+#include <memory>
+#include <string>
+
+namespace hdrvr::cli {
+
+struct RenderInput {
+    std::shared_ptr<Volume> volume;
+    std::string source;  // what was read, for reports (never patient identity)
+};
+
+// INPUT (a folder or file) or a --raw spec. Throws InputError naming what is wrong and what is accepted.
+RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec);
+
+}  // namespace hdrvr::cli
