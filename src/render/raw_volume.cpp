@@ -155,6 +155,9 @@ Volume readStanfordCtHead(const std::filesystem::path& folder) {
     Volume v;
     v.dims = {256, 256, n};
     v.spacing_mm = {1, 1, 2};
+    // Rows run anterior → posterior and columns right → left as in DICOM axial images, but slice 1 is
+    // the top of the head: the stacking direction is inferior (−z in LPS).
+    v.axis = {{{1, 0, 0}, {0, 1, 0}, {0, 0, -1}}};
     v.hu.resize(v.voxelCount());
     const size_t slice = 256 * 256;
     for (int k = 0; k < n; ++k) {

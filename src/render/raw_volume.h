@@ -26,7 +26,8 @@ RawVolumeSpec parseRawVolumeSpec(const std::string& text);
 Volume readRawVolume(const RawVolumeSpec& spec);
 
 // The Stanford CT head folder: files CThead.1 … CThead.N (N ≥ 1), each 256×256 uint16 big-endian,
-// voxel aspect 1:1:2 (read as 1 × 1 × 2 mm).
+// voxel aspect 1:1:2 (read as 1 × 1 × 2 mm). Slice 1 is the top of the head, so the stacking axis is
+// inferior (axis[2] = −z in LPS) and a frontal view shows the face upright.
 bool isStanfordCtHeadFolder(const std::filesystem::path& folder);
 Volume readStanfordCtHead(const std::filesystem::path& folder);
 

@@ -72,6 +72,7 @@ TEST(RawVolume, ReadsTheStanfordCtHead) {
     const Volume v = readStanfordCtHead(head);
     EXPECT_EQ(v.dims, (std::array<int, 3>{256, 256, 113}));
     EXPECT_DOUBLE_EQ(v.spacing_mm[2], 2.0);
+    EXPECT_EQ(v.axis[2][2], -1.0);  // slice 1 at the top
     const auto [lo, hi] = std::minmax_element(v.hu.begin(), v.hu.end());
     EXPECT_EQ(*lo, 0.0f);
     EXPECT_EQ(*hi, 3272.0f);  // MANIFEST: values 0..3272

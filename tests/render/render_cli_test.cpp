@@ -1,0 +1,93 @@
+// `hdrvr render` end to end: every operator and TF kind writes the documented files and report
+// fields; bad input and unwritable output give the documented exit codes (cli.h).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kTooth = fs::path(HDRVR_SHARED_DATA) / "vol_tooth/tooth_103x94x161_uint8.raw";
+
+int run(const std::string& args) {
+    const std::string cmd = std::string(HDRVR_BIN_DIR) + "/hdrvr " + args + " > /dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json readJson(const fs::path& file) {
+    std::ifstream in(file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return nlohmann::json::parse(ss.str());
+}
+
+std::string toothSpec() { return kTooth.string() + ":103x94x161:uint8"; }
+
+TEST(RenderCli, EveryOperatorAndTfKindWritesTheDocumentedOutputs) {
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path base = fs::temp_directory_path() / "hdrvr_render_cli_test";
+    fs::remove_all(base);
+    struct Row { const char* op; const char* tf; } rows[] = {
+        {"dvr", "ramp"}, {"dvr", "focus-context"}, {"sum-gradient", "auto"}, {"sum-product", "ramp"},
+        {"max-value", "auto"}, {"max-product", "ramp"}, {"sum-value", "focus-context"}};
+    int i = 0;
+    for (const auto& r : rows) {
+        const fs::path out = base / std::to_string(i++);
+        ASSERT_EQ(run("render --raw " + toothSpec() + " --operator " + r.op + " --tf " + r.tf +
+                      " --profile lcd-medical-800 --size 24x20 --step 1 --out " + out.string()),
+                  0)
+            << r.op << " " << r.tf;
+        for (const char* f : {"luminance.exr", "report.json", "tf.json", "tf_histogram.png", "preview_+0stops.png", "display.png"})
+            EXPECT_TRUE(fs::exists(out / f)) << r.op << " " << r.tf << ": " << f;
+        const auto rep = readJson(out / "report.json");
+        const auto& ren = rep["render"];
+        EXPECT_EQ(ren["operator"], r.op);
+        EXPECT_GT(ren["steps"].get<double>(), 0);
+        EXPECT_GE(ren["seconds"].get<double>(), 0);
+        EXPECT_EQ(ren["jnd_steps"], rep["jnd_steps"]);
+        EXPECT_GT(ren["jnd_used"]["span_jnd"].get<double>(), 1.0) << r.op << " " << r.tf;
+        EXPECT_LE(ren["jnd_used"]["span_jnd"].get<double>(), rep["jnd_steps"].get<double>() + 1);
+        EXPECT_EQ(rep["nonfinite_pixels"], 0);
+        const auto tf = readJson(out / "tf.json");
+        EXPECT_EQ(tf["operator"], r.op);
+        EXPECT_EQ(tf.contains("context"), std::string(r.tf) == "focus-context");
+    }
+    fs::remove_all(base);
+}
+
+TEST(RenderCli, PresetsAndCameraOptionsWork) {
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path out = fs::temp_directory_path() / "hdrvr_render_cli_preset";
+    const std::string preset = (fs::path(HDRVR_SOURCE_RESOURCES) / "presets/ct-bone-colour-dvr.json").string();
+    ASSERT_EQ(run("render --raw " + toothSpec() + " --tf " + preset + " --size 16x16 --step 1 --perspective --azimuth 40 "
+                  "--elevation -20 --zoom 1.5 --shading 20 --out " + out.string()),
+              0);
+    const auto rep = readJson(out / "report.json");
+    EXPECT_EQ(rep["render"]["tf"], "ct-bone-colour-dvr");
+    EXPECT_EQ(rep["render"]["camera"]["projection"], "perspective");
+    fs::remove_all(out);
+}
+
+TEST(RenderCli, BadInputAndOutputGiveTheDocumentedExitCodes) {
+    EXPECT_EQ(run("render --raw /nonexistent.raw:2x2x2:uint8 --out /tmp/x"), 3);
+    EXPECT_EQ(run("render --raw f.raw:2x2:uint8"), 3);
+    EXPECT_EQ(run("render /nonexistent-folder"), 3);
+    EXPECT_EQ(run("render --operator mip --raw f.raw:2x2x2:uint8"), 3);
+    EXPECT_NE(run("render --size 10"), 0);
+    EXPECT_EQ(run("render --bogus-option"), 2);
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    EXPECT_EQ(run("render --raw " + toothSpec() + " --tf max-only.json --size 8x8"), 3);
+    EXPECT_EQ(run("render --raw " + toothSpec() + " --operator max-value --tf focus-context --size 8x8"), 3);
+    EXPECT_EQ(run("render --raw " + toothSpec() + " --size 8x8 --step 1 --out /proc/hdrvr-cannot-write"), 4);
+}
+
+}  // namespace
