@@ -37,7 +37,7 @@ struct Case {
 
 struct Row {
     std::string scene, op, sampling;
-    double step = 0, seconds = 0;
+    double step = 0, seconds = 0, cpu = 0;
     std::uint64_t samples = 0;
     JndErrorStats err;
     bool isDefault = false;
@@ -140,6 +140,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                     row.sampling = isMax ? "max" : pre ? "preintegrated" : "plain";
                     row.step = step;
                     row.seconds = res.seconds;
+                    row.cpu = res.cpu_seconds;
                     row.samples = res.samples;
                     row.err = jndDifference(res.luminance, c.reference, c.mask.empty() ? nullptr : &c.mask);
                     row.isDefault = step == defaults.step_voxels && (pre == defaults.preintegrate || isMax);
@@ -149,7 +150,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         }
 
         // The default's verdict and the best trade-off: the fastest setting (by CT head time, else by
-        // total time) whose p99 stays under 0.5 JND on every scene.
+        // total time) whose p99 stays under 0.5 JND on every scene — by CPU time summed over all scenes.
         std::map<std::pair<std::string, double>, std::pair<double, double>> bySetting;  // → worst p99, seconds
         bool defaultOk = true;
         double defaultWorst = 0;
@@ -159,7 +160,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                                                                : std::vector<std::string>{mode}) {
                 auto& e = bySetting[{m, row.step}];
                 e.first = std::max(e.first, row.err.p99);
-                e.second += row.seconds;
+                e.second += row.cpu;
             }
             if (row.isDefault) {
                 defaultWorst = std::max(defaultWorst, row.err.p99);
@@ -177,18 +178,18 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         try {
             fs::create_directories(o->out);
             std::ofstream csv(fs::path(o->out) / "accuracy.csv");
-            csv << "scene,operator,sampling,step_voxels,seconds,samples,jnd_mean,jnd_p99,jnd_max,default\n";
+            csv << "scene,operator,sampling,step_voxels,seconds,cpu_seconds,samples,jnd_mean,jnd_p99,jnd_max,default\n";
             for (const Row& row : rows)
-                csv << row.scene << "," << row.op << "," << row.sampling << "," << row.step << "," << row.seconds << ","
+                csv << row.scene << "," << row.op << "," << row.sampling << "," << row.step << "," << row.seconds << "," << row.cpu << ","
                     << row.samples << "," << row.err.mean << "," << row.err.p99 << "," << row.err.max << ","
                     << (row.isDefault ? 1 : 0) << "\n";
-            // Plot: p99 against seconds; analytic scenes (worst p99, summed time) and the CT head DVR.
+            // Plot: p99 against CPU seconds; analytic scenes (worst p99, summed time) and the CT head DVR.
             PlotSeries aPlain{{}, {}, 230, 120, 0}, aPre{{}, {}, 0, 90, 230}, hPlain{{}, {}, 200, 0, 0}, hPre{{}, {}, 0, 0, 140};
             for (double step : o->steps) {
                 double tp = 0, tq = 0, ep = 0, eq = 0;
                 for (const Row& row : rows) {
                     if (row.step != step || row.scene == "ct-head" || row.sampling == "max") continue;
-                    (row.sampling == "plain" ? tp : tq) += row.seconds;
+                    (row.sampling == "plain" ? tp : tq) += row.cpu;
                     auto& e = row.sampling == "plain" ? ep : eq;
                     e = std::max(e, row.err.p99);
                 }
@@ -199,7 +200,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                 for (const Row& row : rows)
                     if (row.step == step && row.scene == "ct-head" && row.op == "dvr") {
                         auto& s = row.sampling == "plain" ? hPlain : hPre;
-                        s.x.push_back(row.seconds);
+                        s.x.push_back(row.cpu);
                         s.y.push_back(std::max(row.err.p99, 1e-4));
                     }
             }
@@ -216,7 +217,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
             j["rows"] = nlohmann::json::array();
             for (const Row& row : rows)
                 j["rows"].push_back({{"scene", row.scene}, {"operator", row.op}, {"sampling", row.sampling},
-                                     {"step_voxels", row.step}, {"seconds", row.seconds}, {"samples", row.samples},
+                                     {"step_voxels", row.step}, {"seconds", row.seconds}, {"cpu_seconds", row.cpu}, {"samples", row.samples},
                                      {"jnd_error", {{"mean", row.err.mean}, {"p99", row.err.p99}, {"max", row.err.max}}},
                                      {"default", row.isDefault}});
             j["default_ok"] = defaultOk;
@@ -228,17 +229,17 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         std::cout << "bench accuracy on " << profile.name() << " (" << workerCount() << " threads); JND error against "
                   << "closed form (analytic) or step 1/32 voxel (ct-head)\n";
         std::cout << std::left << std::setw(14) << "scene" << std::setw(11) << "operator" << std::setw(14) << "sampling"
-                  << std::right << std::setw(7) << "step" << std::setw(10) << "ms" << std::setw(10) << "mean" << std::setw(10)
+                  << std::right << std::setw(7) << "step" << std::setw(10) << "ms" << std::setw(10) << "cpu ms" << std::setw(10) << "mean" << std::setw(10)
                   << "p99" << std::setw(10) << "max" << "\n";
         for (const Row& row : rows)
             std::cout << std::left << std::setw(14) << row.scene << std::setw(11) << row.op << std::setw(14) << row.sampling
                       << std::right << std::fixed << std::setprecision(3) << std::setw(7) << row.step << std::setprecision(2)
-                      << std::setw(10) << row.seconds * 1e3 << std::setprecision(4) << std::setw(10) << row.err.mean
+                      << std::setw(10) << row.seconds * 1e3 << std::setw(10) << row.cpu * 1e3 << std::setprecision(4) << std::setw(10) << row.err.mean
                       << std::setw(10) << row.err.p99 << std::setw(10) << row.err.max << (row.isDefault ? "  *" : "") << "\n";
         std::cout << "default (* step " << defaults.step_voxels << " voxel, "
                   << (defaults.preintegrate ? "pre-integrated" : "plain") << "): worst p99 " << std::setprecision(3)
                   << defaultWorst << " JND — " << (defaultOk ? "under" : "NOT under") << " 0.5 JND on every scene\n"
-                  << "best trade-off (fastest with p99 < 0.5 JND everywhere): " << best << "\n"
+                  << "best trade-off (least CPU time with p99 < 0.5 JND everywhere): " << best << "\n"
                   << "wrote " << (fs::path(o->out) / "accuracy.csv").string() << ", accuracy.png\n";
         return defaultOk ? kOk : kInternal;
     });

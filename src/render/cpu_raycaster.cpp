@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -94,6 +95,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     if (s.shading.enabled && !(s.shading.limit_jnd >= 0 && std::isfinite(s.shading.limit_jnd)))
         throw InputError("render: shading limit " + std::to_string(s.shading.limit_jnd) + " JND; expected >= 0 JND");
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpuStart = std::clock();
     const Volume& vol = fields.volume();
     const CameraRig rig(camera, vol);
 
@@ -403,6 +405,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     out.samples = samplesTotal;
     out.skipped_samples = skippedTotal;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.cpu_seconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
     return out;
 }
 

@@ -43,7 +43,8 @@ struct RenderResult {
     Image a_star, b_star;     // CIE a*, b* per pixel when the TF has chroma; empty otherwise
     Image projected;          // max operators: the projected maximum of the operand (0 where no hit)
     std::vector<std::uint8_t> hit;  // max operators: 1 where the ray met a non-padding sample
-    double seconds = 0;
+    double seconds = 0;      // wall clock
+    double cpu_seconds = 0;  // process CPU time over the render (all threads; robust on a loaded machine)
     double step_mm = 0;
     std::uint64_t samples = 0;          // samples evaluated
     std::uint64_t skipped_samples = 0;  // samples skipped by empty-space skipping / max bounds
