@@ -12,10 +12,14 @@ add_executable(hdrvr
   cmd_bench_present.cpp
   cmd_render.cpp
   cmd_bench_accuracy.cpp
+  cmd_bench_render.cpp
 )
 target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
   HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
 target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::render hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+if(TARGET hdrvr_render_vtk)
+  target_link_libraries(hdrvr PRIVATE hdrvr::render_vtk)
+endif()
 install(TARGETS hdrvr RUNTIME DESTINATION bin)

@@ -49,6 +49,7 @@ void addBenchCommand(CLI::App& app, Registry& r);  // parent of every `bench` be
 void addBenchPresentCommand(CLI::App& bench, Registry& r);
 void addRenderCommand(CLI::App& app, Registry& r);
 void addBenchAccuracyCommand(CLI::App& bench, Registry& r);
+void addBenchRenderCommand(CLI::App& bench, Registry& r);
 // Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`.
 void writeExposurePreviews(const Image& luminance, const std::filesystem::path& dir, const std::string& stem,
                            nlohmann::json& files);

@@ -31,3 +31,4 @@ add_library(hdrvr_render_io STATIC
 )
 target_link_libraries(hdrvr_render_io PUBLIC hdrvr_render PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::render_io ALIAS hdrvr_render_io)
+add_subdirectory(vtk)

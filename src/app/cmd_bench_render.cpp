@@ -1,0 +1,134 @@
+// hdrvr bench render: the CPU reference renderer against VTK's own ray casters on the Stanford CT head
+// (256×256×113) at 512×512, DVR and max-value, same camera and step, in one run: times, ratios, and each
+// one's JND error against a converged reference (ours at step 1/8 voxel, pre-integrated, no early
+// termination; within 0.05 JND p99 of step 1/32 in bench accuracy). VTK peers need an X server
+// (run under `xvfb-run -a`); without one, or without VTK, only our figures are printed.
+#include "app/cli.h"
+#include "app/render_input.h"
+#include "hdr/error.h"
+#include "hdr/image_io.h"
+#include "hdr/tone_map.h"
+#include "hdr/parallel.h"
+#include "render/auto_tf.h"
+#include "render/cpu_raycaster.h"
+#include "render/image_compare.h"
+#ifdef HDRVR_HAVE_VTK
+#include "render/vtk/vtk_raycaster.h"
+#endif
+
+#include <iomanip>
+#include <iostream>
+
+namespace hdrvr::cli {
+
+void addBenchRenderCommand(CLI::App& bench, Registry& r) {
+    struct Opts {
+        std::string profile = "hdr-projector-2700", head;
+        int size = 512, reps = 3;
+        double step = 1.0;  // VTK's default SampleDistance is 1 (mm; the head's smallest spacing is 1 mm)
+        bool json = false, noVtk = false;
+        std::string dump;
+    };
+    auto o = std::make_shared<Opts>();
+    o->head = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
+    auto* sub = bench.add_subcommand("render", "CPU reference vs VTK's CPU and GPU ray casters: time and JND error (CT head)");
+    sub->add_option("--profile,-p", o->profile, "Display profile the errors are measured on")->capture_default_str();
+    sub->add_option("--head", o->head, "Stanford CT head folder")->capture_default_str();
+    sub->add_option("--size", o->size, "Image size (square)")->capture_default_str();
+    sub->add_option("--step", o->step, "Shared step in voxels (of the smallest spacing)")->capture_default_str();
+    sub->add_option("--reps", o->reps, "Timing repetitions for our renderer (median)")->capture_default_str();
+    sub->add_flag("--no-vtk", o->noVtk, "Skip the VTK peers");
+    sub->add_option("--dump", o->dump, "Write every image (EXR + 8-bit preview) into this folder");
+    sub->add_flag("--json", o->json, "Print one JSON object");
+    r.add(sub, [o]() -> int {
+        const auto profile = profileLibrary().load(o->profile);
+        const RenderInput in = resolveRenderInput(o->head, "");
+        DerivedFields fields(in.volume);
+        const double steps = profile.jndSteps();
+        TransferFunction dvr;
+        dvr.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
+        Camera cam;
+        cam.width = cam.height = o->size;
+        cam.azimuth_deg = 30;
+        cam.elevation_deg = 10;
+        const size_t volumeBytes = in.volume->hu.size() * sizeof(float);
+        nlohmann::json rows = nlohmann::json::array();
+        CpuRaycaster ours;
+        struct OpCase { Operator op; TransferFunction tf; };
+        for (const OpCase& c : {OpCase{Operator::Dvr, dvr}, OpCase{Operator::MaxValue, linearRamp(fields, Operand::Value, profile)}}) {
+            const RenderTables t = bind(c.tf, profile, c.op, fields);
+            RenderSettings refS;
+            refS.step_voxels = 1.0 / 8;
+            refS.early_termination = 0;
+            const RenderResult ref = ours.render(fields, t, cam, refS);
+            auto add = [&](const std::string& who, const std::string& setting, const RenderResult& res, double first) {
+                const JndErrorStats e = jndDifference(res.luminance, ref.luminance);
+                if (!o->dump.empty()) {
+                    std::filesystem::create_directories(o->dump);
+                    const std::string stem = std::string(toString(c.op)) + "_" + std::to_string(rows.size());
+                    writeExr(std::filesystem::path(o->dump) / (stem + ".exr"), res.luminance);
+                    const DriveImage d = toneMapLogLinear(res.luminance, profileLibrary().load("lcd-desktop-300"), 0);
+                    writePng8(std::filesystem::path(o->dump) / (stem + ".png"), d.width, d.height, 1, to8bit(d));
+                }
+                rows.push_back({{"operator", toString(c.op)}, {"renderer", who}, {"setting", setting},
+                                {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
+                                {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
+            };
+            for (const auto& [label, stepV, pre] : {std::tuple{"shared step", o->step, false},
+                                                    std::tuple{"shared step, pre-integrated", o->step, true},
+                                                    std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
+                RenderSettings s;
+                s.step_voxels = stepV;
+                s.preintegrate = pre;
+                if (c.op != Operator::Dvr && pre && std::string(label) != "default quality") continue;
+                std::vector<RenderResult> runs;
+                for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(ours.render(fields, t, cam, s));
+                std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
+                add(ours.name(), std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)", runs[runs.size() / 2], 0);
+            }
+#ifdef HDRVR_HAVE_VTK
+            if (!o->noVtk && vtkDisplayAvailable()) {
+                for (auto m : {VtkRaycaster::Mapper::FixedPointCpu, VtkRaycaster::Mapper::Gpu}) {
+                    VtkRaycaster peer(m, 5);
+                    RenderSettings s;
+                    s.step_voxels = o->step;
+                    const RenderResult res = peer.render(fields, t, cam, s);
+                    add(peer.name(), "shared step (" + std::to_string(o->step).substr(0, 5) + " voxel)", res, peer.firstFrameSeconds());
+                }
+            }
+#endif
+        }
+        // Memory of our own structures beyond the volume: derived fields computed + macro cells.
+        size_t own = 0;
+        for (Operand op : {Operand::Value, Operand::Gradient, Operand::Product})
+            if (fields.computed(op)) own += fields.field(op).data.size() * sizeof(float) + 2 * fields.macroCells(op).min.size() * sizeof(float);
+        const bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
+            return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
+        });
+        if (o->json) {
+            printJson({{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
+                       {"volume_bytes", volumeBytes}, {"renderer_bytes", own}, {"vtk", vtkRan}});
+            return kOk;
+        }
+        std::cout << "bench render: Stanford CT head " << in.volume->dims[0] << "x" << in.volume->dims[1] << "x"
+                  << in.volume->dims[2] << " at " << o->size << "x" << o->size << ", " << workerCount()
+                  << " threads; JND error against ours at step 1/8 voxel (" << profile.name() << ")\n";
+        std::cout << std::left << std::setw(11) << "operator" << std::setw(34) << "renderer" << std::setw(34) << "setting"
+                  << std::right << std::setw(9) << "ms" << std::setw(9) << "cpu ms" << std::setw(9) << "mean" << std::setw(9)
+                  << "p99" << std::setw(9) << "max" << "\n";
+        for (const auto& j : rows)
+            std::cout << std::left << std::setw(11) << j["operator"].get<std::string>() << std::setw(34)
+                      << j["renderer"].get<std::string>() << std::setw(34) << j["setting"].get<std::string>() << std::right
+                      << std::fixed << std::setprecision(1) << std::setw(9) << j["seconds"].get<double>() * 1e3 << std::setw(9)
+                      << j["cpu_seconds"].get<double>() * 1e3 << std::setprecision(3) << std::setw(9)
+                      << j["jnd_error"]["mean"].get<double>() << std::setw(9) << j["jnd_error"]["p99"].get<double>()
+                      << std::setw(9) << j["jnd_error"]["max"].get<double>() << "\n";
+        if (!vtkRan)
+            std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
+        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields + macro cells) for a "
+                  << volumeBytes / 1048576.0 << " MiB volume\n";
+        return kOk;
+    });
+}
+
+}  // namespace hdrvr::cli
