@@ -298,10 +298,11 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
                         }
                         if (!(q > 0)) return false;
                         const double m = shading ? shadeAt(p, t.level.at(xmid)) : 1.0;
-                        const double wgt = isDvr ? T * -std::expm1(-q * ds) * m : q * ds * m;
+                        const double alpha = isDvr ? -std::expm1(-q * ds) : 0.0;  // exact for any Δs
+                        const double wgt = isDvr ? T * alpha * m : q * ds * m;
                         if (isDvr) {
                             I += wgt;
-                            T *= std::exp(-q * ds);
+                            T *= 1.0 - alpha;
                         } else {
                             acc += wgt;
                         }
@@ -313,16 +314,21 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
                         return isDvr && T < eps;
                     };
                     bool done = false;
+                    double tCheck = -std::numeric_limits<double>::infinity();
                     for (std::int64_t k = 0; k < nSeg && !done;) {
                         const double ta = t0 + double(k) * h;
                         const double tb = std::min(t0 + double(k + 1) * h, t1);
-                        if (mc) {
+                        if (mc && ta >= tCheck) {
+                            // Checked once per macro cell: on entering it (tCheck = where the ray
+                            // leaves the last non-empty cell).
                             pos(ta, p);
                             const auto c = cellOf(p);
                             const size_t ci = mc->index(c[0], c[1], c[2]);
                             const bool empty = isMax ? (hit && mc->max[ci] <= maxX) : emptyCell[ci] != 0;
+                            const double tExitCell = cellExit(p, c, ta);
+                            if (!empty) tCheck = tExitCell;
                             if (empty) {
-                                const auto kNew = static_cast<std::int64_t>(std::floor((cellExit(p, c, ta) - t0) / h));
+                                const auto kNew = static_cast<std::int64_t>(std::floor((tExitCell - t0) / h));
                                 if (kNew > k) {
                                     skipped += std::uint64_t(std::min(kNew, nSeg) - k);
                                     k = kNew;

@@ -32,27 +32,6 @@ void PiecewiseLinear::validate(const std::string& what) const {
     }
 }
 
-double IntegralTable::at(double x) const {
-    const double u = (x - x0) / dx;
-    const size_t n = F.size();
-    if (!(u > 0)) return F.front() + (x - x0) * q.front();
-    if (u >= double(n - 1)) return F.back() + (x - (x0 + dx * double(n - 1))) * q.back();
-    const size_t i = static_cast<size_t>(u);
-    const double f = u - double(i);
-    return F[i] + dx * (q[i] * f + (double(q[i + 1]) - q[i]) * f * f * 0.5);
-}
-
-double IntegralTable::mean(double a, double b) const {
-    const double d = b - a;
-    if (std::abs(d) < 1e-6 * dx) {
-        const double u = std::clamp((0.5 * (a + b) - x0) / dx, 0.0, double(q.size() - 1));
-        const size_t i = std::min(static_cast<size_t>(u), q.size() - 2);
-        const double f = u - double(i);
-        return q[i] + f * (double(q[i + 1]) - q[i]);
-    }
-    return (at(b) - at(a)) / d;
-}
-
 double RenderTables::luminanceAtLevel(double lvl) const {
     return gsdfLuminance({jnd_min + std::clamp(lvl, 0.0, level_max)}).cd_m2;
 }

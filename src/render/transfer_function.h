@@ -30,6 +30,8 @@
 #include "hdr/display_profile.h"
 #include "render/operators.h"
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -95,9 +97,26 @@ struct IntegralTable {
     double x0 = 0, dx = 1;
     std::vector<double> F;  // F at the nodes
     std::vector<float> q;   // the integrand at the nodes
-    double at(double x) const;
+    double at(double x) const {
+        const double u = (x - x0) / dx;
+        const size_t n = F.size();
+        if (!(u > 0)) return F.front() + (x - x0) * q.front();
+        if (u >= double(n - 1)) return F.back() + (x - (x0 + dx * double(n - 1))) * q.back();
+        const size_t i = static_cast<size_t>(u);
+        const double f = u - double(i);
+        return F[i] + dx * (q[i] * f + (double(q[i + 1]) - q[i]) * f * f * 0.5);
+    }
     // Mean of the integrand over [a, b] (exact for the tabulated function); the point value if a ≈ b.
-    double mean(double a, double b) const;
+    double mean(double a, double b) const {
+        const double d = b - a;
+        if (std::abs(d) < 1e-6 * dx) {
+            const double u = std::clamp((0.5 * (a + b) - x0) / dx, 0.0, double(q.size() - 1));
+            const size_t i = std::min(static_cast<size_t>(u), q.size() - 2);
+            const double f = u - double(i);
+            return q[i] + f * (double(q[i + 1]) - q[i]);
+        }
+        return (at(b) - at(a)) / d;
+    }
 };
 
 struct RenderTables {
