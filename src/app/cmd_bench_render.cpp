@@ -101,7 +101,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         // Memory of our own structures beyond the volume: derived fields computed + macro cells.
         size_t own = 0;
         for (Operand op : {Operand::Value, Operand::Gradient, Operand::Product})
-            if (fields.computed(op)) own += fields.field(op).data.size() * sizeof(float) + 2 * fields.macroCells(op).min.size() * sizeof(float);
+            if (fields.computed(op)) own += fields.field(op).ownedBytes() + 2 * fields.macroCells(op).min.size() * sizeof(float);
         const bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
             return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
         });
@@ -125,7 +125,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << std::setw(9) << j["jnd_error"]["max"].get<double>() << "\n";
         if (!vtkRan)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
-        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields + macro cells) for a "
+        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns + macro cells) for a "
                   << volumeBytes / 1048576.0 << " MiB volume\n";
         return kOk;
     });

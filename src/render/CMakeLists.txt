@@ -1,10 +1,9 @@
-# hdrvr_volume: the shared CT volume type (header only); src/dicom fills it, src/render reads it.
+# hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
 add_library(hdrvr_volume INTERFACE)
 target_include_directories(hdrvr_volume INTERFACE ${PROJECT_SOURCE_DIR}/src)
 add_library(hdrvr::volume ALIAS hdrvr_volume)
 
-# hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
-# The standard library only (STYLE.md §1): it links hdrvr_hdr and nothing else.
+# hdrvr_render, the numeric core: the standard library only (STYLE.md §1): it links hdrvr_hdr and nothing else.
 add_library(hdrvr_render STATIC
   operators.cpp
   derived_fields.cpp

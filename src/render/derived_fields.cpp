@@ -33,7 +33,7 @@ void validate(const Volume& v) {
 // Gradient magnitude with a padding mask (empty mask = no padding).
 Field gradientWithMask(const Volume& v, const std::vector<std::uint8_t>& mask) {
     Field g;
-    g.data.assign(v.voxelCount(), 0.0f);
+    g.storage.assign(v.voxelCount(), 0.0f);
     const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
     const bool padded = !mask.empty();
     auto empty = [&](size_t idx) { return padded && mask[idx] != 0; };
@@ -59,9 +59,10 @@ Field gradientWithMask(const Volume& v, const std::vector<std::uint8_t>& mask) {
                             diff = (double(v.hu[idx]) - v.hu[idx - stride[d]]) / v.spacing_mm[d];
                         sum2 += diff * diff;
                     }
-                    g.data[idx] = static_cast<float>(std::sqrt(sum2));
+                    g.storage[idx] = static_cast<float>(std::sqrt(sum2));
                 }
     });
+    g.data = g.storage;
     return g;
 }
 
@@ -124,11 +125,14 @@ const Field& DerivedFields::fieldLocked(Operand o) const {
     auto f = std::make_unique<Field>();
     switch (o) {
         case Operand::Value: {
-            f->data = v.hu;
+            f->data = v.hu;  // a view: no copy unless padding must be replaced
             rangeOf(*f, paddingMask_);
-            if (!paddingMask_.empty())
-                for (size_t i = 0; i < f->data.size(); ++i)
-                    if (paddingMask_[i]) f->data[i] = static_cast<float>(f->min);
+            if (!paddingMask_.empty()) {
+                f->storage = v.hu;
+                for (size_t i = 0; i < f->storage.size(); ++i)
+                    if (paddingMask_[i]) f->storage[i] = static_cast<float>(f->min);
+                f->data = f->storage;
+            }
             break;
         }
         case Operand::Gradient: {
@@ -139,9 +143,10 @@ const Field& DerivedFields::fieldLocked(Operand o) const {
         case Operand::Product: {
             const Field& val = fieldLocked(Operand::Value);
             const Field& grad = fieldLocked(Operand::Gradient);
-            f->data.resize(val.data.size());
-            for (size_t i = 0; i < f->data.size(); ++i)
-                f->data[i] = static_cast<float>((double(val.data[i]) - val.min) * grad.data[i]);
+            f->storage.resize(val.data.size());
+            for (size_t i = 0; i < f->storage.size(); ++i)
+                f->storage[i] = static_cast<float>((double(val.data[i]) - val.min) * grad.data[i]);
+            f->data = f->storage;
             rangeOf(*f, paddingMask_);
             break;
         }

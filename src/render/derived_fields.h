@@ -14,13 +14,24 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <vector>
 
 namespace hdrvr {
 
 struct Field {
-    std::vector<float> data;  // one value per voxel, Volume::index order
+    // One value per voxel, Volume::index order. The value field of a volume without padding is a view
+    // of Volume::hu (no copy); everything else lives in `storage`.
+    std::span<const float> data;
+    std::vector<float> storage;
     double min = 0, max = 0;  // over non-padding voxels; 0, 0 when there are none
+
+    Field() = default;
+    Field(Field&&) = default;             // moving a vector keeps its buffer: the view stays valid
+    Field& operator=(Field&&) = default;
+    Field(const Field&) = delete;         // a copy would view the original's storage
+    Field& operator=(const Field&) = delete;
+    size_t ownedBytes() const { return storage.size() * sizeof(float); }
 };
 
 struct Histogram {

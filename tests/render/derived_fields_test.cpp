@@ -129,3 +129,23 @@ TEST(DerivedFields, BadVolumesAreRefusedWithAMessage) {
 
 }  // namespace
 }  // namespace hdrvr
+
+namespace hdrvr {
+namespace {
+
+TEST(DerivedFields, TheValueFieldIsAViewUnlessPaddingMustBeReplaced) {
+    // Memory: rendering the value costs no copy of the volume; only padding forces one.
+    auto v = test::constantVolume(4, 4, 4, 3);
+    DerivedFields f(v);
+    EXPECT_EQ(f.field(Operand::Value).data.data(), v->hu.data());
+    EXPECT_EQ(f.field(Operand::Value).ownedBytes(), 0u);
+    auto w = test::constantVolume(4, 4, 4, 3);
+    w->hu[0] = -2000;
+    w->padding = -2000.0f;
+    DerivedFields g(w);
+    EXPECT_NE(g.field(Operand::Value).data.data(), w->hu.data());
+    EXPECT_EQ(g.field(Operand::Value).ownedBytes(), w->hu.size() * sizeof(float));
+}
+
+}  // namespace
+}  // namespace hdrvr
