@@ -74,13 +74,19 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                 {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
                                 {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
             };
-            for (const auto& [label, stepV, pre] : {std::tuple{"shared step", o->step, false},
-                                                    std::tuple{"shared step, pre-integrated", o->step, true},
-                                                    std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
+            // Ours at the shared step, at the default quality, and coarser (to find the setting that is
+            // at least as accurate as VTK's and faster).
+            for (const auto& [label, stepV, pre, split] :
+                 {std::tuple{"shared step", o->step, false, true}, std::tuple{"shared step, pre-int.", o->step, true, true},
+                  std::tuple{"shared step, no split", o->step, true, false},
+                  std::tuple{"default quality", RenderSettings{}.step_voxels, true, true},
+                  std::tuple{"coarse", 2.0, true, true}, std::tuple{"coarse, no split", 2.0, true, false},
+                  std::tuple{"coarse, no split", 4.0, true, false}}) {
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
-                if (c.op != Operator::Dvr && pre && std::string(label) != "default quality") continue;
+                s.split_at_cells = split;
+                if (c.op != Operator::Dvr && pre && std::string(label) == "shared step, pre-int.") continue;
                 std::vector<RenderResult> runs;
                 for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(ours.render(fields, t, cam, s));
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
