@@ -381,7 +381,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
                     }
                 }
                 const int done = ++rowsDone;
-                if (s.progress && w == 0) {
+                if (s.progress) {  // from whichever thread finished the row, one call at a time
                     std::lock_guard lock(progressMutex);
                     if (!s.progress(double(done) / H, "render")) cancelled = true;
                 }

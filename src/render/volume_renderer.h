@@ -35,7 +35,9 @@ struct RenderSettings {
     // its kinks): more samples, but O(h²) instead of O(h) convergence on sharp data (see bench accuracy).
     bool split_at_cells = true;
     Shading shading;
-    ProgressCallback progress;    // fraction of rows done; returning false cancels (throws Cancelled)
+    // Fraction of rows done, called from the render's threads one call at a time (a GUI marshals it to
+    // its own thread); returning false cancels: render() then throws Cancelled.
+    ProgressCallback progress;
 };
 
 struct RenderResult {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hdrvr {
@@ -101,6 +102,53 @@ TEST(CpuRaycaster, ConstantCubeSumAndMaxAreExact) {
             }
         }
     }
+}
+
+}  // namespace
+}  // namespace hdrvr
+
+namespace hdrvr {
+namespace {
+
+TEST(CpuRaycaster, SumImageMaxNormalizationPutsTheBrightestPixelAtTheTfTop) {
+    const auto p = test::profile();
+    auto s = sphereScene(p, 1.0, 16, 16);
+    DerivedFields f(s.volume);
+    TransferFunction tf;
+    tf.level.points = {{-100, 0}, {100, 700}};
+    BindOptions o;
+    o.sum_normalization = SumNormalization::ImageMax;
+    const RenderTables t = bind(tf, p, Operator::SumValue, f, o);
+    CpuRaycaster rc;
+    const RenderResult r = rc.render(f, t, s.camera, {});
+    const float brightest = *std::max_element(r.luminance.data.begin(), r.luminance.data.end());
+    // The TF's top level over the data (the field spans ±4.8 mm of the TF's ±100): 0.01 JND (table, float).
+    const double top = *std::max_element(t.level.y.begin(), t.level.y.end());
+    EXPECT_LT(top, 700.0);
+    EXPECT_NEAR(t.levelOf(brightest), top, 0.01);
+    EXPECT_EQ(r.clipped_pixels, 0u);
+}
+
+TEST(CpuRaycaster, ProgressReportsAndCancels) {
+    const auto p = test::profile();
+    auto s = slabScene(p, 1.0, 16, 16);
+    DerivedFields f(s.volume);
+    const RenderTables t = bind(s.tf, p, s.op, f, s.bind);
+    CpuRaycaster rc;
+    RenderSettings rs;
+    double last = 0;
+    rs.progress = [&](double fraction, std::string_view) {
+        last = std::max(last, fraction);
+        return true;
+    };
+    rc.render(f, t, s.camera, rs);
+    EXPECT_GT(last, 0.0);
+    EXPECT_LE(last, 1.0);
+    rs.progress = [](double, std::string_view) { return false; };
+    EXPECT_THROW(rc.render(f, t, s.camera, rs), Cancelled);
+    rs.progress = nullptr;
+    rs.step_voxels = 0;
+    EXPECT_THROW(rc.render(f, t, s.camera, rs), InputError);
 }
 
 }  // namespace
