@@ -1,6 +1,9 @@
 // hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET.json --profile P --out DIR
 #include "app/cli.h"
 #include "app/render_input.h"
+#include "dicom/head_phantom.h"
+#include "dicom/series_scanner.h"
+#include "dicom/volume_loader.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/present_io.h"
@@ -8,6 +11,7 @@
 #include "render/chroma.h"
 #include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
+#include "render/nrrd.h"
 #include "render/preset_json.h"
 #include "render/raw_volume.h"
 #include "render/tf_plot.h"
@@ -20,25 +24,49 @@
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
-RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec) {
-    // The one place that turns the command line's INPUT into a Volume. The DICOM importer (folders,
-    // DICOMDIR), NRRD and the built-in phantom join here when the DICOM branch is merged.
+RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series) {
+    // The one place that turns the command line's INPUT into a Volume.
     RenderInput in;
     if (!rawSpec.empty()) {
         in.volume = std::make_shared<Volume>(readRawVolume(parseRawVolumeSpec(rawSpec)));
         in.source = "raw:" + rawSpec;
         return in;
     }
-    if (input.empty())
-        throw InputError("render: no INPUT; give a Stanford CT head folder (CThead.1 …) or --raw FILE:WxHxD:TYPE[:SXxSYxSZ] "
-                         "(the built-in phantom comes with the DICOM importer)");
-    if (isStanfordCtHeadFolder(input)) {
-        in.volume = std::make_shared<Volume>(readStanfordCtHead(input));
+    if (input.empty()) {  // the built-in CT head phantom, written and read back through the DICOM importer
+        in.volume = std::make_shared<Volume>(dicom::loadDefaultPhantom());
+        in.source = "built-in phantom";
+        return in;
+    }
+    const fs::path path(input);
+    const std::string ext = path.extension().string();
+    if (ext == ".nrrd" || ext == ".nhdr") {
+        in.volume = std::make_shared<Volume>(readNrrd(path));
         in.source = input;
         return in;
     }
-    throw InputError("render: INPUT '" + input + "' is not a volume hdrvr can read yet; expected a Stanford CT head folder "
-                     "or --raw FILE:WxHxD:TYPE[:SXxSYxSZ] (DICOM folders and NRRD come with the DICOM importer)");
+    if (isStanfordCtHeadFolder(path)) {
+        in.volume = std::make_shared<Volume>(readStanfordCtHead(path));
+        in.source = input;
+        return in;
+    }
+    // A DICOM folder, DICOMDIR or file: the given series, else the largest CT series (else the largest).
+    const auto scan = dicom::scanSeries(path);
+    if (scan.series.empty())
+        throw InputError("render: INPUT '" + input + "' holds no DICOM series, NRRD or Stanford CT head; expected one of "
+                         "them or --raw FILE:WxHxD:TYPE[:SXxSYxSZ]");
+    const dicom::SeriesInfo* pick = nullptr;
+    if (!series.empty()) {
+        pick = &dicom::selectSeries(scan, series);
+    } else {
+        auto voxels = [](const dicom::SeriesInfo& s) { return double(s.dims[0]) * s.dims[1] * s.dims[2]; };
+        for (const auto& s : scan.series)
+            if (!pick || (s.modality == "CT") > (pick->modality == "CT") ||
+                ((s.modality == "CT") == (pick->modality == "CT") && voxels(s) > voxels(*pick)))
+                pick = &s;
+    }
+    in.volume = std::make_shared<Volume>(dicom::loadSeries(*pick).volume);
+    in.source = input + " (series " + std::to_string(pick->number) + ")";
+    return in;
 }
 
 namespace {
@@ -52,7 +80,7 @@ std::pair<int, int> parseImageSize(const std::string& s) {
 }
 
 struct Opts {
-    std::string input, raw, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
+    std::string input, raw, series, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
     bool perspective = false, plain = false, json = false, sumMax = false;
@@ -84,7 +112,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand("render", "Render a CT volume to absolute luminance with a JND-space transfer function, "
                                              "and present it on a display");
-    sub->add_option("input", o->input, "Volume: a Stanford CT head folder (CThead.1 …)");
+    sub->add_option("input", o->input, "DICOM folder/DICOMDIR/file, NRRD (.nrrd/.nhdr) or Stanford CT head folder; "
+                                       "none: the built-in CT head phantom through the DICOM importer");
+    sub->add_option("--series", o->series, "DICOM series to render: UID or index (default: the largest CT series)");
     sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (TYPE uint8, uint16le/be, int16le/be, float32le; .gz ok)");
     sub->add_option("--operator", o->op, "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product")
         ->capture_default_str();
@@ -110,7 +140,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const auto profile = profileLibrary().load(o->profile);
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
-        const RenderInput in = resolveRenderInput(o->input, o->raw);
+        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series);
         DerivedFields fields(in.volume);
         const Operand operand = operandOf(op);
 

@@ -13,7 +13,9 @@ struct RenderInput {
     std::string source;  // what was read, for reports (never patient identity)
 };
 
-// INPUT (a folder or file) or a --raw spec. Throws InputError naming what is wrong and what is accepted.
-RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec);
+// A --raw spec; else INPUT: empty = the built-in phantom (through the DICOM importer), .nrrd/.nhdr,
+// a Stanford CT head folder, or DICOM (folder, DICOMDIR, file; `series` = UID or index, default the
+// largest CT series). Throws InputError naming what is wrong and what is accepted.
+RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series = {});
 
 }  // namespace hdrvr::cli
