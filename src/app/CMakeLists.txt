@@ -21,6 +21,9 @@ add_executable(hdrvr
   cmd_phantom.cpp
   cmd_bench_import.cpp
   cmd_calibrate.cpp
+  cmd_render.cpp
+  cmd_bench_accuracy.cpp
+  cmd_bench_render.cpp
 )
 # `hdrvr --version` states what it was built with; the versions come from the packages' CMake configs.
 find_package(OpenEXR CONFIG QUIET)
@@ -33,8 +36,14 @@ target_compile_definitions(hdrvr PRIVATE
   HDRVR_VERSION="${PROJECT_VERSION}"
   HDRVR_BUILD_DATE="${HDRVR_BUILD_DATE}"
   HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
-  HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::dicom hdrvr::nrrd CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+  HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
+  HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::dicom hdrvr::nrrd hdrvr::render
+  hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
+if(TARGET hdrvr_render_vtk)
+  target_link_libraries(hdrvr PRIVATE hdrvr::render_vtk)
+  vtk_module_autoinit(TARGETS hdrvr MODULES ${HDRVR_VTK_LIBRARIES})
+endif()
 install(TARGETS hdrvr RUNTIME DESTINATION bin)
 
 if(HDRVR_WITH_QT)

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     addPresentCommand(app, registry);
     addTonemapCommand(app, registry);
     addCalibrateCommand(app, registry);
+    addRenderCommand(app, registry);
     addBenchCommand(app, registry);
     addImportCommand(app, registry);
     addPhantomCommand(app, registry);

@@ -25,12 +25,19 @@ struct Shading {
 };
 
 struct RenderSettings {
-    double step_voxels = 0.5;     // step along the ray, in units of the smallest voxel spacing
+    // Step along the ray, in units of the smallest voxel spacing. 0.25 is the default quality: the
+    // fastest setting that stays under 0.5 JND p99 on every scene of `hdrvr bench accuracy`.
+    double step_voxels = 0.25;
     bool preintegrate = true;     // pre-integrated TFs (Engel et al. 2001) for DVR and sum
     double early_termination = 1e-4;  // DVR: stop when the transmittance falls below this (0 = never)
     bool empty_space_skipping = true;
+    // Cut steps where the ray crosses a plane through voxel centres (where trilinear interpolation has
+    // its kinks): more samples, but O(h²) instead of O(h) convergence on sharp data (see bench accuracy).
+    bool split_at_cells = true;
     Shading shading;
-    ProgressCallback progress;    // fraction of rows done; returning false cancels (throws Cancelled)
+    // Fraction of rows done, called from the render's threads one call at a time (a GUI marshals it to
+    // its own thread); returning false cancels: render() then throws Cancelled.
+    ProgressCallback progress;
 };
 
 struct RenderResult {
@@ -38,7 +45,8 @@ struct RenderResult {
     Image a_star, b_star;     // CIE a*, b* per pixel when the TF has chroma; empty otherwise
     Image projected;          // max operators: the projected maximum of the operand (0 where no hit)
     std::vector<std::uint8_t> hit;  // max operators: 1 where the ray met a non-padding sample
-    double seconds = 0;
+    double seconds = 0;      // wall clock
+    double cpu_seconds = 0;  // process CPU time over the render (all threads; robust on a loaded machine)
     double step_mm = 0;
     std::uint64_t samples = 0;          // samples evaluated
     std::uint64_t skipped_samples = 0;  // samples skipped by empty-space skipping / max bounds
