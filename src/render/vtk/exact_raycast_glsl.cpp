@@ -7,7 +7,8 @@
 //    VTK rasterises, so that every pixel whose ray meets the voxel box [−0.5, n − 0.5] gets a fragment).
 //    Block 0: the operand field; at hd_zG the gradient magnitude (focus+context); at hd_zM the
 //    padding mask (1 = padding).
-//  - from slice hd_zT: the tables, row r node i at linear index r·hd_N + i (x fastest, then y, then z).
+//  - from slice hd_zT: the tables, row r node i at linear index r·hd_N + i, then the macro cells from
+//    hd_cellBase (see hd_lin for the addressing).
 // Uniforms (vtkUniforms, set per render): the camera in voxel coordinates of the operand field.
 
 namespace hdrvr::vtkglsl {
@@ -17,10 +18,15 @@ vec4 hd_result = vec4(0.0, 0.0, 0.0, 1.0);
 
 float hd_vox(int i, int j, int k) { return texelFetch(in_volume[0], ivec3(i + 1, j + 1, k + 1), 0).r; }
 
-// Trilinear, clamped to the voxel centres (CpuRaycaster's Grid::sample, float arithmetic in the same order).
+// Trilinear, clamped to the voxel centres (CpuRaycaster's Grid::sample). hd_hwTrilinear: one filtered
+// fetch (GL_LINEAR; clamping first keeps every tap inside the block and its border copy); otherwise
+// eight texelFetch taps interpolated in the CPU's order.
 float hd_sample(vec3 p, int zoff) {
   vec3 n1 = hd_dims - vec3(1.0);
   p = clamp(p, vec3(0.0), n1);
+#if HD_HW_TRILINEAR
+  return texture(in_volume[0], (p + vec3(1.5, 1.5, 1.5 + float(zoff))) / hd_texDims).r;
+#else
   ivec3 a = ivec3(p);
   ivec3 b = min(a + ivec3(1), ivec3(n1));
   vec3 f = p - vec3(a);
@@ -35,6 +41,7 @@ float hd_sample(vec3 p, int zoff) {
   float c11 = d011 + f.x * (d111 - d011);
   float c0 = c00 + f.y * (c10 - c00), c1 = c01 + f.y * (c11 - c01);
   return c0 + f.z * (c1 - c0);
+#endif
 }
 
 // DerivedFields::isPaddingAt: the nearest voxel (coordinates clamped).
@@ -43,12 +50,25 @@ bool hd_isPad(vec3 p) {
   return hd_vox(i.x, i.y, i.z + hd_zM) > 0.5;
 }
 
-float hd_tab(int row, int i) {
-  int L = row * hd_N + i;
-  int per = hd_TW * hd_TH;
-  int z = L / per;
-  int r = L - z * per;
-  return texelFetch(in_volume[0], ivec3(r - (r / hd_TW) * hd_TW, r / hd_TW, hd_zT + z), 0).r;
+// Linear index L of the table area: x = L mod 2^sx, y = (L >> sx) mod 2^sy, z = zT + (L >> (sx + sy));
+// shifts and masks only (integer division is scalarised on SIMD rasterisers such as llvmpipe).
+float hd_lin(int L) {
+  return texelFetch(in_volume[0], ivec3(L & hd_maskX, (L >> hd_shiftX) & hd_maskY, hd_zT + (L >> hd_shiftXY)), 0).r;
+}
+float hd_tab(int row, int i) { return hd_lin(row * hd_N + i); }
+
+// Table1D::at for a non-negative table, with the CPU's (double) sign: positive iff a node it
+// interpolates with non-zero weight is positive (float rounding cannot turn a tiny q into 0).
+float hd_atPos(int row, float x0, float dx, float x, out bool pos) {
+  float u = (x - x0) / dx;
+  float last = float(hd_N - 1);
+  if (!(u > 0.0)) { float y = hd_tab(row, 0); pos = y > 0.0; return y; }
+  if (u >= last) { float y = hd_tab(row, hd_N - 1); pos = y > 0.0; return y; }
+  int i = int(u);
+  float f = u - float(i);
+  float y0 = hd_tab(row, i), y1 = hd_tab(row, i + 1);
+  pos = y0 > 0.0 || (f > 0.0 && y1 > 0.0);
+  return max(0.0, y0 + f * (y1 - y0));
 }
 
 // Table1D::at.
@@ -142,44 +162,87 @@ void hd_castRay() {
   float T = 1.0, I = 0.0, wsum = 0.0, wa = 0.0, wb = 0.0, acc = 0.0;
   float maxX = 0.0, xf = 0.0;
   bool hit = false, haveFront = false;
+  int B = hd_block;
+  ivec3 nc = ivec3(hd_cells);
   for (int k = 0; k < nSeg; ++k) {
     float ta = t0 + float(k) * h;
     float tb = min(t0 + float(k + 1) * h, t1);
     float ds = tb - ta;
-    vec3 p = o + (0.5 * (ta + tb)) * dv;
-    bool pad = hd_padding != 0 && hd_isPad(p);
-    if (hd_kind == 2) {
-      if (!pad) {
-        float xv = hd_sample(p, 0);
-        if (!hit || xv > maxX) maxX = xv;
-        hit = true;
+#if HD_SKIP
+    {
+      // Macro cells (CpuRaycaster): skip to the step holding the cell's exit. The floor is taken a
+      // little short (1e-3 step) so float rounding can only skip less, which changes no pixel.
+      vec3 pa = o + ta * dv;
+      ivec3 c = clamp(ivec3(floor((pa + vec3(0.5)) / float(B))), ivec3(0), nc - ivec3(1));
+      float cv = hd_lin(hd_cellBase + (c.z * nc.y + c.y) * nc.x + c.x);
+#if HD_KIND == 2
+      bool empty = hit && cv <= maxX;
+#else
+      bool empty = cv > 0.5;
+#endif
+      if (empty) {
+        float te = 3.0e38;
+        for (int d = 0; d < 3; ++d) {
+          if (abs(dv[d]) < 1e-30) continue;
+          float plane = dv[d] > 0.0 ? float((c[d] + 1) * B) - 0.5 : float(c[d] * B) - 0.5;
+          te = min(te, ta + (plane - pa[d]) / dv[d]);
+        }
+        int kNew = int(floor((te - t0) / h - 1e-3));
+        if (kNew > k) {
+          k = kNew - 1;
+          haveFront = false;
+          continue;
+        }
       }
-      continue;
     }
+#endif
+    vec3 p = o + (0.5 * (ta + tb)) * dv;
+#if HD_PADDING
+    bool pad = hd_isPad(p);
+#else
+    const bool pad = false;
+#endif
+#if HD_KIND == 2
+    if (!pad) {
+      float xv = hd_sample(p, 0);
+      if (!hit || xv > maxX) maxX = xv;
+      hit = true;
+    }
+#else
     float q = 0.0, qa = 0.0, qb = 0.0;
-    if (hd_preint != 0) {
+#if HD_PREINT
+    {
       if (!haveFront) xf = hd_sample(o + ta * dv, 0);
       float xb = hd_sample(o + tb * dv, 0);
       if (!pad) {
         q = hd_mean(0, xf, xb);
-        if (hd_chroma != 0 && q > 0.0) {
+#if HD_CHROMA
+        if (q > 0.0) {
           qa = hd_mean(5, xf, xb) / q;
           qb = hd_mean(8, xf, xb) / q;
         }
+#endif
       }
       xf = xb;
       haveFront = true;
-    } else if (!pad) {
-      float xm = hd_sample(p, 0);
-      q = hd_at(0, hd_x0, hd_dx, xm);
-      if (hd_context != 0 && !(q > 0.0)) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
-      if (hd_chroma != 0) {
-        qa = hd_at(3, hd_x0, hd_dx, xm);
-        qb = hd_at(4, hd_x0, hd_dx, xm);
-      }
     }
+#else
+    if (!pad) {
+      float xm = hd_sample(p, 0);
+      bool pos;
+      q = hd_atPos(0, hd_x0, hd_dx, xm, pos);
+#if HD_CONTEXT
+      if (!pos) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
+#endif
+#if HD_CHROMA
+      qa = hd_at(3, hd_x0, hd_dx, xm);
+      qb = hd_at(4, hd_x0, hd_dx, xm);
+#endif
+    }
+#endif
     if (!(q > 0.0)) continue;
-    if (hd_kind == 0) {
+#if HD_KIND == 0
+    {
       float alpha = hd_oneMinusExp(q * ds);
       float wgt = T * alpha;
       I += wgt;
@@ -188,24 +251,32 @@ void hd_castRay() {
       wb += wgt * qb;
       T *= 1.0 - alpha;
       if (T < hd_eps) break;
-    } else {
+    }
+#else
+    {
       float wgt = q * ds;
       acc += wgt;
       wsum += wgt;
       wa += wgt * qa;
       wb += wgt * qb;
     }
+#endif
+#endif
   }
-  if (hd_kind == 0) hd_result.r = I;
-  else if (hd_kind == 1) hd_result.r = acc;
-  else {
-    hd_result.r = hit ? maxX : 0.0;
-    hd_result.g = hit ? 1.0 : 0.0;
-  }
-  if (hd_chroma != 0 && hd_kind != 2 && wsum > 0.0) {
+#if HD_KIND == 0
+  hd_result.r = I;
+#elif HD_KIND == 1
+  hd_result.r = acc;
+#else
+  hd_result.r = hit ? maxX : 0.0;
+  hd_result.g = hit ? 1.0 : 0.0;
+#endif
+#if HD_CHROMA && HD_KIND != 2
+  if (wsum > 0.0) {
     hd_result.g = wa / wsum;
     hd_result.b = wb / wsum;
   }
+#endif
 }
 )GLSL";
 

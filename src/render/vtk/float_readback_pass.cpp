@@ -9,9 +9,6 @@
 #include <vtkTextureObject.h>
 #include <vtk_glew.h>
 
-#include <cstdio>
-#include <cstdlib>
-
 namespace hdrvr {
 
 vtkStandardNewMacro(FloatReadbackPass);
@@ -40,14 +37,6 @@ void FloatReadbackPass::Render(const vtkRenderState* s) {
     if (target_->GetWidth() != unsigned(w) || target_->GetHeight() != unsigned(h) || target_->GetHandle() == 0)
         target_->Allocate2D(unsigned(w), unsigned(h), 4, VTK_FLOAT);  // GL_RGBA32F
     win->GetState()->PushFramebufferBindings();
-    while (glGetError() != GL_NO_ERROR) {}
-    if (std::getenv("HDRVR_VTK_DEBUG")) {
-        glEnable(GL_DEBUG_OUTPUT);
-        glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
-        glDebugMessageCallback([](GLenum, GLenum, GLuint, GLenum, GLsizei, const GLchar* m, const void*) {
-            std::fprintf(stderr, "GL: %s\n", m);
-        }, nullptr);
-    }
     // RenderDelegate's own depth renderbuffer does not match the depth format the volume mapper blits
     // into ("depth attachment format mismatch"), so the delegate is rendered here with a depth texture.
     if (!depth_) {
@@ -65,10 +54,6 @@ void FloatReadbackPass::Render(const vtkRenderState* s) {
     fbo_->AddDepthAttachment(depth_);
     fbo_->StartNonOrtho(w, h);
     this->DelegatePass->Render(&s2);
-    if (std::getenv("HDRVR_VTK_DEBUG")) {
-        GLenum e;
-        while ((e = glGetError()) != GL_NO_ERROR) std::fprintf(stderr, "GL error 0x%x\n", e);
-    }
     this->NumberOfRenderedProps = this->DelegatePass->GetNumberOfRenderedProps();
     fbo_->Bind(GL_READ_FRAMEBUFFER);
     fbo_->ActivateReadBuffer(0);

@@ -27,8 +27,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <numbers>
 
@@ -56,6 +54,9 @@ vtkStringOutputWindow* vtkMessages() {
 struct Packed {
     std::array<int, 3> dims{0, 0, 0};  // texture dims
     int zG = 0, zM = 0, zT = 0, nodes = 0;
+    int shiftX = 0, shiftY = 0;   // table area addressing (hd_lin): 2^shiftX × 2^shiftY texels a slice
+    int cellBase = 0, block = 8;  // macro cells: linear index of cell 0 in the table area
+    std::array<int, 3> cells{1, 1, 1};
     std::vector<float> data;
 };
 
@@ -74,7 +75,7 @@ void fillBlock(Packed& p, int zoff, const Volume& v, const float* field) {
     }
 }
 
-Packed pack(const DerivedFields& fields, const RenderTables& t, bool context) {
+Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bool skipping) {
     using namespace vtkglsl;
     const Volume& v = fields.volume();
     Packed p;
@@ -86,10 +87,20 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context) {
     if (fields.hasPadding()) z += block;
     p.zT = z;
     p.nodes = static_cast<int>(t.quantity.y.size());
-    const size_t tableValues = size_t(kRowCount) * size_t(p.nodes);
-    const size_t per = size_t(TW) * TH;
-    const int tableSlices = static_cast<int>((tableValues + per - 1) / per);
+    const MacroCells* mc = skipping ? &fields.macroCells(t.operand) : nullptr;
+    const MacroCells* mcg = skipping && context ? &fields.macroCells(Operand::Gradient) : nullptr;
+    p.cellBase = kRowCount * p.nodes;
+    if (mc) {
+        p.block = mc->block;
+        p.cells = mc->cells;
+    }
+    const size_t tableValues = size_t(p.cellBase) + (mc ? mc->max.size() : 0);
+    while ((2 << p.shiftX) <= TW) ++p.shiftX;
+    while ((2 << p.shiftY) <= TH) ++p.shiftY;
+    const size_t tablePer = size_t(1) << (p.shiftX + p.shiftY);
+    const int tableSlices = static_cast<int>((tableValues + tablePer - 1) / tablePer);
     p.dims = {TW, TH, z + tableSlices};
+    const size_t per = size_t(TW) * TH;
     p.data.assign(per * size_t(p.dims[2]), 0.0f);
     fillBlock(p, 0, v, fields.field(t.operand).data.data());
     if (context) fillBlock(p, p.zG, v, fields.field(Operand::Gradient).data.data());
@@ -98,7 +109,9 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context) {
         for (size_t i = 0; i < mask.size(); ++i) mask[i] = fields.paddingMask()[i] ? 1.0f : 0.0f;
         fillBlock(p, p.zM, v, mask.data());
     }
-    float* tab = &p.data[per * size_t(p.zT)];
+    // The table area is filled linearly, then scattered to its texels (hd_lin).
+    std::vector<float> area(tableValues, 0.0f);
+    float* tab = area.data();
     const size_t n = size_t(p.nodes);
     auto row = [&](int r) { return tab + size_t(r) * n; };
     auto putIntegral = [&](int rq, const IntegralTable& it) {
@@ -122,6 +135,24 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context) {
     }
     if (context && t.context_quantity.y.size() == n)
         std::copy(t.context_quantity.y.begin(), t.context_quantity.y.end(), row(kRowContext));
+    // Per macro cell: max operators its max, DVR/sum 1 where nothing is integrated (CpuRaycaster).
+    if (mc) {
+        float* cell = tab + size_t(p.cellBase);
+        for (size_t c = 0; c < mc->max.size(); ++c) {
+            if (t.kind == OperatorKind::Max) {
+                cell[c] = mc->max[c];
+            } else {
+                bool empty = !t.anyNonzero(mc->min[c], mc->max[c]);
+                if (empty && context) empty = !t.contextAnyNonzero(mcg->min[c], mcg->max[c]);
+                cell[c] = empty ? 1.0f : 0.0f;
+            }
+        }
+    }
+    const size_t mx = (size_t(1) << p.shiftX) - 1, my = (size_t(1) << p.shiftY) - 1;
+    for (size_t L = 0; L < area.size(); ++L) {
+        const size_t x = L & mx, y = (L >> p.shiftX) & my, zz = size_t(p.zT) + (L >> (p.shiftX + p.shiftY));
+        p.data[(zz * TH + y) * TW + x] = area[L];
+    }
     return p;
 }
 
@@ -158,10 +189,9 @@ struct VtkGpuRenderer::Impl {
         window->SetAlphaBitPlanes(1);
         window->AddRenderer(renderer);
         renderer->SetBackground(0, 0, 0);
-        if (std::getenv("HDRVR_VTK_BG")) renderer->SetBackground(0.25, 0.5, 0.75);
         renderer->SetBackgroundAlpha(0);
         pass->SetDelegatePass(steps);
-        if (!std::getenv("HDRVR_VTK_NOPASS")) renderer->SetPass(pass);
+        renderer->SetPass(pass);
         mapper->SetBlendModeToComposite();
         mapper->SetAutoAdjustSampleDistances(0);
         mapper->SetImageSampleDistance(1.0f);  // toolchain.md §3: ≠ 1 goes through an 8-bit target
@@ -172,21 +202,28 @@ struct VtkGpuRenderer::Impl {
         property->SetScalarOpacity(opacity);
         property->SetColor(color);
         property->ShadeOff();
-        property->SetInterpolationTypeToNearest();
+        property->SetInterpolationTypeToLinear();  // hd_sample's filtered fetch; tables use texelFetch
         volume->SetMapper(mapper);
         volume->SetProperty(property);
         scalars->SetNumberOfComponents(1);
         scalars->SetName("hdrvr");
+        renderer->AddVolume(volume);
+    }
+
+    // The shader is specialised per operator and option by preprocessor defines (a uniform branch
+    // costs its untaken side too on SIMD rasterisers such as llvmpipe); VTK rebuilds it on a change.
+    std::string shaderDefines;
+    void setShaderDefines(const std::string& defines) {
+        if (defines == shaderDefines) return;
+        shaderDefines = defines;
         vtkShaderProperty* sp = volume->GetShaderProperty();
-        if (!std::getenv("HDRVR_VTK_NOREPLACE")) {
+        sp->ClearAllFragmentShaderReplacements();
         sp->AddFragmentShaderReplacement("//VTK::DepthPeeling::Dec", true,
-                                         std::string("//VTK::DepthPeeling::Dec\n") + vtkglsl::kDeclarations, false);
+                                         "//VTK::DepthPeeling::Dec\n" + defines + vtkglsl::kDeclarations, false);
         sp->AddFragmentShaderReplacement("//VTK::Shading::Init", true,
                                          std::string("//VTK::Shading::Init\n") + vtkglsl::kCastRay, false);
         sp->AddFragmentShaderReplacement("//VTK::RenderToImage::Exit", true,
                                          std::string("//VTK::RenderToImage::Exit\n") + vtkglsl::kWriteResult, false);
-        }
-        renderer->AddVolume(volume);
     }
 
     void upload(Packed&& p, const Volume& v) {
@@ -247,7 +284,7 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
 
     // Upload (only what changed).
     const auto t0 = Clock::now();
-    impl_->upload(pack(fields, t, context), vol);
+    impl_->upload(pack(fields, t, context, s.empty_space_skipping), vol);
     uploadSeconds_ = secondsSince(t0);
     checkCancel(0.1);
 
@@ -309,17 +346,27 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     u->SetUniform2f("hd_size", size);
     u->SetUniformf("hd_t", float(tanHalf));
     u->SetUniformi("hd_persp", persp ? 1 : 0);
-    u->SetUniformi("hd_kind", isDvr ? 0 : isSum ? 1 : 2);
-    u->SetUniformi("hd_preint", preint ? 1 : 0);
-    u->SetUniformi("hd_chroma", chroma ? 1 : 0);
-    u->SetUniformi("hd_context", context ? 1 : 0);
-    u->SetUniformi("hd_padding", fields.hasPadding() ? 1 : 0);
+    impl_->setShaderDefines("#define HD_KIND " + std::to_string(isDvr ? 0 : isSum ? 1 : 2) +
+                            "\n#define HD_PREINT " + std::to_string(preint ? 1 : 0) +
+                            "\n#define HD_CHROMA " + std::to_string(chroma ? 1 : 0) +
+                            "\n#define HD_CONTEXT " + std::to_string(context ? 1 : 0) +
+                            "\n#define HD_PADDING " + std::to_string(fields.hasPadding() ? 1 : 0) +
+                            "\n#define HD_SKIP " + std::to_string(s.empty_space_skipping ? 1 : 0) +
+                            "\n#define HD_HW_TRILINEAR " + std::to_string(hwTrilinear_ ? 1 : 0) + "\n");
     u->SetUniformi("hd_N", impl_->packed.nodes);
-    u->SetUniformi("hd_TW", impl_->packed.dims[0]);
-    u->SetUniformi("hd_TH", impl_->packed.dims[1]);
+    u->SetUniformi("hd_shiftX", impl_->packed.shiftX);
+    u->SetUniformi("hd_shiftXY", impl_->packed.shiftX + impl_->packed.shiftY);
+    u->SetUniformi("hd_maskX", (1 << impl_->packed.shiftX) - 1);
+    u->SetUniformi("hd_maskY", (1 << impl_->packed.shiftY) - 1);
     u->SetUniformi("hd_zG", impl_->packed.zG);
     u->SetUniformi("hd_zM", impl_->packed.zM);
     u->SetUniformi("hd_zT", impl_->packed.zT);
+    const float texDims[3] = {float(impl_->packed.dims[0]), float(impl_->packed.dims[1]), float(impl_->packed.dims[2])};
+    const float cells[3] = {float(impl_->packed.cells[0]), float(impl_->packed.cells[1]), float(impl_->packed.cells[2])};
+    u->SetUniform3f("hd_texDims", texDims);
+    u->SetUniform3f("hd_cells", cells);
+    u->SetUniformi("hd_block", impl_->packed.block);
+    u->SetUniformi("hd_cellBase", impl_->packed.cellBase);
     u->SetUniformf("hd_h", float(h));
     u->SetUniformf("hd_eps", float(s.early_termination));
     u->SetUniformf("hd_x0", float(t.quantity.x0));
@@ -340,19 +387,6 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
         impl_->window->MakeCurrent();
         if (const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER))) impl_->glRenderer = r;
     }
-    if (std::getenv("HDRVR_VTK_NOPASS")) {
-        std::vector<float>& pp = impl_->pass->pixels;
-        pp.assign(size_t(camera.width) * camera.height * 4, 0.0f);
-        float* d = impl_->window->GetRGBAPixelData(0, 0, camera.width - 1, camera.height - 1, 0, 0);
-        std::copy(d, d + pp.size(), pp.begin());
-        delete[] d;
-        impl_->pass->width = camera.width;
-        impl_->pass->height = camera.height;
-        double bounds[6];
-        impl_->volume->GetBounds(bounds);
-        double* cp = impl_->renderer->GetActiveCamera()->GetPosition();
-        std::fprintf(stderr, "bounds %g %g %g %g %g %g cam %g %g %g\n", bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5], cp[0], cp[1], cp[2]);
-    }
     const auto& px = impl_->pass->pixels;
     const int pw = impl_->pass->width, ph = impl_->pass->height;
     if (pw != camera.width || ph != camera.height || px.size() != size_t(pw) * ph * 4)
@@ -361,12 +395,6 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
                     "; VTK said: " + vtkMessages()->GetOutput().substr(messagesBefore));
     size_t fragments = 0;
     for (size_t i = 3; i < px.size(); i += 4) fragments += px[i] > 0.5f;
-    if (std::getenv("HDRVR_VTK_DEBUG")) {
-        size_t nz[4] = {0, 0, 0, 0};
-        for (size_t i = 0; i < px.size(); ++i) nz[i % 4] += px[i] != 0.0f;
-        std::fprintf(stderr, "debug: %zu %zu %zu %zu nonzero; props %d\n%s\n", nz[0], nz[1], nz[2], nz[3],
-                     impl_->pass->GetNumberOfRenderedProps(), vtkMessages()->GetOutput().c_str());
-    }
     if (fragments == 0)
         throw Error("vtk-gpu renderer: no fragment ran the ray-casting shader (shader or context failure); VTK said: " +
                     vtkMessages()->GetOutput().substr(messagesBefore));

@@ -48,6 +48,10 @@ public:
     // at its next check (before upload, before drawing, after read-back). Cleared when it throws.
     void cancel() { cancel_ = true; }
 
+    // Trilinear interpolation by the texture unit (one filtered fetch, fast) or by eight exact
+    // texel fetches in the CPU's arithmetic (slow, bit-faithful). Default: the texture unit.
+    void setHardwareTrilinear(bool on) { hwTrilinear_ = on; }
+
     // Seconds of the last render spent on upload, GPU draw + read-back.
     double lastUploadSeconds() const { return uploadSeconds_; }
     double lastDrawSeconds() const { return drawSeconds_; }
@@ -63,6 +67,7 @@ private:
     std::function<void(const RenderResult&)> callback_;
     std::atomic<bool> cancel_{false};
     double uploadSeconds_ = 0, drawSeconds_ = 0;
+    bool hwTrilinear_ = true;
 };
 
 // Factory for the CLI (`--renderer gpu`) and the viewer.
