@@ -9,6 +9,8 @@ void addBenchCommand(CLI::App& app, Registry& r) {
     bench->require_subcommand(1);
     // One line per benchmark family:
     addBenchPresentCommand(*bench, r);
+    addBenchAccuracyCommand(*bench, r);
+    addBenchRenderCommand(*bench, r);
 }
 
 }  // namespace hdrvr::cli

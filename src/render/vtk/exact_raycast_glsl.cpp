@@ -128,9 +128,95 @@ float hd_oneMinusExp(float x) {
   return 1.0 - exp(-x);
 }
 
+// Ray state shared by hd_piece and hd_castRay.
+vec3 hd_o, hd_dv;
+float hd_T, hd_I, hd_wsum, hd_wa, hd_wb, hd_acc, hd_maxX, hd_xf;
+bool hd_hit, hd_haveFront;
+vec3 hd_tNext, hd_plane;  // the next plane's crossing (mm along the ray) and its index per axis
+
+// CpuRaycaster's syncPlanes: the next plane through voxel centres along each axis after tt. Crossings
+// are computed from the plane's index each time (not accumulated, which drifts in float).
+void hd_syncPlanes(float tt) {
+  for (int d = 0; d < 3; ++d) {
+    if (HD_SPLIT == 0 || abs(hd_dv[d]) < 1e-12 || hd_dims[d] < 1.5) {
+      hd_tNext[d] = 1e30;
+      continue;
+    }
+    float pd = hd_o[d] + tt * hd_dv[d];
+    hd_plane[d] = hd_dv[d] > 0.0 ? floor(pd) + 1.0 : ceil(pd) - 1.0;
+    hd_tNext[d] = (hd_plane[d] - hd_o[d]) / hd_dv[d];
+  }
+}
+
+// One piece [a, b] of a step (CpuRaycaster's piece): true when the ray terminates early.
+bool hd_piece(float a, float b, bool planeAtB) {
+  float ds = b - a;
+  vec3 p = hd_o + (0.5 * (a + b)) * hd_dv;
+#if HD_PADDING
+  bool pad = hd_isPad(p);
+#else
+  const bool pad = false;
+#endif
+#if HD_KIND == 2
+  if (!pad) {
+    float xv = hd_sample(p, 0);
+    if (planeAtB) xv = max(xv, hd_sample(hd_o + b * hd_dv, 0));  // the kink between cells
+    if (!hd_hit || xv > hd_maxX) hd_maxX = xv;
+    hd_hit = true;
+  }
+  return false;
+#else
+  float q = 0.0, qa = 0.0, qb = 0.0;
+#if HD_PREINT
+  if (!hd_haveFront) hd_xf = hd_sample(hd_o + a * hd_dv, 0);
+  float xb = hd_sample(hd_o + b * hd_dv, 0);
+  if (!pad) {
+    q = hd_mean(0, hd_xf, xb);
+#if HD_CHROMA
+    if (q > 0.0) {
+      qa = hd_mean(5, hd_xf, xb) / q;
+      qb = hd_mean(8, hd_xf, xb) / q;
+    }
+#endif
+  }
+  hd_xf = xb;
+  hd_haveFront = true;
+#else
+  if (!pad) {
+    float xm = hd_sample(p, 0);
+    bool pos;
+    q = hd_atPos(0, hd_x0, hd_dx, xm, pos);
+#if HD_CONTEXT
+    if (!pos) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
+#endif
+#if HD_CHROMA
+    qa = hd_at(3, hd_x0, hd_dx, xm);
+    qb = hd_at(4, hd_x0, hd_dx, xm);
+#endif
+  }
+#endif
+  if (!(q > 0.0)) return false;
+#if HD_KIND == 0
+  float alpha = hd_oneMinusExp(q * ds);
+  float wgt = hd_T * alpha;
+  hd_I += wgt;
+  hd_T *= 1.0 - alpha;
+#else
+  float wgt = q * ds;
+  hd_acc += wgt;
+#endif
+  hd_wsum += wgt;
+  hd_wa += wgt * qa;
+  hd_wb += wgt * qb;
+  return HD_KIND == 0 && hd_T < hd_eps;
+#endif
+}
+
 void hd_castRay() {
   float W = hd_size.x, H = hd_size.y;
-  float px = gl_FragCoord.x, py = H - gl_FragCoord.y;  // pixel centres; CPU rows run downwards
+  // Pixel centres; CPU rows run downwards. hd_mirror: the volume's axes are left-handed, so VTK's
+  // (right-handed) camera in the volume's frame sees the image mirrored left to right.
+  float px = hd_mirror != 0 ? W - gl_FragCoord.x : gl_FragCoord.x, py = H - gl_FragCoord.y;
   float u = (2.0 * px / W - 1.0) * (W / H);
   float v = 1.0 - 2.0 * py / H;
   vec3 o, dv;
@@ -141,6 +227,8 @@ void hd_castRay() {
     o = hd_E + u * hd_R + v * hd_U;
     dv = hd_F;
   }
+  hd_o = o;
+  hd_dv = dv;
   hd_result = vec4(0.0, 0.0, 0.0, 1.0);
   // Slab intersection with the voxel box [−0.5, n − 0.5].
   float t0 = 0.0, t1 = 3.0e38;
@@ -159,122 +247,81 @@ void hd_castRay() {
   if (miss || !(t1 > t0)) return;
   float h = hd_h;
   int nSeg = max(1, int(ceil((t1 - t0) / h - 1e-5)));
-  float T = 1.0, I = 0.0, wsum = 0.0, wa = 0.0, wb = 0.0, acc = 0.0;
-  float maxX = 0.0, xf = 0.0;
-  bool hit = false, haveFront = false;
+  hd_T = 1.0; hd_I = 0.0; hd_wsum = 0.0; hd_wa = 0.0; hd_wb = 0.0; hd_acc = 0.0;
+  hd_maxX = 0.0; hd_xf = 0.0;
+  hd_hit = false; hd_haveFront = false;
+  hd_syncPlanes(t0);
   int B = hd_block;
   ivec3 nc = ivec3(hd_cells);
-  for (int k = 0; k < nSeg; ++k) {
+  float tCheck = -3.0e38;
+  bool done = false;
+  for (int k = 0; k < nSeg && !done; ++k) {
     float ta = t0 + float(k) * h;
     float tb = min(t0 + float(k + 1) * h, t1);
-    float ds = tb - ta;
 #if HD_SKIP
-    {
-      // Macro cells (CpuRaycaster): skip to the step holding the cell's exit. The floor is taken a
+    if (ta >= tCheck) {
+      // Macro cells, checked once per cell on entering it (CpuRaycaster). The skip's floor is taken a
       // little short (1e-3 step) so float rounding can only skip less, which changes no pixel.
       vec3 pa = o + ta * dv;
       ivec3 c = clamp(ivec3(floor((pa + vec3(0.5)) / float(B))), ivec3(0), nc - ivec3(1));
       float cv = hd_lin(hd_cellBase + (c.z * nc.y + c.y) * nc.x + c.x);
 #if HD_KIND == 2
-      bool empty = hit && cv <= maxX;
+      bool empty = hd_hit && cv <= hd_maxX;
 #else
       bool empty = cv > 0.5;
 #endif
+      float te = 3.0e38;
+      for (int d = 0; d < 3; ++d) {
+        if (abs(dv[d]) < 1e-30) continue;
+        float plane = dv[d] > 0.0 ? float((c[d] + 1) * B) - 0.5 : float(c[d] * B) - 0.5;
+        te = min(te, ta + (plane - pa[d]) / dv[d]);
+      }
+      if (!empty) tCheck = te;
       if (empty) {
-        float te = 3.0e38;
-        for (int d = 0; d < 3; ++d) {
-          if (abs(dv[d]) < 1e-30) continue;
-          float plane = dv[d] > 0.0 ? float((c[d] + 1) * B) - 0.5 : float(c[d] * B) - 0.5;
-          te = min(te, ta + (plane - pa[d]) / dv[d]);
-        }
         int kNew = int(floor((te - t0) / h - 1e-3));
         if (kNew > k) {
           k = kNew - 1;
-          haveFront = false;
+          hd_haveFront = false;
+          hd_syncPlanes(t0 + float(kNew) * h);
           continue;
         }
       }
     }
 #endif
-    vec3 p = o + (0.5 * (ta + tb)) * dv;
-#if HD_PADDING
-    bool pad = hd_isPad(p);
-#else
-    const bool pad = false;
-#endif
-#if HD_KIND == 2
-    if (!pad) {
-      float xv = hd_sample(p, 0);
-      if (!hit || xv > maxX) maxX = xv;
-      hit = true;
-    }
-#else
-    float q = 0.0, qa = 0.0, qb = 0.0;
-#if HD_PREINT
-    {
-      if (!haveFront) xf = hd_sample(o + ta * dv, 0);
-      float xb = hd_sample(o + tb * dv, 0);
-      if (!pad) {
-        q = hd_mean(0, xf, xb);
-#if HD_CHROMA
-        if (q > 0.0) {
-          qa = hd_mean(5, xf, xb) / q;
-          qb = hd_mean(8, xf, xb) / q;
-        }
-#endif
+    float a = ta;
+#if HD_SPLIT
+    // Cut the step where it crosses planes through voxel centres (trilinear's kinks).
+    for (int guard = 0; guard < 256; ++guard) {
+      int axis = 0;
+      if (hd_tNext[1] < hd_tNext[axis]) axis = 1;
+      if (hd_tNext[2] < hd_tNext[axis]) axis = 2;
+      float tn = hd_tNext[axis];
+      if (!(tn < tb - 1e-6 * h)) break;
+      float b = max(a, tn);
+      hd_plane[axis] += hd_dv[axis] > 0.0 ? 1.0 : -1.0;
+      hd_tNext[axis] = (hd_plane[axis] - hd_o[axis]) / hd_dv[axis];
+      if (b - a > 1e-6 * h && hd_piece(a, b, true)) {
+        done = true;
+        break;
       }
-      xf = xb;
-      haveFront = true;
+      a = b;
     }
-#else
-    if (!pad) {
-      float xm = hd_sample(p, 0);
-      bool pos;
-      q = hd_atPos(0, hd_x0, hd_dx, xm, pos);
-#if HD_CONTEXT
-      if (!pos) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
+    if (done) break;
 #endif
-#if HD_CHROMA
-      qa = hd_at(3, hd_x0, hd_dx, xm);
-      qb = hd_at(4, hd_x0, hd_dx, xm);
-#endif
-    }
-#endif
-    if (!(q > 0.0)) continue;
-#if HD_KIND == 0
-    {
-      float alpha = hd_oneMinusExp(q * ds);
-      float wgt = T * alpha;
-      I += wgt;
-      wsum += wgt;
-      wa += wgt * qa;
-      wb += wgt * qb;
-      T *= 1.0 - alpha;
-      if (T < hd_eps) break;
-    }
-#else
-    {
-      float wgt = q * ds;
-      acc += wgt;
-      wsum += wgt;
-      wa += wgt * qa;
-      wb += wgt * qb;
-    }
-#endif
-#endif
+    if (hd_piece(a, tb, false)) done = true;
   }
 #if HD_KIND == 0
-  hd_result.r = I;
+  hd_result.r = hd_I;
 #elif HD_KIND == 1
-  hd_result.r = acc;
+  hd_result.r = hd_acc;
 #else
-  hd_result.r = hit ? maxX : 0.0;
-  hd_result.g = hit ? 1.0 : 0.0;
+  hd_result.r = hd_hit ? hd_maxX : 0.0;
+  hd_result.g = hd_hit ? 1.0 : 0.0;
 #endif
 #if HD_CHROMA && HD_KIND != 2
-  if (wsum > 0.0) {
-    hd_result.g = wa / wsum;
-    hd_result.b = wb / wsum;
+  if (hd_wsum > 0.0) {
+    hd_result.g = hd_wa / hd_wsum;
+    hd_result.b = hd_wb / hd_wsum;
   }
 #endif
 }

@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <numbers>
 
@@ -243,7 +244,16 @@ struct VtkGpuRenderer::Impl {
     }
 };
 
-VtkGpuRenderer::VtkGpuRenderer() : impl_(std::make_unique<Impl>()) {}
+namespace {
+// VTK aborts the process (SIGABRT, "bad X server connection") without a display: refuse first.
+void requireDisplay() {
+    const char* d = std::getenv("DISPLAY");
+    if (!d || !*d)
+        throw Error("vtk-gpu renderer: no X display (DISPLAY is not set); run under an X server, e.g. xvfb-run -a");
+}
+}  // namespace
+
+VtkGpuRenderer::VtkGpuRenderer() : impl_((requireDisplay(), std::make_unique<Impl>())) {}
 VtkGpuRenderer::~VtkGpuRenderer() = default;
 
 void VtkGpuRenderer::setInteracting(bool interacting, int factor) {
@@ -346,12 +356,19 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     u->SetUniform2f("hd_size", size);
     u->SetUniformf("hd_t", float(tanHalf));
     u->SetUniformi("hd_persp", persp ? 1 : 0);
+    const auto& ax = vol.axis;
+    const double det = ax[0][0] * (ax[1][1] * ax[2][2] - ax[1][2] * ax[2][1]) -
+                       ax[0][1] * (ax[1][0] * ax[2][2] - ax[1][2] * ax[2][0]) +
+                       ax[0][2] * (ax[1][0] * ax[2][1] - ax[1][1] * ax[2][0]);
+    const bool mirror = det < 0;
+    u->SetUniformi("hd_mirror", mirror ? 1 : 0);
     impl_->setShaderDefines("#define HD_KIND " + std::to_string(isDvr ? 0 : isSum ? 1 : 2) +
                             "\n#define HD_PREINT " + std::to_string(preint ? 1 : 0) +
                             "\n#define HD_CHROMA " + std::to_string(chroma ? 1 : 0) +
                             "\n#define HD_CONTEXT " + std::to_string(context ? 1 : 0) +
                             "\n#define HD_PADDING " + std::to_string(fields.hasPadding() ? 1 : 0) +
                             "\n#define HD_SKIP " + std::to_string(s.empty_space_skipping ? 1 : 0) +
+                            "\n#define HD_SPLIT " + std::to_string(s.split_at_cells ? 1 : 0) +
                             "\n#define HD_HW_TRILINEAR " + std::to_string(hwTrilinear_ ? 1 : 0) + "\n");
     u->SetUniformi("hd_N", impl_->packed.nodes);
     u->SetUniformi("hd_shiftX", impl_->packed.shiftX);
@@ -417,7 +434,8 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     const double LA = t.above_black_cd_m2;
     for (int y = 0; y < Hi; ++y) {
         for (int x = 0; x < Wi; ++x) {
-            const float* p = &px[(size_t(Hi - 1 - y) * Wi + x) * 4];  // GL rows run upwards
+            const int xr = mirror ? Wi - 1 - x : x;
+            const float* p = &px[(size_t(Hi - 1 - y) * Wi + xr) * 4];  // GL rows run upwards
             const size_t pix = size_t(y) * Wi + x;
             if (isDvr) {
                 out.luminance.data[pix] = static_cast<float>(t.black_cd_m2 + LA * double(p[0]));

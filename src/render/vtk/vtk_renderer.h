@@ -24,6 +24,7 @@ namespace hdrvr {
 
 class VtkGpuRenderer final : public VolumeRenderer {
 public:
+    // Throws Error when there is no X display (DISPLAY unset), where VTK would abort the process.
     VtkGpuRenderer();
     ~VtkGpuRenderer() override;
     VtkGpuRenderer(const VtkGpuRenderer&) = delete;
@@ -70,7 +71,7 @@ private:
     bool hwTrilinear_ = true;
 };
 
-// Factory for the CLI (`--renderer gpu`) and the viewer.
+// Factory for the CLI (`--renderer gpu`) and the viewer; throws as the constructor.
 std::unique_ptr<VolumeRenderer> makeVtkRenderer();
 
 }  // namespace hdrvr
