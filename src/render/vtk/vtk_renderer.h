@@ -2,15 +2,19 @@
 // The VTK GPU render path (issue 5): the VolumeRenderer interface on vtkGPUVolumeRayCastMapper.
 //
 // VTK rasterises the volume's bounding box and launches one fragment per pixel; a shader replacement
-// then integrates the ray exactly as the CPU reference does (cpu_raycaster.h): the same camera rays
-// through pixel centres, the same voxel box [−0.5, n − 0.5], the same steps of Δs mm with midpoint or
-// pre-integrated sampling, clamped trilinear interpolation, α = 1 − exp(−σ·Δs), the same sum and max,
-// focus+context and early termination, reading the bound tables (RenderTables) from the same
-// nodes. The result leaves the GPU through a render pass into an RGBA32F target read back as floats
-// (never an 8-bit framebuffer), and is mapped to cd/m² with the tables' black and peak on the CPU.
+// (exact_raycast_glsl.cpp) then integrates the ray as the CPU reference does (cpu_raycaster.h): the
+// same camera rays through pixel centres, the same voxel box [−0.5, n − 0.5], steps of Δs mm cut at the
+// planes through voxel centres (split_at_cells), midpoint or pre-integrated sampling, clamped
+// trilinear interpolation, α = 1 − exp(−σ·Δs), sum, max with its kink samples, focus+context,
+// padding, macro-cell skipping and early termination, reading the bound tables (RenderTables) at the
+// same nodes. The shader is specialised per operator (preprocessor defines). The result leaves the GPU
+// through a render pass into an RGBA32F target read back as floats (never an 8-bit framebuffer) and is
+// mapped to cd/m² with the tables' black and peak on the CPU, as CpuRaycaster does.
 //
-// Not supported (InputError): Phong shading (RenderSettings::shading). Empty-space skipping is a
-// CPU-side optimisation that changes no pixel; the GPU path does not skip.
+// Not supported (InputError): Phong shading (RenderSettings::shading). RenderResult::samples and
+// skipped_samples stay 0 (the GPU does not count).
+// Measured against the CPU at 512² (tests/render/vtk): p99 ≤ 0.03 JND for every operator; at most 2
+// single pixels per image above 3 JND where a sample sits within float rounding of a discontinuity.
 //
 // Needs an X server (Xvfb works: Mesa llvmpipe) — toolchain.md §2. Not thread-safe: one renderer
 // owns one OpenGL context; call it from one thread. No VTK header is included here (pimpl).
