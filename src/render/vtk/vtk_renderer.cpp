@@ -28,6 +28,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <cstring>
 #include <numbers>
 
@@ -278,6 +279,7 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     };
     checkCancel(0.0);
     const auto start = Clock::now();
+    const std::clock_t cpuStart = std::clock();  // includes llvmpipe's threads (same process)
     Camera camera = cameraIn;
     const int lod = interacting_ ? lodFactor_ : 1;
     if (lod > 1) {
@@ -489,6 +491,7 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
         }
     }
     out.seconds = secondsSince(start);
+    out.cpu_seconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
     if (s.progress && !s.progress(1.0, "render")) throw Cancelled();
     if (callback_) callback_(out);
     return out;
