@@ -296,11 +296,14 @@ void hd_castRay() {
       if (hd_tNext[1] < hd_tNext[axis]) axis = 1;
       if (hd_tNext[2] < hd_tNext[axis]) axis = 2;
       float tn = hd_tNext[axis];
-      if (!(tn < tb - 1e-6 * h)) break;
+      // The CPU cuts when the plane is 1e-9·h before the step's end and drops pieces shorter than
+      // that; below float resolution here, so cut whenever it is before and drop only empty pieces
+      // (a kink sample must not be lost to a coarser float threshold).
+      if (!(tn < tb)) break;
       float b = max(a, tn);
       hd_plane[axis] += hd_dv[axis] > 0.0 ? 1.0 : -1.0;
       hd_tNext[axis] = (hd_plane[axis] - hd_o[axis]) / hd_dv[axis];
-      if (b - a > 1e-6 * h && hd_piece(a, b, true)) {
+      if (b - a > 0.0 && hd_piece(a, b, true)) {
         done = true;
         break;
       }
