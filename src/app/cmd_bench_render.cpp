@@ -85,13 +85,19 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                 {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
             };
             std::map<std::string, RenderResult> oursBySetting;
-            for (const auto& [label, stepV, pre] : {std::tuple{"shared step", o->step, false},
-                                                    std::tuple{"shared step, pre-integrated", o->step, true},
-                                                    std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
+            // Ours at the shared step, at the default quality, and coarser (to find the setting that is
+            // at least as accurate as VTK's and faster).
+            for (const auto& [label, stepV, pre, split] :
+                 {std::tuple{"shared step", o->step, false, true}, std::tuple{"shared step, pre-int.", o->step, true, true},
+                  std::tuple{"shared step, no split", o->step, true, false},
+                  std::tuple{"default quality", RenderSettings{}.step_voxels, true, true},
+                  std::tuple{"coarse", 2.0, true, true}, std::tuple{"coarse, no split", 2.0, true, false},
+                  std::tuple{"coarse, no split", 4.0, true, false}}) {
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
-                if (c.op != Operator::Dvr && pre && std::string(label) != "default quality") continue;
+                s.split_at_cells = split;
+                if (c.op != Operator::Dvr && pre && std::string(label) == "shared step, pre-int.") continue;
                 std::vector<RenderResult> runs;
                 for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(ours.render(fields, t, cam, s));
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
@@ -100,10 +106,10 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             }
 #ifdef HDRVR_HAVE_VTK
             for (const auto& [label, stepV, pre] : {std::tuple{"shared step", o->step, false},
-                                                    std::tuple{"shared step, pre-integrated", o->step, true},
+                                                    std::tuple{"shared step, pre-int.", o->step, true},
                                                     std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
                 if (!gpuPath) break;
-                if (c.op != Operator::Dvr && pre && std::string(label) != "default quality") continue;
+                if (c.op != Operator::Dvr && pre && std::string(label) == "shared step, pre-int.") continue;
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
@@ -134,7 +140,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         // Memory of our own structures beyond the volume: derived fields computed + macro cells.
         size_t own = 0;
         for (Operand op : {Operand::Value, Operand::Gradient, Operand::Product})
-            if (fields.computed(op)) own += fields.field(op).data.size() * sizeof(float) + 2 * fields.macroCells(op).min.size() * sizeof(float);
+            if (fields.computed(op)) own += fields.field(op).ownedBytes() + 2 * fields.macroCells(op).min.size() * sizeof(float);
         const bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
             return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
         });
@@ -166,7 +172,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << j["gpu_seconds"].get<double>() / std::max(1e-9, j["cpu_seconds"].get<double>()) << ")\n";
         if (!vtkRan)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
-        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields + macro cells) for a "
+        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns + macro cells) for a "
                   << volumeBytes / 1048576.0 << " MiB volume\n";
         return kOk;
     });

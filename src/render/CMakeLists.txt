@@ -1,10 +1,9 @@
-# hdrvr_volume: the shared CT volume type (header only); src/dicom fills it, src/render reads it.
+# hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
 add_library(hdrvr_volume INTERFACE)
 target_include_directories(hdrvr_volume INTERFACE ${PROJECT_SOURCE_DIR}/src)
 add_library(hdrvr::volume ALIAS hdrvr_volume)
 
-# hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
-# The standard library only (STYLE.md §1): it links hdrvr_hdr and nothing else.
+# hdrvr_render, the numeric core: the standard library only (STYLE.md §1): it links hdrvr_hdr and nothing else.
 add_library(hdrvr_render STATIC
   operators.cpp
   derived_fields.cpp
@@ -31,4 +30,12 @@ add_library(hdrvr_render_io STATIC
 )
 target_link_libraries(hdrvr_render_io PUBLIC hdrvr_render PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::render_io ALIAS hdrvr_render_io)
-add_subdirectory(vtk)
+# NRRD reader/writer for Volume (standard library only): used by `hdrvr import --out` and as render input.
+add_library(hdrvr_nrrd STATIC nrrd.cpp)
+target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::volume PRIVATE hdrvr::warnings)
+add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
+
+if(HDRVR_WITH_VTK)
+  add_subdirectory(vtk)  # the VTK GPU render path (issue 5)
+endif()

@@ -1,0 +1,37 @@
+find_package(OpenSSL REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(DCMTK REQUIRED CONFIG)
+# The tests write their own broken files with DCMTK (malformed_test.cpp), so they link it too.
+# The CLI test runs the real hdrvr, which the sanitizer build (HDRVR_WITH_APP=OFF) does not build.
+set(dicom_cli_tests)
+if(HDRVR_WITH_APP)
+  set(dicom_cli_tests import_cli_test.cpp)
+endif()
+hdrvr_add_test(dicom_tests
+  SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp malformed_test.cpp head_phantom_test.cpp
+          stack_geometry_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
+  LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
+  LABELS unit data)
+if(HDRVR_WITH_APP)
+  add_dependencies(dicom_tests hdrvr)  # import_cli_test runs the CLI
+endif()
+
+# Fuzzing (optional, clang only): configure a separate build with
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DHDRVR_FUZZ=ON && ninja -C build-fuzz dicom_fuzz
+#   ctest --test-dir build-fuzz -L fuzz
+# The fuzz test runs for a bounded 20 s and is never part of the default test run. malloc_limit is
+# raised because DCMTK allocates (without touching) the value size a header claims before it finds
+# the file too short; that costs address space, not memory, and is not a finding.
+if(HDRVR_FUZZ)
+  add_executable(dicom_fuzz fuzz/dicom_fuzz.cpp)
+  target_link_libraries(dicom_fuzz PRIVATE hdrvr::dicom hdrvr::warnings)
+  target_compile_options(dicom_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(dicom_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  set(corpus ${CMAKE_BINARY_DIR}/fuzz_corpus)
+  file(MAKE_DIRECTORY ${corpus})
+  add_test(NAME dicom_fuzz
+    COMMAND dicom_fuzz -max_total_time=${HDRVR_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=16384 -max_len=65536
+            ${corpus} ${HDRVR_SHARED_DATA}/pydicom_transfer_syntax_singles)
+  set_tests_properties(dicom_fuzz PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()
