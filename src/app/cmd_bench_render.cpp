@@ -14,7 +14,11 @@
 #include "render/image_compare.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_raycaster.h"
+#include "render/vtk/vtk_renderer.h"
 #endif
+
+#include <map>
+#include <memory>
 
 #include <iomanip>
 #include <iostream>
@@ -54,6 +58,12 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         const size_t volumeBytes = in.volume->hu.size() * sizeof(float);
         nlohmann::json rows = nlohmann::json::array();
         CpuRaycaster ours;
+#ifdef HDRVR_HAVE_VTK
+        // Our GPU path (issue 5): one renderer (one context, shaders compiled once per operator).
+        std::unique_ptr<VtkGpuRenderer> gpuPath;
+        if (!o->noVtk && vtkDisplayAvailable()) gpuPath = std::make_unique<VtkGpuRenderer>();
+#endif
+        nlohmann::json gpuVsCpu = nlohmann::json::array();
         struct OpCase { Operator op; TransferFunction tf; };
         for (const OpCase& c : {OpCase{Operator::Dvr, dvr}, OpCase{Operator::MaxValue, linearRamp(fields, Operand::Value, profile)}}) {
             const RenderTables t = bind(c.tf, profile, c.op, fields);
@@ -74,6 +84,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                 {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
                                 {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
             };
+            std::map<std::string, RenderResult> oursBySetting;
             // Ours at the shared step, at the default quality, and coarser (to find the setting that is
             // at least as accurate as VTK's and faster).
             for (const auto& [label, stepV, pre, split] :
@@ -91,8 +102,30 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(ours.render(fields, t, cam, s));
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
                 add(ours.name(), std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)", runs[runs.size() / 2], 0);
+                oursBySetting[label] = runs[runs.size() / 2];
             }
 #ifdef HDRVR_HAVE_VTK
+            for (const auto& [label, stepV, pre] : {std::tuple{"shared step", o->step, false},
+                                                    std::tuple{"shared step, pre-int.", o->step, true},
+                                                    std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
+                if (!gpuPath) break;
+                if (c.op != Operator::Dvr && pre && std::string(label) == "shared step, pre-int.") continue;
+                RenderSettings s;
+                s.step_voxels = stepV;
+                s.preintegrate = pre;
+                const double first = gpuPath->render(fields, t, cam, s).seconds;  // includes the shader build
+                std::vector<RenderResult> runs;
+                for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(gpuPath->render(fields, t, cam, s));
+                std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
+                const RenderResult& res = runs[runs.size() / 2];
+                const std::string setting = std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)";
+                add(gpuPath->name() + " (" + gpuPath->glRenderer().substr(0, 18) + ")", setting, res, first);
+                // Against our CPU renderer at the same settings (issue 5: ≤ 1 JND p99, ≤ 3 JND max).
+                const JndErrorStats e = jndDifference(res.luminance, oursBySetting[label].luminance);
+                gpuVsCpu.push_back({{"operator", toString(c.op)}, {"setting", setting}, {"gpu_seconds", res.seconds},
+                                    {"cpu_seconds", oursBySetting[label].seconds},
+                                    {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
+            }
             if (!o->noVtk && vtkDisplayAvailable()) {
                 for (auto m : {VtkRaycaster::Mapper::FixedPointCpu, VtkRaycaster::Mapper::Gpu}) {
                     VtkRaycaster peer(m, 5);
@@ -113,6 +146,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         });
         if (o->json) {
             printJson({{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
+                       {"gpu_vs_cpu", gpuVsCpu},
                        {"volume_bytes", volumeBytes}, {"renderer_bytes", own}, {"vtk", vtkRan}});
             return kOk;
         }
@@ -129,6 +163,13 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << j["cpu_seconds"].get<double>() * 1e3 << std::setprecision(3) << std::setw(9)
                       << j["jnd_error"]["mean"].get<double>() << std::setw(9) << j["jnd_error"]["p99"].get<double>()
                       << std::setw(9) << j["jnd_error"]["max"].get<double>() << "\n";
+        for (const auto& j : gpuVsCpu)
+            std::cout << std::fixed << std::setprecision(3) << "vtk-gpu vs cpu-raycaster, " << j["operator"].get<std::string>()
+                      << " " << j["setting"].get<std::string>() << ": p99 " << j["jnd_error"]["p99"].get<double>() << " max "
+                      << j["jnd_error"]["max"].get<double>() << " JND; " << std::setprecision(1)
+                      << j["gpu_seconds"].get<double>() * 1e3 << " ms vs " << j["cpu_seconds"].get<double>() * 1e3
+                      << " ms (ratio " << std::setprecision(2)
+                      << j["gpu_seconds"].get<double>() / std::max(1e-9, j["cpu_seconds"].get<double>()) << ")\n";
         if (!vtkRan)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
         std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns + macro cells) for a "

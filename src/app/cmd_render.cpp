@@ -15,6 +15,9 @@
 #include "render/preset_json.h"
 #include "render/raw_volume.h"
 #include "render/tf_plot.h"
+#ifdef HDRVR_HAVE_VTK
+#include "render/vtk/vtk_renderer.h"
+#endif
 
 #include <cstdio>
 #include <fstream>
@@ -83,6 +86,7 @@ struct Opts {
     std::string input, raw, series, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
+    std::string renderer = "cpu";
     bool perspective = false, plain = false, json = false, sumMax = false;
 };
 
@@ -104,6 +108,16 @@ TransferFunction focusSelection(const Opts& o, const DerivedFields& f, const Dis
     const double w = 1e-6 * (hi - lo);
     user.level.points = {{lo - w, 0.0}, {lo, 1.0}, {hi, double(p.jndSteps())}, {hi + w, 0.0}};
     return user;
+}
+
+// --renderer: the CPU reference or the VTK GPU path (issue 5; needs an X server, e.g. xvfb-run -a).
+std::unique_ptr<VolumeRenderer> makeRenderer(const std::string& name) {
+    if (name == "cpu") return std::make_unique<CpuRaycaster>();
+#ifdef HDRVR_HAVE_VTK
+    return makeVtkRenderer();
+#else
+    throw InputError("--renderer gpu: this hdrvr was built without VTK; expected --renderer cpu");
+#endif
 }
 
 }  // namespace
@@ -136,6 +150,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--focus", o->focus, "focus-context: value range LO:HI of the focus (default: Otsu threshold … max)");
     sub->add_option("--context-budget", o->budget, "focus-context: JNDs reserved for context")->capture_default_str();
     sub->add_flag("--json", o->json, "Print report.json on stdout");
+    sub->add_option("--renderer", o->renderer, "cpu (the reference) or gpu (VTK's GPU ray caster; needs an X server)")
+        ->check(CLI::IsMember({"cpu", "gpu"}))
+        ->capture_default_str();
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
         const Operator op = parseOperator(o->op);
@@ -194,8 +211,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             rs.shading.enabled = true;
             rs.shading.limit_jnd = o->shading;
         }
-        CpuRaycaster renderer;
-        RenderResult res = renderer.render(fields, tables, cam, rs);
+        const auto renderer = makeRenderer(o->renderer);
+        RenderResult res = renderer->render(fields, tables, cam, rs);
         if (equalizeProjected) {
             tf = jndHistogramEqualizeProjected(res, operand, profile);
             tables = bind(tf, profile, op, fields, bo);
@@ -225,7 +242,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             const JndUsage use = jndUsage(res.luminance, profile);
             report["input"] = in.source;
             report["render"] = {
-                {"renderer", renderer.name()},
+                {"renderer", renderer->name()},
                 {"operator", toString(op)},
                 {"tf", tfName},
                 {"seconds", res.seconds},

@@ -30,12 +30,12 @@ add_library(hdrvr_render_io STATIC
 )
 target_link_libraries(hdrvr_render_io PUBLIC hdrvr_render PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::render_io ALIAS hdrvr_render_io)
-
 # NRRD reader/writer for Volume (standard library only): used by `hdrvr import --out` and as render input.
 add_library(hdrvr_nrrd STATIC nrrd.cpp)
 target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::volume PRIVATE hdrvr::warnings)
 add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
+
 if(HDRVR_WITH_VTK)
-  add_subdirectory(vtk)
+  add_subdirectory(vtk)  # the VTK GPU render path (issue 5)
 endif()

@@ -1,10 +1,11 @@
-# hdrvr_render_vtk: the only target that includes VTK (STYLE.md §1) —
-#  - the VTK GPU render path (issue 5): vtkGPUVolumeRayCastMapper extended to integrate each ray as
-#    the CPU reference does, with float read-back (vtk_renderer.h, pimpl: its header includes no VTK);
-#  - VTK's own stock ray casters as peers for `hdrvr bench render` (vtk_raycaster.h).
+# hdrvr_render_vtk: the VTK render paths (the only VTK user, STYLE.md §1):
+#  - VtkGpuRenderer (issue 5, vtk_renderer.h): vtkGPUVolumeRayCastMapper with the CPU reference's
+#    integral in a shader replacement, float read-back; its public header includes no VTK header;
+#  - VTK's stock CPU and GPU ray casters as peers for `hdrvr bench render` (vtk_raycaster.h).
 # Needs an X server at run time (Debian's VTK has no EGL/OSMesa): run under `xvfb-run -a`.
 find_package(VTK 9.1 REQUIRED COMPONENTS RenderingVolumeOpenGL2 RenderingOpenGL2 RenderingVolume RenderingCore
-  InteractionStyle ImagingCore CommonCore CommonDataModel FiltersCore GLOBAL)  # GLOBAL: tests/ and src/app autoinit too
+  InteractionStyle ImagingCore CommonCore CommonDataModel FiltersCore
+  GLOBAL)  # GLOBAL (CMake ≥ 3.24): tests/ and src/app run vtk_module_autoinit on their targets too
 add_library(hdrvr_render_vtk STATIC
   vtk_renderer.cpp
   float_readback_pass.cpp
