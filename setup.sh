@@ -57,7 +57,7 @@ tidy() {
 run_main() {
   mkdir -p out
   # The main job on the built-in default: see README "What the main job does".
-  "$BUILD_DIR/bin/hdrvr" present --profile hdr-projector-2700 --out out
+  "$BUILD_DIR/bin/hdrvr" render --profile hdr-projector-2700 --out out
 }
 
 run_tests() {
