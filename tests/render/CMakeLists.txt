@@ -6,6 +6,9 @@ hdrvr_add_test(render_io_tests
   SOURCES raw_volume_test.cpp preset_json_test.cpp preset_regression_test.cpp
   LIBS hdrvr::render_io hdrvr::hdr_io LABELS unit)
 # The CLI end to end (hdrvr render, bench accuracy) on the real tooth volume, small images.
-find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-hdrvr_add_test(render_cli_tests SOURCES render_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS unit)
-add_dependencies(render_cli_tests hdrvr)
+# Not in the sanitizer build, which builds no CLI (HDRVR_WITH_APP=OFF).
+if(HDRVR_WITH_APP)
+  find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+  hdrvr_add_test(render_cli_tests SOURCES render_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+  add_dependencies(render_cli_tests hdrvr)
+endif()
