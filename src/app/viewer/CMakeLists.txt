@@ -44,6 +44,9 @@ add_library(hdrvr::viewer_core ALIAS hdrvr_viewer_core)
 add_executable(hdrvr-viewer viewer_main.cpp bench_tf_edit.cpp)
 set_target_properties(hdrvr-viewer PROPERTIES AUTOMOC ON)
 target_compile_definitions(hdrvr-viewer PRIVATE HDRVR_VERSION="${PROJECT_VERSION}")
+# The About box states what it was built with (variables from src/app/CMakeLists.txt).
+target_compile_definitions(hdrvr_viewer_core PRIVATE HDRVR_VERSION="${PROJECT_VERSION}" HDRVR_BUILD_DATE="${HDRVR_BUILD_DATE}"
+  HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}")
 target_link_libraries(hdrvr-viewer PRIVATE hdrvr::viewer_core hdrvr::warnings)
 install(TARGETS hdrvr-viewer RUNTIME DESTINATION bin)
 if(TARGET hdrvr::render_vtk)

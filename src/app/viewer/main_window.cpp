@@ -411,6 +411,15 @@ void MainWindow::buildMenus() {
     render->addAction(tr("Toggle focus+context"), this, [this] { fcBox_->toggle(); })->setShortcut(QKeySequence(Qt::Key_F));
     render->addAction(tr("Cancel render"), this, [this] { cancelButton_->click(); })->setShortcut(QKeySequence(Qt::Key_Escape));
 
+    auto* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&About hdrvr"), this, [this] {
+        QMessageBox::about(this, tr("About hdrvr"),
+                           tr("<b>hdrvr-viewer %1</b> (built %2)<br>Volume rendering for high-dynamic-range displays "
+                              "with transfer functions in JND space (DICOM PS3.14).<br><br>Built with %3; running on Qt %4.")
+                               .arg(QStringLiteral(HDRVR_VERSION), QStringLiteral(HDRVR_BUILD_DATE),
+                                    QStringLiteral(HDRVR_BUILT_WITH), QString::fromLatin1(qVersion())));
+    });
+
     auto* tb = addToolBar(tr("Main"));
     tb->setObjectName("mainToolBar");
     tb->addAction(open);
