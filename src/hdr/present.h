@@ -47,7 +47,7 @@ struct PresentOptions {
     // sdr only: map the image's own JND range linearly onto the display's (true), or show absolute
     // luminance clipped to the display's range (false).
     bool jnd_range_map = false;
-    int dual_modulation_iterations = 8;  // backlight refinement passes
+    int dual_modulation_iterations = 3;  // backlight refinement passes
 };
 
 // Throws InputError for an empty image. Never returns NaN: non-finite input pixels are counted.
