@@ -40,6 +40,8 @@ struct Registry {
 };
 
 void printJson(const nlohmann::json& j);
+// --size WIDTHxHEIGHT, both in 1..16384; throws InputError naming the value.
+std::pair<int, int> parseImageSize(const std::string& text);
 
 void addJndCommand(CLI::App& app, Registry& r);
 void addDisplayCommand(CLI::App& app, Registry& r);

@@ -18,14 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::pair<int, int> parseSize(const std::string& s) {
-    int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 || w > 32768 || h > 32768)
-        throw InputError("--size '" + s + "' is not WIDTHxHEIGHT with both in 1..32768");
-    return {w, h};
-}
-
 std::string stopsLabel(double s) {
     std::ostringstream o;
     o << std::showpos << s;
@@ -65,7 +57,7 @@ void addPresentCommand(CLI::App& app, Registry& r) {
         Image lum;
         std::string source;
         if (o->input.empty()) {
-            const auto [w, h] = parseSize(o->size);
+            const auto [w, h] = parseImageSize(o->size);
             lum = syntheticTestImage(o->testImage, w, h);
             source = "built-in:" + o->testImage;
         } else {

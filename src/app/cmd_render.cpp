@@ -74,14 +74,6 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
 
 namespace {
 
-std::pair<int, int> parseImageSize(const std::string& s) {
-    int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 || w > 16384 || h > 16384)
-        throw InputError("--size '" + s + "' is not WIDTHxHEIGHT with both in 1..16384");
-    return {w, h};
-}
-
 struct Opts {
     std::string input, raw, series, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
