@@ -1,6 +1,7 @@
 // `hdrvr calibrate` end to end, through the real executable: outputs, exit codes, QA history.
 #include "hdr/image_io.h"
 #include "hdr/pq.h"
+#include "run_cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,34 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-    int code = -1;
-    std::string out, err;
-};
+using hdrvr::test::CliRun;
+using hdrvr::test::runHdrvr;
 
-CliRun runHdrvr(const std::string& args) {
-    const fs::path errFile = fs::temp_directory_path() / ("hdrvr_calibrate_err_" + std::to_string(::getpid()));
-    const std::string cmd = std::string(HDRVR_BIN_DIR) + "/hdrvr " + args + " 2>" + errFile.string();
-    CliRun r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    if (!p) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-    const int status = ::pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(errFile);
-    r.err.assign(std::istreambuf_iterator<char>(e), {});
-    fs::remove(errFile);
-    return r;
-}
-
-fs::path tempDir(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("hdrvr_calibrate_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path tempDir(const std::string& name) { return hdrvr::test::freshTempDir("calibrate_" + name); }
 
 nlohmann::json readJson(const fs::path& f) {
     std::ifstream in(f);
