@@ -77,6 +77,23 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 
 }  // namespace
 
+void sumToLuminance(const std::vector<double>& sumAcc, const RenderTables& t, RenderResult& out) {
+    double scale = 1.0 / t.reference_mm;
+    if (t.sum_normalization == SumNormalization::ImageMax) {
+        const double top = *std::max_element(t.level.y.begin(), t.level.y.end());
+        const double mx = sumAcc.empty() ? 0.0 : *std::max_element(sumAcc.begin(), sumAcc.end());
+        scale = mx > 0 ? (t.luminanceAtLevel(top) - t.black_cd_m2) / mx : 0.0;
+    }
+    for (size_t i = 0; i < sumAcc.size(); ++i) {
+        double L = t.black_cd_m2 + sumAcc[i] * scale;
+        if (L > t.peak_cd_m2) {
+            L = t.peak_cd_m2;
+            ++out.clipped_pixels;
+        }
+        out.luminance.data[i] = static_cast<float>(L);
+    }
+}
+
 Image applyMaxTf(const RenderResult& r, const RenderTables& t) {
     Image out(r.projected.width, r.projected.height, 1, static_cast<float>(t.black_cd_m2));
     for (size_t i = 0; i < out.data.size(); ++i)
@@ -392,22 +409,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     });
     if (cancelled) throw Cancelled();
 
-    if (isSum) {
-        double scale = 1.0 / t.reference_mm;
-        if (t.sum_normalization == SumNormalization::ImageMax) {
-            const double top = *std::max_element(t.level.y.begin(), t.level.y.end());
-            const double mx = *std::max_element(sumAcc.begin(), sumAcc.end());
-            scale = mx > 0 ? (t.luminanceAtLevel(top) - t.black_cd_m2) / mx : 0.0;
-        }
-        for (size_t i = 0; i < sumAcc.size(); ++i) {
-            double L = t.black_cd_m2 + sumAcc[i] * scale;
-            if (L > t.peak_cd_m2) {
-                L = t.peak_cd_m2;
-                ++out.clipped_pixels;
-            }
-            out.luminance.data[i] = static_cast<float>(L);
-        }
-    }
+    if (isSum) sumToLuminance(sumAcc, t, out);
     out.samples = samplesTotal;
     out.skipped_samples = skippedTotal;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

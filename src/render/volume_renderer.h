@@ -65,4 +65,9 @@ public:
 // Applies a (re-bound) TF to a max render's projected maxima without rendering again.
 Image applyMaxTf(const RenderResult& r, const RenderTables& tables);
 
+// Sum operators: per-pixel line integrals of luminance-above-black (one per pixel of r.luminance) to
+// cd/m² by the tables' normalisation (reference length or image maximum), clamped at peak and counted
+// in r.clipped_pixels. Shared by every renderer so they normalise identically.
+void sumToLuminance(const std::vector<double>& sums, const RenderTables& tables, RenderResult& r);
+
 }  // namespace hdrvr

@@ -458,22 +458,7 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
             }
         }
     }
-    if (isSum) {
-        double scale = 1.0 / t.reference_mm;
-        if (t.sum_normalization == SumNormalization::ImageMax) {
-            const double top = *std::max_element(t.level.y.begin(), t.level.y.end());
-            const double mx = *std::max_element(sumAcc.begin(), sumAcc.end());
-            scale = mx > 0 ? (t.luminanceAtLevel(top) - t.black_cd_m2) / mx : 0.0;
-        }
-        for (size_t i = 0; i < sumAcc.size(); ++i) {
-            double L = t.black_cd_m2 + sumAcc[i] * scale;
-            if (L > t.peak_cd_m2) {
-                L = t.peak_cd_m2;
-                ++out.clipped_pixels;
-            }
-            out.luminance.data[i] = static_cast<float>(L);
-        }
-    }
+    if (isSum) sumToLuminance(sumAcc, t, out);
     if (lod > 1) {
         out.luminance = upsample(out.luminance, cameraIn.width, cameraIn.height, lod);
         if (chroma) {
