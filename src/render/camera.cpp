@@ -2,6 +2,7 @@
 
 #include "hdr/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -77,6 +78,22 @@ Ray CameraRig::ray(double x, double y) const {
         r.dir = normalize(add(add(forward_, right_, u * tanHalf_), up_, v * tanHalf_));
     }
     return r;
+}
+
+void orbitByDrag(Camera& c, double dx, double dy) {
+    c.azimuth_deg = std::remainder(c.azimuth_deg - 0.5 * dx, 360.0);
+    c.elevation_deg = std::clamp(c.elevation_deg + 0.5 * dy, -89.0, 89.0);
+}
+
+void zoomByDrag(Camera& c, double dy) { c.zoom = std::clamp(c.zoom * std::exp(-0.01 * dy), 0.1, 20.0); }
+
+void zoomByWheel(Camera& c, double notches) { c.zoom = std::clamp(c.zoom * std::pow(1.1, notches), 0.1, 20.0); }
+
+void resetView(Camera& c) {
+    const int w = c.width, h = c.height;
+    c = Camera{};
+    c.width = w;
+    c.height = h;
 }
 
 }  // namespace hdrvr

@@ -41,6 +41,16 @@ private:
     double radius_ = 1, halfHeight_ = 1, tanHalf_ = 0.27;
 };
 
+// The viewer's interaction steps (its 3D views share them): a left drag of (dx, dy) pixels orbits by
+// half a degree per pixel (dragging right turns the volume right: the azimuth decreases; dragging
+// down raises the elevation, kept within ±89°, azimuth kept in [−180, 180]); a right drag of dy pixels
+// zooms by exp(−0.01·dy); a wheel turn of n notches by 1.1ⁿ; zoom kept in [0.1, 20]. resetView
+// restores the default camera and keeps the image size.
+void orbitByDrag(Camera& c, double dxPixels, double dyPixels);
+void zoomByDrag(Camera& c, double dyPixels);
+void zoomByWheel(Camera& c, double notches);
+void resetView(Camera& c);
+
 // Patient-space centre of the volume (the centre of its voxel box) and the radius of its bounding sphere.
 Vec3 volumeCentre(const Volume& v);
 double volumeRadius(const Volume& v);

@@ -36,7 +36,8 @@ else()
 endif()
 # The VTK GPU path (issue 5) as a second renderer when it is part of the build.
 if(TARGET hdrvr::render_vtk)
-  target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::render_vtk)
+  target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::render_vtk Qt6::OpenGLWidgets)
+  target_sources(hdrvr_viewer_core PRIVATE vtk_gl_view.cpp)  # the VTK GPU path hosted in a QOpenGLWidget
   target_compile_definitions(hdrvr_viewer_core PUBLIC HDRVR_VIEWER_VTK=1)
 endif()
 add_library(hdrvr::viewer_core ALIAS hdrvr_viewer_core)

@@ -16,6 +16,7 @@
 #include "render/cpu_raycaster.h"
 #include "render/preset_json.h"
 #ifdef HDRVR_VIEWER_VTK
+#include "app/viewer/vtk_gl_view.h"
 #include "render/vtk/vtk_renderer.h"
 #endif
 
@@ -41,6 +42,7 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
+#include <QStackedWidget>
 #include <QSlider>
 #include <QSpinBox>
 #include <QSplitter>
@@ -139,7 +141,9 @@ void MainWindow::buildUi() {
     // Central: the 3D view beside the three slice views.
     auto* central = new QSplitter(Qt::Horizontal);
     view_ = new RenderView;
-    central->addWidget(view_);
+    view3d_ = new QStackedWidget;  // RenderView, or the hosted VTK view for the vtk-gpu renderer
+    view3d_->addWidget(view_);
+    central->addWidget(view3d_);
     auto* sliceColumn = new QSplitter(Qt::Vertical);
     const SliceAxis axes[3] = {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal};
     for (int i = 0; i < 3; ++i) {
@@ -717,6 +721,7 @@ void MainWindow::setRenderer(const QString& name) {
 #endif
     if (!r) return showError(tr("renderer '%1' is not in this build (%2)").arg(name, rendererNames().join(", ")));
     controller_->setRenderer(std::move(r));
+    useHostedView(name == "vtk-gpu");
     if (rendererBox_->currentText() != name) {
         rendererBox_->blockSignals(true);
         rendererBox_->setCurrentText(name);
@@ -838,12 +843,15 @@ void MainWindow::requestRender(bool preview) {
         fc.budget_jnd = budget_;
         job.focusContext = fc;
     }
+#ifdef HDRVR_VIEWER_VTK
+    job.camera = hostedViewActive() ? glView_->camera() : view_->camera();
+#else
     job.camera = view_->camera();
+#endif
     // Level of detail: a third of the size and a 4× coarser step while interacting.
     const int size = preview ? std::max(32, renderSize_ / 3) : renderSize_;
     job.camera.width = job.camera.height = size;
-    job.settings.step_voxels = preview ? 2.0 : 0.5;
-    job.settings.shading.enabled = shading_;
+    job.settings = renderSettings(preview);
     controller_->submit(std::move(job));
     cancelButton_->setEnabled(true);
 }
@@ -871,7 +879,62 @@ void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
     emit imageUpdated(out->preview);
 }
 
+RenderSettings MainWindow::renderSettings(bool preview) const {
+    RenderSettings s;
+    s.step_voxels = preview ? 2.0 : 0.5;
+    s.shading.enabled = shading_;
+    return s;
+}
+
+bool MainWindow::hostedViewActive() const { return glView_ && view3d_->currentWidget() == glView_; }
+
+void MainWindow::useHostedView(bool on) {
+#ifdef HDRVR_VIEWER_VTK
+    if (on && !glView_) {
+        glView_ = new VtkGlView;
+        view3d_->addWidget(glView_);
+        connect(glView_, &VtkGlView::cameraChanged, this, [this](bool preview) {
+            if (preview) return;  // the hosted view draws its own level-of-detail frames
+            // The float result for saving and the output window; the view already shows this camera
+            // with the tables it has when no other render is pending.
+            const bool sceneCurrent = !controller_->busy() && last_ && last_->id == controller_->latestId();
+            requestRender(false);
+            if (sceneCurrent) hostedCameraJob_ = controller_->latestId();
+        });
+    }
+    if (!glView_ || on == hostedViewActive()) return;
+    if (on) {
+        glView_->setCamera(view_->camera());
+        hostedSceneId_ = 0;
+        view3d_->setCurrentWidget(glView_);
+        refreshHostedView();
+    } else {
+        view_->blockSignals(true);
+        view_->setCamera(glView_->camera());
+        view_->blockSignals(false);
+        view3d_->setCurrentWidget(view_);
+    }
+#else
+    (void)on;
+#endif
+}
+
+void MainWindow::refreshHostedView() {
+#ifdef HDRVR_VIEWER_VTK
+    if (!hostedViewActive()) return;
+    glView_->setDisplay(screenProfile_, toneMap_, exposure_);
+    if (!last_ || !fields_ || last_->id == hostedSceneId_ || last_->id == hostedCameraJob_) return;
+    hostedSceneId_ = last_->id;
+    try {
+        glView_->setScene(fields_, last_->tables, renderSettings(false), last_->preview);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+#endif
+}
+
 void MainWindow::refreshDisplayed() {
+    refreshHostedView();
     if (!last_) return;
     const auto& r = last_->result;
     displayed_ = previewImage(r.luminance, r.a_star, r.b_star, *screenProfile_, toneMap_, exposure_);

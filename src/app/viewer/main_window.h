@@ -28,10 +28,12 @@ class QPushButton;
 class QSpinBox;
 class QDoubleSpinBox;
 class QAction;
+class QStackedWidget;
 
 namespace hdrvr::viewer {
 
 class RenderView;
+class VtkGlView;
 class TfEditor;
 class ImportDialog;
 class OutputWindow;
@@ -90,6 +92,11 @@ public:
     std::shared_ptr<const RenderOutput> lastOutput() const { return last_; }
     const QImage& displayedImage() const { return displayed_; }
     RenderView* renderView() const { return view_; }
+    // The VTK GPU path hosted in a QOpenGLWidget: the 3D view while the vtk-gpu renderer is selected
+    // (null before it first is, and in builds without VTK). The float result (lastOutput) still
+    // comes from the render controller.
+    VtkGlView* hostedView() const { return glView_; }
+    bool hostedViewActive() const;
     TfEditor* tfEditor() const { return editor_; }
     SliceView* sliceView(SliceAxis a) const;
     OutputWindow* outputWindow() const { return output_; }
@@ -116,6 +123,9 @@ private:
     void restoreSettings();
     void onRendered(std::shared_ptr<const RenderOutput> out);
     void refreshDisplayed();
+    void refreshHostedView();  // the hosted view's scene and tone map from last_
+    void useHostedView(bool on);
+    RenderSettings renderSettings(bool preview) const;
     void refreshEditor();
     void refreshTitle();
     void refreshBudget();
@@ -148,6 +158,10 @@ private:
 
     // Widgets
     RenderView* view_ = nullptr;
+    VtkGlView* glView_ = nullptr;
+    QStackedWidget* view3d_ = nullptr;
+    quint64 hostedSceneId_ = 0;    // the output whose tables the hosted view renders
+    quint64 hostedCameraJob_ = 0;  // a full render for a camera the hosted view already shows
     TfEditor* editor_ = nullptr;
     SliceView* slices_[3] = {nullptr, nullptr, nullptr};
     ImportDialog* import_ = nullptr;

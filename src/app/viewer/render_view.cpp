@@ -10,6 +10,19 @@
 
 namespace hdrvr::viewer {
 
+ViewDrag viewDragFor(const QMouseEvent& e) {
+    if (e.button() == Qt::LeftButton && (e.modifiers() & Qt::ShiftModifier)) return ViewDrag::Pan;
+    if (e.button() == Qt::LeftButton) return ViewDrag::Rotate;
+    if (e.button() == Qt::MiddleButton) return ViewDrag::Pan;
+    if (e.button() == Qt::RightButton) return ViewDrag::Zoom;
+    return ViewDrag::None;
+}
+
+QString viewMouseHelp() {
+    return QObject::tr("Left drag: rotate · Middle or Shift+left drag: pan · Right drag or wheel: zoom · "
+                       "Double-click or R: reset");
+}
+
 RenderView::RenderView(QWidget* parent) : QWidget(parent) {
     setMinimumSize(256, 256);
     setFocusPolicy(Qt::StrongFocus);
@@ -18,8 +31,7 @@ RenderView::RenderView(QWidget* parent) : QWidget(parent) {
     settle_.setSingleShot(true);
     settle_.setInterval(settleMs);
     connect(&settle_, &QTimer::timeout, this, [this] { emit cameraChanged(false); });
-    setToolTip(tr("Left drag: rotate · Middle or Shift+left drag: pan · Right drag or wheel: zoom · "
-                  "Double-click or R: reset"));
+    setToolTip(viewMouseHelp());
 }
 
 void RenderView::setImage(const QImage& image, const QString& caption) {
@@ -34,10 +46,7 @@ void RenderView::setCamera(const Camera& c) {
 }
 
 void RenderView::resetCamera() {
-    const int w = camera_.width, h = camera_.height;
-    camera_ = Camera{};
-    camera_.width = w;
-    camera_.height = h;
+    resetView(camera_);
     pan_ = {0, 0};
     emit cameraChanged(false);
 }
@@ -76,11 +85,7 @@ void RenderView::paintEvent(QPaintEvent*) {
 
 void RenderView::mousePressEvent(QMouseEvent* e) {
     last_ = e->position();
-    if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)) drag_ = Drag::Pan;
-    else if (e->button() == Qt::LeftButton) drag_ = Drag::Rotate;
-    else if (e->button() == Qt::MiddleButton) drag_ = Drag::Pan;
-    else if (e->button() == Qt::RightButton) drag_ = Drag::Zoom;
-    else drag_ = Drag::None;
+    drag_ = viewDragFor(*e);
     dragging_ = drag_ != Drag::None;
 }
 
@@ -90,16 +95,14 @@ void RenderView::mouseMoveEvent(QMouseEvent* e) {
     last_ = e->position();
     switch (drag_) {
     case Drag::Rotate:
-        // Half a degree per pixel; dragging right turns the volume right (the viewer moves left).
-        camera_.azimuth_deg = std::remainder(camera_.azimuth_deg - 0.5 * d.x(), 360.0);
-        camera_.elevation_deg = std::clamp(camera_.elevation_deg + 0.5 * d.y(), -89.0, 89.0);
+        orbitByDrag(camera_, d.x(), d.y());
         break;
     case Drag::Pan:
         pan_ += d;
         update();
         return;  // no new render: panning moves the image
     case Drag::Zoom:
-        camera_.zoom = std::clamp(camera_.zoom * std::exp(-0.01 * d.y()), 0.1, 20.0);
+        zoomByDrag(camera_, d.y());
         break;
     case Drag::None:
         break;
@@ -119,8 +122,7 @@ void RenderView::mouseReleaseEvent(QMouseEvent*) {
 void RenderView::mouseDoubleClickEvent(QMouseEvent*) { resetCamera(); }
 
 void RenderView::wheelEvent(QWheelEvent* e) {
-    const double notches = e->angleDelta().y() / 120.0;
-    camera_.zoom = std::clamp(camera_.zoom * std::pow(1.1, notches), 0.1, 20.0);
+    zoomByWheel(camera_, e->angleDelta().y() / 120.0);
     emit cameraChanged(true);
     settle_.start();
 }

@@ -15,7 +15,15 @@
 #include <QTimer>
 #include <QWidget>
 
+class QMouseEvent;
+
 namespace hdrvr::viewer {
+
+// The 3D views' mouse conventions (RenderView and the hosted VTK view): what a press starts, and
+// the tooltip that says so.
+enum class ViewDrag { None, Rotate, Pan, Zoom };
+ViewDrag viewDragFor(const QMouseEvent& press);
+QString viewMouseHelp();
 
 class RenderView : public QWidget {
     Q_OBJECT
@@ -46,7 +54,7 @@ protected:
     void keyPressEvent(QKeyEvent*) override;
 
 private:
-    enum class Drag { None, Rotate, Pan, Zoom };
+    using Drag = ViewDrag;
     QRectF imageRect() const;
     QImage image_;
     QString caption_;

@@ -5,6 +5,9 @@
 #include "app/viewer/main_window.h"
 #include "app/viewer/volume_import.h"
 #include "app/viewer/workstation_style.h"
+#ifdef HDRVR_VIEWER_VTK
+#include "app/viewer/vtk_gl_view.h"
+#endif
 
 #include "hdr/error.h"
 #include "render/operators.h"
@@ -20,6 +23,9 @@
 #endif
 
 int main(int argc, char** argv) {
+#ifdef HDRVR_VIEWER_VTK
+    hdrvr::viewer::setHostedViewSurfaceFormat();  // before the QApplication (toolchain.md §5)
+#endif
     QApplication app(argc, argv);
     QApplication::setOrganizationName("hdrvr");
     QApplication::setApplicationName("hdrvr-viewer");

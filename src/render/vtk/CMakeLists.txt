@@ -8,6 +8,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS RenderingVolumeOpenGL2 RenderingOpenGL2
   GLOBAL)  # GLOBAL (CMake ≥ 3.24): tests/ and src/app run vtk_module_autoinit on their targets too
 add_library(hdrvr_render_vtk STATIC
   vtk_renderer.cpp
+  gpu_scene.cpp
+  embedded_view.cpp
   float_readback_pass.cpp
   exact_raycast_glsl.cpp
   vtk_raycaster.cpp

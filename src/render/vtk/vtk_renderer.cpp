@@ -1,36 +1,16 @@
 #include "render/vtk/vtk_renderer.h"
 
 #include "hdr/error.h"
-#include "render/vtk/exact_raycast_glsl.h"
-#include "render/vtk/float_readback_pass.h"
+#include "render/vtk/gpu_scene.h"
 
-#include <vtkCamera.h>
-#include <vtkColorTransferFunction.h>
-#include <vtkFloatArray.h>
-#include <vtkGPUVolumeRayCastMapper.h>
-#include <vtkImageData.h>
 #include <vtkNew.h>
-#include <vtkOpenGLRenderWindow.h>
-#include <vtkOutputWindow.h>
-#include <vtkPiecewiseFunction.h>
-#include <vtkPointData.h>
-#include <vtkRenderStepsPass.h>
-#include <vtkRenderer.h>
-#include <vtkShaderProperty.h>
-#include <vtkSmartPointer.h>
-#include <vtkStringOutputWindow.h>
-#include <vtkUniforms.h>
-#include <vtkVolume.h>
-#include <vtkVolumeProperty.h>
+#include <vtkRenderWindow.h>
 #include <vtk_glew.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <ctime>
-#include <cstring>
-#include <numbers>
 
 namespace hdrvr {
 
@@ -38,125 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double dot3(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 sub3(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-
-// Library code never prints: VTK's messages go to a string, quoted in the Error when rendering fails.
-vtkStringOutputWindow* vtkMessages() {
-    static vtkSmartPointer<vtkStringOutputWindow> window = [] {
-        auto w = vtkSmartPointer<vtkStringOutputWindow>::New();
-        vtkOutputWindow::SetInstance(w);
-        return w;
-    }();
-    return window;
-}
-
-// What the texture holds; a render re-uploads only when this changes.
-struct Packed {
-    std::array<int, 3> dims{0, 0, 0};  // texture dims
-    int zG = 0, zM = 0, zT = 0, nodes = 0;
-    int shiftX = 0, shiftY = 0;   // table area addressing (hd_lin): 2^shiftX × 2^shiftY texels a slice
-    int cellBase = 0, block = 8;  // macro cells: linear index of cell 0 in the table area
-    std::array<int, 3> cells{1, 1, 1};
-    std::vector<float> data;
-};
-
-void fillBlock(Packed& p, int zoff, const Volume& v, const float* field) {
-    const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2], TW = nx + 2, TH = ny + 2;
-    for (int k = -1; k <= nz; ++k) {
-        const int kk = std::clamp(k, 0, nz - 1);
-        for (int j = -1; j <= ny; ++j) {
-            const int jj = std::clamp(j, 0, ny - 1);
-            float* row = &p.data[((size_t(zoff + k + 1) * TH) + size_t(j + 1)) * TW];
-            const float* src = field + v.index(0, jj, kk);
-            row[0] = src[0];
-            std::memcpy(row + 1, src, sizeof(float) * size_t(nx));
-            row[nx + 1] = src[nx - 1];
-        }
-    }
-}
-
-Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bool skipping) {
-    using namespace vtkglsl;
-    const Volume& v = fields.volume();
-    Packed p;
-    const int TW = v.dims[0] + 2, TH = v.dims[1] + 2, block = v.dims[2] + 2;
-    int z = block;
-    p.zG = context ? z : 0;
-    if (context) z += block;
-    p.zM = fields.hasPadding() ? z : 0;
-    if (fields.hasPadding()) z += block;
-    p.zT = z;
-    p.nodes = static_cast<int>(t.quantity.y.size());
-    const MacroCells* mc = skipping ? &fields.macroCells(t.operand) : nullptr;
-    const MacroCells* mcg = skipping && context ? &fields.macroCells(Operand::Gradient) : nullptr;
-    p.cellBase = kRowCount * p.nodes;
-    if (mc) {
-        p.block = mc->block;
-        p.cells = mc->cells;
-    }
-    const size_t tableValues = size_t(p.cellBase) + (mc ? mc->max.size() : 0);
-    while ((2 << p.shiftX) <= TW) ++p.shiftX;
-    while ((2 << p.shiftY) <= TH) ++p.shiftY;
-    const size_t tablePer = size_t(1) << (p.shiftX + p.shiftY);
-    const int tableSlices = static_cast<int>((tableValues + tablePer - 1) / tablePer);
-    p.dims = {TW, TH, z + tableSlices};
-    const size_t per = size_t(TW) * TH;
-    p.data.assign(per * size_t(p.dims[2]), 0.0f);
-    fillBlock(p, 0, v, fields.field(t.operand).data.data());
-    if (context) fillBlock(p, p.zG, v, fields.field(Operand::Gradient).data.data());
-    if (fields.hasPadding()) {
-        std::vector<float> mask(v.voxelCount());
-        for (size_t i = 0; i < mask.size(); ++i) mask[i] = fields.paddingMask()[i] ? 1.0f : 0.0f;
-        fillBlock(p, p.zM, v, mask.data());
-    }
-    // The table area is filled linearly, then scattered to its texels (hd_lin).
-    std::vector<float> area(tableValues, 0.0f);
-    float* tab = area.data();
-    const size_t n = size_t(p.nodes);
-    auto row = [&](int r) { return tab + size_t(r) * n; };
-    auto putIntegral = [&](int rq, const IntegralTable& it) {
-        if (it.F.size() != n || it.q.size() != n) return;
-        for (size_t i = 0; i < n; ++i) {
-            const float hi = static_cast<float>(it.F[i]);
-            row(rq)[i] = it.q[i];
-            row(rq + 1)[i] = hi;
-            row(rq + 2)[i] = static_cast<float>(it.F[i] - double(hi));
-        }
-    };
-    std::copy(t.quantity.y.begin(), t.quantity.y.end(), row(kRowQ));
-    putIntegral(kRowQ, t.quantity_integral);
-    // The integral's integrand is the quantity itself; keep row kRowQ exactly t.quantity.
-    std::copy(t.quantity.y.begin(), t.quantity.y.end(), row(kRowQ));
-    if (t.chroma) {
-        if (t.a_star.y.size() == n) std::copy(t.a_star.y.begin(), t.a_star.y.end(), row(kRowA));
-        if (t.b_star.y.size() == n) std::copy(t.b_star.y.begin(), t.b_star.y.end(), row(kRowB));
-        putIntegral(kRowQa, t.qa_integral);
-        putIntegral(kRowQb, t.qb_integral);
-    }
-    if (context && t.context_quantity.y.size() == n)
-        std::copy(t.context_quantity.y.begin(), t.context_quantity.y.end(), row(kRowContext));
-    // Per macro cell: max operators its max, DVR/sum 1 where nothing is integrated (CpuRaycaster).
-    if (mc) {
-        float* cell = tab + size_t(p.cellBase);
-        for (size_t c = 0; c < mc->max.size(); ++c) {
-            if (t.kind == OperatorKind::Max) {
-                cell[c] = mc->max[c];
-            } else {
-                bool empty = !t.anyNonzero(mc->min[c], mc->max[c]);
-                if (empty && context) empty = !t.contextAnyNonzero(mcg->min[c], mcg->max[c]);
-                cell[c] = empty ? 1.0f : 0.0f;
-            }
-        }
-    }
-    const size_t mx = (size_t(1) << p.shiftX) - 1, my = (size_t(1) << p.shiftY) - 1;
-    for (size_t L = 0; L < area.size(); ++L) {
-        const size_t x = L & mx, y = (L >> p.shiftX) & my, zz = size_t(p.zT) + (L >> (p.shiftX + p.shiftY));
-        p.data[(zz * TH + y) * TW + x] = area[L];
-    }
-    return p;
-}
 
 Image upsample(const Image& small, int W, int H, int f) {
     Image out(W, H, 1, 0.0f);
@@ -170,78 +31,13 @@ Image upsample(const Image& small, int W, int H, int f) {
 
 struct VtkGpuRenderer::Impl {
     vtkNew<vtkRenderWindow> window;
-    vtkNew<vtkRenderer> renderer;
-    vtkNew<vtkVolume> volume;
-    vtkNew<vtkGPUVolumeRayCastMapper> mapper;
-    vtkNew<vtkVolumeProperty> property;
-    vtkNew<vtkImageData> image;
-    vtkNew<vtkFloatArray> scalars;
-    vtkNew<vtkPiecewiseFunction> opacity;
-    vtkNew<vtkColorTransferFunction> color;
-    vtkNew<FloatReadbackPass> pass;
-    vtkNew<vtkRenderStepsPass> steps;
-    Packed packed;
-    bool uploaded = false;
+    GpuScene scene{window};
     std::string glRenderer;
 
     Impl() {
-        vtkMessages();
         window->SetOffScreenRendering(1);
         window->SetMultiSamples(0);
         window->SetAlphaBitPlanes(1);
-        window->AddRenderer(renderer);
-        renderer->SetBackground(0, 0, 0);
-        renderer->SetBackgroundAlpha(0);
-        pass->SetDelegatePass(steps);
-        renderer->SetPass(pass);
-        mapper->SetBlendModeToComposite();
-        mapper->SetAutoAdjustSampleDistances(0);
-        mapper->SetImageSampleDistance(1.0f);  // toolchain.md §3: ≠ 1 goes through an 8-bit target
-        mapper->SetUseJittering(0);
-        opacity->AddPoint(-1e30, 1.0);
-        opacity->AddPoint(1e30, 1.0);
-        color->AddRGBPoint(0, 1, 1, 1);
-        property->SetScalarOpacity(opacity);
-        property->SetColor(color);
-        property->ShadeOff();
-        property->SetInterpolationTypeToLinear();  // hd_sample's filtered fetch; tables use texelFetch
-        volume->SetMapper(mapper);
-        volume->SetProperty(property);
-        scalars->SetNumberOfComponents(1);
-        scalars->SetName("hdrvr");
-        renderer->AddVolume(volume);
-    }
-
-    // The shader is specialised per operator and option by preprocessor defines (a uniform branch
-    // costs its untaken side too on SIMD rasterisers such as llvmpipe); VTK rebuilds it on a change.
-    std::string shaderDefines;
-    void setShaderDefines(const std::string& defines) {
-        if (defines == shaderDefines) return;
-        shaderDefines = defines;
-        vtkShaderProperty* sp = volume->GetShaderProperty();
-        sp->ClearAllFragmentShaderReplacements();
-        sp->AddFragmentShaderReplacement("//VTK::DepthPeeling::Dec", true,
-                                         "//VTK::DepthPeeling::Dec\n" + defines + vtkglsl::kDeclarations, false);
-        sp->AddFragmentShaderReplacement("//VTK::Shading::Init", true,
-                                         std::string("//VTK::Shading::Init\n") + vtkglsl::kCastRay, false);
-        sp->AddFragmentShaderReplacement("//VTK::RenderToImage::Exit", true,
-                                         std::string("//VTK::RenderToImage::Exit\n") + vtkglsl::kWriteResult, false);
-    }
-
-    void upload(Packed&& p, const Volume& v) {
-        const bool sameShape = uploaded && p.dims == packed.dims;
-        if (uploaded && sameShape && p.data == packed.data) return;
-        packed = std::move(p);
-        scalars->SetArray(packed.data.data(), static_cast<vtkIdType>(packed.data.size()), 1);
-        image->SetDimensions(packed.dims[0], packed.dims[1], packed.dims[2]);
-        image->SetSpacing(v.spacing_mm[0], v.spacing_mm[1], v.spacing_mm[2]);
-        image->SetOrigin(-v.spacing_mm[0], -v.spacing_mm[1], -v.spacing_mm[2]);
-        image->GetPointData()->SetScalars(scalars);
-        scalars->Modified();
-        image->Modified();
-        if (!uploaded) mapper->SetInputData(image);
-        mapper->Modified();
-        uploaded = true;
     }
 };
 
@@ -267,13 +63,7 @@ std::string VtkGpuRenderer::glRenderer() const { return impl_->glRenderer; }
 RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTables& t, const Camera& cameraIn,
                                     const RenderSettings& sIn) {
     RenderSettings s = sIn;
-    if (!(s.step_voxels > 0) || !std::isfinite(s.step_voxels) || s.step_voxels > 64)
-        throw InputError("render: step " + std::to_string(s.step_voxels) + " voxels; expected (0, 64] voxels");
-    if (!(s.early_termination >= 0 && s.early_termination < 1))
-        throw InputError("render: early termination " + std::to_string(s.early_termination) +
-                         "; expected a transmittance in [0, 1)");
-    if (s.shading.enabled)
-        throw InputError("render: the vtk-gpu renderer has no shading; expected shading off (use the cpu renderer)");
+    checkGpuSettings(s);
     auto checkCancel = [&](double fraction) {
         if (cancel_.exchange(false) || (s.progress && !s.progress(fraction, "render"))) throw Cancelled();
     };
@@ -282,183 +72,27 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     const std::clock_t cpuStart = std::clock();  // includes llvmpipe's threads (same process)
     Camera camera = cameraIn;
     const int lod = interacting_ ? lodFactor_ : 1;
-    if (lod > 1) {
-        camera.width = std::max(1, cameraIn.width / lod);
-        camera.height = std::max(1, cameraIn.height / lod);
-        s.step_voxels = std::min(4.0, s.step_voxels * lod);
-    }
-    const Volume& vol = fields.volume();
-    const CameraRig rig(camera, vol);  // validates the camera (InputError)
-    const bool isDvr = t.kind == OperatorKind::Dvr, isSum = t.kind == OperatorKind::Sum, isMax = t.kind == OperatorKind::Max;
-    const bool context = t.context && !isMax;
-    const bool preint = s.preintegrate && !isMax && !context;
-    const bool chroma = t.chroma;
-
-    // Upload (only what changed).
-    const auto t0 = Clock::now();
-    impl_->upload(pack(fields, t, context, s.empty_space_skipping), vol);
-    uploadSeconds_ = secondsSince(t0);
+    applyLevelOfDetail(camera, s, lod);
+    GpuScene& scene = impl_->scene;
+    uploadSeconds_ = scene.upload(fields, t, s);  // only what changed
     checkCancel(0.1);
-
-    // Camera, in the volume's own frame (mm along its axes, voxel (0,0,0) at the origin): rigid, so VTK's
-    // projection is the CPU's. The shader takes the rays in voxel coordinates.
-    auto local = [&](const Vec3& p) {
-        const Vec3 r = sub3(p, vol.origin_mm);
-        return Vec3{dot3(r, vol.axis[0]), dot3(r, vol.axis[1]), dot3(r, vol.axis[2])};
-    };
-    auto localDir = [&](const Vec3& d) { return Vec3{dot3(d, vol.axis[0]), dot3(d, vol.axis[1]), dot3(d, vol.axis[2])}; };
-    auto toVox = [&](const Vec3& l) {
-        return std::array<float, 3>{float(l[0] / vol.spacing_mm[0]), float(l[1] / vol.spacing_mm[1]),
-                                    float(l[2] / vol.spacing_mm[2])};
-    };
-    const double W = camera.width, H = camera.height, aspect = W / H;
-    const double xRight = 0.5 * W * (1.0 + 1.0 / aspect);  // u = 1
-    const Ray centreRay = rig.ray(0.5 * W, 0.5 * H), rightRay = rig.ray(xRight, 0.5 * H), upRay = rig.ray(0.5 * W, 0.0);
-    const bool persp = camera.projection == Camera::Projection::Perspective;
-    const Vec3 F = centreRay.dir;
-    Vec3 Rs, Us;
-    double tanHalf = 0;
-    if (persp) {
-        for (int d = 0; d < 3; ++d) {
-            Rs[d] = rightRay.dir[d] / dot3(rightRay.dir, F) - F[d];
-            Us[d] = upRay.dir[d] / dot3(upRay.dir, F) - F[d];
-        }
-        tanHalf = std::sqrt(dot3(Us, Us));
-    } else {
-        Rs = sub3(rightRay.origin, centreRay.origin);
-        Us = sub3(upRay.origin, centreRay.origin);
-    }
-    const double upLen = std::sqrt(dot3(Us, Us));
-    const Vec3 up{Us[0] / upLen, Us[1] / upLen, Us[2] / upLen};
-    vtkCamera* cam = impl_->renderer->GetActiveCamera();
-    const Vec3 eyeL = local(centreRay.origin), centreL = local(volumeCentre(vol)), upL = localDir(up);
-    cam->SetPosition(eyeL[0], eyeL[1], eyeL[2]);
-    cam->SetFocalPoint(centreL[0], centreL[1], centreL[2]);
-    cam->SetViewUp(upL[0], upL[1], upL[2]);
-    if (persp) {
-        cam->ParallelProjectionOff();
-        cam->SetViewAngle(2.0 * std::atan(tanHalf) * 180.0 / std::numbers::pi);
-    } else {
-        cam->ParallelProjectionOn();
-        cam->SetParallelScale(upLen);
-    }
-    impl_->renderer->ResetCameraClippingRange();
-
-    const double minSpacing = std::min({vol.spacing_mm[0], vol.spacing_mm[1], vol.spacing_mm[2]});
-    const double h = s.step_voxels * minSpacing;
-    vtkUniforms* u = impl_->volume->GetShaderProperty()->GetFragmentCustomUniforms();
-    const auto E = toVox(eyeL), Fv = toVox(localDir(F)), Rv = toVox(localDir(Rs)), Uv = toVox(localDir(Us));
-    const float dims[3] = {float(vol.dims[0]), float(vol.dims[1]), float(vol.dims[2])};
-    const float size[2] = {float(W), float(H)};
-    u->SetUniform3f("hd_E", E.data());
-    u->SetUniform3f("hd_F", Fv.data());
-    u->SetUniform3f("hd_R", Rv.data());
-    u->SetUniform3f("hd_U", Uv.data());
-    u->SetUniform3f("hd_dims", dims);
-    u->SetUniform2f("hd_size", size);
-    u->SetUniformf("hd_t", float(tanHalf));
-    u->SetUniformi("hd_persp", persp ? 1 : 0);
-    const auto& ax = vol.axis;
-    const double det = ax[0][0] * (ax[1][1] * ax[2][2] - ax[1][2] * ax[2][1]) -
-                       ax[0][1] * (ax[1][0] * ax[2][2] - ax[1][2] * ax[2][0]) +
-                       ax[0][2] * (ax[1][0] * ax[2][1] - ax[1][1] * ax[2][0]);
-    const bool mirror = det < 0;
-    u->SetUniformi("hd_mirror", mirror ? 1 : 0);
-    impl_->setShaderDefines("#define HD_KIND " + std::to_string(isDvr ? 0 : isSum ? 1 : 2) +
-                            "\n#define HD_PREINT " + std::to_string(preint ? 1 : 0) +
-                            "\n#define HD_CHROMA " + std::to_string(chroma ? 1 : 0) +
-                            "\n#define HD_CONTEXT " + std::to_string(context ? 1 : 0) +
-                            "\n#define HD_PADDING " + std::to_string(fields.hasPadding() ? 1 : 0) +
-                            "\n#define HD_SKIP " + std::to_string(s.empty_space_skipping ? 1 : 0) +
-                            "\n#define HD_SPLIT " + std::to_string(s.split_at_cells ? 1 : 0) +
-                            "\n#define HD_HW_TRILINEAR " + std::to_string(hwTrilinear_ ? 1 : 0) + "\n");
-    u->SetUniformi("hd_N", impl_->packed.nodes);
-    u->SetUniformi("hd_shiftX", impl_->packed.shiftX);
-    u->SetUniformi("hd_shiftXY", impl_->packed.shiftX + impl_->packed.shiftY);
-    u->SetUniformi("hd_maskX", (1 << impl_->packed.shiftX) - 1);
-    u->SetUniformi("hd_maskY", (1 << impl_->packed.shiftY) - 1);
-    u->SetUniformi("hd_zG", impl_->packed.zG);
-    u->SetUniformi("hd_zM", impl_->packed.zM);
-    u->SetUniformi("hd_zT", impl_->packed.zT);
-    const float texDims[3] = {float(impl_->packed.dims[0]), float(impl_->packed.dims[1]), float(impl_->packed.dims[2])};
-    const float cells[3] = {float(impl_->packed.cells[0]), float(impl_->packed.cells[1]), float(impl_->packed.cells[2])};
-    u->SetUniform3f("hd_texDims", texDims);
-    u->SetUniform3f("hd_cells", cells);
-    u->SetUniformi("hd_block", impl_->packed.block);
-    u->SetUniformi("hd_cellBase", impl_->packed.cellBase);
-    u->SetUniformf("hd_h", float(h));
-    u->SetUniformf("hd_eps", float(s.early_termination));
-    u->SetUniformf("hd_x0", float(t.quantity.x0));
-    u->SetUniformf("hd_dx", float(t.quantity.dx));
-    u->SetUniformf("hd_gx0", float(context ? t.context_quantity.x0 : 0.0));
-    u->SetUniformf("hd_gdx", float(context ? t.context_quantity.dx : 1.0));
-    impl_->mapper->SetSampleDistance(static_cast<float>(h));
+    scene.setView(fields, t, camera, s, hwTrilinear_);
     checkCancel(0.2);
 
     // Draw and read back floats.
     const auto t1 = Clock::now();
     impl_->window->SetSize(camera.width, camera.height);
-    const size_t messagesBefore = vtkMessages()->GetOutput().size();
-    impl_->pass->pixels.clear();
+    const size_t messagesBefore = vtkMessagesSize();
     impl_->window->Render();
     drawSeconds_ = secondsSince(t1);
     if (impl_->glRenderer.empty()) {
         impl_->window->MakeCurrent();
         if (const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER))) impl_->glRenderer = r;
     }
-    const auto& px = impl_->pass->pixels;
-    const int pw = impl_->pass->width, ph = impl_->pass->height;
-    if (pw != camera.width || ph != camera.height || px.size() != size_t(pw) * ph * 4)
-        throw Error("vtk-gpu renderer: read back " + std::to_string(pw) + "x" + std::to_string(ph) +
-                    " pixels, expected " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
-                    "; VTK said: " + vtkMessages()->GetOutput().substr(messagesBefore));
-    size_t fragments = 0;
-    for (size_t i = 3; i < px.size(); i += 4) fragments += px[i] > 0.5f;
-    if (fragments == 0)
-        throw Error("vtk-gpu renderer: no fragment ran the ray-casting shader (shader or context failure); VTK said: " +
-                    vtkMessages()->GetOutput().substr(messagesBefore));
+    RenderResult out = scene.result(t, messagesBefore);
     checkCancel(0.9);
-
-    // Assemble the result exactly as CpuRaycaster does after its loop.
-    RenderResult out;
-    out.step_mm = h;
+    const bool chroma = t.chroma, isMax = t.kind == OperatorKind::Max;
     const int Wi = camera.width, Hi = camera.height;
-    out.luminance = Image(Wi, Hi, 1, static_cast<float>(t.black_cd_m2));
-    if (chroma) {
-        out.a_star = Image(Wi, Hi, 1, 0.0f);
-        out.b_star = Image(Wi, Hi, 1, 0.0f);
-    }
-    if (isMax) {
-        out.projected = Image(Wi, Hi, 1, 0.0f);
-        out.hit.assign(size_t(Wi) * Hi, 0);
-    }
-    std::vector<double> sumAcc(isSum ? size_t(Wi) * Hi : 0, 0.0);
-    const double LA = t.above_black_cd_m2;
-    for (int y = 0; y < Hi; ++y) {
-        for (int x = 0; x < Wi; ++x) {
-            const int xr = mirror ? Wi - 1 - x : x;
-            const float* p = &px[(size_t(Hi - 1 - y) * Wi + xr) * 4];  // GL rows run upwards
-            const size_t pix = size_t(y) * Wi + x;
-            if (isDvr) {
-                out.luminance.data[pix] = static_cast<float>(t.black_cd_m2 + LA * double(p[0]));
-            } else if (isSum) {
-                sumAcc[pix] = p[0];
-            } else if (p[1] > 0.5f) {
-                out.hit[pix] = 1;
-                out.projected.data[pix] = p[0];
-                out.luminance.data[pix] = static_cast<float>(t.luminanceAtLevel(t.level_tf(p[0])));
-                if (chroma) {
-                    out.a_star.data[pix] = static_cast<float>(t.a_star.at(p[0]));
-                    out.b_star.data[pix] = static_cast<float>(t.b_star.at(p[0]));
-                }
-            }
-            if (chroma && !isMax) {
-                out.a_star.data[pix] = p[1];
-                out.b_star.data[pix] = p[2];
-            }
-        }
-    }
-    if (isSum) sumToLuminance(sumAcc, t, out);
     if (lod > 1) {
         out.luminance = upsample(out.luminance, cameraIn.width, cameraIn.height, lod);
         if (chroma) {

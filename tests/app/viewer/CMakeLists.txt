@@ -8,5 +8,6 @@ hdrvr_add_test(viewer_tests
   LABELS xserver)
 target_compile_definitions(viewer_tests PRIVATE HDRVR_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/artifacts")
 if(TARGET hdrvr::render_vtk)
+  target_sources(viewer_tests PRIVATE vtk_gl_view_test.cpp)  # the VTK GPU path hosted in a QOpenGLWidget
   vtk_module_autoinit(TARGETS viewer_tests MODULES ${HDRVR_VTK_LIBRARIES})
 endif()

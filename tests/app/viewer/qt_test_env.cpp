@@ -2,6 +2,9 @@
 
 #include "app/viewer/main_window.h"
 #include "app/viewer/workstation_style.h"
+#ifdef HDRVR_VIEWER_VTK
+#include "app/viewer/vtk_gl_view.h"
+#endif
 
 #include <QApplication>
 #include <QDir>
@@ -33,6 +36,9 @@ public:
         if (!std::getenv("QT_QPA_PLATFORM")) setenv("QT_QPA_PLATFORM", "xcb", 1);
         ASSERT_TRUE(std::getenv("DISPLAY") || std::string(std::getenv("QT_QPA_PLATFORM")) != "xcb")
             << "the viewer's GUI tests need an X server: run them under xvfb-run (ctest label 'xserver')";
+#ifdef HDRVR_VIEWER_VTK
+        hdrvr::viewer::setHostedViewSurfaceFormat();  // before the QApplication
+#endif
         app_ = std::make_unique<QApplication>(argc, argv);
         hdrvr::viewer::applyWorkstationStyle(*app_);
         QApplication::setOrganizationName("hdrvr-test");

@@ -1,0 +1,174 @@
+#include "app/viewer/vtk_gl_view.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QSurfaceFormat>
+#include <QWheelEvent>
+
+#include <cstring>
+
+namespace hdrvr::viewer {
+
+void setHostedViewSurfaceFormat() {
+    QSurfaceFormat f;
+    f.setRenderableType(QSurfaceFormat::OpenGL);
+    f.setVersion(3, 2);
+    f.setProfile(QSurfaceFormat::CoreProfile);
+    f.setRedBufferSize(8);
+    f.setGreenBufferSize(8);
+    f.setBlueBufferSize(8);
+    f.setAlphaBufferSize(8);
+    f.setDepthBufferSize(24);
+    f.setStencilBufferSize(0);
+    f.setSamples(0);
+    QSurfaceFormat::setDefaultFormat(f);
+}
+
+VtkGlView::VtkGlView(QWidget* parent) : QOpenGLWidget(parent) {
+    setMinimumSize(256, 256);
+    setFocusPolicy(Qt::StrongFocus);
+    setMouseTracking(false);
+    EmbeddedView::Host host;
+    // Never QOpenGLWidget::makeCurrent here: it re-binds Qt's FBO behind VTK's state cache
+    // (toolchain.md §5); making the context current on its surface is enough.
+    host.makeCurrent = [this] {
+        if (context() && QOpenGLContext::currentContext() != context()) context()->makeCurrent(context()->surface());
+    };
+    host.isCurrent = [this] { return context() && QOpenGLContext::currentContext() == context(); };
+    host.requestUpdate = [this] { update(); };
+    view_ = std::make_unique<EmbeddedView>(std::move(host));
+    settle_.setSingleShot(true);
+    settle_.setInterval(settleMs);
+    connect(&settle_, &QTimer::timeout, this, [this] {
+        if (drag_ == Drag::None || drag_ == Drag::Rotate || drag_ == Drag::Zoom) settle();
+    });
+    setToolTip(viewMouseHelp());
+}
+
+VtkGlView::~VtkGlView() {
+    disconnect(contextGone_);  // the context outlives this body (QOpenGLWidget's destructor ends it)
+    if (view_->initialized()) {
+        makeCurrent();
+        view_->finalize();
+        doneCurrent();
+    }
+}
+
+void VtkGlView::setScene(std::shared_ptr<const DerivedFields> fields, const RenderTables& tables, const RenderSettings& s,
+                         bool preview) {
+    view_->setScene(std::move(fields), tables, s);
+    view_->setInteracting(preview || drag_ != Drag::None || settle_.isActive(), lodFactor);
+    update();
+}
+
+void VtkGlView::setDisplay(std::shared_ptr<const DisplayProfile> screen, ToneMap toneMap, double exposureStops) {
+    screen_ = std::move(screen);
+    toneMap_ = toneMap;
+    exposure_ = exposureStops;
+    view_->setDisplayMap([screen = screen_, toneMap, exposureStops](const RenderResult& r) {
+        std::vector<std::uint32_t> out;
+        if (!screen) return out;
+        const QImage img = previewImage(r.luminance, r.a_star, r.b_star, *screen, toneMap, exposureStops)
+                               .convertToFormat(QImage::Format_RGB32);
+        out.resize(size_t(img.width()) * size_t(img.height()));
+        for (int y = 0; y < img.height(); ++y)
+            std::memcpy(out.data() + size_t(y) * img.width(), img.constScanLine(y), sizeof(QRgb) * size_t(img.width()));
+        return out;
+    });
+    update();
+}
+
+void VtkGlView::setCamera(const Camera& c) {
+    view_->setCamera(c);
+    update();
+}
+
+void VtkGlView::resetCamera() {
+    view_->resetCamera();
+    view_->setInteracting(false, lodFactor);
+    update();
+    emit cameraChanged(false);
+}
+
+void VtkGlView::initializeGL() {
+    try {
+        view_->initialize();
+    } catch (const std::exception& e) {
+        initError_ = QString::fromStdString(e.what());  // paint() then draws nothing
+        return;
+    }
+    contextGone_ = connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+        makeCurrent();
+        view_->finalize();
+        doneCurrent();
+    });
+}
+
+void VtkGlView::resizeGL(int, int) { update(); }
+
+void VtkGlView::paintGL() {
+    const qreal dpr = devicePixelRatioF();
+    view_->paint(defaultFramebufferObject(), int(width() * dpr + 0.5), int(height() * dpr + 0.5));
+    emit framePainted(view_->lastWasInteractive());
+}
+
+void VtkGlView::interact() {
+    view_->setInteracting(true, lodFactor);
+    update();
+    settle_.start();
+    emit cameraChanged(true);
+}
+
+void VtkGlView::settle() {
+    settle_.stop();
+    view_->setInteracting(false, lodFactor);
+    update();
+    emit cameraChanged(false);
+}
+
+void VtkGlView::mousePressEvent(QMouseEvent* e) {
+    last_ = e->position();
+    drag_ = viewDragFor(*e);
+}
+
+void VtkGlView::mouseMoveEvent(QMouseEvent* e) {
+    if (drag_ == Drag::None) return;
+    const QPointF d = e->position() - last_;
+    last_ = e->position();
+    switch (drag_) {
+    case Drag::Rotate:
+        view_->orbit(d.x(), d.y());
+        break;
+    case Drag::Pan:
+        view_->pan(d.x(), d.y());
+        update();
+        return;  // no new render: panning moves the image
+    case Drag::Zoom:
+        view_->zoomDrag(d.y());
+        break;
+    case Drag::None:
+        break;
+    }
+    interact();
+}
+
+void VtkGlView::mouseReleaseEvent(QMouseEvent*) {
+    const bool was = drag_ != Drag::None && drag_ != Drag::Pan;
+    drag_ = Drag::None;
+    if (was) settle();
+}
+
+void VtkGlView::mouseDoubleClickEvent(QMouseEvent*) { resetCamera(); }
+
+void VtkGlView::wheelEvent(QWheelEvent* e) {
+    view_->zoomWheel(e->angleDelta().y() / 120.0);
+    interact();
+}
+
+void VtkGlView::keyPressEvent(QKeyEvent* e) {
+    if (e->key() == Qt::Key_R) resetCamera();
+    else QOpenGLWidget::keyPressEvent(e);
+}
+
+}  // namespace hdrvr::viewer

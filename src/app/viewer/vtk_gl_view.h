@@ -1,0 +1,90 @@
+#pragma once
+// The 3D view of the VTK GPU path, hosted in a Qt6 QOpenGLWidget: VTK ray casts in the widget's own
+// OpenGL context (render/vtk/embedded_view.h; Debian's VTK Qt module is Qt5-only, toolchain.md §5)
+// and the widget shows the display-referred image of the float luminance: previewImage of
+// display_image.h (the screen profile, the tone map and the exposure in f-stops), exactly what
+// RenderView shows for the same result.
+// The mouse conventions are RenderView's (render/camera.h orbitByDrag etc.): left drag rotates,
+// middle or Shift+left drag pans, right drag or the wheel zooms, double-click or R resets. While the
+// mouse drags (or the wheel turns) frames are rendered at level of detail (a quarter of the size
+// per axis, a 4× coarser step); full quality once the mouse is released or has been still for
+// `settleMs`.
+// moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
+#ifndef Q_MOC_RUN
+#include "app/viewer/display_image.h"
+#include "render/vtk/embedded_view.h"
+#include <memory>
+#endif
+
+#include "app/viewer/render_view.h"
+
+#include <QOpenGLWidget>
+#include <QPointF>
+#include <QTimer>
+
+namespace hdrvr::viewer {
+
+// The default surface format the hosted view needs (OpenGL 3.2 core, RGBA8, depth, no multisampling):
+// call before the QApplication is constructed (without it Mesa gives a compatibility context).
+void setHostedViewSurfaceFormat();
+
+class VtkGlView : public QOpenGLWidget {
+    Q_OBJECT
+public:
+    explicit VtkGlView(QWidget* parent = nullptr);
+    ~VtkGlView() override;
+
+    // What to render (the bound tables of the latest render of the main window) and how to show it;
+    // preview: at level of detail (a TF being dragged). Throws InputError as EmbeddedView::setScene
+    // (e.g. shading on).
+    void setScene(std::shared_ptr<const DerivedFields> fields, const RenderTables& tables, const RenderSettings& s,
+                  bool preview = false);
+    void setDisplay(std::shared_ptr<const DisplayProfile> screen, ToneMap toneMap, double exposureStops);
+
+    const Camera& camera() const { return view_->camera(); }
+    void setCamera(const Camera& c);
+    void resetCamera();
+    QPointF pan() const { return {view_->panOffset()[0], view_->panOffset()[1]}; }
+    bool interacting() const { return view_->interacting(); }
+    static constexpr int lodFactor = 4;
+    static constexpr int settleMs = 180;
+
+    // The last painted frame: its float result, whether it was a level-of-detail frame, its time.
+    const EmbeddedView& embedded() const { return *view_; }
+    // Why the last frame shows nothing: no OpenGL 3.2 context, or the render failed; empty when fine.
+    QString lastError() const { return initError_.isEmpty() ? QString::fromStdString(view_->lastError()) : initError_; }
+
+signals:
+    // The camera changed; preview = true while the mouse drags. Emitted after the widget scheduled
+    // its own repaint: the main window only needs it for the full-quality float result.
+    void cameraChanged(bool preview);
+    // A frame was painted (after paintGL).
+    void framePainted(bool levelOfDetail);
+
+protected:
+    void initializeGL() override;
+    void resizeGL(int w, int h) override;
+    void paintGL() override;
+    void mousePressEvent(QMouseEvent*) override;
+    void mouseMoveEvent(QMouseEvent*) override;
+    void mouseReleaseEvent(QMouseEvent*) override;
+    void mouseDoubleClickEvent(QMouseEvent*) override;
+    void wheelEvent(QWheelEvent*) override;
+    void keyPressEvent(QKeyEvent*) override;
+
+private:
+    using Drag = ViewDrag;
+    void interact();  // LOD on, repaint, restart the settle timer
+    void settle();    // full quality
+    std::unique_ptr<EmbeddedView> view_;
+    std::shared_ptr<const DisplayProfile> screen_;
+    ToneMap toneMap_ = ToneMap::LogLinear;
+    double exposure_ = 0;
+    Drag drag_ = Drag::None;
+    QPointF last_;
+    QTimer settle_;
+    QString initError_;
+    QMetaObject::Connection contextGone_;
+};
+
+}  // namespace hdrvr::viewer
