@@ -2,6 +2,9 @@
 
 #include "app/viewer/main_window.h"
 #include "app/viewer/tf_editor.h"
+#ifdef HDRVR_VIEWER_VTK
+#include "app/viewer/vtk_gl_view.h"
+#endif
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -33,6 +36,27 @@ double waitForImage(MainWindow& w, bool want, const QElapsedTimer& t, int timeou
     QObject::disconnect(c);
     return ms;
 }
+
+#ifdef HDRVR_VIEWER_VTK
+// Waits until the hosted view has painted a frame that ray cast at the wanted quality after its
+// `before`-th ray cast; ms since `t` (when it is seen), or −1.
+double waitForHostedFrame(VtkGlView& v, bool lod, const QElapsedTimer& t, int before, int timeoutMs = 120000) {
+    if (v.embedded().framesRendered() > before && v.embedded().lastWasInteractive() == lod)
+        return double(t.nsecsElapsed()) / 1e6;
+    QEventLoop loop;
+    double ms = -1;
+    auto c = QObject::connect(&v, &VtkGlView::framePainted, &loop, [&](bool levelOfDetail) {
+        if (levelOfDetail == lod && v.embedded().framesRendered() > before) {
+            ms = double(t.nsecsElapsed()) / 1e6;
+            loop.quit();
+        }
+    });
+    QTimer::singleShot(timeoutMs, &loop, &QEventLoop::quit);
+    loop.exec();
+    QObject::disconnect(c);
+    return ms;
+}
+#endif
 
 void send(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButtons buttons) {
     QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
@@ -87,6 +111,75 @@ int runTfEditBenchmark(MainWindow& w, int repeats, const QString& operators) {
     std::printf("%s\n", json.c_str());
     std::fflush(stdout);
     return 0;
+}
+
+int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators) {
+#ifdef HDRVR_VIEWER_VTK
+    w.setRenderer("vtk-gpu");
+    VtkGlView* v = w.hostedView();
+    if (!v || !w.hostedViewActive()) {
+        std::fprintf(stderr, "hdrvr-viewer: bench: the hosted VTK view is not available\n");
+        return 1;
+    }
+    QElapsedTimer t0;
+    t0.start();
+    std::string json;
+    bool first = true;
+    for (const QString& name : operators.split(',', Qt::SkipEmptyParts)) {
+        const Operator op = parseOperator(name.toStdString());
+        const int before = v->embedded().framesRendered();
+        w.setOperator(op);
+        // The first full-quality frame with this operator's tables (the controller binds them).
+        if (waitForImage(w, false, t0) < 0 || waitForHostedFrame(*v, false, t0, before) < 0) {
+            std::fprintf(stderr, "hdrvr-viewer: bench: no hosted frame for %s; %s\n", toString(op),
+                         v->lastError().toUtf8().constData());
+            return 1;
+        }
+        if (first) {
+            json = "{\"benchmark\": \"hosted-view\", \"gl_renderer\": \"" + v->embedded().glRenderer() +
+                   "\", \"width\": " + std::to_string(v->embedded().camera().width) +
+                   ", \"height\": " + std::to_string(v->embedded().camera().height) +
+                   ", \"lod_factor\": " + std::to_string(VtkGlView::lodFactor) + ", \"operators\": [";
+        }
+        std::vector<double> lod, full, lodRender, fullRender;
+        const QPointF c(v->width() / 2.0, v->height() / 2.0);
+        for (int i = 0; i < repeats; ++i) {
+            const QPointF to = c + QPointF((i % 2 == 0) ? 12 : -12, 0);
+            send(v, QEvent::MouseButtonPress, c, Qt::LeftButton);
+            QElapsedTimer t;
+            t.start();
+            int n = v->embedded().framesRendered();
+            send(v, QEvent::MouseMove, to, Qt::LeftButton);
+            lod.push_back(waitForHostedFrame(*v, true, t, n));
+            lodRender.push_back(v->embedded().lastRenderSeconds() * 1e3);
+            t.restart();
+            n = v->embedded().framesRendered();
+            send(v, QEvent::MouseButtonRelease, to, Qt::NoButton);
+            full.push_back(waitForHostedFrame(*v, false, t, n));
+            fullRender.push_back(v->embedded().lastRenderSeconds() * 1e3);
+            waitForImage(w, false, t);  // the controller's float result for this camera, before the next drag
+        }
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "%s{\"operator\": \"%s\", \"repeats\": %d, \"lod_ms_median\": %.1f, \"lod_ms_max\": %.1f, "
+                      "\"lod_render_ms_median\": %.1f, \"full_ms_median\": %.1f, \"full_ms_max\": %.1f, "
+                      "\"full_render_ms_median\": %.1f}",
+                      first ? "" : ", ", toString(op), repeats, median(lod), *std::max_element(lod.begin(), lod.end()),
+                      median(lodRender), median(full), *std::max_element(full.begin(), full.end()), median(fullRender));
+        json += buf;
+        first = false;
+    }
+    json += "]}";
+    std::printf("%s\n", json.c_str());
+    std::fflush(stdout);
+    return 0;
+#else
+    (void)w;
+    (void)repeats;
+    (void)operators;
+    std::fprintf(stderr, "hdrvr-viewer: bench: this build has no VTK (no hosted view)\n");
+    return 1;
+#endif
 }
 
 }  // namespace hdrvr::viewer

@@ -7,4 +7,9 @@ class QString;
 namespace hdrvr::viewer {
 class MainWindow;
 int runTfEditBenchmark(MainWindow& window, int repeats, const QString& operators);
+// `hdrvr-viewer --bench-hosted-view`: the VTK GPU path hosted in the 3D view's QOpenGLWidget; per
+// operator, the time from a rotate drag's mouse move to the painted level-of-detail frame and from
+// the release to the painted full-quality frame (the widget's own paint, its ray cast in ms beside),
+// at the hosted view's size. Selects the vtk-gpu renderer. Prints one JSON object.
+int runHostedViewBenchmark(MainWindow& window, int repeats, const QString& operators);
 }  // namespace hdrvr::viewer

@@ -42,14 +42,16 @@ int main(int argc, char** argv) {
     QCommandLineOption renderer("renderer", "cpu-raycaster or vtk-gpu (when built with VTK).", "name");
     QCommandLineOption size("size", "Full-quality image size in pixels (square).", "px");
     QCommandLineOption bench("bench-tf-edit", "Benchmark: time from a TF edit to the updated image (preview and full), then exit.");
+    QCommandLineOption benchHosted("bench-hosted-view",
+                                   "Benchmark: frame time of the hosted VTK view (level of detail while dragging, full quality after), then exit.");
     QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
                                 "list", "dvr,sum-value,max-value");
     QCommandLineOption smoke("smoke-test", "Start, open the built-in phantom, render one full-quality frame, exit 0 (install checks).");
-    cl.addOptions({profile, op, renderer, size, bench, repeats, benchOps, smoke});
+    cl.addOptions({profile, op, renderer, size, bench, benchHosted, repeats, benchOps, smoke});
     cl.process(app);
     // The benchmark runs with default preferences and never touches the user's.
-    if (cl.isSet(bench)) QApplication::setApplicationName("hdrvr-viewer-bench");
+    if (cl.isSet(bench) || cl.isSet(benchHosted)) QApplication::setApplicationName("hdrvr-viewer-bench");
 
     try {
         hdrvr::viewer::MainWindow w;
@@ -64,7 +66,7 @@ int main(int argc, char** argv) {
         }
         w.show();
         const QStringList args = cl.positionalArguments();
-        if (cl.isSet(bench)) {
+        if (cl.isSet(bench) || cl.isSet(benchHosted)) {
             // The benchmark's volume: PATH (its first volume series, loaded before timing) or the phantom.
             if (args.isEmpty()) {
                 w.openDefaultVolume();
@@ -76,6 +78,8 @@ int main(int argc, char** argv) {
                 if (pick < 0) throw hdrvr::InputError("bench: no volume series in '" + args.front().toStdString() + "'");
                 w.openVolume(std::make_shared<const hdrvr::viewer::LoadedSeries>(hdrvr::viewer::loadScannedSeries(scan, pick)));
             }
+            if (cl.isSet(benchHosted))
+                return hdrvr::viewer::runHostedViewBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));
             return hdrvr::viewer::runTfEditBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));
         }
         if (cl.isSet(smoke)) {

@@ -87,8 +87,8 @@ void VtkGlView::setCamera(const Camera& c) {
 void VtkGlView::resetCamera() {
     view_->resetCamera();
     view_->setInteracting(false, lodFactor);
+    settledPending_ = true;
     update();
-    emit cameraChanged(false);
 }
 
 void VtkGlView::initializeGL() {
@@ -111,6 +111,12 @@ void VtkGlView::paintGL() {
     const qreal dpr = devicePixelRatioF();
     view_->paint(defaultFramebufferObject(), int(width() * dpr + 0.5), int(height() * dpr + 0.5));
     emit framePainted(view_->lastWasInteractive());
+    if (settledPending_ && !view_->interacting()) {
+        // After the full-quality frame: the main window's float render then does not share the
+        // (llvmpipe: CPU) cores with this frame.
+        settledPending_ = false;
+        QTimer::singleShot(0, this, [this] { emit cameraChanged(false); });
+    }
 }
 
 void VtkGlView::interact() {
@@ -123,8 +129,8 @@ void VtkGlView::interact() {
 void VtkGlView::settle() {
     settle_.stop();
     view_->setInteracting(false, lodFactor);
+    settledPending_ = true;
     update();
-    emit cameraChanged(false);
 }
 
 void VtkGlView::mousePressEvent(QMouseEvent* e) {

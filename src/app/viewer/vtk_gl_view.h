@@ -55,8 +55,9 @@ public:
     QString lastError() const { return initError_.isEmpty() ? QString::fromStdString(view_->lastError()) : initError_; }
 
 signals:
-    // The camera changed; preview = true while the mouse drags. Emitted after the widget scheduled
-    // its own repaint: the main window only needs it for the full-quality float result.
+    // The camera changed; preview = true while the mouse drags (emitted after the widget scheduled
+    // its own repaint); preview = false once the widget has painted its full-quality frame of the
+    // settled camera. The main window needs it only for the full-quality float result.
     void cameraChanged(bool preview);
     // A frame was painted (after paintGL).
     void framePainted(bool levelOfDetail);
@@ -85,6 +86,7 @@ private:
     QTimer settle_;
     QString initError_;
     QMetaObject::Connection contextGone_;
+    bool settledPending_ = false;  // cameraChanged(false) after the next full-quality paint
 };
 
 }  // namespace hdrvr::viewer
