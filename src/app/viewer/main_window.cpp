@@ -385,7 +385,12 @@ void MainWindow::buildMenus() {
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
     auto* view = menuBar()->addMenu(tr("&View"));
-    view->addAction(tr("&Reset camera"), this, [this] { view_->resetCamera(); })->setShortcut(QKeySequence(Qt::Key_Home));
+    view->addAction(tr("&Reset camera"), this, [this] {
+#ifdef HDRVR_VIEWER_VTK
+        if (hostedViewActive()) return glView_->resetCamera();
+#endif
+        view_->resetCamera();
+    })->setShortcut(QKeySequence(Qt::Key_Home));
     auto* out = view->addAction(tr("&Output window on screen…"), this, [this] {
         openOutputWindow(QGuiApplication::screens().size() > 1 ? 1 : 0);
     });
@@ -939,13 +944,17 @@ void MainWindow::refreshDisplayed() {
     const auto& r = last_->result;
     displayed_ = previewImage(r.luminance, r.a_star, r.b_star, *screenProfile_, toneMap_, exposure_);
     const auto [lo, hi] = finiteRange(r.luminance);
-    view_->setImage(displayed_, tr("%1 · %2\n%3–%4 cd/m² · %5%6")
-                                    .arg(operatorTitle(last_->op), QString::fromStdString(last_->profile->name()))
-                                    .arg(lo, 0, 'g', 3).arg(hi, 0, 'g', 4)
-                                    .arg(toneMap_ == ToneMap::LogLinear
-                                             ? tr("log-linear %1%2 stops").arg(exposure_ > 0 ? "+" : "").arg(exposure_)
-                                             : tr("JND range"))
-                                    .arg(last_->preview ? tr(" · preview") : QString()));
+    const QString caption = tr("%1 · %2\n%3–%4 cd/m² · %5%6")
+                                .arg(operatorTitle(last_->op), QString::fromStdString(last_->profile->name()))
+                                .arg(lo, 0, 'g', 3).arg(hi, 0, 'g', 4)
+                                .arg(toneMap_ == ToneMap::LogLinear
+                                         ? tr("log-linear %1%2 stops").arg(exposure_ > 0 ? "+" : "").arg(exposure_)
+                                         : tr("JND range"))
+                                .arg(last_->preview ? tr(" · preview") : QString());
+    view_->setImage(displayed_, caption);
+#ifdef HDRVR_VIEWER_VTK
+    if (glView_) glView_->setCaption(caption);
+#endif
 }
 
 OutputWindow* MainWindow::openOutputWindow(int screenIndex) {

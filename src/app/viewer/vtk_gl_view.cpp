@@ -3,6 +3,7 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QLabel>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 
@@ -38,6 +39,14 @@ VtkGlView::VtkGlView(QWidget* parent) : QOpenGLWidget(parent) {
     host.isCurrent = [this] { return context() && QOpenGLContext::currentContext() == context(); };
     host.requestUpdate = [this] { update(); };
     view_ = std::make_unique<EmbeddedView>(std::move(host));
+    // The caption as RenderView draws it, in a child label over the GL image (Qt composites it).
+    caption_ = new QLabel(this);
+    caption_->setAttribute(Qt::WA_TransparentForMouseEvents);
+    caption_->setStyleSheet("QLabel { color: rgb(200, 200, 200); background: transparent; }");
+    QFont f = font();
+    f.setPointSizeF(f.pointSizeF() * 0.9);
+    caption_->setFont(f);
+    caption_->move(8, 6);
     settle_.setSingleShot(true);
     settle_.setInterval(settleMs);
     connect(&settle_, &QTimer::timeout, this, [this] {
@@ -79,6 +88,11 @@ void VtkGlView::setDisplay(std::shared_ptr<const DisplayProfile> screen, ToneMap
     update();
 }
 
+void VtkGlView::setCaption(const QString& caption) {
+    caption_->setText(caption);
+    caption_->adjustSize();
+}
+
 void VtkGlView::setCamera(const Camera& c) {
     view_->setCamera(c);
     update();
@@ -109,7 +123,8 @@ void VtkGlView::resizeGL(int, int) { update(); }
 
 void VtkGlView::paintGL() {
     const qreal dpr = devicePixelRatioF();
-    view_->paint(defaultFramebufferObject(), int(width() * dpr + 0.5), int(height() * dpr + 0.5));
+    const int w = int(width() * dpr + 0.5), h = int(height() * dpr + 0.5);
+    view_->paint(defaultFramebufferObject(), w, h);
     emit framePainted(view_->lastWasInteractive());
     if (settledPending_ && !view_->interacting()) {
         // After the full-quality frame: the main window's float render then does not share the

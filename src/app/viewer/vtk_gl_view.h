@@ -22,6 +22,8 @@
 #include <QPointF>
 #include <QTimer>
 
+class QLabel;
+
 namespace hdrvr::viewer {
 
 // The default surface format the hosted view needs (OpenGL 3.2 core, RGBA8, depth, no multisampling):
@@ -41,7 +43,10 @@ public:
                   bool preview = false);
     void setDisplay(std::shared_ptr<const DisplayProfile> screen, ToneMap toneMap, double exposureStops);
 
+    // Text drawn over the image's top left corner, as RenderView does (empty: none).
+    void setCaption(const QString& caption);
     const Camera& camera() const { return view_->camera(); }
+
     void setCamera(const Camera& c);
     void resetCamera();
     QPointF pan() const { return {view_->panOffset()[0], view_->panOffset()[1]}; }
@@ -85,6 +90,7 @@ private:
     QPointF last_;
     QTimer settle_;
     QString initError_;
+    QLabel* caption_ = nullptr;
     QMetaObject::Connection contextGone_;
     bool settledPending_ = false;  // cameraChanged(false) after the next full-quality paint
 };
