@@ -891,7 +891,13 @@ RenderSettings MainWindow::renderSettings(bool preview) const {
     return s;
 }
 
-bool MainWindow::hostedViewActive() const { return glView_ && view3d_->currentWidget() == glView_; }
+bool MainWindow::hostedViewActive() const {
+#ifdef HDRVR_VIEWER_VTK
+    return glView_ && view3d_->currentWidget() == glView_;
+#else
+    return false;  // no hosted view without VTK
+#endif
+}
 
 void MainWindow::useHostedView(bool on) {
 #ifdef HDRVR_VIEWER_VTK
