@@ -144,7 +144,8 @@ TEST_F(HostedViewTest, ShowsTheCpuReferencesToneMappedImage) {
         double azimuth, elevation;
     };
     // MIP from a turned camera: looking exactly along a volume axis (azimuth 0, elevation 0) the GPU
-    // path's maxima differ from the CPU's by up to ~190 HU on ~2% of the pixels (p99 66 JND) — the
+    // path's maxima differ from the CPU's by up to ~190 HU on ~2% of the pixels (p99 66 JND) with
+    // split_at_cells on (0.001 JND with it off; empty-space skipping makes no difference) — the
     // offscreen VtkGpuRenderer gives the same floats as the hosted view there, so it is the GPU
     // integral's, not the hosting's (reported; vtk_renderer_test's cameras are all turned).
     for (const Case c : {Case{Operator::Dvr, ToneMap::LogLinear, 0.0, 0, 0}, Case{Operator::Dvr, ToneMap::LogLinear, 2.0, 0, 0},
