@@ -82,6 +82,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 }
                 rows.push_back({{"operator", toString(c.op)}, {"renderer", who}, {"setting", setting},
                                 {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
+                                {"samples", res.samples}, {"skipped_samples", res.skipped_samples},
                                 {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
             };
             std::map<std::string, RenderResult> oursBySetting;

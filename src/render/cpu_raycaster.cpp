@@ -19,26 +19,30 @@ namespace {
 
 struct Grid {
     const float* d = nullptr;
-    int nx = 1, ny = 1, nz = 1;
+    double xmax = 0, ymax = 0, zmax = 0;  // n − 1 per axis
+    int imax = 0, jmax = 0, kmax = 0;     // the last valid lower corner: max(0, n − 2)
     size_t sy = 1, sz = 1;
+    size_t ox = 0, oy = 0, oz = 0;        // offsets to the upper corner (0 along an axis of one voxel)
 
     Grid(const Field& f, const Volume& v)
-        : d(f.data.data()), nx(v.dims[0]), ny(v.dims[1]), nz(v.dims[2]), sy(size_t(v.dims[0])),
-          sz(size_t(v.dims[0]) * v.dims[1]) {}
+        : d(f.data.data()), xmax(v.dims[0] - 1), ymax(v.dims[1] - 1), zmax(v.dims[2] - 1),
+          imax(std::max(0, v.dims[0] - 2)), jmax(std::max(0, v.dims[1] - 2)), kmax(std::max(0, v.dims[2] - 2)),
+          sy(size_t(v.dims[0])), sz(size_t(v.dims[0]) * v.dims[1]), ox(v.dims[0] > 1 ? 1 : 0),
+          oy(v.dims[1] > 1 ? sy : 0), oz(v.dims[2] > 1 ? sz : 0) {}
 
-    // Trilinear, clamped to the voxel centres (clamp-to-edge beyond them).
+    // Trilinear, clamped to the voxel centres (clamp-to-edge beyond them). The lower corner is kept at
+    // most n − 2, so the upper one always exists; at x = n − 1 the fraction is then 1 (the same value).
     float sample(double x, double y, double z) const {
-        x = std::clamp(x, 0.0, double(nx - 1));
-        y = std::clamp(y, 0.0, double(ny - 1));
-        z = std::clamp(z, 0.0, double(nz - 1));
-        const int i0 = int(x), j0 = int(y), k0 = int(z);
-        const int i1 = std::min(i0 + 1, nx - 1), j1 = std::min(j0 + 1, ny - 1), k1 = std::min(k0 + 1, nz - 1);
+        x = std::clamp(x, 0.0, xmax);
+        y = std::clamp(y, 0.0, ymax);
+        z = std::clamp(z, 0.0, zmax);
+        const int i0 = std::min(int(x), imax), j0 = std::min(int(y), jmax), k0 = std::min(int(z), kmax);
         const float fx = float(x - i0), fy = float(y - j0), fz = float(z - k0);
-        const size_t a = size_t(k0) * sz, b = size_t(k1) * sz, c = size_t(j0) * sy, e = size_t(j1) * sy;
-        const float c00 = d[a + c + i0] + fx * (d[a + c + i1] - d[a + c + i0]);
-        const float c10 = d[a + e + i0] + fx * (d[a + e + i1] - d[a + e + i0]);
-        const float c01 = d[b + c + i0] + fx * (d[b + c + i1] - d[b + c + i0]);
-        const float c11 = d[b + e + i0] + fx * (d[b + e + i1] - d[b + e + i0]);
+        const float* p = d + (size_t(k0) * sz + size_t(j0) * sy + size_t(i0));
+        const float c00 = p[0] + fx * (p[ox] - p[0]);
+        const float c10 = p[oy] + fx * (p[oy + ox] - p[oy]);
+        const float c01 = p[oz] + fx * (p[oz + ox] - p[oz]);
+        const float c11 = p[oz + oy] + fx * (p[oz + oy + ox] - p[oz + oy]);
         const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
         return c0 + fz * (c1 - c0);
     }
@@ -73,6 +77,17 @@ struct ShadeTable {
     }
 };
 
+// floor/ceil for |x| < 2⁶², inlined: without SSE4.1 (the Debian amd64 baseline) std::floor is a libm
+// call, which the per-cell and per-ray bookkeeping paid for measurably.
+inline double floorFast(double x) {
+    const double f = double(static_cast<std::int64_t>(x));
+    return f > x ? f - 1 : f;
+}
+inline double ceilFast(double x) {
+    const double f = double(static_cast<std::int64_t>(x));
+    return f < x ? f + 1 : f;
+}
+
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
@@ -102,6 +117,470 @@ Image applyMaxTf(const RenderResult& r, const RenderTables& t) {
     return out;
 }
 
+namespace {
+
+// In place: d[c] = 0 for the cells that are 0, else the Chebyshev distance (in cells, capped at 255)
+// to the nearest of them (255 where there is none). Two chamfer passes over the 26-neighbourhood with
+// unit weights are exact for the L∞ metric.
+void chebyshevDistance(std::vector<std::uint8_t>& d, const std::array<int, 3>& n) {
+    auto idx = [&](int a, int b, int c) { return (size_t(c) * n[1] + b) * n[0] + a; };
+    auto pass = [&](int sgn) {
+        const int a0 = sgn > 0 ? 0 : n[0] - 1, b0 = sgn > 0 ? 0 : n[1] - 1, c0 = sgn > 0 ? 0 : n[2] - 1;
+        for (int c = c0; c >= 0 && c < n[2]; c += sgn)
+            for (int b = b0; b >= 0 && b < n[1]; b += sgn)
+                for (int a = a0; a >= 0 && a < n[0]; a += sgn) {
+                    int best = d[idx(a, b, c)];
+                    if (best == 0) continue;
+                    // The neighbours already visited in this pass: those before (a, b, c) in scan order.
+                    for (int dc = -1; dc <= 0; ++dc)
+                        for (int db = -1; db <= 1; ++db)
+                            for (int da = -1; da <= 1; ++da) {
+                                if (dc == 0 && (db > 0 || (db == 0 && da >= 0))) continue;
+                                const int x = a + sgn * da, y = b + sgn * db, z = c + sgn * dc;
+                                if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) continue;
+                                best = std::min(best, int(d[idx(x, y, z)]) + 1);
+                            }
+                    d[idx(a, b, c)] = std::uint8_t(std::min(best, 255));
+                }
+    };
+    pass(+1);
+    pass(-1);
+}
+
+// Everything a ray needs, bound once per render.
+struct Scene {
+    const DerivedFields* fields = nullptr;
+    const RenderTables* t = nullptr;
+    const Volume* vol = nullptr;
+    const CameraRig* rig = nullptr;
+    const Grid* g = nullptr;   // the operand
+    const Grid* gv = nullptr;  // value field (shading normals)
+    const Grid* gg = nullptr;  // gradient field (context)
+    const ShadeTable* shade = nullptr;
+    const MacroCells* mc = nullptr;               // null: no empty-space skipping
+    // DVR/sum: per cell, the Chebyshev distance (in cells, ≤ 255) to the nearest cell with something
+    // to integrate; 0 for those cells themselves.
+    const std::vector<std::uint8_t>* emptyDist = nullptr;
+    Vec3 inv{};         // 1 / spacing (mm⁻¹)
+    double h = 1;       // step, mm of ray parameter
+    double eps = 0;     // DVR early termination: transmittance
+    double tauStop = 0; // … as optical depth, −ln eps (∞ when eps = 0)
+    float maxMargin = 0;  // max: the neighbours' guess is lowered by this (operand units)
+    std::vector<float> coarseMax;      // max: the maximum over kCoarse³ macro cells
+    std::array<int, 3> coarseCells{};
+    bool pad = false, chroma = false, shading = false, context = false;
+    Shading sh;
+    RenderResult* out = nullptr;
+    std::vector<double>* sumAcc = nullptr;
+};
+
+struct Counters {
+    std::uint64_t samples = 0, skipped = 0, retries = 0;
+};
+
+constexpr int kTile = 16;   // tile side in pixels (one work item)
+constexpr int kCoarse = 4;  // max: macro cells per coarse block side
+
+// One tile of rays (tiles, not rows: neighbouring rays then read the same cache lines of the volume).
+// Rich = per-sample work beyond the operand (chroma, shading, context): the DVR
+// integral then keeps the transmittance T per step; otherwise DVR only needs the optical depth
+// τ = Σ σ·Δs, since Σ_k T_k α_k = 1 − Π_k (1 − α_k) = 1 − e^(−τ) exactly (the emission is one colour), so
+// no exponential is taken per sample.
+template <OperatorKind Kind, bool Preint, bool Split, bool Rich>
+void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
+    constexpr bool isDvr = Kind == OperatorKind::Dvr, isSum = Kind == OperatorKind::Sum, isMax = Kind == OperatorKind::Max;
+    const RenderTables& t = *S.t;
+    const Volume& vol = *S.vol;
+    const Grid& g = *S.g;
+    RenderResult& out = *S.out;
+    const int W = out.luminance.width;
+    const double h = S.h, invH = 1.0 / S.h, inf = std::numeric_limits<double>::infinity();
+    // Max: the previous row's and this row's ray maxima within the tile (−∞ where no hit).
+    std::array<float, kTile> rowA, rowB;
+    float* maxRow = rowA.data();
+    float* maxRowAbove = rowB.data();
+    for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+        const Ray ray = S.rig->ray(x + 0.5, y + 0.5);
+        // World → voxel coordinates: p_vox[d] = dot(p − origin, axis_d) / spacing_d.
+        Vec3 o, dv;
+        const Vec3 rel{ray.origin[0] - vol.origin_mm[0], ray.origin[1] - vol.origin_mm[1], ray.origin[2] - vol.origin_mm[2]};
+        for (int d = 0; d < 3; ++d) {
+            o[d] = dot(rel, vol.axis[d]) * S.inv[d];
+            dv[d] = dot(ray.dir, vol.axis[d]) * S.inv[d];
+        }
+        // Slab intersection with the voxel box [−0.5, n − 0.5].
+        double t0 = 0, t1 = inf;
+        bool miss = false;
+        for (int d = 0; d < 3 && !miss; ++d) {
+            const double lo = -0.5, hi = vol.dims[d] - 0.5;
+            if (std::abs(dv[d]) < 1e-300) {
+                if (o[d] < lo || o[d] > hi) miss = true;
+                continue;
+            }
+            double ta = (lo - o[d]) / dv[d], tb = (hi - o[d]) / dv[d];
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        if (miss || !(t1 > t0)) continue;
+        auto pos = [&](double tt, Vec3& p) {
+            for (int d = 0; d < 3; ++d) p[d] = o[d] + tt * dv[d];
+        };
+        auto sampleAt = [&](const Grid& grid, double tt) {
+            return grid.sample(o[0] + tt * dv[0], o[1] + tt * dv[1], o[2] + tt * dv[2]);
+        };
+        auto padAt = [&](double tt) {
+            return S.pad && S.fields->isPaddingAt(o[0] + tt * dv[0], o[1] + tt * dv[1], o[2] + tt * dv[2]);
+        };
+        auto shadeAt = [&](double tt, double lvl) -> double {
+            Vec3 p, nrm{0, 0, 0};
+            pos(tt, p);
+            for (int d = 0; d < 3; ++d) {
+                Vec3 a = p, b = p;
+                a[d] -= 1;
+                b[d] += 1;
+                const double gd = (double(S.gv->sample(b[0], b[1], b[2])) - S.gv->sample(a[0], a[1], a[2])) * 0.5 * S.inv[d];
+                for (int e = 0; e < 3; ++e) nrm[e] += gd * vol.axis[d][e];
+            }
+            const double len = std::sqrt(dot(nrm, nrm));
+            if (!(len > 0)) return 1.0;
+            const double nl = std::abs(dot(nrm, ray.dir)) / len;
+            const double f = std::min(1.0, S.sh.ambient + S.sh.diffuse * nl + S.sh.specular * std::pow(nl, S.sh.shininess));
+            return S.shade->at(lvl, f);
+        };
+
+        const std::int64_t nSeg = std::max<std::int64_t>(1, static_cast<std::int64_t>(ceilFast((t1 - t0) * invH - 1e-9)));
+        double acc = 0;               // DVR (not Rich): optical depth τ; sum: the line integral
+        double T = 1, I = 0;          // DVR, Rich: transmittance and emission
+        double wsum = 0, wa = 0, wb = 0;  // chroma weights
+        float maxX = -std::numeric_limits<float>::infinity();
+        bool hit = false, haveFront = false;
+        float xf = 0;
+        double Ff = 0;  // pre-integration: the antiderivative at the front sample
+        // Trilinear interpolation is only C0 across the planes through voxel centres (integer
+        // coordinates): with Split every step is cut there, so each piece lies in one cell, where the
+        // field along the ray is a smooth cubic.
+        double tNext[3] = {inf, inf, inf}, tStep[3] = {inf, inf, inf};
+        auto syncPlanes = [&](double tt) {
+            for (int d = 0; d < 3; ++d) {
+                if (std::abs(dv[d]) < 1e-12 || vol.dims[d] == 1) continue;
+                const double pd = o[d] + tt * dv[d];
+                const double next = dv[d] > 0 ? floorFast(pd) + 1 : ceilFast(pd) - 1;
+                tNext[d] = tt + (next - pd) / dv[d];
+                tStep[d] = 1.0 / std::abs(dv[d]);
+            }
+        };
+        // One piece [a, b]: returns true when the ray terminates early.
+        auto piece = [&](double a, double b, bool planeAtB) -> bool {
+            const double ds = b - a, mid = 0.5 * (a + b);
+            ++n.samples;
+            const bool pad = padAt(mid);
+            if constexpr (isMax) {
+                if (!pad) {
+                    float xv = sampleAt(g, mid);
+                    if (Split && planeAtB) {  // the kink itself: where a maximum between cells sits
+                        xv = std::max(xv, sampleAt(g, b));
+                        ++n.samples;
+                    }
+                    if (!hit || xv > maxX) maxX = xv;
+                    hit = true;
+                }
+                return false;
+            } else {
+                double q = 0, qa = 0, qb = 0, xmid = 0;
+                if constexpr (Preint) {
+                    if (!haveFront) {
+                        xf = sampleAt(g, a);
+                        Ff = t.quantity_integral.at(xf);
+                    }
+                    const float xb = sampleAt(g, b);
+                    const double Fb = t.quantity_integral.at(xb);
+                    if (!pad) {
+                        q = t.quantity_integral.mean(xf, Ff, xb, Fb);
+                        if (Rich && S.chroma && q > 0) {
+                            qa = t.qa_integral.mean(xf, xb) / q;
+                            qb = t.qb_integral.mean(xf, xb) / q;
+                        }
+                        xmid = 0.5 * (double(xf) + xb);
+                    }
+                    xf = xb;
+                    Ff = Fb;
+                    haveFront = true;
+                } else if (!pad) {
+                    xmid = sampleAt(g, mid);
+                    q = t.quantity.at(xmid);
+                    if (Rich && S.context && !(q > 0)) q = t.context_quantity.at(sampleAt(*S.gg, mid));
+                    if (Rich && S.chroma) {
+                        qa = t.a_star.at(xmid);
+                        qb = t.b_star.at(xmid);
+                    }
+                }
+                if constexpr (!Rich) {
+                    acc += q * ds;
+                    return isDvr && acc > S.tauStop;
+                } else {
+                    if (!(q > 0)) return false;
+                    const double m = S.shading ? shadeAt(mid, t.level.at(xmid)) : 1.0;
+                    const double alpha = isDvr ? -std::expm1(-q * ds) : 0.0;  // exact for any Δs
+                    const double wgt = isDvr ? T * alpha * m : q * ds * m;
+                    if (isDvr) {
+                        I += wgt;
+                        T *= 1.0 - alpha;
+                    } else {
+                        acc += wgt;
+                    }
+                    if (S.chroma) {
+                        wsum += wgt;
+                        wa += wgt * qa;
+                        wb += wgt * qb;
+                    }
+                    return isDvr && T < S.eps;
+                }
+            }
+        };
+        // Step k = [t0 + k·h, min(t0 + (k+1)·h, t1)], cut at the voxel-centre planes with Split.
+        // Steps kFrom … kTo − 1, all of length h, no padding, no cuts, nothing but the operand: the
+        // same arithmetic as piece(), without its per-sample branches. Leaves k = where it stopped.
+        auto uniformSteps = [&](std::int64_t& k, std::int64_t kTo) -> bool {
+            const std::int64_t kFrom = k;
+            n.samples += std::uint64_t(kTo - kFrom);
+            const double tm = t0 + (double(kFrom) + 0.5) * h;
+            double px = o[0] + tm * dv[0], py = o[1] + tm * dv[1], pz = o[2] + tm * dv[2];
+            const double sx = h * dv[0], sy = h * dv[1], sz = h * dv[2];
+            if constexpr (isMax) {
+                float m = maxX;
+                for (std::int64_t kk = kFrom; kk < kTo; ++kk, px += sx, py += sy, pz += sz) m = std::max(m, g.sample(px, py, pz));
+                maxX = m;
+                hit = true;
+                k = kTo;
+                return false;
+            } else {
+                if constexpr (Preint) {
+                    px += 0.5 * sx;  // the back end of each step
+                    py += 0.5 * sy;
+                    pz += 0.5 * sz;
+                    if (!haveFront) {
+                        xf = sampleAt(g, t0 + double(kFrom) * h);
+                        Ff = t.quantity_integral.at(xf);
+                        haveFront = true;
+                    }
+                }
+                for (std::int64_t kk = kFrom; kk < kTo; ++kk, px += sx, py += sy, pz += sz) {
+                    double q;
+                    if constexpr (Preint) {
+                        const float xb = g.sample(px, py, pz);
+                        const double Fb = t.quantity_integral.at(xb);
+                        q = t.quantity_integral.mean(xf, Ff, xb, Fb);
+                        xf = xb;
+                        Ff = Fb;
+                    } else {
+                        q = t.quantity.at(g.sample(px, py, pz));
+                    }
+                    acc += q * h;
+                    if (isDvr && acc > S.tauStop) {
+                        n.samples -= std::uint64_t(kTo - kk - 1);
+                        k = kk + 1;
+                        return true;
+                    }
+                }
+                k = kTo;
+                return false;
+            }
+        };
+        auto step = [&](std::int64_t k) -> bool {
+            const double ta = t0 + double(k) * h, tb = std::min(t0 + double(k + 1) * h, t1);
+            double a = ta;
+            if constexpr (Split) {
+                for (;;) {
+                    int axis = 0;
+                    if (tNext[1] < tNext[axis]) axis = 1;
+                    if (tNext[2] < tNext[axis]) axis = 2;
+                    if (!(tNext[axis] < tb - 1e-9 * h)) break;
+                    const double b = std::max(a, tNext[axis]);
+                    tNext[axis] += tStep[axis];
+                    if (b - a > 1e-9 * h && piece(a, b, true)) return true;
+                    a = b;
+                }
+            }
+            return piece(a, tb, false);
+        };
+
+        // March the ray. Max: cells whose maximum is ≤ `guess` are skipped too; the result is exact
+        // whenever it comes out above the guess (the true maximum lies in a cell whose max ≥ it).
+        auto march = [&](float guess) {
+            acc = 0;
+            T = 1;
+            I = 0;
+            wsum = wa = wb = 0;
+            maxX = -std::numeric_limits<float>::infinity();
+            hit = haveFront = false;
+            if constexpr (Split) syncPlanes(t0);
+            std::int64_t k = 0;
+            bool done = false;
+            if (!S.mc) {
+                for (; k < nSeg && !done; ++k) done = step(k);
+            } else {
+                // Empty-space skipping: walk the macro cells along the ray (a 3D DDA, Amanatides & Woo
+                // 1987); every step that overlaps a cell with something to integrate is evaluated whole, so
+                // the image is the one without skipping (a skipped step lies in empty cells only, and a
+                // cell's min/max include the voxels its trilinear samples read).
+                // DVR/sum also jump across runs of empty cells: a cell at Chebyshev distance r + 1 from the
+                // nearest non-empty cell is the centre of an empty cube of 2r + 1 cells, which the ray leaves
+                // at a point computed directly (distance-field skipping, as in Cohen & Sheffer 1994).
+                const MacroCells& M = *S.mc;
+                const double B = M.block, invB = 1.0 / B;
+                int c[3], dir[3];
+                double tMaxC[3], tDeltaC[3];
+                auto enter = [&](double tt) {  // the cell holding the ray at tt, and where it leaves it
+                    for (int d = 0; d < 3; ++d) {
+                        const double pe = o[d] + tt * dv[d];
+                        // Truncation is the floor here: pe ≥ −0.5 inside the box (and the clamp catches rounding).
+                        c[d] = std::clamp(static_cast<int>((pe + 0.5) * invB), 0, M.cells[d] - 1);
+                        if (std::abs(dv[d]) < 1e-300) {
+                            dir[d] = 0;
+                            tMaxC[d] = tDeltaC[d] = inf;
+                        } else {
+                            dir[d] = dv[d] > 0 ? 1 : -1;
+                            const double plane = (dv[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5;
+                            tMaxC[d] = tt + (plane - pe) / dv[d];
+                            tDeltaC[d] = B / std::abs(dv[d]);
+                        }
+                    }
+                };
+                enter(t0);
+                double tEnter = t0;
+                for (;;) {
+                    // The axis whose cell plane comes first (selected without branches: it is random).
+                    const int a01 = tMaxC[1] < tMaxC[0] ? 1 : 0;
+                    const int axis = tMaxC[2] < tMaxC[a01] ? 2 : a01;
+                    const double tExit = std::min(tMaxC[axis], t1);
+                    const size_t ci = M.index(c[0], c[1], c[2]);
+                    // A box of empty cells [lo, hi) around the current one, if there is one: DVR/sum, the
+                    // cube the distance field gives; max, the coarse block when its maximum is below the
+                    // bound. The ray leaves it in one jump.
+                    int lo[3], hi[3];
+                    bool box = false;
+                    if constexpr (!isMax) {
+                        const int r = int((*S.emptyDist)[ci]) - 1;
+                        box = r >= 1;
+                        for (int d = 0; d < 3; ++d) {
+                            lo[d] = c[d] - r;
+                            hi[d] = c[d] + r + 1;
+                        }
+                    } else {
+                        const float bound = hit ? std::max(maxX, guess) : guess;
+                        for (int d = 0; d < 3; ++d) {
+                            lo[d] = c[d] / kCoarse * kCoarse;
+                            hi[d] = lo[d] + kCoarse;
+                        }
+                        box = S.coarseMax[(size_t(lo[2] / kCoarse) * S.coarseCells[1] + lo[1] / kCoarse) * S.coarseCells[0] +
+                                          lo[0] / kCoarse] <= bound;
+                    }
+                    if (box) {
+                        double tJump = inf;
+                        for (int d = 0; d < 3; ++d)
+                            if (dir[d] != 0) tJump = std::min(tJump, ((dir[d] > 0 ? hi[d] : lo[d]) * B - 0.5 - o[d]) / dv[d]);
+                        if (!(tJump < t1)) break;
+                        if (tJump > tExit) {
+                            tEnter = tJump;
+                            enter(tJump);
+                            continue;
+                        }
+                    }
+                    const bool empty = isMax ? ((hit && M.max[ci] <= maxX) || M.max[ci] <= guess) : (*S.emptyDist)[ci] != 0;
+                    if (!empty) {
+                        // (Truncation = floor for tEnter ≥ t0; the max() catches rounding below t0.)
+                        const auto kIn = std::max<std::int64_t>(0, static_cast<std::int64_t>((tEnter - t0) * invH));
+                        if (kIn > k) {
+                            n.skipped += std::uint64_t(std::min(kIn, nSeg) - k);
+                            k = kIn;
+                            haveFront = false;
+                            if constexpr (Split) syncPlanes(t0 + double(k) * h);
+                        }
+                        if constexpr (!Split && !Rich) {
+                            if (!S.pad) {
+                                // The full-length steps that start in this cell, in one tight loop.
+                                std::int64_t kTo = std::min<std::int64_t>(nSeg - 1, static_cast<std::int64_t>((tExit - t0) * invH) + 1);
+                                while (kTo > k && !(t0 + double(kTo - 1) * h < tExit)) --kTo;
+                                if (kTo > k) done = uniformSteps(k, kTo);
+                            }
+                        }
+                        for (; !done && k < nSeg && t0 + double(k) * h < tExit;) {
+                            done = step(k++);
+                            if (done) break;
+                        }
+                    }
+                    if (done || k >= nSeg || !(tMaxC[axis] < t1)) break;
+                    tEnter = tMaxC[axis];
+                    c[axis] += dir[axis];
+                    if (c[axis] < 0 || c[axis] >= M.cells[axis]) break;
+                    tMaxC[axis] += tDeltaC[axis];
+                }
+                if (!done && k < nSeg) n.skipped += std::uint64_t(nSeg - k);
+            }
+        };
+        if constexpr (isMax) {
+            // The neighbours' maxima (left and above, within the tile) less a margin are a good
+            // guess: most cells then fall below it and are skipped. If the ray's maximum is not above
+            // the guess, march again without one.
+            const float none = -std::numeric_limits<float>::infinity();
+            const float guess = S.mc ? std::min(x > x0 ? maxRow[x - x0 - 1] : none, y > y0 ? maxRowAbove[x - x0] : none) - S.maxMargin : none;
+            march(guess);
+            if (guess > none && !(hit && maxX > guess)) {
+                ++n.retries;
+                march(-std::numeric_limits<float>::infinity());
+            }
+            maxRow[x - x0] = hit ? maxX : -std::numeric_limits<float>::infinity();
+            if (x + 1 == x1) std::swap(maxRow, maxRowAbove);
+        } else {
+            march(-std::numeric_limits<float>::infinity());
+        }
+
+        const size_t pix = size_t(y) * W + x;
+        if constexpr (isDvr) {
+            if constexpr (!Rich) I = -std::expm1(-acc);
+            out.luminance.data[pix] = static_cast<float>(t.black_cd_m2 + t.above_black_cd_m2 * I);
+        } else if constexpr (isSum) {
+            (*S.sumAcc)[pix] = acc;
+        } else {
+            out.hit[pix] = hit;
+            out.projected.data[pix] = hit ? maxX : 0.0f;
+            if (hit) {
+                const double lvl = t.level_tf(maxX);
+                out.luminance.data[pix] = static_cast<float>(t.luminanceAtLevel(lvl));
+                if (S.chroma) {
+                    out.a_star.data[pix] = static_cast<float>(t.a_star.at(maxX));
+                    out.b_star.data[pix] = static_cast<float>(t.b_star.at(maxX));
+                }
+            }
+        }
+        if (!isMax && S.chroma && wsum > 0) {
+            out.a_star.data[pix] = static_cast<float>(wa / wsum);
+            out.b_star.data[pix] = static_cast<float>(wb / wsum);
+        }
+    }
+}
+
+using TileCaster = void (*)(const Scene&, int, int, int, int, Counters&);
+
+template <OperatorKind Kind, bool Preint, bool Split>
+TileCaster pickRich(bool rich) {
+    return rich ? &castTile<Kind, Preint, Split, true> : &castTile<Kind, Preint, Split, false>;
+}
+
+template <OperatorKind Kind>
+TileCaster pickCaster(bool preint, bool split, bool rich) {
+    if constexpr (Kind == OperatorKind::Max) {
+        return split ? &castTile<Kind, false, true, false> : &castTile<Kind, false, false, false>;
+    } else {
+        if (preint) return split ? pickRich<Kind, true, true>(rich) : pickRich<Kind, true, false>(rich);
+        return split ? pickRich<Kind, false, true>(rich) : pickRich<Kind, false, false>(rich);
+    }
+}
+
+}  // namespace
+
 RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTables& t, const Camera& camera,
                                   const RenderSettings& s) {
     if (!(s.step_voxels > 0) || !std::isfinite(s.step_voxels) || s.step_voxels > 64)
@@ -116,44 +595,72 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     const Volume& vol = fields.volume();
     const CameraRig rig(camera, vol);
 
-    const bool isDvr = t.kind == OperatorKind::Dvr, isSum = t.kind == OperatorKind::Sum, isMax = t.kind == OperatorKind::Max;
-    const bool shading = s.shading.enabled && !isMax;
-    const bool context = t.context && !isMax;
-    const bool preint = s.preintegrate && !isMax && !context;
-    const bool chroma = t.chroma;
-    const bool split = s.split_at_cells;
+    const bool isSum = t.kind == OperatorKind::Sum, isMax = t.kind == OperatorKind::Max;
+    Scene S;
+    S.fields = &fields;
+    S.t = &t;
+    S.vol = &vol;
+    S.rig = &rig;
+    S.shading = s.shading.enabled && !isMax;
+    S.context = t.context && !isMax;
+    S.chroma = t.chroma;
+    S.pad = fields.hasPadding();
+    S.sh = s.shading;
+    const bool preint = s.preintegrate && !isMax && !S.context;
 
     const Grid g(fields.field(t.operand), vol);
-    const Grid* gv = nullptr;  // value field (shading normals)
-    const Grid* gg = nullptr;  // gradient field (context)
+    S.g = &g;
     std::optional<Grid> valueGrid, gradGrid;
-    if (shading) gv = &valueGrid.emplace(fields.field(Operand::Value), vol);
-    if (context) gg = &gradGrid.emplace(fields.field(Operand::Gradient), vol);
+    if (S.shading) S.gv = &valueGrid.emplace(fields.field(Operand::Value), vol);
+    if (S.context) S.gg = &gradGrid.emplace(fields.field(Operand::Gradient), vol);
     ShadeTable shade;
-    if (shading) shade.build(t, s.shading.limit_jnd);
+    if (S.shading) shade.build(t, s.shading.limit_jnd);
+    S.shade = &shade;
 
-    double minSpacing = std::min({vol.spacing_mm[0], vol.spacing_mm[1], vol.spacing_mm[2]});
-    const double h = s.step_voxels * minSpacing;
+    const double minSpacing = std::min({vol.spacing_mm[0], vol.spacing_mm[1], vol.spacing_mm[2]});
+    S.h = s.step_voxels * minSpacing;
+    S.eps = s.early_termination;
+    S.tauStop = S.eps > 0 ? -std::log(S.eps) : std::numeric_limits<double>::infinity();
+    for (int d = 0; d < 3; ++d) S.inv[d] = 1.0 / vol.spacing_mm[d];
 
     // Macro cells: per cell "nothing to integrate" (DVR/sum) or the cell max (max).
-    const bool skipping = s.empty_space_skipping;
-    const MacroCells* mc = skipping ? &fields.macroCells(t.operand) : nullptr;
-    const MacroCells* mcg = skipping && context ? &fields.macroCells(Operand::Gradient) : nullptr;
-    std::vector<std::uint8_t> emptyCell;
-    if (mc && !isMax) {
-        emptyCell.resize(mc->min.size());
-        for (size_t c = 0; c < emptyCell.size(); ++c) {
-            bool empty = !t.anyNonzero(mc->min[c], mc->max[c]);
-            if (empty && context) empty = !t.contextAnyNonzero(mcg->min[c], mcg->max[c]);
-            emptyCell[c] = empty;
+    std::vector<std::uint8_t> emptyDist;
+    if (s.empty_space_skipping) {
+        S.mc = &fields.macroCells(t.operand);
+        const MacroCells* mcg = S.context ? &fields.macroCells(Operand::Gradient) : nullptr;
+        if (!isMax) {
+            emptyDist.resize(S.mc->min.size());
+            for (size_t c = 0; c < emptyDist.size(); ++c) {
+                bool empty = !t.anyNonzero(S.mc->min[c], S.mc->max[c]);
+                if (empty && S.context) empty = !t.contextAnyNonzero(mcg->min[c], mcg->max[c]);
+                emptyDist[c] = empty ? 255 : 0;
+            }
+            chebyshevDistance(emptyDist, S.mc->cells);
+        }
+        S.emptyDist = &emptyDist;
+        // 2% of the operand's range: neighbouring maxima differ by less than that over most of an
+        // image, and a failed guess costs one more march of the ray.
+        if (isMax && !S.mc->min.empty()) {
+            const float lo = *std::min_element(S.mc->min.begin(), S.mc->min.end());
+            const float top = *std::max_element(S.mc->max.begin(), S.mc->max.end());
+            S.maxMargin = 0.02f * (top - lo);
+            const auto& n = S.mc->cells;
+            for (int d = 0; d < 3; ++d) S.coarseCells[d] = (n[d] + kCoarse - 1) / kCoarse;
+            S.coarseMax.assign(size_t(S.coarseCells[0]) * S.coarseCells[1] * S.coarseCells[2], -std::numeric_limits<float>::infinity());
+            for (int c = 0; c < n[2]; ++c)
+                for (int b = 0; b < n[1]; ++b)
+                    for (int a = 0; a < n[0]; ++a) {
+                        float& m = S.coarseMax[(size_t(c / kCoarse) * S.coarseCells[1] + b / kCoarse) * S.coarseCells[0] + a / kCoarse];
+                        m = std::max(m, S.mc->max[S.mc->index(a, b, c)]);
+                    }
         }
     }
 
     RenderResult out;
-    out.step_mm = h;
+    out.step_mm = S.h;
     const int W = camera.width, H = camera.height;
     out.luminance = Image(W, H, 1, static_cast<float>(t.black_cd_m2));
-    if (chroma) {
+    if (S.chroma) {
         out.a_star = Image(W, H, 1, 0.0f);
         out.b_star = Image(W, H, 1, 0.0f);
     }
@@ -162,249 +669,34 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         out.hit.assign(size_t(W) * H, 0);
     }
     std::vector<double> sumAcc(isSum ? size_t(W) * H : 0, 0.0);
+    S.out = &out;
+    S.sumAcc = &sumAcc;
 
-    // World → voxel coordinates: p_vox[d] = dot(p − origin, axis_d) / spacing_d.
-    Vec3 inv;
-    for (int d = 0; d < 3; ++d) inv[d] = 1.0 / vol.spacing_mm[d];
-    const double LA = t.above_black_cd_m2;
-    const double eps = s.early_termination;
-    const Shading sh = s.shading;
+    const bool rich = S.chroma || S.shading || S.context;
+    const TileCaster cast = t.kind == OperatorKind::Dvr ? pickCaster<OperatorKind::Dvr>(preint, s.split_at_cells, rich)
+                           : isSum                      ? pickCaster<OperatorKind::Sum>(preint, s.split_at_cells, rich)
+                                                        : pickCaster<OperatorKind::Max>(false, s.split_at_cells, false);
 
-    std::atomic<int> nextRow{0}, rowsDone{0};
+    constexpr int tile = kTile;
+    const int tilesX = (W + tile - 1) / tile, tilesY = (H + tile - 1) / tile, tiles = tilesX * tilesY;
+    std::atomic<int> nextTile{0}, tilesDone{0};
     std::atomic<bool> cancelled{false};
     std::atomic<std::uint64_t> samplesTotal{0}, skippedTotal{0};
     std::mutex progressMutex;
-    const unsigned workers = workerCount();
-
-    parallelFor(0, workers, [&](std::ptrdiff_t w0, std::ptrdiff_t w1) {
+    parallelFor(0, workerCount(), [&](std::ptrdiff_t w0, std::ptrdiff_t w1) {
         for (std::ptrdiff_t w = w0; w < w1; ++w) {
-            std::uint64_t samples = 0, skipped = 0;
-            for (int y = nextRow++; y < H && !cancelled; y = nextRow++) {
-                for (int x = 0; x < W; ++x) {
-                    const Ray ray = rig.ray(x + 0.5, y + 0.5);
-                    Vec3 o, dv;
-                    const Vec3 rel{ray.origin[0] - vol.origin_mm[0], ray.origin[1] - vol.origin_mm[1],
-                                   ray.origin[2] - vol.origin_mm[2]};
-                    for (int d = 0; d < 3; ++d) {
-                        o[d] = dot(rel, vol.axis[d]) * inv[d];
-                        dv[d] = dot(ray.dir, vol.axis[d]) * inv[d];
-                    }
-                    // Slab intersection with the voxel box [−0.5, n − 0.5].
-                    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-                    bool miss = false;
-                    for (int d = 0; d < 3 && !miss; ++d) {
-                        const double lo = -0.5, hi = vol.dims[d] - 0.5;
-                        if (std::abs(dv[d]) < 1e-300) {
-                            if (o[d] < lo || o[d] > hi) miss = true;
-                            continue;
-                        }
-                        double ta = (lo - o[d]) / dv[d], tb = (hi - o[d]) / dv[d];
-                        if (ta > tb) std::swap(ta, tb);
-                        t0 = std::max(t0, ta);
-                        t1 = std::min(t1, tb);
-                    }
-                    if (miss || !(t1 > t0)) continue;
-                    auto pos = [&](double tt, Vec3& p) {
-                        for (int d = 0; d < 3; ++d) p[d] = o[d] + tt * dv[d];
-                    };
-                    auto cellOf = [&](const Vec3& p) {
-                        int c[3];
-                        for (int d = 0; d < 3; ++d)
-                            c[d] = std::clamp(static_cast<int>(std::floor((p[d] + 0.5) / mc->block)), 0, mc->cells[d] - 1);
-                        return std::array<int, 3>{c[0], c[1], c[2]};
-                    };
-                    auto cellExit = [&](const Vec3& p, const std::array<int, 3>& c, double tt) {
-                        double te = std::numeric_limits<double>::infinity();
-                        for (int d = 0; d < 3; ++d) {
-                            if (std::abs(dv[d]) < 1e-300) continue;
-                            const double plane = dv[d] > 0 ? (c[d] + 1) * mc->block - 0.5 : c[d] * mc->block - 0.5;
-                            te = std::min(te, tt + (plane - p[d]) / dv[d]);
-                        }
-                        return te;
-                    };
-                    auto shadeAt = [&](const Vec3& p, double lvl) -> double {
-                        if (!shading) return 1.0;
-                        Vec3 n{0, 0, 0};
-                        for (int d = 0; d < 3; ++d) {
-                            Vec3 a = p, b = p;
-                            a[d] -= 1;
-                            b[d] += 1;
-                            const double gd = (double(gv->sample(b[0], b[1], b[2])) - gv->sample(a[0], a[1], a[2])) *
-                                              0.5 * inv[d];
-                            for (int e = 0; e < 3; ++e) n[e] += gd * vol.axis[d][e];
-                        }
-                        const double len = std::sqrt(dot(n, n));
-                        if (!(len > 0)) return 1.0;
-                        const double nl = std::abs(dot(n, ray.dir)) / len;
-                        const double f = std::min(1.0, sh.ambient + sh.diffuse * nl + sh.specular * std::pow(nl, sh.shininess));
-                        return shade.at(lvl, f);
-                    };
-
-                    const double len = t1 - t0;
-                    const std::int64_t nSeg = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(len / h - 1e-9)));
-                    double T = 1, I = 0, wsum = 0, wa = 0, wb = 0, acc = 0;
-                    float maxX = -std::numeric_limits<float>::infinity();
-                    bool hit = false, haveFront = false;
-                    float xf = 0;
-                    Vec3 p;
-                    // Trilinear interpolation is only C0 across the planes through voxel centres
-                    // (integer coordinates): with split_at_cells every step is cut there, so each piece
-                    // lies in one cell, where the field along the ray is a smooth cubic.
-                    double tNext[3], tStep[3];
-                    auto syncPlanes = [&](double tt) {
-                        for (int d = 0; d < 3; ++d) {
-                            if (!split || std::abs(dv[d]) < 1e-12 || vol.dims[d] == 1) {
-                                tNext[d] = tStep[d] = std::numeric_limits<double>::infinity();
-                                continue;
-                            }
-                            const double pd = o[d] + tt * dv[d];
-                            const double next = dv[d] > 0 ? std::floor(pd) + 1 : std::ceil(pd) - 1;
-                            tNext[d] = tt + (next - pd) / dv[d];
-                            tStep[d] = 1.0 / std::abs(dv[d]);
-                        }
-                    };
-                    syncPlanes(t0);
-                    // One piece [a, b]: returns true when the ray terminates early.
-                    auto piece = [&](double a, double b, bool planeAtB) -> bool {
-                        const double ds = b - a;
-                        ++samples;
-                        pos(0.5 * (a + b), p);
-                        const bool pad = fields.hasPadding() && fields.isPaddingAt(p[0], p[1], p[2]);
-                        if (isMax) {
-                            if (!pad) {
-                                float xv = g.sample(p[0], p[1], p[2]);
-                                if (planeAtB) {  // the kink itself: where a maximum between cells sits
-                                    Vec3 pb;
-                                    pos(b, pb);
-                                    xv = std::max(xv, g.sample(pb[0], pb[1], pb[2]));
-                                    ++samples;
-                                }
-                                if (!hit || xv > maxX) maxX = xv;
-                                hit = true;
-                            }
-                            return false;
-                        }
-                        double q = 0, qa = 0, qb = 0, xmid = 0;
-                        if (preint) {
-                            if (!haveFront) {
-                                Vec3 pa;
-                                pos(a, pa);
-                                xf = g.sample(pa[0], pa[1], pa[2]);
-                            }
-                            Vec3 pb;
-                            pos(b, pb);
-                            const float xb = g.sample(pb[0], pb[1], pb[2]);
-                            if (!pad) {
-                                q = t.quantity_integral.mean(xf, xb);
-                                if (chroma && q > 0) {
-                                    qa = t.qa_integral.mean(xf, xb) / q;
-                                    qb = t.qb_integral.mean(xf, xb) / q;
-                                }
-                                xmid = 0.5 * (double(xf) + xb);
-                            }
-                            xf = xb;
-                            haveFront = true;
-                        } else if (!pad) {
-                            xmid = g.sample(p[0], p[1], p[2]);
-                            q = t.quantity.at(xmid);
-                            if (context && !(q > 0)) q = t.context_quantity.at(gg->sample(p[0], p[1], p[2]));
-                            if (chroma) {
-                                qa = t.a_star.at(xmid);
-                                qb = t.b_star.at(xmid);
-                            }
-                        }
-                        if (!(q > 0)) return false;
-                        const double m = shading ? shadeAt(p, t.level.at(xmid)) : 1.0;
-                        const double alpha = isDvr ? -std::expm1(-q * ds) : 0.0;  // exact for any Δs
-                        const double wgt = isDvr ? T * alpha * m : q * ds * m;
-                        if (isDvr) {
-                            I += wgt;
-                            T *= 1.0 - alpha;
-                        } else {
-                            acc += wgt;
-                        }
-                        if (chroma) {
-                            wsum += wgt;
-                            wa += wgt * qa;
-                            wb += wgt * qb;
-                        }
-                        return isDvr && T < eps;
-                    };
-                    bool done = false;
-                    double tCheck = -std::numeric_limits<double>::infinity();
-                    for (std::int64_t k = 0; k < nSeg && !done;) {
-                        const double ta = t0 + double(k) * h;
-                        const double tb = std::min(t0 + double(k + 1) * h, t1);
-                        if (mc && ta >= tCheck) {
-                            // Checked once per macro cell: on entering it (tCheck = where the ray
-                            // leaves the last non-empty cell).
-                            pos(ta, p);
-                            const auto c = cellOf(p);
-                            const size_t ci = mc->index(c[0], c[1], c[2]);
-                            const bool empty = isMax ? (hit && mc->max[ci] <= maxX) : emptyCell[ci] != 0;
-                            const double tExitCell = cellExit(p, c, ta);
-                            if (!empty) tCheck = tExitCell;
-                            if (empty) {
-                                const auto kNew = static_cast<std::int64_t>(std::floor((tExitCell - t0) / h));
-                                if (kNew > k) {
-                                    skipped += std::uint64_t(std::min(kNew, nSeg) - k);
-                                    k = kNew;
-                                    haveFront = false;
-                                    if (split) syncPlanes(t0 + double(k) * h);
-                                    continue;
-                                }
-                            }
-                        }
-                        double a = ta;
-                        for (;;) {
-                            int axis = 0;
-                            if (tNext[1] < tNext[axis]) axis = 1;
-                            if (tNext[2] < tNext[axis]) axis = 2;
-                            if (split && tNext[axis] < tb - 1e-9 * h) {
-                                const double b = std::max(a, tNext[axis]);
-                                tNext[axis] += tStep[axis];
-                                if (b - a > 1e-9 * h && piece(a, b, true)) {
-                                    done = true;
-                                    break;
-                                }
-                                a = b;
-                                continue;
-                            }
-                            if (piece(a, tb, false)) done = true;
-                            break;
-                        }
-                        ++k;
-                    }
-                    const size_t pix = size_t(y) * W + x;
-                    if (isDvr) {
-                        out.luminance.data[pix] = static_cast<float>(t.black_cd_m2 + LA * I);
-                    } else if (isSum) {
-                        sumAcc[pix] = acc;
-                    } else {
-                        out.hit[pix] = hit;
-                        out.projected.data[pix] = hit ? maxX : 0.0f;
-                        if (hit) {
-                            const double lvl = t.level_tf(maxX);
-                            out.luminance.data[pix] = static_cast<float>(t.luminanceAtLevel(lvl));
-                            if (chroma) {
-                                out.a_star.data[pix] = static_cast<float>(t.a_star.at(maxX));
-                                out.b_star.data[pix] = static_cast<float>(t.b_star.at(maxX));
-                            }
-                        }
-                    }
-                    if (chroma && !isMax && wsum > 0) {
-                        out.a_star.data[pix] = static_cast<float>(wa / wsum);
-                        out.b_star.data[pix] = static_cast<float>(wb / wsum);
-                    }
-                }
-                const int done = ++rowsDone;
-                if (s.progress) {  // from whichever thread finished the row, one call at a time
+            Counters n;
+            for (int i = nextTile++; i < tiles && !cancelled; i = nextTile++) {
+                const int tx = (i % tilesX) * tile, ty = (i / tilesX) * tile;
+                cast(S, tx, ty, std::min(W, tx + tile), std::min(H, ty + tile), n);
+                const int done = ++tilesDone;
+                if (s.progress) {  // from whichever thread finished the tile, one call at a time
                     std::lock_guard lock(progressMutex);
-                    if (!s.progress(double(done) / H, "render")) cancelled = true;
+                    if (!s.progress(double(done) / tiles, "render")) cancelled = true;
                 }
             }
-            samplesTotal += samples;
-            skippedTotal += skipped;
+            samplesTotal += n.samples;
+            skippedTotal += n.skipped;
         }
     });
     if (cancelled) throw Cancelled();

@@ -1,7 +1,9 @@
 #pragma once
 // The CPU reference ray caster: front-to-back emission–absorption with the exact opacity of a step
 // (α = 1 − exp(−σ·Δs), any Δs), sum and max of value / gradient / product, trilinear sampling,
-// min/max macro-cell empty-space skipping, early ray termination, all rows through parallelFor.
+// empty-space skipping over min/max macro cells (a DDA through the cells, distance-field jumps over
+// empty runs, coarse blocks and a neighbour's maximum as a bound for max), early ray termination,
+// 16×16 tiles through parallelFor. Every shortcut leaves the image of the plain march (tested).
 //
 // Sampling: a ray is cut at the volume's voxel box ([−0.5, n − 0.5] per axis, voxel coordinates) into
 // steps of Δs mm, the last one shorter. Plain sampling evaluates each step at its midpoint;

@@ -107,7 +107,10 @@ struct IntegralTable {
         return F[i] + dx * (q[i] * f + (double(q[i + 1]) - q[i]) * f * f * 0.5);
     }
     // Mean of the integrand over [a, b] (exact for the tabulated function); the point value if a ≈ b.
-    double mean(double a, double b) const {
+    double mean(double a, double b) const { return mean(a, at(a), b, at(b)); }
+    // The same, given Fa = at(a) and Fb = at(b) (a ray march has F at the front of a step from the
+    // step before it, so it evaluates the antiderivative once per step).
+    double mean(double a, double Fa, double b, double Fb) const {
         const double d = b - a;
         if (std::abs(d) < 1e-6 * dx) {
             const double u = std::clamp((0.5 * (a + b) - x0) / dx, 0.0, double(q.size() - 1));
@@ -115,7 +118,7 @@ struct IntegralTable {
             const double f = u - double(i);
             return q[i] + f * (double(q[i + 1]) - q[i]);
         }
-        return (at(b) - at(a)) / d;
+        return (Fb - Fa) / d;
     }
 };
 

@@ -3,7 +3,7 @@ hdrvr_add_test(render_tests
           stiff_cases_test.cpp camera_test.cpp
   LIBS hdrvr::render hdrvr::hdr_io LABELS unit)
 hdrvr_add_test(render_io_tests
-  SOURCES raw_volume_test.cpp preset_json_test.cpp preset_regression_test.cpp
+  SOURCES raw_volume_test.cpp preset_json_test.cpp preset_regression_test.cpp cpu_raycaster_paths_test.cpp
   LIBS hdrvr::render_io hdrvr::hdr_io LABELS unit)
 # The CLI end to end (hdrvr render, bench accuracy) on the real tooth volume, small images.
 # Not in the sanitizer build, which builds no CLI (HDRVR_WITH_APP=OFF).
