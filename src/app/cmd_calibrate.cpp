@@ -121,6 +121,7 @@ int runCalibrate(const CalibrateOptions& o) {
     rec.measurements = fs::path(o.measurements).string();
     rec.ambient = amb;
     rec.readings = m.readings;
+    rec.software = "hdrvr " HDRVR_VERSION;
     nlohmann::json summary;
 
     if (o.pq) {
@@ -149,11 +150,12 @@ int runCalibrate(const CalibrateOptions& o) {
                       << " JND, " << measured.clippedCount << " codes outside the display's range); through the "
                       << "correction LUT: max " << corrected.maxAbsErrorJnd << " JND\n";
     } else {
-        const GsdfLut lut = gsdfCalibrationLut(curve, amb, o.bits);
-        const ConformanceReport measured = assessConformance(points, m.maxDdl, amb, cls);
-        const ConformanceReport predicted =
-            assessConformance(predictedCalibratedLevels(curve, lut), double(lut.ddl.size() - 1), amb, cls);
+        const GsdfAssessment assessed = assessGsdfCalibration(curve, amb, cls, o.bits);
+        const GsdfLut& lut = assessed.lut;
+        const ConformanceReport& measured = assessed.measured;
+        const ConformanceReport& predicted = assessed.predicted;
         rec.result = measured;
+        rec.displayClass = cls;
         rec.predictedMaxDeviationPercent = predicted.maxDeviationPercent;
         std::optional<BacklightPsfFit> psf;
         std::optional<DisplayProfile> profile;

@@ -108,6 +108,14 @@ DisplayProfile calibratedProfile(const std::string& name, const std::string& des
     return DisplayProfile(std::move(s));
 }
 
+GsdfAssessment assessGsdfCalibration(const CharacteristicCurve& curve, Luminance ambient, DisplayClass cls, int inputBits) {
+    GsdfLut lut = gsdfCalibrationLut(curve, ambient, inputBits);
+    ConformanceReport measured = assessConformance(curve.points(), curve.maxDdl(), ambient, cls);
+    ConformanceReport predicted =
+        assessConformance(predictedCalibratedLevels(curve, lut), double(lut.ddl.size() - 1), ambient, cls);
+    return {std::move(lut), std::move(measured), std::move(predicted)};
+}
+
 DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const std::string& name,
                                                const BacklightPsfFit& psf, const CharacteristicCurve* panel) {
     if (base.kind() != DisplayKind::DualModulation || !base.spec().backlight)
@@ -167,6 +175,60 @@ void CalibrationSession::record(int ddl, Luminance emitted) {
 }
 
 bool CalibrationSession::complete() const { return !nextDdl().has_value(); }
+
+std::vector<int> CalibrationSession::unmeasuredDdls() const {
+    std::vector<int> out;
+    for (size_t i = 0; i < pattern_.size(); ++i)
+        if (!readings_[i]) out.push_back(pattern_[i]);
+    return out;
+}
+
+std::vector<CalibrationSession::Issue> CalibrationSession::issues() const {
+    std::vector<Issue> out;
+    std::optional<size_t> prev;
+    for (size_t i = 0; i < pattern_.size(); ++i) {
+        if (!readings_[i]) continue;
+        if (prev && !(*readings_[i] > *readings_[*prev]))
+            out.push_back({pattern_[i], "reading " + formatNumber(*readings_[i]) + " cd/m² at DDL " +
+                                            std::to_string(pattern_[i]) + " does not exceed " +
+                                            formatNumber(*readings_[*prev]) + " cd/m² at DDL " +
+                                            std::to_string(pattern_[*prev]) +
+                                            "; expected luminance to increase with DDL (check the reading or the photometer)"});
+        prev = i;
+    }
+    return out;
+}
+
+int CalibrationSession::readingsBeforeConformance() const {
+    const bool black = readings_.front().has_value();
+    const bool other = std::any_of(readings_.begin() + 1, readings_.end(), [](const auto& r) { return r.has_value(); });
+    return (black ? 0 : 1) + (other ? 0 : 1);
+}
+
+CalibrationSession::Outcome CalibrationSession::finish(int inputBits, const std::string& profileName,
+                                                       const std::string& date) const {
+    if (!complete()) {
+        std::string missing;
+        for (int d : unmeasuredDdls()) missing += (missing.empty() ? "" : ", ") + std::to_string(d);
+        throw InputError("calibration session '" + name_ + "': no reading yet at DDL " + missing +
+                         "; expected a reading at every one of the " + std::to_string(pattern_.size()) + " levels");
+    }
+    const CharacteristicCurve curve(measurements());
+    GsdfAssessment a = assessGsdfCalibration(curve, ambient_, class_, inputBits);
+    const CalibrationMetadata meta{date, "", class_, a.measured.maxDeviationPercent, a.predicted.maxDeviationPercent};
+    DisplayProfile profile = calibratedProfile(
+        profileName, "GSDF-calibrated in an interactive session on '" + name_ + "' (" + date + ")", curve, a.lut, meta);
+    SessionRecord rec;
+    rec.date = date;
+    rec.displayName = name_;
+    rec.serial = serial_;
+    rec.ambient = ambient_;
+    rec.readings = measurements().readings;
+    rec.result = a.measured;
+    rec.predictedMaxDeviationPercent = a.predicted.maxDeviationPercent;
+    rec.displayClass = class_;
+    return {std::move(a), std::move(profile), std::move(rec)};
+}
 
 MeasurementSet CalibrationSession::measurements() const {
     MeasurementSet m;

@@ -64,6 +64,18 @@ struct CalibrationMetadata {
 DisplayProfile calibratedProfile(const std::string& name, const std::string& description, const CharacteristicCurve& curve,
                                  const GsdfLut& lut, const CalibrationMetadata& meta);
 
+// What a GSDF calibration of a measured display comes to: the LUT, the conformance of the readings
+// as measured (curve.points() over 0 … maxDdl) and the predicted conformance through the LUT (the
+// TG18 levels of its input). `hdrvr calibrate` and the viewer's session both judge through this.
+// Throws InputError as gsdfCalibrationLut does.
+struct GsdfAssessment {
+    GsdfLut lut;
+    ConformanceReport measured;
+    ConformanceReport predicted;
+};
+GsdfAssessment assessGsdfCalibration(const CharacteristicCurve& curve, Luminance ambient, DisplayClass displayClass,
+                                     int inputBits);
+
 // A dual-modulation display's measured profile: `base` (its backlight geometry, primaries …) with the
 // fitted PSF (backlight.psf: sigma and the radial profile, r = i·radialStep) and, when given, the panel
 // readings taken at full backlight: panel response `table`, peak = the reading at the maximum DDL,
@@ -71,6 +83,23 @@ DisplayProfile calibratedProfile(const std::string& name, const std::string& des
 // the result does not validate.
 DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const std::string& name,
                                                const BacklightPsfFit& psf, const CharacteristicCurve* panelAtFullBacklight);
+
+// One session, as kept in a QA history: who, when, what was read, and what came of it.
+struct SessionRecord {
+    std::string date;  // ISO 8601 UTC
+    std::string displayName;
+    std::optional<std::string> serial;
+    std::string measurements;  // source, when read from a file
+    Luminance ambient;
+    std::vector<Reading> readings;
+    std::optional<ConformanceReport> result;  // GSDF conformance of the readings
+    std::optional<double> predictedMaxDeviationPercent;
+    std::optional<PqTrackingReport> pqTracking;  // PQ monitors: tracking of ST 2084
+    std::optional<BacklightPsfFit> psf;          // dual modulation: the fitted backlight PSF
+    std::string profile;       // where the calibrated profile was written (empty if none)
+    std::optional<DisplayClass> displayClass;  // the class the session judged against
+    std::string software;      // what ran the session, e.g. "hdrvr-viewer 0.9.0" (empty if not known)
+};
 
 // An interactive calibration session's state. The GUI shows patternDdls() one at a time (uniform
 // patch on a surround, TG18-LN style), types each reading into record(), and redraws the chart from
@@ -95,6 +124,32 @@ public:
     MeasurementSet measurements() const;
 
     const std::string& displayName() const { return name_; }
+    // Readings that break the strict increase of luminance with DDL (PS3.14 §7 needs a monotone
+    // characteristic curve): each names the pattern DDL whose reading does not exceed the one read
+    // at the previous measured level, with both values. Empty when the readings so far increase.
+    struct Issue {
+        int ddl = 0;
+        std::string message;
+    };
+    std::vector<Issue> issues() const;
+    // How many more readings conformance() needs before it can judge anything (DDL 0 and one more
+    // level): 0, 1 or 2. With issues() it stays nullopt until they are corrected.
+    int readingsBeforeConformance() const;
+    // The pattern DDLs still without a reading.
+    std::vector<int> unmeasuredDdls() const;
+
+    // The calibration of a complete session (PS3.14 LUT with `inputBits` 8, 10 or 12 input bits), the
+    // calibrated profile named `profileName`, and its session record (date, display, serial, class,
+    // ambient, readings, result; `profile` and `software` left for the caller, who knows where the
+    // profile goes). Throws InputError naming the unmeasured DDLs when not complete(), and as
+    // CharacteristicCurve and calibratedProfile do.
+    struct Outcome {
+        GsdfAssessment assessment;
+        DisplayProfile profile;
+        SessionRecord record;
+    };
+    Outcome finish(int inputBits, const std::string& profileName, const std::string& date) const;
+
     const std::optional<std::string>& serial() const { return serial_; }
     Luminance ambient() const { return ambient_; }
     DisplayClass displayClass() const { return class_; }
@@ -108,21 +163,6 @@ private:
     DisplayClass class_;
     std::vector<int> pattern_;
     std::vector<std::optional<double>> readings_;  // per pattern DDL
-};
-
-// One session, as kept in a QA history: who, when, what was read, and what came of it.
-struct SessionRecord {
-    std::string date;  // ISO 8601 UTC
-    std::string displayName;
-    std::optional<std::string> serial;
-    std::string measurements;  // source, when read from a file
-    Luminance ambient;
-    std::vector<Reading> readings;
-    std::optional<ConformanceReport> result;  // GSDF conformance of the readings
-    std::optional<double> predictedMaxDeviationPercent;
-    std::optional<PqTrackingReport> pqTracking;  // PQ monitors: tracking of ST 2084
-    std::optional<BacklightPsfFit> psf;          // dual modulation: the fitted backlight PSF
-    std::string profile;       // where the calibrated profile was written (empty if none)
 };
 
 // Current UTC time as ISO 8601 (YYYY-MM-DDThh:mm:ssZ).

@@ -132,11 +132,13 @@ std::string sessionRecordToJson(const SessionRecord& r) {
     json j = {{"date", r.date},
               {"display", r.displayName},
               {"serial", r.serial ? json(*r.serial) : json(nullptr)},
+              {"class", r.displayClass ? json(toString(*r.displayClass)) : json(nullptr)},
               {"measurements", r.measurements},
               {"ambient_cd_m2", r.ambient.cd_m2},
               {"readings", readings},
               {"result", result}};
     if (!r.profile.empty()) j["profile"] = r.profile;
+    if (!r.software.empty()) j["software"] = r.software;
     return j.dump();
 }
 
@@ -148,6 +150,55 @@ void appendSessionRecord(const std::filesystem::path& history, const SessionReco
     out << sessionRecordToJson(record) << "\n";
     out.flush();
     if (!out) throw Error("QA history " + history.string() + ": write failed");
+}
+
+SessionHistory readSessionHistory(const std::filesystem::path& history) {
+    SessionHistory h;
+    std::error_code ec;
+    if (!std::filesystem::exists(history, ec)) return h;
+    std::ifstream in(history, std::ios::binary);
+    if (!in) throw Error("QA history " + history.string() + ": cannot be read");
+    int lineNo = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++lineNo;
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        const auto problem = [&](const std::string& what) {
+            h.problems.push_back("QA history " + history.string() + ", line " + std::to_string(lineNo) + ": " + what);
+        };
+        const json j = json::parse(line, nullptr, false);
+        if (j.is_discarded() || !j.is_object()) {
+            problem("not a JSON object; expected one session record per line");
+            continue;
+        }
+        if (!j.contains("date") || !j["date"].is_string() || !j.contains("display") || !j["display"].is_string()) {
+            problem("no \"date\" and \"display\" strings; expected a session record");
+            continue;
+        }
+        SessionHistoryEntry e;
+        e.line = lineNo;
+        e.date = j["date"];
+        e.displayName = j["display"];
+        if (j.contains("serial") && j["serial"].is_string()) e.serial = j["serial"].get<std::string>();
+        if (j.contains("class") && j["class"].is_string()) e.displayClass = j["class"];
+        if (j.contains("profile") && j["profile"].is_string()) e.profile = j["profile"];
+        if (j.contains("software") && j["software"].is_string()) e.software = j["software"];
+        if (j.contains("result") && j["result"].is_object()) {
+            const json& r = j["result"];
+            if (r.contains("pass") && r["pass"].is_boolean()) e.pass = r["pass"].get<bool>();
+            if (r.contains("gsdf") && r["gsdf"].is_object() && r["gsdf"].contains("max_deviation_percent") &&
+                r["gsdf"]["max_deviation_percent"].is_number())
+                e.maxDeviationPercent = r["gsdf"]["max_deviation_percent"].get<double>();
+            if (e.displayClass.empty() && r.contains("gsdf") && r["gsdf"].is_object() && r["gsdf"].contains("class") &&
+                r["gsdf"]["class"].is_string())
+                e.displayClass = r["gsdf"]["class"];
+        }
+        if (j.contains("readings") && j["readings"].is_array())
+            for (const auto& x : j["readings"])
+                if (x.is_array() && x.size() == 2 && x[0].is_number_integer() && x[1].is_number())
+                    e.readings.push_back({x[0].get<int>(), {x[1].get<double>()}, 0});
+        h.entries.push_back(std::move(e));
+    }
+    return h;
 }
 
 }  // namespace hdrvr

@@ -511,6 +511,49 @@ TEST(CalibrationSession, DrivesAnInteractiveMeasurement) {
     EXPECT_EQ(utcTimestamp().size(), 20u);
 }
 
+// What the viewer's session window shows while readings come in: the row that breaks monotonicity,
+// how many readings the chart still needs, and the finished calibration (the same assessment as
+// `hdrvr calibrate`).
+TEST(CalibrationSession, IssuesCountdownAndFinish) {
+    CalibrationSession s("room-3", std::nullopt, 255, {0.2}, DisplayClass::Secondary);
+    EXPECT_EQ(s.readingsBeforeConformance(), 2);
+    s.record(30, {5});
+    EXPECT_EQ(s.readingsBeforeConformance(), 1);  // DDL 0 still missing
+    s.record(0, {0.6});
+    EXPECT_EQ(s.readingsBeforeConformance(), 0);
+    EXPECT_TRUE(s.conformance());
+    s.record(45, {4.5});  // below DDL 30's reading
+    ASSERT_EQ(s.issues().size(), 1u);
+    EXPECT_EQ(s.issues()[0].ddl, 45);
+    EXPECT_NE(s.issues()[0].message.find("reading 4.5 cd/m² at DDL 45 does not exceed 5 cd/m² at DDL 30"), std::string::npos);
+    EXPECT_FALSE(s.conformance());
+    s.record(45, {5});  // equal is not an increase either
+    EXPECT_EQ(s.issues().size(), 1u);
+    s.record(45, {7});
+    EXPECT_TRUE(s.issues().empty());
+    EXPECT_EQ(s.unmeasuredDdls().size(), 15u);
+    EXPECT_NE(errorOf([&] { s.finish(8, "room-3", "2026-12-12T10:00:00Z"); }).find("no reading yet at DDL 15, 60, 75"),
+              std::string::npos);
+
+    const auto L = gsdfDisplay(0.6, 450, 0.2, 255);
+    for (int d : s.patternDdls()) s.record(d, {L(d)});
+    const auto out = s.finish(10, "room-3", "2026-12-12T10:00:00Z");
+    EXPECT_EQ(out.assessment.lut.inputBits, 10);
+    EXPECT_EQ(out.assessment.lut.ddl.size(), 1024u);
+    EXPECT_TRUE(out.assessment.measured.pass);
+    EXPECT_LT(out.assessment.measured.maxDeviationPercent, 1e-6);
+    EXPECT_EQ(out.profile.name(), "room-3");
+    ASSERT_TRUE(out.profile.spec().calibration);
+    EXPECT_EQ(out.profile.spec().calibration->display_class, "secondary");
+    EXPECT_EQ(out.record.readings.size(), 18u);
+    EXPECT_EQ(out.record.displayClass, DisplayClass::Secondary);
+    EXPECT_FALSE(out.record.serial);
+    // The CLI's assessment of the same readings is the same numbers.
+    const auto cli = assessGsdfCalibration(CharacteristicCurve(s.measurements()), {0.2}, DisplayClass::Secondary, 10);
+    EXPECT_EQ(cli.lut.ddl, out.assessment.lut.ddl);
+    EXPECT_DOUBLE_EQ(cli.predicted.maxDeviationPercent, out.assessment.predicted.maxDeviationPercent);
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Report and QA history as JSON
 
@@ -530,7 +573,7 @@ TEST(CalibrationJson, ReportAndAppendedHistory) {
     fs::remove(history);
     std::vector<Reading> readings;
     for (const auto& p : pts) readings.push_back({int(p.ddl), {p.cd_m2}, 0});
-    SessionRecord rec{"2026-12-12T10:00:00Z", "room-2", std::string("SN 7"), "m.csv", {0.1}, readings, r, 3.2, {}, {}, "p.json"};
+    SessionRecord rec{"2026-12-12T10:00:00Z", "room-2", std::string("SN 7"), "m.csv", {0.1}, readings, r, 3.2, {}, {}, "p.json", {}, {}};
     appendSessionRecord(history, rec);
     rec.serial.reset();
     rec.date = "2026-12-13T10:00:00Z";
@@ -549,4 +592,42 @@ TEST(CalibrationJson, ReportAndAppendedHistory) {
     EXPECT_DOUBLE_EQ(lines[0]["result"]["gsdf"]["predicted_max_deviation_percent"].get<double>(), 3.2);
     EXPECT_EQ(lines[0]["profile"], "p.json");
     EXPECT_THROW(appendSessionRecord("/proc/hdrvr-no/history.jsonl", rec), Error);
+}
+
+TEST(CalibrationJson, HistoryReadsBackAndNamesDamagedLines) {
+    const fs::path history = scratch("qa/read_back.jsonl");
+    fs::remove(history);
+    EXPECT_TRUE(readSessionHistory(history).entries.empty());  // no file yet: empty history
+    const auto pts = sample([](double d) { return 0.5 + 299.5 * std::pow(d / 255, 2.2); }, 255);
+    const auto r = assessConformance(pts, 255, {0.1}, DisplayClass::Primary);
+    std::vector<Reading> readings;
+    for (const auto& p : pts) readings.push_back({int(p.ddl), {p.cd_m2}, 0});
+    SessionRecord rec{"2026-12-12T10:00:00Z", "room-2", std::string("SN 7"), "", {0.1}, readings, r, 3.2, {}, {},
+                      "/x/room-2.json", DisplayClass::Primary, "hdrvr-viewer 1.2"};
+    appendSessionRecord(history, rec);
+    { std::ofstream(history, std::ios::app) << "{not json\n\n{\"display\":3}\n"; }
+    rec.displayName = "room-9";
+    rec.serial.reset();
+    rec.displayClass.reset();
+    appendSessionRecord(history, rec);
+    const auto h = readSessionHistory(history);
+    ASSERT_EQ(h.entries.size(), 2u);
+    ASSERT_EQ(h.problems.size(), 2u);
+    EXPECT_NE(h.problems[0].find("line 2: not a JSON object"), std::string::npos) << h.problems[0];
+    EXPECT_NE(h.problems[1].find("line 4: no \"date\""), std::string::npos) << h.problems[1];
+    const auto& a = h.entries[0];
+    EXPECT_EQ(a.line, 1);
+    EXPECT_EQ(a.displayName, "room-2");
+    EXPECT_EQ(a.serial, "SN 7");
+    EXPECT_EQ(a.displayClass, "primary");
+    EXPECT_EQ(a.pass, false);
+    EXPECT_DOUBLE_EQ(*a.maxDeviationPercent, r.maxDeviationPercent);
+    ASSERT_EQ(a.readings.size(), 18u);
+    EXPECT_EQ(a.readings[1].ddl, 15);
+    EXPECT_DOUBLE_EQ(a.readings[1].emitted.cd_m2, pts[1].cd_m2);
+    EXPECT_EQ(a.profile, "/x/room-2.json");
+    EXPECT_EQ(a.software, "hdrvr-viewer 1.2");
+    EXPECT_EQ(h.entries[1].line, 5);
+    EXPECT_FALSE(h.entries[1].serial);
+    EXPECT_EQ(h.entries[1].displayClass, "primary");  // from result.gsdf.class when the record has none
 }

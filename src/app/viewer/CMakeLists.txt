@@ -14,6 +14,8 @@ add_library(hdrvr_viewer_core STATIC
   import_dialog.cpp
   synthetic_head.cpp
   output_window.cpp
+  pattern_window.cpp
+  calibration_window.cpp
   preset_io.cpp
   main_window.cpp
   workstation_style.cpp

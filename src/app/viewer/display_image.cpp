@@ -81,6 +81,23 @@ QImage backlightImage(const DisplayFrame& f, int driveBits) {
     return out;
 }
 
+int nearestGrey8(int ddl, int maxDdl) {
+    if (maxDdl <= 0) return 0;
+    return int(std::clamp(std::lround(double(ddl) * 255.0 / maxDdl), 0L, 255L));
+}
+
+QImage ddlGreyImage(const std::vector<std::uint16_t>& ddl, int width, int height, int maxDdl) {
+    if (width <= 0 || height <= 0 || ddl.size() != static_cast<size_t>(width) * height) return {};
+    std::vector<uchar> grey(size_t(maxDdl) + 1);  // one lookup per level, not per pixel
+    for (int d = 0; d <= maxDdl; ++d) grey[size_t(d)] = uchar(nearestGrey8(d, maxDdl));
+    QImage out(width, height, QImage::Format_Grayscale8);
+    for (int y = 0; y < height; ++y) {
+        auto* line = out.scanLine(y);
+        for (int x = 0; x < width; ++x) line[x] = grey[std::min<size_t>(ddl[size_t(y) * width + x], size_t(maxDdl))];
+    }
+    return out;
+}
+
 double meanGrey(const QImage& image) {
     if (image.isNull()) return 0;
     const QImage img = image.convertToFormat(QImage::Format_RGB32);

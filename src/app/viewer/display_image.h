@@ -8,6 +8,9 @@
 
 #include <QImage>
 
+#include <cstdint>
+#include <vector>
+
 namespace hdrvr::viewer {
 
 enum class ToneMap {
@@ -28,6 +31,13 @@ QImage previewImage(const Image& luminance, const Image& aStar, const Image& bSt
 QImage outputImage(const DisplayFrame& frame);
 // The backlight drive values of a dual-modulation frame as a grey image (cols × rows), scaled to 8 bits.
 QImage backlightImage(const DisplayFrame& frame, int driveBits);
+
+// The 8-bit grey an ordinary desktop shows for driving level `ddl` of a display with levels
+// 0 … maxDdl: round(ddl · 255 / maxDdl) (the nearest 8-bit value; exact for maxDdl 255).
+int nearestGrey8(int ddl, int maxDdl);
+// A width × height image of driving levels (row-major, 0 … maxDdl, e.g. a TG18-LN pattern) as 8-bit
+// grey through nearestGrey8. Empty when the sizes do not match.
+QImage ddlGreyImage(const std::vector<std::uint16_t>& ddl, int width, int height, int maxDdl);
 
 // Mean of the grey level (0 … 255, the average of R, G, B) over an image: what tests compare.
 double meanGrey(const QImage& image);

@@ -1,6 +1,7 @@
 #include "app/viewer/main_window.h"
 
 #include "app/resources.h"
+#include "app/viewer/calibration_window.h"
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/output_window.h"
 #include "app/viewer/preset_io.h"
@@ -163,6 +164,7 @@ void MainWindow::buildUi() {
     for (Operator op : kOperators) operatorBox_->addItem(operatorTitle(op), QString(toString(op)));
     form->addRow(tr("Operator"), operatorBox_);
     profileBox_ = new QComboBox;
+    profileBox_->setObjectName("profileBox");
     for (const auto& n : library_.names()) profileBox_->addItem(QString::fromStdString(n));
     profileBox_->setCurrentText(QString::fromStdString(profile_->name()));
     form->addRow(tr("Display"), profileBox_);
@@ -183,6 +185,7 @@ void MainWindow::buildUi() {
     expRow->addWidget(exposureLabel_);
     form->addRow(tr("Exposure"), expRow);
     screenBox_ = new QComboBox;
+    screenBox_->setObjectName("screenProfileBox");
     for (const auto& n : library_.names()) screenBox_->addItem(QString::fromStdString(n));
     screenBox_->setCurrentText(QString::fromStdString(screenProfile_->name()));
     screenBox_->setToolTip(tr("The display profile of the screen this window is on (the preview tone maps to it)"));
@@ -411,6 +414,10 @@ void MainWindow::buildMenus() {
     render->addAction(tr("Toggle focus+context"), this, [this] { fcBox_->toggle(); })->setShortcut(QKeySequence(Qt::Key_F));
     render->addAction(tr("Cancel render"), this, [this] { cancelButton_->click(); })->setShortcut(QKeySequence(Qt::Key_Escape));
 
+    auto* tools = menuBar()->addMenu(tr("&Tools"));
+    tools->addAction(tr("&Calibrate display…"), this, [this] { openCalibration(); })
+        ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
+
     auto* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&About hdrvr"), this, [this] {
         QMessageBox::about(this, tr("About hdrvr"),
@@ -476,6 +483,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     controller_->cancel();
     if (output_) output_->close();
     if (backlight_) backlight_->close();
+    if (calibration_) calibration_->close();
     QMainWindow::closeEvent(e);
 }
 
@@ -887,20 +895,43 @@ void MainWindow::refreshDisplayed() {
 
 OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
     if (!output_) output_ = new OutputWindow(OutputWindow::Content::Display);
-    const auto screens = QGuiApplication::screens();
-    QScreen* screen = screenIndex >= 0 && screenIndex < screens.size() ? screens[screenIndex] : nullptr;
-    output_->showOn(screen ? screen : (screens.isEmpty() ? nullptr : screens.back()));
+    output_->showOn(outputScreen(screenIndex));
     refreshOutputWindow();
     return output_;
 }
 
 OutputWindow* MainWindow::openBacklightWindow(int screenIndex) {
     if (!backlight_) backlight_ = new OutputWindow(OutputWindow::Content::Backlight);
-    const auto screens = QGuiApplication::screens();
-    QScreen* screen = screenIndex >= 0 && screenIndex < screens.size() ? screens[screenIndex] : nullptr;
-    backlight_->showOn(screen ? screen : (screens.isEmpty() ? nullptr : screens.front()));
+    backlight_->showOn(outputScreen(screenIndex, /*preferFirst=*/true));
     refreshOutputWindow();
     return backlight_;
+}
+
+CalibrationWindow* MainWindow::openCalibration() {
+    if (!calibration_) {
+        calibration_ = new CalibrationWindow(library_.folders(), this);
+        calibration_->resize(1500, 860);
+        connect(calibration_, &CalibrationWindow::profileSaved, this, [this](const QString& name, const QString& file) {
+            refreshProfileLists();
+            statusBar()->showMessage(tr("Calibrated profile '%1' saved to %2; choose it under Display").arg(name, file), 10000);
+        });
+    }
+    calibration_->show();
+    calibration_->raise();
+    calibration_->activateWindow();
+    return calibration_;
+}
+
+// The display lists from the profile folders again (a calibration adds a profile), keeping the choices.
+void MainWindow::refreshProfileLists() {
+    for (QComboBox* box : {profileBox_, screenBox_}) {
+        const QString current = box->currentText();
+        box->blockSignals(true);
+        box->clear();
+        for (const auto& n : library_.names()) box->addItem(QString::fromStdString(n));
+        box->setCurrentText(current);
+        box->blockSignals(false);
+    }
 }
 
 void MainWindow::refreshOutputWindow() {

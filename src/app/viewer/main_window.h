@@ -35,6 +35,7 @@ class RenderView;
 class TfEditor;
 class ImportDialog;
 class OutputWindow;
+class CalibrationWindow;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -81,6 +82,10 @@ public:
     // Dual modulation: the backlight drive values full-screen on another screen (the projector).
     OutputWindow* openBacklightWindow(int screenIndex = -1);
     OutputWindow* backlightWindow() const { return backlight_; }
+    // Tools → Calibrate display…: the calibration session window (calibration_window.h); a profile it
+    // saves joins the display lists.
+    CalibrationWindow* openCalibration();
+    CalibrationWindow* calibrationWindow() const { return calibration_; }
     void saveLuminanceExr(const QString& file);
     void savePreviewPng(const QString& file);
     QString savePresentOutputs(const QString& dir);  // report.json text
@@ -120,6 +125,7 @@ private:
     void refreshTitle();
     void refreshBudget();
     void refreshOutputWindow();
+    void refreshProfileLists();
     TransferFunction defaultTf(Operator op) const;
     void tfChanged(bool dragging);
     void showError(const QString& message);
@@ -153,6 +159,7 @@ private:
     ImportDialog* import_ = nullptr;
     OutputWindow* output_ = nullptr;
     OutputWindow* backlight_ = nullptr;
+    CalibrationWindow* calibration_ = nullptr;
     QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
               *screenBox_ = nullptr, *wlPresetBox_ = nullptr, *rendererBox_ = nullptr;
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,

@@ -2,12 +2,30 @@
 
 #include "app/viewer/display_image.h"
 
+#include <QGuiApplication>
 #include <QKeyEvent>
 #include <QPainter>
 #include <QScreen>
 #include <QWindow>
 
 namespace hdrvr::viewer {
+
+QScreen* outputScreen(int index, bool preferFirst) {
+    const auto screens = QGuiApplication::screens();
+    if (index >= 0 && index < screens.size()) return screens[index];
+    if (screens.isEmpty()) return nullptr;
+    return preferFirst ? screens.front() : screens.back();
+}
+
+void showFullScreenOn(QWidget* window, QScreen* screen) {
+    if (screen) {
+        if (!window->windowHandle()) window->winId();  // creates the native window (QWidget::create is protected)
+        window->windowHandle()->setScreen(screen);
+        window->setGeometry(screen->geometry());
+    }
+    window->showFullScreen();
+    window->raise();
+}
 
 OutputWindow::OutputWindow(Content content, QWidget* parent)
     : QWidget(parent, Qt::Window | Qt::FramelessWindowHint), content_(content) {
@@ -29,15 +47,7 @@ void OutputWindow::setShowBacklightInset(bool on) {
     update();
 }
 
-void OutputWindow::showOn(QScreen* screen) {
-    if (screen) {
-        if (!windowHandle()) create();
-        windowHandle()->setScreen(screen);
-        setGeometry(screen->geometry());
-    }
-    showFullScreen();
-    raise();
-}
+void OutputWindow::showOn(QScreen* screen) { showFullScreenOn(this, screen); }
 
 void OutputWindow::paintEvent(QPaintEvent*) {
     QPainter p(this);

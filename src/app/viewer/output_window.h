@@ -17,6 +17,14 @@ class QScreen;
 
 namespace hdrvr::viewer {
 
+// The screen to put a full-screen window on: QGuiApplication::screens()[index] when the index is
+// valid, otherwise the last screen (an output display is usually the last one attached) or, with
+// preferFirst, the first; nullptr only when there is no screen at all.
+QScreen* outputScreen(int index, bool preferFirst = false);
+// Moves `window` (a top-level widget) to `screen` and shows it full screen there (windowed at the
+// screen's size where the platform has no full-screen state, e.g. Xvfb without a window manager).
+void showFullScreenOn(QWidget* window, QScreen* screen);
+
 class OutputWindow : public QWidget {
     Q_OBJECT
 public:

@@ -1,0 +1,120 @@
+#include "app/viewer/pattern_window.h"
+
+#include "app/viewer/display_image.h"
+#include "app/viewer/output_window.h"
+
+#include "hdr/calibration.h"
+
+#include <QKeyEvent>
+#include <QPainter>
+
+namespace hdrvr::viewer {
+
+namespace {
+// The pattern's smallest size (tg18LnPattern's): below it the window shows black.
+constexpr int kMinSide = 16;
+}  // namespace
+
+PatternWindow::PatternWindow(QWidget* parent) : QWidget(parent, Qt::Window | Qt::FramelessWindowHint) {
+    setObjectName("calibrationPatternWindow");
+    setWindowTitle(tr("hdrvr calibration pattern"));
+    setAttribute(Qt::WA_OpaquePaintEvent);
+    setCursor(Qt::BlankCursor);
+    setFocusPolicy(Qt::StrongFocus);
+}
+
+void PatternWindow::setLevel(int ddl, int maxDdl, int step, int steps) {
+    ddl_ = ddl;
+    maxDdl_ = maxDdl;
+    step_ = step;
+    steps_ = steps;
+    rebuild();
+}
+
+int PatternWindow::patchGrey() const { return nearestGrey8(ddl_, maxDdl_); }
+
+// The surround level is the one tg18LnPattern draws: read from the pattern itself (its first pixel)
+// rather than restated here.
+int PatternWindow::surroundGrey() const {
+    return nearestGrey8(int(tg18LnPattern(kMinSide, kMinSide, 0, maxDdl_).front()), maxDdl_);
+}
+
+QString PatternWindow::cornerText() const {
+    QString t = tr("DDL %1 of 0–%2 · step %3/%4").arg(ddl_).arg(maxDdl_).arg(step_).arg(steps_);
+    if (maxDdl_ != 255)
+        t += tr(" · drawn as 8-bit grey %1 on this desktop (a display with more bits is driven through its own LUT)")
+                 .arg(patchGrey());
+    t += typed_.isEmpty() ? tr(" · type the reading, Enter") : tr(" · reading: %1 cd/m²_").arg(typed_);
+    return t;
+}
+
+void PatternWindow::showOn(QScreen* screen) {
+    showFullScreenOn(this, screen);
+    activateWindow();
+    setFocus();
+}
+
+void PatternWindow::rebuild() {
+    if (width() < kMinSide || height() < kMinSide) {
+        pattern_ = QImage();
+    } else {
+        pattern_ = ddlGreyImage(tg18LnPattern(width(), height(), ddl_, maxDdl_), width(), height(), maxDdl_);
+    }
+    update();
+}
+
+void PatternWindow::resizeEvent(QResizeEvent*) { rebuild(); }
+
+void PatternWindow::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    if (pattern_.isNull()) {
+        p.fillRect(rect(), Qt::black);
+        return;
+    }
+    p.drawImage(0, 0, pattern_);
+    // Small, in the corner, well away from the patch: the photometer must not see it.
+    QFont f = font();
+    f.setPixelSize(std::max(9, height() / 90));
+    p.setFont(f);
+    const int s = surroundGrey();
+    p.setPen(s < 128 ? QColor(s + 60, s + 60, s + 60) : QColor(s - 60, s - 60, s - 60));
+    p.drawText(QRect(6, 4, width() / 2, f.pixelSize() * 3), Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, cornerText());
+}
+
+void PatternWindow::keyPressEvent(QKeyEvent* e) {
+    const QString t = e->text();
+    switch (e->key()) {
+    case Qt::Key_Escape: close(); return;
+    case Qt::Key_Right:
+    case Qt::Key_Down:
+    case Qt::Key_PageDown:
+    case Qt::Key_Space:
+    case Qt::Key_N: emit nextRequested(); return;
+    case Qt::Key_Left:
+    case Qt::Key_Up:
+    case Qt::Key_PageUp:
+    case Qt::Key_P: emit previousRequested(); return;
+    case Qt::Key_Backspace:
+        typed_.chop(1);
+        update();
+        return;
+    case Qt::Key_Return:
+    case Qt::Key_Enter:
+        if (!typed_.isEmpty()) {
+            const QString r = typed_;
+            typed_.clear();
+            update();
+            emit readingTyped(r);
+        }
+        return;
+    default: break;
+    }
+    if (t.size() == 1 && (t[0].isDigit() || QStringLiteral(".,eE-+").contains(t[0]))) {
+        typed_ += t;
+        update();
+        return;
+    }
+    QWidget::keyPressEvent(e);
+}
+
+}  // namespace hdrvr::viewer
