@@ -337,6 +337,7 @@ QString CalibrationWindow::rowProblem(int row) const {
 void CalibrationWindow::onCellEdited(QTableWidgetItem* item) {
     if (updating_ || !item || item->column() != kReading) return;
     const int row = item->row();
+    if (!importedFrom_.isEmpty() && !importedFrom_.endsWith(" (edited)")) importedFrom_ += " (edited)";
     reevaluate();
     // A good reading moves the pattern on to the next level still unmeasured.
     if (!item->text().trimmed().isEmpty() && rowProblem(row).isEmpty()) {

@@ -87,7 +87,7 @@ int nearestGrey8(int ddl, int maxDdl) {
 }
 
 QImage ddlGreyImage(const std::vector<std::uint16_t>& ddl, int width, int height, int maxDdl) {
-    if (width <= 0 || height <= 0 || ddl.size() != static_cast<size_t>(width) * height) return {};
+    if (maxDdl < 1 || width <= 0 || height <= 0 || ddl.size() != static_cast<size_t>(width) * height) return {};
     std::vector<uchar> grey(size_t(maxDdl) + 1);  // one lookup per level, not per pixel
     for (int d = 0; d <= maxDdl; ++d) grey[size_t(d)] = uchar(nearestGrey8(d, maxDdl));
     QImage out(width, height, QImage::Format_Grayscale8);

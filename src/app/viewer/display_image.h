@@ -36,7 +36,7 @@ QImage backlightImage(const DisplayFrame& frame, int driveBits);
 // 0 … maxDdl: round(ddl · 255 / maxDdl) (the nearest 8-bit value; exact for maxDdl 255).
 int nearestGrey8(int ddl, int maxDdl);
 // A width × height image of driving levels (row-major, 0 … maxDdl, e.g. a TG18-LN pattern) as 8-bit
-// grey through nearestGrey8. Empty when the sizes do not match.
+// grey through nearestGrey8 (levels above maxDdl as 255). Empty when the sizes do not match or maxDdl < 1.
 QImage ddlGreyImage(const std::vector<std::uint16_t>& ddl, int width, int height, int maxDdl);
 
 // Mean of the grey level (0 … 255, the average of R, G, B) over an image: what tests compare.

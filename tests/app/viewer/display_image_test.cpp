@@ -85,3 +85,23 @@ TEST(OutputImage, AnEmptyFrameGivesANullImage) {
 }
 
 }  // namespace
+
+namespace {
+// The calibration pattern on an 8-bit desktop: each DDL as its nearest 8-bit grey.
+TEST(DdlGreyImage, NearestEightBitGrey) {
+    struct Row {
+        int ddl, maxDdl, grey;
+    };
+    const Row rows[] = {{0, 255, 0},     {51, 255, 51},    {255, 255, 255}, {0, 1023, 0},   {2, 1023, 0},
+                        {3, 1023, 1},    {60, 1023, 15},   {205, 1023, 51}, {1023, 1023, 255}, {4095, 4095, 255},
+                        {8, 4095, 0},    {9, 4095, 1},     {2048, 4095, 128}, {300, 255, 255}, {-4, 255, 0},
+                        {7, 0, 0}};
+    for (const auto& r : rows) EXPECT_EQ(nearestGrey8(r.ddl, r.maxDdl), r.grey) << r.ddl << " of 0.." << r.maxDdl;
+    const std::vector<std::uint16_t> px{0, 60, 205, 1023, 2000, 512};
+    const QImage img = ddlGreyImage(px, 3, 2, 1023);
+    ASSERT_EQ(img.format(), QImage::Format_Grayscale8);
+    const int want[] = {0, 15, 51, 255, 255, 128};  // 2000 is beyond 1023: clamped to the top
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(qGray(img.pixel(i % 3, i / 3)), want[i]) << i;
+    EXPECT_TRUE(ddlGreyImage(px, 4, 2, 1023).isNull());  // sizes do not match
+}
+}  // namespace
