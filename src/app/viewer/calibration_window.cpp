@@ -88,6 +88,12 @@ CalibrationWindow::CalibrationWindow(std::vector<fs::path> profileFolders, QWidg
     setObjectName("calibrationWindow");
     setWindowTitle(tr("Calibrate display — hdrvr"));
     buildUi();
+    // The last session's choices (a site calibrates the same kind of display again).
+    QSettings set;
+    class_->setCurrentIndex(set.value("calibration/class").toString() == "secondary" ? 1 : 0);
+    if (const int i = bits_->findData(set.value("calibration/bits", 8).toInt()); i >= 0) bits_->setCurrentIndex(i);
+    levels_->setValue(set.value("calibration/levels", 18).toInt());
+    ambient_->setValue(set.value("calibration/ambient", 0.0).toDouble());
     rebuildRows();
     refreshHistory();
 }
@@ -309,7 +315,7 @@ void CalibrationWindow::rebuildRows() {
             typed[table_->item(r, kDdl)->text().toInt()] = it->text();
     const int oldDdl = session_ && current_ < int(session_->patternDdls().size()) ? session_->patternDdls()[current_] : 0;
     session_ = std::make_unique<CalibrationSession>(makeSession());
-    const auto& ddls = session_->patternDdls();
+    const std::vector<int> ddls = session_->patternDdls();  // a copy: session_ is rebuilt on every edit
     updating_ = true;
     table_->setRowCount(int(ddls.size()));
     for (int r = 0; r < int(ddls.size()); ++r) {
@@ -323,6 +329,13 @@ void CalibrationWindow::rebuildRows() {
     const auto at = std::lower_bound(ddls.begin(), ddls.end(), oldDdl);
     current_ = at == ddls.end() ? int(ddls.size()) - 1 : int(at - ddls.begin());
     reevaluate();
+    const auto dropped = std::count_if(typed.begin(), typed.end(), [&](const auto& t) {
+        return !std::binary_search(ddls.begin(), ddls.end(), t.first);
+    });
+    if (dropped > 0)
+        showStatus(tr("%1 reading(s) at DDLs that are not levels of the new pattern (%2 levels, DDL 0–%3) were dropped")
+                       .arg(dropped).arg(ddls.size()).arg(maxDdl()),
+                   false);
 }
 
 void CalibrationWindow::enterReading(int row, const QString& text) {
@@ -342,7 +355,7 @@ void CalibrationWindow::onCellEdited(QTableWidgetItem* item) {
     // A good reading moves the pattern on to the next level still unmeasured.
     if (!item->text().trimmed().isEmpty() && rowProblem(row).isEmpty()) {
         if (const auto d = session_->nextDdl()) {
-            const auto& ddls = session_->patternDdls();
+            const std::vector<int> ddls = session_->patternDdls();  // a copy: session_ is rebuilt on every edit
             setCurrentRow(int(std::find(ddls.begin(), ddls.end(), *d) - ddls.begin()));
         }
     }
@@ -355,7 +368,7 @@ void CalibrationWindow::reevaluate() {
         showStatus(QString::fromStdString(e.what()), true);
         return;
     }
-    const auto& ddls = session_->patternDdls();
+    const std::vector<int> ddls = session_->patternDdls();  // a copy: session_ is rebuilt on every edit
     problems_.assign(ddls.size(), QString());
     for (int r = 0; r < int(ddls.size()); ++r) {
         const QString text = table_->item(r, kReading)->text().trimmed();
@@ -501,7 +514,7 @@ bool CalibrationWindow::importReadings(const QString& file) {
     rebuildRows();
     int used = 0;
     updating_ = true;
-    const auto& pattern = session_->patternDdls();
+    const std::vector<int> pattern = session_->patternDdls();
     for (const auto& r : m.readings) {
         const auto it = std::find(pattern.begin(), pattern.end(), r.ddl);
         if (it == pattern.end()) continue;
@@ -534,7 +547,7 @@ void CalibrationWindow::next() { setCurrentRow(current_ + 1); }
 void CalibrationWindow::previous() { setCurrentRow(current_ - 1); }
 
 void CalibrationWindow::refreshPattern() {
-    const auto& ddls = session_->patternDdls();
+    const std::vector<int> ddls = session_->patternDdls();  // a copy: session_ is rebuilt on every edit
     current_ = std::clamp(current_, 0, int(ddls.size()) - 1);
     const int ddl = ddls[size_t(current_)];
     QString info = tr("Step %1 of %2: DDL %3 of 0–%4").arg(current_ + 1).arg(ddls.size()).arg(ddl).arg(maxDdl());
@@ -542,7 +555,13 @@ void CalibrationWindow::refreshPattern() {
     levelInfo_->setText(info);
     prev_->setEnabled(current_ > 0);
     next_->setEnabled(current_ + 1 < int(ddls.size()));
-    if (pattern_) pattern_->setLevel(ddl, maxDdl(), current_ + 1, int(ddls.size()));
+    if (pattern_) {
+        pattern_->setLevel(ddl, maxDdl(), current_ + 1, int(ddls.size()));
+        const QString text = table_->item(current_, kReading)->text().trimmed();
+        const QString problem = rowProblem(current_);
+        pattern_->setNote(!problem.isEmpty() ? tr("✗ %1").arg(problem)
+                                             : (text.isEmpty() ? QString() : tr("read %1 cd/m²").arg(text)));
+    }
 }
 
 PatternWindow* CalibrationWindow::showPattern(int screenIndex) {
@@ -696,6 +715,11 @@ void CalibrationWindow::showStatus(const QString& text, bool error) {
 }
 
 void CalibrationWindow::closeEvent(QCloseEvent* e) {
+    QSettings set;
+    set.setValue("calibration/class", class_->currentData().toString());
+    set.setValue("calibration/bits", outputBits());
+    set.setValue("calibration/levels", levels_->value());
+    set.setValue("calibration/ambient", ambient_->value());
     if (pattern_) pattern_->close();
     QWidget::closeEvent(e);
 }

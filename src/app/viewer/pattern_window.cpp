@@ -31,6 +31,11 @@ void PatternWindow::setLevel(int ddl, int maxDdl, int step, int steps) {
     rebuild();
 }
 
+void PatternWindow::setNote(const QString& note) {
+    note_ = note;
+    update();
+}
+
 int PatternWindow::patchGrey() const { return nearestGrey8(ddl_, maxDdl_); }
 
 // The surround level is the one tg18LnPattern draws: read from the pattern itself (its first pixel)
@@ -44,6 +49,7 @@ QString PatternWindow::cornerText() const {
     if (maxDdl_ != 255)
         t += tr(" · drawn as 8-bit grey %1 on this desktop (a display with more bits is driven through its own LUT)")
                  .arg(patchGrey());
+    if (!note_.isEmpty()) t += " · " + note_;
     t += typed_.isEmpty() ? tr(" · type the reading, Enter") : tr(" · reading: %1 cd/m²_").arg(typed_);
     return t;
 }

@@ -26,6 +26,9 @@ public:
     explicit PatternWindow(QWidget* parent = nullptr);
     // The level to show: `ddl` of 0 … maxDdl, step `step` (1-based) of `steps`.
     void setLevel(int ddl, int maxDdl, int step, int steps);
+    // What is known about this level's reading (its value, or why it was refused), shown in the
+    // corner so that a session on one screen can be run from the pattern alone.
+    void setNote(const QString& note);
     int ddl() const { return ddl_; }
     int maxDdl() const { return maxDdl_; }
     // The 8-bit grey the patch is drawn with on this desktop.
@@ -49,7 +52,7 @@ protected:
 private:
     void rebuild();
     int ddl_ = 0, maxDdl_ = 255, step_ = 1, steps_ = 1;
-    QString typed_;
+    QString typed_, note_;
     QImage pattern_;
 };
 

@@ -16,8 +16,13 @@
 #include "hdr/profile_json.h"
 
 #include <QAction>
+#include <QApplication>
 #include <QComboBox>
 #include <QFile>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QTimer>
 #include <QMenuBar>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -228,9 +233,24 @@ TEST_F(CalibrationWindowTest, PatternWindowShowsTheLevelOnASurround) {
     QTest::keyClick(pat, Qt::Key_Return);
     EXPECT_EQ(w->readingsTable()->item(17, 1)->text(), "312.5");
     EXPECT_EQ(pat->ddl(), 0);
+    // A refused reading stays on its level and the corner says why.
+    QTest::keyClicks(pat, "-2");
+    QTest::keyClick(pat, Qt::Key_Enter);
+    EXPECT_EQ(pat->ddl(), 0);
+    EXPECT_TRUE(pat->cornerText().contains("✗ calibration session 'projector-2': reading -2 cd/m² at DDL 0"))
+        << pat->cornerText().toStdString();
+    QTest::keyClicks(pat, "0.4");
+    QTest::keyClick(pat, Qt::Key_Enter);
+    EXPECT_EQ(pat->ddl(), 15);
+    w->previous();
+    EXPECT_TRUE(pat->cornerText().contains("read 0.4 cd/m²")) << pat->cornerText().toStdString();
     // 10 bit: DDL 60 of 1023 is drawn as the nearest 8-bit grey, 15, and the corner says so; the
-    // surround is DDL 205 of 1023 → grey 51.
+    // surround is DDL 205 of 1023 → grey 51. The 8-bit readings but DDL 0's are not levels any more.
     w->setOutputBits(10);
+    EXPECT_EQ(w->readingsTable()->item(0, 1)->text(), "0.4");
+    EXPECT_EQ(w->readingsTable()->item(17, 1)->text(), "");
+    EXPECT_TRUE(w->findChild<QLabel*>("calibrationStatus")->text().startsWith("1 reading(s) at DDLs that are not levels"))
+        << w->findChild<QLabel*>("calibrationStatus")->text().toStdString();
     EXPECT_EQ(w->patternDdls()[1], 60);
     w->setCurrentRow(1);
     check(15, 51, "10-bit DDL 60");
@@ -302,12 +322,27 @@ TEST_F(CalibrationWindowTest, SaveWritesAProfileThatLoadsBackAndARecord) {
     std::ifstream again(file.toStdString());
     EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>()), written);
     EXPECT_EQ(lib.load("reading-room-3-2").name(), "reading-room-3-2");
+    // Asked: the dialog names both choices; "Save as" takes the next free name.
+    w->setExistingFilePolicy(CalibrationWindow::ExistingFile::Ask);
+    QString asked;
+    QTimer::singleShot(0, [&] {
+        for (QWidget* top : QApplication::topLevelWidgets())
+            if (auto* box = qobject_cast<QMessageBox*>(top); box && box->isVisible()) {
+                asked = box->text();
+                for (QAbstractButton* b : box->buttons())
+                    if (b->text().startsWith("Save as")) b->click();
+            }
+    });
+    EXPECT_EQ(fs::path(w->save().toStdString()), profiles / "reading-room-3-3.json");
+    EXPECT_TRUE(asked.contains("reading-room-3.json exists already") && asked.contains("'reading-room-3-2'") == false &&
+                asked.contains("'reading-room-3-3'"))
+        << asked.toStdString();
     // … unless told to overwrite.
     w->setExistingFilePolicy(CalibrationWindow::ExistingFile::Overwrite);
     EXPECT_EQ(w->save(), file);
     EXPECT_NE(displayProfileToJson(lib.load("reading-room-3")), written);
-    EXPECT_EQ(readSessionHistory((history + "/qa_history.jsonl").toStdString()).entries.size(), 3u);
-    EXPECT_EQ(w->historyTable()->rowCount(), 3);
+    EXPECT_EQ(readSessionHistory((history + "/qa_history.jsonl").toStdString()).entries.size(), 4u);
+    EXPECT_EQ(w->historyTable()->rowCount(), 4);
     // Another display's sessions are not listed under this one.
     w->setDisplayName("other display");
     EXPECT_EQ(w->historyTable()->rowCount(), 0);
