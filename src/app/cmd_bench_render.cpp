@@ -93,7 +93,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                   std::tuple{"shared step, no split", o->step, true, false},
                   std::tuple{"default quality", RenderSettings{}.step_voxels, true, true},
                   std::tuple{"coarse", 2.0, true, true}, std::tuple{"coarse, no split", 2.0, true, false},
-                  std::tuple{"coarse, no split", 4.0, true, false}}) {
+                  std::tuple{"coarse, no split", 3.0, true, false}, std::tuple{"coarse, no split", 4.0, true, false}}) {
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
@@ -145,9 +145,28 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         const bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
             return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
         });
+        // The goal, per operator: our fastest setting whose JND error (mean and p99) is no higher
+        // than VTK's CPU mapper's, and the time ratio against it (wall clock and CPU time).
+        nlohmann::json matched = nlohmann::json::array();
+        for (const auto& peer : rows) {
+            if (peer["renderer"] != "vtkFixedPointVolumeRayCastMapper") continue;
+            const nlohmann::json* best = nullptr;
+            for (const auto& j : rows)
+                if (j["renderer"] == ours.name() && j["operator"] == peer["operator"] &&
+                    j["jnd_error"]["p99"].get<double>() <= peer["jnd_error"]["p99"].get<double>() &&
+                    j["jnd_error"]["mean"].get<double>() <= peer["jnd_error"]["mean"].get<double>() &&
+                    (!best || j["seconds"].get<double>() < (*best)["seconds"].get<double>()))
+                    best = &j;
+            if (!best) continue;
+            matched.push_back({{"operator", peer["operator"]}, {"setting", (*best)["setting"]},
+                               {"seconds", (*best)["seconds"]}, {"vtk_seconds", peer["seconds"]},
+                               {"speedup", peer["seconds"].get<double>() / std::max(1e-9, (*best)["seconds"].get<double>())},
+                               {"cpu_speedup", peer["cpu_seconds"].get<double>() / std::max(1e-9, (*best)["cpu_seconds"].get<double>())},
+                               {"p99", (*best)["jnd_error"]["p99"]}, {"vtk_p99", peer["jnd_error"]["p99"]}});
+        }
         if (o->json) {
             printJson({{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
-                       {"gpu_vs_cpu", gpuVsCpu},
+                       {"gpu_vs_cpu", gpuVsCpu}, {"equal_or_lower_error_vs_vtk_cpu", matched},
                        {"volume_bytes", volumeBytes}, {"renderer_bytes", own}, {"vtk", vtkRan}});
             return kOk;
         }
@@ -171,6 +190,13 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << j["gpu_seconds"].get<double>() * 1e3 << " ms vs " << j["cpu_seconds"].get<double>() * 1e3
                       << " ms (ratio " << std::setprecision(2)
                       << j["gpu_seconds"].get<double>() / std::max(1e-9, j["cpu_seconds"].get<double>()) << ")\n";
+        for (const auto& j : matched)
+            std::cout << std::fixed << std::setprecision(1) << "equal or lower error than vtkFixedPointVolumeRayCastMapper, "
+                      << j["operator"].get<std::string>() << ": ours " << j["setting"].get<std::string>() << " "
+                      << j["seconds"].get<double>() * 1e3 << " ms (p99 " << j["p99"].get<double>() << " JND) vs "
+                      << j["vtk_seconds"].get<double>() * 1e3 << " ms (p99 " << j["vtk_p99"].get<double>() << " JND): "
+                      << std::setprecision(2) << j["speedup"].get<double>() << "x wall, " << j["cpu_speedup"].get<double>()
+                      << "x CPU time\n";
         if (!vtkRan)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
         std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns + macro cells) for a "

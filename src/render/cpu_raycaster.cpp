@@ -451,10 +451,11 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 enter(t0);
                 double tEnter = t0;
                 for (;;) {
-                    // The axis whose cell plane comes first (selected without branches: it is random).
-                    const int a01 = tMaxC[1] < tMaxC[0] ? 1 : 0;
-                    const int axis = tMaxC[2] < tMaxC[a01] ? 2 : a01;
-                    const double tExit = std::min(tMaxC[axis], t1);
+                    // The axis whose cell plane comes first, and where: selected without branches (it is
+                    // random) and without a load that depends on the selection.
+                    const double txy = std::min(tMaxC[0], tMaxC[1]), tPlane = std::min(txy, tMaxC[2]);
+                    const int axis = tMaxC[2] < txy ? 2 : (tMaxC[1] < tMaxC[0] ? 1 : 0);
+                    const double tExit = std::min(tPlane, t1);
                     const size_t ci = M.index(c[0], c[1], c[2]);
                     // A box of empty cells [lo, hi) around the current one, if there is one: DVR/sum, the
                     // cube the distance field gives; max, the coarse block when its maximum is below the
@@ -511,11 +512,11 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                             if (done) break;
                         }
                     }
-                    if (done || k >= nSeg || !(tMaxC[axis] < t1)) break;
-                    tEnter = tMaxC[axis];
+                    if (done || k >= nSeg || !(tPlane < t1)) break;
+                    tEnter = tPlane;
                     c[axis] += dir[axis];
                     if (c[axis] < 0 || c[axis] >= M.cells[axis]) break;
-                    tMaxC[axis] += tDeltaC[axis];
+                    tMaxC[axis] = tPlane + tDeltaC[axis];
                 }
                 if (!done && k < nSeg) n.skipped += std::uint64_t(nSeg - k);
             }
