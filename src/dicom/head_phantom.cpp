@@ -76,6 +76,24 @@ float headPhantomHu(double x, double y, double z) {
     return static_cast<float>(std::clamp(std::round(hu), -1024.0, 3071.0));
 }
 
+float headPhantomVoxelHu(double x, double y, double z, const std::array<double, 3>& size) {
+    constexpr int S = 4;  // sub-samples per axis
+    const float centre = headPhantomHu(x, y, z);
+    const double e = 0.5 - 0.5 / S;  // the outermost sub-samples, as a fraction of the voxel size
+    bool uniform = true;
+    for (int c = 0; c < 8 && uniform; ++c)
+        uniform = headPhantomHu(x + ((c & 1) ? e : -e) * size[0], y + ((c & 2) ? e : -e) * size[1],
+                                z + ((c & 4) ? e : -e) * size[2]) == centre;
+    if (uniform) return centre;
+    double sum = 0;
+    for (int k = 0; k < S; ++k)
+        for (int j = 0; j < S; ++j)
+            for (int i = 0; i < S; ++i)
+                sum += headPhantomHu(x + ((i + 0.5) / S - 0.5) * size[0], y + ((j + 0.5) / S - 0.5) * size[1],
+                                     z + ((k + 0.5) / S - 0.5) * size[2]);
+    return static_cast<float>(std::clamp(std::round(sum / (S * S * S)), -1024.0, 3071.0));
+}
+
 void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
@@ -85,6 +103,7 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
         throw Error("head phantom: size " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) +
                     " and spacing must be positive");
     const double x0 = -(nx - 1) * spec.pixel_mm / 2, y0 = -(ny - 1) * spec.pixel_mm / 2, z0 = -(nz - 1) * spec.slice_mm / 2;
+    const std::array<double, 3> voxel{spec.pixel_mm, spec.pixel_mm, spec.slice_mm};
     std::vector<std::string> errors(static_cast<size_t>(nz));
     parallelFor(0, nz, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
         std::vector<Uint16> px(static_cast<size_t>(nx) * ny);
@@ -93,7 +112,7 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
             for (int j = 0; j < ny; ++j)
                 for (int i = 0; i < nx; ++i)
                     px[static_cast<size_t>(j) * nx + i] =
-                        static_cast<Uint16>(headPhantomHu(x0 + i * spec.pixel_mm, y0 + j * spec.pixel_mm, z) + 1024.0f);
+                        static_cast<Uint16>(headPhantomVoxelHu(x0 + i * spec.pixel_mm, y0 + j * spec.pixel_mm, z, voxel) + 1024.0f);
             DcmFileFormat ff;
             DcmDataset* ds = ff.getDataset();
             char pos[96], ps[64], th[32];

@@ -1,10 +1,11 @@
 #pragma once
 // The built-in CT head phantom: an analytic head (skin, fat, skull with diploë, grey and white matter,
-// lateral ventricles, frontal and maxillary sinuses with air, dense teeth) sampled on an anisotropic
-// grid and written as a real DICOM CT series through DCMTK (12-bit unsigned, intercept −1024 HU).
+// lateral ventricles, frontal and maxillary sinuses with air, dense teeth) integrated over the voxels of
+// an anisotropic grid (partial volume, as a scanner's voxels are) and written as a real DICOM CT series through DCMTK (12-bit unsigned, intercept −1024 HU).
 // It is hdrvr's default input: `hdrvr render` with no input reads it back through the importer.
 #include "render/volume.h"
 
+#include <array>
 #include <filesystem>
 
 namespace hdrvr::dicom {
@@ -18,6 +19,13 @@ struct HeadPhantomSpec {
 // HU of the phantom at LPS point (x, y, z) in mm, head centred at the origin; rounded to whole HU
 // and limited to the 12-bit stored range (−1024 … 3071), i.e. exactly what the DICOM files hold.
 float headPhantomHu(double x_mm, double y_mm, double z_mm);
+
+// What a CT voxel of size `size_mm` centred at (x, y, z) holds: the partial-volume mean of
+// headPhantomHu over a 4×4×4 grid of points in the voxel's box, rounded to whole HU. A voxel whose
+// centre and outermost sub-samples agree is taken as uniform (most are), so only boundary voxels pay
+// for the grid. Without it, hard-edged voxels seen end-on show the slices as terraces (rings) in
+// every rendering of the default volume.
+float headPhantomVoxelHu(double x_mm, double y_mm, double z_mm, const std::array<double, 3>& size_mm);
 
 // Writes `spec.slices` files CT0001.dcm … into `dir` (created if needed). Throws hdrvr::Error when a
 // file cannot be written. UIDs are fixed (2.25 UUID-derived), so two writes give identical files.

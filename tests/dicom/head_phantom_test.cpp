@@ -34,14 +34,40 @@ TEST(HeadPhantom, RoundTripsExactlyThroughDicom) {
             for (int i = 0; i < v.dims[0]; ++i) {
                 const double x = v.origin_mm[0] + i * v.spacing_mm[0], y = v.origin_mm[1] + j * v.spacing_mm[1],
                              z = v.origin_mm[2] + k * v.spacing_mm[2];
-                const float expected = headPhantomHu(x, y, z);
+                const float expected = headPhantomVoxelHu(x, y, z, v.spacing_mm);
                 wrong += v.at(i, j, k) != expected;
                 classes[v.at(i, j, k)]++;
             }
     EXPECT_EQ(wrong, 0u);
     // Air, fat, CSF, white and grey matter, skin, bone, teeth: all present in quantity.
-    for (float hu : {-1000.f, -100.f, 5.f, 28.f, 40.f, 50.f, 600.f, 1500.f, 2800.f})
+    size_t pure = 0;
+    for (float hu : {-1000.f, -100.f, 5.f, 28.f, 40.f, 50.f, 600.f, 1500.f, 2800.f}) {
         EXPECT_GT(classes[hu], 100u) << "HU " << hu;
+        pure += classes[hu];
+    }
+    // Boundary voxels hold partial-volume mixtures (not one of the tissue values): a few percent.
+    const size_t mixed = v.voxelCount() - pure;
+    EXPECT_GT(mixed, v.voxelCount() / 100);
+    EXPECT_LT(mixed, v.voxelCount() / 4);
+}
+
+TEST(HeadPhantom, BoundaryVoxelsHoldThePartialVolumeMean) {
+    const std::array<double, 3> voxel{1.25, 1.25, 2.5};
+    // Inside a tissue the voxel is the tissue.
+    EXPECT_EQ(headPhantomVoxelHu(0, 0, 0, voxel), 28);
+    EXPECT_EQ(headPhantomVoxelHu(0, 0, 200, voxel), -1000);
+    // Centred on the head outline's top (z = 110 mm, skin 50 HU below, air above): about half each.
+    const float top = headPhantomVoxelHu(0, 0, 110, voxel);
+    EXPECT_GT(top, -700);
+    EXPECT_LT(top, -250);
+    // Moving the voxel up through the outline, the mixture falls monotonically from skin to air.
+    float last = 51;
+    for (double z = 108.5; z <= 111.5; z += 0.25) {
+        const float hu = headPhantomVoxelHu(0, 0, z, voxel);
+        EXPECT_LE(hu, last) << "z " << z;
+        last = hu;
+    }
+    EXPECT_EQ(last, -1000);
 }
 
 TEST(HeadPhantom, ModelHasSinusAirInsideTheHead) {
