@@ -856,14 +856,18 @@ void MainWindow::requestRender(bool preview) {
         fc.budget_jnd = budget_;
         job.focusContext = fc;
     }
+    bool hosted = false;
 #ifdef HDRVR_VIEWER_VTK
-    job.camera = hostedViewActive() ? glView_->camera() : view_->camera();
+    hosted = hostedViewActive();
+    job.camera = hosted ? glView_->camera() : view_->camera();
 #else
     job.camera = view_->camera();
 #endif
-    // Level of detail: a third of the size and a 4× coarser step while interacting.
+    // Level of detail: a third of the size and a 4× coarser step while interacting. The hosted view
+    // shows the worker's full-quality frame itself, so that one is rendered at the view's own size
+    // (and is what is saved and presented).
     const int size = preview ? std::max(32, renderSize_ / 3) : renderSize_;
-    job.camera.width = job.camera.height = size;
+    if (!hosted || preview) job.camera.width = job.camera.height = size;
     job.settings = renderSettings(preview);
     controller_->submit(std::move(job));
     cancelButton_->setEnabled(true);
@@ -911,6 +915,7 @@ void MainWindow::useHostedView(bool on) {
 #ifdef HDRVR_VIEWER_VTK
     if (on && !glView_) {
         glView_ = new VtkGlView;
+        glView_->setDeferFullQuality(true);  // full quality comes from the render worker (off the GUI thread)
         view3d_->addWidget(glView_);
         connect(glView_, &VtkGlView::cameraChanged, this, [this](bool preview) {
             if (preview) return;  // the hosted view draws its own level-of-detail frames
@@ -942,10 +947,14 @@ void MainWindow::refreshHostedView() {
 #ifdef HDRVR_VIEWER_VTK
     if (!hostedViewActive()) return;
     glView_->setDisplay(screenProfile_, toneMap_, exposure_);
-    if (!last_ || !fields_ || last_->id == hostedSceneId_ || last_->id == hostedCameraJob_) return;
+    if (!last_ || !fields_ || last_->id == hostedSceneId_) return;
     hostedSceneId_ = last_->id;
     try {
-        glView_->setScene(fields_, last_->tables, renderSettings(false), last_->preview);
+        // A job for a new camera only (the view already has its tables) needs no new scene.
+        if (last_->id != hostedCameraJob_) glView_->setScene(fields_, last_->tables, renderSettings(false), last_->preview);
+        // The worker's full-quality frame of the GPU path is the hosted view's full-quality frame.
+        if (!last_->preview && last_->error.empty() && last_->renderer == "vtk-gpu")
+            glView_->showResult(last_->result, last_->camera);
     } catch (const std::exception& e) {
         showError(QString::fromStdString(e.what()));
     }

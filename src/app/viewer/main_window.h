@@ -95,6 +95,8 @@ public:
     // For tests and the benchmark
     void requestRender(bool preview);
     std::shared_ptr<const RenderOutput> lastOutput() const { return last_; }
+    std::shared_ptr<const DerivedFields> fields() const { return fields_; }
+    RenderSettings renderSettings(bool preview) const;  // what a full (or preview) render uses
     const QImage& displayedImage() const { return displayed_; }
     RenderView* renderView() const { return view_; }
     // The VTK GPU path hosted in a QOpenGLWidget: the 3D view while the vtk-gpu renderer is selected
@@ -130,7 +132,6 @@ private:
     void refreshDisplayed();
     void refreshHostedView();  // the hosted view's scene and tone map from last_
     void useHostedView(bool on);
-    RenderSettings renderSettings(bool preview) const;
     void refreshEditor();
     void refreshTitle();
     void refreshBudget();

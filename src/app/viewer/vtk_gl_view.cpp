@@ -93,6 +93,12 @@ void VtkGlView::setCaption(const QString& caption) {
     caption_->adjustSize();
 }
 
+bool VtkGlView::showResult(const RenderResult& r, const Camera& camera) {
+    const bool taken = view_->showResult(r, camera);
+    if (taken) update();
+    return taken;
+}
+
 void VtkGlView::setCamera(const Camera& c) {
     view_->setCamera(c);
     update();

@@ -47,6 +47,13 @@ public:
     void setCaption(const QString& caption);
     const Camera& camera() const { return view_->camera(); }
 
+    // The main window's mode (EmbeddedView::setDeferFullQuality): the widget paints level-of-detail
+    // frames only, so the GUI thread never waits seconds for a software-rasterised full frame, and
+    // the full-quality frame is the render worker's result for the same scene and camera.
+    void setDeferFullQuality(bool on) { view_->setDeferFullQuality(on); }
+    // Shows that result when it is for the current camera (returns whether it was taken).
+    bool showResult(const RenderResult& r, const Camera& camera);
+
     void setCamera(const Camera& c);
     void resetCamera();
     QPointF pan() const { return {view_->panOffset()[0], view_->panOffset()[1]}; }

@@ -155,6 +155,25 @@ void EmbeddedView::setDisplayMap(DisplayMap map) {
     displayDirty_ = true;
 }
 
+void EmbeddedView::setDeferFullQuality(bool on) {
+    deferFull_ = on;
+    if (impl_->host.requestUpdate) impl_->host.requestUpdate();
+}
+
+bool EmbeddedView::showResult(RenderResult result, const Camera& c) {
+    const Camera& v = camera_;
+    if (!impl_->fields || result.luminance.empty() || c.width != v.width || c.height != v.height ||
+        c.projection != v.projection || c.azimuth_deg != v.azimuth_deg || c.elevation_deg != v.elevation_deg ||
+        c.zoom != v.zoom || c.fov_deg != v.fov_deg || result.luminance.width != v.width || result.luminance.height != v.height)
+        return false;
+    last_ = std::move(result);
+    lastInteractive_ = false;
+    viewDirty_ = sceneDirty_ = false;
+    displayDirty_ = true;
+    if (impl_->host.requestUpdate) impl_->host.requestUpdate();
+    return true;
+}
+
 void EmbeddedView::setCamera(const Camera& c) {
     camera_ = c;
     viewDirty_ = true;
@@ -205,7 +224,7 @@ void EmbeddedView::paint(unsigned fbo, int width, int height) {
         } else if (viewDirty_ || sceneDirty_ || last_.luminance.empty()) {
             Camera cam = camera_;
             RenderSettings s = m.settings;
-            const int lod = interacting_ ? lodFactor_ : 1;
+            const int lod = interacting_ || deferFull_ ? lodFactor_ : 1;
             applyLevelOfDetail(cam, s, lod);
             image_.clear();
             const bool upload = sceneDirty_ || last_.luminance.empty();  // a new camera needs no new texture

@@ -80,6 +80,16 @@ public:
     void setInteracting(bool interacting, int factor = 4);
     bool interacting() const { return interacting_; }
 
+    // Deferred full quality: paint() then ray casts only level-of-detail frames (tens of ms where a
+    // full frame on a software rasteriser takes seconds on the host's GUI thread) and the host hands
+    // over each full-quality frame rendered elsewhere (the viewer's render worker, the same GPU path)
+    // through showResult().
+    void setDeferFullQuality(bool on);
+    bool defersFullQuality() const { return deferFull_; }
+    // Shows `result`, rendered for `camera` with the current scene, as the full-quality frame; false
+    // (and nothing changes) when the camera is not the view's current one (angles, zoom, size).
+    bool showResult(RenderResult result, const Camera& camera);
+
     // Renders at width × height device pixels (÷ factor while interacting) and draws the display-
     // referred image into framebuffer object `fbo` (the host's default FBO) over a black background.
     // When nothing but the pan changed since the last frame it draws the last image again.
@@ -103,7 +113,7 @@ private:
     std::unique_ptr<Impl> impl_;
     Camera camera_;
     std::array<double, 2> pan_{0, 0};
-    bool interacting_ = false;
+    bool interacting_ = false, deferFull_ = false;
     int lodFactor_ = 4;
     RenderResult last_;
     bool lastInteractive_ = false;

@@ -14,6 +14,7 @@
 #include "hdr/image_io.h"
 #include "hdr/present.h"
 #include "render/auto_tf.h"
+#include "render/cpu_raycaster.h"
 
 #include <QApplication>
 #include <QFile>
@@ -403,12 +404,16 @@ TEST_F(MainWindowTest, TheVtkGpuRendererAgreesWithTheCpuReferenceInTheViewer) {
     ASSERT_TRUE(waitForFullRender(*w, 120000));
     const auto gpu = w->lastOutput();
     ASSERT_EQ(gpu->renderer, "vtk-gpu");
-    const auto jc = jndImage(cpu->result.luminance), jg = jndImage(gpu->result.luminance);
+    // The GPU frame is the hosted view's (at the view's size): the CPU reference of the same scene,
+    // camera and settings, rendered here.
+    const RenderResult ref = CpuRaycaster().render(*w->fields(), gpu->tables, gpu->camera, w->renderSettings(false));
+    const auto jc = jndImage(ref.luminance), jg = jndImage(gpu->result.luminance);
     ASSERT_EQ(jc.size(), jg.size());
     std::vector<double> d(jc.size());
     for (size_t i = 0; i < d.size(); ++i) d[i] = std::abs(jc[i] - jg[i]);
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    std::sort(d.begin(), d.end());
     EXPECT_LT(d[d.size() / 2], 0.5) << "median |ΔJND| between the GPU path and the CPU reference";
+    EXPECT_LT(d[d.size() * 99 / 100], 1.0) << "p99 |ΔJND| (issue 5's bound)";
     screenshot("viewer_main_vtk_gpu_mip.png");
     w->setRenderer("cpu-raycaster");
     ASSERT_TRUE(waitForFullRender(*w));

@@ -284,11 +284,16 @@ TEST(HostedViewInMainWindow, ReplacesTheRenderViewForTheGpuRenderer) {
     mouse(v, QEvent::MouseMove, c + QPointF(-30, 10), Qt::NoButton, Qt::LeftButton);
     mouse(v, QEvent::MouseButtonRelease, c + QPointF(-30, 10), Qt::LeftButton, Qt::NoButton);
     EXPECT_DOUBLE_EQ(v->camera().azimuth_deg, 15.0);
-    // The float result follows once the hosted view has painted its full-quality frame.
+    // The float result follows once the hosted view has painted the settled camera (at level of detail).
     EXPECT_TRUE(waitFor([&] { return w->lastOutput()->camera.azimuth_deg == 15.0; }, 120000))
         << "the saved/presented result has the hosted camera";
     ASSERT_TRUE(viewer_test::waitForFullRender(*w, 120000));
     EXPECT_DOUBLE_EQ(w->lastOutput()->camera.azimuth_deg, 15.0);
+    // The widget itself ray casts only level-of-detail frames (the GUI thread never waits for a full
+    // frame); the full-quality frame it shows is the render worker's result, pixel for pixel.
+    EXPECT_TRUE(v->embedded().defersFullQuality());
+    ASSERT_TRUE(waitFor([&] { return !v->embedded().lastWasInteractive(); }, 20000)) << "the worker's frame is shown";
+    EXPECT_EQ(v->embedded().lastResult().luminance.data, w->lastOutput()->result.luminance.data);
     QCoreApplication::processEvents();
     EXPECT_TRUE(w->grab().save(viewer_test::artifactPath("viewer_main_hosted_vtk.png")));
     // Back to the CPU reference: RenderView again, with the hosted view's camera.
