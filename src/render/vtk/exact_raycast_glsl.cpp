@@ -9,7 +9,17 @@
 //    padding mask (1 = padding).
 //  - from slice hd_zT: the tables, row r node i at linear index r·hd_N + i, then the macro cells from
 //    hd_cellBase (see hd_lin for the addressing).
-// Uniforms (vtkUniforms, set per render): the camera in voxel coordinates of the operand field.
+//  - with shading, at hd_zV the value field (when the operand is not the value), and after the macro
+//    cells from hd_shadeBase the shading table (ShadeTable, render/shade_table.h).
+// Uniforms (vtkUniforms, set per render): the camera in voxel coordinates of the operand field,
+// relative to the volume's centre hd_C.
+//
+// Precision (float here, double on the CPU): a ray is parametrised by s, the distance in mm from its
+// entry into the voxel box, and starts at its entry point hd_o = P0 (voxel coordinates), which is
+// computed from a point of the ray near the volume's centre (not from the far eye), so a sample's
+// position carries the rounding of numbers of the volume's size (~1e-5 voxel for 256 voxels), not of
+// the eye distance. Every plane crossing gets its kink sample (max operators) even where float
+// rounding puts it exactly on a step boundary (a zero-length piece), where the CPU takes it too.
 
 namespace hdrvr::vtkglsl {
 
@@ -83,10 +93,16 @@ float hd_at(int row, float x0, float dx, float x) {
   return y0 + f * (hd_tab(row, i + 1) - y0);
 }
 
+// x − x_i for the node x_i = x0 + i·dx, held as two floats (rows 13, 14) so that neither the rounding
+// of x0 + i·dx nor that of (x − x0) / dx (ulp ≈ 5e-4 cell at node 4095) enters.
+float hd_fromNode(float x, int i) { return (x - hd_tab(13, i)) - hd_tab(14, i); }
+
 // IntegralTable::mean over the value grid for rows rq (integrand), rq+1, rq+2 (antiderivative at the
 // nodes, hi + lo floats). Within one cell (or beyond one end) the mean of the linear integrand is its
-// value at the midpoint; across cells: the partial cells at both ends plus the node-to-node difference
-// of the antiderivative, so no difference of two large floats is taken over a short interval.
+// value at the midpoint; across cells: the partial cells at both ends (their lengths measured from
+// the exact nodes, so an interval of one float ulp across a node keeps its precision) plus the
+// node-to-node difference of the antiderivative, so no difference of two large floats is taken over a
+// short interval.
 float hd_mean(int rq, float a, float b) {
   float dx = hd_dx, x0 = hd_x0;
   float lo = min(a, b), hi = max(a, b);
@@ -99,23 +115,23 @@ float hd_mean(int rq, float a, float b) {
   float head, tail;
   int jA, jB;
   if (ua <= 0.0) {
-    head = -ua * dx * hd_tab(rq, 0);
+    head = max(-hd_fromNode(lo, 0), 0.0) * hd_tab(rq, 0);
     jA = 0;
   } else {
     int i = int(ua);
-    float f = ua - float(i);
     float q0 = hd_tab(rq, i), q1 = hd_tab(rq, i + 1);
-    head = (1.0 - f) * dx * (q0 + (q1 - q0) * 0.5 * (1.0 + f));
+    float len = clamp(-hd_fromNode(lo, i + 1), 0.0, dx);  // x_{i+1} − lo
+    head = len * (q1 - (q1 - q0) * 0.5 * (len / dx));
     jA = i + 1;
   }
   if (ub >= last) {
-    tail = (ub - last) * dx * hd_tab(rq, hd_N - 1);
+    tail = max(hd_fromNode(hi, hd_N - 1), 0.0) * hd_tab(rq, hd_N - 1);
     jB = hd_N - 1;
   } else {
     int i = int(ub);
-    float f = ub - float(i);
     float q0 = hd_tab(rq, i), q1 = hd_tab(rq, i + 1);
-    tail = f * dx * (q0 + (q1 - q0) * 0.5 * f);
+    float len = clamp(hd_fromNode(hi, i), 0.0, dx);  // hi − x_i
+    tail = len * (q0 + (q1 - q0) * 0.5 * (len / dx));
     jB = i;
   }
   float mid = (hd_tab(rq + 1, jB) - hd_tab(rq + 1, jA)) + (hd_tab(rq + 2, jB) - hd_tab(rq + 2, jA));
@@ -128,14 +144,44 @@ float hd_oneMinusExp(float x) {
   return 1.0 - exp(-x);
 }
 
+#if HD_SHADE
+// ShadeTable::at (render/shade_table.h): bilinear in (level, Phong factor) over hd_shadeNl × 33 nodes.
+float hd_shadeAt(float lvl, float s) {
+  float u = clamp(lvl, 0.0, float(hd_shadeNl - 1)), v = clamp(s, 0.0, 1.0) * 32.0;
+  int i = min(int(u), hd_shadeNl - 2), j = min(int(v), 31);
+  float fu = u - float(i), fv = v - float(j);
+  int r0 = hd_shadeBase + i * 33 + j, r1 = r0 + 33;
+  float a = hd_lin(r0) + fv * (hd_lin(r0 + 1) - hd_lin(r0));
+  float b = hd_lin(r1) + fv * (hd_lin(r1 + 1) - hd_lin(r1));
+  return a + fu * (b - a);
+}
+#endif
+
 // Ray state shared by hd_piece and hd_castRay.
-vec3 hd_o, hd_dv;
+vec3 hd_o, hd_dv;  // entry point (voxel coordinates) and direction (voxels per mm)
 float hd_T, hd_I, hd_wsum, hd_wa, hd_wb, hd_acc, hd_maxX, hd_xf;
 bool hd_hit, hd_haveFront;
-vec3 hd_tNext, hd_plane;  // the next plane's crossing (mm along the ray) and its index per axis
+vec3 hd_tNext, hd_plane;  // the next plane's crossing (mm from the entry) and its index per axis
+float hd_samples = 0.0, hd_skipped = 0.0;  // RenderResult::samples / skipped_samples of this ray
 
-// CpuRaycaster's syncPlanes: the next plane through voxel centres along each axis after tt. Crossings
-// are computed from the plane's index each time (not accumulated, which drifts in float).
+#if HD_SHADE
+// CpuRaycaster's shadeAt: central differences of the value field at ±1 voxel, headlight, two-sided;
+// |n·d| = |Σ Δ_d·dv_d| / |(Δ_d / spacing_d)| with Δ_d the half difference along voxel axis d (the axes
+// are orthonormal, so the world frame drops out).
+float hd_shade(vec3 p, float lvl) {
+  vec3 g = 0.5 * vec3(hd_sample(p + vec3(1.0, 0.0, 0.0), hd_zV) - hd_sample(p - vec3(1.0, 0.0, 0.0), hd_zV),
+                      hd_sample(p + vec3(0.0, 1.0, 0.0), hd_zV) - hd_sample(p - vec3(0.0, 1.0, 0.0), hd_zV),
+                      hd_sample(p + vec3(0.0, 0.0, 1.0), hd_zV) - hd_sample(p - vec3(0.0, 0.0, 1.0), hd_zV));
+  float len = length(g / hd_spacing);
+  if (!(len > 0.0)) return 1.0;
+  float nl = abs(dot(g, hd_dv)) / len;
+  float f = min(1.0, hd_ambient + hd_diffuse * nl + hd_specular * pow(nl, hd_shininess));
+  return hd_shadeAt(hd_at(12, hd_x0, hd_dx, lvl), f);
+}
+#endif
+
+// CpuRaycaster's syncPlanes: the next plane through voxel centres along each axis after tt (mm from the
+// entry). Crossings are computed from the plane's index each time (not accumulated, which drifts).
 void hd_syncPlanes(float tt) {
   for (int d = 0; d < 3; ++d) {
     if (HD_SPLIT == 0 || abs(hd_dv[d]) < 1e-12 || hd_dims[d] < 1.5) {
@@ -157,20 +203,26 @@ bool hd_piece(float a, float b, bool planeAtB) {
 #else
   const bool pad = false;
 #endif
+  hd_samples += 1.0;
 #if HD_KIND == 2
   if (!pad) {
     float xv = hd_sample(p, 0);
-    if (planeAtB) xv = max(xv, hd_sample(hd_o + b * hd_dv, 0));  // the kink between cells
+    if (planeAtB) {  // the kink between cells
+      xv = max(xv, hd_sample(hd_o + b * hd_dv, 0));
+      hd_samples += 1.0;
+    }
     if (!hd_hit || xv > hd_maxX) hd_maxX = xv;
     hd_hit = true;
   }
   return false;
 #else
   float q = 0.0, qa = 0.0, qb = 0.0;
+  float xmid = 0.0;
 #if HD_PREINT
   if (!hd_haveFront) hd_xf = hd_sample(hd_o + a * hd_dv, 0);
   float xb = hd_sample(hd_o + b * hd_dv, 0);
   if (!pad) {
+    xmid = 0.5 * (hd_xf + xb);
     q = hd_mean(0, hd_xf, xb);
 #if HD_CHROMA
     if (q > 0.0) {
@@ -184,6 +236,7 @@ bool hd_piece(float a, float b, bool planeAtB) {
 #else
   if (!pad) {
     float xm = hd_sample(p, 0);
+    xmid = xm;
     bool pos;
     q = hd_atPos(0, hd_x0, hd_dx, xm, pos);
 #if HD_CONTEXT
@@ -196,13 +249,18 @@ bool hd_piece(float a, float b, bool planeAtB) {
   }
 #endif
   if (!(q > 0.0)) return false;
+#if HD_SHADE
+  float m = hd_shade(p, xmid);
+#else
+  const float m = 1.0;
+#endif
 #if HD_KIND == 0
   float alpha = hd_oneMinusExp(q * ds);
-  float wgt = hd_T * alpha;
+  float wgt = hd_T * alpha * m;
   hd_I += wgt;
   hd_T *= 1.0 - alpha;
 #else
-  float wgt = q * ds;
+  float wgt = q * ds * m;
   hd_acc += wgt;
 #endif
   hd_wsum += wgt;
@@ -219,34 +277,42 @@ void hd_castRay() {
   float px = hd_mirror != 0 ? W - gl_FragCoord.x : gl_FragCoord.x, py = H - gl_FragCoord.y;
   float u = (2.0 * px / W - 1.0) * (W / H);
   float v = 1.0 - 2.0 * py / H;
+  // A point of the ray near the volume's centre (relative to hd_C) and the direction: perspective rays
+  // leave the eye E = C − hd_D·F, so the one through (u, v) meets the plane through C ⊥ F at
+  // C + hd_D·(u·R + v·U).
+  vec3 w = u * hd_R + v * hd_U;
   vec3 o, dv;
   if (hd_persp != 0) {
-    o = hd_E;
-    dv = (hd_F + u * hd_R + v * hd_U) / sqrt(1.0 + (u * hd_t) * (u * hd_t) + (v * hd_t) * (v * hd_t));
+    o = hd_D * w;
+    dv = (hd_F + w) / sqrt(1.0 + (u * hd_t) * (u * hd_t) + (v * hd_t) * (v * hd_t));
   } else {
-    o = hd_E + u * hd_R + v * hd_U;
+    o = w;
     dv = hd_F;
   }
-  hd_o = o;
   hd_dv = dv;
   hd_result = vec4(0.0, 0.0, 0.0, 1.0);
-  // Slab intersection with the voxel box [−0.5, n − 0.5].
-  float t0 = 0.0, t1 = 3.0e38;
+  // Slab intersection with the voxel box [−0.5, n − 0.5], i.e. [−n/2, n/2] about the centre. The eye
+  // is outside the volume's bounding sphere (CameraRig), so the CPU's clip at t ≥ 0 never cuts.
+  float t0 = -3.0e38, t1 = 3.0e38;
   bool miss = false;
   for (int d = 0; d < 3; ++d) {
-    float lo = -0.5, hi = hd_dims[d] - 0.5;
+    float hb = 0.5 * hd_dims[d];
     if (abs(dv[d]) < 1e-30) {
-      if (o[d] < lo || o[d] > hi) miss = true;
+      if (o[d] < -hb || o[d] > hb) miss = true;
       continue;
     }
-    float ta = (lo - o[d]) / dv[d], tb = (hi - o[d]) / dv[d];
+    float ta = (-hb - o[d]) / dv[d], tb = (hb - o[d]) / dv[d];
     if (ta > tb) { float s = ta; ta = tb; tb = s; }
     t0 = max(t0, ta);
     t1 = min(t1, tb);
   }
   if (miss || !(t1 > t0)) return;
+  hd_o = (o + t0 * dv) + hd_C;  // the entry point; from here on s = mm from the entry
+  float len = t1 - t0;
+  t0 = 0.0;
+  t1 = len;
   float h = hd_h;
-  int nSeg = max(1, int(ceil((t1 - t0) / h - 1e-5)));
+  int nSeg = max(1, int(ceil(len / h - 1e-5)));
   hd_T = 1.0; hd_I = 0.0; hd_wsum = 0.0; hd_wa = 0.0; hd_wb = 0.0; hd_acc = 0.0;
   hd_maxX = 0.0; hd_xf = 0.0;
   hd_hit = false; hd_haveFront = false;
@@ -260,9 +326,11 @@ void hd_castRay() {
     float tb = min(t0 + float(k + 1) * h, t1);
 #if HD_SKIP
     if (ta >= tCheck) {
-      // Macro cells, checked once per cell on entering it (CpuRaycaster). The skip's floor is taken a
-      // little short (1e-3 step) so float rounding can only skip less, which changes no pixel.
-      vec3 pa = o + ta * dv;
+      // Macro cells, checked once per cell on entering it (CpuRaycaster), the skip's floor as the CPU's:
+      // float rounding of te can at worst skip a sliver of that size past the cell (a margin here
+      // made the GPU skip a step less on ~2 % of the synthetic head's cells, where te falls within
+      // 1e-3 step of a step boundary, and its sample counts differ from the CPU's).
+      vec3 pa = hd_o + ta * dv;
       ivec3 c = clamp(ivec3(floor((pa + vec3(0.5)) / float(B))), ivec3(0), nc - ivec3(1));
       float cv = hd_lin(hd_cellBase + (c.z * nc.y + c.y) * nc.x + c.x);
 #if HD_KIND == 2
@@ -278,8 +346,9 @@ void hd_castRay() {
       }
       if (!empty) tCheck = te;
       if (empty) {
-        int kNew = int(floor((te - t0) / h - 1e-3));
+        int kNew = int(floor(te / h));
         if (kNew > k) {
+          hd_skipped += float(min(kNew, nSeg) - k);
           k = kNew - 1;
           hd_haveFront = false;
           hd_syncPlanes(t0 + float(kNew) * h);
@@ -303,10 +372,22 @@ void hd_castRay() {
       float b = max(a, tn);
       hd_plane[axis] += hd_dv[axis] > 0.0 ? 1.0 : -1.0;
       hd_tNext[axis] = (hd_plane[axis] - hd_o[axis]) / hd_dv[axis];
-      if (b - a > 0.0 && hd_piece(a, b, true)) {
-        done = true;
-        break;
+      if (b - a > 0.0) {
+        if (hd_piece(a, b, true)) {
+          done = true;
+          break;
+        }
       }
+#if HD_KIND == 2
+      else if (!(HD_PADDING != 0 && hd_isPad(hd_o + b * hd_dv))) {
+        // A crossing on the step's start in float: its kink sample alone (the CPU, in double, has it
+        // as the end of the previous step's last piece or of a piece of its own).
+        float xk = hd_sample(hd_o + b * hd_dv, 0);
+        hd_samples += 1.0;
+        if (!hd_hit || xk > hd_maxX) hd_maxX = xk;
+        hd_hit = true;
+      }
+#endif
       a = b;
     }
     if (done) break;
@@ -337,6 +418,7 @@ const char* const kCastRay = R"GLSL(
 
 const char* const kWriteResult = R"GLSL(
   gl_FragData[0] = hd_result;
+  gl_FragData[1] = vec4(hd_samples, hd_skipped, 0.0, 1.0);
 )GLSL";
 
 }  // namespace hdrvr::vtkglsl

@@ -8,14 +8,16 @@ namespace hdrvr::vtkglsl {
 extern const char* const kDeclarations;
 // Inserted after //VTK::Shading::Init: integrates the ray and stops VTK's own loop.
 extern const char* const kCastRay;
-// Inserted after //VTK::RenderToImage::Exit (the end of finalizeRayCast): the fragment's output.
+// Inserted after //VTK::RenderToImage::Exit (the end of finalizeRayCast): the fragment's outputs,
+// 0: the result, 1: (samples, skipped samples) of the ray.
 extern const char* const kWriteResult;
 
 // Rows of the table area (each `nodes` floats, see RenderTables): q, ∫q (hi, lo), a*, b*, q·a*,
-// ∫q·a* (hi, lo), q·b*, ∫q·b* (hi, lo), context q over the gradient.
+// ∫q·a* (hi, lo), q·b*, ∫q·b* (hi, lo), context q over the gradient, the TF level (shading), the node
+// positions x0 + i·dx (hi, lo).
 enum TableRow : int {
     kRowQ = 0, kRowFHi, kRowFLo, kRowA, kRowB, kRowQa, kRowFaHi, kRowFaLo, kRowQb, kRowFbHi, kRowFbLo,
-    kRowContext, kRowCount
+    kRowContext, kRowLevel, kRowXHi, kRowXLo, kRowCount
 };
 
 }  // namespace hdrvr::vtkglsl

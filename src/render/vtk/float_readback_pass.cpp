@@ -16,6 +16,7 @@ vtkStandardNewMacro(FloatReadbackPass);
 FloatReadbackPass::~FloatReadbackPass() {
     if (fbo_) fbo_->Delete();
     if (target_) target_->Delete();
+    if (target1_) target1_->Delete();
     if (depth_) depth_->Delete();
 }
 
@@ -36,6 +37,12 @@ void FloatReadbackPass::Render(const vtkRenderState* s) {
     }
     if (target_->GetWidth() != unsigned(w) || target_->GetHeight() != unsigned(h) || target_->GetHandle() == 0)
         target_->Allocate2D(unsigned(w), unsigned(h), 4, VTK_FLOAT);  // GL_RGBA32F
+    if (!target1_) {
+        target1_ = vtkTextureObject::New();
+        target1_->SetContext(win);
+    }
+    if (target1_->GetWidth() != unsigned(w) || target1_->GetHeight() != unsigned(h) || target1_->GetHandle() == 0)
+        target1_->Allocate2D(unsigned(w), unsigned(h), 4, VTK_FLOAT);
     win->GetState()->PushFramebufferBindings();
     // RenderDelegate's own depth renderbuffer does not match the depth format the volume mapper blits
     // into ("depth attachment format mismatch"), so the delegate is rendered here with a depth texture.
@@ -50,7 +57,8 @@ void FloatReadbackPass::Render(const vtkRenderState* s) {
     s2.SetFrameBuffer(fbo_);
     fbo_->Bind();
     fbo_->AddColorAttachment(0, target_);
-    fbo_->ActivateDrawBuffer(0);
+    fbo_->AddColorAttachment(1, target1_);
+    fbo_->ActivateDrawBuffers(2);
     fbo_->AddDepthAttachment(depth_);
     fbo_->StartNonOrtho(w, h);
     this->DelegatePass->Render(&s2);
@@ -60,6 +68,9 @@ void FloatReadbackPass::Render(const vtkRenderState* s) {
     pixels.assign(size_t(w) * size_t(h) * 4, 0.0f);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, pixels.data());
+    fbo_->ActivateReadBuffer(1);
+    pixels1.assign(size_t(w) * size_t(h) * 4, 0.0f);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, pixels1.data());
     width = w;
     height = h;
     win->GetState()->PopFramebufferBindings();
@@ -74,6 +85,10 @@ void FloatReadbackPass::ReleaseGraphicsResources(vtkWindow* w) {
     if (target_) {
         target_->Delete();
         target_ = nullptr;
+    }
+    if (target1_) {
+        target1_->Delete();
+        target1_ = nullptr;
     }
     if (depth_) {
         depth_->Delete();

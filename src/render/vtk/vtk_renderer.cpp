@@ -3,6 +3,7 @@
 #include "hdr/error.h"
 #include "render/vtk/exact_raycast_glsl.h"
 #include "render/vtk/float_readback_pass.h"
+#include "render/shade_table.h"
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
@@ -55,10 +56,11 @@ vtkStringOutputWindow* vtkMessages() {
 // What the texture holds; a render re-uploads only when this changes.
 struct Packed {
     std::array<int, 3> dims{0, 0, 0};  // texture dims
-    int zG = 0, zM = 0, zT = 0, nodes = 0;
+    int zG = 0, zM = 0, zV = 0, zT = 0, nodes = 0;
     int shiftX = 0, shiftY = 0;   // table area addressing (hd_lin): 2^shiftX × 2^shiftY texels a slice
     int cellBase = 0, block = 8;  // macro cells: linear index of cell 0 in the table area
     std::array<int, 3> cells{1, 1, 1};
+    int shadeBase = 0, shadeLevels = 0;  // shading table: linear index of its first node, its levels
     std::vector<float> data;
 };
 
@@ -77,7 +79,8 @@ void fillBlock(Packed& p, int zoff, const Volume& v, const float* field) {
     }
 }
 
-Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bool skipping) {
+// `shade`: the shading table when shading (its value-field normals need the value field uploaded too).
+Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bool skipping, const ShadeTable* shade) {
     using namespace vtkglsl;
     const Volume& v = fields.volume();
     Packed p;
@@ -87,6 +90,9 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
     if (context) z += block;
     p.zM = fields.hasPadding() ? z : 0;
     if (fields.hasPadding()) z += block;
+    const bool valueBlock = shade && t.operand != Operand::Value;
+    p.zV = valueBlock ? z : 0;
+    if (valueBlock) z += block;
     p.zT = z;
     p.nodes = static_cast<int>(t.quantity.y.size());
     const MacroCells* mc = skipping ? &fields.macroCells(t.operand) : nullptr;
@@ -96,7 +102,9 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
         p.block = mc->block;
         p.cells = mc->cells;
     }
-    const size_t tableValues = size_t(p.cellBase) + (mc ? mc->max.size() : 0);
+    p.shadeBase = p.cellBase + static_cast<int>(mc ? mc->max.size() : 0);
+    p.shadeLevels = shade ? shade->nl : 0;
+    const size_t tableValues = size_t(p.shadeBase) + (shade ? shade->m.size() : 0);
     while ((2 << p.shiftX) <= TW) ++p.shiftX;
     while ((2 << p.shiftY) <= TH) ++p.shiftY;
     const size_t tablePer = size_t(1) << (p.shiftX + p.shiftY);
@@ -111,6 +119,7 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
         for (size_t i = 0; i < mask.size(); ++i) mask[i] = fields.paddingMask()[i] ? 1.0f : 0.0f;
         fillBlock(p, p.zM, v, mask.data());
     }
+    if (valueBlock) fillBlock(p, p.zV, v, fields.field(Operand::Value).data.data());
     // The table area is filled linearly, then scattered to its texels (hd_lin).
     std::vector<float> area(tableValues, 0.0f);
     float* tab = area.data();
@@ -137,6 +146,13 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
     }
     if (context && t.context_quantity.y.size() == n)
         std::copy(t.context_quantity.y.begin(), t.context_quantity.y.end(), row(kRowContext));
+    for (size_t i = 0; i < n; ++i) {
+        const double x = t.quantity.x0 + double(i) * t.quantity.dx;
+        row(kRowXHi)[i] = static_cast<float>(x);
+        row(kRowXLo)[i] = static_cast<float>(x - double(static_cast<float>(x)));
+    }
+    if (shade && t.level.y.size() == n) std::copy(t.level.y.begin(), t.level.y.end(), row(kRowLevel));
+    if (shade) std::copy(shade->m.begin(), shade->m.end(), tab + size_t(p.shadeBase));
     // Per macro cell: max operators its max, DVR/sum 1 where nothing is integrated (CpuRaycaster).
     if (mc) {
         float* cell = tab + size_t(p.cellBase);
@@ -272,8 +288,8 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     if (!(s.early_termination >= 0 && s.early_termination < 1))
         throw InputError("render: early termination " + std::to_string(s.early_termination) +
                          "; expected a transmittance in [0, 1)");
-    if (s.shading.enabled)
-        throw InputError("render: the vtk-gpu renderer has no shading; expected shading off (use the cpu renderer)");
+    if (s.shading.enabled && !(s.shading.limit_jnd >= 0 && std::isfinite(s.shading.limit_jnd)))
+        throw InputError("render: shading limit " + std::to_string(s.shading.limit_jnd) + " JND; expected >= 0 JND");
     auto checkCancel = [&](double fraction) {
         if (cancel_.exchange(false) || (s.progress && !s.progress(fraction, "render"))) throw Cancelled();
     };
@@ -293,10 +309,13 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     const bool context = t.context && !isMax;
     const bool preint = s.preintegrate && !isMax && !context;
     const bool chroma = t.chroma;
+    const bool shading = s.shading.enabled && !isMax;  // as CpuRaycaster: max operators are not shaded
+    ShadeTable shade;
+    if (shading) shade.build(t, s.shading.limit_jnd);
 
     // Upload (only what changed).
     const auto t0 = Clock::now();
-    impl_->upload(pack(fields, t, context, s.empty_space_skipping), vol);
+    impl_->upload(pack(fields, t, context, s.empty_space_skipping, shading ? &shade : nullptr), vol);
     uploadSeconds_ = secondsSince(t0);
     checkCancel(0.1);
 
@@ -347,10 +366,18 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     const double minSpacing = std::min({vol.spacing_mm[0], vol.spacing_mm[1], vol.spacing_mm[2]});
     const double h = s.step_voxels * minSpacing;
     vtkUniforms* u = impl_->volume->GetShaderProperty()->GetFragmentCustomUniforms();
-    const auto E = toVox(eyeL), Fv = toVox(localDir(F)), Rv = toVox(localDir(Rs)), Uv = toVox(localDir(Us));
+    // The rays relative to the volume's centre C (exact_raycast_glsl.cpp, "Precision"): the eye is at
+    // C − D·F (CameraRig), D in mm.
+    const Vec3 eyeToCentre = sub3(centreL, eyeL);
+    const double D = std::sqrt(dot3(eyeToCentre, eyeToCentre));
+    const auto Fv = toVox(localDir(F)), Rv = toVox(localDir(Rs)), Uv = toVox(localDir(Us));
     const float dims[3] = {float(vol.dims[0]), float(vol.dims[1]), float(vol.dims[2])};
+    const float centre[3] = {0.5f * float(vol.dims[0] - 1), 0.5f * float(vol.dims[1] - 1), 0.5f * float(vol.dims[2] - 1)};
+    const float spacing[3] = {float(vol.spacing_mm[0]), float(vol.spacing_mm[1]), float(vol.spacing_mm[2])};
     const float size[2] = {float(W), float(H)};
-    u->SetUniform3f("hd_E", E.data());
+    u->SetUniform3f("hd_C", centre);
+    u->SetUniformf("hd_D", float(D));
+    u->SetUniform3f("hd_spacing", spacing);
     u->SetUniform3f("hd_F", Fv.data());
     u->SetUniform3f("hd_R", Rv.data());
     u->SetUniform3f("hd_U", Uv.data());
@@ -371,6 +398,7 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
                             "\n#define HD_PADDING " + std::to_string(fields.hasPadding() ? 1 : 0) +
                             "\n#define HD_SKIP " + std::to_string(s.empty_space_skipping ? 1 : 0) +
                             "\n#define HD_SPLIT " + std::to_string(s.split_at_cells ? 1 : 0) +
+                            "\n#define HD_SHADE " + std::to_string(shading ? 1 : 0) +
                             "\n#define HD_HW_TRILINEAR " + std::to_string(hwTrilinear_ ? 1 : 0) + "\n");
     u->SetUniformi("hd_N", impl_->packed.nodes);
     u->SetUniformi("hd_shiftX", impl_->packed.shiftX);
@@ -380,6 +408,13 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     u->SetUniformi("hd_zG", impl_->packed.zG);
     u->SetUniformi("hd_zM", impl_->packed.zM);
     u->SetUniformi("hd_zT", impl_->packed.zT);
+    u->SetUniformi("hd_zV", impl_->packed.zV);
+    u->SetUniformi("hd_shadeBase", impl_->packed.shadeBase);
+    u->SetUniformi("hd_shadeNl", impl_->packed.shadeLevels);
+    u->SetUniformf("hd_ambient", float(s.shading.ambient));
+    u->SetUniformf("hd_diffuse", float(s.shading.diffuse));
+    u->SetUniformf("hd_specular", float(s.shading.specular));
+    u->SetUniformf("hd_shininess", float(s.shading.shininess));
     const float texDims[3] = {float(impl_->packed.dims[0]), float(impl_->packed.dims[1]), float(impl_->packed.dims[2])};
     const float cells[3] = {float(impl_->packed.cells[0]), float(impl_->packed.cells[1]), float(impl_->packed.cells[2])};
     u->SetUniform3f("hd_texDims", texDims);
@@ -407,8 +442,9 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
         if (const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER))) impl_->glRenderer = r;
     }
     const auto& px = impl_->pass->pixels;
+    const auto& counts = impl_->pass->pixels1;
     const int pw = impl_->pass->width, ph = impl_->pass->height;
-    if (pw != camera.width || ph != camera.height || px.size() != size_t(pw) * ph * 4)
+    if (pw != camera.width || ph != camera.height || px.size() != size_t(pw) * ph * 4 || counts.size() != px.size())
         throw Error("vtk-gpu renderer: read back " + std::to_string(pw) + "x" + std::to_string(ph) +
                     " pixels, expected " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
                     "; VTK said: " + vtkMessages()->GetOutput().substr(messagesBefore));
@@ -433,6 +469,13 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
         out.hit.assign(size_t(Wi) * Hi, 0);
     }
     std::vector<double> sumAcc(isSum ? size_t(Wi) * Hi : 0, 0.0);
+    // Samples: counted per ray in the shader as CpuRaycaster counts them (one per piece of a step, one
+    // more per kink sample of max; skipped: the steps macro-cell skipping jumps), read back from the
+    // second target. Exact integers in float up to 2^24 per ray.
+    for (size_t i = 0; i < counts.size(); i += 4) {
+        out.samples += static_cast<std::uint64_t>(counts[i]);
+        out.skipped_samples += static_cast<std::uint64_t>(counts[i + 1]);
+    }
     const double LA = t.above_black_cd_m2;
     for (int y = 0; y < Hi; ++y) {
         for (int x = 0; x < Wi; ++x) {

@@ -11,10 +11,13 @@
 // through a render pass into an RGBA32F target read back as floats (never an 8-bit framebuffer) and is
 // mapped to cd/m² with the tables' black and peak on the CPU, as CpuRaycaster does.
 //
-// Not supported (InputError): Phong shading (RenderSettings::shading). RenderResult::samples and
-// skipped_samples stay 0 (the GPU does not count).
-// Measured against the CPU at 512² (tests/render/vtk): p99 ≤ 0.03 JND for every operator; at most 2
-// single pixels per image above 3 JND where a sample sits within float rounding of a discontinuity.
+// Phong shading limited to N JND (RenderSettings::shading) as CpuRaycaster: value-field normals by
+// central differences at ±1 voxel, headlight, two-sided, the same ShadeTable (render/shade_table.h).
+// RenderResult::samples / skipped_samples are counted per ray in the shader, as the CPU counts them,
+// and read back from a second float target.
+// Measured against the CPU at 512² (tests/render/vtk, llvmpipe): p99 ≤ 0.002 JND and max ≤ 0.23 JND for
+// every operator, shading included, on the synthetic and the Stanford CT head; the test asserts p99 ≤ 1
+// and max ≤ 3 JND with no pixel exempt. Sample counts agree with the CPU's to 1e-4.
 //
 // Needs an X server (Xvfb works: Mesa llvmpipe) — toolchain.md §2. Not thread-safe: one renderer
 // owns one OpenGL context; call it from one thread. No VTK header is included here (pimpl).

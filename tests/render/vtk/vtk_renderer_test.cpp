@@ -80,20 +80,17 @@ struct Compared {
     RenderResult cpu, gpu;
 };
 
-// Pixels above 3 JND tolerated per 512² image (of 262,144). Measured (see the printed figures): at
-// most 2 per image — single pixels where a sample sits within float rounding of a discontinuity
-// (the focus/context switch of focus+context, a grazing ray at the voxel box's silhouette, a kink
-// sample of a sharp maximum): GPU positions are float, the CPU's double. All other pixels are within
-// 1 JND; p99 is under 0.05 JND everywhere.
-constexpr size_t kOutliersAllowed = 3;
-
 size_t countAbove(const Image& map, float limit) {
     size_t n = 0;
     for (float e : map.data) n += e > limit;
     return n;
 }
 
-// Renders both and compares; prints the figures.
+// Renders both and compares; prints the figures. Every pixel must be within 3 JND (none exempt).
+// The sample counts are compared too: the GPU counts per ray in the shader as the CPU does; float
+// rounding can add or drop a zero-length piece where a plane crossing meets a step boundary, so they
+// agree to 1e-5 rather than exactly (measured: ≤ 21 in 17 million on the synthetic head, ≤ 5,000 in
+// 65 million on the CT head); asserted to 0.1 %.
 Compared compare(const std::string& label, const DerivedFields& fields, const RenderTables& t, const Camera& cam,
                  const RenderSettings& s) {
     Compared c;
@@ -104,14 +101,22 @@ Compared compare(const std::string& label, const DerivedFields& fields, const Re
     c.err = compareInJnd(c.gpu.luminance, c.cpu.luminance, &map);
     const size_t above1 = countAbove(map, 1.0f), above3 = countAbove(map, 3.0f);
     std::printf("[gpu-vs-cpu] %s: p99 %.4f max %.4f mean %.5f JND (worst at %d,%d; %zu px > 1 JND, %zu px > 3 JND), "
-                "non-finite %zu; cpu %.3f s, gpu %.3f s (draw %.3f s)\n",
+                "non-finite %zu; cpu %.3f s, gpu %.3f s (draw %.3f s); samples gpu/cpu %llu/%llu, skipped %llu/%llu\n",
                 label.c_str(), c.err.p99, c.err.max, c.err.mean, c.err.worst_x, c.err.worst_y, above1, above3,
-                nonFiniteCount(c.gpu.luminance), c.cpu.seconds, c.gpu.seconds, gpu().lastDrawSeconds());
+                nonFiniteCount(c.gpu.luminance), c.cpu.seconds, c.gpu.seconds, gpu().lastDrawSeconds(),
+                static_cast<unsigned long long>(c.gpu.samples), static_cast<unsigned long long>(c.cpu.samples),
+                static_cast<unsigned long long>(c.gpu.skipped_samples),
+                static_cast<unsigned long long>(c.cpu.skipped_samples));
     std::fflush(stdout);
     EXPECT_EQ(nonFiniteCount(c.gpu.luminance), 0u) << label;
     EXPECT_LE(c.err.p99, 1.0) << label;
-    EXPECT_LE(above3, kOutliersAllowed) << label << ": max " << c.err.max << " JND";
+    EXPECT_LE(c.err.max, 3.0) << label << ": " << above3 << " px above 3 JND, worst at " << c.err.worst_x << ","
+                              << c.err.worst_y;
     EXPECT_EQ(c.err.nonfinite, 0u) << label;
+    EXPECT_GT(c.gpu.samples, 0u) << label;
+    EXPECT_NEAR(double(c.gpu.samples) / double(c.cpu.samples), 1.0, 1e-3) << label;
+    const double skipScale = std::max<double>(1.0, double(c.cpu.skipped_samples));
+    EXPECT_NEAR(double(c.gpu.skipped_samples) / skipScale, double(c.cpu.skipped_samples) / skipScale, 1e-3) << label;
     return c;
 }
 
@@ -139,7 +144,18 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         SCOPED_TRACE("dvr");
         const auto tf = linearRamp(Operand::Value, dvrLo, dvrHi, 0.9 * top);
         const auto t = bind(tf, p, Operator::Dvr, fields);
-        compare(scene + " dvr (pre-integrated)", fields, t, cam, s);
+        const Compared plain = compare(scene + " dvr (pre-integrated)", fields, t, cam, s);
+        // Phong shading limited to 30 JND (CpuRaycaster's): the same bounds, and it must visibly change
+        // the image (else the comparison would test nothing).
+        RenderSettings shaded = s;
+        shaded.shading.enabled = true;
+        shaded.shading.limit_jnd = 30;
+        const Compared sh = compare(scene + " dvr shaded (30 JND)", fields, t, cam, shaded);
+        const JndError effect = compareInJnd(sh.cpu.luminance, plain.cpu.luminance);
+        std::printf("[gpu-vs-cpu] %s shading effect (cpu shaded vs unshaded): p99 %.2f max %.2f JND\n", scene.c_str(),
+                    effect.p99, effect.max);
+        EXPECT_GT(effect.p99, 3.0) << "shading changed the image by less than 3 JND at p99";
+        EXPECT_LE(effect.max, 30.0 + 1.0) << "shading darkened by more than its 30 JND limit";
         if (!variants) break;
         RenderSettings mid = s;
         mid.preintegrate = false;
@@ -181,7 +197,7 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         std::printf("[gpu-vs-cpu] %s %s equalized (image space): p99 %.4f max %.4f JND (%zu px > 3 JND)\n",
                     scene.c_str(), toString(op), e.p99, e.max, above3);
         EXPECT_LE(e.p99, 1.0);
-        EXPECT_LE(above3, kOutliersAllowed) << "max " << e.max << " JND";
+        EXPECT_LE(e.max, 3.0) << above3 << " px above 3 JND";
         size_t hitDiff = 0;
         for (size_t i = 0; i < c.cpu.hit.size(); ++i) hitDiff += c.cpu.hit[i] != c.gpu.hit[i];
         EXPECT_LE(hitDiff, c.cpu.hit.size() / 1000) << "hit masks differ in " << hitDiff << " pixels";
@@ -192,6 +208,16 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         const auto tf = focusContextRemap(user, fields, p);
         compare(scene + " dvr focus+context", fields, bind(tf, p, Operator::Dvr, fields), cam, s);
         compare(scene + " sum-value focus+context", fields, bind(tf, p, Operator::SumValue, fields), cam, s);
+    }
+    if (variants) {
+        SCOPED_TRACE("sum shaded");
+        RenderSettings shaded = s;
+        shaded.shading.enabled = true;
+        shaded.shading.limit_jnd = 20;
+        const auto tf = jndHistogramEqualize(fields, Operand::Value, p);
+        BindOptions bo;
+        bo.sum_normalization = SumNormalization::ImageMax;
+        compare(scene + " sum-value shaded (20 JND)", fields, bind(tf, p, Operator::SumValue, fields, bo), cam, shaded);
     }
 }
 
@@ -248,6 +274,7 @@ TEST(VtkGpuRenderer, RejectsBadSettings) {
     EXPECT_THROW(gpu().render(fields, t, camera512(), s), InputError);
     s.step_voxels = 0.5;
     s.shading.enabled = true;
+    s.shading.limit_jnd = -1;
     EXPECT_THROW(gpu().render(fields, t, camera512(), s), InputError);
     Camera bad = camera512();
     bad.zoom = 0;
