@@ -233,6 +233,49 @@ TEST(VtkGpuRenderer, MatchesCpuOnStanfordCtHead) {
     runOperatorSuite("cthead", vol, 1300, 2600, 1.0, false);
 }
 
+// Max operators sample every plane through voxel centres where the ray crosses it (the kink of
+// trilinear interpolation). A sheet of 1000 HU on the voxel plane y = 7 (0 elsewhere), seen along +y
+// (azimuth 0, elevation 0): the kink sample on the sheet reads 1000 exactly; the step midpoints around
+// it read 1000·(1 − |Δy|) ≤ 1000·(1 − h/2). With h = 0.25 voxel the crossing (7.5 voxels from the
+// entry at y = −0.5) lands exactly on a step boundary, where float rounding used to drop the kink
+// sample with the zero-length piece before it. (CpuRaycaster drops it there too, in double: a
+// crossing within 1e-9·h of a step boundary loses its kink sample — reported to the lead; so the
+// CPU is compared only at h = 0.35, where the sheet's crossing, 21.43 steps in, meets no boundary.)
+TEST(VtkGpuRenderer, MaxTakesTheKinkSampleOnAStepBoundary) {
+    const auto p = test::profile();
+    auto vol = test::constantVolume(16, 16, 16, 0.0f);
+    for (int k = 0; k < 16; ++k)
+        for (int i = 0; i < 16; ++i) vol->hu[vol->index(i, 7, k)] = 1000.0f;
+    DerivedFields fields(vol);
+    const auto t = bind(linearRamp(Operand::Value, 0, 1000, 500), p, Operator::MaxValue, fields);
+    Camera cam = camera512();
+    cam.width = cam.height = 64;
+    for (double step : {0.25, 0.35}) {
+        SCOPED_TRACE("step " + std::to_string(step));
+        RenderSettings s;
+        s.step_voxels = step;
+        const RenderResult g = gpu().render(fields, t, cam, s);
+        size_t hits = 0;
+        float lowest = 2000.0f;
+        for (size_t i = 0; i < g.hit.size(); ++i)
+            if (g.hit[i]) {
+                ++hits;
+                lowest = std::min(lowest, g.projected.data[i]);
+            }
+        const RenderResult c = CpuRaycaster().render(fields, t, cam, s);
+        float cpuLowest = 2000.0f;
+        for (size_t i = 0; i < c.hit.size(); ++i)
+            if (c.hit[i]) cpuLowest = std::min(cpuLowest, c.projected.data[i]);
+        std::printf("[gpu-vs-cpu] sheet along +y, step %.2f: lowest projected max gpu %.4f cpu %.4f (%zu hit px)\n",
+                    step, lowest, cpuLowest, hits);
+        EXPECT_GT(hits, 1000u);
+        EXPECT_NEAR(lowest, 1000.0f, 0.01f) << "a ray missed the kink sample on the sheet";
+        if (step != 0.25) {
+            EXPECT_NEAR(cpuLowest, 1000.0f, 0.01f);
+        }
+    }
+}
+
 TEST(VtkGpuRenderer, LevelOfDetailCancelAndCallback) {
     const auto p = test::profile();
     DerivedFields fields(syntheticHead(48, 24));
