@@ -67,17 +67,28 @@ float hd_lin(int L) {
 }
 float hd_tab(int row, int i) { return hd_lin(row * hd_N + i); }
 
-// Table1D::at for a non-negative table, with the CPU's (double) sign: positive iff a node it
-// interpolates with non-zero weight is positive (float rounding cannot turn a tiny q into 0).
-float hd_atPos(int row, float x0, float dx, float x, out bool pos) {
-  float u = (x - x0) / dx;
+// x − x_i for the node x_i = x0 + i·dx, held as two floats (rows 13, 14) so that neither the rounding
+// of x0 + i·dx nor that of (x − x0) / dx (ulp ≈ 5e-4 cell at node 4095) enters.
+float hd_fromNode(float x, int i) { return (x - hd_tab(13, i)) - hd_tab(14, i); }
+
+// Table1D::at of the quantity (row 0, on the nodes of rows 13, 14), with the CPU's (double) sign:
+// positive iff a node it interpolates with non-zero weight is positive (float rounding cannot turn a
+// tiny q into 0). The cell and the side of its node are decided on the exact node positions: u's
+// rounding (~5e-4 cell at node 4095) would otherwise pick focus or context (focus+context switches
+// where q turns positive) for values that close to a node differently from the CPU.
+float hd_atPos(float x, out bool pos) {
+  float dx = hd_dx;
+  float u = (x - hd_x0) / dx;
   float last = float(hd_N - 1);
-  if (!(u > 0.0)) { float y = hd_tab(row, 0); pos = y > 0.0; return y; }
-  if (u >= last) { float y = hd_tab(row, hd_N - 1); pos = y > 0.0; return y; }
+  if (!(u > 0.0)) { float y = hd_tab(0, 0); pos = y > 0.0; return y; }
+  if (u >= last) { float y = hd_tab(0, hd_N - 1); pos = y > 0.0; return y; }
   int i = int(u);
-  float f = u - float(i);
-  float y0 = hd_tab(row, i), y1 = hd_tab(row, i + 1);
-  pos = y0 > 0.0 || (f > 0.0 && y1 > 0.0);
+  if (i + 1 < hd_N - 1 && hd_fromNode(x, i + 1) >= 0.0) ++i;
+  else if (i > 0 && hd_fromNode(x, i) < 0.0) --i;
+  float r = hd_fromNode(x, i);
+  float f = clamp(r / dx, 0.0, 1.0);
+  float y0 = hd_tab(0, i), y1 = hd_tab(0, i + 1);
+  pos = y0 > 0.0 || (r > 0.0 && y1 > 0.0);
   return max(0.0, y0 + f * (y1 - y0));
 }
 
@@ -92,10 +103,6 @@ float hd_at(int row, float x0, float dx, float x) {
   float y0 = hd_tab(row, i);
   return y0 + f * (hd_tab(row, i + 1) - y0);
 }
-
-// x − x_i for the node x_i = x0 + i·dx, held as two floats (rows 13, 14) so that neither the rounding
-// of x0 + i·dx nor that of (x − x0) / dx (ulp ≈ 5e-4 cell at node 4095) enters.
-float hd_fromNode(float x, int i) { return (x - hd_tab(13, i)) - hd_tab(14, i); }
 
 // IntegralTable::mean over the value grid for rows rq (integrand), rq+1, rq+2 (antiderivative at the
 // nodes, hi + lo floats). Within one cell (or beyond one end) the mean of the linear integrand is its
@@ -238,7 +245,7 @@ bool hd_piece(float a, float b, bool planeAtB) {
     float xm = hd_sample(p, 0);
     xmid = xm;
     bool pos;
-    q = hd_atPos(0, hd_x0, hd_dx, xm, pos);
+    q = hd_atPos(xm, pos);
 #if HD_CONTEXT
     if (!pos) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
 #endif

@@ -210,14 +210,19 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         compare(scene + " sum-value focus+context", fields, bind(tf, p, Operator::SumValue, fields), cam, s);
     }
     if (variants) {
-        SCOPED_TRACE("sum shaded");
+        // Shaded sum of the gradient (normals from the value field, uploaded beside the operand) and
+        // shaded focus+context (midpoint sampling, context samples shaded at the focus TF's level).
+        SCOPED_TRACE("shaded sum-gradient, focus+context");
         RenderSettings shaded = s;
         shaded.shading.enabled = true;
         shaded.shading.limit_jnd = 20;
-        const auto tf = jndHistogramEqualize(fields, Operand::Value, p);
+        const auto tf = jndHistogramEqualize(fields, Operand::Gradient, p);
         BindOptions bo;
         bo.sum_normalization = SumNormalization::ImageMax;
-        compare(scene + " sum-value shaded (20 JND)", fields, bind(tf, p, Operator::SumValue, fields, bo), cam, shaded);
+        compare(scene + " sum-gradient shaded (20 JND)", fields, bind(tf, p, Operator::SumGradient, fields, bo), cam,
+                shaded);
+        const auto fc = focusContextRemap(linearRamp(Operand::Value, dvrLo, dvrHi, top), fields, p);
+        compare(scene + " dvr focus+context shaded (20 JND)", fields, bind(fc, p, Operator::Dvr, fields), cam, shaded);
     }
 }
 
