@@ -83,10 +83,14 @@ float hd_atPos(float x, out bool pos) {
   if (!(u > 0.0)) { float y = hd_tab(0, 0); pos = y > 0.0; return y; }
   if (u >= last) { float y = hd_tab(0, hd_N - 1); pos = y > 0.0; return y; }
   int i = int(u);
+#if HD_CONTEXT
   if (i + 1 < hd_N - 1 && hd_fromNode(x, i + 1) >= 0.0) ++i;
   else if (i > 0 && hd_fromNode(x, i) < 0.0) --i;
   float r = hd_fromNode(x, i);
   float f = clamp(r / dx, 0.0, 1.0);
+#else  // the sign is not used without context: no exact nodes needed
+  float f = u - float(i), r = f;
+#endif
   float y0 = hd_tab(0, i), y1 = hd_tab(0, i + 1);
   pos = y0 > 0.0 || (r > 0.0 && y1 > 0.0);
   return max(0.0, y0 + f * (y1 - y0));
@@ -106,38 +110,41 @@ float hd_at(int row, float x0, float dx, float x) {
 
 // IntegralTable::mean over the value grid for rows rq (integrand), rq+1, rq+2 (antiderivative at the
 // nodes, hi + lo floats). Within one cell (or beyond one end) the mean of the linear integrand is its
-// value at the midpoint; across cells: the partial cells at both ends (their lengths measured from
-// the exact nodes, so an interval of one float ulp across a node keeps its precision) plus the
-// node-to-node difference of the antiderivative, so no difference of two large floats is taken over a
-// short interval.
+// value at the midpoint; across cells: the partial cells at both ends plus the node-to-node difference
+// of the antiderivative, so no difference of two large floats is taken over a short interval. Intervals under 1/32 cell take the midpoint value, as the CPU does under 1e-6 cell:
+// the partial cells' lengths come from u = (x − x0)/dx, whose rounding (≤ 2.3e-4 cell on the CT head's
+// 4096 nodes) would be a large part of so short an interval (an interval of one float ulp across a node
+// came out 60 % high: 8.6 JND), while the midpoint value is off by at most |Δslope|·d/8 across a node
+// (≤ 0.4 % of a cell's change of q). Reading exact node positions instead costs ~18 % of the
+// pre-integrated DVR's time on llvmpipe.
 float hd_mean(int rq, float a, float b) {
   float dx = hd_dx, x0 = hd_x0;
   float lo = min(a, b), hi = max(a, b);
   float d = hi - lo;
   float last = float(hd_N - 1);
   float ua = (lo - x0) / dx, ub = (hi - x0) / dx;
-  bool same = d < 1e-6 * dx || (ua <= 0.0 && ub <= 0.0) || (ua >= last && ub >= last) ||
+  bool same = d < 0.03125 * dx || (ua <= 0.0 && ub <= 0.0) || (ua >= last && ub >= last) ||
               (ua > 0.0 && ub < last && int(ua) == int(ub));
   if (same) return hd_at(rq, x0, dx, 0.5 * (lo + hi));
   float head, tail;
   int jA, jB;
   if (ua <= 0.0) {
-    head = max(-hd_fromNode(lo, 0), 0.0) * hd_tab(rq, 0);
+    head = -ua * dx * hd_tab(rq, 0);
     jA = 0;
   } else {
     int i = int(ua);
     float q0 = hd_tab(rq, i), q1 = hd_tab(rq, i + 1);
-    float len = clamp(-hd_fromNode(lo, i + 1), 0.0, dx);  // x_{i+1} − lo
+    float len = (float(i + 1) - ua) * dx;  // x_{i+1} − lo
     head = len * (q1 - (q1 - q0) * 0.5 * (len / dx));
     jA = i + 1;
   }
   if (ub >= last) {
-    tail = max(hd_fromNode(hi, hd_N - 1), 0.0) * hd_tab(rq, hd_N - 1);
+    tail = (ub - last) * dx * hd_tab(rq, hd_N - 1);
     jB = hd_N - 1;
   } else {
     int i = int(ub);
     float q0 = hd_tab(rq, i), q1 = hd_tab(rq, i + 1);
-    float len = clamp(hd_fromNode(hi, i), 0.0, dx);  // hi − x_i
+    float len = (ub - float(i)) * dx;  // hi − x_i
     tail = len * (q0 + (q1 - q0) * 0.5 * (len / dx));
     jB = i;
   }
@@ -379,20 +386,15 @@ void hd_castRay() {
       float b = max(a, tn);
       hd_plane[axis] += hd_dv[axis] > 0.0 ? 1.0 : -1.0;
       hd_tNext[axis] = (hd_plane[axis] - hd_o[axis]) / hd_dv[axis];
-      if (b - a > 0.0) {
-        if (hd_piece(a, b, true)) {
-          done = true;
-          break;
-        }
-      }
 #if HD_KIND == 2
-      else if (!(HD_PADDING != 0 && hd_isPad(hd_o + b * hd_dv))) {
-        // A crossing on the step's start in float: its kink sample alone (the CPU, in double, has it
-        // as the end of the previous step's last piece or of a piece of its own).
-        float xk = hd_sample(hd_o + b * hd_dv, 0);
-        hd_samples += 1.0;
-        if (!hd_hit || xk > hd_maxX) hd_maxX = xk;
-        hd_hit = true;
+      // Max: every crossing keeps its kink sample, also where float rounding puts it on the step's
+      // start (a zero-length piece, whose midpoint sample is then the kink itself; no branch, which a
+      // SIMD rasteriser would pay for on every crossing).
+      hd_piece(a, b, true);
+#else
+      if (b - a > 0.0 && hd_piece(a, b, true)) {
+        done = true;
+        break;
       }
 #endif
       a = b;

@@ -17,7 +17,8 @@
 // and read back from a second float target.
 // Measured against the CPU at 512² (tests/render/vtk, llvmpipe): p99 ≤ 0.002 JND and max ≤ 0.23 JND for
 // every operator, shading included, on the synthetic and the Stanford CT head; the test asserts p99 ≤ 1
-// and max ≤ 3 JND with no pixel exempt. Sample counts agree with the CPU's to 1e-4.
+// and max ≤ 3 JND with no pixel exempt. Without skipping, sample counts agree with the CPU's to 1e-5
+// (its skipping differs: distance-field jumps, max guesses).
 //
 // Needs an X server (Xvfb works: Mesa llvmpipe) — toolchain.md §2. Not thread-safe: one renderer
 // owns one OpenGL context; call it from one thread. No VTK header is included here (pimpl).

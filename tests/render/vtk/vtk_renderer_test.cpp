@@ -87,10 +87,8 @@ size_t countAbove(const Image& map, float limit) {
 }
 
 // Renders both and compares; prints the figures. Every pixel must be within 3 JND (none exempt).
-// The sample counts are compared too: the GPU counts per ray in the shader as the CPU does; float
-// rounding can add or drop a zero-length piece where a plane crossing meets a step boundary, so they
-// agree to 1e-5 rather than exactly (measured: ≤ 21 in 17 million on the synthetic head, ≤ 5,000 in
-// 65 million on the CT head); asserted to 0.1 %.
+// The sample counts are printed beside the CPU's; the CPU's skipping (distance-field jumps, max
+// guesses) is not the GPU's, so they are compared where both do the same work (SampleCounts).
 Compared compare(const std::string& label, const DerivedFields& fields, const RenderTables& t, const Camera& cam,
                  const RenderSettings& s) {
     Compared c;
@@ -114,9 +112,6 @@ Compared compare(const std::string& label, const DerivedFields& fields, const Re
                               << c.err.worst_y;
     EXPECT_EQ(c.err.nonfinite, 0u) << label;
     EXPECT_GT(c.gpu.samples, 0u) << label;
-    EXPECT_NEAR(double(c.gpu.samples) / double(c.cpu.samples), 1.0, 1e-3) << label;
-    const double skipScale = std::max<double>(1.0, double(c.cpu.skipped_samples));
-    EXPECT_NEAR(double(c.gpu.skipped_samples) / skipScale, double(c.cpu.skipped_samples) / skipScale, 1e-3) << label;
     return c;
 }
 
@@ -278,6 +273,38 @@ TEST(VtkGpuRenderer, MaxTakesTheKinkSampleOnAStepBoundary) {
         if (step != 0.25) {
             EXPECT_NEAR(cpuLowest, 1000.0f, 0.01f);
         }
+    }
+}
+
+// RenderResult::samples / skipped_samples of the GPU path, counted per ray in the shader: without
+// skipping and early termination every piece of every step is evaluated by both paths, so the counts
+// must agree with the CPU's (float rounding can add or drop a zero-length piece where a plane crossing
+// meets a step boundary: measured ≤ 7 in 1.7 million; asserted to 1e-3); with skipping the GPU must
+// report skipped steps and evaluate fewer samples.
+TEST(VtkGpuRenderer, SampleCounts) {
+    const auto p = test::profile();
+    DerivedFields fields(syntheticHead(48, 24));
+    Camera cam = camera512(25, 15);
+    cam.width = cam.height = 128;
+    for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::MaxGradient}) {
+        SCOPED_TRACE(toString(op));
+        const auto tf = op == Operator::Dvr ? linearRamp(Operand::Value, 200, 1500, 500) : linearRamp(fields, operandOf(op), p);
+        const auto t = bind(tf, p, op, fields);
+        RenderSettings all;
+        all.empty_space_skipping = false;
+        all.early_termination = 0;
+        all.preintegrate = false;
+        const RenderResult g = gpu().render(fields, t, cam, all), c = CpuRaycaster().render(fields, t, cam, all);
+        std::printf("[gpu-vs-cpu] samples without skipping, %s: gpu %llu cpu %llu\n", toString(op),
+                    static_cast<unsigned long long>(g.samples), static_cast<unsigned long long>(c.samples));
+        EXPECT_GT(c.samples, 10000u);
+        EXPECT_NEAR(double(g.samples) / double(c.samples), 1.0, 1e-3);
+        EXPECT_EQ(g.skipped_samples, 0u);
+        RenderSettings skip = all;
+        skip.empty_space_skipping = true;
+        const RenderResult gs = gpu().render(fields, t, cam, skip);
+        EXPECT_GT(gs.skipped_samples, 0u);
+        EXPECT_LT(gs.samples, g.samples);
     }
 }
 
