@@ -1,4 +1,5 @@
 #include "render/cpu_raycaster.h"
+#include "render/shade_table.h"
 
 #include "hdr/error.h"
 #include "hdr/gsdf.h"
@@ -45,35 +46,6 @@ struct Grid {
         const float c11 = p[oz + oy] + fx * (p[oz + oy + ox] - p[oz + oy]);
         const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
         return c0 + fz * (c1 - c0);
-    }
-};
-
-// Shading modulation m(ℓ, s) = (L(ℓ − N(1 − s)) − L_black) / (L(ℓ) − L_black), bilinear in (ℓ, s).
-struct ShadeTable {
-    int nl = 0, ns = 33;
-    std::vector<float> m;
-    void build(const RenderTables& t, double limit) {
-        nl = static_cast<int>(std::ceil(t.level_max)) + 2;
-        m.resize(size_t(nl) * ns);
-        for (int i = 0; i < nl; ++i) {
-            const double lvl = std::min(double(i), t.level_max);
-            const double full = t.luminanceAtLevel(lvl) - t.black_cd_m2;
-            for (int j = 0; j < ns; ++j) {
-                const double s = double(j) / (ns - 1);
-                const double dim = t.luminanceAtLevel(lvl - limit * (1 - s)) - t.black_cd_m2;
-                m[size_t(i) * ns + j] = full > 0 ? static_cast<float>(std::clamp(dim / full, 0.0, 1.0)) : 1.0f;
-            }
-        }
-    }
-    float at(double lvl, double s) const {
-        const double u = std::clamp(lvl, 0.0, double(nl - 1)), v = std::clamp(s, 0.0, 1.0) * (ns - 1);
-        const int i = std::min(int(u), nl - 2), j = std::min(int(v), ns - 2);
-        const double fu = u - i, fv = v - j;
-        const float* r0 = &m[size_t(i) * ns];
-        const float* r1 = &m[size_t(i + 1) * ns];
-        const double a = r0[j] + fv * (r0[j + 1] - r0[j]);
-        const double b = r1[j] + fv * (r1[j + 1] - r1[j]);
-        return static_cast<float>(a + fu * (b - a));
     }
 };
 
@@ -399,7 +371,18 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                     if (!(tNext[axis] < tb - 1e-9 * h)) break;
                     const double b = std::max(a, tNext[axis]);
                     tNext[axis] += tStep[axis];
-                    if (b - a > 1e-9 * h && piece(a, b, true)) return true;
+                    if (b - a > 1e-9 * h) {
+                        if (piece(a, b, true)) return true;
+                    } else if constexpr (isMax) {
+                        // A crossing on the step boundary (every one, in axis-aligned views): no
+                        // piece before it, but its kink sample still counts.
+                        ++n.samples;
+                        if (!padAt(b)) {
+                            const float xv = sampleAt(g, b);
+                            if (!hit || xv > maxX) maxX = xv;
+                            hit = true;
+                        }
+                    }
                     a = b;
                 }
             }

@@ -40,13 +40,15 @@ double waitForImage(MainWindow& w, bool want, const QElapsedTimer& t, int timeou
 #ifdef HDRVR_VIEWER_VTK
 // Waits until the hosted view has painted a frame that ray cast at the wanted quality after its
 // `before`-th ray cast; ms since `t` (when it is seen), or −1.
+// Waits for the first frame painted after `before` (EmbeddedView::framesPainted) that is (lod) or is
+// not (full quality: in the viewer, the render worker's frame handed to the view) at level of detail.
 double waitForHostedFrame(VtkGlView& v, bool lod, const QElapsedTimer& t, int before, int timeoutMs = 120000) {
-    if (v.embedded().framesRendered() > before && v.embedded().lastWasInteractive() == lod)
+    if (v.embedded().framesPainted() > before && v.embedded().lastWasInteractive() == lod)
         return double(t.nsecsElapsed()) / 1e6;
     QEventLoop loop;
     double ms = -1;
     auto c = QObject::connect(&v, &VtkGlView::framePainted, &loop, [&](bool levelOfDetail) {
-        if (levelOfDetail == lod && v.embedded().framesRendered() > before) {
+        if (levelOfDetail == lod && v.embedded().framesPainted() > before) {
             ms = double(t.nsecsElapsed()) / 1e6;
             loop.quit();
         }
@@ -127,7 +129,7 @@ int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators)
     bool first = true;
     for (const QString& name : operators.split(',', Qt::SkipEmptyParts)) {
         const Operator op = parseOperator(name.toStdString());
-        const int before = v->embedded().framesRendered();
+        const int before = v->embedded().framesPainted();
         w.setOperator(op);
         // The first full-quality frame with this operator's tables (the controller binds them).
         if (waitForImage(w, false, t0) < 0 || waitForHostedFrame(*v, false, t0, before) < 0) {
@@ -141,31 +143,36 @@ int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators)
                    ", \"height\": " + std::to_string(v->embedded().camera().height) +
                    ", \"lod_factor\": " + std::to_string(VtkGlView::lodFactor) + ", \"operators\": [";
         }
-        std::vector<double> lod, full, lodRender, fullRender;
+        std::vector<double> lod, full, lodRender;
+        // The longest paint on the GUI thread (the event loop waits for it): the responsiveness figure.
+        double paintMax = 0;
+        auto painted = QObject::connect(v, &VtkGlView::framePainted, v, [&](bool) {
+            paintMax = std::max(paintMax, v->embedded().lastFrameSeconds() * 1e3);
+        });
         const QPointF c(v->width() / 2.0, v->height() / 2.0);
         for (int i = 0; i < repeats; ++i) {
             const QPointF to = c + QPointF((i % 2 == 0) ? 12 : -12, 0);
             send(v, QEvent::MouseButtonPress, c, Qt::LeftButton);
             QElapsedTimer t;
             t.start();
-            int n = v->embedded().framesRendered();
+            int n = v->embedded().framesPainted();
             send(v, QEvent::MouseMove, to, Qt::LeftButton);
             lod.push_back(waitForHostedFrame(*v, true, t, n));
             lodRender.push_back(v->embedded().lastRenderSeconds() * 1e3);
             t.restart();
-            n = v->embedded().framesRendered();
+            n = v->embedded().framesPainted();
             send(v, QEvent::MouseButtonRelease, to, Qt::NoButton);
             full.push_back(waitForHostedFrame(*v, false, t, n));
-            fullRender.push_back(v->embedded().lastRenderSeconds() * 1e3);
             waitForImage(w, false, t);  // the controller's float result for this camera, before the next drag
         }
         char buf[512];
         std::snprintf(buf, sizeof buf,
                       "%s{\"operator\": \"%s\", \"repeats\": %d, \"lod_ms_median\": %.1f, \"lod_ms_max\": %.1f, "
                       "\"lod_render_ms_median\": %.1f, \"full_ms_median\": %.1f, \"full_ms_max\": %.1f, "
-                      "\"full_render_ms_median\": %.1f}",
+                      "\"gui_paint_ms_max\": %.1f}",
                       first ? "" : ", ", toString(op), repeats, median(lod), *std::max_element(lod.begin(), lod.end()),
-                      median(lodRender), median(full), *std::max_element(full.begin(), full.end()), median(fullRender));
+                      median(lodRender), median(full), *std::max_element(full.begin(), full.end()), paintMax);
+        QObject::disconnect(painted);
         json += buf;
         first = false;
     }

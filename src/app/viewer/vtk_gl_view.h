@@ -38,7 +38,7 @@ public:
 
     // What to render (the bound tables of the latest render of the main window) and how to show it;
     // preview: at level of detail (a TF being dragged). Throws InputError as EmbeddedView::setScene
-    // (e.g. shading on).
+    // (e.g. a step out of range).
     void setScene(std::shared_ptr<const DerivedFields> fields, const RenderTables& tables, const RenderSettings& s,
                   bool preview = false);
     void setDisplay(std::shared_ptr<const DisplayProfile> screen, ToneMap toneMap, double exposureStops);

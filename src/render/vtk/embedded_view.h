@@ -58,7 +58,7 @@ public:
     bool initialized() const;
 
     // What to render. Throws InputError for settings the GPU path does not take (checkGpuSettings:
-    // step, early termination, shading). The tables must come from bind() on `fields`. The next
+    // step, early termination, shading limit). The tables must come from bind() on `fields`. The next
     // paint() renders again only when the volume texture (fields, tables) or the settings changed.
     void setScene(std::shared_ptr<const DerivedFields> fields, RenderTables tables, RenderSettings settings);
     void clearScene();

@@ -80,20 +80,15 @@ struct Compared {
     RenderResult cpu, gpu;
 };
 
-// Pixels above 3 JND tolerated per 512² image (of 262,144). Measured (see the printed figures): at
-// most 2 per image — single pixels where a sample sits within float rounding of a discontinuity
-// (the focus/context switch of focus+context, a grazing ray at the voxel box's silhouette, a kink
-// sample of a sharp maximum): GPU positions are float, the CPU's double. All other pixels are within
-// 1 JND; p99 is under 0.05 JND everywhere.
-constexpr size_t kOutliersAllowed = 3;
-
 size_t countAbove(const Image& map, float limit) {
     size_t n = 0;
     for (float e : map.data) n += e > limit;
     return n;
 }
 
-// Renders both and compares; prints the figures.
+// Renders both and compares; prints the figures. Every pixel must be within 3 JND (none exempt).
+// The sample counts are printed beside the CPU's; the CPU's skipping (distance-field jumps, max
+// guesses) is not the GPU's, so they are compared where both do the same work (SampleCounts).
 Compared compare(const std::string& label, const DerivedFields& fields, const RenderTables& t, const Camera& cam,
                  const RenderSettings& s) {
     Compared c;
@@ -104,14 +99,19 @@ Compared compare(const std::string& label, const DerivedFields& fields, const Re
     c.err = compareInJnd(c.gpu.luminance, c.cpu.luminance, &map);
     const size_t above1 = countAbove(map, 1.0f), above3 = countAbove(map, 3.0f);
     std::printf("[gpu-vs-cpu] %s: p99 %.4f max %.4f mean %.5f JND (worst at %d,%d; %zu px > 1 JND, %zu px > 3 JND), "
-                "non-finite %zu; cpu %.3f s, gpu %.3f s (draw %.3f s)\n",
+                "non-finite %zu; cpu %.3f s, gpu %.3f s (draw %.3f s); samples gpu/cpu %llu/%llu, skipped %llu/%llu\n",
                 label.c_str(), c.err.p99, c.err.max, c.err.mean, c.err.worst_x, c.err.worst_y, above1, above3,
-                nonFiniteCount(c.gpu.luminance), c.cpu.seconds, c.gpu.seconds, gpu().lastDrawSeconds());
+                nonFiniteCount(c.gpu.luminance), c.cpu.seconds, c.gpu.seconds, gpu().lastDrawSeconds(),
+                static_cast<unsigned long long>(c.gpu.samples), static_cast<unsigned long long>(c.cpu.samples),
+                static_cast<unsigned long long>(c.gpu.skipped_samples),
+                static_cast<unsigned long long>(c.cpu.skipped_samples));
     std::fflush(stdout);
     EXPECT_EQ(nonFiniteCount(c.gpu.luminance), 0u) << label;
     EXPECT_LE(c.err.p99, 1.0) << label;
-    EXPECT_LE(above3, kOutliersAllowed) << label << ": max " << c.err.max << " JND";
+    EXPECT_LE(c.err.max, 3.0) << label << ": " << above3 << " px above 3 JND, worst at " << c.err.worst_x << ","
+                              << c.err.worst_y;
     EXPECT_EQ(c.err.nonfinite, 0u) << label;
+    EXPECT_GT(c.gpu.samples, 0u) << label;
     return c;
 }
 
@@ -139,7 +139,18 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         SCOPED_TRACE("dvr");
         const auto tf = linearRamp(Operand::Value, dvrLo, dvrHi, 0.9 * top);
         const auto t = bind(tf, p, Operator::Dvr, fields);
-        compare(scene + " dvr (pre-integrated)", fields, t, cam, s);
+        const Compared plain = compare(scene + " dvr (pre-integrated)", fields, t, cam, s);
+        // Phong shading limited to 30 JND (CpuRaycaster's): the same bounds, and it must visibly change
+        // the image (else the comparison would test nothing).
+        RenderSettings shaded = s;
+        shaded.shading.enabled = true;
+        shaded.shading.limit_jnd = 30;
+        const Compared sh = compare(scene + " dvr shaded (30 JND)", fields, t, cam, shaded);
+        const JndError effect = compareInJnd(sh.cpu.luminance, plain.cpu.luminance);
+        std::printf("[gpu-vs-cpu] %s shading effect (cpu shaded vs unshaded): p99 %.2f max %.2f JND\n", scene.c_str(),
+                    effect.p99, effect.max);
+        EXPECT_GT(effect.p99, 3.0) << "shading changed the image by less than 3 JND at p99";
+        EXPECT_LE(effect.max, 30.0 + 1.0) << "shading darkened by more than its 30 JND limit";
         if (!variants) break;
         RenderSettings mid = s;
         mid.preintegrate = false;
@@ -181,7 +192,7 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         std::printf("[gpu-vs-cpu] %s %s equalized (image space): p99 %.4f max %.4f JND (%zu px > 3 JND)\n",
                     scene.c_str(), toString(op), e.p99, e.max, above3);
         EXPECT_LE(e.p99, 1.0);
-        EXPECT_LE(above3, kOutliersAllowed) << "max " << e.max << " JND";
+        EXPECT_LE(e.max, 3.0) << above3 << " px above 3 JND";
         size_t hitDiff = 0;
         for (size_t i = 0; i < c.cpu.hit.size(); ++i) hitDiff += c.cpu.hit[i] != c.gpu.hit[i];
         EXPECT_LE(hitDiff, c.cpu.hit.size() / 1000) << "hit masks differ in " << hitDiff << " pixels";
@@ -192,6 +203,21 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         const auto tf = focusContextRemap(user, fields, p);
         compare(scene + " dvr focus+context", fields, bind(tf, p, Operator::Dvr, fields), cam, s);
         compare(scene + " sum-value focus+context", fields, bind(tf, p, Operator::SumValue, fields), cam, s);
+    }
+    if (variants) {
+        // Shaded sum of the gradient (normals from the value field, uploaded beside the operand) and
+        // shaded focus+context (midpoint sampling, context samples shaded at the focus TF's level).
+        SCOPED_TRACE("shaded sum-gradient, focus+context");
+        RenderSettings shaded = s;
+        shaded.shading.enabled = true;
+        shaded.shading.limit_jnd = 20;
+        const auto tf = jndHistogramEqualize(fields, Operand::Gradient, p);
+        BindOptions bo;
+        bo.sum_normalization = SumNormalization::ImageMax;
+        compare(scene + " sum-gradient shaded (20 JND)", fields, bind(tf, p, Operator::SumGradient, fields, bo), cam,
+                shaded);
+        const auto fc = focusContextRemap(linearRamp(Operand::Value, dvrLo, dvrHi, top), fields, p);
+        compare(scene + " dvr focus+context shaded (20 JND)", fields, bind(fc, p, Operator::Dvr, fields), cam, shaded);
     }
 }
 
@@ -205,6 +231,81 @@ TEST(VtkGpuRenderer, MatchesCpuOnStanfordCtHead) {
     // Step 1 voxel (1 mm; the default is 1/4) to keep the run short on llvmpipe; both paths use the same
     // step and the default cell splitting, pre-integration and skipping.
     runOperatorSuite("cthead", vol, 1300, 2600, 1.0, false);
+}
+
+// Max operators sample every plane through voxel centres where the ray crosses it (the kink of
+// trilinear interpolation). A sheet of 1000 HU on the voxel plane y = 7 (0 elsewhere), seen along +y
+// (azimuth 0, elevation 0): the kink sample on the sheet reads 1000 exactly; the step midpoints around
+// it read 1000·(1 − |Δy|) ≤ 1000·(1 − h/2). With h = 0.25 voxel the crossing (7.5 voxels from the
+// entry at y = −0.5) lands exactly on a step boundary, where float rounding used to drop the kink
+// sample with the zero-length piece before it. (CpuRaycaster drops it there too, in double: a
+// crossing within 1e-9·h of a step boundary loses its kink sample — reported to the lead; so the
+// CPU is compared only at h = 0.35, where the sheet's crossing, 21.43 steps in, meets no boundary.)
+TEST(VtkGpuRenderer, MaxTakesTheKinkSampleOnAStepBoundary) {
+    const auto p = test::profile();
+    auto vol = test::constantVolume(16, 16, 16, 0.0f);
+    for (int k = 0; k < 16; ++k)
+        for (int i = 0; i < 16; ++i) vol->hu[vol->index(i, 7, k)] = 1000.0f;
+    DerivedFields fields(vol);
+    const auto t = bind(linearRamp(Operand::Value, 0, 1000, 500), p, Operator::MaxValue, fields);
+    Camera cam = camera512();
+    cam.width = cam.height = 64;
+    for (double step : {0.25, 0.35}) {
+        SCOPED_TRACE("step " + std::to_string(step));
+        RenderSettings s;
+        s.step_voxels = step;
+        const RenderResult g = gpu().render(fields, t, cam, s);
+        size_t hits = 0;
+        float lowest = 2000.0f;
+        for (size_t i = 0; i < g.hit.size(); ++i)
+            if (g.hit[i]) {
+                ++hits;
+                lowest = std::min(lowest, g.projected.data[i]);
+            }
+        const RenderResult c = CpuRaycaster().render(fields, t, cam, s);
+        float cpuLowest = 2000.0f;
+        for (size_t i = 0; i < c.hit.size(); ++i)
+            if (c.hit[i]) cpuLowest = std::min(cpuLowest, c.projected.data[i]);
+        std::printf("[gpu-vs-cpu] sheet along +y, step %.2f: lowest projected max gpu %.4f cpu %.4f (%zu hit px)\n",
+                    step, lowest, cpuLowest, hits);
+        EXPECT_GT(hits, 1000u);
+        EXPECT_NEAR(lowest, 1000.0f, 0.01f) << "a ray missed the kink sample on the sheet";
+        if (step != 0.25) {
+            EXPECT_NEAR(cpuLowest, 1000.0f, 0.01f);
+        }
+    }
+}
+
+// RenderResult::samples / skipped_samples of the GPU path, counted per ray in the shader: without
+// skipping and early termination every piece of every step is evaluated by both paths, so the counts
+// must agree with the CPU's (float rounding can add or drop a zero-length piece where a plane crossing
+// meets a step boundary: measured ≤ 7 in 1.7 million; asserted to 1e-3); with skipping the GPU must
+// report skipped steps and evaluate fewer samples.
+TEST(VtkGpuRenderer, SampleCounts) {
+    const auto p = test::profile();
+    DerivedFields fields(syntheticHead(48, 24));
+    Camera cam = camera512(25, 15);
+    cam.width = cam.height = 128;
+    for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::MaxGradient}) {
+        SCOPED_TRACE(toString(op));
+        const auto tf = op == Operator::Dvr ? linearRamp(Operand::Value, 200, 1500, 500) : linearRamp(fields, operandOf(op), p);
+        const auto t = bind(tf, p, op, fields);
+        RenderSettings all;
+        all.empty_space_skipping = false;
+        all.early_termination = 0;
+        all.preintegrate = false;
+        const RenderResult g = gpu().render(fields, t, cam, all), c = CpuRaycaster().render(fields, t, cam, all);
+        std::printf("[gpu-vs-cpu] samples without skipping, %s: gpu %llu cpu %llu\n", toString(op),
+                    static_cast<unsigned long long>(g.samples), static_cast<unsigned long long>(c.samples));
+        EXPECT_GT(c.samples, 10000u);
+        EXPECT_NEAR(double(g.samples) / double(c.samples), 1.0, 1e-3);
+        EXPECT_EQ(g.skipped_samples, 0u);
+        RenderSettings skip = all;
+        skip.empty_space_skipping = true;
+        const RenderResult gs = gpu().render(fields, t, cam, skip);
+        EXPECT_GT(gs.skipped_samples, 0u);
+        EXPECT_LT(gs.samples, g.samples);
+    }
 }
 
 TEST(VtkGpuRenderer, LevelOfDetailCancelAndCallback) {
@@ -248,6 +349,7 @@ TEST(VtkGpuRenderer, RejectsBadSettings) {
     EXPECT_THROW(gpu().render(fields, t, camera512(), s), InputError);
     s.step_voxels = 0.5;
     s.shading.enabled = true;
+    s.shading.limit_jnd = -1;
     EXPECT_THROW(gpu().render(fields, t, camera512(), s), InputError);
     Camera bad = camera512();
     bad.zoom = 0;
