@@ -93,12 +93,16 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                   std::tuple{"shared step, no split", o->step, true, false},
                   std::tuple{"default quality", RenderSettings{}.step_voxels, true, true},
                   std::tuple{"coarse", 2.0, true, true}, std::tuple{"coarse, no split", 2.0, true, false},
-                  std::tuple{"coarse, no split", 3.0, true, false}, std::tuple{"coarse, no split", 4.0, true, false}}) {
+                  std::tuple{"coarse, no split", 3.0, true, false}, std::tuple{"coarse, no split", 4.0, true, false},
+                  std::tuple{"coarse, no split, plain", 3.0, false, false}, std::tuple{"coarse, no split, plain", 4.0, false, false}}) {
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
                 s.split_at_cells = split;
-                if (c.op != Operator::Dvr && pre && std::string(label) == "shared step, pre-int.") continue;
+                // Max ignores pre-integration: its "pre-int." and "plain" rows would repeat others.
+                if (c.op != Operator::Dvr && ((pre && std::string(label) == "shared step, pre-int.") ||
+                                              std::string(label).find("plain") != std::string::npos))
+                    continue;
                 std::vector<RenderResult> runs;
                 for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(ours.render(fields, t, cam, s));
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
@@ -110,7 +114,10 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                                     std::tuple{"shared step, pre-int.", o->step, true},
                                                     std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
                 if (!gpuPath) break;
-                if (c.op != Operator::Dvr && pre && std::string(label) == "shared step, pre-int.") continue;
+                // Max ignores pre-integration: its "pre-int." and "plain" rows would repeat others.
+                if (c.op != Operator::Dvr && ((pre && std::string(label) == "shared step, pre-int.") ||
+                                              std::string(label).find("plain") != std::string::npos))
+                    continue;
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;

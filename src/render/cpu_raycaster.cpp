@@ -413,6 +413,9 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 // at a point computed directly (distance-field skipping, as in Cohen & Sheffer 1994).
                 const MacroCells& M = *S.mc;
                 const double B = M.block, invB = 1.0 / B;
+                // Cell bookkeeping only decides what is skipped (conservatively, with the cells' one-voxel
+                // border), never where samples are: reciprocals are fine here.
+                const double invDv[3] = {1.0 / dv[0], 1.0 / dv[1], 1.0 / dv[2]};
                 int c[3], dir[3];
                 double tMaxC[3], tDeltaC[3];
                 auto enter = [&](double tt) {  // the cell holding the ray at tt, and where it leaves it
@@ -426,8 +429,8 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                         } else {
                             dir[d] = dv[d] > 0 ? 1 : -1;
                             const double plane = (dv[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5;
-                            tMaxC[d] = tt + (plane - pe) / dv[d];
-                            tDeltaC[d] = B / std::abs(dv[d]);
+                            tMaxC[d] = tt + (plane - pe) * invDv[d];
+                            tDeltaC[d] = B * std::abs(invDv[d]);
                         }
                     }
                 };
@@ -463,10 +466,20 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                     }
                     if (box) {
                         double tJump = inf;
-                        for (int d = 0; d < 3; ++d)
-                            if (dir[d] != 0) tJump = std::min(tJump, ((dir[d] > 0 ? hi[d] : lo[d]) * B - 0.5 - o[d]) / dv[d]);
+                        int dJ = 0;
+                        for (int d = 0; d < 3; ++d) {
+                            if (dir[d] == 0) continue;
+                            const double tb = ((dir[d] > 0 ? hi[d] : lo[d]) * B - 0.5 - o[d]) * invDv[d];
+                            if (tb < tJump) {
+                                tJump = tb;
+                                dJ = d;
+                            }
+                        }
+                        // Land 1e-6 voxel past the box's face, so that the cell found there is outside
+                        // it whatever the rounding (else the ray could jump to the same face forever).
+                        tJump += 1e-6 * std::abs(invDv[dJ]);
                         if (!(tJump < t1)) break;
-                        if (tJump > tExit) {
+                        if (tJump > tExit && tJump > tEnter) {
                             tEnter = tJump;
                             enter(tJump);
                             continue;

@@ -77,11 +77,19 @@ struct BindOptions {
     SumNormalization sum_normalization = SumNormalization::ReferenceLength;
 };
 
+// Hot lookups of the ray casters' inner loops: GCC otherwise declines to inline them (measured: a
+// fifth of a pre-integrated DVR frame went to the calls).
+#if defined(__GNUC__)
+#define HDRVR_HOT_INLINE [[gnu::always_inline]] inline
+#else
+#define HDRVR_HOT_INLINE inline
+#endif
+
 // Tabulated piecewise-linear function on nodes x0 + i·dx, i = 0 … n−1, clamped beyond the ends.
 struct Table1D {
     double x0 = 0, dx = 1;
     std::vector<float> y;
-    double at(double x) const {
+    HDRVR_HOT_INLINE double at(double x) const {
         const double u = (x - x0) / dx;
         if (!(u > 0)) return y.front();
         const double last = double(y.size() - 1);
@@ -97,7 +105,7 @@ struct IntegralTable {
     double x0 = 0, dx = 1;
     std::vector<double> F;  // F at the nodes
     std::vector<float> q;   // the integrand at the nodes
-    double at(double x) const {
+    HDRVR_HOT_INLINE double at(double x) const {
         const double u = (x - x0) / dx;
         const size_t n = F.size();
         if (!(u > 0)) return F.front() + (x - x0) * q.front();
@@ -110,7 +118,7 @@ struct IntegralTable {
     double mean(double a, double b) const { return mean(a, at(a), b, at(b)); }
     // The same, given Fa = at(a) and Fb = at(b) (a ray march has F at the front of a step from the
     // step before it, so it evaluates the antiderivative once per step).
-    double mean(double a, double Fa, double b, double Fb) const {
+    HDRVR_HOT_INLINE double mean(double a, double Fa, double b, double Fb) const {
         const double d = b - a;
         if (std::abs(d) < 1e-6 * dx) {
             const double u = std::clamp((0.5 * (a + b) - x0) / dx, 0.0, double(q.size() - 1));
