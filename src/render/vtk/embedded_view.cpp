@@ -232,7 +232,7 @@ void EmbeddedView::paint(unsigned fbo, int width, int height) {
             displayDirty_ = true;
             if (!m.displayMap) throw Error("embedded VTK view: no display map; expected the host's tone map");
             if (upload) m.scene.upload(*m.fields, m.tables, s);
-            m.scene.setView(*m.fields, m.tables, cam, s, true);
+            m.scene.setView(*m.fields, m.tables, cam, s, filtersInFullPrecision(glRenderer_));
             m.window->SetSize(cam.width, cam.height);
             const size_t messages = vtkMessagesSize();
             m.window->Render();

@@ -179,6 +179,10 @@ std::string vtkMessagesSince(size_t offset) {
 }
 size_t vtkMessagesSize() { return vtkMessages()->GetOutput().size(); }
 
+bool filtersInFullPrecision(const std::string& glRenderer) {
+    return glRenderer.find("llvmpipe") != std::string::npos || glRenderer.find("softpipe") != std::string::npos;
+}
+
 void checkGpuSettings(const RenderSettings& s) {
     if (!(s.step_voxels > 0) || !std::isfinite(s.step_voxels) || s.step_voxels > 64)
         throw InputError("render: step " + std::to_string(s.step_voxels) + " voxels; expected (0, 64] voxels");

@@ -18,6 +18,12 @@ namespace hdrvr {
 // InputError for settings the GPU path does not take (as CpuRaycaster for step and early
 // termination; shading is not supported).
 void checkGpuSettings(const RenderSettings& s);
+// Whether the texture unit of this OpenGL renderer (GL_RENDERER string) filters trilinearly in full
+// float precision, so that one filtered fetch equals the CPU's interpolation: Mesa's software
+// rasterisers (llvmpipe, softpipe) do. GPU texture units typically use fixed-point fractional weights
+// (about 8 bits), which can break the GPU path's 3 JND bound at sharp edges — not measured here (no
+// GPU): unknown renderers get the eight exact fetches.
+bool filtersInFullPrecision(const std::string& glRenderer);
 // Level of detail: the image `factor`× smaller per axis and the step `factor`× coarser (at most 4
 // voxels). factor 1 leaves both as they are.
 void applyLevelOfDetail(Camera& camera, RenderSettings& s, int factor);

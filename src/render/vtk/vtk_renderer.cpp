@@ -76,7 +76,7 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
     GpuScene& scene = impl_->scene;
     uploadSeconds_ = scene.upload(fields, t, s);  // only what changed
     checkCancel(0.1);
-    scene.setView(fields, t, camera, s, hwTrilinear_);
+    scene.setView(fields, t, camera, s, hwTrilinear_.value_or(filtersInFullPrecision(impl_->glRenderer)));
     checkCancel(0.2);
 
     // Draw and read back floats.

@@ -27,6 +27,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 
 namespace hdrvr {
 
@@ -58,7 +59,9 @@ public:
     void cancel() { cancel_ = true; }
 
     // Trilinear interpolation by the texture unit (one filtered fetch, fast) or by eight exact
-    // texel fetches in the CPU's arithmetic (slow, bit-faithful). Default: the texture unit.
+    // texel fetches in the CPU's arithmetic (slow, bit-faithful). Default: the texture unit where it
+    // filters in full precision (filtersInFullPrecision: llvmpipe), else the exact fetches; the
+    // first render, before the GL renderer is known, uses the exact fetches.
     void setHardwareTrilinear(bool on) { hwTrilinear_ = on; }
 
     // Seconds of the last render spent on upload, GPU draw + read-back.
@@ -76,7 +79,7 @@ private:
     std::function<void(const RenderResult&)> callback_;
     std::atomic<bool> cancel_{false};
     double uploadSeconds_ = 0, drawSeconds_ = 0;
-    bool hwTrilinear_ = true;
+    std::optional<bool> hwTrilinear_;
 };
 
 // Factory for the CLI (`--renderer gpu`) and the viewer; throws as the constructor.
