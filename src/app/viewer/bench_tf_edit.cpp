@@ -123,6 +123,10 @@ int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators)
         std::fprintf(stderr, "hdrvr-viewer: bench: the hosted VTK view is not available\n");
         return 1;
     }
+    // Times the view's own frames: level of detail (what the GUI thread pays while dragging) and a
+    // full-quality frame ray cast in the widget (what the render worker pays for the frame the viewer
+    // hands to the view).
+    v->setDeferFullQuality(false);
     QElapsedTimer t0;
     t0.start();
     std::string json;

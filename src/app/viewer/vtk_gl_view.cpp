@@ -132,6 +132,13 @@ void VtkGlView::paintGL() {
     const int w = int(width() * dpr + 0.5), h = int(height() * dpr + 0.5);
     view_->paint(defaultFramebufferObject(), w, h);
     emit framePainted(view_->lastWasInteractive());
+    if (view_->defersFullQuality() && (w != paintedW_ || h != paintedH_)) {
+        // A new size (the first paint, a resize): the full-quality frame the host renders elsewhere
+        // must be rendered again at it.
+        paintedW_ = w;
+        paintedH_ = h;
+        settledPending_ = true;
+    }
     if (settledPending_ && !view_->interacting()) {
         // After the full-quality frame: the main window's float render then does not share the
         // (llvmpipe: CPU) cores with this frame.

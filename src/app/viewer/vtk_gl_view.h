@@ -99,6 +99,7 @@ private:
     QString initError_;
     QLabel* caption_ = nullptr;
     QMetaObject::Connection contextGone_;
+    int paintedW_ = 0, paintedH_ = 0;  // the size of the last paint (deferred full quality)
     bool settledPending_ = false;  // cameraChanged(false) after the next full-quality paint
 };
 
