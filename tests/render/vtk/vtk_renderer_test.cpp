@@ -10,6 +10,9 @@
 #include "render/image_compare.h"
 #include "render/raw_volume.h"
 #include "render/vtk/vtk_renderer.h"
+#ifdef HDRVR_TEST_PHANTOM
+#include "dicom/head_phantom.h"
+#endif
 #include "../test_support.h"
 
 #include <gtest/gtest.h>
@@ -224,6 +227,14 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
 TEST(VtkGpuRenderer, MatchesCpuOnSyntheticHead) {
     runOperatorSuite("synthetic", syntheticHead(), 200, 1500, 0.5, true);
 }
+
+#ifdef HDRVR_TEST_PHANTOM
+// The built-in phantom (the default volume), read back through the DICOM importer: padding-free,
+// anisotropic (1.25 × 1.25 × 2.5 mm), partial-volume boundaries; bone and teeth above soft tissue.
+TEST(VtkGpuRenderer, MatchesCpuOnTheBuiltInPhantom) {
+    runOperatorSuite("phantom", std::make_shared<Volume>(dicom::loadDefaultPhantom()), 100, 1600, 0.5, false);
+}
+#endif
 
 TEST(VtkGpuRenderer, MatchesCpuOnStanfordCtHead) {
     auto vol = stanfordHead();
