@@ -81,6 +81,21 @@ void sumToLuminance(const std::vector<double>& sumAcc, const RenderTables& t, Re
     }
 }
 
+RenderResult blankResult(int W, int H, const RenderTables& t, double step_mm) {
+    RenderResult out;
+    out.step_mm = step_mm;
+    out.luminance = Image(W, H, 1, static_cast<float>(t.black_cd_m2));
+    if (t.chroma) {
+        out.a_star = Image(W, H, 1, 0.0f);
+        out.b_star = Image(W, H, 1, 0.0f);
+    }
+    if (t.kind == OperatorKind::Max) {
+        out.projected = Image(W, H, 1, 0.0f);
+        out.hit.assign(size_t(W) * H, 0);
+    }
+    return out;
+}
+
 Image applyMaxTf(const RenderResult& r, const RenderTables& t) {
     Image out(r.projected.width, r.projected.height, 1, static_cast<float>(t.black_cd_m2));
     for (size_t i = 0; i < out.data.size(); ++i)
@@ -653,18 +668,8 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         }
     }
 
-    RenderResult out;
-    out.step_mm = S.h;
     const int W = camera.width, H = camera.height;
-    out.luminance = Image(W, H, 1, static_cast<float>(t.black_cd_m2));
-    if (S.chroma) {
-        out.a_star = Image(W, H, 1, 0.0f);
-        out.b_star = Image(W, H, 1, 0.0f);
-    }
-    if (isMax) {
-        out.projected = Image(W, H, 1, 0.0f);
-        out.hit.assign(size_t(W) * H, 0);
-    }
+    RenderResult out = blankResult(W, H, t, S.h);
     std::vector<double> sumAcc(isSum ? size_t(W) * H : 0, 0.0);
     S.out = &out;
     S.sumAcc = &sumAcc;

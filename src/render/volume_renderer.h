@@ -65,6 +65,10 @@ public:
 // Applies a (re-bound) TF to a max render's projected maxima without rendering again.
 Image applyMaxTf(const RenderResult& r, const RenderTables& tables);
 
+// A W × H result before any ray is cast, as every renderer starts it: luminance at the tables' black,
+// a*/b* at 0 when the TF has chroma, projected maxima and hit mask for max operators; step_mm set.
+RenderResult blankResult(int width, int height, const RenderTables& tables, double step_mm);
+
 // Sum operators: per-pixel line integrals of luminance-above-black (one per pixel of r.luminance) to
 // cd/m² by the tables' normalisation (reference length or image maximum), clamped at peak and counted
 // in r.clipped_pixels. Shared by every renderer so they normalise identically.

@@ -38,10 +38,8 @@ double waitForImage(MainWindow& w, bool want, const QElapsedTimer& t, int timeou
 }
 
 #ifdef HDRVR_VIEWER_VTK
-// Waits until the hosted view has painted a frame that ray cast at the wanted quality after its
-// `before`-th ray cast; ms since `t` (when it is seen), or −1.
 // Waits for the first frame painted after `before` (EmbeddedView::framesPainted) that is (lod) or is
-// not (full quality: in the viewer, the render worker's frame handed to the view) at level of detail.
+// not (full quality) at level of detail; ms since `t` (when it is seen), or −1.
 double waitForHostedFrame(VtkGlView& v, bool lod, const QElapsedTimer& t, int before, int timeoutMs = 120000) {
     if (v.embedded().framesPainted() > before && v.embedded().lastWasInteractive() == lod)
         return double(t.nsecsElapsed()) / 1e6;

@@ -441,17 +441,7 @@ RenderResult GpuScene::result(const RenderTables& t, size_t messagesFrom) const 
     const bool chroma = impl_->chroma, mirror = impl_->mirror;
 
     // Assemble the result exactly as CpuRaycaster does after its loop.
-    RenderResult out;
-    out.step_mm = impl_->step_mm;
-    out.luminance = Image(Wi, Hi, 1, static_cast<float>(t.black_cd_m2));
-    if (chroma) {
-        out.a_star = Image(Wi, Hi, 1, 0.0f);
-        out.b_star = Image(Wi, Hi, 1, 0.0f);
-    }
-    if (isMax) {
-        out.projected = Image(Wi, Hi, 1, 0.0f);
-        out.hit.assign(size_t(Wi) * Hi, 0);
-    }
+    RenderResult out = blankResult(Wi, Hi, t, impl_->step_mm);
     std::vector<double> sumAcc(isSum ? size_t(Wi) * Hi : 0, 0.0);
     // Samples: counted per ray in the shader as CpuRaycaster counts them (one per piece of a step, one
     // more per kink sample of max; skipped: the steps macro-cell skipping jumps), read back from the
