@@ -62,8 +62,10 @@ run_main() {
 
 run_tests() {
   # Tests that render through VTK or Qt need an X server: xvfb-run starts one for the whole run.
+  # A test that fails is run once more (its first failure stays in the log): a GUI test was seen to
+  # fail once at start-up with "could not connect to display" under Xvfb; a real failure fails twice.
   xvfb-run -a -s "-screen 0 1920x1080x24" \
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" ${CTEST_ARGS:-}
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --repeat until-pass:2 ${CTEST_ARGS:-}
 }
 
 case "${1:-}" in
