@@ -18,6 +18,17 @@ namespace hdrvr {
 
 namespace {
 
+// The trilinear interpolation of the cell whose lower corner is p (offsets ox, oy, oz to the upper
+// corners), at fractions fx, fy, fz.
+HDRVR_HOT_INLINE float trilinear(const float* p, size_t ox, size_t oy, size_t oz, float fx, float fy, float fz) {
+    const float c00 = p[0] + fx * (p[ox] - p[0]);
+    const float c10 = p[oy] + fx * (p[oy + ox] - p[oy]);
+    const float c01 = p[oz] + fx * (p[oz + ox] - p[oz]);
+    const float c11 = p[oz + oy] + fx * (p[oz + oy + ox] - p[oz + oy]);
+    const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+    return c0 + fz * (c1 - c0);
+}
+
 struct Grid {
     const float* d = nullptr;
     double xmax = 0, ymax = 0, zmax = 0;  // n − 1 per axis
@@ -33,19 +44,13 @@ struct Grid {
 
     // Trilinear, clamped to the voxel centres (clamp-to-edge beyond them). The lower corner is kept at
     // most n − 2, so the upper one always exists; at x = n − 1 the fraction is then 1 (the same value).
-    float sample(double x, double y, double z) const {
+    HDRVR_HOT_INLINE float sample(double x, double y, double z) const {
         x = std::clamp(x, 0.0, xmax);
         y = std::clamp(y, 0.0, ymax);
         z = std::clamp(z, 0.0, zmax);
         const int i0 = std::min(int(x), imax), j0 = std::min(int(y), jmax), k0 = std::min(int(z), kmax);
         const float fx = float(x - i0), fy = float(y - j0), fz = float(z - k0);
-        const float* p = d + (size_t(k0) * sz + size_t(j0) * sy + size_t(i0));
-        const float c00 = p[0] + fx * (p[ox] - p[0]);
-        const float c10 = p[oy] + fx * (p[oy + ox] - p[oy]);
-        const float c01 = p[oz] + fx * (p[oz + ox] - p[oz]);
-        const float c11 = p[oz + oy] + fx * (p[oz + oy + ox] - p[oz + oy]);
-        const float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-        return c0 + fz * (c1 - c0);
+        return trilinear(d + (size_t(k0) * sz + size_t(j0) * sy + size_t(i0)), ox, oy, oz, fx, fy, fz);
     }
 };
 
@@ -59,6 +64,9 @@ inline double ceilFast(double x) {
     const double f = double(static_cast<std::int64_t>(x));
     return f < x ? f + 1 : f;
 }
+
+// 32.32 fixed point (positions in voxels; |v| < 2³¹).
+inline std::int64_t toFixed(double v) { return static_cast<std::int64_t>(v * 4294967296.0); }
 
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
@@ -154,6 +162,7 @@ struct Scene {
     double tauStop = 0; // … as optical depth, −ln eps (∞ when eps = 0)
     float maxMargin = 0;  // max: the neighbours' guess is lowered by this (operand units)
     std::vector<float> coarseMax;      // max: the maximum over kCoarse³ macro cells
+    std::vector<float> cellCoarseMax;  // … per macro cell: the maximum of its coarse block
     std::array<int, 3> coarseCells{};
     bool pad = false, chroma = false, shading = false, context = false;
     Shading sh;
@@ -165,8 +174,140 @@ struct Counters {
     std::uint64_t samples = 0, skipped = 0, retries = 0;
 };
 
-constexpr int kTile = 16;   // tile side in pixels (one work item)
+constexpr int kTile = 64;   // tile side in pixels (one work item)
 constexpr int kCoarse = 4;  // max: macro cells per coarse block side
+
+// Max without plane cuts or padding (the common case), as a function of its own so that its state
+// lives in registers. Only the samples whose step midpoint lies in a cell that can beat the bound are
+// taken (a max sample is one point, unlike a DVR step, which integrates over its length). Cells are
+// classified by ray parameter with rounding of ~1e-12 voxel, far inside the half-voxel margin of the
+// cells' bounds; in cells away from the volume's faces samples step in fixed point without clamps.
+// Returns the samples taken (and adds those skipped to `skipped`); maxX/hit as march() leaves them.
+std::uint64_t marchMaxFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3& dv, double t0, double t1,
+                           std::int64_t nSeg, float guess, float& maxOut, bool& hitOut, std::uint64_t& skipped) {
+    const MacroCells& M = *S.mc;
+    const double B = M.block, invB = 1.0 / B, h = S.h, invH = 1.0 / S.h, inf = std::numeric_limits<double>::infinity();
+    float maxX = -std::numeric_limits<float>::infinity(), bound = guess;
+    bool hit = false;
+    const std::int64_t nFull = nSeg - 1;  // steps 0 … nSeg − 2 are h long; the last one ends at t1
+    const double tLastMid = 0.5 * (t0 + double(nSeg - 1) * h + t1);
+    bool lastTaken = false;
+    std::int64_t k = 0;  // the first full step not yet considered
+    std::uint64_t taken = 0;
+    // Per-ray constants of the cell walk.
+    double invDv[3], tDelta[3];
+    int dir[3], cIn[3];
+    std::ptrdiff_t stride[3];
+    const std::ptrdiff_t axisStride[3] = {1, M.cells[0], std::ptrdiff_t(M.cells[0]) * M.cells[1]};
+    const int nDim[3] = {int(g.xmax) + 1, int(g.ymax) + 1, int(g.zmax) + 1};
+    for (int d = 0; d < 3; ++d) {
+        invDv[d] = 1.0 / dv[d];
+        if (std::abs(dv[d]) < 1e-300) {
+            dir[d] = 0;
+            tDelta[d] = inf;
+        } else {
+            dir[d] = dv[d] > 0 ? 1 : -1;
+            tDelta[d] = B * std::abs(invDv[d]);
+        }
+        stride[d] = dir[d] * axisStride[d];
+        // Cells 1 … cIn whose positions [cB − 0.5, (c+1)B − 0.5), widened by the rounding, lie in
+        // [0, n − 1): their samples need no clamp.
+        cIn[d] = std::max(0, (nDim[d] - 1) / M.block - 1);
+    }
+    // Sample positions of the full steps in 32.32 fixed point: step k is at X0 + k·dX (the error
+    // grows by < 2⁻³³ voxel a step). Outside the interior they are clamped to [0, n − 1] (clamp to
+    // edge, as Grid::sample); the lower corner stays ≤ n − 2, where the fraction may then reach 1.
+    const double tm0 = t0 + 0.5 * h;
+    const std::int64_t X0 = toFixed(o[0] + tm0 * dv[0]), Y0 = toFixed(o[1] + tm0 * dv[1]), Z0 = toFixed(o[2] + tm0 * dv[2]);
+    const std::int64_t dX = toFixed(h * dv[0]), dY = toFixed(h * dv[1]), dZ = toFixed(h * dv[2]);
+    const std::int64_t xTop = std::int64_t(g.xmax) << 32, yTop = std::int64_t(g.ymax) << 32, zTop = std::int64_t(g.zmax) << 32;
+    const float* const vd = g.d;
+    const size_t vsy = g.sy, vsz = g.sz, vox = g.ox, voy = g.oy, voz = g.oz;
+    const std::int64_t iMax = g.imax, jMax = g.jmax, kMax = g.kmax;
+    auto sampleAt = [&](std::int64_t X, std::int64_t Y, std::int64_t Z) {
+        const std::int64_t i0 = std::min(X >> 32, iMax), j0 = std::min(Y >> 32, jMax), k0 = std::min(Z >> 32, kMax);
+        constexpr float kInv = 1.0f / 4294967296.0f;
+        const float fx = float(X - (i0 << 32)) * kInv, fy = float(Y - (j0 << 32)) * kInv, fz = float(Z - (k0 << 32)) * kInv;
+        return trilinear(vd + (size_t(k0) * vsz + size_t(j0) * vsy + size_t(i0)), vox, voy, voz, fx, fy, fz);
+    };
+    int c[3];
+    double tMax[3];
+    std::ptrdiff_t ci = 0;
+    auto enter = [&](double tt) {
+        for (int d = 0; d < 3; ++d) {
+            const double pe = o[d] + tt * dv[d];
+            c[d] = std::clamp(static_cast<int>((pe + 0.5) * invB), 0, M.cells[d] - 1);
+            tMax[d] = dir[d] == 0 ? inf : tt + ((dir[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5 - pe) * invDv[d];
+        }
+        ci = std::ptrdiff_t(M.index(c[0], c[1], c[2]));
+    };
+    double tEnter = t0;
+    enter(t0);
+    for (;;) {
+        const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
+        const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
+        if (M.max[size_t(ci)] > bound) {
+            const double tExit = std::min(tPlane, t1);
+            // The full steps whose midpoint t0 + (k + ½)·h lies in [tEnter, tExit).
+            const std::int64_t kA = std::max(k, static_cast<std::int64_t>(ceilFast((tEnter - t0) * invH - 0.5)));
+            const std::int64_t kB = std::min(nFull, static_cast<std::int64_t>(ceilFast((tExit - t0) * invH - 0.5)));
+            if (kB > kA) {
+                float m = maxX;
+                std::int64_t X = X0 + kA * dX, Y = Y0 + kA * dY, Z = Z0 + kA * dZ;
+                const bool interior = unsigned(c[0] - 1) < unsigned(cIn[0]) && unsigned(c[1] - 1) < unsigned(cIn[1]) &&
+                                      unsigned(c[2] - 1) < unsigned(cIn[2]);
+                if (interior) {
+                    for (std::int64_t kk = kA; kk < kB; ++kk, X += dX, Y += dY, Z += dZ) m = std::max(m, sampleAt(X, Y, Z));
+                } else {
+                    for (std::int64_t kk = kA; kk < kB; ++kk, X += dX, Y += dY, Z += dZ)
+                        m = std::max(m, sampleAt(std::clamp(X, std::int64_t(0), xTop), std::clamp(Y, std::int64_t(0), yTop),
+                                                 std::clamp(Z, std::int64_t(0), zTop)));
+                }
+                maxX = m;
+                hit = true;
+                taken += std::uint64_t(kB - kA);
+                k = kB;
+            }
+            if (!lastTaken && tLastMid >= tEnter && tLastMid < tExit) {
+                maxX = std::max(maxX, g.sample(o[0] + tLastMid * dv[0], o[1] + tLastMid * dv[1], o[2] + tLastMid * dv[2]));
+                hit = true;
+                ++taken;
+                lastTaken = true;
+            }
+            if (hit) bound = std::max(bound, maxX);
+        } else if (S.cellCoarseMax[size_t(ci)] <= bound) {
+            // The whole coarse block is below the bound: leave it in one jump.
+            double tJump = inf;
+            int dJ = 0;
+            for (int d = 0; d < 3; ++d) {
+                if (dir[d] == 0) continue;
+                const int lo = c[d] / kCoarse * kCoarse;
+                const double tb = ((dir[d] > 0 ? lo + kCoarse : lo) * B - 0.5 - o[d]) * invDv[d];
+                if (tb < tJump) {
+                    tJump = tb;
+                    dJ = d;
+                }
+            }
+            tJump += 1e-6 * std::abs(invDv[dJ]);  // past the face, whatever the rounding
+            if (!(tJump < t1)) break;
+            if (tJump > tPlane) {
+                tEnter = tJump;
+                enter(tJump);
+                continue;
+            }
+        }
+        if (!(tPlane < t1)) break;
+        tEnter = tPlane;
+        c[axis] += dir[axis];
+        if (unsigned(c[axis]) >= unsigned(M.cells[axis])) break;
+        ci += stride[axis];
+        tMax[axis] = tPlane + tDelta[axis];
+    }
+    maxOut = maxX;
+    hitOut = hit;
+    skipped += std::uint64_t(nSeg) - std::min<std::uint64_t>(taken, std::uint64_t(nSeg));
+    return taken;
+}
 
 // One tile of rays (tiles, not rows: neighbouring rays then read the same cache lines of the volume).
 // Rich = per-sample work beyond the operand (chroma, shading, context): the DVR
@@ -186,7 +327,7 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
     std::array<float, kTile> rowA, rowB;
     float* maxRow = rowA.data();
     float* maxRowAbove = rowB.data();
-    for (int y = y0; y < y1; ++y)
+    for (int y = y0; y < y1; ++y, std::swap(maxRow, maxRowAbove))
     for (int x = x0; x < x1; ++x) {
         const Ray ray = S.rig->ray(x + 0.5, y + 0.5);
         // World → voxel coordinates: p_vox[d] = dot(p − origin, axis_d) / spacing_d.
@@ -210,7 +351,10 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
             t0 = std::max(t0, ta);
             t1 = std::min(t1, tb);
         }
-        if (miss || !(t1 > t0)) continue;
+        if (miss || !(t1 > t0)) {
+            maxRow[x - x0] = -std::numeric_limits<float>::infinity();  // no hit: no guess for the next rays
+            continue;
+        }
         auto pos = [&](double tt, Vec3& p) {
             for (int d = 0; d < 3; ++d) p[d] = o[d] + tt * dv[d];
         };
@@ -533,18 +677,27 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
             }
         };
         if constexpr (isMax) {
-            // The neighbours' maxima (left and above, within the tile) less a margin are a good
-            // guess: most cells then fall below it and are skipped. If the ray's maximum is not above
-            // the guess, march again without one.
-            const float none = -std::numeric_limits<float>::infinity();
-            const float guess = S.mc ? std::min(x > x0 ? maxRow[x - x0 - 1] : none, y > y0 ? maxRowAbove[x - x0] : none) - S.maxMargin : none;
-            march(guess);
+            // The neighbours' maxima (left and above, within the tile, those whose rays hit the
+            // volume) less a margin are a good guess: most cells then fall below it and are skipped.
+            // If the ray's maximum is not above the guess, march again with a lower one, then with none.
+            const float none = -std::numeric_limits<float>::infinity(), top = std::numeric_limits<float>::infinity();
+            const float left = x > x0 && maxRow[x - x0 - 1] > none ? maxRow[x - x0 - 1] : top;
+            const float above = y > y0 && maxRowAbove[x - x0] > none ? maxRowAbove[x - x0] : top;
+            const float guess = S.mc && std::min(left, above) < top ? std::min(left, above) - S.maxMargin : none;
+            const bool fast = !Split && S.mc && !S.pad;
+            auto run = [&](float gs) {
+                if (fast) n.samples += marchMaxFast(S, g, o, dv, t0, t1, nSeg, gs, maxX, hit, n.skipped);
+                else march(gs);
+            };
+            run(guess);
             if (guess > none && !(hit && maxX > guess)) {
+                // Most misses are near ones (the edge of a bone): 5 margins lower usually holds.
                 ++n.retries;
-                march(-std::numeric_limits<float>::infinity());
+                const float lower = guess - 5 * S.maxMargin;
+                run(lower);
+                if (!(hit && maxX > lower)) run(none);
             }
             maxRow[x - x0] = hit ? maxX : -std::numeric_limits<float>::infinity();
-            if (x + 1 == x1) std::swap(maxRow, maxRowAbove);
         } else {
             march(-std::numeric_limits<float>::infinity());
         }
@@ -665,6 +818,12 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
                         float& m = S.coarseMax[(size_t(c / kCoarse) * S.coarseCells[1] + b / kCoarse) * S.coarseCells[0] + a / kCoarse];
                         m = std::max(m, S.mc->max[S.mc->index(a, b, c)]);
                     }
+            S.cellCoarseMax.resize(S.mc->max.size());
+            for (int c = 0; c < n[2]; ++c)
+                for (int b = 0; b < n[1]; ++b)
+                    for (int a = 0; a < n[0]; ++a)
+                        S.cellCoarseMax[S.mc->index(a, b, c)] =
+                            S.coarseMax[(size_t(c / kCoarse) * S.coarseCells[1] + b / kCoarse) * S.coarseCells[0] + a / kCoarse];
         }
     }
 

@@ -80,6 +80,65 @@ TEST(CpuRaycasterPaths, SkippingGivesThePlainMarchOnTheCtHead) {
     }
 }
 
+TEST(CpuRaycasterPaths, MaxSkippingGivesThePlainMarchAtTheFacesAndAlongTheAxes) {
+    // Max without plane cuts has a march of its own (fixed-point positions, no clamps in interior
+    // cells, midpoints classified per cell, neighbour guesses with two fall-backs). A noise volume
+    // whose size is no multiple of the macro cells, with bright voxels on its faces and anisotropic
+    // spacing, seen along the axes (direction components of 0), obliquely and in perspective.
+    auto v = std::make_shared<Volume>();
+    v->dims = {37, 29, 23};
+    v->spacing_mm = {0.7, 1.0, 2.5};
+    v->hu.resize(v->voxelCount());
+    std::uint32_t r = 12345;
+    for (int k = 0; k < v->dims[2]; ++k)
+        for (int j = 0; j < v->dims[1]; ++j)
+            for (int i = 0; i < v->dims[0]; ++i) {
+                r = r * 1664525u + 1013904223u;
+                const float noise = float(r >> 22) * 0.25f;  // 0 … 256 in steps of 1/4
+                const double dx = i - 20.0, dy = j - 12.0, dz = (k - 9.0) * 2.5 / 0.7;
+                float x = std::sqrt(dx * dx + dy * dy + dz * dz) < 9 ? 1000 + 4 * noise : 0.1f * noise;
+                if ((i == 0 || j == v->dims[1] - 1 || k == 0) && (i + j + k) % 7 == 0) x = 2000;
+                v->hu[v->index(i, j, k)] = x;
+            }
+    const auto p = test::profile();
+    DerivedFields fields(v);
+    const RenderTables t = bind(linearRamp(fields, Operand::Value, p), p, Operator::MaxValue, fields);
+    CpuRaycaster rc;
+    struct View { double az, el; Camera::Projection proj; };
+    for (const View& view : {View{0, 0, Camera::Projection::Orthographic}, View{90, 0, Camera::Projection::Orthographic},
+                             View{0, 90, Camera::Projection::Orthographic}, View{33, -21, Camera::Projection::Orthographic},
+                             View{200, 47, Camera::Projection::Perspective}}) {
+        Camera cam;
+        cam.width = 96;
+        cam.height = 80;
+        cam.azimuth_deg = view.az;
+        cam.elevation_deg = view.el;
+        cam.projection = view.proj;
+        for (double step : {0.45, 1.0, 3.0}) {
+            RenderSettings plain;
+            plain.step_voxels = step;
+            plain.split_at_cells = false;
+            plain.empty_space_skipping = false;
+            RenderSettings skip = plain;
+            skip.empty_space_skipping = true;
+            const auto a = rc.render(fields, t, cam, plain);
+            const auto b = rc.render(fields, t, cam, skip);
+            const std::string what = "az " + std::to_string(view.az) + " el " + std::to_string(view.el) + " step " + std::to_string(step);
+            EXPECT_EQ(a.hit, b.hit) << what;
+            size_t hits = 0;
+            float worst = 0;
+            for (size_t i = 0; i < a.projected.data.size(); ++i) {
+                hits += a.hit[i];
+                worst = std::max(worst, std::abs(a.projected.data[i] - b.projected.data[i]));
+            }
+            EXPECT_GT(hits, 1000u) << what;
+            EXPECT_LT(worst, 1e-3f) << what;  // HU
+            // (No claim on samples here: scattered bright voxels defeat neighbour guesses. The CT head
+            // test above checks that skipping saves samples.)
+        }
+    }
+}
+
 TEST(CpuRaycasterPaths, DvrByOpticalDepthEqualsTheTransmittanceProduct) {
     // Σ T_k α_k = 1 − Π (1 − α_k) = 1 − e^(−Σ σΔs): the fast path takes the right-hand side, the rich
     // path (any chroma TF, here a* = b* = 0) the left; early termination at T < ε is τ > −ln ε.
