@@ -177,15 +177,25 @@ struct Counters {
 constexpr int kTile = 64;   // tile side in pixels (one work item)
 constexpr int kCoarse = 4;  // max: macro cells per coarse block side
 
-// Max without plane cuts or padding (the common case), as a function of its own so that its state
-// lives in registers. Only the samples whose step midpoint lies in a cell that can beat the bound are
-// taken (a max sample is one point, unlike a DVR step, which integrates over its length). Cells are
-// classified by ray parameter with rounding of ~1e-12 voxel, far inside the half-voxel margin of the
-// cells' bounds; in cells away from the volume's faces samples step in fixed point without clamps.
-// Returns the samples taken (and adds those skipped to `skipped`); maxX/hit as march() leaves them.
-std::uint64_t marchMaxFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3& dv, double t0, double t1,
-                           std::int64_t nSeg, float guess, float& maxOut, bool& hitOut, std::uint64_t& skipped) {
+// The common cases as a function of their own, so that their state lives in registers: max, and
+// DVR and sum with plain (midpoint) sampling and nothing but the operand (no chroma, shading,
+// context); all without plane cuts or padding. Every one of them samples a step at its midpoint only,
+// so only the steps whose midpoint lies in a cell that can contribute are taken: for max a cell whose
+// maximum can beat the bound, for DVR/sum a cell where the TF is not zero. Cells are classified by ray
+// parameter with rounding of ~1e-12 voxel, far inside the half-voxel margin of the cells' bounds; in
+// cells away from the volume's faces samples step in fixed point without clamps. Empty runs are
+// left in one jump: max, a coarse block below the bound; DVR/sum, the cube of empty cells the
+// distance field gives. Returns the samples taken (and adds those skipped to `skipped`); max leaves
+// maxX/hit, DVR the optical depth τ in `acc` (stopping once τ > tauStop), sum the line integral.
+template <OperatorKind Kind>
+std::uint64_t marchFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3& dv, double t0, double t1,
+                        std::int64_t nSeg, float guess, double& accOut, float& maxOut, bool& hitOut, std::uint64_t& skipped) {
+    constexpr bool isMax = Kind == OperatorKind::Max, isDvr = Kind == OperatorKind::Dvr;
     const MacroCells& M = *S.mc;
+    const Table1D& q = S.t->quantity;
+    const double tauStop = S.tauStop;
+    double acc = 0;
+    bool done = false;
     const double B = M.block, invB = 1.0 / B, h = S.h, invH = 1.0 / S.h, inf = std::numeric_limits<double>::infinity();
     float maxX = -std::numeric_limits<float>::infinity(), bound = guess;
     bool hit = false;
@@ -246,54 +256,93 @@ std::uint64_t marchMaxFast(const Scene& S, const Grid& g, const Vec3& o, const V
     for (;;) {
         const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
         const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
-        if (M.max[size_t(ci)] > bound) {
+        const bool contributes = isMax ? M.max[size_t(ci)] > bound : (*S.emptyDist)[size_t(ci)] == 0;
+        if (contributes) {
             const double tExit = std::min(tPlane, t1);
             // The full steps whose midpoint t0 + (k + ½)·h lies in [tEnter, tExit).
             const std::int64_t kA = std::max(k, static_cast<std::int64_t>(ceilFast((tEnter - t0) * invH - 0.5)));
             const std::int64_t kB = std::min(nFull, static_cast<std::int64_t>(ceilFast((tExit - t0) * invH - 0.5)));
             if (kB > kA) {
                 float m = maxX;
+                double a = acc;
                 std::int64_t X = X0 + kA * dX, Y = Y0 + kA * dY, Z = Z0 + kA * dZ;
                 const bool interior = unsigned(c[0] - 1) < unsigned(cIn[0]) && unsigned(c[1] - 1) < unsigned(cIn[1]) &&
                                       unsigned(c[2] - 1) < unsigned(cIn[2]);
+                std::int64_t kk = kA;
+                auto run = [&](auto at) {
+                    for (; kk < kB; ++kk, X += dX, Y += dY, Z += dZ) {
+                        if constexpr (isMax) {
+                            m = std::max(m, at());
+                        } else {
+                            a += q.at(at()) * h;
+                            if (isDvr && a > tauStop) {
+                                ++kk;
+                                done = true;
+                                break;
+                            }
+                        }
+                    }
+                };
                 if (interior) {
-                    for (std::int64_t kk = kA; kk < kB; ++kk, X += dX, Y += dY, Z += dZ) m = std::max(m, sampleAt(X, Y, Z));
+                    run([&] { return sampleAt(X, Y, Z); });
                 } else {
-                    for (std::int64_t kk = kA; kk < kB; ++kk, X += dX, Y += dY, Z += dZ)
-                        m = std::max(m, sampleAt(std::clamp(X, std::int64_t(0), xTop), std::clamp(Y, std::int64_t(0), yTop),
-                                                 std::clamp(Z, std::int64_t(0), zTop)));
+                    run([&] {
+                        return sampleAt(std::clamp(X, std::int64_t(0), xTop), std::clamp(Y, std::int64_t(0), yTop),
+                                        std::clamp(Z, std::int64_t(0), zTop));
+                    });
                 }
                 maxX = m;
+                acc = a;
                 hit = true;
-                taken += std::uint64_t(kB - kA);
-                k = kB;
+                taken += std::uint64_t(kk - kA);
+                k = kk;
+                if (done) break;
             }
             if (!lastTaken && tLastMid >= tEnter && tLastMid < tExit) {
-                maxX = std::max(maxX, g.sample(o[0] + tLastMid * dv[0], o[1] + tLastMid * dv[1], o[2] + tLastMid * dv[2]));
+                const float xl = g.sample(o[0] + tLastMid * dv[0], o[1] + tLastMid * dv[1], o[2] + tLastMid * dv[2]);
+                if constexpr (isMax) maxX = std::max(maxX, xl);
+                else acc += q.at(xl) * (t1 - (t0 + double(nSeg - 1) * h));  // the last step ends at t1
                 hit = true;
                 ++taken;
                 lastTaken = true;
             }
-            if (hit) bound = std::max(bound, maxX);
-        } else if (S.cellCoarseMax[size_t(ci)] <= bound) {
-            // The whole coarse block is below the bound: leave it in one jump.
-            double tJump = inf;
-            int dJ = 0;
-            for (int d = 0; d < 3; ++d) {
-                if (dir[d] == 0) continue;
-                const int lo = c[d] / kCoarse * kCoarse;
-                const double tb = ((dir[d] > 0 ? lo + kCoarse : lo) * B - 0.5 - o[d]) * invDv[d];
-                if (tb < tJump) {
-                    tJump = tb;
-                    dJ = d;
+            if (isMax && hit) bound = std::max(bound, maxX);
+        } else {
+            // A box of cells [lo, lo + size) around this one that the ray can leave in one jump, if
+            // there is one. DVR/sum: at Chebyshev distance r + 1 from the nearest cell with something
+            // to integrate, the centre of an empty cube of 2r + 1 cells. Max: the coarse block, when
+            // all of it is below the bound.
+            int lo[3], size = 0;
+            if constexpr (isMax) {
+                if (S.cellCoarseMax[size_t(ci)] <= bound) {
+                    size = kCoarse;
+                    for (int d = 0; d < 3; ++d) lo[d] = c[d] / kCoarse * kCoarse;
+                }
+            } else {
+                const int r = int((*S.emptyDist)[size_t(ci)]) - 1;
+                if (r >= 1) {
+                    size = 2 * r + 1;
+                    for (int d = 0; d < 3; ++d) lo[d] = c[d] - r;
                 }
             }
-            tJump += 1e-6 * std::abs(invDv[dJ]);  // past the face, whatever the rounding
-            if (!(tJump < t1)) break;
-            if (tJump > tPlane) {
-                tEnter = tJump;
-                enter(tJump);
-                continue;
+            if (size > 0) {
+                double tJump = inf;
+                int dJ = 0;
+                for (int d = 0; d < 3; ++d) {
+                    if (dir[d] == 0) continue;
+                    const double tb = ((dir[d] > 0 ? lo[d] + size : lo[d]) * B - 0.5 - o[d]) * invDv[d];
+                    if (tb < tJump) {
+                        tJump = tb;
+                        dJ = d;
+                    }
+                }
+                tJump += 1e-6 * std::abs(invDv[dJ]);  // past the face, whatever the rounding
+                if (!(tJump < t1)) break;
+                if (tJump > tPlane) {
+                    tEnter = tJump;
+                    enter(tJump);
+                    continue;
+                }
             }
         }
         if (!(tPlane < t1)) break;
@@ -305,6 +354,7 @@ std::uint64_t marchMaxFast(const Scene& S, const Grid& g, const Vec3& o, const V
     }
     maxOut = maxX;
     hitOut = hit;
+    accOut = acc;
     skipped += std::uint64_t(nSeg) - std::min<std::uint64_t>(taken, std::uint64_t(nSeg));
     return taken;
 }
@@ -686,7 +736,7 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
             const float guess = S.mc && std::min(left, above) < top ? std::min(left, above) - S.maxMargin : none;
             const bool fast = !Split && S.mc && !S.pad;
             auto run = [&](float gs) {
-                if (fast) n.samples += marchMaxFast(S, g, o, dv, t0, t1, nSeg, gs, maxX, hit, n.skipped);
+                if (fast) n.samples += marchFast<Kind>(S, g, o, dv, t0, t1, nSeg, gs, acc, maxX, hit, n.skipped);
                 else march(gs);
             };
             run(guess);
@@ -698,6 +748,8 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 if (!(hit && maxX > lower)) run(none);
             }
             maxRow[x - x0] = hit ? maxX : -std::numeric_limits<float>::infinity();
+        } else if (!Split && !Rich && !Preint && S.mc && !S.pad) {
+            n.samples += marchFast<Kind>(S, g, o, dv, t0, t1, nSeg, 0.0f, acc, maxX, hit, n.skipped);
         } else {
             march(-std::numeric_limits<float>::infinity());
         }
