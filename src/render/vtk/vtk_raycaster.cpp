@@ -168,15 +168,18 @@ RenderResult VtkRaycaster::render(const DerivedFields& fields, const RenderTable
     cam->OrthogonalizeViewUp();
     ren->ResetCameraClippingRange();
 
+    // The first frame (upload, conversion to VTK's internal types) is reported apart; wall and CPU
+    // time are taken over the frames after it, as for our renderer.
     std::vector<double> times;
-    const std::clock_t cpu0 = std::clock();
+    std::clock_t cpu0 = std::clock();
     for (int i = 0; i < std::max(2, frames_ + 1); ++i) {
+        if (i == 1) cpu0 = std::clock();
         volume->Modified();
         const auto a = std::chrono::steady_clock::now();
         win->Render();
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
     }
-    const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC / double(times.size());
+    const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC / double(times.size() - 1);
     first_ = times.front();
     std::vector<double> rest(times.begin() + 1, times.end());
     std::nth_element(rest.begin(), rest.begin() + rest.size() / 2, rest.end());
