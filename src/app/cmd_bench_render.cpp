@@ -148,7 +148,10 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         // Memory of our own structures beyond the volume: derived fields computed + macro cells.
         size_t own = 0;
         for (Operand op : {Operand::Value, Operand::Gradient, Operand::Product})
-            if (fields.computed(op)) own += fields.field(op).ownedBytes() + 2 * fields.macroCells(op).min.size() * sizeof(float);
+            // Per render the ray caster adds, per macro cell, a distance byte (DVR/sum) or its coarse
+            // block's maximum (max), and the coarse maxima: at most 1 + 4 + 4/64 bytes a cell.
+            if (fields.computed(op))
+                own += fields.field(op).ownedBytes() + fields.macroCells(op).min.size() * (2 * sizeof(float) + 1 + sizeof(float) + 1);
         const bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
             return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
         });
@@ -206,7 +209,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << "x CPU time\n";
         if (!vtkRan)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
-        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns + macro cells) for a "
+        std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns, macro cells, per-render skip tables) for a "
                   << volumeBytes / 1048576.0 << " MiB volume\n";
         return kOk;
     });

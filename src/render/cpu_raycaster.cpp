@@ -439,7 +439,7 @@ std::uint64_t marchSteps(const Scene& S, const Grid& g, const Vec3& o, const Vec
                 tJump = std::min(tJump, ((dv[d] > 0 ? lo[d] + size : lo[d]) * B - 0.5 - o[d]) / dv[d]);
             }
             // The first step whose midpoint is past the box (a midpoint on its face is tested again).
-            const std::int64_t kNext = static_cast<std::int64_t>(ceilFast((tJump - t0) * invH - 0.5));
+            const std::int64_t kNext = static_cast<std::int64_t>(ceilFast(std::min((tJump - t0) * invH - 0.5, double(nFull))));
             if (kNext > k + 1) {
                 k = std::min(kNext, nFull);
                 X = X0 + k * dX;
