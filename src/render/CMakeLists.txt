@@ -11,6 +11,7 @@ add_library(hdrvr_render STATIC
   auto_tf.cpp
   camera.cpp
   cpu_raycaster.cpp
+  volume_renderer.cpp
   chroma.cpp
   analytic_scenes.cpp
   image_compare.cpp

@@ -833,6 +833,13 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 if (!done && k < nSeg) n.skipped += std::uint64_t(nSeg - k);
             }
         };
+        // The common cases take a march of their own (marchFast, or marchSteps for coarse steps).
+        const bool fast = !Split && !Rich && !Preint && S.mc && !S.pad;
+        auto run = [&](float guess) {
+            if (fast && S.stepMarch) n.samples += marchSteps<Kind>(S, g, o, dv, t0, t1, nSeg, guess, acc, maxX, hit, n.skipped);
+            else if (fast) n.samples += marchFast<Kind>(S, g, o, dv, t0, t1, nSeg, guess, acc, maxX, hit, n.skipped);
+            else march(guess);
+        };
         if constexpr (isMax) {
             // The neighbours' maxima (left and above, within the tile, those whose rays hit the
             // volume) less a margin are a good guess: most cells then fall below it and are skipped.
@@ -841,12 +848,6 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
             const float left = x > x0 && maxRow[x - x0 - 1] > none ? maxRow[x - x0 - 1] : top;
             const float above = y > y0 && maxRowAbove[x - x0] > none ? maxRowAbove[x - x0] : top;
             const float guess = S.mc && std::min(left, above) < top ? std::min(left, above) - S.maxMargin : none;
-            const bool fast = !Split && S.mc && !S.pad;
-            auto run = [&](float gs) {
-                if (fast && S.stepMarch) n.samples += marchSteps<Kind>(S, g, o, dv, t0, t1, nSeg, gs, acc, maxX, hit, n.skipped);
-                else if (fast) n.samples += marchFast<Kind>(S, g, o, dv, t0, t1, nSeg, gs, acc, maxX, hit, n.skipped);
-                else march(gs);
-            };
             run(guess);
             if (guess > none && !(hit && maxX > guess)) {
                 // Most misses are near ones (the edge of a bone): 5 margins lower usually holds.
@@ -856,11 +857,8 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 if (!(hit && maxX > lower)) run(none);
             }
             maxRow[x - x0] = hit ? maxX : -std::numeric_limits<float>::infinity();
-        } else if (!Split && !Rich && !Preint && S.mc && !S.pad) {
-            if (S.stepMarch) n.samples += marchSteps<Kind>(S, g, o, dv, t0, t1, nSeg, 0.0f, acc, maxX, hit, n.skipped);
-            else n.samples += marchFast<Kind>(S, g, o, dv, t0, t1, nSeg, 0.0f, acc, maxX, hit, n.skipped);
         } else {
-            march(-std::numeric_limits<float>::infinity());
+            run(-std::numeric_limits<float>::infinity());  // (no guess: DVR and sum skip by the TF alone)
         }
 
         const size_t pix = size_t(y) * W + x;
@@ -909,13 +907,7 @@ TileCaster pickCaster(bool preint, bool split, bool rich) {
 
 RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTables& t, const Camera& camera,
                                   const RenderSettings& s) {
-    if (!(s.step_voxels > 0) || !std::isfinite(s.step_voxels) || s.step_voxels > 64)
-        throw InputError("render: step " + std::to_string(s.step_voxels) + " voxels; expected (0, 64] voxels");
-    if (!(s.early_termination >= 0 && s.early_termination < 1))
-        throw InputError("render: early termination " + std::to_string(s.early_termination) +
-                         "; expected a transmittance in [0, 1)");
-    if (s.shading.enabled && !(s.shading.limit_jnd >= 0 && std::isfinite(s.shading.limit_jnd)))
-        throw InputError("render: shading limit " + std::to_string(s.shading.limit_jnd) + " JND; expected >= 0 JND");
+    checkRenderSettings(s);
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpuStart = std::clock();
     const Volume& vol = fields.volume();

@@ -53,6 +53,10 @@ struct RenderResult {
     size_t clipped_pixels = 0;          // sum: pixels above the display's peak (clamped)
 };
 
+// InputError for settings no renderer takes: a step outside (0, 64] voxels, an early termination
+// outside [0, 1), a negative or non-finite shading limit. Every renderer calls it first.
+void checkRenderSettings(const RenderSettings& s);
+
 class VolumeRenderer {
 public:
     virtual ~VolumeRenderer() = default;

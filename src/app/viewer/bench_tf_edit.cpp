@@ -22,18 +22,26 @@ namespace hdrvr::viewer {
 
 namespace {
 // Waits for the window's next imageUpdated(preview == want); returns milliseconds since `t`, or −1.
-double waitForImage(MainWindow& w, bool want, const QElapsedTimer& t, int timeoutMs = 120000) {
+// Runs an event loop until the slot that `connect` hooks up calls its `quit`, or timeoutMs passes.
+template <class Connect>
+void runUntil(int timeoutMs, Connect connect) {
     QEventLoop loop;
-    double ms = -1;
-    auto c = QObject::connect(&w, &MainWindow::imageUpdated, &loop, [&](bool preview) {
-        if (preview == want) {
-            ms = double(t.nsecsElapsed()) / 1e6;
-            loop.quit();
-        }
-    });
+    const QMetaObject::Connection c = connect(loop, [&loop] { loop.quit(); });
     QTimer::singleShot(timeoutMs, &loop, &QEventLoop::quit);
     loop.exec();
     QObject::disconnect(c);
+}
+
+double waitForImage(MainWindow& w, bool want, const QElapsedTimer& t, int timeoutMs = 120000) {
+    double ms = -1;
+    runUntil(timeoutMs, [&](QEventLoop& loop, auto quit) {
+        return QObject::connect(&w, &MainWindow::imageUpdated, &loop, [&, quit](bool preview) {
+            if (preview == want) {
+                ms = double(t.nsecsElapsed()) / 1e6;
+                quit();
+            }
+        });
+    });
     return ms;
 }
 
@@ -43,17 +51,15 @@ double waitForImage(MainWindow& w, bool want, const QElapsedTimer& t, int timeou
 double waitForHostedFrame(VtkGlView& v, bool lod, const QElapsedTimer& t, int before, int timeoutMs = 120000) {
     if (v.embedded().framesPainted() > before && v.embedded().lastWasInteractive() == lod)
         return double(t.nsecsElapsed()) / 1e6;
-    QEventLoop loop;
     double ms = -1;
-    auto c = QObject::connect(&v, &VtkGlView::framePainted, &loop, [&](bool levelOfDetail) {
-        if (levelOfDetail == lod && v.embedded().framesPainted() > before) {
-            ms = double(t.nsecsElapsed()) / 1e6;
-            loop.quit();
-        }
+    runUntil(timeoutMs, [&](QEventLoop& loop, auto quit) {
+        return QObject::connect(&v, &VtkGlView::framePainted, &loop, [&, quit](bool levelOfDetail) {
+            if (levelOfDetail == lod && v.embedded().framesPainted() > before) {
+                ms = double(t.nsecsElapsed()) / 1e6;
+                quit();
+            }
+        });
     });
-    QTimer::singleShot(timeoutMs, &loop, &QEventLoop::quit);
-    loop.exec();
-    QObject::disconnect(c);
     return ms;
 }
 #endif

@@ -132,7 +132,7 @@ void EmbeddedView::finalize() {
 bool EmbeddedView::initialized() const { return impl_->initialized; }
 
 void EmbeddedView::setScene(std::shared_ptr<const DerivedFields> fields, RenderTables tables, RenderSettings settings) {
-    checkGpuSettings(settings);
+    checkRenderSettings(settings);
     if (!fields) throw InputError("embedded VTK view: no derived fields; expected the volume's fields");
     settings.progress = nullptr;  // paint() runs on the GUI thread: nothing to report or cancel
     impl_->fields = std::move(fields);

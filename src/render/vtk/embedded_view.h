@@ -57,7 +57,7 @@ public:
     void finalize();
     bool initialized() const;
 
-    // What to render. Throws InputError for settings the GPU path does not take (checkGpuSettings:
+    // What to render. Throws InputError for settings the GPU path does not take (checkRenderSettings:
     // step, early termination, shading limit). The tables must come from bind() on `fields`. The next
     // paint() renders again only when the volume texture (fields, tables) or the settings changed.
     void setScene(std::shared_ptr<const DerivedFields> fields, RenderTables tables, RenderSettings settings);

@@ -183,16 +183,6 @@ bool filtersInFullPrecision(const std::string& glRenderer) {
     return glRenderer.find("llvmpipe") != std::string::npos || glRenderer.find("softpipe") != std::string::npos;
 }
 
-void checkGpuSettings(const RenderSettings& s) {
-    if (!(s.step_voxels > 0) || !std::isfinite(s.step_voxels) || s.step_voxels > 64)
-        throw InputError("render: step " + std::to_string(s.step_voxels) + " voxels; expected (0, 64] voxels");
-    if (!(s.early_termination >= 0 && s.early_termination < 1))
-        throw InputError("render: early termination " + std::to_string(s.early_termination) +
-                         "; expected a transmittance in [0, 1)");
-    if (s.shading.enabled && !(s.shading.limit_jnd >= 0 && std::isfinite(s.shading.limit_jnd)))
-        throw InputError("render: shading limit " + std::to_string(s.shading.limit_jnd) + " JND; expected >= 0 JND");
-}
-
 void applyLevelOfDetail(Camera& camera, RenderSettings& s, int factor) {
     if (factor <= 1) return;
     camera.width = std::max(1, camera.width / factor);

@@ -15,9 +15,6 @@ class vtkWindow;
 
 namespace hdrvr {
 
-// InputError for settings the GPU path does not take (as CpuRaycaster for step and early
-// termination; shading is not supported).
-void checkGpuSettings(const RenderSettings& s);
 // Whether the texture unit of this OpenGL renderer (GL_RENDERER string) filters trilinearly in full
 // float precision, so that one filtered fetch equals the CPU's interpolation: Mesa's software
 // rasterisers (llvmpipe, softpipe) do. GPU texture units typically use fixed-point fractional weights
