@@ -26,3 +26,7 @@ add_subdirectory(dicom)
 if(TARGET hdrvr_render_vtk)
   add_subdirectory(render/vtk)  # label xserver: needs an X server (xvfb-run -a)
 endif()
+
+# Checks over the source tree (one definition per type name, third-party headers in their layer).
+hdrvr_add_test(source_tree_tests SOURCES source_tree_test.cpp LABELS unit)
+target_compile_definitions(source_tree_tests PRIVATE HDRVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -184,7 +184,10 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                     << row.samples << "," << row.err.mean << "," << row.err.p99 << "," << row.err.max << ","
                     << (row.isDefault ? 1 : 0) << "\n";
             // Plot: p99 against CPU seconds; analytic scenes (worst p99, summed time) and the CT head DVR.
-            PlotSeries aPlain{{}, {}, 230, 120, 0}, aPre{{}, {}, 0, 90, 230}, hPlain{{}, {}, 200, 0, 0}, hPre{{}, {}, 0, 0, 140};
+            PlotSeries aPlain{{}, {230, 120, 0}, true, true, false, "ANALYTIC SCENES, PLAIN (WORST P99)"},
+                aPre{{}, {0, 90, 230}, true, true, false, "ANALYTIC SCENES, PRE-INTEGRATED (WORST P99)"},
+                hPlain{{}, {200, 0, 0}, true, true, false, "CT HEAD DVR, PLAIN"},
+                hPre{{}, {0, 0, 140}, true, true, false, "CT HEAD DVR, PRE-INTEGRATED"};
             for (double step : o->steps) {
                 double tp = 0, tq = 0, ep = 0, eq = 0;
                 for (const Row& row : rows) {
@@ -193,19 +196,15 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                     auto& e = row.sampling == "plain" ? ep : eq;
                     e = std::max(e, row.err.p99);
                 }
-                aPlain.x.push_back(tp);
-                aPlain.y.push_back(std::max(ep, 1e-4));
-                aPre.x.push_back(tq);
-                aPre.y.push_back(std::max(eq, 1e-4));
+                aPlain.points.emplace_back(tp, std::max(ep, 1e-4));
+                aPre.points.emplace_back(tq, std::max(eq, 1e-4));
                 for (const Row& row : rows)
-                    if (row.step == step && row.scene == "ct-head" && row.op == "dvr") {
-                        auto& s = row.sampling == "plain" ? hPlain : hPre;
-                        s.x.push_back(row.cpu);
-                        s.y.push_back(std::max(row.err.p99, 1e-4));
-                    }
+                    if (row.step == step && row.scene == "ct-head" && row.op == "dvr")
+                        (row.sampling == "plain" ? hPlain : hPre).points.emplace_back(row.cpu, std::max(row.err.p99, 1e-4));
             }
-            const Canvas plot = plotLogLog({aPlain, aPre, hPlain, hPre}, 0.5);
-            writePng8(fs::path(o->out) / "accuracy.png", plot.width, plot.height, 3, plot.rgb);
+            const LinePlot plot =
+                plotErrorAgainstTime({aPlain, aPre, hPlain, hPre}, 0.5, "CPU TIME (S)", "P99 ERROR (JND)");
+            writePng8(fs::path(o->out) / "accuracy.png", plot.width(), plot.height(), 3, plot.render());
         } catch (const Error& e) {
             std::cerr << "hdrvr: " << e.what() << "\n";
             return kOutput;

@@ -227,8 +227,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             std::ofstream(dir / "tf.json") << transferFunctionToJson(tf, op, profile, tables) << "\n";
             files.push_back("tf.json");
             const Histogram hist = fields.histogram(operand, 256);
-            const Canvas plot = plotTfOverHistogram(hist, tf, tables.level_max);
-            writePng8(dir / "tf_histogram.png", plot.width, plot.height, 3, plot.rgb);
+            const LinePlot plot = plotTfOverHistogram(hist, tf, tables.level_max, in.volume->modality == "CT" ? "HU" : "STORED UNITS");
+            writePng8(dir / "tf_histogram.png", plot.width(), plot.height(), 3, plot.render());
             files.push_back("tf_histogram.png");
             report["files"] = files;
             const JndUsage use = jndUsage(res.luminance, profile);

@@ -36,19 +36,16 @@ LinePlot conformanceResponsePlot(const ConformanceReport& m, const ConformanceRe
     lo = std::max(lo, 1e-4);
     plot.setRange(0, maxLevel, std::pow(10.0, std::floor(std::log10(lo))), std::pow(10.0, std::ceil(std::log10(hi * 1.0001))),
                   true);
-    PlotSeries target{{}, kTarget, true, false, true};
+    plot.setAxisTitles("INPUT LEVEL (DDL)", "L' (CD/M2)");
+    PlotSeries target{{}, kTarget, true, false, true, "GSDF TARGET"};
     for (int i = 0; i <= 256; ++i) {
         const double f = i / 256.0;
         target.points.emplace_back(f * maxLevel, gsdfLuminance({m.jndMin + f * (m.jndMax - m.jndMin)}).cd_m2);
     }
     plot.add(target);
-    plot.add({levelsOf(m, 1.0), kMeasured, true, true, false});
+    plot.add({levelsOf(m, 1.0), kMeasured, true, true, false, "MEASURED"});
     // The predicted response runs over the calibrated input's range; draw it on the same 0..1 span.
-    if (p) plot.add({levelsOf(*p, maxLevel / maxLevelOf(*p)), kPredicted, true, true, false});
-    plot.addLabel("L' (CD/M2) VS INPUT LEVEL", kTarget);
-    plot.addLabel("- - GSDF TARGET", kTarget);
-    plot.addLabel("MEASURED", kMeasured);
-    if (p) plot.addLabel("CALIBRATED (PREDICTED)", kPredicted);
+    if (p) plot.add({levelsOf(*p, maxLevel / maxLevelOf(*p)), kPredicted, true, true, false, "CALIBRATED (PREDICTED)"});
     return plot;
 }
 
@@ -59,15 +56,13 @@ LinePlot conformanceDeviationPlot(const ConformanceReport& m, const ConformanceR
     if (p) span = std::max(span, 1.1 * p->maxDeviationPercent);
     const double j0 = m.steps.empty() ? 0 : m.steps.front().jndLow, j1 = m.steps.empty() ? 1 : m.steps.back().jndHigh;
     plot.setRange(j0, std::max(j1, j0 + 1), -span, span);
+    plot.setAxisTitles("JND INDEX (STEP MIDPOINT)", "CONTRAST RESPONSE DEVIATION (%)");
     plot.addHorizontal(0, kZero, false);
-    plot.addHorizontal(m.tolerancePercent, kTolerance);
+    plot.addHorizontal(m.tolerancePercent, kTolerance, true,
+                       std::string("TOLERANCE +/-") + (m.tolerancePercent == 10 ? "10" : "20") + "%");
     plot.addHorizontal(-m.tolerancePercent, kTolerance);
-    plot.add({deviationsOf(m), kMeasured, true, true, false});
-    if (p) plot.add({deviationsOf(*p), kPredicted, true, true, false});
-    plot.addLabel("CONTRAST RESPONSE DEVIATION (%) VS JND INDEX", kTarget);
-    plot.addLabel(std::string("- - TOLERANCE +/-") + (m.tolerancePercent == 10 ? "10" : "20") + "%", kTolerance);
-    plot.addLabel("MEASURED", kMeasured);
-    if (p) plot.addLabel("CALIBRATED (PREDICTED)", kPredicted);
+    plot.add({deviationsOf(m), kMeasured, true, true, false, "MEASURED"});
+    if (p) plot.add({deviationsOf(*p), kPredicted, true, true, false, "CALIBRATED (PREDICTED)"});
     return plot;
 }
 
@@ -77,7 +72,8 @@ LinePlot pqTrackingPlot(const PqTrackingReport& m, const PqTrackingReport* c, in
     const double lo = std::max(1e-4, std::min(m.black.cd_m2, 0.01)), hi = std::max(m.peak.cd_m2, 1.0);
     plot.setRange(0, maxCode, std::pow(10.0, std::floor(std::log10(lo))), std::pow(10.0, std::ceil(std::log10(hi * 1.0001))),
                   true);
-    PlotSeries target{{}, kTarget, true, false, true};
+    plot.setAxisTitles("PQ CODE", "L (CD/M2)");
+    PlotSeries target{{}, kTarget, true, false, true, "ST 2084 TARGET"};
     for (int i = 0; i <= 512; ++i) {
         const double code = maxCode * i / 512.0;
         target.points.emplace_back(code, pqDecode(pqSignalFromCode(code, m.bits, m.narrowRange)).cd_m2);
@@ -88,12 +84,8 @@ LinePlot pqTrackingPlot(const PqTrackingReport& m, const PqTrackingReport* c, in
         for (const auto& p : r.points) out.emplace_back(p.code, p.measured.cd_m2);
         return out;
     };
-    plot.add({series(m), kMeasured, true, true, false});
-    if (c) plot.add({series(*c), kPredicted, true, true, false});
-    plot.addLabel("L (CD/M2) VS PQ CODE", kTarget);
-    plot.addLabel("- - ST 2084 TARGET", kTarget);
-    plot.addLabel("MEASURED", kMeasured);
-    if (c) plot.addLabel("CORRECTED (PREDICTED)", kPredicted);
+    plot.add({series(m), kMeasured, true, true, false, "MEASURED"});
+    if (c) plot.add({series(*c), kPredicted, true, true, false, "CORRECTED (PREDICTED)"});
     return plot;
 }
 

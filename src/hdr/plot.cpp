@@ -21,7 +21,7 @@ constexpr Glyph kFont[] = {
     {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}}, {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
     {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}}, {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
     {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}}, {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
-    {'.', {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}}, {'-', {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00}},
+    {'.', {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}}, {',', {0x00, 0x00, 0x00, 0x00, 0x0C, 0x04, 0x08}}, {'-', {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00}},
     {'+', {0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00}}, {'%', {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03}},
     {'/', {0x00, 0x01, 0x02, 0x04, 0x08, 0x10, 0x00}}, {':', {0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x0C, 0x00}},
     {'=', {0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00}}, {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
@@ -70,15 +70,7 @@ public:
             if (e2 <= dx) err += dx, y0 += sy;
         }
     }
-    void text(int x, int y, const std::string& s, Rgb8 c) {
-        for (char ch : s) {
-            if (const Glyph* g = glyphOf(ch))
-                for (int r = 0; r < 7; ++r)
-                    for (int col = 0; col < 5; ++col)
-                        if (g->rows[r] & (0x10 >> col)) set(x + col, y + r, c);
-            x += 6;
-        }
-    }
+    void text(int x, int y, const std::string& s, Rgb8 c) { drawText(px_, w_, h_, x, y, s, c); }
     std::vector<std::uint8_t> take() { return std::move(px_); }
 
 private:
@@ -126,52 +118,87 @@ void LinePlot::setRange(double x0, double x1, double y0, double y1, bool logY) {
     x0_ = x0, x1_ = x1, y0_ = y0, y1_ = y1, logY_ = logY;
 }
 
-void LinePlot::addHorizontal(double y, Rgb8 colour, bool dashed) {
-    add({{{x0_, y}, {x1_, y}}, colour, true, false, dashed});
+void LinePlot::addHorizontal(double y, Rgb8 colour, bool dashed, std::string name) {
+    add({{{x0_, y}, {x1_, y}}, colour, true, false, dashed, std::move(name)});
 }
 
-void LinePlot::addLabel(const std::string& text, Rgb8 colour) { labels_.emplace_back(text, colour); }
+
+void LinePlot::setLogX(bool logX) {
+    if (logX && !(x0_ > 0))
+        throw Error("plot range x " + std::to_string(x0_) + ".." + std::to_string(x1_) + " is not positive on a log axis");
+    logX_ = logX;
+}
+
+void LinePlot::setAxisTitles(std::string x, std::string y) {
+    xTitle_ = std::move(x);
+    yTitle_ = std::move(y);
+}
+
+namespace {
+// Tick positions of one axis: decades on a log axis, nice steps on a linear one.
+std::vector<double> axisTicks(double lo, double hi, bool log) {
+    if (!log) return niceTicks(lo, hi);
+    std::vector<double> out;
+    for (int e = int(std::floor(std::log10(lo))); e <= int(std::ceil(std::log10(hi))); ++e)
+        if (const double t = std::pow(10.0, e); t >= lo * (1 - 1e-9) && t <= hi * (1 + 1e-9)) out.push_back(t);
+    return out;
+}
+std::string axisTickText(double t, double lo, double hi, bool log) {
+    return log ? tickText(t, std::min(1.0, t)) : tickText(t, (hi - lo) / 6);
+}
+}  // namespace
 
 std::vector<std::uint8_t> LinePlot::render() const {
     Canvas cv(w_, h_);
-    const int left = 56, right = w_ - 12, top = 12, bottom = h_ - 24;
-    const double ly0 = logY_ ? std::log10(y0_) : y0_, ly1 = logY_ ? std::log10(y1_) : y1_;
-    const auto px = [&](double x) { return left + int(std::lround((x - x0_) / (x1_ - x0_) * (right - left))); };
-    const auto py = [&](double y) {
-        const double v = logY_ ? std::log10(y) : y;
-        return bottom - int(std::lround((v - ly0) / (ly1 - ly0) * (bottom - top)));
+    const std::vector<double> xt = axisTicks(x0_, x1_, logX_), yt = axisTicks(y0_, y1_, logY_);
+    size_t yLabelChars = 1;
+    for (double t : yt) yLabelChars = std::max(yLabelChars, axisTickText(t, y0_, y1_, logY_).size());
+    const int left = std::max(24, 12 + 6 * int(yLabelChars)), right = w_ - 12;
+    const int top = yTitle_.empty() ? 12 : 24, bottom = h_ - (xTitle_.empty() ? 24 : 36);
+    const auto map = [](double v, double lo, double hi, bool log) {
+        return log ? (std::log10(v) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) : (v - lo) / (hi - lo);
+    };
+    const auto px = [&](double x) { return left + int(std::lround(map(x, x0_, x1_, logX_) * (right - left))); };
+    const auto py = [&](double y) { return bottom - int(std::lround(map(y, y0_, y1_, logY_) * (bottom - top))); };
+    const auto drawable = [&](double x, double y) {
+        return std::isfinite(x) && std::isfinite(y) && (!logX_ || x > 0) && (!logY_ || y > 0);
     };
     const Rgb8 axis{0, 0, 0}, grid{225, 225, 225};
+    // Bars under the grid lines' ticks, over the background.
+    for (const auto& b : bars_)
+        for (const auto& bar : b.bars) {
+            if (!drawable(bar.x0, bar.top) || !drawable(bar.x1, bar.top)) continue;
+            const int xa = std::clamp(px(bar.x0), left, right), xb = std::clamp(px(bar.x1), left, right);
+            const int yt0 = std::clamp(py(bar.top), top, bottom);
+            for (int y = yt0; y < bottom; ++y)
+                for (int x = xa; x < std::max(xa + 1, xb); ++x) cv.set(x, y, b.colour);
+        }
     // Grid and ticks.
-    for (double t : niceTicks(x0_, x1_)) {
+    for (double t : xt) {
         const int x = px(t);
         cv.line(x, top, x, bottom, grid);
         cv.line(x, bottom, x, bottom + 4, axis);
-        const std::string s = tickText(t, (x1_ - x0_) / 6);
+        const std::string s = axisTickText(t, x0_, x1_, logX_);
         cv.text(x - int(s.size()) * 3, bottom + 8, s, axis);
-    }
-    std::vector<double> yt;
-    if (logY_) {
-        for (int e = int(std::floor(ly0)); e <= int(std::ceil(ly1)); ++e)
-            if (std::pow(10.0, e) >= y0_ * (1 - 1e-9) && std::pow(10.0, e) <= y1_ * (1 + 1e-9)) yt.push_back(std::pow(10.0, e));
-    } else {
-        yt = niceTicks(y0_, y1_);
     }
     for (double t : yt) {
         const int y = py(t);
         cv.line(left, y, right, y, grid);
         cv.line(left - 4, y, left, y, axis);
-        const std::string s = logY_ ? tickText(t, std::min(1.0, t)) : tickText(t, (y1_ - y0_) / 6);
+        const std::string s = axisTickText(t, y0_, y1_, logY_);
         cv.text(left - 7 - int(s.size()) * 6, y - 3, s, axis);
     }
     cv.line(left, top, left, bottom, axis);
     cv.line(left, bottom, right, bottom, axis);
+    // Axis titles: x centred under the tick labels, y above the axis (the font does not rotate).
+    if (!xTitle_.empty()) cv.text((left + right - textWidth(xTitle_)) / 2, bottom + 20, xTitle_, axis);
+    if (!yTitle_.empty()) cv.text(std::max(2, left - 3 * int(yTitle_.size())), 8, yTitle_, axis);
     // Series.
     for (const auto& s : series_) {
         bool havePrev = false;
         int qx = 0, qy = 0;
         for (const auto& [x, y] : s.points) {
-            if (!std::isfinite(x) || !std::isfinite(y) || (logY_ && !(y > 0))) {
+            if (!drawable(x, y)) {
                 havePrev = false;
                 continue;
             }
@@ -183,12 +210,68 @@ std::vector<std::uint8_t> LinePlot::render() const {
             qx = cx, qy = cy, havePrev = true;
         }
     }
-    int ly = top + 4;
-    for (const auto& [text, colour] : labels_) {
-        cv.text(left + 8, ly, text, colour);
-        ly += 10;
+    // Legend, top right on a white box with a frame, so it stays readable over any curve.
+    struct Entry {
+        std::string name;
+        Rgb8 colour;
+        bool dashed, markers, bar;
+    };
+    std::vector<Entry> legend;
+    for (const auto& b : bars_)
+        if (!b.name.empty()) legend.push_back({b.name, b.colour, false, false, true});
+    for (const auto& s : series_)
+        if (!s.name.empty()) legend.push_back({s.name, s.colour, s.dashed, s.markers, false});
+    if (!legend.empty()) {
+        int textW = 0;
+        for (const auto& e : legend) textW = std::max(textW, textWidth(e.name));
+        const int boxW = textW + 38, boxH = 10 * int(legend.size()) + 6;
+        const int bx = std::max(left + 2, right - boxW - 4), by = top + 4;
+        for (int y = by; y < by + boxH; ++y)
+            for (int x = bx; x < bx + boxW; ++x) cv.set(x, y, {255, 255, 255});
+        cv.line(bx, by, bx + boxW - 1, by, axis);
+        cv.line(bx, by + boxH - 1, bx + boxW - 1, by + boxH - 1, axis);
+        cv.line(bx, by, bx, by + boxH - 1, axis);
+        cv.line(bx + boxW - 1, by, bx + boxW - 1, by + boxH - 1, axis);
+        for (size_t i = 0; i < legend.size(); ++i) {
+            const auto& e = legend[i];
+            const int y = by + 4 + 10 * int(i);
+            if (e.bar) {
+                for (int yy = y; yy < y + 7; ++yy)
+                    for (int xx = bx + 4; xx < bx + 24; ++xx) cv.set(xx, yy, e.colour);
+            } else {
+                cv.line(bx + 4, y + 3, bx + 24, y + 3, e.colour, e.dashed ? 4 : 0, 2);
+                if (e.markers)
+                    for (int dy = -2; dy <= 2; ++dy)
+                        for (int dx = -2; dx <= 2; ++dx) cv.set(bx + 14 + dx, y + 3 + dy, e.colour);
+            }
+            cv.text(bx + 30, y, e.name, axis);
+        }
     }
     return cv.take();
+}
+
+int textWidth(const std::string& text, int scale) { return text.empty() ? 0 : (6 * int(text.size()) - 1) * scale; }
+
+int drawText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text, Rgb8 colour,
+             int scale) {
+    scale = std::max(1, scale);
+    const auto set = [&](int px, int py) {
+        if (px < 0 || py < 0 || px >= width || py >= height) return;
+        auto* p = &rgb[(size_t(py) * width + px) * 3];
+        p[0] = colour.r, p[1] = colour.g, p[2] = colour.b;
+    };
+    if (rgb.size() < size_t(std::max(width, 0)) * size_t(std::max(height, 0)) * 3) return 0;
+    int cx = x;
+    for (char ch : text) {
+        if (const Glyph* g = glyphOf(ch))
+            for (int r = 0; r < 7; ++r)
+                for (int col = 0; col < 5; ++col)
+                    if (g->rows[r] & (0x10 >> col))
+                        for (int sy = 0; sy < scale; ++sy)
+                            for (int sx = 0; sx < scale; ++sx) set(cx + col * scale + sx, y + r * scale + sy);
+        cx += 6 * scale;
+    }
+    return textWidth(text, scale);
 }
 
 }  // namespace hdrvr

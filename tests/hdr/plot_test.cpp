@@ -28,7 +28,7 @@ TEST(Plot, NiceTicks) {
 TEST(Plot, DrawsSeriesAxesAndReferenceLines) {
     LinePlot p(200, 120);
     p.setRange(0, 10, -5, 5);
-    p.add({{{0, 0}, {10, 4}}, {10, 20, 200}, true, true, false});
+    p.add({{{0, 0}, {10, 4}}, {10, 20, 200}, true, true, false, ""});
     p.addHorizontal(3, {200, 0, 0});
     const auto px = p.render();
     ASSERT_EQ(px.size(), 200u * 120u * 3u);
@@ -38,6 +38,42 @@ TEST(Plot, DrawsSeriesAxesAndReferenceLines) {
     EXPECT_THROW(p.setRange(1, 1, 0, 1), Error);
     EXPECT_THROW(p.setRange(0, 1, 0, 1, true), Error);
     EXPECT_THROW(LinePlot(10, 10), Error);
+}
+
+TEST(Plot, AxisTitlesLegendBarsAndLogAxesAreDrawn) {
+    const Rgb8 curve{10, 20, 200}, bar{150, 150, 150};
+    LinePlot bare(300, 200), full(300, 200);
+    for (LinePlot* p : {&bare, &full}) {
+        p->setRange(1, 1000, 0.01, 10, true);
+        p->setLogX(true);
+        p->add({{{1, 0.01}, {1000, 10}}, curve, true, false, false, p == &full ? "CURVE" : ""});
+    }
+    full.setAxisTitles("TIME (S)", "ERROR (JND)");
+    full.add(PlotBars{{{10, 100, 1}}, bar, "BARS"});
+    const auto a = bare.render(), b = full.render();
+    // On log-log axes the line from (1, 0.01) to (1000, 10) is straight: its pixels lie on the
+    // diagonal between the plot's corners in both plots.
+    EXPECT_GT(countColour(a, curve), 200u);
+    EXPECT_GT(countColour(b, {0, 0, 0}), countColour(a, {0, 0, 0}) + 100u);  // titles and legend text
+    EXPECT_GT(countColour(b, bar), 500u);                                     // the bar and its legend swatch
+    EXPECT_THROW(LinePlot(100, 100).setLogX(true), Error);                    // default x range 0..1
+}
+
+TEST(Plot, DrawTextWritesGlyphsInsideTheBufferOnly) {
+    std::vector<std::uint8_t> rgb(20 * 10 * 3, 0);
+    EXPECT_EQ(drawText(rgb, 20, 10, 0, 0, "AP", {255, 255, 255}), textWidth("AP"));
+    EXPECT_EQ(textWidth("AP"), 11);
+    EXPECT_EQ(textWidth("R", 3), 15);
+    const size_t lit = countColour(rgb, {255, 255, 255});
+    EXPECT_GT(lit, 20u);
+    // Off the buffer nothing is drawn (and nothing written out of bounds: ASan checks it); partly
+    // inside, only the inside part.
+    drawText(rgb, 20, 10, 100, 100, "L", {1, 2, 3});
+    EXPECT_EQ(countColour(rgb, {1, 2, 3}), 0u);
+    drawText(rgb, 20, 10, -3, -3, "L", {1, 2, 3}, 2);
+    EXPECT_GT(countColour(rgb, {1, 2, 3}), 0u);
+    EXPECT_LT(countColour(rgb, {1, 2, 3}), 4u * 11u);  // fewer than the whole L (11 font pixels, 2×2 each)
+    EXPECT_EQ(rgb.size(), 20u * 10u * 3u);
 }
 
 TEST(Plot, ConformanceChartsShowTheToleranceBand) {
