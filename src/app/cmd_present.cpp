@@ -2,6 +2,7 @@
 #include "app/cli.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/present_io.h"
 #include "hdr/test_images.h"
 #include "hdr/tone_map.h"
@@ -40,13 +41,16 @@ void writeExposurePreviews(const Image& luminance, const fs::path& dir, const st
 void addPresentCommand(CLI::App& app, Registry& r) {
     struct Opts {
         std::string input, profile = "hdr-projector-2700", out = "out", testImage = "default", size = "1280x720";
-        bool json = false, jndMap = false, noPreviews = false;
+        bool json = false, jndMap = false, noPreviews = false, overwrite = false;
     };
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand("present", "Turn an absolute-luminance EXR (cd/m²) into what a display needs, with a JND error report");
     sub->add_option("input", o->input, "Float EXR of luminance in cd/m² (channel Y, or R,G,B); none: a built-in test image");
     sub->add_option("--profile,-p", o->profile, "Display profile name or JSON file")->capture_default_str();
-    sub->add_option("--out,-o", o->out, "Output folder")->capture_default_str();
+    sub->add_option("--out,-o", o->out,
+                    "Output folder, written as one set: a new or empty folder, or an earlier present result (replaced whole)")
+        ->capture_default_str();
+    sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     sub->add_option("--test-image", o->testImage, "Built-in image when no input: default, smooth, edges")->capture_default_str();
     sub->add_option("--size", o->size, "Built-in image size WIDTHxHEIGHT")->capture_default_str();
     sub->add_flag("--jnd-map", o->jndMap, "sdr: map the image's JND range onto the display's instead of clipping");
@@ -64,35 +68,29 @@ void addPresentCommand(CLI::App& app, Registry& r) {
             lum = readExr(o->input).luminance;
             source = o->input;
         }
-        const fs::path dir(o->out);
+        OutputSet output(o->out, "present", o->overwrite);
+        const fs::path dir = output.staging();
         PresentOptions opts;
         opts.jnd_range_map = o->jndMap;
         const DisplayFrame frame = presentFrame(lum, profile, opts);
-        std::string text;
-        try {
-            text = writeDisplayFrame(frame, profile, dir);
-            if (o->input.empty()) writeExr(dir / "input.exr", lum);
-            nlohmann::json report = nlohmann::json::parse(text);
-            report["input"] = source;
-            if (!o->noPreviews) {
-                nlohmann::json files = report["files"];
-                writeExposurePreviews(frame.simulated, dir, "preview", files);
-                report["files"] = files;
-            }
-            text = report.dump(2) + "\n";
-            std::ofstream(dir / "report.json") << text;
-        } catch (const InputError&) {
-            throw;
-        } catch (const Error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
+        std::string text = writeDisplayFrame(frame, profile, dir);
+        if (o->input.empty()) writeExr(dir / "input.exr", lum);
+        nlohmann::json report = nlohmann::json::parse(text);
+        report["input"] = source;
+        if (!o->noPreviews) {
+            nlohmann::json files = report["files"];
+            writeExposurePreviews(frame.simulated, dir, "preview", files);
+            report["files"] = files;
         }
+        text = report.dump(2) + "\n";
+        writeFileAtomically(dir / "report.json", text);
+        output.commit();
         if (o->json) {
             std::cout << text;
         } else {
             const auto& e = frame.jnd_error_stats;
             std::cout << std::fixed << std::setprecision(3) << "present " << source << " (" << frame.width << "x" << frame.height
-                      << ") on " << profile.name() << " [" << toString(profile.kind()) << "] → " << dir.string() << "/\n"
+                      << ") on " << profile.name() << " [" << toString(profile.kind()) << "] → " << output.target().string() << "/\n"
                       << "  JND error   mean " << e.mean << "  p99 " << e.p99 << "  max " << e.max << " at (" << e.worst_x
                       << ", " << e.worst_y << ")\n"
                       << "  clipped " << frame.clipped_pixels << " px, extrapolated " << frame.census.extrapolated

@@ -6,6 +6,7 @@
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/present_io.h"
 #include "render/auto_tf.h"
 #include "render/chroma.h"
@@ -79,7 +80,7 @@ struct Opts {
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
     std::string renderer = "cpu";
-    bool perspective = false, plain = false, json = false, sumMax = false;
+    bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false;
 };
 
 // The user TF that selects the focus for focus-context: a JND ramp over LO … HI (value units), zero
@@ -127,7 +128,10 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--tf", o->tf, "ramp (JND-linear), auto (JND histogram equalization), focus-context, or PRESET.json")
         ->capture_default_str();
     sub->add_option("--profile,-p", o->profile, "Display profile name or JSON file")->capture_default_str();
-    sub->add_option("--out,-o", o->out, "Output folder")->capture_default_str();
+    sub->add_option("--out,-o", o->out,
+                    "Output folder, written as one set: a new or empty folder, or an earlier render result (replaced whole)")
+        ->capture_default_str();
+    sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT")->capture_default_str();
     sub->add_option("--azimuth", o->azimuth, "Degrees about the superior axis (0: frontal view)")->capture_default_str();
     sub->add_option("--elevation", o->elevation, "Degrees towards superior")->capture_default_str();
@@ -150,6 +154,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
         const RenderInput in = resolveRenderInput(o->input, o->raw, o->series);
+        // Refuses an unusable output folder before the work, and keeps the earlier result intact
+        // until the new one is complete.
+        OutputSet output(o->out, "render", o->overwrite);
         DerivedFields fields(in.volume);
         const Operand operand = operandOf(op);
 
@@ -211,10 +218,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             res.luminance = applyMaxTf(res, tables);
         }
 
-        const fs::path dir(o->out);
+        const fs::path dir = output.staging();
         std::string text;
-        try {
-            fs::create_directories(dir);
+        {
             Image rgb;
             if (!res.a_star.empty()) rgb = labChromaToLinearRgb(res.luminance, res.a_star, res.b_star, tables.peak_cd_m2);
             writeExr(dir / "luminance.exr", res.luminance, rgb.empty() ? nullptr : &rgb);
@@ -224,7 +230,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             nlohmann::json files = report["files"];
             files.push_back("luminance.exr");
             writeExposurePreviews(res.luminance, dir, "preview", files);
-            std::ofstream(dir / "tf.json") << transferFunctionToJson(tf, op, profile, tables) << "\n";
+            writeFileAtomically(dir / "tf.json", transferFunctionToJson(tf, op, profile, tables) + "\n");
             files.push_back("tf.json");
             const Histogram hist = fields.histogram(operand, 256);
             const LinePlot plot = plotTfOverHistogram(hist, tf, tables.level_max, in.volume->modality == "CT" ? "HU" : "STORED UNITS");
@@ -255,22 +261,15 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                               {"fraction_of_display", use.span_jnd / profile.jndSteps()}}},
             };
             text = report.dump(2) + "\n";
-            std::ofstream(dir / "report.json") << text;
-        } catch (const InputError&) {
-            throw;
-        } catch (const Error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
-        } catch (const fs::filesystem_error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
+            writeFileAtomically(dir / "report.json", text);
         }
+        output.commit();
         if (o->json) {
             std::cout << text;
         } else {
             const JndUsage use = jndUsage(res.luminance, profile);
             std::cout << std::fixed << std::setprecision(3) << "render " << in.source << " " << toString(op) << " tf " << tfName
-                      << " → " << dir.string() << "/\n  " << w << "x" << h << " in " << res.seconds << " s, " << res.samples
+                      << " → " << output.target().string() << "/\n  " << w << "x" << h << " in " << res.seconds << " s, " << res.samples
                       << " steps (" << res.skipped_samples << " skipped), step " << res.step_mm << " mm\n"
                       << std::setprecision(1) << "  uses " << use.span_jnd << " of " << profile.jndSteps() << " JNDs of "
                       << profile.name() << " (levels " << use.level_min << " … " << use.level_max << ", "

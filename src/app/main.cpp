@@ -1,6 +1,7 @@
 // hdrvr: the command-line tool. One thin subcommand per job; the work lives in the libraries.
 #include "app/cli.h"
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 
 #include <iostream>
 
@@ -37,6 +38,9 @@ int main(int argc, char** argv) {
     } catch (const hdrvr::Cancelled&) {
         std::cerr << "hdrvr: cancelled\n";
         return kCancelled;
+    } catch (const hdrvr::OutputError& e) {
+        std::cerr << "hdrvr: " << e.what() << "\n";
+        return kOutput;
     } catch (const hdrvr::InputError& e) {
         std::cerr << "hdrvr: " << e.what() << "\n";
         return kInput;

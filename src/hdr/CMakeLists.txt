@@ -32,6 +32,7 @@ add_library(hdrvr_hdr_io STATIC
   image_io.cpp
   present_io.cpp
   calibration_json.cpp
+  output_set.cpp
 )
 target_link_libraries(hdrvr_hdr_io PUBLIC hdrvr_hdr PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::hdr_io ALIAS hdrvr_hdr_io)

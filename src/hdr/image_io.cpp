@@ -1,6 +1,7 @@
 #include "hdr/image_io.h"
 
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticities.h>
@@ -22,23 +23,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Writes through a sibling temporary file and renames it over the target, so an existing file is
-// only ever replaced by a complete one.
+// Writes through a sibling temporary file unique to this process and call (uniqueTemporarySibling)
+// and renames it over the target, so an existing file is only ever replaced by a complete one, and
+// two writers never share a temporary file. A failure to write is an OutputError.
 template <typename WriteFn>
 void writeAtomically(const fs::path& file, WriteFn&& write) {
-    const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp");
+    const fs::path tmp = uniqueTemporarySibling(file);
     try {
         write(tmp);
-    } catch (...) {
+    } catch (const InputError&) {
         std::error_code ec;
         fs::remove(tmp, ec);
         throw;
+    } catch (const Error& e) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw OutputError(e.what());
     }
     std::error_code ec;
     fs::rename(tmp, file, ec);
     if (ec) {
+        const std::string reason = ec.message();
         fs::remove(tmp, ec);
-        throw Error("cannot write " + file.string() + ": " + ec.message());
+        throw OutputError("cannot write " + file.string() + ": " + reason);
     }
 }
 

@@ -2,6 +2,7 @@
 
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 
 #include <nlohmann/json.hpp>
 
@@ -10,19 +11,6 @@
 namespace hdrvr {
 namespace fs = std::filesystem;
 
-namespace {
-void writeText(const fs::path& file, const std::string& text) {
-    const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp");
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << text;
-        if (!out) throw Error("cannot write " + file.string());
-    }
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) throw Error("cannot write " + file.string() + ": " + ec.message());
-}
-}  // namespace
 
 std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profile, const fs::path& dir) {
     std::error_code ec;
@@ -87,7 +75,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
     files.push_back("report.json");
     report["files"] = files;
     std::string text = report.dump(2) + "\n";
-    writeText(dir / "report.json", text);
+    writeFileAtomically(dir / "report.json", text);
     return text;
 }
 

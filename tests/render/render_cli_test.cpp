@@ -7,9 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -88,6 +90,64 @@ TEST(RenderCli, BadInputAndOutputGiveTheDocumentedExitCodes) {
     EXPECT_EQ(run("render --raw " + toothSpec() + " --tf max-only.json --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --operator max-value --tf focus-context --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --size 8x8 --step 1 --out /proc/hdrvr-cannot-write"), 4);
+}
+
+TEST(RenderCli, RacingRendersIntoOneFolderLeaveOneCompleteSet) {
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path base = fs::temp_directory_path() / ("hdrvr_render_race_" + std::to_string(::getpid()));
+    fs::remove_all(base);
+    fs::create_directories(base);
+    const fs::path out = base / "out";
+    const char* ops[] = {"dvr", "max-value", "sum-value"};
+    for (int round = 0; round < 3; ++round) {
+        std::string script;
+        for (int i = 0; i < 3; ++i)
+            script += "(" + std::string(HDRVR_BIN_DIR) + "/hdrvr render --raw " + toothSpec() + " --operator " + ops[i] +
+                      " --size 48x40 --step 1 --profile " + (i == 1 ? "hdr-led-8500" : "lcd-medical-800") + " --out " +
+                      out.string() + " >/dev/null 2>&1; echo $? > " + (base / ("rc" + std::to_string(i))).string() + ") & ";
+        ASSERT_EQ(std::system(("sh -c '" + script + "wait'").c_str()), 0);
+        for (int i = 0; i < 3; ++i) {
+            std::ifstream rc(base / ("rc" + std::to_string(i)));
+            int code = -1;
+            rc >> code;
+            EXPECT_TRUE(code == 0 || code == 4) << "round " << round << " run " << i << " exit " << code;
+        }
+        // Exactly one complete set: the files report.json lists (and the marker), from one run.
+        const auto rep = readJson(out / "report.json");
+        std::set<std::string> listed{".hdrvr-result", "report.json"}, present;
+        for (const auto& f : rep["files"]) listed.insert(f.get<std::string>());
+        for (const auto& e : fs::directory_iterator(out)) present.insert(e.path().filename().string());
+        EXPECT_EQ(present, listed) << "round " << round;
+        EXPECT_EQ(readJson(out / "tf.json")["operator"], rep["render"]["operator"]) << "tf.json from another run";
+        EXPECT_EQ(run("present " + (out / "luminance.exr").string() + " --profile lcd-desktop-300 --no-previews --out " +
+                      (base / "check").string() + " --overwrite"),
+                  0)
+            << "luminance.exr is not a readable EXR";
+        for (const auto& e : fs::directory_iterator(base)) {
+            const std::string n = e.path().filename().string();
+            EXPECT_EQ(n.find(".staging"), std::string::npos) << "left behind: " << n;
+            EXPECT_EQ(n.find(".tmp"), std::string::npos) << "left behind: " << n;
+        }
+    }
+    fs::remove_all(base);
+}
+
+TEST(RenderCli, AFolderWithOtherFilesIsRefusedAndLeftAlone) {
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path out = fs::temp_directory_path() / ("hdrvr_render_foreign_" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    fs::create_directories(out);
+    std::ofstream(out / "study-notes.txt") << "keep me";
+    const std::string args = "render --raw " + toothSpec() + " --size 16x16 --step 1 --out " + out.string();
+    EXPECT_EQ(run(args), 4);
+    EXPECT_FALSE(fs::exists(out / "report.json"));
+    EXPECT_EQ(run(args + " --overwrite"), 0);
+    EXPECT_TRUE(fs::exists(out / "report.json"));
+    std::ifstream notes(out / "study-notes.txt");
+    std::string text;
+    std::getline(notes, text);
+    EXPECT_EQ(text, "keep me");
+    fs::remove_all(out);
 }
 
 }  // namespace
