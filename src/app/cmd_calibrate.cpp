@@ -24,6 +24,7 @@
 #include "hdr/calibration_json.h"
 #include "hdr/conformance_plot.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/pq_calibration.h"
 
 #include <fstream>
@@ -39,48 +40,57 @@ struct CalibrateOptions {
     std::string measurements, displayClass = "primary", out, name, serial, description, history;
     std::optional<double> ambient;
     int bits = 8;
-    bool json = false;
+    bool json = false, overwrite = false;
     bool pq = false;
     std::string pqRange = "full";
     std::string dualModulation, psfCapture;
     std::optional<double> ledSpacing;
 };
 
-void writeText(const fs::path& file, const std::string& text) {
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw Error(file.string() + ": cannot be written");
-}
-
 void writePlot(const fs::path& file, const LinePlot& p) { writePng8(file, p.width(), p.height(), 3, p.render()); }
 
 struct Outputs {
     fs::path dir, history;
     std::vector<std::string> files;
+    bool overwrite = false;
 };
 
 // Writes what every mode writes (profile, report, plots, session record, history line). Error → exit 4.
 int writeOutputs(Outputs& o, const DisplayProfile& profile, const std::string& reportJson,
                  const std::vector<std::pair<std::string, LinePlot>>& plots, SessionRecord& rec) {
     try {
+        OutputSet set(o.dir, "calibrate", o.overwrite);
+        const fs::path stage = set.staging();
+        // A history inside the output folder (the default one is) moves into the new set with its
+        // earlier sessions, at the same place.
+        const fs::path inSet = fs::absolute(o.history).lexically_normal().lexically_relative(fs::absolute(o.dir).lexically_normal());
+        const bool historyInSet = !inSet.empty() && *inSet.begin() != "..";
+        const fs::path history = historyInSet ? stage / inSet : o.history;
         std::error_code ec;
-        fs::create_directories(o.dir, ec);
-        if (ec) throw Error(o.dir.string() + ": cannot be created (" + ec.message() + ")");
+        if (historyInSet) {
+            fs::create_directories(history.parent_path());
+            if (fs::exists(o.history, ec)) fs::copy_file(o.history, history);
+        }
         rec.profile = (o.dir / "profile.json").string();
-        writeText(o.dir / "profile.json", displayProfileToJson(profile));
-        writeText(o.dir / "report.json", reportJson);
+        writeFileAtomically(stage / "profile.json", displayProfileToJson(profile));
+        writeFileAtomically(stage / "report.json", reportJson);
         o.files = {(o.dir / "profile.json").string(), (o.dir / "report.json").string()};
         for (const auto& [name, plot] : plots) {
-            writePlot(o.dir / name, plot);
+            writePlot(stage / name, plot);
             o.files.push_back((o.dir / name).string());
         }
-        writeText(o.dir / "session.json", nlohmann::json::parse(sessionRecordToJson(rec)).dump(2) + "\n");
+        writeFileAtomically(stage / "session.json", nlohmann::json::parse(sessionRecordToJson(rec)).dump(2) + "\n");
         o.files.push_back((o.dir / "session.json").string());
-        appendSessionRecord(o.history, rec);
+        if (historyInSet) appendSessionRecord(history, rec);
+        set.commit();
+        // A history elsewhere records the session once its outputs are in place.
+        if (!historyInSet) appendSessionRecord(history, rec);
     } catch (const InputError&) {
         throw;
     } catch (const Error& e) {
+        std::cerr << "hdrvr: calibrate: " << e.what() << "\n";
+        return kOutput;
+    } catch (const fs::filesystem_error& e) {
         std::cerr << "hdrvr: calibrate: " << e.what() << "\n";
         return kOutput;
     }
@@ -113,7 +123,7 @@ int runCalibrate(const CalibrateOptions& o) {
     const std::string date = utcTimestamp();
     const std::string name = o.name.empty() ? fs::path(o.measurements).stem().string() : o.name;
     const std::string source = fs::path(o.measurements).filename().string();
-    Outputs out{fs::path(o.out), o.history.empty() ? fs::path(o.out) / "qa_history.jsonl" : fs::path(o.history), {}};
+    Outputs out{fs::path(o.out), o.history.empty() ? fs::path(o.out) / "qa_history.jsonl" : fs::path(o.history), {}, o.overwrite};
     SessionRecord rec;
     rec.date = date;
     rec.displayName = name;
@@ -239,7 +249,11 @@ void addCalibrateCommand(CLI::App& app, Registry& r) {
     sub->add_option("--ambient", o->ambient, "Reflected ambient luminance in cd/m² (default: the .lut's `amb` line)");
     sub->add_option("--class", o->displayClass, "Display class: primary (±10 %) or secondary (±20 %)")
         ->check(CLI::IsMember({"primary", "secondary"}));
-    sub->add_option("--out", o->out, "Output folder")->required();
+    sub->add_option("--out", o->out,
+                    "Output folder, written as one set: a new or empty folder, or an earlier calibrate result (replaced "
+                    "whole; its qa_history.jsonl carried over)")
+        ->required();
+    sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     sub->add_option("--bits", o->bits, "Input bits of the GSDF calibration LUT")->check(CLI::IsMember({8, 10, 12}));
     sub->add_option("--name", o->name, "Display (profile) name (default: the measurement file's stem)");
     sub->add_option("--serial", o->serial, "Display serial number, kept in the session record");

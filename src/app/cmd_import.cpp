@@ -4,13 +4,16 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 #include "render/nrrd.h"
 
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <unistd.h>
 
 namespace hdrvr::cli {
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -102,13 +105,19 @@ void addImportCommand(CLI::App& app, Registry& r) {
         lo.progress = terminalProgress();
         const auto loaded = dicom::loadSeries(series, lo);
         if (!o->out.empty()) {
+            // Through a temporary sibling unique to this run: the NRRD appears complete or not at all.
+            const fs::path target(o->out), tmp = uniqueTemporarySibling(target);
             try {
-                writeNrrd(o->out, loaded.volume);
+                writeNrrd(tmp, loaded.volume);
+                fs::rename(tmp, target);
             } catch (const InputError&) {
+                std::error_code ec;
+                fs::remove(tmp, ec);
                 throw;
-            } catch (const Error& e) {
-                std::cerr << "hdrvr: " << e.what() << "\n";
-                return kOutput;
+            } catch (const std::exception& e) {
+                std::error_code ec;
+                fs::remove(tmp, ec);
+                throw OutputError("cannot write NRRD " + target.string() + ": " + e.what());
             }
         }
         const auto& v = loaded.volume;

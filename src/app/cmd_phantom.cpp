@@ -2,6 +2,7 @@
 #include "app/cli.h"
 #include "dicom/head_phantom.h"
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 
 #include <iostream>
 
@@ -10,21 +11,28 @@ namespace hdrvr::cli {
 void addPhantomCommand(CLI::App& app, Registry& r) {
     auto* sub = app.add_subcommand("phantom", "Write the built-in CT head phantom as a DICOM CT series (hdrvr's default input)");
     auto out = std::make_shared<std::string>();
+    auto overwrite = std::make_shared<bool>(false);
     auto spec = std::make_shared<dicom::HeadPhantomSpec>();
-    sub->add_option("--out", *out, "Folder to write CT0001.dcm … into (created if needed)")->required();
+    sub->add_option("--out", *out,
+                    "Folder to write CT0001.dcm … into, as one set: a new or empty folder, or an earlier phantom (replaced whole)")
+        ->required();
+    sub->add_flag("--overwrite", *overwrite, "Write into a folder that holds other files (same-named files are replaced)");
     sub->add_option("--size", spec->columns, "Columns and rows")->check(CLI::Range(16, 1024));
     sub->add_option("--slices", spec->slices, "Number of slices")->check(CLI::Range(2, 1024));
-    r.add(sub, [out, spec]() -> int {
+    r.add(sub, [out, spec, overwrite]() -> int {
         spec->rows = spec->columns;
         // Keep the 200 × 160 mm field whatever the sampling.
         spec->pixel_mm = 200.0 / spec->columns;
         spec->slice_mm = 160.0 / spec->slices;
+        OutputSet set(*out, "phantom", *overwrite);
         try {
-            dicom::writeHeadPhantom(*out, *spec);
+            dicom::writeHeadPhantom(set.staging(), *spec);
+        } catch (const InputError&) {
+            throw;
         } catch (const Error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
+            throw OutputError(e.what());
         }
+        set.commit();
         std::cout << "wrote " << spec->slices << " CT slices of " << spec->columns << "x" << spec->rows << " to " << *out << "\n";
         return kOk;
     });

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -91,5 +92,51 @@ TEST(Cli, PresentBuiltinWritesEverythingAndTonemapSeries) {
     const CliRun missing = runHdrvr("present " + (dir / "nope.exr").string() + " --out " + (dir / "o2").string());
     EXPECT_EQ(missing.code, 3);
     EXPECT_NE(missing.err.find("nope.exr"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+// Every command that writes a folder or a file writes it whole: a folder that holds the user's own
+// files is refused (exit 4, naming the folder) and left as it was; a rerun replaces its own result
+// whole; a failed write leaves no temporary file.
+TEST(Cli, OutputFoldersAreWrittenWholeOrRefused) {
+    const fs::path dir = tempDir("output_sets");
+    const fs::path mine = dir / "mine";
+    fs::create_directories(mine);
+    std::ofstream(mine / "patient-notes.txt") << "keep";
+    std::ofstream(dir / "ok.csv") << "0,0.5\n51,10\n102,50\n153,110\n204,200\n255,300\n";
+    const std::string calibrate = "calibrate --measurements " + (dir / "ok.csv").string() + " --ambient 0 --out ";
+    for (const std::string& args : {"phantom --size 16 --slices 2 --out " + mine.string(), calibrate + mine.string(),
+                                    "present --size 32x18 --no-previews --out " + mine.string()}) {
+        const CliRun r = runHdrvr(args);
+        EXPECT_EQ(r.code, 4) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(mine.string()), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+    }
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    EXPECT_EQ(names, (std::set<std::string>{"mine", "ok.csv"})) << "a staging folder was left behind";
+    EXPECT_EQ(std::distance(fs::directory_iterator(mine), fs::directory_iterator()), 1);
+
+    // A second phantom into the first one's folder replaces it: fewer slices, no stale CT0003.dcm.
+    const fs::path ph = dir / "phantom";
+    ASSERT_EQ(runHdrvr("phantom --size 16 --slices 4 --out " + ph.string()).code, 0);
+    ASSERT_TRUE(fs::exists(ph / "CT0004.dcm"));
+    ASSERT_EQ(runHdrvr("phantom --size 16 --slices 2 --out " + ph.string()).code, 0);
+    EXPECT_TRUE(fs::exists(ph / "CT0002.dcm"));
+    EXPECT_FALSE(fs::exists(ph / "CT0003.dcm"));
+    // Calibrate twice into one folder: the default history keeps both sessions.
+    const fs::path cal = dir / "cal";
+    for (int i = 0; i < 2; ++i) ASSERT_EQ(runHdrvr(calibrate + cal.string()).code, 0);
+    std::ifstream history(cal / "qa_history.jsonl");
+    int sessions = 0;
+    for (std::string line; std::getline(history, line);) sessions += !line.empty();
+    EXPECT_EQ(sessions, 2);
+    // import --out that cannot be written: exit 4, the file named, nothing left beside it.
+    const CliRun imp = runHdrvr("import " + ph.string() + " --series 0 --out /proc/hdrvr-no-such/v.nrrd");
+    EXPECT_EQ(imp.code, 4) << imp.err;
+    EXPECT_NE(imp.err.find("/proc/hdrvr-no-such/v.nrrd"), std::string::npos) << imp.err;
+    ASSERT_EQ(runHdrvr("import " + ph.string() + " --series 0 --out " + (dir / "v.nrrd").string()).code, 0);
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp") << "left behind: " << e.path();
+    EXPECT_TRUE(fs::exists(dir / "v.nrrd"));
     fs::remove_all(dir);
 }
