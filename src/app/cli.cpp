@@ -1,6 +1,7 @@
 #include "app/cli.h"
 #include "hdr/error.h"
 
+#include <charconv>
 #include <cstdio>
 #include "app/resources.h"
 
@@ -20,10 +21,18 @@ ProfileLibrary profileLibrary() { return ProfileLibrary(displayFolders()); }
 void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
 std::pair<int, int> parseImageSize(const std::string& s) {
+    // The whole text must be WIDTHxHEIGHT; from_chars reports an out-of-range number instead of
+    // wrapping it (sscanf's %d turned 4294967297 into 1).
+    const auto bad = [&] { return InputError("--size '" + s + "' is not WIDTHxHEIGHT with both in 1..16384"); };
+    const size_t x = s.find_first_of("xX");
+    if (x == std::string::npos) throw bad();
     int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 || w > 16384 || h > 16384)
-        throw InputError("--size '" + s + "' is not WIDTHxHEIGHT with both in 1..16384");
+    const char* b = s.data();
+    const auto rw = std::from_chars(b, b + x, w);
+    const auto rh = std::from_chars(b + x + 1, b + s.size(), h);
+    if (rw.ec != std::errc{} || rw.ptr != b + x || rh.ec != std::errc{} || rh.ptr != b + s.size() || w < 1 || h < 1 ||
+        w > 16384 || h > 16384)
+        throw bad();
     return {w, h};
 }
 

@@ -5,6 +5,7 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
 #include "hdr/present_io.h"
@@ -20,6 +21,7 @@
 #include "render/vtk/vtk_renderer.h"
 #endif
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -206,6 +208,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         RenderSettings rs;
         rs.step_voxels = o->step;
         rs.preintegrate = !o->plain;
+        if (!(o->shading >= 0) || !std::isfinite(o->shading))
+            throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");
         if (o->shading > 0) {
             rs.shading.enabled = true;
             rs.shading.limit_jnd = o->shading;

@@ -17,6 +17,7 @@ add_library(hdrvr_hdr STATIC
   conformance_plot.cpp
   pq_calibration.cpp
   backlight_psf_fit.cpp
+  text_file.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)

@@ -2,6 +2,7 @@
 
 #include "hdr/error.h"
 #include "hdr/format_number.h"
+#include "hdr/text_file.h"
 
 #include <cerrno>
 #include <cmath>
@@ -192,11 +193,7 @@ MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::stri
 }
 
 MeasurementSet readMeasurements(const std::filesystem::path& file, MonotoneRule rule) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError("measurements " + file.string() + ": cannot be opened for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
+    const std::string text = readTextInput(file, "measurements");
     if (file.extension() == ".lut") return parseDcmtkCharacteristic(text, file.string(), rule);
     return parseMeasurementsCsv(text, file.string(), rule);
 }

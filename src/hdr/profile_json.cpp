@@ -1,6 +1,7 @@
 #include "hdr/profile_json.h"
 
 #include "hdr/error.h"
+#include "hdr/text_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -97,7 +98,8 @@ DisplayProfile parseDisplayProfile(const std::string& text, const std::string& o
     json doc;
     try {
         doc = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // e.g. a number out of double's range (1e999) is not a parse error but out_of_range.
         throw InputError("display profile " + origin + ": not valid JSON (" + e.what() + ")");
     }
     DisplayProfileSpec s;
@@ -199,11 +201,7 @@ DisplayProfile parseDisplayProfile(const std::string& text, const std::string& o
 }
 
 DisplayProfile loadDisplayProfile(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError("display profile " + file.string() + ": cannot be opened for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parseDisplayProfile(ss.str(), file.string());
+    return parseDisplayProfile(readTextInput(file, "display profile"), file.string());
 }
 
 std::string displayProfileToJson(const DisplayProfile& profile) {

@@ -1,5 +1,7 @@
 #include "hdr/tone_map.h"
 
+#include "hdr/error.h"
+#include "hdr/format_number.h"
 #include "hdr/gsdf.h"
 #include "hdr/parallel.h"
 #include "hdr/quantize.h"
@@ -32,6 +34,9 @@ std::pair<double, double> finiteRange(const Image& img) {
 }
 
 DriveImage toneMapLogLinear(const Image& lum, const DisplayProfile& display, double stops) {
+    // 2^±64 spans far more than any luminance range; beyond it (or NaN) every pixel would clip.
+    if (!(std::abs(stops) <= 64))
+        throw InputError("exposure " + formatNumber(stops) + " f-stops; expected a finite value in -64 … 64");
     DriveImage out{lum.width, lum.height, display.spec().panel.bits, std::vector<std::uint16_t>(lum.pixels())};
     const double white = finiteRange(lum).second;
     // Relative output for the display: L · 2^stops / white, clipped to [0, 1]; drive through the

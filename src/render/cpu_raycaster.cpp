@@ -907,7 +907,7 @@ TileCaster pickCaster(bool preint, bool split, bool rich) {
 
 RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTables& t, const Camera& camera,
                                   const RenderSettings& s) {
-    checkRenderSettings(s);
+    checkRenderSettings(s, camera, fields.volume());
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpuStart = std::clock();
     const Volume& vol = fields.volume();

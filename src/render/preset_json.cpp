@@ -1,6 +1,7 @@
 #include "render/preset_json.h"
 
 #include "hdr/error.h"
+#include "hdr/text_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -108,11 +109,7 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
 }  // namespace
 
 Preset loadPreset(const std::filesystem::path& file) {
-    std::ifstream in(file);
-    if (!in) throw InputError("preset '" + file.string() + "': cannot open");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parsePreset(ss.str(), file.string());
+    return parsePreset(readTextInput(file, "preset"), file.string());
 }
 
 std::string transferFunctionToJson(const TransferFunction& tf, Operator op, const DisplayProfile& profile,

@@ -53,9 +53,19 @@ struct RenderResult {
     size_t clipped_pixels = 0;          // sum: pixels above the display's peak (clamped)
 };
 
-// InputError for settings no renderer takes: a step outside (0, 64] voxels, an early termination
+// The finest step a render takes, in voxels: half the accuracy reference's 1/8 voxel, so that a
+// converged reference can still be checked against a finer one.
+constexpr double kMinStepVoxels = 1.0 / 16;
+// The most samples one render may estimate to take (pixels × steps along the volume's diagonal):
+// ~1e11 is hours on a workstation, beyond anything a reader waits for.
+constexpr double kMaxRenderSamples = 1e11;
+
+// InputError for settings no renderer takes: a step outside [1/16, 64] voxels, an early termination
 // outside [0, 1), a negative or non-finite shading limit. Every renderer calls it first.
 void checkRenderSettings(const RenderSettings& s);
+// The same, and InputError when the render of `volume` by `camera` would take more than
+// kMaxRenderSamples samples (the estimate is in the message).
+void checkRenderSettings(const RenderSettings& s, const Camera& camera, const Volume& volume);
 
 class VolumeRenderer {
 public:

@@ -140,3 +140,39 @@ TEST(Cli, OutputFoldersAreWrittenWholeOrRefused) {
     EXPECT_TRUE(fs::exists(dir / "v.nrrd"));
     fs::remove_all(dir);
 }
+
+// Unusual values are bad input (exit 3, one line naming the value and what is expected), never an
+// internal error, a silent substitute or unbounded work.
+TEST(Cli, UnusualValuesAreBadInputWithAClearMessage) {
+    const fs::path dir = tempDir("unusual");
+    struct Case {
+        std::string args, mustName;
+    };
+    std::ofstream(dir / "huge.json") << R"({"name":"huge","kind":"sdr","peak_cd_m2":1e999,"black_cd_m2":0.1,"panel":{"response":"gamma"}})";
+    fs::create_directories(dir / "folder.json");
+    fs::create_symlink(dir / "loop.json", dir / "loop.json");
+    const std::string tooth = std::string(HDRVR_SHARED_DATA) + "/vol_tooth/tooth_103x94x161_uint8.raw:103x94x161:uint8";
+    const Case cases[] = {
+        {"present --size 4294967297x1 --out " + (dir / "o1").string(), "4294967297x1"},
+        {"display show " + (dir / "huge.json").string(), "huge.json"},
+        {"display show " + (dir / "folder.json").string(), "is a folder"},
+        {"display show " + (dir / "loop.json").string(), "symbolic links"},
+        {"display show /dev/zero", "larger than"},
+        {"render --raw " + tooth + " --size 8x8 --shading nan --out " + (dir / "o2").string(), "--shading nan"},
+        {"render --raw " + tooth + " --size 8x8 --step 1e-9 --out " + (dir / "o3").string(), "step 1e-09 voxels"},
+        {"render --raw " + tooth + " --size 16384x16384 --step 0.0625 --out " + (dir / "o4").string(), "samples"},
+    };
+    for (const auto& c : cases) {
+        const CliRun r = runHdrvr(c.args);
+        EXPECT_EQ(r.code, 3) << c.args << ": " << r.err;
+        EXPECT_NE(r.err.find(c.mustName), std::string::npos) << c.args << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+    // tonemap --exposure nan used to write an all-black PNG with exit 0.
+    ASSERT_EQ(runHdrvr("present --size 32x18 --no-previews --out " + (dir / "p").string()).code, 0);
+    const CliRun nanExposure = runHdrvr("tonemap " + (dir / "p/input.exr").string() + " --exposure nan --out " + (dir / "t.png").string());
+    EXPECT_EQ(nanExposure.code, 3) << nanExposure.err;
+    EXPECT_NE(nanExposure.err.find("exposure nan"), std::string::npos) << nanExposure.err;
+    EXPECT_FALSE(fs::exists(dir / "t.png"));
+    fs::remove_all(dir);
+}

@@ -63,7 +63,7 @@ std::string VtkGpuRenderer::glRenderer() const { return impl_->glRenderer; }
 RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTables& t, const Camera& cameraIn,
                                     const RenderSettings& sIn) {
     RenderSettings s = sIn;
-    checkRenderSettings(s);
+    checkRenderSettings(s, cameraIn, fields.volume());
     auto checkCancel = [&](double fraction) {
         if (cancel_.exchange(false) || (s.progress && !s.progress(fraction, "render"))) throw Cancelled();
     };
