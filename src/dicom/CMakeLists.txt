@@ -4,6 +4,7 @@ find_package(OpenJPEG REQUIRED CONFIG)  # JPEG 2000, which DCMTK's free codecs l
 
 add_library(hdrvr_dicom STATIC
   dicom_header.cpp
+  uid.cpp
   stack_geometry.cpp
   dcmtk_io.cpp
   jpeg2000_decoder.cpp

@@ -10,7 +10,7 @@ if(HDRVR_WITH_APP)
 endif()
 hdrvr_add_test(dicom_tests
   SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp malformed_test.cpp head_phantom_test.cpp
-          stack_geometry_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
+          stack_geometry_test.cpp uid_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
   LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
 if(HDRVR_WITH_APP)
