@@ -1,8 +1,10 @@
 #include "dicom/head_phantom.h"
 
 #include "dicom/series_scanner.h"
+#include "dicom/uid.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 #include "hdr/parallel.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -15,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <unistd.h>
 
 namespace hdrvr::dicom {
@@ -27,15 +30,37 @@ double ell(double x, double y, double z, double cx, double cy, double cz, double
     return dx * dx + dy * dy + dz * dz;
 }
 
-// Fixed UID root: "2.25." + a UUID written as one decimal integer (PS3.5 §B.2); the suffix digits
-// keep it a single integer component, unique per object.
-const char* kUidRoot = "2.25.2389104471625843370199411021";
-
-std::string uid(const char* kind, int k) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%s%s%04d", kUidRoot, kind, k);
+// A DS value (PS3.5 §6.2: at most 16 characters) with as many significant digits as fit.
+std::string dsText(double v) {
+    char b[32];
+    for (int digits = 15; digits > 1; --digits) {
+        std::snprintf(b, sizeof b, "%.*g", digits, v);
+        if (std::strlen(b) <= 16) break;
+    }
     return b;
 }
+
+// UTC date and time of the write as DA and TM (PS3.5 §6.2), with the offset that says they are UTC.
+struct WriteTime {
+    std::string date, time;
+};
+WriteTime writeTimeUtc() {
+    using namespace std::chrono;
+    const auto now = floor<seconds>(system_clock::now());
+    const auto day = floor<days>(now);
+    const year_month_day ymd{day};
+    const hh_mm_ss hms{now - day};
+    char d[16], t[16];
+    std::snprintf(d, sizeof d, "%04d%02u%02u", static_cast<int>(ymd.year()), static_cast<unsigned>(ymd.month()),
+                  static_cast<unsigned>(ymd.day()));
+    std::snprintf(t, sizeof t, "%02d%02d%02d", static_cast<int>(hms.hours().count()), static_cast<int>(hms.minutes().count()),
+                  static_cast<int>(hms.seconds().count()));
+    return {d, t};
+}
+
+// PatientPosition defined terms, PS3.3 C.7.3.1.1.2.
+constexpr std::array<const char*, 16> kPatientPositions{"HFP",  "HFS",  "HFDR", "HFDL", "FFDR", "FFDL", "FFP",  "FFS",
+                                                        "LFP",  "LFS",  "RFP",  "RFS",  "AFDR", "AFDL", "PFDR", "PFDL"};
 
 }  // namespace
 
@@ -76,6 +101,11 @@ float headPhantomHu(double x, double y, double z) {
     return static_cast<float>(std::clamp(std::round(hu), -1024.0, 3071.0));
 }
 
+std::string headPhantomSeriesDescription(const HeadPhantomSpec& spec) {
+    return "HEAD PHANTOM " + formatNumber(spec.slice_mm) + "MM " + std::to_string(spec.columns) + "x" + std::to_string(spec.rows) +
+           "x" + std::to_string(spec.slices);
+}
+
 float headPhantomVoxelHu(double x, double y, double z, const std::array<double, 3>& size) {
     constexpr int S = 4;  // sub-samples per axis
     const float centre = headPhantomHu(x, y, z);
@@ -102,6 +132,17 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
     if (nx <= 0 || ny <= 0 || nz <= 0 || !(spec.pixel_mm > 0) || !(spec.slice_mm > 0))
         throw Error("head phantom: size " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) +
                     " and spacing must be positive");
+    if (std::find(kPatientPositions.begin(), kPatientPositions.end(), spec.patient_position) == kPatientPositions.end()) {
+        std::string valid;
+        for (const char* p : kPatientPositions) valid += std::string(valid.empty() ? "" : ", ") + p;
+        throw Error("head phantom: patient position '" + spec.patient_position + "' is not a PS3.3 C.7.3.1.1.2 term (" + valid + ")");
+    }
+    // One study, series and frame of reference per write, one SOP instance per slice (PS3.5 §9.1, §B.2).
+    const std::string studyUid = generateUid(), seriesUid = generateUid(), frameUid = generateUid();
+    std::vector<std::string> instanceUids(static_cast<size_t>(nz));
+    for (auto& u : instanceUids) u = generateUid();
+    const WriteTime when = writeTimeUtc();
+    const std::string description = headPhantomSeriesDescription(spec), thickness = dsText(spec.slice_mm);
     const double x0 = -(nx - 1) * spec.pixel_mm / 2, y0 = -(ny - 1) * spec.pixel_mm / 2, z0 = -(nz - 1) * spec.slice_mm / 2;
     const std::array<double, 3> voxel{spec.pixel_mm, spec.pixel_mm, spec.slice_mm};
     std::vector<std::string> errors(static_cast<size_t>(nz));
@@ -115,30 +156,48 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
                         static_cast<Uint16>(headPhantomVoxelHu(x0 + i * spec.pixel_mm, y0 + j * spec.pixel_mm, z, voxel) + 1024.0f);
             DcmFileFormat ff;
             DcmDataset* ds = ff.getDataset();
-            char pos[96], ps[64], th[32];
+            char pos[96], ps[64];
             std::snprintf(pos, sizeof pos, "%.4f\\%.4f\\%.4f", x0, y0, z);
             std::snprintf(ps, sizeof ps, "%.4f\\%.4f", spec.pixel_mm, spec.pixel_mm);
-            std::snprintf(th, sizeof th, "%.4f", spec.slice_mm);
             const int kk = static_cast<int>(k);
             ds->putAndInsertString(DCM_SOPClassUID, UID_CTImageStorage);
-            ds->putAndInsertString(DCM_SOPInstanceUID, uid(".3.", kk + 1).c_str());
-            ds->putAndInsertString(DCM_StudyInstanceUID, uid(".1.", 0).c_str());
-            ds->putAndInsertString(DCM_SeriesInstanceUID, uid(".2.", 0).c_str());
-            ds->putAndInsertString(DCM_FrameOfReferenceUID, uid(".4.", 0).c_str());
+            ds->putAndInsertString(DCM_SOPInstanceUID, instanceUids[static_cast<size_t>(k)].c_str());
+            ds->putAndInsertString(DCM_StudyInstanceUID, studyUid.c_str());
+            ds->putAndInsertString(DCM_SeriesInstanceUID, seriesUid.c_str());
+            ds->putAndInsertString(DCM_FrameOfReferenceUID, frameUid.c_str());
+            // SOP Common (C.12.1): the dates and times below are UTC.
+            ds->putAndInsertString(DCM_TimezoneOffsetFromUTC, "+0000");
             ds->putAndInsertString(DCM_ImageType, "ORIGINAL\\PRIMARY\\AXIAL");
             ds->putAndInsertString(DCM_Modality, "CT");
             ds->putAndInsertString(DCM_Manufacturer, "hdrvr");
             ds->putAndInsertString(DCM_PatientName, "PHANTOM^HEAD");
             ds->putAndInsertString(DCM_PatientID, "HDRVR-PHANTOM");
+            // Type 2 attributes are present, empty where a phantom has no value (PS3.5 §7.4.5):
+            // Patient (C.7.1.1; sex O, "other"), General Study (C.7.2.1; no order, no referrer),
+            // Frame of Reference (C.7.4.1; no anatomical reference point).
+            ds->putAndInsertString(DCM_PatientBirthDate, "");
+            ds->putAndInsertString(DCM_PatientSex, "O");
+            ds->putAndInsertString(DCM_StudyDate, when.date.c_str());
+            ds->putAndInsertString(DCM_StudyTime, when.time.c_str());
+            ds->putAndInsertString(DCM_SeriesDate, when.date.c_str());
+            ds->putAndInsertString(DCM_SeriesTime, when.time.c_str());
+            ds->putAndInsertString(DCM_ReferringPhysicianName, "");
+            ds->putAndInsertString(DCM_StudyID, "1");
+            ds->putAndInsertString(DCM_AccessionNumber, "");
+            ds->putAndInsertString(DCM_PositionReferenceIndicator, "");
             ds->putAndInsertString(DCM_StudyDescription, "hdrvr built-in head phantom");
-            ds->putAndInsertString(DCM_SeriesDescription, "HEAD PHANTOM 2.5MM");
+            ds->putAndInsertString(DCM_SeriesDescription, description.c_str());
+            // General Series (C.7.3.1): the head is not a paired structure, so Laterality (Type 2C)
+            // is not required once BodyPartExamined says what was "scanned".
+            ds->putAndInsertString(DCM_BodyPartExamined, "HEAD");
+            ds->putAndInsertString(DCM_PatientPosition, spec.patient_position.c_str());
             ds->putAndInsertString(DCM_SeriesNumber, "1");
             ds->putAndInsertString(DCM_InstanceNumber, std::to_string(kk + 1).c_str());
             ds->putAndInsertString(DCM_AcquisitionNumber, "1");
             ds->putAndInsertString(DCM_ImagePositionPatient, pos);
             ds->putAndInsertString(DCM_ImageOrientationPatient, "1\\0\\0\\0\\1\\0");
             ds->putAndInsertString(DCM_PixelSpacing, ps);
-            ds->putAndInsertString(DCM_SliceThickness, th);
+            ds->putAndInsertString(DCM_SliceThickness, thickness.c_str());
             ds->putAndInsertString(DCM_KVP, "120");
             ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
             ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <filesystem>
+#include <string>
 
 namespace hdrvr::dicom {
 
@@ -14,6 +15,8 @@ struct HeadPhantomSpec {
     int columns = 160, rows = 160, slices = 64;
     double pixel_mm = 1.25;  // in-plane; 160 × 1.25 mm = 200 mm field of view holds an adult head
     double slice_mm = 2.5;   // slice spacing (anisotropic on purpose)
+    // PatientPosition (0018,5100), PS3.3 C.7.3.1.1.2: head first, supine.
+    std::string patient_position = "HFS";
 };
 
 // HU of the phantom at LPS point (x, y, z) in mm, head centred at the origin; rounded to whole HU
@@ -27,8 +30,17 @@ float headPhantomHu(double x_mm, double y_mm, double z_mm);
 // every rendering of the default volume.
 float headPhantomVoxelHu(double x_mm, double y_mm, double z_mm, const std::array<double, 3>& size_mm);
 
-// Writes `spec.slices` files CT0001.dcm … into `dir` (created if needed). Throws hdrvr::Error when a
-// file cannot be written. UIDs are fixed (2.25 UUID-derived), so two writes give identical files.
+// The phantom's SeriesDescription: "HEAD PHANTOM 2.5MM 160x160x64" (slice thickness, then columns,
+// rows and slices), as CT scanners name a series by its thickness.
+std::string headPhantomSeriesDescription(const HeadPhantomSpec& spec);
+
+// Writes `spec.slices` files CT0001.dcm … into `dir` (created if needed): a CT Image IOD (PS3.3
+// A.3) that dicom3tools' dciodvfy accepts without errors. Every write is a new study: Study, Series,
+// Frame of Reference and SOP Instance UIDs come from generateUid (dicom/uid.h), and StudyDate/Time
+// are the time of the write (UTC), so two writes of the same spec give the same pixels and geometry
+// but not identical files. SliceThickness is spec.slice_mm (the voxels integrate over that depth)
+// and SeriesDescription names the thickness and grid. Throws hdrvr::Error when the spec is not
+// positive or a file cannot be written.
 void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec = {});
 
 // Writes the phantom into a private temporary folder, reads it back through SeriesScanner and

@@ -13,6 +13,11 @@ hdrvr_add_test(dicom_tests
           stack_geometry_test.cpp uid_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
   LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
+# What hdrvr writes is checked by an independent validator, dicom3tools (a build dependency): when it
+# is missing the conformance test fails and says so, it does not skip.
+find_program(HDRVR_DCIODVFY dciodvfy)
+find_program(HDRVR_DCENTVFY dcentvfy)
+target_compile_definitions(dicom_tests PRIVATE HDRVR_DCIODVFY="${HDRVR_DCIODVFY}" HDRVR_DCENTVFY="${HDRVR_DCENTVFY}")
 if(HDRVR_WITH_APP)
   add_dependencies(dicom_tests hdrvr)  # import_cli_test runs the CLI
 endif()
