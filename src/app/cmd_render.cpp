@@ -70,9 +70,27 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
                 ((s.modality == "CT") == (pick->modality == "CT") && voxels(s) > voxels(*pick)))
                 pick = &s;
     }
-    in.volume = std::make_shared<Volume>(dicom::loadSeries(*pick).volume);
+    auto loaded = dicom::loadSeries(*pick);
+    in.volume = std::make_shared<Volume>(std::move(loaded.volume));
     in.source = input + " (series " + std::to_string(pick->number) + ")";
+    for (const auto& w : scan.warnings) in.warnings.push_back(w);
+    for (const auto& s : scan.skipped) in.warnings.push_back("skipped " + fs::path(s.path).filename().string() + ": " + s.reason);
+    if (scan.duplicateInstances > 0)
+        in.warnings.push_back(std::to_string(scan.duplicateInstances) + " duplicate instances (same SOP Instance UID) dropped");
+    for (const auto& w : pick->warnings) in.warnings.push_back(w);
+    for (const auto& w : loaded.report.warnings) in.warnings.push_back(w);
     return in;
+}
+
+std::string sourceForReport(const RenderInput& in, bool showPhi) {
+    if (showPhi || in.source == "built-in phantom") return in.source;
+    // FNV-1a (64 bit) of the whole text: stable across runs and machines, and says nothing of it.
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : in.source) h = (h ^ c) * 1099511628211ull;
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    const std::string kind = in.source.rfind("raw:", 0) == 0 ? "raw volume" : "input";
+    return kind + " #" + hex + " (path withheld; --show-phi stores it)";
 }
 
 namespace {
@@ -82,7 +100,7 @@ struct Opts {
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
     std::string renderer = "cpu";
-    bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false;
+    bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
 };
 
 // The user TF that selects the focus for focus-context: a JND ramp over LO … HI (value units), zero
@@ -133,6 +151,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--out,-o", o->out,
                     "Output folder, written as one set: a new or empty folder, or an earlier render result (replaced whole)")
         ->capture_default_str();
+    sub->add_flag("--show-phi", o->showPhi, "Store the input's path in report.json (folder names may carry patient names)");
     sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT")->capture_default_str();
     sub->add_option("--azimuth", o->azimuth, "Degrees about the superior axis (0: frontal view)")->capture_default_str();
@@ -156,6 +175,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
         const RenderInput in = resolveRenderInput(o->input, o->raw, o->series);
+        for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         // Refuses an unusable output folder before the work, and keeps the earlier result intact
         // until the new one is complete.
         OutputSet output(o->out, "render", o->overwrite);
@@ -242,7 +262,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             files.push_back("tf_histogram.png");
             report["files"] = files;
             const JndUsage use = jndUsage(res.luminance, profile);
-            report["input"] = in.source;
+            report["input"] = sourceForReport(in, o->showPhi);
+            report["warnings"] = in.warnings;
             report["render"] = {
                 {"renderer", renderer->name()},
                 {"operator", toString(op)},

@@ -5,13 +5,21 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace hdrvr::cli {
 
 struct RenderInput {
     std::shared_ptr<Volume> volume;
-    std::string source;  // what was read, for reports (never patient identity)
+    std::string source;  // what was read, as given (a path may carry patient identity: see sourceForReport)
+    // What the importer noticed (skipped or unreadable files, tilt, uneven spacing, assumed spacing…):
+    // shown on stderr and stored in report.json's `warnings`.
+    std::vector<std::string> warnings;
 };
+
+// `source` for a stored report: as given with `showPhi`; otherwise a path is withheld (folder names
+// often carry patient names) and replaced by its kind and a hash that tells two inputs apart.
+std::string sourceForReport(const RenderInput& in, bool showPhi);
 
 // A --raw spec; else INPUT: empty = the built-in phantom (through the DICOM importer), .nrrd/.nhdr,
 // a Stanford CT head folder, or DICOM (folder, DICOMDIR, file; `series` = UID or index, default the

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -90,6 +91,32 @@ TEST(RenderCli, BadInputAndOutputGiveTheDocumentedExitCodes) {
     EXPECT_EQ(run("render --raw " + toothSpec() + " --tf max-only.json --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --operator max-value --tf focus-context --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --size 8x8 --step 1 --out /proc/hdrvr-cannot-write"), 4);
+}
+
+// The importer's warnings reach stderr and report.json; the input's path is stored only when asked.
+TEST(RenderCli, ImporterWarningsAreReportedAndThePathIsWithheld) {
+    const fs::path ge = fs::path(HDRVR_SHARED_DATA) / "ct_head_ge_tilt_varspacing/dicom";
+    if (!fs::exists(ge)) GTEST_SKIP() << "shared data not found at " << ge;
+    const fs::path out = fs::temp_directory_path() / ("hdrvr_render_warnings_" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    const fs::path errFile = out.string() + ".err";
+    const std::string cmd = std::string(HDRVR_BIN_DIR) + "/hdrvr render " + ge.string() + " --size 16x16 --step 2 --out " +
+                            out.string() + " > /dev/null 2> " + errFile.string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream errIn(errFile);
+    const std::string err{std::istreambuf_iterator<char>(errIn), {}};
+    auto rep = readJson(out / "report.json");
+    ASSERT_TRUE(rep["warnings"].is_array());
+    EXPECT_GE(rep["warnings"].size(), 2u) << "gantry tilt and uneven spacing";
+    for (const auto& w : rep["warnings"]) EXPECT_NE(err.find(w.get<std::string>()), std::string::npos) << "not on stderr: " << w;
+    const std::string input = rep["input"];
+    EXPECT_EQ(input.find(ge.string()), std::string::npos) << input;
+    EXPECT_NE(input.find("withheld"), std::string::npos) << input;
+    ASSERT_EQ(run("render " + ge.string() + " --size 16x16 --step 2 --show-phi --out " + out.string()), 0);
+    rep = readJson(out / "report.json");
+    EXPECT_NE(rep["input"].get<std::string>().find(ge.string()), std::string::npos);
+    fs::remove_all(out);
+    fs::remove(errFile);
 }
 
 TEST(RenderCli, RacingRendersIntoOneFolderLeaveOneCompleteSet) {
