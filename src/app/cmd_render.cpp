@@ -21,6 +21,7 @@
 #include "render/vtk/vtk_renderer.h"
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -73,12 +74,16 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
     auto loaded = dicom::loadSeries(*pick);
     in.volume = std::make_shared<Volume>(std::move(loaded.volume));
     in.source = input + " (series " + std::to_string(pick->number) + ")";
-    for (const auto& w : scan.warnings) in.warnings.push_back(w);
-    for (const auto& s : scan.skipped) in.warnings.push_back("skipped " + fs::path(s.path).filename().string() + ": " + s.reason);
+    // The series' warnings come again in the loader's report: each is listed once.
+    const auto warn = [&](const std::string& w) {
+        if (std::find(in.warnings.begin(), in.warnings.end(), w) == in.warnings.end()) in.warnings.push_back(w);
+    };
+    for (const auto& w : scan.warnings) warn(w);
+    for (const auto& s : scan.skipped) warn("skipped " + fs::path(s.path).filename().string() + ": " + s.reason);
     if (scan.duplicateInstances > 0)
-        in.warnings.push_back(std::to_string(scan.duplicateInstances) + " duplicate instances (same SOP Instance UID) dropped");
-    for (const auto& w : pick->warnings) in.warnings.push_back(w);
-    for (const auto& w : loaded.report.warnings) in.warnings.push_back(w);
+        warn(std::to_string(scan.duplicateInstances) + " duplicate instances (same SOP Instance UID) dropped");
+    for (const auto& w : pick->warnings) warn(w);
+    for (const auto& w : loaded.report.warnings) warn(w);
     return in;
 }
 
