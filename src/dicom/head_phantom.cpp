@@ -103,20 +103,36 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
         throw Error("head phantom: size " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) +
                     " and spacing must be positive");
     const double x0 = -(nx - 1) * spec.pixel_mm / 2, y0 = -(ny - 1) * spec.pixel_mm / 2, z0 = -(nz - 1) * spec.slice_mm / 2;
-    const std::array<double, 3> voxel{spec.pixel_mm, spec.pixel_mm, spec.slice_mm};
+    const std::array<double, 3> row{spec.orientation[0], spec.orientation[1], spec.orientation[2]},
+        col{spec.orientation[3], spec.orientation[4], spec.orientation[5]},
+        normal{row[1] * col[2] - row[2] * col[1], row[2] * col[0] - row[0] * col[2], row[0] * col[1] - row[1] * col[0]};
+    // The voxel's axis-aligned extent in LPS for the partial-volume grid ({pixel, pixel, slice} when axial).
+    std::array<double, 3> voxel{};
+    for (int a = 0; a < 3; ++a)
+        voxel[a] = std::abs(row[a]) * spec.pixel_mm + std::abs(col[a]) * spec.pixel_mm + std::abs(normal[a]) * spec.slice_mm;
+    const auto voxelHu = [&](const std::array<double, 3>& p) {
+        if (spec.left_marker && std::hypot(p[0] - 40, p[1], p[2] - 30) <= 8) return 3000.0f;
+        return headPhantomVoxelHu(p[0], p[1], p[2], voxel);
+    };
     std::vector<std::string> errors(static_cast<size_t>(nz));
     parallelFor(0, nz, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
         std::vector<Uint16> px(static_cast<size_t>(nx) * ny);
         for (std::ptrdiff_t k = kb; k < ke; ++k) {
-            const double z = z0 + static_cast<double>(k) * spec.slice_mm;
+            const double z = (z0 + static_cast<double>(k) * spec.slice_mm) * (spec.reverse_stack ? -1 : 1);
+            std::array<double, 3> first{};  // centre of voxel (0, 0) of this slice
+            for (int a = 0; a < 3; ++a) first[a] = x0 * row[a] + y0 * col[a] + z * normal[a];
             for (int j = 0; j < ny; ++j)
-                for (int i = 0; i < nx; ++i)
-                    px[static_cast<size_t>(j) * nx + i] =
-                        static_cast<Uint16>(headPhantomVoxelHu(x0 + i * spec.pixel_mm, y0 + j * spec.pixel_mm, z, voxel) + 1024.0f);
+                for (int i = 0; i < nx; ++i) {
+                    std::array<double, 3> p{};
+                    for (int a = 0; a < 3; ++a) p[a] = first[a] + i * spec.pixel_mm * row[a] + j * spec.pixel_mm * col[a];
+                    px[static_cast<size_t>(j) * nx + i] = static_cast<Uint16>(voxelHu(p) + 1024.0f);
+                }
             DcmFileFormat ff;
             DcmDataset* ds = ff.getDataset();
-            char pos[96], ps[64], th[32];
-            std::snprintf(pos, sizeof pos, "%.4f\\%.4f\\%.4f", x0, y0, z);
+            char pos[96], ps[64], th[32], iop[128];
+            std::snprintf(pos, sizeof pos, "%.4f\\%.4f\\%.4f", first[0], first[1], first[2]);
+            std::snprintf(iop, sizeof iop, "%.10g\\%.10g\\%.10g\\%.10g\\%.10g\\%.10g", row[0], row[1], row[2], col[0], col[1],
+                          col[2]);
             std::snprintf(ps, sizeof ps, "%.4f\\%.4f", spec.pixel_mm, spec.pixel_mm);
             std::snprintf(th, sizeof th, "%.4f", spec.slice_mm);
             const int kk = static_cast<int>(k);
@@ -136,7 +152,8 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
             ds->putAndInsertString(DCM_InstanceNumber, std::to_string(kk + 1).c_str());
             ds->putAndInsertString(DCM_AcquisitionNumber, "1");
             ds->putAndInsertString(DCM_ImagePositionPatient, pos);
-            ds->putAndInsertString(DCM_ImageOrientationPatient, "1\\0\\0\\0\\1\\0");
+            ds->putAndInsertString(DCM_ImageOrientationPatient, iop);
+            if (!spec.patient_position.empty()) ds->putAndInsertString(DCM_PatientPosition, spec.patient_position.c_str());
             ds->putAndInsertString(DCM_PixelSpacing, ps);
             ds->putAndInsertString(DCM_SliceThickness, th);
             ds->putAndInsertString(DCM_KVP, "120");

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <filesystem>
+#include <string>
 
 namespace hdrvr::dicom {
 
@@ -14,6 +15,13 @@ struct HeadPhantomSpec {
     int columns = 160, rows = 160, slices = 64;
     double pixel_mm = 1.25;  // in-plane; 160 × 1.25 mm = 200 mm field of view holds an adult head
     double slice_mm = 2.5;   // slice spacing (anisotropic on purpose)
+    // Orientation of the written series, for orientation tests; the defaults are a plain axial stack.
+    // ImageOrientationPatient: the row and column direction cosines (LPS, unit and orthogonal). The
+    // grid is centred on the head either way; slice k lies along the normal row × column.
+    std::array<double, 6> orientation{1, 0, 0, 0, 1, 0};
+    bool reverse_stack = false;       // files CT0001… run against the normal (an axial stack superior → inferior)
+    std::string patient_position;     // PatientPosition (HFS, FFS, …); empty: not written
+    bool left_marker = false;         // a dense bead (3000 HU, radius 8 mm) at (40, 0, 30) mm: the patient's left
 };
 
 // HU of the phantom at LPS point (x, y, z) in mm, head centred at the origin; rounded to whole HU

@@ -142,6 +142,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     raw.modality = s.modality;
     raw.description = s.description;
     const bool ct = s.modality == "CT";
+    raw.values_hu = ct;  // a CT modality LUT gives HU (PS3.3 C.8.2.1.1.1); other modalities keep their units
     const bool mono1 = f0.photometric == "MONOCHROME1";
     const bool invert = mono1 && !ct;
     if (mono1)
@@ -293,6 +294,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         for (int a = 0; a < 3; ++a) vol.origin_mm[a] = p0[a] + uMin * g.row[a] + wMin * g.column[a];
         vol.padding = raw.padding;
         vol.modality = raw.modality;
+        vol.values_hu = raw.values_hu;
         vol.description = raw.description;
         // Voxels no source slice covers stay NaN until the data minimum is known, then get it.
         allocateVoxels(vol.hu, outVoxels, std::numeric_limits<float>::quiet_NaN());

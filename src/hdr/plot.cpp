@@ -70,21 +70,38 @@ public:
             if (e2 <= dx) err += dx, y0 += sy;
         }
     }
-    void text(int x, int y, const std::string& s, Rgb8 c) {
-        for (char ch : s) {
-            if (const Glyph* g = glyphOf(ch))
-                for (int r = 0; r < 7; ++r)
-                    for (int col = 0; col < 5; ++col)
-                        if (g->rows[r] & (0x10 >> col)) set(x + col, y + r, c);
-            x += 6;
-        }
-    }
+    void text(int x, int y, const std::string& s, Rgb8 c) { drawBitmapText(px_, w_, h_, x, y, s, c); }
     std::vector<std::uint8_t> take() { return std::move(px_); }
 
 private:
     int w_, h_;
     std::vector<std::uint8_t> px_;
 };
+
+}  // namespace
+
+void drawBitmapText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text,
+                    Rgb8 colour, int scale) {
+    if (rgb.size() < size_t(std::max(width, 0)) * std::max(height, 0) * 3 || scale < 1) return;
+    for (char ch : text) {
+        if (const Glyph* g = glyphOf(ch))
+            for (int r = 0; r < 7 * scale; ++r)
+                for (int col = 0; col < 5 * scale; ++col) {
+                    const int px = x + col, py = y + r;
+                    if (!(g->rows[r / scale] & (0x10 >> (col / scale))) || px < 0 || py < 0 || px >= width || py >= height)
+                        continue;
+                    auto* p = &rgb[(size_t(py) * width + px) * 3];
+                    p[0] = colour.r, p[1] = colour.g, p[2] = colour.b;
+                }
+        x += 6 * scale;
+    }
+}
+
+int bitmapTextWidth(const std::string& text, int scale) {
+    return text.empty() ? 0 : (6 * int(text.size()) - 1) * scale;
+}
+
+namespace {
 
 std::string tickText(double v, double step) {
     char buf[32];

@@ -47,6 +47,15 @@ private:
     std::vector<std::pair<std::string, Rgb8>> labels_;
 };
 
+// The plots' 5×7 bitmap font, for labels burnt into other report images (slice orientation letters):
+// draws `text` (the characters addLabel accepts) with its top-left corner at (x, y), each font pixel
+// as a scale×scale block, into an 8-bit RGB buffer of width·height·3 bytes; pixels outside are skipped.
+void drawBitmapText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text,
+                    Rgb8 colour, int scale = 1);
+// Width and height in pixels of `text` drawn at `scale` (6·scale per character less the last gap; 7·scale).
+int bitmapTextWidth(const std::string& text, int scale = 1);
+inline int bitmapTextHeight(int scale = 1) { return 7 * scale; }
+
 // "Nice" tick positions (1, 2, 5 × 10^k steps) covering [lo, hi], about `target` of them.
 std::vector<double> niceTicks(double lo, double hi, int target = 6);
 

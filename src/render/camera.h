@@ -34,6 +34,9 @@ public:
     Ray ray(double x, double y) const;
     const Camera& camera() const { return camera_; }
     Vec3 forward() const { return forward_; }
+    // Unit LPS directions of the image's +x (right) and of up (−y); with forward() a right-handed frame.
+    Vec3 right() const { return right_; }
+    Vec3 up() const { return up_; }
 
 private:
     Camera camera_;

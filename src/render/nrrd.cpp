@@ -86,6 +86,7 @@ void writeNrrd(const std::filesystem::path& path, const Volume& v) {
       << "space origin: (" << v.origin_mm[0] << "," << v.origin_mm[1] << "," << v.origin_mm[2] << ")\n";
     if (v.padding) h << "hdrvr_padding:=" << *v.padding << "\n";
     if (!v.modality.empty()) h << "modality:=" << v.modality << "\n";
+    if (v.values_hu) h << "hdrvr_units:=HU\n";
     h << "\n";
     out << h.str();
     static_assert(std::endian::native == std::endian::little, "NRRD writer assumes a little-endian host");
@@ -157,6 +158,7 @@ Volume readNrrd(const std::filesystem::path& path) {
     if (fields.count("space origin")) v.origin_mm = parseVector(fields["space origin"], path);
     if (keys.count("hdrvr_padding")) v.padding = std::stof(keys["hdrvr_padding"]);
     if (keys.count("modality")) v.modality = keys["modality"];
+    v.values_hu = keys.count("hdrvr_units") && keys["hdrvr_units"] == "HU";
 
     std::vector<char> raw(v.voxelCount() * t->second.bytes);
     // Data: attached, one detached file, a printf pattern "name.%d min max step", or "LIST"

@@ -22,6 +22,10 @@ struct Volume {
     // empty and histograms leave them out.
     std::optional<float> padding;
     std::string modality;     // "CT", …; empty for raw volumes
+    // True only where the values are Hounsfield units: the DICOM importer sets it for CT, whose modality
+    // LUT (RescaleSlope/Intercept) gives HU (PS3.3 C.8.2.1.1.1). Raw, Stanford and other data keep
+    // their stored units and must not be labelled HU.
+    bool values_hu = false;
     std::string description;  // series description; never patient identity
 
     size_t voxelCount() const { return static_cast<size_t>(dims[0]) * dims[1] * dims[2]; }

@@ -1,6 +1,6 @@
 hdrvr_add_test(render_tests
   SOURCES derived_fields_test.cpp transfer_function_test.cpp auto_tf_test.cpp cpu_raycaster_test.cpp
-          stiff_cases_test.cpp camera_test.cpp
+          stiff_cases_test.cpp camera_test.cpp mpr_test.cpp
   LIBS hdrvr::render hdrvr::hdr_io LABELS unit)
 hdrvr_add_test(render_io_tests
   SOURCES raw_volume_test.cpp preset_json_test.cpp preset_regression_test.cpp cpu_raycaster_paths_test.cpp
@@ -12,3 +12,6 @@ if(HDRVR_WITH_APP)
   hdrvr_add_test(render_cli_tests SOURCES render_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
   add_dependencies(render_cli_tests hdrvr)
 endif()
+# The orientation matrix: phantom DICOM series in every orientation through the importer, reformatted
+# (mpr) and rendered; the shared real heads.
+hdrvr_add_test(mpr_phantom_tests SOURCES mpr_phantom_test.cpp LIBS hdrvr::dicom hdrvr::render_io hdrvr::hdr_io LABELS unit)

@@ -38,6 +38,7 @@ Volume syntheticHead(int n) {
     v.spacing_mm = {fov / n, fov / n, fov / nz};
     v.origin_mm = {-fov / 2 + v.spacing_mm[0] / 2, -fov / 2 + v.spacing_mm[1] / 2, -fov / 2 + v.spacing_mm[2] / 2};
     v.modality = "CT";
+    v.values_hu = true;  // analytic HU
     v.description = "synthetic head";
     v.hu.resize(v.voxelCount());
     for (int k = 0; k < nz; ++k)
