@@ -22,6 +22,7 @@ add_executable(hdrvr
   cmd_bench_import.cpp
   cmd_calibrate.cpp
   cmd_render.cpp
+  cmd_slices.cpp
   cmd_bench_accuracy.cpp
   cmd_bench_render.cpp
 )

@@ -129,7 +129,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--profile,-p", o->profile, "Display profile name or JSON file")->capture_default_str();
     sub->add_option("--out,-o", o->out, "Output folder")->capture_default_str();
     sub->add_option("--size", o->size, "Image size WIDTHxHEIGHT")->capture_default_str();
-    sub->add_option("--azimuth", o->azimuth, "Degrees about the superior axis (0: frontal view)")->capture_default_str();
+    sub->add_option("--azimuth", o->azimuth, "Degrees about the superior axis; 0 with elevation 0 is the anterior view (facing the patient: the patient's "
+                                             "left on the image's right, superior up); positive moves the viewer towards the patient's left")->capture_default_str();
     sub->add_option("--elevation", o->elevation, "Degrees towards superior")->capture_default_str();
     sub->add_option("--zoom", o->zoom, "1 fits the volume")->capture_default_str();
     sub->add_flag("--perspective", o->perspective, "Perspective instead of orthographic projection");

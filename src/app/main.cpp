@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     addBenchCommand(app, registry);
     addImportCommand(app, registry);
     addPhantomCommand(app, registry);
+    addSlicesCommand(app, registry);
 
     try {
         app.parse(argc, argv);

@@ -1,6 +1,9 @@
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 hdrvr_add_test(cli_tests SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(cli_tests hdrvr)
+# hdrvr slices on phantom series written for the purpose (src/dicom's writer).
+hdrvr_add_test(slices_cli_tests SOURCES slices_cli_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(slices_cli_tests hdrvr)
 find_path(HDRVR_DCMTK_DATA monitor.lut PATHS /usr/share/dcmtk /usr/local/share/dcmtk PATH_SUFFIXES dcmtk REQUIRED)
 hdrvr_add_test(calibrate_cli_tests SOURCES calibrate_cli_test.cpp LIBS hdrvr::hdr hdrvr::hdr_io nlohmann_json::nlohmann_json LABELS cli)
 target_compile_definitions(calibrate_cli_tests PRIVATE HDRVR_DCMTK_DATA="${HDRVR_DCMTK_DATA}")
