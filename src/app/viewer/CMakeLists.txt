@@ -10,6 +10,7 @@ add_library(hdrvr_viewer_core STATIC
   render_view.cpp
   tf_editor.cpp
   slice_view.cpp
+  orientation_marker.cpp
   volume_import.cpp
   import_dialog.cpp
   synthetic_head.cpp

@@ -186,6 +186,7 @@ void ImportDialog::load(int row) {
     if (busy() || !scan_ || row < 0 || row >= int(scan_->series.size())) return;
     cancel_ = std::make_shared<std::atomic<bool>>(false);
     setBusy(true, tr("Loading %1…").arg(QString::fromStdString(scan_->series[row].label)));
+    emit loadStarted(QString::fromStdString(scan_->series[row].label));
     auto cancelFlag = cancel_;
     auto scan = scan_;
     QPointer<ImportDialog> self(this);

@@ -38,6 +38,8 @@ public:
 
 signals:
     void scanned(int seriesCount);
+    // A series starts loading (the main window marks its views stale).
+    void loadStarted(const QString& label);
     void loaded(std::shared_ptr<const hdrvr::viewer::LoadedSeries> series);
     void failed(QString message);
 

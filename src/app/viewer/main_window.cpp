@@ -158,7 +158,20 @@ void MainWindow::buildUi() {
     central->addWidget(sliceColumn);
     central->setStretchFactor(0, 3);
     central->setStretchFactor(1, 1);
-    setCentralWidget(central);
+    // The import warnings of the open study (all of them), above the views for as long as it is open.
+    warningsBanner_ = new QLabel;
+    warningsBanner_->setObjectName("importWarnings");
+    warningsBanner_->setWordWrap(true);
+    warningsBanner_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    warningsBanner_->setStyleSheet("QLabel { background: rgb(120, 80, 0); color: rgb(255, 235, 180); padding: 4px 8px; }");
+    warningsBanner_->setVisible(false);
+    auto* centre = new QWidget;
+    auto* centreLayout = new QVBoxLayout(centre);
+    centreLayout->setContentsMargins(0, 0, 0, 0);
+    centreLayout->setSpacing(0);
+    centreLayout->addWidget(warningsBanner_);
+    centreLayout->addWidget(central, 1);
+    setCentralWidget(centre);
     connect(view_, &RenderView::cameraChanged, this, [this](bool preview) { requestRender(preview); });
 
     // Rendering and display controls.
@@ -227,6 +240,7 @@ void MainWindow::buildUi() {
     levelBox_->setValue(40);
     wlPresetBox_ = new QComboBox;
     wlPresetBox_->addItem(tr("Preset…"));
+    wlPresetBox_->setToolTip(tr("CT window presets in HU (only for HU data)"));
     for (const auto& p : kWlPresets) wlPresetBox_->addItem(tr(p.name));
     auto* wlRow = new QHBoxLayout;
     wlRow->addWidget(new QLabel(tr("W")));
@@ -510,12 +524,36 @@ ImportDialog* MainWindow::showImport(const QString& path) {
     if (!import_) {
         import_ = new ImportDialog(this);
         connect(import_, &ImportDialog::loaded, this, &MainWindow::openVolume);
-        connect(import_, &ImportDialog::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+        connect(import_, &ImportDialog::failed, this, [this](const QString& m) {
+            statusBar()->showMessage(m, 8000);
+            restoreAfterFailedLoad();
+        });
+        connect(import_, &ImportDialog::loadStarted, this, &MainWindow::markLoading);
     }
     import_->show();
     import_->raise();
     if (!path.isEmpty()) import_->scan(path);
     return import_;
+}
+
+void MainWindow::markLoading(const QString& what) {
+    // From the moment a new study starts loading, nothing of the open one may pass for it.
+    controller_->cancel();
+    loading_ = true;
+    const QString note = tr("Loading %1…").arg(what);
+    for (auto* s : slices_) s->setStale(note);
+    view_->setImage(QImage(), note);
+    if (glView_) glView_->setCaption(note + tr(" (the image shown is the previous study)"));
+    warningsBanner_->setVisible(false);
+}
+
+void MainWindow::restoreAfterFailedLoad() {
+    if (!loading_) return;
+    loading_ = false;
+    if (!volume_) return;
+    for (auto* s : slices_) s->setVolume(volume_);
+    warningsBanner_->setVisible(!warnings_.isEmpty());
+    requestRender(false);
 }
 
 void MainWindow::openDefaultVolume() {
@@ -528,6 +566,7 @@ void MainWindow::openDefaultVolume() {
 
 void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     if (!series || !series->volume) return;
+    loading_ = false;
     try {
         auto fields = std::make_shared<const DerivedFields>(series->volume);
         controller_->cancel();
@@ -544,25 +583,43 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         showError(QString::fromStdString(e.what()));
         return;
     }
-    // Window/level: soft tissue for CT in HU, the data range otherwise.
-    const Field& value = fields_->field(Operand::Value);
-    if (value.min < -500) {
-        windowBox_->setValue(400);
-        levelBox_->setValue(40);
-    } else {
-        windowBox_->setValue(std::max(1.0, value.max - value.min));
-        levelBox_->setValue(0.5 * (value.max + value.min));
+    // Window/level: soft tissue for HU data, the data range otherwise (render/mpr.h, as `hdrvr slices`);
+    // the spin boxes and presets say HU only where the values are HU.
+    const SliceWindow wl = defaultSliceWindow(*volume_);
+    const QString unit = QString(" ") + sliceValueUnit(*volume_);
+    for (auto* box : {windowBox_, levelBox_}) {
+        box->blockSignals(true);
+        box->setSuffix(volume_->values_hu ? QString(" HU") : QString(" (stored)"));
+        box->setToolTip(tr("In %1").arg(sliceValueUnit(*volume_)));
+        box->setRange(volume_->values_hu ? -2000 : -1e7, volume_->values_hu ? 10000 : 1e7);
+        box->setMinimum(box == windowBox_ ? 1 : box->minimum());
     }
+    windowBox_->setValue(wl.window);
+    levelBox_->setValue(wl.level);
+    for (auto* box : {windowBox_, levelBox_}) box->blockSignals(false);
+    wlPresetBox_->setEnabled(volume_->values_hu);
+    wlPresetBox_->setItemText(0, volume_->values_hu ? tr("Preset…") : tr("Presets: HU data only"));
     for (auto* s : slices_) {
         s->setWindowLevel({windowBox_->value(), levelBox_->value()});
         s->setVolume(volume_);
     }
+    // The new study's 3D view starts empty: never the previous study's image beside its slices.
+    view_->setImage(QImage(), tr("Rendering…"));
     const auto& v = *volume_;
-    QString info = QString("%1 × %2 × %3 voxels, %4 × %5 × %6 mm")
+    QString info = QString("%1 × %2 × %3 voxels, %4 × %5 × %6 mm, values in %7")
                        .arg(v.dims[0]).arg(v.dims[1]).arg(v.dims[2])
-                       .arg(v.spacing_mm[0], 0, 'g', 3).arg(v.spacing_mm[1], 0, 'g', 3).arg(v.spacing_mm[2], 0, 'g', 3);
-    if (!series->warnings.empty()) info += tr("\n%1 import warning(s): %2").arg(series->warnings.size())
-                                               .arg(QString::fromStdString(series->warnings.front()));
+                       .arg(v.spacing_mm[0], 0, 'g', 3).arg(v.spacing_mm[1], 0, 'g', 3).arg(v.spacing_mm[2], 0, 'g', 3)
+                       .arg(unit.trimmed());
+    warnings_.clear();
+    for (const auto& w : series->warnings) warnings_ << QString::fromStdString(w);
+    if (!warnings_.isEmpty()) {
+        info += tr("\n%1 import warning(s), listed above the views").arg(warnings_.size());
+        QStringList lines;
+        for (const auto& w : warnings_) lines << "• " + w.toHtmlEscaped();
+        warningsBanner_->setText(tr("<b>Import warnings (%1)</b> — check the images against them:<br>%2")
+                                     .arg(warnings_.size()).arg(lines.join("<br>")));
+    }
+    warningsBanner_->setVisible(!warnings_.isEmpty());
     volumeInfo_->setText(info);
     refreshTitle();
     refreshEditor();

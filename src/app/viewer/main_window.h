@@ -49,6 +49,8 @@ public:
     void openVolume(std::shared_ptr<const LoadedSeries> series);
     void openDefaultVolume();
     ImportDialog* showImport(const QString& path = {});
+    // A new study started loading: the slices and the 3D view are marked stale at once.
+    void markLoading(const QString& what);
     const Volume* volume() const { return volume_.get(); }
 
     // Rendering and display choices (the same slots the widgets drive).
@@ -103,6 +105,8 @@ public:
     // (null before it first is, and in builds without VTK). The float result (lastOutput) still
     // comes from the render controller.
     VtkGlView* hostedView() const { return glView_; }
+    // The banner with the open study's import warnings (hidden when there are none).
+    QLabel* warningsBanner() const { return warningsBanner_; }
     bool hostedViewActive() const;
     TfEditor* tfEditor() const { return editor_; }
     SliceView* sliceView(SliceAxis a) const;
@@ -125,6 +129,7 @@ protected:
     void dropEvent(QDropEvent*) override;
 
 private:
+    void restoreAfterFailedLoad();  // a load failed or was cancelled: the open study is shown again
     void buildUi();
     void buildMenus();
     void restoreSettings();
@@ -166,6 +171,9 @@ private:
     // Widgets
     RenderView* view_ = nullptr;
     VtkGlView* glView_ = nullptr;
+    QLabel* warningsBanner_ = nullptr;
+    QStringList warnings_;  // the open study's import warnings, all of them
+    bool loading_ = false;  // a study is loading: the views are stale
     QStackedWidget* view3d_ = nullptr;
     quint64 hostedSceneId_ = 0;    // the output whose tables the hosted view renders
     quint64 hostedCameraJob_ = 0;  // a full render for a camera the hosted view already shows

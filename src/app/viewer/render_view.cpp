@@ -1,5 +1,7 @@
 #include "app/viewer/render_view.h"
 
+#include "app/viewer/orientation_marker.h"
+
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -32,6 +34,8 @@ RenderView::RenderView(QWidget* parent) : QWidget(parent) {
     settle_.setInterval(settleMs);
     connect(&settle_, &QTimer::timeout, this, [this] { emit cameraChanged(false); });
     setToolTip(viewMouseHelp());
+    marker_ = new OrientationMarkerOverlay(this, [this] { return camera_; });
+    connect(this, &RenderView::cameraChanged, marker_, [this] { marker_->update(); });
 }
 
 void RenderView::setImage(const QImage& image, const QString& caption) {

@@ -65,6 +65,7 @@ private:
     QPointF last_;
     double progress_ = -1;
     QTimer settle_;
+    QWidget* marker_ = nullptr;  // the orientation marker (orientation_marker.h)
 };
 
 }  // namespace hdrvr::viewer

@@ -10,47 +10,18 @@
 
 namespace hdrvr::viewer {
 
-const char* toString(SliceAxis a) {
-    switch (a) {
-    case SliceAxis::Axial: return "axial";
-    case SliceAxis::Coronal: return "coronal";
-    case SliceAxis::Sagittal: return "sagittal";
-    }
-    return "?";
-}
+int sliceCount(const Volume& v, SliceAxis axis) { return v.voxelCount() ? sliceStack(v, axis).count : 0; }
 
-int sliceCount(const Volume& v, SliceAxis axis) {
-    return axis == SliceAxis::Axial ? v.dims[2] : axis == SliceAxis::Coronal ? v.dims[1] : v.dims[0];
-}
-
-std::pair<double, double> slicePixelMm(const Volume& v, SliceAxis axis) {
-    switch (axis) {
-    case SliceAxis::Axial: return {v.spacing_mm[0], v.spacing_mm[1]};
-    case SliceAxis::Coronal: return {v.spacing_mm[0], v.spacing_mm[2]};
-    case SliceAxis::Sagittal: return {v.spacing_mm[1], v.spacing_mm[2]};
-    }
-    return {1, 1};
-}
-
-QImage sliceImage(const Volume& v, SliceAxis axis, int index, WindowLevel wl) {
+QImage sliceImage(const Volume& v, SliceAxis axis, int index, WindowLevel wl, SliceConvention convention,
+                  SliceGeometry* geometry) {
     if (v.voxelCount() == 0) return {};
-    index = std::clamp(index, 0, sliceCount(v, axis) - 1);
-    const int w = axis == SliceAxis::Sagittal ? v.dims[1] : v.dims[0];
-    const int h = axis == SliceAxis::Axial ? v.dims[1] : v.dims[2];
-    QImage img(w, h, QImage::Format_Grayscale8);
-    const double lo = wl.level - wl.window / 2, scale = 255.0 / std::max(wl.window, 1e-6);
-    // Slices are stacked along k; in the coronal and sagittal views the last slice is drawn at the top
-    // (superior up for an axial series stacked from inferior to superior).
-    for (int y = 0; y < h; ++y) {
-        uchar* line = img.scanLine(y);
-        for (int x = 0; x < w; ++x) {
-            float hu;
-            if (axis == SliceAxis::Axial) hu = v.at(x, y, index);
-            else if (axis == SliceAxis::Coronal) hu = v.at(x, index, h - 1 - y);
-            else hu = v.at(index, x, h - 1 - y);
-            line[x] = static_cast<uchar>(std::clamp((double(hu) - lo) * scale, 0.0, 255.0));
-        }
-    }
+    SliceOptions o;
+    o.convention = convention;
+    const SliceGeometry g = sliceGeometry(v, axis, slicePoint(v, axis, index, volumeCentre(v)), o);
+    const std::vector<std::uint8_t> grey = windowSlice(resampleSlice(v, g), wl);
+    QImage img(g.width, g.height, QImage::Format_Grayscale8);
+    for (int y = 0; y < g.height; ++y) std::copy_n(&grey[size_t(y) * g.width], g.width, img.scanLine(y));
+    if (geometry) *geometry = g;
     return img;
 }
 
@@ -62,12 +33,27 @@ SliceView::SliceView(SliceAxis axis, QWidget* parent) : QWidget(parent), axis_(a
 
 void SliceView::setVolume(std::shared_ptr<const Volume> v) {
     volume_ = std::move(v);
+    stale_ = false;
+    staleNote_.clear();
     index_ = volume_ ? sliceCount(*volume_, axis_) / 2 : 0;
     refresh();
 }
 
+void SliceView::setStale(const QString& note) {
+    stale_ = true;
+    staleNote_ = note;
+    volume_.reset();
+    image_ = QImage();
+    update();
+}
+
 void SliceView::setWindowLevel(WindowLevel wl) {
     wl_ = wl;
+    refresh();
+}
+
+void SliceView::setConvention(SliceConvention c) {
+    convention_ = c;
     refresh();
 }
 
@@ -80,28 +66,60 @@ void SliceView::setSlice(int index) {
     emit sliceChanged(index_);
 }
 
+QString SliceView::valueUnit() const { return volume_ ? QString(sliceValueUnit(*volume_)) : QString(); }
+
 void SliceView::refresh() {
-    image_ = volume_ ? sliceImage(*volume_, axis_, index_, wl_) : QImage();
+    image_ = volume_ ? sliceImage(*volume_, axis_, index_, wl_, convention_, &geometry_) : QImage();
     update();
+}
+
+QRectF SliceView::imageRect() const {
+    if (image_.isNull()) return {};
+    // A margin for the edge letters, so they never cover the image.
+    const double m = fontMetrics().height() + 6;
+    const double w = std::max(1.0, width() - 2 * m), h = std::max(1.0, height() - 2 * m);
+    const double s = std::min(w / image_.width(), h / image_.height());
+    return {(width() - image_.width() * s) / 2, (height() - image_.height() * s) / 2, image_.width() * s,
+            image_.height() * s};
 }
 
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
-    if (!image_.isNull() && volume_) {
-        const auto [sx, sy] = slicePixelMm(*volume_, axis_);
-        const double wmm = image_.width() * sx, hmm = image_.height() * sy;
-        const double s = std::min(width() / wmm, height() / hmm);
-        const QRectF target((width() - wmm * s) / 2, (height() - hmm * s) / 2, wmm * s, hmm * s);
+    const QRectF target = imageRect();
+    if (!image_.isNull()) {
         p.setRenderHint(QPainter::SmoothPixmapTransform, true);
         p.drawImage(target, image_);
+        // The orientation letters, centred on each edge of the image.
+        p.setPen(QColor(255, 220, 64));
+        QFont f = p.font();
+        f.setBold(true);
+        p.setFont(f);
+        const QFontMetrics fm(f);
+        const EdgeLabels& l = geometry_.labels;
+        const double gap = 3;
+        p.drawText(QRectF(target.left(), target.top() - fm.height() - gap, target.width(), fm.height()), Qt::AlignCenter,
+                   QString::fromStdString(l.top));
+        p.drawText(QRectF(target.left(), target.bottom() + gap, target.width(), fm.height()), Qt::AlignCenter,
+                   QString::fromStdString(l.bottom));
+        const double lw = fm.horizontalAdvance("MMM");
+        p.drawText(QRectF(target.left() - lw - gap, target.center().y() - fm.height() / 2.0, lw, fm.height()),
+                   Qt::AlignRight | Qt::AlignVCenter, QString::fromStdString(l.left));
+        p.drawText(QRectF(target.right() + gap, target.center().y() - fm.height() / 2.0, lw, fm.height()),
+                   Qt::AlignLeft | Qt::AlignVCenter, QString::fromStdString(l.right));
     }
     p.setPen(QColor(230, 200, 80));
+    p.setFont(font());
+    if (stale_) {
+        p.drawText(rect(), Qt::AlignCenter, staleNote_);
+        return;
+    }
     const int n = volume_ ? sliceCount(*volume_, axis_) : 0;
     p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop,
                QString("%1  %2/%3").arg(QString(toString(axis_)).toUpper()).arg(index_ + 1).arg(n));
-    p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom,
-               QString("W %1  L %2 HU").arg(wl_.window, 0, 'f', 0).arg(wl_.level, 0, 'f', 0));
+    if (volume_)
+        p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom,
+                   QString("W %1  L %2 %3").arg(wl_.window, 0, 'f', 0).arg(wl_.level, 0, 'f', 0).arg(valueUnit()));
 }
 
 void SliceView::wheelEvent(QWheelEvent* e) { setSlice(index_ + (e->angleDelta().y() > 0 ? 1 : -1)); }

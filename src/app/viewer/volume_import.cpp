@@ -3,6 +3,8 @@
 #include "hdr/error.h"
 #include "render/raw_volume.h"
 
+#include <algorithm>
+
 namespace hdrvr::viewer {
 namespace fs = std::filesystem;
 
@@ -73,7 +75,16 @@ LoadedSeries loadScannedSeries(const ScanResult& scan, int index, const Progress
         if (progress) progress(1.0, "load");
         return out;
     }
-    return detail::dicomLoad(scan, index, progress);
+    LoadedSeries out = detail::dicomLoad(scan, index, progress);
+    // What the series browser listed (the scanner's gantry tilt, spacing, split warnings, the folder's
+    // own) travels with the volume, before the loader's, so the viewer can show all of them even when
+    // a single series loads without the browser being looked at.
+    std::vector<std::string> all = scan.series[index].warnings;
+    all.insert(all.end(), scan.warnings.begin(), scan.warnings.end());
+    for (auto& w : out.warnings)
+        if (std::find(all.begin(), all.end(), w) == all.end()) all.push_back(std::move(w));
+    out.warnings = std::move(all);
+    return out;
 }
 
 LoadedSeries defaultVolume() { return detail::dicomDefault(); }

@@ -37,7 +37,7 @@ struct ScanResult {
 
 struct LoadedSeries {
     std::shared_ptr<Volume> volume;
-    std::vector<std::string> warnings;
+    std::vector<std::string> warnings;  // all of them: the scan's for this series and the folder, then the loader's
     std::string patientName, patientId;  // PHI
     std::string label;
 };

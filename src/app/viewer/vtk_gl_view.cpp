@@ -1,5 +1,7 @@
 #include "app/viewer/vtk_gl_view.h"
 
+#include "app/viewer/orientation_marker.h"
+
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
@@ -47,6 +49,9 @@ VtkGlView::VtkGlView(QWidget* parent) : QOpenGLWidget(parent) {
     f.setPointSizeF(f.pointSizeF() * 0.9);
     caption_->setFont(f);
     caption_->move(8, 6);
+    // The orientation marker over the GL image, as RenderView has it; it follows every painted frame.
+    marker_ = new OrientationMarkerOverlay(this, [this] { return view_->camera(); });
+    connect(this, &VtkGlView::framePainted, marker_, [this] { marker_->update(); });
     settle_.setSingleShot(true);
     settle_.setInterval(settleMs);
     connect(&settle_, &QTimer::timeout, this, [this] {

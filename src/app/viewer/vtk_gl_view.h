@@ -98,6 +98,7 @@ private:
     QTimer settle_;
     QString initError_;
     QLabel* caption_ = nullptr;
+    QWidget* marker_ = nullptr;  // the orientation marker (orientation_marker.h)
     QMetaObject::Connection contextGone_;
     int paintedW_ = 0, paintedH_ = 0;  // the size of the last paint (deferred full quality)
     bool settledPending_ = false;  // cameraChanged(false) after the next full-quality paint
