@@ -420,6 +420,12 @@ void MainWindow::buildMenus() {
         setToneMap(toneMap_ == ToneMap::LogLinear ? ToneMap::JndRange : ToneMap::LogLinear);
     })->setShortcut(QKeySequence(Qt::Key_T));
     view->addSeparator();
+    neuroAction_ = view->addAction(tr("Neurological slice convention (patient's right on the right)"));
+    neuroAction_->setCheckable(true);
+    neuroAction_->setToolTip(tr("Off: radiological (axial seen from the feet, the patient's right on the viewer's left)"));
+    connect(neuroAction_, &QAction::toggled, this, [this](bool on) {
+        setSliceConvention(on ? SliceConvention::Neurological : SliceConvention::Radiological);
+    });
     phiAction_ = view->addAction(tr("Show patient identity in the title"));
     phiAction_->setCheckable(true);
     connect(phiAction_, &QAction::toggled, this, &MainWindow::setShowPatientIdentity);
@@ -534,6 +540,12 @@ ImportDialog* MainWindow::showImport(const QString& path) {
     import_->raise();
     if (!path.isEmpty()) import_->scan(path);
     return import_;
+}
+
+void MainWindow::setSliceConvention(SliceConvention c) {
+    for (auto* s : slices_) s->setConvention(c);
+    if (neuroAction_ && neuroAction_->isChecked() != (c == SliceConvention::Neurological))
+        neuroAction_->setChecked(c == SliceConvention::Neurological);
 }
 
 void MainWindow::markLoading(const QString& what) {

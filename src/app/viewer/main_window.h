@@ -51,6 +51,8 @@ public:
     ImportDialog* showImport(const QString& path = {});
     // A new study started loading: the slices and the 3D view are marked stale at once.
     void markLoading(const QString& what);
+    // The slice views' convention (default radiological; render/mpr.h).
+    void setSliceConvention(SliceConvention c);
     const Volume* volume() const { return volume_.get(); }
 
     // Rendering and display choices (the same slots the widgets drive).
@@ -172,6 +174,7 @@ private:
     RenderView* view_ = nullptr;
     VtkGlView* glView_ = nullptr;
     QLabel* warningsBanner_ = nullptr;
+    QAction* neuroAction_ = nullptr;
     QStringList warnings_;  // the open study's import warnings, all of them
     bool loading_ = false;  // a study is loading: the views are stale
     QStackedWidget* view3d_ = nullptr;

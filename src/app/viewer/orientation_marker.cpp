@@ -24,7 +24,7 @@ void paintOrientationMarker(QPainter& p, const QRectF& box, const Camera& camera
     f.setPixelSize(std::max(9, int(box.width() * 0.2)));
     p.setFont(f);
     const QPointF c = box.center();
-    const double r = box.width() * 0.32;
+    const double r = box.width() * 0.26;
     for (const MarkerAxis& a : axes) {
         QColor col = a.letter == 'L' || a.letter == 'R' ? QColor(235, 80, 70)
                      : a.letter == 'A' || a.letter == 'P' ? QColor(90, 210, 90)
@@ -33,7 +33,7 @@ void paintOrientationMarker(QPainter& p, const QRectF& box, const Camera& camera
         const QPointF tip(c.x() + a.x * r, c.y() + a.y * r);
         p.setPen(QPen(col, 2));
         p.drawLine(c, tip);
-        const QPointF label(c.x() + a.x * (r + f.pixelSize() * 0.75), c.y() + a.y * (r + f.pixelSize() * 0.75));
+        const QPointF label(c.x() + a.x * (r + f.pixelSize() * 0.6), c.y() + a.y * (r + f.pixelSize() * 0.6));
         const QRectF lr(label.x() - f.pixelSize(), label.y() - f.pixelSize(), 2.0 * f.pixelSize(), 2.0 * f.pixelSize());
         p.drawText(lr, Qt::AlignCenter, QString(QChar(a.letter)));
     }

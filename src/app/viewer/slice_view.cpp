@@ -75,9 +75,11 @@ void SliceView::refresh() {
 
 QRectF SliceView::imageRect() const {
     if (image_.isNull()) return {};
-    // A margin for the edge letters, so they never cover the image.
-    const double m = fontMetrics().height() + 6;
-    const double w = std::max(1.0, width() - 2 * m), h = std::max(1.0, height() - 2 * m);
+    // Margins for the edge letters, so they never cover the image: above and below, a line for the
+    // letter and one for the title or the window/level text beside it.
+    const double fh = fontMetrics().height();
+    const double mx = fontMetrics().horizontalAdvance("MMM") + 8, my = 2 * fh + 8;
+    const double w = std::max(1.0, width() - 2 * mx), h = std::max(1.0, height() - 2 * my);
     const double s = std::min(w / image_.width(), h / image_.height());
     return {(width() - image_.width() * s) / 2, (height() - image_.height() * s) / 2, image_.width() * s,
             image_.height() * s};

@@ -33,7 +33,13 @@ int main(int argc, char** argv) {
     hdrvr::viewer::applyWorkstationStyle(app);
 
     QCommandLineParser cl;
-    cl.setApplicationDescription("hdrvr-viewer — volume rendering for HDR displays with JND-space transfer functions");
+    cl.setApplicationDescription(
+        "hdrvr-viewer — volume rendering for HDR displays with JND-space transfer functions\n\n"
+        "Orientation: slices are resampled in patient space and shown in the radiological convention (axial seen "
+        "from the feet: anterior up, the patient's right on the viewer's left; coronal: superior up, the patient's "
+        "right on the left; sagittal: superior up, anterior on the left), with the letters at their edges. The 3D "
+        "view at azimuth 0, elevation 0 faces the patient (the patient's left on the viewer's right, superior up); "
+        "the marker in its corner shows L/R, A/P and S/I as the camera turns.");
     cl.addHelpOption();
     cl.addVersionOption();
     cl.addPositionalArgument("path", "DICOM folder, DICOMDIR, file, Stanford CT head folder or FILE:WxHxD:TYPE");
@@ -41,6 +47,7 @@ int main(int argc, char** argv) {
     QCommandLineOption op("operator", "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product.", "name");
     QCommandLineOption renderer("renderer", "cpu-raycaster or vtk-gpu (when built with VTK).", "name");
     QCommandLineOption size("size", "Full-quality image size in pixels (square).", "px");
+    QCommandLineOption neurological("neurological", "Slices in the neurological convention (the patient's right on the right).");
     QCommandLineOption bench("bench-tf-edit", "Benchmark: time from a TF edit to the updated image (preview and full), then exit.");
     QCommandLineOption benchHosted("bench-hosted-view",
                                    "Benchmark: frame time of the hosted VTK view (level of detail while dragging, full quality after), then exit.");
@@ -48,7 +55,7 @@ int main(int argc, char** argv) {
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
                                 "list", "dvr,sum-value,max-value");
     QCommandLineOption smoke("smoke-test", "Start, open the built-in phantom, render one full-quality frame, exit 0 (install checks).");
-    cl.addOptions({profile, op, renderer, size, bench, benchHosted, repeats, benchOps, smoke});
+    cl.addOptions({profile, op, renderer, size, neurological, bench, benchHosted, repeats, benchOps, smoke});
     cl.process(app);
     // The benchmark runs with default preferences and never touches the user's.
     if (cl.isSet(bench) || cl.isSet(benchHosted)) QApplication::setApplicationName("hdrvr-viewer-bench");
@@ -58,6 +65,7 @@ int main(int argc, char** argv) {
         if (cl.isSet(profile)) w.setProfile(cl.value(profile));
         if (cl.isSet(op)) w.setOperator(hdrvr::parseOperator(cl.value(op).toStdString()));
         if (cl.isSet(size)) w.setRenderSize(cl.value(size).toInt());
+        if (cl.isSet(neurological)) w.setSliceConvention(hdrvr::SliceConvention::Neurological);
         if (cl.isSet(renderer)) {
             if (!hdrvr::viewer::MainWindow::rendererNames().contains(cl.value(renderer)))
                 throw hdrvr::InputError("--renderer '" + cl.value(renderer).toStdString() + "' is not one of " +
