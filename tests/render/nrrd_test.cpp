@@ -40,6 +40,11 @@ TEST(Nrrd, RoundTripKeepsGeometryAndValues) {
     }
     EXPECT_EQ(r.padding, v.padding);
     EXPECT_EQ(r.modality, "CT");
+    EXPECT_FALSE(r.values_hu);  // not marked HU when written: stays stored units
+    v.values_hu = true;
+    writeNrrd(p, v);
+    EXPECT_TRUE(readNrrd(p).values_hu);  // HU from a CT modality LUT survives `hdrvr import --out`
+    std::filesystem::remove(p);
 }
 
 TEST(Nrrd, ReadsBigEndianShortWithSpacings) {
