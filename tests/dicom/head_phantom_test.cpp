@@ -51,6 +51,48 @@ TEST(HeadPhantom, RoundTripsExactlyThroughDicom) {
     EXPECT_LT(mixed, v.voxelCount() / 4);
 }
 
+TEST(HeadPhantom, OrientationOptionsReachTheFilesAndTheGeometry) {
+    // Acquired coronal (rows run inferior), stacked against the normal, feet first, with the bead.
+    const auto dir = std::filesystem::temp_directory_path() / ("hdrvr-phantom-orient-" + std::to_string(::getpid()));
+    HeadPhantomSpec spec;
+    spec.columns = 40, spec.rows = 30, spec.slices = 12;
+    spec.pixel_mm = 5, spec.slice_mm = 8;
+    spec.orientation = {1, 0, 0, 0, 0, -1};
+    spec.reverse_stack = true;
+    spec.patient_position = "FFS";
+    spec.left_marker = true;
+    writeHeadPhantom(dir, spec);
+    const auto scan = scanSeries(dir);
+    ASSERT_EQ(scan.series.size(), 1u);
+    const auto v = loadSeries(scan.series.front()).volume;
+    std::filesystem::remove_all(dir);
+    EXPECT_EQ(v.dims, (std::array<int, 3>{40, 30, 12}));
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(v.axis[0][c], (std::array<double, 3>{1, 0, 0})[size_t(c)], 1e-9);
+        EXPECT_NEAR(v.axis[1][c], (std::array<double, 3>{0, 0, -1})[size_t(c)], 1e-9);
+    }
+    // Centred on the head: the voxel box's centre is the origin whatever the stacking.
+    for (int c = 0; c < 3; ++c) {
+        double centre = v.origin_mm[size_t(c)];
+        for (int a = 0; a < 3; ++a) centre += v.axis[size_t(a)][size_t(c)] * v.spacing_mm[size_t(a)] * (v.dims[size_t(a)] - 1) / 2;
+        EXPECT_NEAR(centre, 0, 1e-3) << c;
+    }
+    // The bead (3000 HU) is on the patient's left: every voxel holding it has x > 0.
+    int bead = 0, right = 0;
+    for (int k = 0; k < v.dims[2]; ++k)
+        for (int j = 0; j < v.dims[1]; ++j)
+            for (int i = 0; i < v.dims[0]; ++i)
+                if (v.at(i, j, k) == 3000.0f) {
+                    ++bead;
+                    double x = v.origin_mm[0];
+                    const int ijk[3] = {i, j, k};
+                    for (int a = 0; a < 3; ++a) x += v.axis[size_t(a)][0] * v.spacing_mm[size_t(a)] * ijk[a];
+                    right += x < 0;
+                }
+    EXPECT_GT(bead, 0);
+    EXPECT_EQ(right, 0);
+}
+
 TEST(HeadPhantom, BoundaryVoxelsHoldThePartialVolumeMean) {
     const std::array<double, 3> voxel{1.25, 1.25, 2.5};
     // Inside a tissue the voxel is the tissue.

@@ -12,17 +12,30 @@ namespace hdrvr::viewer {
 
 int sliceCount(const Volume& v, SliceAxis axis) { return v.voxelCount() ? sliceStack(v, axis).count : 0; }
 
+namespace {
+
+SliceImage resampled(const Volume& v, SliceAxis axis, int index, SliceConvention convention) {
+    SliceOptions o;
+    o.convention = convention;
+    return resampleSlice(v, sliceGeometry(v, axis, slicePoint(v, axis, index, volumeCentre(v)), o));
+}
+
+QImage windowed(const SliceImage& s, WindowLevel wl) {
+    const std::vector<std::uint8_t> grey = windowSlice(s, wl);
+    const SliceGeometry& g = s.geometry;
+    QImage img(g.width, g.height, QImage::Format_Grayscale8);
+    for (int y = 0; y < g.height; ++y) std::copy_n(&grey[size_t(y) * g.width], g.width, img.scanLine(y));
+    return img;
+}
+
+}  // namespace
+
 QImage sliceImage(const Volume& v, SliceAxis axis, int index, WindowLevel wl, SliceConvention convention,
                   SliceGeometry* geometry) {
     if (v.voxelCount() == 0) return {};
-    SliceOptions o;
-    o.convention = convention;
-    const SliceGeometry g = sliceGeometry(v, axis, slicePoint(v, axis, index, volumeCentre(v)), o);
-    const std::vector<std::uint8_t> grey = windowSlice(resampleSlice(v, g), wl);
-    QImage img(g.width, g.height, QImage::Format_Grayscale8);
-    for (int y = 0; y < g.height; ++y) std::copy_n(&grey[size_t(y) * g.width], g.width, img.scanLine(y));
-    if (geometry) *geometry = g;
-    return img;
+    const SliceImage s = resampled(v, axis, index, convention);
+    if (geometry) *geometry = s.geometry;
+    return windowed(s, wl);
 }
 
 SliceView::SliceView(SliceAxis axis, QWidget* parent) : QWidget(parent), axis_(axis) {
@@ -44,12 +57,13 @@ void SliceView::setStale(const QString& note) {
     staleNote_ = note;
     volume_.reset();
     image_ = QImage();
+    slice_ = {};
     update();
 }
 
 void SliceView::setWindowLevel(WindowLevel wl) {
     wl_ = wl;
-    refresh();
+    refresh(false);
 }
 
 void SliceView::setConvention(SliceConvention c) {
@@ -68,8 +82,16 @@ void SliceView::setSlice(int index) {
 
 QString SliceView::valueUnit() const { return volume_ ? QString(sliceValueUnit(*volume_)) : QString(); }
 
-void SliceView::refresh() {
-    image_ = volume_ ? sliceImage(*volume_, axis_, index_, wl_, convention_, &geometry_) : QImage();
+void SliceView::refresh(bool resample) {
+    // A window/level change re-windows the resampled plane; only a new plane resamples.
+    if (!volume_ || volume_->voxelCount() == 0) {
+        image_ = QImage();
+        slice_ = {};
+    } else {
+        if (resample || slice_.values.empty()) slice_ = resampled(*volume_, axis_, index_, convention_);
+        geometry_ = slice_.geometry;
+        image_ = windowed(slice_, wl_);
+    }
     update();
 }
 

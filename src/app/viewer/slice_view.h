@@ -61,7 +61,7 @@ protected:
     void mouseMoveEvent(QMouseEvent*) override;
 
 private:
-    void refresh();
+    void refresh(bool resample = true);
     SliceAxis axis_;
     std::shared_ptr<const Volume> volume_;
     WindowLevel wl_;
@@ -70,6 +70,7 @@ private:
     bool stale_ = false;
     QString staleNote_;
     QImage image_;
+    SliceImage slice_;  // the resampled plane, re-windowed on window/level changes
     SliceGeometry geometry_;
     QPointF last_;
 };

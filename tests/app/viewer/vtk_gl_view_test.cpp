@@ -272,6 +272,11 @@ TEST(HostedViewInMainWindow, ReplacesTheRenderViewForTheGpuRenderer) {
     ASSERT_TRUE(waitFor([&] { return v->embedded().framesRendered() > 0 && !v->embedded().lastResult().luminance.empty(); }));
     EXPECT_TRUE(v->lastError().isEmpty()) << v->lastError().toStdString();
     EXPECT_GT(litPixels(v->grabFramebuffer()), 1000);
+    // The orientation marker is drawn over the GL image, as over the CPU view.
+    auto* marker = v->findChild<QWidget*>("orientationMarker");
+    ASSERT_TRUE(marker);
+    EXPECT_TRUE(marker->isVisible());
+    EXPECT_GT(litPixels(marker->grab().toImage()), 20);
     // Exposure reaches the hosted view (re-mapped, not re-rendered): +2 stops brightens it.
     const double grey0 = meanGrey(v->grabFramebuffer());
     w->setExposure(2.0);
