@@ -240,8 +240,8 @@ LabelledSlice labelSlice(const std::vector<std::uint8_t>& grey, const SliceGeome
     if (grey.size() != size_t(g.width) * g.height)
         throw Error("slice labels: " + std::to_string(grey.size()) + " grey pixels for a " + std::to_string(g.width) + "x" +
                     std::to_string(g.height) + " slice");
-    // Letters about 1/40 of the image's longer side tall, at least twice the font's 7 pixels.
-    const int scale = std::max(2, int(std::lround(std::max(g.width, g.height) / 280.0)));
+    // Letters about 1/30 of the image's longer side tall, at least twice the font's 7 pixels.
+    const int scale = std::max(2, int(std::lround(std::max(g.width, g.height) / 200.0)));
     const int pad = 2 * scale;
     size_t widest = 1;
     for (const auto* s : {&g.labels.left, &g.labels.right}) widest = std::max(widest, s->size());
