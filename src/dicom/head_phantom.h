@@ -17,6 +17,12 @@ struct HeadPhantomSpec {
     double slice_mm = 2.5;   // slice spacing (anisotropic on purpose)
     // PatientPosition (0018,5100), PS3.3 C.7.3.1.1.2: head first, supine.
     std::string patient_position = "HFS";
+    // Orientation of the written series, for orientation tests; the defaults are a plain axial stack.
+    // ImageOrientationPatient: the row and column direction cosines (LPS, unit and orthogonal). The
+    // grid is centred on the head either way; slice k lies along the normal row × column.
+    std::array<double, 6> orientation{1, 0, 0, 0, 1, 0};
+    bool reverse_stack = false;       // files CT0001… run against the normal (an axial stack superior → inferior)
+    bool left_marker = false;         // a dense bead (3000 HU, radius 8 mm) at (40, 0, 30) mm: the patient's left
 };
 
 // HU of the phantom at LPS point (x, y, z) in mm, head centred at the origin; rounded to whole HU

@@ -70,13 +70,38 @@ public:
             if (e2 <= dx) err += dx, y0 += sy;
         }
     }
-    void text(int x, int y, const std::string& s, Rgb8 c) { drawText(px_, w_, h_, x, y, s, c); }
+    void text(int x, int y, const std::string& s, Rgb8 c) { drawBitmapText(px_, w_, h_, x, y, s, c); }
     std::vector<std::uint8_t> take() { return std::move(px_); }
 
 private:
     int w_, h_;
     std::vector<std::uint8_t> px_;
 };
+
+}  // namespace
+
+void drawBitmapText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text,
+                    Rgb8 colour, int scale) {
+    if (rgb.size() < size_t(std::max(width, 0)) * std::max(height, 0) * 3 || scale < 1) return;
+    for (char ch : text) {
+        if (const Glyph* g = glyphOf(ch))
+            for (int r = 0; r < 7 * scale; ++r)
+                for (int col = 0; col < 5 * scale; ++col) {
+                    const int px = x + col, py = y + r;
+                    if (!(g->rows[r / scale] & (0x10 >> (col / scale))) || px < 0 || py < 0 || px >= width || py >= height)
+                        continue;
+                    auto* p = &rgb[(size_t(py) * width + px) * 3];
+                    p[0] = colour.r, p[1] = colour.g, p[2] = colour.b;
+                }
+        x += 6 * scale;
+    }
+}
+
+int bitmapTextWidth(const std::string& text, int scale) {
+    return text.empty() ? 0 : (6 * int(text.size()) - 1) * scale;
+}
+
+namespace {
 
 std::string tickText(double v, double step) {
     char buf[32];
@@ -191,7 +216,7 @@ std::vector<std::uint8_t> LinePlot::render() const {
     cv.line(left, top, left, bottom, axis);
     cv.line(left, bottom, right, bottom, axis);
     // Axis titles: x centred under the tick labels, y above the axis (the font does not rotate).
-    if (!xTitle_.empty()) cv.text((left + right - textWidth(xTitle_)) / 2, bottom + 20, xTitle_, axis);
+    if (!xTitle_.empty()) cv.text((left + right - bitmapTextWidth(xTitle_)) / 2, bottom + 20, xTitle_, axis);
     if (!yTitle_.empty()) cv.text(std::max(2, left - 3 * int(yTitle_.size())), 8, yTitle_, axis);
     // Series.
     for (const auto& s : series_) {
@@ -223,7 +248,7 @@ std::vector<std::uint8_t> LinePlot::render() const {
         if (!s.name.empty()) legend.push_back({s.name, s.colour, s.dashed, s.markers, false});
     if (!legend.empty()) {
         int textW = 0;
-        for (const auto& e : legend) textW = std::max(textW, textWidth(e.name));
+        for (const auto& e : legend) textW = std::max(textW, bitmapTextWidth(e.name));
         const int boxW = textW + 38, boxH = 10 * int(legend.size()) + 6;
         const int bx = std::max(left + 2, right - boxW - 4), by = top + 4;
         for (int y = by; y < by + boxH; ++y)
@@ -248,30 +273,6 @@ std::vector<std::uint8_t> LinePlot::render() const {
         }
     }
     return cv.take();
-}
-
-int textWidth(const std::string& text, int scale) { return text.empty() ? 0 : (6 * int(text.size()) - 1) * scale; }
-
-int drawText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text, Rgb8 colour,
-             int scale) {
-    scale = std::max(1, scale);
-    const auto set = [&](int px, int py) {
-        if (px < 0 || py < 0 || px >= width || py >= height) return;
-        auto* p = &rgb[(size_t(py) * width + px) * 3];
-        p[0] = colour.r, p[1] = colour.g, p[2] = colour.b;
-    };
-    if (rgb.size() < size_t(std::max(width, 0)) * size_t(std::max(height, 0)) * 3) return 0;
-    int cx = x;
-    for (char ch : text) {
-        if (const Glyph* g = glyphOf(ch))
-            for (int r = 0; r < 7; ++r)
-                for (int col = 0; col < 5; ++col)
-                    if (g->rows[r] & (0x10 >> col))
-                        for (int sy = 0; sy < scale; ++sy)
-                            for (int sx = 0; sx < scale; ++sx) set(cx + col * scale + sx, y + r * scale + sy);
-        cx += 6 * scale;
-    }
-    return textWidth(text, scale);
 }
 
 }  // namespace hdrvr

@@ -62,14 +62,15 @@ private:
     std::vector<PlotBars> bars_;
 };
 
-// Draws `text` in the 5×7 font (digits, letters — lower case drawn as upper case —, space and
-// . , - + % / : ' ( ) =; other characters are blanks) with its top-left corner at (x, y) into an RGB buffer of
-// width·height·3 bytes, each font pixel `scale`×`scale` pixels; pixels outside the buffer are skipped.
-// Returns the text's width in pixels.
-int drawText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text, Rgb8 colour,
-             int scale = 1);
-// The width drawText gives `text`, in pixels.
-int textWidth(const std::string& text, int scale = 1);
+// The plots' 5×7 bitmap font, for labels burnt into other report images (slice orientation letters):
+// draws `text` (digits, letters — lower case as upper case —, space and . , - + % / : ' ( ) =;
+// other characters are blanks) with its top-left corner at (x, y), each font pixel
+// as a scale×scale block, into an 8-bit RGB buffer of width·height·3 bytes; pixels outside are skipped.
+void drawBitmapText(std::vector<std::uint8_t>& rgb, int width, int height, int x, int y, const std::string& text,
+                    Rgb8 colour, int scale = 1);
+// Width and height in pixels of `text` drawn at `scale` (6·scale per character less the last gap; 7·scale).
+int bitmapTextWidth(const std::string& text, int scale = 1);
+inline int bitmapTextHeight(int scale = 1) { return 7 * scale; }
 
 // "Nice" tick positions (1, 2, 5 × 10^k steps) covering [lo, hi], about `target` of them.
 std::vector<double> niceTicks(double lo, double hi, int target = 6);

@@ -61,16 +61,16 @@ TEST(Plot, AxisTitlesLegendBarsAndLogAxesAreDrawn) {
 
 TEST(Plot, DrawTextWritesGlyphsInsideTheBufferOnly) {
     std::vector<std::uint8_t> rgb(20 * 10 * 3, 0);
-    EXPECT_EQ(drawText(rgb, 20, 10, 0, 0, "AP", {255, 255, 255}), textWidth("AP"));
-    EXPECT_EQ(textWidth("AP"), 11);
-    EXPECT_EQ(textWidth("R", 3), 15);
+    drawBitmapText(rgb, 20, 10, 0, 0, "AP", {255, 255, 255});
+    EXPECT_EQ(bitmapTextWidth("AP"), 11);
+    EXPECT_EQ(bitmapTextWidth("R", 3), 15);
     const size_t lit = countColour(rgb, {255, 255, 255});
     EXPECT_GT(lit, 20u);
     // Off the buffer nothing is drawn (and nothing written out of bounds: ASan checks it); partly
     // inside, only the inside part.
-    drawText(rgb, 20, 10, 100, 100, "L", {1, 2, 3});
+    drawBitmapText(rgb, 20, 10, 100, 100, "L", {1, 2, 3});
     EXPECT_EQ(countColour(rgb, {1, 2, 3}), 0u);
-    drawText(rgb, 20, 10, -3, -3, "L", {1, 2, 3}, 2);
+    drawBitmapText(rgb, 20, 10, -3, -3, "L", {1, 2, 3}, 2);
     EXPECT_GT(countColour(rgb, {1, 2, 3}), 0u);
     EXPECT_LT(countColour(rgb, {1, 2, 3}), 4u * 11u);  // fewer than the whole L (11 font pixels, 2×2 each)
     EXPECT_EQ(rgb.size(), 20u * 10u * 3u);
