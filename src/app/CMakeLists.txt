@@ -9,6 +9,12 @@ target_link_libraries(hdrvr_app_resources PRIVATE hdrvr::warnings)
 add_library(hdrvr::app_resources ALIAS hdrvr_app_resources)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 
+# The CLI's progress line and its cancel on SIGINT/SIGTERM (standard library and POSIX only; tested).
+add_library(hdrvr_app_progress STATIC progress_line.cpp)
+target_include_directories(hdrvr_app_progress PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_app_progress PRIVATE hdrvr::warnings)
+add_library(hdrvr::app_progress ALIAS hdrvr_app_progress)
+
 add_executable(hdrvr
   main.cpp
   cli.cpp
@@ -38,7 +44,7 @@ target_compile_definitions(hdrvr PRIVATE
   HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
   HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::dicom hdrvr::nrrd hdrvr::render
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::dicom hdrvr::nrrd hdrvr::render
   hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 if(TARGET hdrvr_render_vtk)
   target_link_libraries(hdrvr PRIVATE hdrvr::render_vtk)

@@ -3,6 +3,7 @@
 // sizes, plain versus pre-integrated sampling (Engel et al. 2001), with render times. Prints a table,
 // writes accuracy.csv and accuracy.png (p99 JND error against seconds, log-log) into --out.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
@@ -43,9 +44,12 @@ struct Row {
     bool isDefault = false;
 };
 
-RenderResult timed(CpuRaycaster& rc, const Case& c, const RenderSettings& s, int reps) {
+// The best of `reps` renders; `part(rep, reps)` is each one's progress.
+template <typename Part>
+RenderResult timed(CpuRaycaster& rc, const Case& c, RenderSettings s, int reps, const Part& part) {
     RenderResult best;
     for (int i = 0; i < reps; ++i) {
+        s.progress = part(i, reps);
         RenderResult r = rc.render(*c.fields, c.tables, c.camera, s);
         if (i == 0 || r.seconds < best.seconds) best = std::move(r);
     }
@@ -92,9 +96,25 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         addAnalytic(constantCubeScene(profile, Operator::SumValue, 600, 24, 48));
         addAnalytic(constantCubeScene(profile, Operator::MaxValue, 600, 24, 48));
 
+        // The progress line counts measurements: the CT head's three references, then one per row.
+        const ProgressCallback progress = app::cliProgress();
+        int measurements = o->noHead ? 0 : 3;
+        for (const Case& c : cases) measurements += (c.tables.kind == OperatorKind::Max ? 1 : 2) * int(o->steps.size());
+        if (!o->noHead) measurements += (2 + 2 + 1) * int(o->steps.size());
+        int started = 0;
+        const auto nextMeasurement = [&]() {
+            if (progress && !progress("bench accuracy", started, measurements, "measurements")) throw Cancelled();
+            return started++;
+        };
+        const auto part = [&](int m) {
+            return [&, m](int rep, int reps) {
+                return progressPart(progress, ProgressReport::counted("bench accuracy", m, measurements, "measurements"),
+                                    (m + double(rep) / reps) / measurements, (m + double(rep + 1) / reps) / measurements);
+            };
+        };
         CpuRaycaster rc;
         if (!o->noHead) {
-            const RenderInput in = resolveRenderInput(o->head, "");
+            const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
             auto fields = std::make_shared<DerivedFields>(in.volume);
             // Stanford CT head values ≈ HU + 1024: faint soft tissue, bright bone (levels in JND).
             const double steps = profile.jndSteps();
@@ -118,6 +138,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                 ref.step_voxels = 1.0 / 32;
                 ref.early_termination = 0;
                 ref.preintegrate = true;
+                ref.progress = part(nextMeasurement())(0, 1);
                 c.reference = rc.render(*fields, c.tables, cam, ref).luminance;
                 cases.push_back(std::move(c));
             }
@@ -133,7 +154,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                     RenderSettings s;
                     s.step_voxels = step;
                     s.preintegrate = pre;
-                    const RenderResult res = timed(rc, c, s, c.analytic ? o->reps : 1);
+                    const RenderResult res = timed(rc, c, s, c.analytic ? std::max(1, o->reps) : 1, part(nextMeasurement()));
                     Row row;
                     row.scene = c.scene;
                     row.op = c.op;
@@ -148,6 +169,8 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                 }
             }
         }
+
+        if (progress && !progress("bench accuracy", measurements, measurements, "measurements")) throw Cancelled();
 
         // The default's verdict and the best trade-off: the fastest setting (by CT head time, else by
         // total time) whose p99 stays under 0.5 JND on every scene — by CPU time summed over all scenes.

@@ -4,6 +4,7 @@
 // termination; within 0.05 JND p99 of step 1/32 in bench accuracy). VTK peers need an X server
 // (run under `xvfb-run -a`); without one, or without VTK, only our figures are printed.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
@@ -46,7 +47,8 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
     sub->add_flag("--json", o->json, "Print one JSON object");
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
-        const RenderInput in = resolveRenderInput(o->head, "");
+        const ProgressCallback progress = app::cliProgress();
+        const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
         DerivedFields fields(in.volume);
         const double steps = profile.jndSteps();
         TransferFunction dvr;
@@ -60,9 +62,27 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         CpuRaycaster ours;
 #ifdef HDRVR_HAVE_VTK
         // Our GPU path (issue 5): one renderer (one context, shaders compiled once per operator).
+        const bool vtkPeers = !o->noVtk && vtkDisplayAvailable();
         std::unique_ptr<VtkGpuRenderer> gpuPath;
-        if (!o->noVtk && vtkDisplayAvailable()) gpuPath = std::make_unique<VtkGpuRenderer>();
+        if (vtkPeers) gpuPath = std::make_unique<VtkGpuRenderer>();
 #endif
+        // The progress line counts settings, per operator: the reference, our ten, the GPU path's
+        // three and VTK's two mappers (those skipped count as done at once). Each render moves the
+        // line within its setting's share.
+        int settings = 1 + 10;
+#ifdef HDRVR_HAVE_VTK
+        if (vtkPeers) settings += 3 + 2;
+#endif
+        const int total = 2 * settings;
+        int started = 0;
+        const auto nextSetting = [&]() {
+            if (progress && !progress("bench render", started, total, "settings")) throw Cancelled();
+            return started++;
+        };
+        const auto renderPart = [&](int setting, int rep, int reps) {
+            return progressPart(progress, ProgressReport::counted("bench render", setting, total, "settings"),
+                                (setting + double(rep) / reps) / total, (setting + double(rep + 1) / reps) / total);
+        };
         nlohmann::json gpuVsCpu = nlohmann::json::array();
         struct OpCase { Operator op; TransferFunction tf; };
         for (const OpCase& c : {OpCase{Operator::Dvr, dvr}, OpCase{Operator::MaxValue, linearRamp(fields, Operand::Value, profile)}}) {
@@ -70,6 +90,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             RenderSettings refS;
             refS.step_voxels = 1.0 / 8;
             refS.early_termination = 0;
+            refS.progress = renderPart(nextSetting(), 0, 1);
             const RenderResult ref = ours.render(fields, t, cam, refS);
             auto add = [&](const std::string& who, const std::string& setting, const RenderResult& res, double first) {
                 const JndErrorStats e = jndDifference(res.luminance, ref.luminance);
@@ -95,6 +116,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                   std::tuple{"coarse", 2.0, true, true}, std::tuple{"coarse, no split", 2.0, true, false},
                   std::tuple{"coarse, no split", 3.0, true, false}, std::tuple{"coarse, no split", 4.0, true, false},
                   std::tuple{"coarse, no split, plain", 3.0, false, false}, std::tuple{"coarse, no split, plain", 4.0, false, false}}) {
+                const int setting = nextSetting();
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
@@ -104,7 +126,11 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                               std::string(label).find("plain") != std::string::npos))
                     continue;
                 std::vector<RenderResult> runs;
-                for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(ours.render(fields, t, cam, s));
+                const int reps = std::max(1, o->reps);
+                for (int i = 0; i < reps; ++i) {
+                    s.progress = renderPart(setting, i, reps);
+                    runs.push_back(ours.render(fields, t, cam, s));
+                }
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
                 add(ours.name(), std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)", runs[runs.size() / 2], 0);
                 oursBySetting[label] = runs[runs.size() / 2];
@@ -114,6 +140,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                                     std::tuple{"shared step, pre-int.", o->step, true},
                                                     std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
                 if (!gpuPath) break;
+                const int part = nextSetting();
                 // Max ignores pre-integration: its "pre-int." and "plain" rows would repeat others.
                 if (c.op != Operator::Dvr && ((pre && std::string(label) == "shared step, pre-int.") ||
                                               std::string(label).find("plain") != std::string::npos))
@@ -121,9 +148,14 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
+                const int reps = std::max(1, o->reps);
+                s.progress = renderPart(part, 0, reps + 1);
                 const double first = gpuPath->render(fields, t, cam, s).seconds;  // includes the shader build
                 std::vector<RenderResult> runs;
-                for (int i = 0; i < std::max(1, o->reps); ++i) runs.push_back(gpuPath->render(fields, t, cam, s));
+                for (int i = 0; i < reps; ++i) {
+                    s.progress = renderPart(part, i + 1, reps + 1);
+                    runs.push_back(gpuPath->render(fields, t, cam, s));
+                }
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
                 const RenderResult& res = runs[runs.size() / 2];
                 const std::string setting = std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)";
@@ -134,8 +166,9 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                     {"cpu_seconds", oursBySetting[label].seconds},
                                     {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
             }
-            if (!o->noVtk && vtkDisplayAvailable()) {
+            if (vtkPeers) {
                 for (auto m : {VtkRaycaster::Mapper::FixedPointCpu, VtkRaycaster::Mapper::Gpu}) {
+                    nextSetting();  // VTK's mappers report no progress of their own
                     VtkRaycaster peer(m, 5);
                     RenderSettings s;
                     s.step_voxels = o->step;
@@ -145,6 +178,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             }
 #endif
         }
+        if (progress && !progress("bench render", total, total, "settings")) throw Cancelled();
         // Memory of our own structures beyond the volume: derived fields computed + macro cells.
         size_t own = 0;
         for (Operand op : {Operand::Value, Operand::Gradient, Operand::Product})

@@ -1,6 +1,7 @@
 // hdrvr import PATH [--json] [--show-phi]            list the series in a folder / DICOMDIR / file
 // hdrvr import PATH --series UID|INDEX --out F.nrrd  load one series and write it as NRRD
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
@@ -8,7 +9,6 @@
 
 #include <iomanip>
 #include <iostream>
-#include <unistd.h>
 
 namespace hdrvr::cli {
 
@@ -38,15 +38,6 @@ nlohmann::json seriesJson(const dicom::SeriesInfo& s, size_t index, bool phi) {
     return j;
 }
 
-// Progress on a terminal: a single rewritten line on stderr, only when stderr is a TTY.
-ProgressCallback terminalProgress() {
-    if (!::isatty(2)) return {};
-    return [](double f, std::string_view stage) {
-        std::cerr << "\r" << stage << " " << std::setw(3) << static_cast<int>(f * 100) << "%" << (f >= 1 ? "\r        \r" : "") << std::flush;
-        return true;
-    };
-}
-
 }  // namespace
 
 void addImportCommand(CLI::App& app, Registry& r) {
@@ -64,7 +55,7 @@ void addImportCommand(CLI::App& app, Registry& r) {
     sub->add_flag("--no-tilt-correction", o->noTilt, "Keep a gantry-tilted stack sheared");
     sub->add_flag("--no-resample", o->noResample, "Keep non-uniform slice spacing as it is");
     r.add(sub, [o]() -> int {
-        const auto scan = dicom::scanSeries(o->path, terminalProgress());
+        const auto scan = dicom::scanSeries(o->path, app::cliProgress());
         if (o->series.empty()) {
             if (o->json) {
                 nlohmann::json list = nlohmann::json::array();
@@ -99,7 +90,7 @@ void addImportCommand(CLI::App& app, Registry& r) {
         dicom::LoadOptions lo;
         lo.correctTilt = !o->noTilt;
         lo.resampleUniform = !o->noResample;
-        lo.progress = terminalProgress();
+        lo.progress = app::cliProgress();
         const auto loaded = dicom::loadSeries(series, lo);
         if (!o->out.empty()) {
             try {

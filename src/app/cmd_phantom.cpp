@@ -1,5 +1,6 @@
 // hdrvr phantom --out DIR: write the built-in CT head phantom as a DICOM CT series.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "dicom/head_phantom.h"
 #include "hdr/error.h"
 
@@ -20,8 +21,11 @@ void addPhantomCommand(CLI::App& app, Registry& r) {
         spec->pixel_mm = 200.0 / spec->columns;
         spec->slice_mm = 160.0 / spec->slices;
         try {
-            dicom::writeHeadPhantom(*out, *spec);
+            dicom::writeHeadPhantom(*out, *spec, app::cliProgress());
+        } catch (const Cancelled&) {
+            throw;
         } catch (const Error& e) {
+            app::clearCliProgress();
             std::cerr << "hdrvr: " << e.what() << "\n";
             return kOutput;
         }

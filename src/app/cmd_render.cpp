@@ -1,5 +1,6 @@
 // hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET.json --profile P --out DIR
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "app/render_input.h"
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
@@ -27,7 +28,8 @@
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
-RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series) {
+RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series,
+                               const ProgressCallback& progress) {
     // The one place that turns the command line's INPUT into a Volume.
     RenderInput in;
     if (!rawSpec.empty()) {
@@ -36,7 +38,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
         return in;
     }
     if (input.empty()) {  // the built-in CT head phantom, written and read back through the DICOM importer
-        in.volume = std::make_shared<Volume>(dicom::loadDefaultPhantom());
+        in.volume = std::make_shared<Volume>(dicom::loadDefaultPhantom({}, progress));
         in.source = "built-in phantom";
         return in;
     }
@@ -53,7 +55,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
         return in;
     }
     // A DICOM folder, DICOMDIR or file: the given series, else the largest CT series (else the largest).
-    const auto scan = dicom::scanSeries(path);
+    const auto scan = dicom::scanSeries(path, progress);
     if (scan.series.empty())
         throw InputError("render: INPUT '" + input + "' holds no DICOM series, NRRD or Stanford CT head; expected one of "
                          "them or --raw FILE:WxHxD:TYPE[:SXxSYxSZ]");
@@ -67,7 +69,9 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
                 ((s.modality == "CT") == (pick->modality == "CT") && voxels(s) > voxels(*pick)))
                 pick = &s;
     }
-    in.volume = std::make_shared<Volume>(dicom::loadSeries(*pick).volume);
+    dicom::LoadOptions lo;
+    lo.progress = progress;
+    in.volume = std::make_shared<Volume>(dicom::loadSeries(*pick, lo).volume);
     in.source = input + " (series " + std::to_string(pick->number) + ")";
     return in;
 }
@@ -149,7 +153,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const auto profile = profileLibrary().load(o->profile);
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series);
+        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
         DerivedFields fields(in.volume);
         const Operand operand = operandOf(op);
 
@@ -197,6 +201,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         cam.zoom = o->zoom;
         if (o->perspective) cam.projection = Camera::Projection::Perspective;
         RenderSettings rs;
+        rs.progress = app::cliProgress();
         rs.step_voxels = o->step;
         rs.preintegrate = !o->plain;
         if (o->shading > 0) {

@@ -1,8 +1,11 @@
 // hdrvr: the command-line tool. One thin subcommand per job; the work lives in the libraries.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "hdr/error.h"
 
 #include <iostream>
+#include <streambuf>
+#include <unistd.h>
 
 #ifndef HDRVR_VERSION
 #define HDRVR_VERSION "unknown"
@@ -14,6 +17,11 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("hdrvr ") + HDRVR_VERSION + " (built " + HDRVR_BUILD_DATE +
                                           ")\nbuilt with " + HDRVR_BUILT_WITH);
     app.require_subcommand(1);
+    // Global options, also accepted after the subcommand (`hdrvr render --quiet`).
+    app.fallthrough();
+    bool forceProgress = false, quiet = false;
+    app.add_flag("--progress", forceProgress, "Show the progress line on stderr even when it is not a terminal");
+    app.add_flag("--quiet,-q", quiet, "Print nothing but errors (and what --json asks for); no progress line");
     Registry registry;
     addJndCommand(app, registry);
     addDisplayCommand(app, registry);
@@ -30,18 +38,48 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? kOk : kUsage;
     }
+    // --json keeps the progress line off unless --progress asks for it: the JSON reader wants nothing else.
+    bool json = false;
+    for (const CLI::App* a = &app; a;) {
+        const CLI::App* next = nullptr;
+        for (const CLI::App* sub : a->get_subcommands()) {
+            if (const auto* opt = sub->get_option_no_throw("--json"); opt && opt->count() > 0) json = true;
+            next = sub;
+        }
+        a = next;
+    }
+    hdrvr::app::startCliProgress(hdrvr::app::wantProgressLine(forceProgress, quiet, json, ::isatty(STDERR_FILENO) == 1));
+    hdrvr::app::cancelOnSignals();
+    // --quiet: what the subcommands print on stdout goes nowhere, except the JSON they were asked for.
+    struct NullBuffer : std::streambuf {
+        int overflow(int c) override { return traits_type::not_eof(c); }
+    } nullBuffer;
+    std::streambuf* const stdoutBuffer = std::cout.rdbuf();
+    if (quiet && !json) std::cout.rdbuf(&nullBuffer);
+    struct RestoreStdout {
+        std::streambuf* buffer;
+        ~RestoreStdout() { std::cout.rdbuf(buffer); }
+    } restoreStdout{stdoutBuffer};
+    const auto fail = [](const char* what) {
+        hdrvr::app::clearCliProgress();
+        std::cerr << "hdrvr: " << what << "\n";
+    };
     try {
         for (auto& [sub, action] : registry.actions)
-            if (sub->parsed()) return action();
+            if (sub->parsed()) {
+                const int code = action();
+                hdrvr::app::clearCliProgress();
+                return code;
+            }
         return kUsage;
     } catch (const hdrvr::Cancelled&) {
-        std::cerr << "hdrvr: cancelled\n";
+        fail("cancelled");
         return kCancelled;
     } catch (const hdrvr::InputError& e) {
-        std::cerr << "hdrvr: " << e.what() << "\n";
+        fail(e.what());
         return kInput;
     } catch (const std::exception& e) {
-        std::cerr << "hdrvr: " << e.what() << "\n";
+        fail(e.what());
         return kInternal;
     }
 }

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <unistd.h>
 
 namespace hdrvr::dicom {
@@ -94,7 +95,7 @@ float headPhantomVoxelHu(double x, double y, double z, const std::array<double, 
     return static_cast<float>(std::clamp(std::round(sum / (S * S * S)), -1024.0, 3071.0));
 }
 
-void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec) {
+void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec, const ProgressCallback& progress) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error("head phantom: cannot create folder '" + dir.string() + "': " + ec.message());
@@ -105,9 +106,12 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
     const double x0 = -(nx - 1) * spec.pixel_mm / 2, y0 = -(ny - 1) * spec.pixel_mm / 2, z0 = -(nz - 1) * spec.slice_mm / 2;
     const std::array<double, 3> voxel{spec.pixel_mm, spec.pixel_mm, spec.slice_mm};
     std::vector<std::string> errors(static_cast<size_t>(nz));
+    std::mutex progressMutex;
+    int written = 0;  // under progressMutex
+    std::atomic<bool> cancelled{false};
     parallelFor(0, nz, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
         std::vector<Uint16> px(static_cast<size_t>(nx) * ny);
-        for (std::ptrdiff_t k = kb; k < ke; ++k) {
+        for (std::ptrdiff_t k = kb; k < ke && !cancelled; ++k) {
             const double z = z0 + static_cast<double>(k) * spec.slice_mm;
             for (int j = 0; j < ny; ++j)
                 for (int i = 0; i < nx; ++i)
@@ -159,13 +163,18 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
             const auto file = dir / name;
             const OFCondition c = ff.saveFile(file.c_str(), EXS_LittleEndianExplicit);
             if (c.bad()) errors[static_cast<size_t>(k)] = "head phantom: cannot write '" + file.string() + "': " + c.text();
+            if (progress) {
+                std::lock_guard lock(progressMutex);
+                if (!progress("write", ++written, nz, "slices")) cancelled = true;
+            }
         }
     });
+    if (cancelled) throw Cancelled();
     for (const auto& e : errors)
         if (!e.empty()) throw Error(e);
 }
 
-Volume loadDefaultPhantom(const HeadPhantomSpec& spec) {
+Volume loadDefaultPhantom(const HeadPhantomSpec& spec, const ProgressCallback& progress) {
     static std::atomic<int> counter{0};
     const auto dir = std::filesystem::temp_directory_path() /
                      ("hdrvr-phantom-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
@@ -176,10 +185,12 @@ Volume loadDefaultPhantom(const HeadPhantomSpec& spec) {
             std::filesystem::remove_all(p, ec);
         }
     } cleanup{dir};
-    writeHeadPhantom(dir, spec);
-    const ScanReport scan = scanSeries(dir);
+    writeHeadPhantom(dir, spec, progress);
+    const ScanReport scan = scanSeries(dir, progress);
     if (scan.series.size() != 1) throw Error("head phantom: read back " + std::to_string(scan.series.size()) + " series, expected 1");
-    return loadSeries(scan.series.front()).volume;
+    LoadOptions lo;
+    lo.progress = progress;
+    return loadSeries(scan.series.front(), lo).volume;
 }
 
 }  // namespace hdrvr::dicom

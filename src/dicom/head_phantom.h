@@ -3,6 +3,7 @@
 // lateral ventricles, frontal and maxillary sinuses with air, dense teeth) integrated over the voxels of
 // an anisotropic grid (partial volume, as a scanner's voxels are) and written as a real DICOM CT series through DCMTK (12-bit unsigned, intercept −1024 HU).
 // It is hdrvr's default input: `hdrvr render` with no input reads it back through the importer.
+#include "hdr/progress.h"
 #include "render/volume.h"
 
 #include <array>
@@ -28,11 +29,12 @@ float headPhantomHu(double x_mm, double y_mm, double z_mm);
 float headPhantomVoxelHu(double x_mm, double y_mm, double z_mm, const std::array<double, 3>& size_mm);
 
 // Writes `spec.slices` files CT0001.dcm … into `dir` (created if needed). Throws hdrvr::Error when a
-// file cannot be written. UIDs are fixed (2.25 UUID-derived), so two writes give identical files.
-void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec = {});
+// file cannot be written, hdrvr::Cancelled when progress ("write", slices) returns false. UIDs are
+// fixed (2.25 UUID-derived), so two writes give identical files.
+void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec = {}, const ProgressCallback& progress = {});
 
 // Writes the phantom into a private temporary folder, reads it back through SeriesScanner and
-// VolumeLoader, removes the folder and returns the volume.
-Volume loadDefaultPhantom(const HeadPhantomSpec& spec = {});
+// VolumeLoader, removes the folder and returns the volume. `progress` sees each of those stages.
+Volume loadDefaultPhantom(const HeadPhantomSpec& spec = {}, const ProgressCallback& progress = {});
 
 }  // namespace hdrvr::dicom

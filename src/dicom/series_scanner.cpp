@@ -231,7 +231,7 @@ ScanReport scanSeries(const std::filesystem::path& path, const ProgressCallback&
                 }
             }
         });
-        if (progress && !progress(static_cast<double>(e) / static_cast<double>(n), "scan")) cancelled = true;
+        if (progress && !progress("scan", e, n, "files")) cancelled = true;
         if (cancelled) throw Cancelled();
     }
     std::vector<FrameHeader> frames;

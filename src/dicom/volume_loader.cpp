@@ -230,7 +230,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
         for (std::ptrdiff_t b = 0; b < files; b += batch) {
             const std::ptrdiff_t e = std::min(files, b + batch);
             decodeFiles(b, e);
-            if (opt.progress && !opt.progress(static_cast<double>(e) / static_cast<double>(files), "decode")) throw Cancelled();
+            if (opt.progress && !opt.progress("decode", e, files, "files")) throw Cancelled();
         }
     }
 
@@ -389,7 +389,7 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
             for (; released < keepFrom; ++released)
                 if (fileOf[released] < static_cast<size_t>(decoded) && !srcSlices[released].empty())
                     spare.push_back(std::move(srcSlices[released]));  // no decode runs here: no lock needed
-            if (opt.progress && !opt.progress(static_cast<double>(k1) / nk, "resample")) throw Cancelled();
+            if (opt.progress && !opt.progress("resample", k1, nk, "slices")) throw Cancelled();
         }
         Range decodedRange;
         for (const auto& r : fileRange) decodedRange.add(r);

@@ -997,7 +997,8 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
 
     constexpr int tile = kTile;
     const int tilesX = (W + tile - 1) / tile, tilesY = (H + tile - 1) / tile, tiles = tilesX * tilesY;
-    std::atomic<int> nextTile{0}, tilesDone{0};
+    std::atomic<int> nextTile{0};
+    int tilesDone = 0;  // under progressMutex
     std::atomic<bool> cancelled{false};
     std::atomic<std::uint64_t> samplesTotal{0}, skippedTotal{0};
     std::mutex progressMutex;
@@ -1007,10 +1008,9 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
             for (int i = nextTile++; i < tiles && !cancelled; i = nextTile++) {
                 const int tx = (i % tilesX) * tile, ty = (i / tilesX) * tile;
                 cast(S, tx, ty, std::min(W, tx + tile), std::min(H, ty + tile), n);
-                const int done = ++tilesDone;
-                if (s.progress) {  // from whichever thread finished the tile, one call at a time
+                if (s.progress) {  // from whichever thread finished the tile, one call at a time, counts in order
                     std::lock_guard lock(progressMutex);
-                    if (!s.progress(double(done) / tiles, "render")) cancelled = true;
+                    if (!s.progress("render", ++tilesDone, tiles, "tiles")) cancelled = true;
                 }
             }
             samplesTotal += n.samples;
