@@ -2,6 +2,7 @@
 // Shared plumbing for hdrvr's subcommands: exit codes, JSON output, resource folders.
 #include "hdr/image.h"
 #include "hdr/profile_json.h"
+#include "hdr/progress.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -53,9 +54,10 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r);
 void addRenderCommand(CLI::App& app, Registry& r);
 void addBenchAccuracyCommand(CLI::App& bench, Registry& r);
 void addBenchRenderCommand(CLI::App& bench, Registry& r);
-// Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`.
+// Tone-mapped previews at 0, +2, +4 f-stops on lcd-desktop-300, appended to `files`; `progress` sees
+// "previews" counting them.
 void writeExposurePreviews(const Image& luminance, const std::filesystem::path& dir, const std::string& stem,
-                           nlohmann::json& files);
+                           nlohmann::json& files, const ProgressCallback& progress = {});
 void addImportCommand(CLI::App& app, Registry& r);
 void addPhantomCommand(CLI::App& app, Registry& r);
 void addBenchImportCommand(CLI::App& bench, Registry& r);

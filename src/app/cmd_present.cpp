@@ -1,5 +1,6 @@
 // hdrvr present [IN.exr] --profile P --out DIR   and   hdrvr tonemap IN.exr --profile P --exposure S… --out OUT.png
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/present_io.h"
@@ -26,15 +27,19 @@ std::string stopsLabel(double s) {
 
 }  // namespace
 
-void writeExposurePreviews(const Image& luminance, const fs::path& dir, const std::string& stem, nlohmann::json& files) {
+void writeExposurePreviews(const Image& luminance, const fs::path& dir, const std::string& stem, nlohmann::json& files,
+                           const ProgressCallback& progress) {
     // Photograph-like previews on an ordinary display, 2 f-stops apart (paper Fig. 1).
     const auto sdr = profileLibrary().load("lcd-desktop-300");
+    int written = 0;
     for (double stops : {0.0, 2.0, 4.0}) {
+        if (progress && !progress("previews", written++, 3, "files")) throw Cancelled();
         const DriveImage d = toneMapLogLinear(luminance, sdr, stops);
         const std::string name = stem + "_" + stopsLabel(stops) + "stops.png";
         writePng8(dir / name, d.width, d.height, 1, to8bit(d));
         files.push_back(name);
     }
+    if (progress && !progress("previews", 3, 3, "files")) throw Cancelled();
 }
 
 void addPresentCommand(CLI::App& app, Registry& r) {
@@ -65,25 +70,30 @@ void addPresentCommand(CLI::App& app, Registry& r) {
             source = o->input;
         }
         const fs::path dir(o->out);
+        const ProgressCallback progress = app::cliProgress();
         PresentOptions opts;
         opts.jnd_range_map = o->jndMap;
+        opts.progress = progress;
         const DisplayFrame frame = presentFrame(lum, profile, opts);
         std::string text;
         try {
-            text = writeDisplayFrame(frame, profile, dir);
+            text = writeDisplayFrame(frame, profile, dir, progress);
             if (o->input.empty()) writeExr(dir / "input.exr", lum);
             nlohmann::json report = nlohmann::json::parse(text);
             report["input"] = source;
             if (!o->noPreviews) {
                 nlohmann::json files = report["files"];
-                writeExposurePreviews(frame.simulated, dir, "preview", files);
+                writeExposurePreviews(frame.simulated, dir, "preview", files, progress);
                 report["files"] = files;
             }
             text = report.dump(2) + "\n";
             std::ofstream(dir / "report.json") << text;
         } catch (const InputError&) {
             throw;
+        } catch (const Cancelled&) {
+            throw;
         } catch (const Error& e) {
+            app::clearCliProgress();
             std::cerr << "hdrvr: " << e.what() << "\n";
             return kOutput;
         }

@@ -223,12 +223,14 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             Image rgb;
             if (!res.a_star.empty()) rgb = labChromaToLinearRgb(res.luminance, res.a_star, res.b_star, tables.peak_cd_m2);
             writeExr(dir / "luminance.exr", res.luminance, rgb.empty() ? nullptr : &rgb);
-            const DisplayFrame frame = presentFrame(res.luminance, profile);
-            text = writeDisplayFrame(frame, profile, dir);
+            PresentOptions po;
+            po.progress = rs.progress;
+            const DisplayFrame frame = presentFrame(res.luminance, profile, po);
+            text = writeDisplayFrame(frame, profile, dir, rs.progress);
             nlohmann::json report = nlohmann::json::parse(text);
             nlohmann::json files = report["files"];
             files.push_back("luminance.exr");
-            writeExposurePreviews(res.luminance, dir, "preview", files);
+            writeExposurePreviews(res.luminance, dir, "preview", files, rs.progress);
             std::ofstream(dir / "tf.json") << transferFunctionToJson(tf, op, profile, tables) << "\n";
             files.push_back("tf.json");
             const Histogram hist = fields.histogram(operand, 256);
@@ -263,10 +265,14 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             std::ofstream(dir / "report.json") << text;
         } catch (const InputError&) {
             throw;
+        } catch (const Cancelled&) {
+            throw;
         } catch (const Error& e) {
+            app::clearCliProgress();
             std::cerr << "hdrvr: " << e.what() << "\n";
             return kOutput;
         } catch (const fs::filesystem_error& e) {
+            app::clearCliProgress();
             std::cerr << "hdrvr: " << e.what() << "\n";
             return kOutput;
         }

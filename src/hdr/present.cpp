@@ -60,7 +60,14 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
     f.kind = profile.kind();
     f.width = luminance.width;
     f.height = luminance.height;
+    // Fractions from where the time goes for a 4K dual-modulation frame; the JND error map (finish) is
+    // the largest part.
+    const auto report = [&](double fraction) {
+        if (options.progress && !options.progress(fraction, "present")) throw Cancelled();
+    };
+    report(0);
     f.target = clampToDisplay(luminance, profile, f.census);
+    report(0.15);
     const auto& s = profile.spec();
 
     switch (profile.kind()) {
@@ -69,6 +76,7 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
             const BacklightModel model(profile, f.width, f.height);
             Factorization fz = factorizeDualModulation(f.target, profile, model, options.dual_modulation_iterations);
             f.seconds_factorize = since(t1);
+            report(0.45);
             const auto t2 = Clock::now();
             f.simulated = simulateDualModulation(fz, profile, model, f.width, f.height);
             f.seconds_forward = since(t2);
@@ -118,7 +126,9 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
             break;
         }
     }
+    report(0.6);
     finish(f);
+    report(1);
     f.seconds_total = since(t0);
     return f;
 }

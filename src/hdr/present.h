@@ -8,6 +8,7 @@
 // Every path ends in a forward model of the display and a per-pixel error in JND against the target.
 #include "hdr/display_profile.h"
 #include "hdr/image.h"
+#include "hdr/progress.h"
 
 #include <cstdint>
 #include <string>
@@ -48,9 +49,11 @@ struct PresentOptions {
     // luminance clipped to the display's range (false).
     bool jnd_range_map = false;
     int dual_modulation_iterations = 3;  // backlight refinement passes
+    ProgressCallback progress;  // "present", by fraction; false cancels (throws hdrvr::Cancelled)
 };
 
-// Throws InputError for an empty image. Never returns NaN: non-finite input pixels are counted.
+// Throws InputError for an empty image, Cancelled when options.progress returns false. Never returns
+// NaN: non-finite input pixels are counted.
 DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile, const PresentOptions& options = {});
 
 }  // namespace hdrvr

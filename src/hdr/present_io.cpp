@@ -24,12 +24,16 @@ void writeText(const fs::path& file, const std::string& text) {
 }
 }  // namespace
 
-std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profile, const fs::path& dir) {
+std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profile, const fs::path& dir,
+                              const ProgressCallback& progress) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Error("cannot create output folder " + dir.string() + ": " + ec.message());
     nlohmann::json files = nlohmann::json::array();
+    // The drive image(s), simulated.exr and jnd_error.exr; report.json is small.
+    const int images = (f.kind == DisplayKind::DualModulation ? 2 : 1) + 2;
     const auto add = [&](const std::string& name) {
+        if (progress && !progress("write", static_cast<std::int64_t>(files.size()), images, "files")) throw Cancelled();
         files.push_back(name);
         return dir / name;
     };
@@ -64,6 +68,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
     }
     writeExr(add("simulated.exr"), f.simulated);
     writeExr(add("jnd_error.exr"), f.jnd_error);
+    if (progress && !progress("write", images, images, "files")) throw Cancelled();
     const auto& e = f.jnd_error_stats;
     nlohmann::json report = {
         {"profile", profile.name()},

@@ -6,13 +6,16 @@
 // report.json: {"profile", "kind", "width", "height", "jnd_error": {"mean","p99","max","worst_x","worst_y"},
 //   "clipped_pixels", "extrapolated_pixels", "nonfinite_pixels", "seconds", "jnd_min", "jnd_max", "jnd_steps", "files"}
 #include "hdr/present.h"
+#include "hdr/progress.h"
 
 #include <filesystem>
 #include <string>
 
 namespace hdrvr {
 
-// Returns report.json's text. Creates `dir` if needed; throws Error naming the file it cannot write.
-std::string writeDisplayFrame(const DisplayFrame& frame, const DisplayProfile& profile, const std::filesystem::path& dir);
+// Returns report.json's text. Creates `dir` if needed; throws Error naming the file it cannot write,
+// Cancelled when `progress` ("write", counting the image files) returns false.
+std::string writeDisplayFrame(const DisplayFrame& frame, const DisplayProfile& profile, const std::filesystem::path& dir,
+                              const ProgressCallback& progress = {});
 
 }  // namespace hdrvr

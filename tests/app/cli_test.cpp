@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,23 @@ namespace {
 using hdrvr::test::CliRun;
 
 using hdrvr::test::runHdrvr;
+using hdrvr::test::runHdrvrOnTerminal;
+
+// One drawing of the progress line: "\rwrite  12/48 slices   25 %  0:01 elapsed, 0:03 left".
+const std::regex kProgressLine(R"(\r[a-z ]+  \d+/\d+ [a-z]+ +\d+ %  \d+:\d\d elapsed, (\d+:\d\d|-:--) left)");
+
+bool showsProgress(const std::string& terminal) { return std::regex_search(terminal, kProgressLine); }
+
+// After the last drawing of the line, the terminal got the erase: back to column 0 over blanks.
+bool progressEndsCleanly(const std::string& terminal) {
+    const size_t last = terminal.rfind(" left");
+    if (last == std::string::npos) return false;
+    return std::regex_search(terminal.substr(last + 5), std::regex(R"(^ *\r +\r)"));
+}
+
+size_t filesIn(const fs::path& dir) {
+    return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
 
 fs::path tempDir(const std::string& name) { return hdrvr::test::freshTempDir("cli_" + name); }
 
@@ -91,5 +109,66 @@ TEST(Cli, PresentBuiltinWritesEverythingAndTonemapSeries) {
     const CliRun missing = runHdrvr("present " + (dir / "nope.exr").string() + " --out " + (dir / "o2").string());
     EXPECT_EQ(missing.code, 3);
     EXPECT_NE(missing.err.find("nope.exr"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+// A command that loops over slices (the phantom writer, about a second at 512² × 32) shows one progress
+// line on a terminal, redrawn in place and erased at the end; in a pipe it prints none.
+TEST(Cli, ProgressOnATerminalEndsCleanlyAndNeverInAPipe) {
+    const fs::path dir = tempDir("progress");
+    const std::string args = "phantom --size 512 --slices 32 --out ";
+    const CliRun tty = runHdrvrOnTerminal(args + (dir / "a").string());
+    ASSERT_EQ(tty.code, 0) << tty.err;
+    EXPECT_TRUE(showsProgress(tty.err)) << tty.err;
+    EXPECT_NE(tty.err.find("write  "), std::string::npos) << "the stage is named: " << tty.err;
+    EXPECT_NE(tty.err.find("/32 slices"), std::string::npos) << "done/total with the unit: " << tty.err;
+    EXPECT_TRUE(progressEndsCleanly(tty.err)) << tty.err;
+    EXPECT_EQ(tty.err.find('\n'), std::string::npos) << "one line, redrawn, never scrolled: " << tty.err;
+    EXPECT_EQ(tty.out, "wrote 32 CT slices of 512x512 to " + (dir / "a").string() + "\n");
+
+    const CliRun pipe = runHdrvr(args + (dir / "b").string());
+    ASSERT_EQ(pipe.code, 0) << pipe.err;
+    EXPECT_EQ(pipe.err, "") << "no progress in a pipe or a log";
+    EXPECT_EQ(pipe.out, "wrote 32 CT slices of 512x512 to " + (dir / "b").string() + "\n");
+
+    // --progress forces it on (also after the subcommand); --quiet turns off all but errors.
+    const CliRun forced = runHdrvr(args + (dir / "c").string() + " --progress");
+    ASSERT_EQ(forced.code, 0) << forced.err;
+    EXPECT_TRUE(showsProgress(forced.err)) << forced.err;
+    EXPECT_TRUE(progressEndsCleanly(forced.err)) << forced.err;
+    const CliRun quiet = runHdrvrOnTerminal("--quiet " + args + (dir / "d").string());
+    ASSERT_EQ(quiet.code, 0) << quiet.err;
+    EXPECT_EQ(quiet.err, "");
+    EXPECT_EQ(quiet.out, "");
+    EXPECT_EQ(filesIn(dir / "d"), 32u) << "quiet, not idle";
+    const CliRun quietError = runHdrvrOnTerminal("--quiet import " + (dir / "nothing-here").string());
+    EXPECT_EQ(quietError.code, 3);
+    EXPECT_NE(quietError.err.find("hdrvr: "), std::string::npos) << "errors still show: " << quietError.err;
+
+    // --json with stderr on a terminal: stdout is one JSON object and stderr stays empty.
+    const CliRun json = runHdrvrOnTerminal("import " + (dir / "a").string() + " --series 0 --json");
+    ASSERT_EQ(json.code, 0) << json.err;
+    EXPECT_EQ(json.err, "");
+    const auto parsed = nlohmann::json::parse(json.out);  // throws on anything but one JSON value
+    EXPECT_TRUE(parsed.is_object());
+    EXPECT_EQ(parsed["volume"]["dims"][2].get<int>(), 32);
+    fs::remove_all(dir);
+}
+
+// Ctrl+C (SIGINT) mid-work cancels through the progress callback: the line is erased, one message,
+// exit code 5, and the work stops (far fewer than the 1024 slices asked for).
+TEST(Cli, InterruptCancelsCleanlyWithExitCode5) {
+    const fs::path dir = tempDir("interrupt");
+    for (const int sig : {SIGINT, SIGTERM}) {
+        const fs::path out = dir / std::to_string(sig);
+        const CliRun r = runHdrvrOnTerminal("phantom --size 512 --slices 1024 --out " + out.string(), sig);
+        EXPECT_EQ(r.code, 5) << "signal " << sig << ": " << r.err;
+        const size_t msg = r.err.find("hdrvr: cancelled");
+        ASSERT_NE(msg, std::string::npos) << r.err;
+        EXPECT_TRUE(std::regex_search(r.err.substr(0, msg), std::regex(R"(\r +\r$)"))) << "the line is erased first: " << r.err;
+        EXPECT_EQ(r.err.substr(msg), "hdrvr: cancelled\r\n");
+        EXPECT_EQ(r.out, "");
+        EXPECT_LT(filesIn(out), 1024u);
+    }
     fs::remove_all(dir);
 }

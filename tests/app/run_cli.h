@@ -1,10 +1,15 @@
 #pragma once
-// Runs the real `hdrvr` executable for the CLI tests: exit code, stdout and stderr.
+// Runs the real `hdrvr` executable for the CLI tests: exit code, stdout and stderr; stderr in a file
+// or on a pseudo-terminal (what a user at a terminal sees).
 #include <array>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <poll.h>
+#include <pty.h>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +36,54 @@ inline CliRun runHdrvr(const std::string& args) {
     std::ifstream e(errFile);
     r.err.assign(std::istreambuf_iterator<char>(e), {});
     fs::remove(errFile);
+    return r;
+}
+
+// Runs `hdrvr ARGS` with stderr (and stdin) on a pseudo-terminal and stdout on a pipe: `err` is
+// everything the terminal received (the pty turns "\n" into "\r\n"). With `signalOnProgress`, that
+// signal is sent once the terminal has shown a progress line (a '\r' and a '%'), i.e. mid-work.
+inline CliRun runHdrvrOnTerminal(const std::string& args, int signalOnProgress = 0) {
+    CliRun r;
+    int out[2];
+    if (::pipe(out) != 0) return r;
+    int master = -1;
+    const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+    if (pid < 0) return r;
+    if (pid == 0) {
+        ::dup2(out[1], STDOUT_FILENO);
+        ::close(out[0]);
+        ::close(out[1]);
+        const std::string cmd = "exec " + std::string(HDRVR_BIN_DIR) + "/hdrvr " + args;
+        ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    ::close(out[1]);
+    bool signalled = false;
+    std::array<char, 4096> buf{};
+    pollfd fds[2] = {{master, POLLIN, 0}, {out[0], POLLIN, 0}};
+    while (fds[0].fd >= 0 || fds[1].fd >= 0) {
+        if (::poll(fds, 2, -1) < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        for (int i = 0; i < 2; ++i) {
+            if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            const ssize_t n = ::read(fds[i].fd, buf.data(), buf.size());
+            if (n <= 0) {  // EOF, or EIO on the master once the child has closed the terminal
+                ::close(fds[i].fd);
+                fds[i].fd = -1;
+                continue;
+            }
+            (i == 0 ? r.err : r.out).append(buf.data(), static_cast<size_t>(n));
+        }
+        if (signalOnProgress && !signalled && r.err.find('\r') != std::string::npos && r.err.find('%') != std::string::npos) {
+            ::kill(pid, signalOnProgress);
+            signalled = true;
+        }
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
 }
 

@@ -3,15 +3,42 @@
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
+#include "hdr/error.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <map>
+#include <vector>
 #include <unistd.h>
 
 namespace hdrvr::dicom {
 namespace {
+
+// Writing reports each slice through the progress callback (from the writer threads, one at a time,
+// counting up); a false from the listener stops the writing.
+TEST(HeadPhantom, WritingReportsSlicesAndCancels) {
+    const auto dir = std::filesystem::temp_directory_path() / ("hdrvr-phantom-progress-" + std::to_string(::getpid()));
+    HeadPhantomSpec spec;
+    spec.columns = spec.rows = 32;
+    spec.slices = 24;
+    std::vector<std::int64_t> done;
+    writeHeadPhantom(dir, spec, [&](const ProgressReport& r) {
+        EXPECT_EQ(r.stage, "write");
+        EXPECT_EQ(r.unit, "slices");
+        EXPECT_EQ(r.total, 24);
+        done.push_back(r.done);
+        return true;
+    });
+    ASSERT_EQ(done.size(), 24u);
+    for (size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i], static_cast<std::int64_t>(i + 1));
+    std::filesystem::remove_all(dir);
+    EXPECT_THROW(writeHeadPhantom(dir, spec, [](const ProgressReport& r) { return r.done < 3; }), Cancelled);
+    size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_LT(files, 24u);
+    std::filesystem::remove_all(dir);
+}
 
 TEST(HeadPhantom, RoundTripsExactlyThroughDicom) {
     const auto dir = std::filesystem::temp_directory_path() / ("hdrvr-phantom-test-" + std::to_string(::getpid()));

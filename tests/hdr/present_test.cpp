@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -141,6 +142,42 @@ TEST(Present, WritesOutputsAndReport) {
     ASSERT_EQ(sim.luminance.width, 160);
     for (size_t i = 0; i < sim.luminance.pixels(); ++i) ASSERT_EQ(sim.luminance.data[i], f.simulated.data[i]);
     fs::remove_all(dir);
+}
+
+// Presenting and writing report through the one progress callback: fractions that only grow to 1,
+// files counted, and a false from the listener cancels.
+TEST(Present, ReportsProgressAndCancels) {
+    const auto p = builtin("hdr-projector-2700");
+    std::vector<double> fractions;
+    PresentOptions o;
+    o.progress = [&](double f, std::string_view stage) {
+        EXPECT_EQ(stage, "present");
+        fractions.push_back(f);
+        return true;
+    };
+    const DisplayFrame f = presentFrame(syntheticTestImage("default", 160, 90), p, o);
+    ASSERT_GE(fractions.size(), 3u);
+    EXPECT_EQ(fractions.front(), 0.0);
+    EXPECT_EQ(fractions.back(), 1.0);
+    EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+    o.progress = [](double fr, std::string_view) { return fr < 0.5; };
+    EXPECT_THROW(presentFrame(syntheticTestImage("default", 160, 90), p, o), Cancelled);
+
+    const fs::path dir = tempDir("present_progress");
+    std::vector<std::int64_t> done;
+    writeDisplayFrame(f, p, dir, [&](const ProgressReport& r) {
+        EXPECT_EQ(r.stage, "write");
+        EXPECT_EQ(r.unit, "files");
+        EXPECT_EQ(r.total, 4);  // backlight.png, panel.png, simulated.exr, jnd_error.exr
+        done.push_back(r.done);
+        return true;
+    });
+    EXPECT_EQ(done, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
+    const fs::path dir2 = tempDir("present_cancel");
+    EXPECT_THROW(writeDisplayFrame(f, p, dir2, [](const ProgressReport& r) { return r.done < 2; }), Cancelled);
+    EXPECT_FALSE(fs::exists(dir2 / "report.json")) << "a cancelled set has no report";
+    fs::remove_all(dir);
+    fs::remove_all(dir2);
 }
 
 TEST(ImageIo, ExrRoundTripIsExactAndRgbGivesLuminance) {
