@@ -1,6 +1,7 @@
 // hdrvr bench import [PATH]: scan + load of a DICOM series against dcm2niix converting the same
 // folder, in the same run. Without PATH: the largest series among the shared test data folders.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
@@ -75,15 +76,31 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
     r.add(sub, [path, repeats, json, scanFiles]() -> int {
         const fs::path folder = path->empty() ? largestSharedSeries() : fs::path(*path);
         using Clock = std::chrono::steady_clock;
+        // The progress line counts runs: a warm-up and the timed runs of ours and of dcm2niix (counted
+        // done at once when it is missing), writing the scan folder, and its scans.
+        const ProgressCallback progress = app::cliProgress();
+        const int total = 2 + 2 * *repeats + 1 + (*repeats + 1);
+        int started = 0;
+        const auto nextRun = [&] {
+            if (progress && !progress("bench import", started, total, "runs")) throw Cancelled();
+            return started++;
+        };
+        // Part [lo, hi) of run k, for the stages inside it.
+        const auto runPart = [&](int k, double lo, double hi) {
+            return progressPart(progress, ProgressReport::counted("bench import", k, total, "runs"), (k + lo) / total, (k + hi) / total);
+        };
         std::vector<double> cpuA, cpuB;
         const auto ours = [&] {
+            const int k = nextRun();
             const double c0 = cpuSeconds(RUSAGE_SELF);
             const auto t0 = Clock::now();
-            const auto scan = dicom::scanSeries(folder);
+            const auto scan = dicom::scanSeries(folder, runPart(k, 0, 0.2));
             if (scan.series.empty()) throw InputError("bench import: no series in '" + folder.string() + "'");
             const auto it = std::max_element(scan.series.begin(), scan.series.end(),
                                              [](const auto& a, const auto& b) { return a.slices < b.slices; });
-            const auto loaded = dicom::loadSeries(*it);
+            dicom::LoadOptions lo;
+            lo.progress = runPart(k, 0.2, 1);
+            const auto loaded = dicom::loadSeries(*it, lo);
             const double s = std::chrono::duration<double>(Clock::now() - t0).count();
             cpuA.push_back(cpuSeconds(RUSAGE_SELF) - c0);
             return std::make_pair(s, loaded.volume.dims);
@@ -92,6 +109,7 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
         const std::string cmd = "dcm2niix -z n -b n -f %s -o " + shellQuote(tmp.string()) + " " + shellQuote(folder.string()) +
                                 " > /dev/null 2>&1";
         const auto peer = [&] {
+            nextRun();
             fs::remove_all(tmp);
             fs::create_directories(tmp);
             const double c0 = cpuSeconds(RUSAGE_CHILDREN);
@@ -112,6 +130,7 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
             a.push_back(s);
             dims = d;
             if (havePeer) b.push_back(peer());
+            else nextRun();
         }
         std::error_code ec;
         fs::remove_all(tmp, ec);
@@ -123,17 +142,19 @@ void addBenchImportCommand(CLI::App& bench, Registry& r) {
         spec.slices = *scanFiles;
         spec.pixel_mm = 200.0 / 64;
         spec.slice_mm = 160.0 / spec.slices;
-        dicom::writeHeadPhantom(many, spec);
+        dicom::writeHeadPhantom(many, spec, runPart(nextRun(), 0, 1));
         std::vector<double> sc;
         for (int i = 0; i < *repeats + 1; ++i) {
+            const ProgressCallback scanProgress = runPart(nextRun(), 0, 1);
             const auto t0 = Clock::now();
-            const auto scan = dicom::scanSeries(many);
+            const auto scan = dicom::scanSeries(many, scanProgress);
             const double t = std::chrono::duration<double>(Clock::now() - t0).count();
             if (i > 0) sc.push_back(t);  // the first run warms the page cache
             if (scan.series.size() != 1 || scan.series.front().slices != spec.slices)
                 throw Error("bench import: scan of the " + std::to_string(spec.slices) + "-file folder found the wrong series");
         }
         fs::remove_all(many, ec);
+        if (progress && !progress("bench import", total, total, "runs")) throw Cancelled();
         const double tscan = median(sc);
         if (*json) {
             nlohmann::json j = {{"folder", folder.string()}, {"dims", dims}, {"repeats", *repeats}, {"hdrvr_seconds", ta},

@@ -1,11 +1,13 @@
 // hdrvr bench present: how long the display processors take for a frame, per profile.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "hdr/dual_modulation.h"
 #include "hdr/parallel.h"
 #include "hdr/present.h"
 #include "hdr/test_images.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -33,7 +35,18 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                       << " threads\n"
                       << std::left << std::setw(22) << "profile" << std::setw(30) << "stage" << std::right << std::setw(10)
                       << "ms" << std::setw(16) << "vs 50 ms target" << std::setw(10) << "p99 JND" << "\n";
-        for (const char* name : {"hdr-projector-2700", "hdr-led-8500", "hdr10-pq-1000", "lcd-medical-800"}) {
+        // The progress line counts frames: each profile's runs, and the dual-modulation profiles'
+        // warm-up and steady-state factorizations.
+        const ProgressCallback progress = app::cliProgress();
+        const std::array<const char*, 4> names{"hdr-projector-2700", "hdr-led-8500", "hdr10-pq-1000", "lcd-medical-800"};
+        int frames = 0;
+        for (const char* name : names)
+            frames += o->repeat + (lib.load(name).kind() == DisplayKind::DualModulation ? 1 + o->repeat : 0);
+        int done = 0;
+        const auto frameDone = [&] {
+            if (progress && !progress("bench present", ++done, frames, "frames")) throw Cancelled();
+        };
+        for (const char* name : names) {
             const auto p = lib.load(name);
             std::vector<double> core, fwd, total;
             DisplayFrame f;
@@ -42,6 +55,7 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                 fwd.push_back(f.seconds_forward * 1e3);
                 total.push_back(f.seconds_total * 1e3);
                 core.push_back(f.seconds_factorize * 1e3);
+                frameDone();
             }
             if (p.kind() == DisplayKind::DualModulation) {
                 // Steady state of a display loop: one backlight model and reused buffers, frame after
@@ -50,10 +64,12 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                 const BacklightModel model(p, img.width, img.height);
                 Factorization fz;
                 factorizeDualModulation(f.target, p, model, PresentOptions{}.dual_modulation_iterations, fz);  // warm-up
+                frameDone();
                 for (int i = 0; i < o->repeat; ++i) {
                     const auto t0 = std::chrono::steady_clock::now();
                     factorizeDualModulation(f.target, p, model, PresentOptions{}.dual_modulation_iterations, fz);
                     core.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                    frameDone();
                 }
             }
             const auto median = [](std::vector<double> v) {
@@ -67,12 +83,14 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
             rows.push_back({{"profile", name}, {"stage", stage}, {"ms", ms}, {"forward_ms", median(fwd)},
                             {"total_ms_with_error_map", median(total)}, {"ratio_to_target", ms / kTargetMs},
                             {"jnd_error", {{"p99", f.jnd_error_stats.p99}, {"max", f.jnd_error_stats.max}}}});
-            if (!o->json)
+            if (!o->json) {
+                app::clearCliProgress();  // the row goes where the line was
                 std::cout << std::left << std::setw(22) << name << std::setw(30) << stage << std::right << std::fixed
                           << std::setprecision(2) << std::setw(10) << ms << std::setw(15) << ms / kTargetMs << "x"
                           << std::setw(10) << f.jnd_error_stats.p99 << "\n"
                           << std::left << std::setw(22) << "" << std::setw(30) << "  total incl. forward + JND map"
                           << std::right << std::setw(10) << median(total) << "\n";
+            }
         }
         if (o->json) printJson({{"width", o->width}, {"height", o->height}, {"threads", workerCount()}, {"results", rows}});
         return kOk;
