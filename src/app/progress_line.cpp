@@ -8,11 +8,13 @@
 #include <iostream>
 #include <memory>
 #include <signal.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 namespace hdrvr::app {
 
-ProgressLine::ProgressLine(std::ostream& out, Clock clock, std::chrono::milliseconds interval)
-    : out_(out), clock_(std::move(clock)), interval_(interval) {
+ProgressLine::ProgressLine(std::ostream& out, Clock clock, std::chrono::milliseconds interval, size_t columns)
+    : out_(out), clock_(std::move(clock)), interval_(interval), columns_(columns) {
     lastDraw_ = stageStart_ = clock_();
 }
 
@@ -59,7 +61,8 @@ void ProgressLine::report(const ProgressReport& r) {
     }
     if (now - lastDraw_ < interval_) return;
     lastDraw_ = now;
-    const std::string text = format(r, std::chrono::duration<double>(now - stageStart_).count());
+    std::string text = format(r, std::chrono::duration<double>(now - stageStart_).count());
+    if (columns_ > 1 && text.size() > columns_ - 1) text.resize(columns_ - 1);
     out_ << '\r' << text;
     if (text.size() < shownWidth_) out_ << std::string(shownWidth_ - text.size(), ' ');  // what the last one left
     shownWidth_ = std::max(shownWidth_, text.size());
@@ -121,7 +124,9 @@ void cancelOnSignals() {
 bool cancelRequested() { return cancelFlag.load(); }
 
 void startCliProgress(bool draw) {
-    if (draw) cliLine() = std::make_unique<ProgressLine>(std::cerr);
+    winsize ws{};
+    const size_t columns = ::ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 ? ws.ws_col : 0;
+    if (draw) cliLine() = std::make_unique<ProgressLine>(std::cerr, &std::chrono::steady_clock::now, std::chrono::milliseconds(100), columns);
     else cliLine().reset();
 }
 

@@ -19,12 +19,13 @@ namespace hdrvr::app {
 // so work shorter than that shows nothing), and erased when a stage completes (fraction 1), at
 // clear() and at destruction, so what is printed next starts on a clean line. Elapsed and left are
 // of the current stage: a new stage name, or a fraction falling back (the same stage run again),
-// starts its clock anew. Safe to call from several threads.
+// starts its clock anew. Text beyond `columns − 1` characters is cut (0: no limit), since a line that
+// wraps can no longer be redrawn with '\r'. Safe to call from several threads.
 class ProgressLine {
 public:
     using Clock = std::function<std::chrono::steady_clock::time_point()>;
     explicit ProgressLine(std::ostream& out, Clock clock = &std::chrono::steady_clock::now,
-                          std::chrono::milliseconds interval = std::chrono::milliseconds(100));
+                          std::chrono::milliseconds interval = std::chrono::milliseconds(100), size_t columns = 0);
     ~ProgressLine();
     ProgressLine(const ProgressLine&) = delete;
     ProgressLine& operator=(const ProgressLine&) = delete;
@@ -44,6 +45,7 @@ private:
     std::ostream& out_;
     Clock clock_;
     std::chrono::steady_clock::duration interval_;
+    size_t columns_;
     mutable std::mutex mutex_;
     std::chrono::steady_clock::time_point lastDraw_, stageStart_;
     std::string stage_;

@@ -132,6 +132,15 @@ TEST(ProgressLine, ErasesWhenTheStageCompletesAndPadsShorterText) {
     EXPECT_EQ(out.str().size(), before);
 }
 
+TEST(ProgressLine, NeverWiderThanTheTerminal) {
+    FakeClock t;
+    std::ostringstream out;
+    ProgressLine line(out, t.clock(), 100ms, 30);
+    t.now += 200ms;
+    line.report(ProgressReport::counted("bench accuracy", 12, 123, "measurements"));
+    EXPECT_EQ(out.str(), "\rbench accuracy  12/123 measur");  // 29 columns: the cursor stays on the line
+}
+
 TEST(ProgressLine, ClearAndDestructionLeaveABlankLine) {
     FakeClock t;
     std::ostringstream out;
