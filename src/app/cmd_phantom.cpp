@@ -1,5 +1,6 @@
 // hdrvr phantom --out DIR: write the built-in CT head phantom as a DICOM CT series.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "dicom/head_phantom.h"
 #include "hdr/error.h"
 #include "hdr/output_set.h"
@@ -26,8 +27,10 @@ void addPhantomCommand(CLI::App& app, Registry& r) {
         spec->slice_mm = 160.0 / spec->slices;
         OutputSet set(*out, "phantom", *overwrite);
         try {
-            dicom::writeHeadPhantom(set.staging(), *spec);
+            dicom::writeHeadPhantom(set.staging(), *spec, app::cliProgress());
         } catch (const InputError&) {
+            throw;
+        } catch (const Cancelled&) {
             throw;
         } catch (const Error& e) {
             throw OutputError(e.what());

@@ -1,5 +1,6 @@
 // hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET.json --profile P --out DIR
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "app/render_input.h"
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
@@ -31,7 +32,8 @@
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
-RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series) {
+RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series,
+                               const ProgressCallback& progress) {
     // The one place that turns the command line's INPUT into a Volume.
     RenderInput in;
     if (!rawSpec.empty()) {
@@ -40,7 +42,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
         return in;
     }
     if (input.empty()) {  // the built-in CT head phantom, written and read back through the DICOM importer
-        in.volume = std::make_shared<Volume>(dicom::loadDefaultPhantom());
+        in.volume = std::make_shared<Volume>(dicom::loadDefaultPhantom({}, progress));
         in.source = "built-in phantom";
         return in;
     }
@@ -57,7 +59,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
         return in;
     }
     // A DICOM folder, DICOMDIR or file: the given series, else the largest CT series (else the largest).
-    const auto scan = dicom::scanSeries(path);
+    const auto scan = dicom::scanSeries(path, progress);
     if (scan.series.empty())
         throw InputError("render: INPUT '" + input + "' holds no DICOM series, NRRD or Stanford CT head; expected one of "
                          "them or --raw FILE:WxHxD:TYPE[:SXxSYxSZ]");
@@ -71,7 +73,9 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
                 ((s.modality == "CT") == (pick->modality == "CT") && voxels(s) > voxels(*pick)))
                 pick = &s;
     }
-    auto loaded = dicom::loadSeries(*pick);
+    dicom::LoadOptions lo;
+    lo.progress = progress;
+    auto loaded = dicom::loadSeries(*pick, lo);
     in.volume = std::make_shared<Volume>(std::move(loaded.volume));
     in.source = input + " (series " + std::to_string(pick->number) + ")";
     // The series' warnings come again in the loader's report: each is listed once.
@@ -180,7 +184,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const auto profile = profileLibrary().load(o->profile);
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series);
+        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        if (!in.warnings.empty()) app::clearCliProgress();
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         // Refuses an unusable output folder before the work, and keeps the earlier result intact
         // until the new one is complete.
@@ -232,6 +237,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         cam.zoom = o->zoom;
         if (o->perspective) cam.projection = Camera::Projection::Perspective;
         RenderSettings rs;
+        rs.progress = app::cliProgress();
         rs.step_voxels = o->step;
         rs.preintegrate = !o->plain;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
@@ -254,12 +260,14 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             Image rgb;
             if (!res.a_star.empty()) rgb = labChromaToLinearRgb(res.luminance, res.a_star, res.b_star, tables.peak_cd_m2);
             writeExr(dir / "luminance.exr", res.luminance, rgb.empty() ? nullptr : &rgb);
-            const DisplayFrame frame = presentFrame(res.luminance, profile);
-            text = writeDisplayFrame(frame, profile, dir);
+            PresentOptions po;
+            po.progress = rs.progress;
+            const DisplayFrame frame = presentFrame(res.luminance, profile, po);
+            text = writeDisplayFrame(frame, profile, dir, rs.progress);
             nlohmann::json report = nlohmann::json::parse(text);
             nlohmann::json files = report["files"];
             files.push_back("luminance.exr");
-            writeExposurePreviews(res.luminance, dir, "preview", files);
+            writeExposurePreviews(res.luminance, dir, "preview", files, rs.progress);
             writeFileAtomically(dir / "tf.json", transferFunctionToJson(tf, op, profile, tables) + "\n");
             files.push_back("tf.json");
             const Histogram hist = fields.histogram(operand, 256);

@@ -3,6 +3,7 @@
 // lateral ventricles, frontal and maxillary sinuses with air, dense teeth) integrated over the voxels of
 // an anisotropic grid (partial volume, as a scanner's voxels are) and written as a real DICOM CT series through DCMTK (12-bit unsigned, intercept −1024 HU).
 // It is hdrvr's default input: `hdrvr render` with no input reads it back through the importer.
+#include "hdr/progress.h"
 #include "render/volume.h"
 
 #include <array>
@@ -46,11 +47,12 @@ std::string headPhantomSeriesDescription(const HeadPhantomSpec& spec);
 // are the time of the write (UTC), so two writes of the same spec give the same pixels and geometry
 // but not identical files. SliceThickness is spec.slice_mm (the voxels integrate over that depth)
 // and SeriesDescription names the thickness and grid. Throws hdrvr::Error when the spec is not
-// positive or a file cannot be written.
-void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec = {});
+// positive or a file cannot be written, hdrvr::Cancelled when progress ("write", slices) returns
+// false.
+void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec = {}, const ProgressCallback& progress = {});
 
 // Writes the phantom into a private temporary folder, reads it back through SeriesScanner and
-// VolumeLoader, removes the folder and returns the volume.
-Volume loadDefaultPhantom(const HeadPhantomSpec& spec = {});
+// VolumeLoader, removes the folder and returns the volume. `progress` sees each of those stages.
+Volume loadDefaultPhantom(const HeadPhantomSpec& spec = {}, const ProgressCallback& progress = {});
 
 }  // namespace hdrvr::dicom
