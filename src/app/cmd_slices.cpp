@@ -2,9 +2,11 @@
 // [--neurological] --out DIR: the axial, coronal and sagittal planes through a patient point, resampled
 // in patient space with their orientation letters burnt in (the viewer's slice views draw the same).
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "render/mpr.h"
 
 #include <cmath>
@@ -24,7 +26,7 @@ struct SlicesOpts {
     double window = 0, level = 0;
     CLI::Option *windowOpt = nullptr, *levelOpt = nullptr;  // given on the command line when count() > 0
     int size = 0;
-    bool crosshair = false, neurological = false, json = false;
+    bool crosshair = false, neurological = false, json = false, showPhi = false, overwrite = false;
 };
 
 Vec3 parsePoint(const std::string& text) {
@@ -67,9 +69,14 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
     sub->add_option("--out,-o", o->out, "Output folder (axial.png, coronal.png, sagittal.png, report.json)")
         ->capture_default_str();
     sub->add_flag("--json", o->json, "Print report.json on stdout");
+    sub->add_flag("--show-phi", o->showPhi, "Store the input's path in report.json (folder names may carry patient names)");
+    sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     r.add(sub, [o]() -> int {
         const std::optional<Vec3> given = o->at.empty() ? std::nullopt : std::optional<Vec3>(parsePoint(o->at));
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series);
+        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        if (!in.warnings.empty()) app::clearCliProgress();
+        for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
+        OutputSet output(o->out, "slices", o->overwrite);
         const Volume& v = *in.volume;
         const Vec3 at = given ? *given : volumeCentre(v);
         SliceWindow wl = defaultSliceWindow(v);
@@ -86,7 +93,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
         so.size = o->size;
         so.convention = o->neurological ? SliceConvention::Neurological : SliceConvention::Radiological;
 
-        const fs::path dir(o->out);
+        const fs::path dir = output.staging();
         nlohmann::json views = nlohmann::json::object(), files = nlohmann::json::array();
         std::vector<std::pair<fs::path, LabelledSlice>> images;
         for (const SlicePlane plane : {SlicePlane::Axial, SlicePlane::Coronal, SlicePlane::Sagittal}) {
@@ -108,7 +115,8 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
             images.emplace_back(dir / file, img);
         }
         nlohmann::json report = {
-            {"input", in.source},
+            {"input", sourceForReport(in, o->showPhi)},
+            {"warnings", in.warnings},
             {"volume", {{"dims", v.dims}, {"spacing_mm", v.spacing_mm}, {"modality", v.modality}}},
             {"convention", toString(so.convention)},
             {"at_lps_mm", vec(at)},
@@ -119,27 +127,15 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
         files.push_back("report.json");
         report["files"] = files;
         const std::string text = report.dump(2) + "\n";
-        try {
-            fs::create_directories(dir);
-            for (const auto& [file, img] : images) writePng8(file, img.width, img.height, 3, img.rgb);
-            std::ofstream f(dir / "report.json");
-            f << text;
-            if (!f) throw Error("cannot write '" + (dir / "report.json").string() + "'");
-        } catch (const InputError&) {
-            throw;
-        } catch (const Error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
-        } catch (const fs::filesystem_error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
-        }
+        for (const auto& [file, img] : images) writePng8(file, img.width, img.height, 3, img.rgb);
+        writeFileAtomically(dir / "report.json", text);
+        output.commit();
         if (o->json) {
             std::cout << text;
         } else {
             std::cout << "slices " << in.source << " through (" << std::fixed << std::setprecision(1) << at[0] << ", "
                       << at[1] << ", " << at[2] << ") mm LPS, " << toString(so.convention) << ", W " << wl.window << " L "
-                      << wl.level << " " << sliceValueUnit(v) << " → " << dir.string() << "/\n";
+                      << wl.level << " " << sliceValueUnit(v) << " → " << output.target().string() << "/\n";
             for (const auto& [name, view] : views.items())
                 std::cout << "  " << name << ": top " << view["labels"]["top"].get<std::string>() << ", left "
                           << view["labels"]["left"].get<std::string>() << ", " << std::setprecision(3)

@@ -46,6 +46,8 @@ TEST(SlicesCli, FlippedSeriesGetsRadiologicalLabelsAndPatientCentres) {
     EXPECT_EQ(report["window"]["unit"], "HU");
     EXPECT_EQ(report["window"]["window"], 2000);
     EXPECT_EQ(report["convention"], "radiological");
+    EXPECT_TRUE(report["warnings"].is_array());
+    EXPECT_EQ(report["input"].get<std::string>().find(dir.string()), std::string::npos) << "the path is withheld";
     // Finest spacing 3 mm; each plane through the point along its normal, centred on the volume.
     EXPECT_DOUBLE_EQ(v["axial"]["pixel_spacing_mm"].get<double>(), 3.0);
     EXPECT_NEAR(v["axial"]["centre_lps_mm"][2].get<double>(), 30, 1e-3);
