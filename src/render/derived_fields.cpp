@@ -26,8 +26,10 @@ void validate(const Volume& v) {
                          std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
                          std::to_string(v.dims[2]) + " voxels");
     for (size_t i = 0; i < v.hu.size(); ++i)
-        if (!std::isfinite(v.hu[i]))
-            throw InputError("volume: voxel " + std::to_string(i) + " is not finite; expected finite values");
+        if (!(std::abs(v.hu[i]) <= kMaxVolumeValue))
+            throw InputError("volume" + (v.description.empty() ? std::string() : " '" + v.description + "'") + ": voxel " +
+                             std::to_string(i) + " is " + std::to_string(v.hu[i]) +
+                             "; expected a finite value within ±1e12");
 }
 
 // Gradient magnitude with a padding mask (empty mask = no padding).

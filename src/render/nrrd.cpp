@@ -160,7 +160,6 @@ Volume readNrrd(const std::filesystem::path& path) {
     if (keys.count("modality")) v.modality = keys["modality"];
     v.values_hu = keys.count("hdrvr_units") && keys["hdrvr_units"] == "HU";
 
-    std::vector<char> raw(v.voxelCount() * t->second.bytes);
     // Data: attached, one detached file, a printf pattern "name.%d min max step", or "LIST"
     // followed by one file name per line (NRRD0004 "data file").
     std::vector<std::filesystem::path> parts;
@@ -195,6 +194,28 @@ Volume readNrrd(const std::filesystem::path& path) {
             parts.push_back(path.parent_path() / spec);
         }
     }
+    // What the header claims is compared with the bytes present before anything is allocated: a header
+    // of 1600³ floats beside 4 KiB of data is a bad file, not a 16 GB allocation.
+    const size_t needBytes = v.voxelCount() * t->second.bytes;
+    std::uintmax_t present = 0;
+    if (parts.empty()) {
+        const auto here = in.tellg();
+        std::error_code ec;
+        const std::uintmax_t size = std::filesystem::file_size(path, ec);
+        if (!ec && here >= 0) present = size - static_cast<std::uintmax_t>(here);
+    } else {
+        for (const auto& part : parts) {
+            std::error_code ec;
+            const std::uintmax_t size = std::filesystem::file_size(part, ec);
+            if (ec) throw InputError("NRRD '" + path.string() + "': cannot open data file '" + part.string() + "' (" + ec.message() + ")");
+            present += size;
+        }
+    }
+    if (present < needBytes)
+        throw InputError("NRRD '" + path.string() + "': header claims " + std::to_string(v.dims[0]) + "x" +
+                         std::to_string(v.dims[1]) + "x" + std::to_string(v.dims[2]) + " " + type + " voxels (" +
+                         std::to_string(needBytes) + " bytes), the data holds " + std::to_string(present) + " bytes");
+    std::vector<char> raw(needBytes);
     size_t got = 0;
     if (parts.empty()) {
         in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
@@ -221,6 +242,12 @@ Volume readNrrd(const std::filesystem::path& path) {
         case 6: convert<float>(raw, swap, v.hu); break;
         default: convert<double>(raw, swap, v.hu); break;
     }
+    for (size_t i = 0; i < v.hu.size(); ++i)
+        if (!(std::abs(v.hu[i]) <= kMaxVolumeValue))
+            throw InputError("NRRD '" + path.string() + "': voxel (" + std::to_string(i % size_t(v.dims[0])) + ", " +
+                             std::to_string(i / size_t(v.dims[0]) % size_t(v.dims[1])) + ", " +
+                             std::to_string(i / (size_t(v.dims[0]) * size_t(v.dims[1]))) + ") is " +
+                             std::to_string(v.hu[i]) + "; expected a finite value within ±1e12");
     return v;
 }
 

@@ -10,6 +10,11 @@
 
 namespace hdrvr {
 
+// The largest voxel magnitude the renderers take: value × gradient magnitude (the product operand)
+// of two such values stays far inside float's range (3.4e38), so no finite input gives a non-finite
+// pixel. CT values are within a few 10⁴ HU; raw 32-bit data within 4.3e9.
+constexpr double kMaxVolumeValue = 1e12;
+
 struct Volume {
     std::array<int, 3> dims{0, 0, 0};              // columns (i), rows (j), slices (k); i fastest
     std::array<double, 3> spacing_mm{1, 1, 1};     // along i, j, k

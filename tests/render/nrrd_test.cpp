@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -85,6 +87,42 @@ TEST(Nrrd, BadInputIsAnInputError) {
     Volume v;
     v.dims = {2, 2, 2};
     EXPECT_THROW(writeNrrd(p, v), InputError);  // no voxels
+}
+
+// A header that claims more data than the file holds is refused before anything is allocated (1600³
+// floats would be a 16 GB allocation), and values no renderer can take (NaN, ±3e38: their gradients
+// overflow) are refused with the file and the voxel named.
+TEST(Nrrd, ClaimsAreCheckedAgainstTheDataAndValuesAgainstTheirRange) {
+    const auto p = tempFile("claims.nrrd");
+    {
+        std::ofstream f(p, std::ios::binary);
+        f << "NRRD0004\ntype: float\ndimension: 3\nsizes: 1600 1600 1600\nencoding: raw\n\n" << std::string(4096, '\0');
+    }
+    try {
+        readNrrd(p);
+        FAIL() << "a 16 GB claim with 4 KiB of data was read";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("16384000000 bytes"), std::string::npos) << m;
+        EXPECT_NE(m.find("holds 4096 bytes"), std::string::npos) << m;
+        EXPECT_NE(m.find(p.string()), std::string::npos) << m;
+    }
+    for (const float bad : {3e38f, -3e38f, std::numeric_limits<float>::quiet_NaN()}) {
+        {
+            std::ofstream f(p, std::ios::binary);
+            f << "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 1 1\nencoding: raw\nendian: little\n\n";
+            const float data[2] = {0.0f, bad};
+            f.write(reinterpret_cast<const char*>(data), sizeof data);
+        }
+        try {
+            readNrrd(p);
+            FAIL() << "voxel value " << bad << " was accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("voxel (1, 0, 0)"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+        }
+    }
+    std::filesystem::remove(p);
 }
 
 }  // namespace
