@@ -23,6 +23,8 @@ struct ProgressReport {
     std::int64_t total = 0;
     std::string_view unit;   // what done and total count, plural: "files", "slices", "tiles", "frames"
 
+    // A fraction of `stage` that counts no units.
+    static ProgressReport fractionOf(std::string_view stage, double fraction) { return {stage, fraction, 0, 0, {}}; }
     // `done` of `total` `unit`; the fraction follows (0 when total is 0).
     static ProgressReport counted(std::string_view stage, std::int64_t done, std::int64_t total, std::string_view unit) {
         return {stage, total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0.0, done, total, unit};
@@ -51,7 +53,7 @@ public:
 
     explicit operator bool() const noexcept { return static_cast<bool>(fn_); }
     bool operator()(const ProgressReport& r) const { return fn_(r); }
-    bool operator()(double fraction, std::string_view stage) const { return fn_(ProgressReport{stage, fraction, 0, 0, {}}); }
+    bool operator()(double fraction, std::string_view stage) const { return fn_(ProgressReport::fractionOf(stage, fraction)); }
     bool operator()(std::string_view stage, std::int64_t done, std::int64_t total, std::string_view unit) const {
         return fn_(ProgressReport::counted(stage, done, total, unit));
     }

@@ -17,14 +17,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// A report that counts nothing, only a fraction.
-ProgressReport fractionOf(std::string_view stage, double fraction) {
-    ProgressReport r;
-    r.stage = stage;
-    r.fraction = fraction;
-    return r;
-}
-
 struct FakeClock {
     std::chrono::steady_clock::time_point now{};
     ProgressLine::Clock clock() {
@@ -60,13 +52,13 @@ std::string trimRight(std::string s) {
 TEST(ProgressLine, FormatsStageCountsPercentElapsedAndLeft) {
     EXPECT_EQ(ProgressLine::format(ProgressReport::counted("decode", 128, 512, "files"), 3.0),
               "decode  128/512 files   25 %  0:03 elapsed, 0:09 left");
-    EXPECT_EQ(ProgressLine::format(fractionOf("render", 0.5), 61.0), "render   50 %  1:01 elapsed, 1:01 left");
+    EXPECT_EQ(ProgressLine::format(ProgressReport::fractionOf("render", 0.5), 61.0), "render   50 %  1:01 elapsed, 1:01 left");
     // Nothing done yet: no rate, so no estimate.
     EXPECT_EQ(ProgressLine::format(ProgressReport::counted("scan", 0, 10, "files"), 0.4), "scan  0/10 files    0 %  0:00 elapsed, -:-- left");
     // Out-of-range fractions are shown clamped, never as garbage.
-    EXPECT_NE(ProgressLine::format(fractionOf("x", 7.0), 1).find("100 %"), std::string::npos);
-    EXPECT_NE(ProgressLine::format(fractionOf("x", -1.0), 1).find("  0 %"), std::string::npos);
-    EXPECT_NE(ProgressLine::format(fractionOf("x", std::nan("")), 1).find("  0 %"), std::string::npos);
+    EXPECT_NE(ProgressLine::format(ProgressReport::fractionOf("x", 7.0), 1).find("100 %"), std::string::npos);
+    EXPECT_NE(ProgressLine::format(ProgressReport::fractionOf("x", -1.0), 1).find("  0 %"), std::string::npos);
+    EXPECT_NE(ProgressLine::format(ProgressReport::fractionOf("x", std::nan("")), 1).find("  0 %"), std::string::npos);
 }
 
 TEST(ProgressLine, FormatsDurations) {
@@ -119,11 +111,11 @@ TEST(ProgressLine, ErasesWhenTheStageCompletesAndPadsShorterText) {
     const std::string first = out.str();
     ASSERT_EQ(first.front(), '\r');
     t.now += 150ms;
-    line.report(fractionOf("scan", 0.5));  // shorter: the rest of the old line is blanked
+    line.report(ProgressReport::fractionOf("scan", 0.5));  // shorter: the rest of the old line is blanked
     EXPECT_EQ(trimRight(visible(out.str())), "scan   50 %  0:00 elapsed, 0:00 left");
     EXPECT_GE(visible(out.str()).size(), first.size() - 1);
     t.now += 1ms;
-    line.report(fractionOf("scan", 1.0));
+    line.report(ProgressReport::fractionOf("scan", 1.0));
     EXPECT_FALSE(line.shown());
     EXPECT_EQ(trimRight(visible(out.str())), "");
     EXPECT_EQ(out.str().back(), '\r');  // the cursor is back at the start of a blank line
@@ -168,9 +160,9 @@ TEST(ProgressLine, ElapsedAndLeftAreOfTheCurrentStage) {
     EXPECT_EQ(trimRight(visible(out.str())), "decode  50/100 files   50 %  0:02 elapsed, 0:02 left");
     // The same stage again (the next render of a benchmark): the fraction falls, the clock restarts.
     t.now += 1s;
-    line.report(fractionOf("decode", 0.1));
+    line.report(ProgressReport::fractionOf("decode", 0.1));
     t.now += 1s;
-    line.report(fractionOf("decode", 0.2));
+    line.report(ProgressReport::fractionOf("decode", 0.2));
     EXPECT_EQ(trimRight(visible(out.str())), "decode   20 %  0:01 elapsed, 0:04 left");
 }
 

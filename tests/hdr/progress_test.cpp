@@ -10,24 +10,12 @@
 using hdrvr::ProgressCallback;
 using hdrvr::ProgressReport;
 
-namespace {
-
-// A report that counts nothing, only a fraction.
-ProgressReport fractionOf(std::string_view stage, double fraction) {
-    ProgressReport r;
-    r.stage = stage;
-    r.fraction = fraction;
-    return r;
-}
-
-}  // namespace
-
 TEST(Progress, EmptyCallbacksStayEmpty) {
     EXPECT_FALSE(ProgressCallback{});
     EXPECT_FALSE(ProgressCallback(nullptr));
     EXPECT_FALSE(ProgressCallback(std::function<bool(double, std::string_view)>{}));
     EXPECT_FALSE(ProgressCallback(std::function<bool(const ProgressReport&)>{}));
-    EXPECT_FALSE(hdrvr::progressPart({}, fractionOf("x", 0), 0, 1));
+    EXPECT_FALSE(hdrvr::progressPart({}, ProgressReport::fractionOf("x", 0), 0, 1));
 }
 
 TEST(Progress, ABarListenerSeesFractionAndStageOfCountedReports) {
