@@ -18,7 +18,8 @@ std::vector<fs::path> displayFolders() { return app::displayFolders(); }
 
 ProfileLibrary profileLibrary() { return ProfileLibrary(displayFolders()); }
 
-void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+std::string jsonText(const nlohmann::json& j) { return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace); }
+void printJson(const nlohmann::json& j) { std::cout << jsonText(j) << std::endl; }
 
 std::pair<int, int> parseImageSize(const std::string& s) {
     // The whole text must be WIDTHxHEIGHT; from_chars reports an out-of-range number instead of

@@ -40,6 +40,9 @@ struct Registry {
     void add(CLI::App* sub, Action a) { actions.emplace_back(sub, std::move(a)); }
 };
 
+// A JSON document as text, 2-space indented. Strings that are not valid UTF-8 (a file name in a
+// legacy encoding) have their bad bytes replaced by U+FFFD instead of failing the whole document.
+std::string jsonText(const nlohmann::json& j);
 void printJson(const nlohmann::json& j);
 // --size WIDTHxHEIGHT, both in 1..16384; throws InputError naming the value.
 std::pair<int, int> parseImageSize(const std::string& text);

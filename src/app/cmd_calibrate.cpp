@@ -190,7 +190,7 @@ int runCalibrate(const CalibrateOptions& o) {
                 name, o.description.empty() ? "GSDF-calibrated from " + source + " (" + date + ")" : o.description, curve,
                 lut, meta);
         }
-        const int rc = writeOutputs(out, *profile, report.dump(2) + "\n",
+        const int rc = writeOutputs(out, *profile, jsonText(report) + "\n",
                                     {{"response.png", conformanceResponsePlot(measured, &predicted)},
                                      {"deviation.png", conformanceDeviationPlot(measured, &predicted)}},
                                     rec);

@@ -89,7 +89,7 @@ void addPresentCommand(CLI::App& app, Registry& r) {
             writeExposurePreviews(frame.simulated, dir, "preview", files, progress);
             report["files"] = files;
         }
-        text = report.dump(2) + "\n";
+        text = jsonText(report) + "\n";
         writeFileAtomically(dir / "report.json", text);
         output.commit();
         if (o->json) {

@@ -58,7 +58,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
         in.source = input;
         return in;
     }
-    // A DICOM folder, DICOMDIR or file: the given series, else the largest CT series (else the largest).
+    // A DICOM folder, DICOMDIR or file: the given series, else dicom::defaultSeries (the largest intact CT volume).
     const auto scan = dicom::scanSeries(path, progress);
     if (scan.series.empty())
         throw InputError("render: INPUT '" + input + "' holds no DICOM series, NRRD or Stanford CT head; expected one of "
@@ -67,11 +67,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
     if (!series.empty()) {
         pick = &dicom::selectSeries(scan, series);
     } else {
-        auto voxels = [](const dicom::SeriesInfo& s) { return double(s.dims[0]) * s.dims[1] * s.dims[2]; };
-        for (const auto& s : scan.series)
-            if (!pick || (s.modality == "CT") > (pick->modality == "CT") ||
-                ((s.modality == "CT") == (pick->modality == "CT") && voxels(s) > voxels(*pick)))
-                pick = &s;
+        pick = dicom::defaultSeries(scan);
     }
     dicom::LoadOptions lo;
     lo.progress = progress;
@@ -150,7 +146,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                                              "and present it on a display");
     sub->add_option("input", o->input, "DICOM folder/DICOMDIR/file, NRRD (.nrrd/.nhdr) or Stanford CT head folder; "
                                        "none: the built-in CT head phantom through the DICOM importer");
-    sub->add_option("--series", o->series, "DICOM series to render: UID or index (default: the largest CT series)");
+    sub->add_option("--series", o->series, "DICOM series to render: UID or index (default: the largest intact CT volume)");
     sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (TYPE uint8, uint16le/be, int16le/be, float32le; .gz ok)");
     sub->add_option("--operator", o->op, "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product")
         ->capture_default_str();
@@ -299,7 +295,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                               {"distinct_levels", use.distinct_levels},
                               {"fraction_of_display", use.span_jnd / profile.jndSteps()}}},
             };
-            text = report.dump(2) + "\n";
+            text = jsonText(report) + "\n";
             writeFileAtomically(dir / "report.json", text);
         }
         output.commit();

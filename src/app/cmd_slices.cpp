@@ -55,7 +55,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
         "on the left");
     sub->add_option("input", o->input, "DICOM folder/DICOMDIR/file, NRRD (.nrrd/.nhdr) or Stanford CT head folder; "
                                        "none: the built-in CT head phantom through the DICOM importer");
-    sub->add_option("--series", o->series, "DICOM series: UID or index (default: the largest CT series)");
+    sub->add_option("--series", o->series, "DICOM series: UID or index (default: the largest intact CT volume)");
     sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (as hdrvr render)");
     sub->add_option("--at", o->at, "Point X,Y,Z (mm, LPS patient coordinates) all three planes pass through "
                                    "(default: the volume's centre)");
@@ -126,7 +126,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
         };
         files.push_back("report.json");
         report["files"] = files;
-        const std::string text = report.dump(2) + "\n";
+        const std::string text = jsonText(report) + "\n";
         for (const auto& [file, img] : images) writePng8(file, img.width, img.height, 3, img.rgb);
         writeFileAtomically(dir / "report.json", text);
         output.commit();

@@ -24,7 +24,7 @@ std::string sourceForReport(const RenderInput& in, bool showPhi);
 
 // A --raw spec; else INPUT: empty = the built-in phantom (through the DICOM importer), .nrrd/.nhdr,
 // a Stanford CT head folder, or DICOM (folder, DICOMDIR, file; `series` = UID or index, default the
-// largest CT series). Throws InputError naming what is wrong and what is accepted, Cancelled when
+// largest intact CT volume). Throws InputError naming what is wrong and what is accepted, Cancelled when
 // `progress` (the DICOM scan and load, the phantom's writing) returns false.
 RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series = {},
                                const ProgressCallback& progress = {});

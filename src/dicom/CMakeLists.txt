@@ -14,7 +14,7 @@ add_library(hdrvr_dicom STATIC
 )
 target_include_directories(hdrvr_dicom PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom
-  PUBLIC hdrvr::volume Threads::Threads
+  PUBLIC hdrvr::volume hdrvr::hdr Threads::Threads
   PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::warnings)
 add_library(hdrvr::dicom ALIAS hdrvr_dicom)
 

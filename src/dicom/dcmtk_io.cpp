@@ -4,6 +4,7 @@
 
 #include "dicom/jpeg2000_decoder.h"
 #include "hdr/error.h"
+#include "hdr/utf8.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -21,6 +22,8 @@
 #include <dcmtk/oflog/oflog.h>
 
 #include <cmath>
+#include <iconv.h>
+#include <optional>
 #include <cstring>
 #include <mutex>
 
@@ -55,10 +58,101 @@ std::string str(DcmItem* item, const DcmTagKey& key) {
     if (!item) return {};
     DcmElement* e = nullptr;
     if (item->findAndGetElement(key, e).good())
-        if (const auto raw = unknownVrBytes(e)) return trimText(*raw);
+        if (const auto raw = unknownVrBytes(e)) return validUtf8(trimText(*raw));
     OFString s;
-    if (item->findAndGetOFStringArray(key, s).good()) return std::string(s.c_str());
+    // Text is UTF-8 after decodeText(); what could not be decoded keeps no invalid byte.
+    if (item->findAndGetOFStringArray(key, s).good()) return validUtf8(std::string(s.c_str(), s.length()));
     return {};
+}
+
+// Text attributes converted from the declared SpecificCharacterSet to UTF-8 (PS3.5 §6.1; Latin-1,
+// UTF-8, GB18030 and the ISO 2022 sets of Japan, Korea and China, through DCMTK and iconv). Returns
+// a warning where the set is unknown or a value does not decode; the text is then read as it is,
+// with the bytes that are not UTF-8 replaced.
+std::optional<std::string> iconvToUtf8(const std::string& bytes, const char* from) {
+    iconv_t cd = ::iconv_open("UTF-8", from);
+    if (cd == reinterpret_cast<iconv_t>(-1)) return std::nullopt;
+    std::string out(bytes.size() * 4 + 16, '\0');
+    char* in = const_cast<char*>(bytes.data());
+    char* o = out.data();
+    size_t inLeft = bytes.size(), outLeft = out.size();
+    const bool ok = ::iconv(cd, &in, &inLeft, &o, &outLeft) != static_cast<size_t>(-1) &&
+                    ::iconv(cd, nullptr, nullptr, &o, &outLeft) != static_cast<size_t>(-1);
+    ::iconv_close(cd);
+    if (!ok) return std::nullopt;
+    out.resize(out.size() - outLeft);
+    return out;
+}
+
+// Japanese DICOM text: 7-bit runs with ISO 2022 escapes (JIS X 0201 Roman, JIS X 0208, JIS X 0212)
+// decoded by glibc's ISO-2022-JP-2, and, where value 1 of SpecificCharacterSet is ISO 2022 IR 13,
+// half-width katakana as single bytes 0xA1…0xDF in G1 (JIS X 0201: U+FF61 + byte − 0xA1). A run
+// after a katakana byte starts again with the last designation, as the ISO 2022 state carries on.
+std::optional<std::string> japaneseToUtf8(const std::string& raw) {
+    std::string out, run, designation;
+    const auto flush = [&]() {
+        if (run.empty()) return true;
+        const auto text = iconvToUtf8(run, "ISO-2022-JP-2");
+        if (!text) return false;
+        out += *text;
+        run = designation;
+        return true;
+    };
+    for (size_t i = 0; i < raw.size(); ++i) {
+        const auto c = static_cast<unsigned char>(raw[i]);
+        if (c == 0x1B) {
+            size_t e = i + 1;
+            while (e < raw.size() && raw[e] >= 0x20 && raw[e] <= 0x2F) ++e;  // intermediate bytes, then the final one
+            if (e >= raw.size()) return std::nullopt;
+            designation = raw.substr(i, e - i + 1);
+            run += designation;
+            i = e;
+        } else if (c >= 0xA1 && c <= 0xDF) {
+            if (!flush()) return std::nullopt;
+            const unsigned cp = 0xFF61 + (c - 0xA1);
+            out += static_cast<char>(0xE0 | (cp >> 12));
+            out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+            out += static_cast<char>(0x80 | (cp & 0x3F));
+        } else if (c >= 0x80) {
+            return std::nullopt;
+        } else {
+            run += static_cast<char>(c);
+        }
+    }
+    if (!flush()) return std::nullopt;
+    return out;
+}
+
+// Debian's DCMTK converts through glibc's iconv, which has no tables for JIS X 0208 and 0212 on
+// their own (ISO-IR-87, ISO-IR-159), so DCMTK cannot open them. glibc's ISO-2022-JP-2 decoder reads
+// the same escape sequences (ESC $ B, ESC $ ( D, ESC ( B, ESC ( J; PS3.3 C.12.1.1.2), so Japanese
+// text is decoded through it, value by value. False where a value does not decode.
+bool decodeJapaneseIso2022(DcmDataset* ds) {
+    bool all = true;
+    for (unsigned long i = 0; i < ds->card(); ++i) {
+        DcmElement* e = ds->getElement(i);
+        const DcmEVR vr = e ? e->getVR() : EVR_UNKNOWN;
+        if (vr != EVR_PN && vr != EVR_LO && vr != EVR_SH && vr != EVR_ST && vr != EVR_LT && vr != EVR_UT && vr != EVR_UC) continue;
+        OFString raw;
+        if (e->getOFStringArray(raw).bad() || raw.empty()) continue;
+        const auto utf8 = japaneseToUtf8(std::string(raw.c_str(), raw.length()));
+        if (utf8) e->putString(utf8->c_str());
+        else all = false;
+    }
+    ds->putAndInsertString(DCM_SpecificCharacterSet, "ISO_IR 192");
+    return all;
+}
+
+std::string decodeText(DcmDataset* ds) {
+    OFString charset;
+    if (ds->findAndGetOFStringArray(DCM_SpecificCharacterSet, charset).bad() || charset.empty()) return {};
+    const OFCondition c = ds->convertToUTF8();
+    if (c.good()) return {};
+    const std::string set(charset.c_str(), charset.length());
+    const bool japanese = set.find("ISO 2022 IR 87") != std::string::npos || set.find("ISO 2022 IR 159") != std::string::npos;
+    if (japanese && decodeJapaneseIso2022(ds)) return {};
+    return "SpecificCharacterSet '" + printableText(std::string(charset.c_str(), charset.length())) +
+           "' could not be decoded (" + c.text() + "); text attributes are shown with undecodable bytes replaced";
 }
 
 std::vector<std::string> splitValues(const std::string& text) {
@@ -305,6 +399,7 @@ HeaderRead readFrameHeaders(const std::filesystem::path& file) {
     }
     out.isDicom = true;
     FrameHeader h;
+    if (std::string w = decodeText(ds); !w.empty()) h.warnings.push_back(std::move(w));
     h.path = file.string();
     h.sopInstanceUid = str(ds, DCM_SOPInstanceUID);
     h.sopClassUid = str(ds, DCM_SOPClassUID);

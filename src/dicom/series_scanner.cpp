@@ -2,6 +2,7 @@
 
 #include "dicom/dcmtk_io.h"
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 #include "hdr/parallel.h"
 
 #include <algorithm>
@@ -199,7 +200,8 @@ ScanReport scanSeries(const std::filesystem::path& path, const ProgressCallback&
         for (auto it = fs::recursive_directory_iterator(path, fs::directory_options::skip_permission_denied, ec);
              it != fs::recursive_directory_iterator(); it.increment(ec)) {
             if (ec) break;
-            if (it->is_regular_file(ec)) all.push_back(it->path());
+            // hdrvr's own marker of a complete output set is not an image of the study.
+            if (it->is_regular_file(ec) && it->path().filename() != OutputSet::kMarker) all.push_back(it->path());
         }
         std::sort(all.begin(), all.end());
         for (const auto& f : all) {
@@ -259,6 +261,26 @@ ScanReport scanSeries(const std::filesystem::path& path, const ProgressCallback&
     r.skippedFiles = static_cast<int>(r.skipped.size());
     for (auto& w : warnings) r.warnings.push_back(std::move(w));
     return r;
+}
+
+namespace {
+
+bool pixelDataComplete(const SeriesInfo& s) {
+    return std::none_of(s.frames.begin(), s.frames.end(), [](const FrameHeader& f) {
+        return !f.encapsulated && f.pixelDataBytes < f.expectedPixelBytes();
+    });
+}
+
+}  // namespace
+
+const SeriesInfo* defaultSeries(const ScanReport& report) {
+    const SeriesInfo* pick = nullptr;
+    const auto rank = [](const SeriesInfo& s) {
+        return std::tuple(pixelDataComplete(s), s.kind == "volume", s.modality == "CT", double(s.dims[0]) * s.dims[1] * s.dims[2]);
+    };
+    for (const auto& s : report.series)
+        if (!pick || rank(s) > rank(*pick)) pick = &s;
+    return pick;
 }
 
 const SeriesInfo& selectSeries(const ScanReport& report, const std::string& sel) {

@@ -59,4 +59,10 @@ ScanReport groupSeries(std::vector<FrameHeader> frames);
 // in report.series. Throws hdrvr::InputError listing the valid choices.
 const SeriesInfo& selectSeries(const ScanReport& report, const std::string& uidOrIndex);
 
+// The series a reader means when none is named: a stack whose native PixelData holds what its
+// Rows×Columns claim, before one that does not (a slice with corrupted Rows/Columns must not win by
+// its claimed size); then a volume before a single image, localizer or screenshot; then CT; then the
+// most voxels. Null when the report has no series.
+const SeriesInfo* defaultSeries(const ScanReport& report);
+
 }  // namespace hdrvr::dicom

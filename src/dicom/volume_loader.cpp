@@ -14,6 +14,8 @@
 #include <set>
 #ifdef __linux__
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 #endif
 
 namespace hdrvr::dicom {
@@ -41,6 +43,27 @@ void allocateVoxels(std::vector<float>& v, size_t n, float value) {
     if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 #endif
     v.assign(n, value);
+}
+
+// A volume that cannot be held is refused with the sizes, before it is allocated: the memory this
+// process may use is the smaller of the machine's RAM and its address-space limit (ulimit -v).
+void checkFitsInMemory(const std::string& name, unsigned long long bytes) {
+    unsigned long long limit = ~0ull;
+#ifdef __linux__
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+    if (pages > 0 && page > 0) limit = static_cast<unsigned long long>(pages) * static_cast<unsigned long long>(page);
+    rlimit as{};
+    if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) limit = std::min<unsigned long long>(limit, as.rlim_cur);
+#endif
+    if (bytes > limit) {
+        const auto gib = [](unsigned long long b) {
+            char t[32];
+            std::snprintf(t, sizeof t, "%.1f GiB", static_cast<double>(b) / double(1ull << 30));
+            return std::string(t);
+        };
+        throw InputError(name + ": the volume needs " + gib(bytes) + " of memory; this process may use " + gib(limit) +
+                         " (RAM, ulimit -v)");
+    }
 }
 
 std::string fmt(double v, int digits = 2) {
@@ -115,6 +138,14 @@ LoadedVolume loadSeries(const SeriesInfo& s, const LoadOptions& opt) {
     if (voxels > opt.maxVoxels)
         throw InputError(name + ": " + std::to_string(f0.columns) + "×" + std::to_string(f0.rows) + "×" + std::to_string(n) + " = " +
                          std::to_string(voxels) + " voxels is over the limit of " + std::to_string(opt.maxVoxels));
+    // What the headers claim is checked against what the files hold before anything is allocated:
+    // a slice whose Rows/Columns were corrupted to 46000×46000 must not cost 8 GB first.
+    for (const auto& f : frames)
+        if (!f.encapsulated && f.pixelDataBytes < f.expectedPixelBytes())
+            throw InputError(name + ": '" + f.path + "' PixelData has " + std::to_string(f.pixelDataBytes) + " bytes, Rows×Columns×Frames " +
+                             std::to_string(f.columns) + "×" + std::to_string(f.rows) + "×" + std::to_string(f.framesInFile) + " at " +
+                             std::to_string(f.bitsAllocated) + " bits needs " + std::to_string(f.expectedPixelBytes()));
+    checkFitsInMemory(name, voxels * sizeof(float));
 
     if (n > 1) {
         for (const auto& f : frames)

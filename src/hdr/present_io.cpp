@@ -79,7 +79,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
     if (f.kind == DisplayKind::DualModulation) report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
     files.push_back("report.json");
     report["files"] = files;
-    std::string text = report.dump(2) + "\n";
+    std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     writeFileAtomically(dir / "report.json", text);
     return text;
 }

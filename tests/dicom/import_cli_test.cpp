@@ -90,5 +90,25 @@ TEST(ImportCli, ExitCodes) {
     EXPECT_EQ(hdrvrRun("import " + kMixed + " --series 1 --out /nonexistent/dir/x.nrrd").code, 4);
 }
 
+// A folder name in a legacy encoding (Latin-1 "phé") is not UTF-8: the listing, --json and the
+// render report stay valid, with the bad byte replaced; the marker of hdrvr's own result folder is
+// not counted as a skipped file.
+TEST(ImportCli, AFolderNameThatIsNotUtf8BreaksNeitherJsonNorRender) {
+    const auto base = std::filesystem::temp_directory_path() / ("hdrvr-cli-latin1-" + std::to_string(::getpid()));
+    const std::string dir = (base / "ph\xE9").string();
+    ASSERT_EQ(hdrvrRun("phantom --size 32 --slices 8 --out '" + dir + "'").code, 0);
+    const auto json = hdrvrRun("import '" + dir + "' --json");
+    ASSERT_EQ(json.code, 0) << json.out;
+    const auto j = nlohmann::json::parse(json.out);
+    EXPECT_EQ(j["skipped_files"].get<int>(), 0) << json.out;
+    EXPECT_EQ(hdrvrRun("import '" + dir + "'").code, 0);
+    const std::string out = (base / "render").string();
+    const auto render = hdrvrRun("render '" + dir + "' --size 32x32 --show-phi --out " + out);
+    ASSERT_EQ(render.code, 0) << render.out;
+    const auto report = test::readJson(out + "/report.json");
+    EXPECT_NE(report["input"].get<std::string>().find("ph\xEF\xBF\xBD"), std::string::npos) << report["input"];
+    std::filesystem::remove_all(base);
+}
+
 }  // namespace
 }  // namespace hdrvr

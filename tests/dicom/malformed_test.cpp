@@ -315,5 +315,105 @@ TEST(Malformed, PerFileRescaleAndMissingSliceResampled) {
     EXPECT_FLOAT_EQ(lv.volume.at(0, 0, 3), (-800.0f + -624.0f) / 2);
 }
 
+// Text attributes in the declared character set come out as UTF-8 (PS3.5 §6.1); the examples are
+// PS3.5 Annexes H (Japanese), I (Korean) and J (Chinese).
+struct CharsetCase {
+    const char* charset;
+    const char* stored;  // the bytes of PatientName as the writer stored them
+    const char* utf8;    // what a reader must see
+    const char* storedLo = nullptr;  // SeriesDescription (LO) where it differs: '^' resets no designation in LO
+    const char* utf8Lo = nullptr;
+};
+
+ScanReport scanOneSeriesWithText(const fs::path& dir, const CharsetCase& c) {
+    writeStack(dir, 3, [&](DcmDataset& d, int) {
+        if (*c.charset) d.putAndInsertString(DCM_SpecificCharacterSet, c.charset);
+        d.putAndInsertString(DCM_SeriesDescription, c.storedLo ? c.storedLo : c.stored);
+        d.putAndInsertString(DCM_PatientName, c.stored);
+    });
+    return scanSeries(dir);
+}
+
+TEST(Malformed, TextIsDecodedThroughItsDeclaredCharacterSet) {
+    const CharsetCase cases[] = {
+        {"ISO_IR 100", "Sch\xE4" "del nativ", "Schädel nativ"},
+        {"ISO_IR 192", "Schädel nativ", "Schädel nativ"},
+        {"\\ISO 2022 IR 87", "Yamada^Tarou=\033$B;3ED\033(B^\033$BB@O:\033(B", "Yamada^Tarou=山田^太郎"},
+        {"\\ISO 2022 IR 149", "Hong^Gildong=\033$)C\xFB\xF3^\033$)C\xD1\xCE\xD4\xD7", "Hong^Gildong=洪^吉洞"},
+        {"GB18030", "Wang^XiaoDong=\xCD\xF5^\xD0\xA1\xB6\xAB", "Wang^XiaoDong=王^小东"},
+        {"\\ISO 2022 IR 58", "Zhang^XiaoDong=\033$)A\xD5\xC5^\033$)A\xD0\xA1\xB6\xAB", "Zhang^XiaoDong=张^小东",
+         "\033$)A\xD5\xC5\xD0\xA1\xB6\xAB CT", "张小东 CT"},
+        {"ISO 2022 IR 13\\ISO 2022 IR 87", "\xD4\xCF\xC0\xDE^\xC0\xDB\xB3=\033$B;3ED\033(J^\033$BB@O:\033(J",
+         "ﾔﾏﾀﾞ^ﾀﾛｳ=山田^太郎"},
+    };
+    for (const auto& c : cases) {
+        TempDir t;
+        const auto r = scanOneSeriesWithText(t.path, c);
+        ASSERT_EQ(r.series.size(), 1u) << c.charset;
+        EXPECT_EQ(r.series.front().description, c.utf8Lo ? c.utf8Lo : c.utf8) << c.charset;
+        EXPECT_EQ(r.series.front().patientName, c.utf8) << c.charset;
+        EXPECT_FALSE(anyContains(r.series.front().warnings, "SpecificCharacterSet")) << c.charset;
+    }
+}
+
+TEST(Malformed, UndecodableTextIsWarnedAndNeverInvalidUtf8) {
+    {
+        TempDir t;  // a character set nobody defines: warned, the bad byte replaced
+        const auto r = scanOneSeriesWithText(t.path, {"ISO_IR 999", "Sch\xE4" "del", ""});
+        ASSERT_EQ(r.series.size(), 1u);
+        EXPECT_EQ(r.series.front().description, "Sch\xEF\xBF\xBD" "del");
+        EXPECT_TRUE(anyContains(r.series.front().warnings, "SpecificCharacterSet 'ISO_IR 999' could not be decoded"));
+    }
+    {
+        TempDir t;  // none declared (the default repertoire) but Latin-1 bytes stored
+        const auto r = scanOneSeriesWithText(t.path, {"", "Sch\xE4" "del", ""});
+        ASSERT_EQ(r.series.size(), 1u);
+        EXPECT_EQ(r.series.front().description, "Sch\xEF\xBF\xBD" "del");
+    }
+}
+
+TEST(Malformed, ASliceClaimingAHugeSizeIsRefusedBeforeAllocatingAndIsNotTheDefault) {
+    TempDir t;
+    // One slice of five with Rows/Columns corrupted to 46000: its 128 bytes of PixelData cannot
+    // hold what it claims (4 232 000 000 bytes).
+    writeStack(t.path, 5, [](DcmDataset& d, int k) {
+        if (k == 2) {
+            d.putAndInsertUint16(DCM_Rows, 46000);
+            d.putAndInsertUint16(DCM_Columns, 46000);
+        }
+    });
+    const auto r = scanSeries(t.path);
+    ASSERT_EQ(r.series.size(), 2u);
+    const SeriesInfo* pick = defaultSeries(r);
+    ASSERT_NE(pick, nullptr);
+    EXPECT_EQ(pick->dims[0], 8);
+    EXPECT_EQ(pick->slices, 4);
+    for (const auto& s : r.series)
+        if (s.dims[0] == 46000) {
+            const std::string e = loadError(s);  // refused from the header: no 8 GB allocation first
+            EXPECT_NE(e.find("s2.dcm' PixelData has 128 bytes"), std::string::npos) << e;
+            EXPECT_NE(e.find("needs 4232000000"), std::string::npos) << e;
+        }
+}
+
+TEST(Malformed, DefaultSeriesPrefersAnIntactCtVolume) {
+    TempDir t;
+    fs::create_directories(t.path / "ct");
+    fs::create_directories(t.path / "mr");
+    writeStack(t.path / "ct", 3);
+    // An MR volume of the same size beside it: the CT volume is what a reader means.
+    writeStack(t.path / "mr", 3, [](DcmDataset& d, int k) {
+        d.putAndInsertString(DCM_Modality, "MR");
+        d.putAndInsertString(DCM_SeriesInstanceUID, "2.25.5566");
+        d.putAndInsertString(DCM_SOPInstanceUID, ("2.25.556677" + std::to_string(k)).c_str());
+    });
+    const auto r = scanSeries(t.path);
+    const SeriesInfo* pick = defaultSeries(r);
+    ASSERT_NE(pick, nullptr);
+    EXPECT_EQ(pick->modality, "CT");
+    EXPECT_EQ(pick->kind, "volume");
+    EXPECT_EQ(defaultSeries(ScanReport{}), nullptr);
+}
+
 }  // namespace
 }  // namespace hdrvr::dicom
