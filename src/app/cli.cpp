@@ -1,6 +1,7 @@
 #include "app/cli.h"
 #include "hdr/error.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include "app/resources.h"
@@ -35,6 +36,32 @@ std::pair<int, int> parseImageSize(const std::string& s) {
         w > 16384 || h > 16384)
         throw bad();
     return {w, h};
+}
+
+std::string didYouMean(const std::string& typed, const std::vector<std::string>& names) {
+    // Levenshtein distance (Wagner–Fischer), one row at a time.
+    const auto distance = [](const std::string& a, const std::string& b) {
+        std::vector<size_t> row(b.size() + 1);
+        for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+        for (size_t i = 1; i <= a.size(); ++i) {
+            size_t diag = row[0];
+            row[0] = i;
+            for (size_t j = 1; j <= b.size(); ++j) {
+                const size_t up = row[j];
+                row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+                diag = up;
+            }
+        }
+        return row[b.size()];
+    };
+    std::string best;
+    size_t bestDistance = std::max<size_t>(2, typed.size() / 3) + 1;
+    for (const auto& n : names)
+        if (const size_t d = distance(typed, n); d < bestDistance) {
+            bestDistance = d;
+            best = n;
+        }
+    return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
 }  // namespace hdrvr::cli

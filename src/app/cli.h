@@ -44,6 +44,9 @@ struct Registry {
 // legacy encoding) have their bad bytes replaced by U+FFFD instead of failing the whole document.
 std::string jsonText(const nlohmann::json& j);
 void printJson(const nlohmann::json& j);
+// " (did you mean 'NAME'?)" for the name in `names` closest to a mistyped `typed`, or "" when none
+// is close (edit distance above a third of its length, at least 2).
+std::string didYouMean(const std::string& typed, const std::vector<std::string>& names);
 // --size WIDTHxHEIGHT, both in 1..16384; throws InputError naming the value.
 std::pair<int, int> parseImageSize(const std::string& text);
 

@@ -211,6 +211,19 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             fo.budget_jnd = o->budget;
             tf = focusContextRemap(focusSelection(*o, fields, profile), fields, profile, fo);
         } else {
+            if (std::error_code ec; !fs::exists(o->tf, ec)) {
+                std::vector<std::string> names{"ramp", "auto", "focus-context"}, files;
+                for (const auto& e : fs::directory_iterator(resourceFolder() / "presets", ec))
+                    if (e.path().extension() == ".json") files.push_back(e.path().string());
+                std::sort(files.begin(), files.end());
+                std::string presets;
+                for (const auto& f : files) {
+                    names.push_back(fs::path(f).stem().string());
+                    presets += (presets.empty() ? "" : ", ") + f;
+                }
+                throw InputError("--tf '" + o->tf + "' is not ramp, auto or focus-context, and no such preset file exists" +
+                                 didYouMean(fs::path(o->tf).stem().string(), names) + "; the presets that come with hdrvr: " + presets);
+            }
             const Preset preset = loadPreset(o->tf);
             if (preset.op != op)
                 throw InputError("preset '" + o->tf + "' is for operator " + toString(preset.op) + ", not " + o->op);
@@ -250,6 +263,17 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             res.luminance = applyMaxTf(res, tables);
         }
 
+        // Finite input within the documented bounds gives finite pixels; should a value still
+        // overflow, no image that looks valid is written.
+        if (const auto bad = std::find_if(res.luminance.data.begin(), res.luminance.data.end(), [](float v) { return !std::isfinite(v); });
+            bad != res.luminance.data.end()) {
+            const auto i = static_cast<size_t>(bad - res.luminance.data.begin());
+            const auto count = std::count_if(bad, res.luminance.data.end(), [](float v) { return !std::isfinite(v); });
+            throw InputError("render: " + std::to_string(count) + " pixels of the luminance image are not finite (the first at x " +
+                             std::to_string(i % static_cast<size_t>(res.luminance.width)) + ", y " +
+                             std::to_string(i / static_cast<size_t>(res.luminance.width)) +
+                             "): the volume's values or the profile overflow the render; nothing was written");
+        }
         const fs::path dir = output.staging();
         std::string text;
         {

@@ -4,6 +4,7 @@
 #include "hdr/error.h"
 #include "hdr/output_set.h"
 
+#include <algorithm>
 #include <iostream>
 #include <streambuf>
 #include <unistd.h>
@@ -38,6 +39,18 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
+        // A mistyped command ("rendr") reads as "A subcommand is required" to CLI11; say what it is.
+        std::vector<std::string> names;
+        std::string list;
+        for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+            names.push_back(sub->get_name());
+            list += (list.empty() ? "" : ", ") + sub->get_name();
+        }
+        if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+            std::cerr << "hdrvr: '" << argv[1] << "' is not a command" << didYouMean(argv[1], names) << "; commands: " << list
+                      << "\nRun with --help for more information.\n";
+            return kUsage;
+        }
         return app.exit(e) == 0 ? kOk : kUsage;
     }
     // --json keeps the progress line off unless --progress asks for it: the JSON reader wants nothing else.

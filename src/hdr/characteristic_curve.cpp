@@ -76,7 +76,7 @@ CharacteristicCurve::CharacteristicCurve(std::vector<CurvePoint> points, int max
                          "; expected luminance strictly increasing with DDL");
     if (points_.size() < size_t(kMinReadings))
         throw InputError(who + "too sparse: " + std::to_string(points_.size()) + " readings; expected at least " +
-                         std::to_string(kMinReadings) + " (TG18-LN measures 18)");
+                         std::to_string(kMinReadings) + " for a characteristic curve (TG18-LN measures 18)");
     if (points_.front().ddl != 0 || points_.back().ddl != maxDdl_)
         throw InputError(who + "readings span DDL " + formatNumber(points_.front().ddl) + ".." + formatNumber(points_.back().ddl) +
                          "; expected them to include black (DDL 0) and peak (DDL " + std::to_string(maxDdl_) + ")");

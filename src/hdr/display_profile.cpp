@@ -46,12 +46,16 @@ const char* toString(DisplayKind k) {
 DisplayProfile::DisplayProfile(DisplayProfileSpec spec) : spec_(std::move(spec)) {
     const auto& s = spec_;
     if (s.name.empty()) throw InputError("display profile: name is empty; expected a non-empty name");
-    requireFinitePositive(s, "peak_cd_m2", s.peak_cd_m2);
-    requireFinitePositive(s, "black_cd_m2", s.black_cd_m2);
+    const auto requireLuminance = [&](const char* field, double v, bool zeroAllowed) {
+        if (!(std::isfinite(v) && ((zeroAllowed && v == 0) || (v >= kMinProfileLuminanceCdM2 && v <= kMaxProfileLuminanceCdM2))))
+            refuse(s, std::string(field) + " " + fmt(v) + " cd/m² is not " + (zeroAllowed ? "0 or " : "") + "within " +
+                          fmt(kMinProfileLuminanceCdM2) + " … " + fmt(kMaxProfileLuminanceCdM2) + " cd/m²");
+    };
+    requireLuminance("peak_cd_m2", s.peak_cd_m2, false);
+    requireLuminance("black_cd_m2", s.black_cd_m2, false);
     if (!(s.black_cd_m2 < s.peak_cd_m2))
         refuse(s, "black " + fmt(s.black_cd_m2) + " cd/m² is not below peak " + fmt(s.peak_cd_m2) + " cd/m²");
-    if (!std::isfinite(s.ambient_cd_m2) || s.ambient_cd_m2 < 0)
-        refuse(s, "ambient_cd_m2 " + fmt(s.ambient_cd_m2) + " is not a finite value >= 0 cd/m²");
+    requireLuminance("ambient_cd_m2", s.ambient_cd_m2, true);
     checkChromaticity(s, "red", s.primaries.red);
     checkChromaticity(s, "green", s.primaries.green);
     checkChromaticity(s, "blue", s.primaries.blue);

@@ -71,6 +71,13 @@ struct CalibrationLut {
     friend bool operator==(const CalibrationLut&, const CalibrationLut&) = default;
 };
 
+// The luminances a profile may name: black, peak and ambient within 1e-6 … 1e5 cd/m². The lower
+// end is that of hdrvr's JND table (gsdf.h, log10 L from −6); the upper is ten times PQ's 10,000
+// cd/m² ceiling — no display comes near it, and beyond it the JND index extrapolated from PS3.14
+// (valid to 4000 cd/m²) no longer means anything.
+inline constexpr double kMinProfileLuminanceCdM2 = 1e-6;
+inline constexpr double kMaxProfileLuminanceCdM2 = 1e5;
+
 // Everything a profile says, as read from JSON. Validated by DisplayProfile's constructor.
 struct DisplayProfileSpec {
     std::string name;

@@ -1,9 +1,12 @@
 #include "hdr/measurements.h"
 
+#include "hdr/characteristic_curve.h"
 #include "hdr/error.h"
 #include "hdr/format_number.h"
 #include "hdr/text_file.h"
+#include "hdr/utf8.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -12,7 +15,6 @@
 
 namespace hdrvr {
 namespace {
-
 
 [[noreturn]] void fail(const std::string& origin, int line, const std::string& what) {
     throw InputError("measurements " + origin + (line > 0 ? ", line " + std::to_string(line) : std::string()) + ": " +
@@ -39,6 +41,9 @@ std::vector<std::string> tokens(std::string line) {
     return out;
 }
 
+// Editors on Windows start UTF-8 text with a byte order mark; both formats read the same without it.
+std::string withoutByteOrderMark(const std::string& text) { return text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text; }
+
 std::string stripComment(const std::string& line) {
     const auto hash = line.find('#');
     return hash == std::string::npos ? line : line.substr(0, hash);
@@ -47,11 +52,11 @@ std::string stripComment(const std::string& line) {
 // One `ddl value` pair; checks its own values (not the order).
 Reading readingFrom(const std::string& origin, int lineNo, const std::string& ddlTok, const std::string& lumTok) {
     const auto d = number(ddlTok);
-    if (!d) fail(origin, lineNo, "DDL '" + ddlTok + "' is not a number; expected an integer driving level");
+    if (!d) fail(origin, lineNo, "DDL '" + printableText(ddlTok) + "' is not a number; expected an integer driving level");
     if (!std::isfinite(*d) || *d < 0 || *d != std::floor(*d) || *d > 65535)
-        fail(origin, lineNo, "DDL " + ddlTok + " is not an integer driving level in 0..65535");
+        fail(origin, lineNo, "DDL " + printableText(ddlTok) + " is not an integer driving level in 0..65535");
     const auto L = number(lumTok);
-    if (!L) fail(origin, lineNo, "luminance '" + lumTok + "' is not a number; expected cd/m² >= 0");
+    if (!L) fail(origin, lineNo, "luminance '" + printableText(lumTok) + "' is not a number; expected cd/m² >= 0");
     if (std::isnan(*L)) fail(origin, lineNo, "luminance " + lumTok + " is NaN; expected a finite value >= 0 cd/m²");
     if (!std::isfinite(*L)) fail(origin, lineNo, "luminance " + lumTok + " is infinite; expected a finite value >= 0 cd/m²");
     if (*L < 0) fail(origin, lineNo, "luminance " + formatNumber(*L) + " cd/m² is negative; expected a value >= 0 cd/m²");
@@ -82,8 +87,15 @@ void checkSet(const MeasurementSet& m) {
     if (m.readings.empty()) fail(m.origin, 0, "no readings found; expected `ddl, cd/m²` pairs");
     if (m.readings.size() == 1)
         fail(m.origin, m.readings[0].line,
-             "only one reading (DDL " + std::to_string(m.readings[0].ddl) +
-                 "); expected at least two (black and peak) and typically 18 (TG18-LN levels)");
+             "only one reading (DDL " + std::to_string(m.readings[0].ddl) + "); expected at least 2 (black and peak) for PQ tracking and " +
+                 std::to_string(CharacteristicCurve::kMinReadings) + " for a characteristic curve (TG18-LN measures 18)");
+    // A photometer shows 0 below its range: that is its floor, not the display's black, and no
+    // profile can have a black of 0 cd/m² (the JND scale is logarithmic).
+    if (const auto& b = m.readings.front(); b.emitted.cd_m2 == 0)
+        fail(m.origin, b.line,
+             "luminance 0 cd/m² at DDL " + std::to_string(b.ddl) +
+                 " (the darkest reading) is below what the photometer measures; expected the display's black above 0 cd/m² "
+                 "(measure it with a more sensitive meter or a longer integration)");
     for (size_t i = 0; i < m.readings.size(); ++i) {
         const auto& r = m.readings[i];
         if (r.ddl > m.maxDdl)
@@ -96,6 +108,32 @@ void checkSet(const MeasurementSet& m) {
                  "DDL " + std::to_string(r.ddl) + " does not increase (previous reading, line " +
                      std::to_string(p.line) + ", is DDL " + std::to_string(p.ddl) +
                      "); expected readings in increasing DDL order");
+        // One bad reading breaks the order at its own line or at the next one: the line to blame is
+        // the one whose removal leaves its neighbours (two back, one ahead) increasing — a spike at p
+        // is p's fault, not r's. Where either removal would do, both lines are named.
+        if (!(r.emitted.cd_m2 > p.emitted.cd_m2)) {
+            const auto increasingWithout = [&](size_t skip) {
+                double last = -1;
+                for (size_t k = i >= 2 ? i - 2 : 0; k <= std::min(i + 1, m.readings.size() - 1); ++k) {
+                    if (k == skip) continue;
+                    if (!(m.readings[k].emitted.cd_m2 > last)) return false;
+                    last = m.readings[k].emitted.cd_m2;
+                }
+                return true;
+            };
+            const bool pAlone = increasingWithout(i - 1), rAlone = increasingWithout(i);
+            const std::string pair = formatNumber(r.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(r.ddl) + " is not above " +
+                                     formatNumber(p.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(p.ddl);
+            if (pAlone && !rAlone)
+                fail(m.origin, p.line,
+                     "luminance " + formatNumber(p.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(p.ddl) +
+                         " is above the readings after it (line " + std::to_string(r.line) + ": " + pair +
+                         "); expected a strictly increasing (monotone) response");
+            if (pAlone && rAlone)
+                fail(m.origin, r.line,
+                     "luminance " + pair + " (line " + std::to_string(p.line) + "): one of lines " + std::to_string(p.line) + " and " +
+                         std::to_string(r.line) + " is wrong; expected a strictly increasing (monotone) response");
+        }
         if (!(r.emitted.cd_m2 > p.emitted.cd_m2))
             fail(m.origin, r.line,
                  "luminance " + formatNumber(r.emitted.cd_m2) + " cd/m² at DDL " + std::to_string(r.ddl) +
@@ -121,7 +159,7 @@ int bitsOfMaxDdl(int maxDdl) {
 MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& origin, MonotoneRule rule) {
     MeasurementSet m;
     m.origin = origin;
-    std::istringstream in(text);
+    std::istringstream in(withoutByteOrderMark(text));
     int lineNo = 0;
     bool sawData = false;
     for (std::string raw; std::getline(in, raw);) {
@@ -129,7 +167,7 @@ MeasurementSet parseMeasurementsCsv(const std::string& text, const std::string& 
         const auto t = tokens(stripComment(raw));
         if (t.empty()) continue;
         if (t.size() != 2)
-            fail(origin, lineNo, "'" + raw + "' has " + std::to_string(t.size()) + " fields; expected `ddl,cd_m2`");
+            fail(origin, lineNo, "'" + printableText(raw) + "' has " + std::to_string(t.size()) + " fields; expected `ddl,cd_m2`");
         if (!sawData && !number(t[0]) && !number(t[1])) {  // a header line such as `ddl,cd_m2`
             sawData = true;
             continue;
@@ -147,25 +185,25 @@ MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::stri
     MeasurementSet m;
     m.origin = origin;
     std::optional<int> maxDdl;
-    std::istringstream in(text);
+    std::istringstream in(withoutByteOrderMark(text));
     int lineNo = 0;
     for (std::string raw; std::getline(in, raw);) {
         ++lineNo;
         const auto t = tokens(stripComment(raw));
         if (t.empty()) continue;
         if (t.size() != 2)
-            fail(origin, lineNo, "'" + raw + "' has " + std::to_string(t.size()) +
+            fail(origin, lineNo, "'" + printableText(raw) + "' has " + std::to_string(t.size()) +
                                      " fields; expected `max N`, `amb L`, `lum L`, `ord N` or `DDL value`");
         const std::string& key = t[0];
         if (key == "max") {
             const auto v = number(t[1]);
             if (!v || *v != std::floor(*v) || *v < 1 || *v > 65535)
-                fail(origin, lineNo, "max '" + t[1] + "' is not an integer DDL in 1..65535");
+                fail(origin, lineNo, "max '" + printableText(t[1]) + "' is not an integer DDL in 1..65535");
             maxDdl = static_cast<int>(*v);
         } else if (key == "amb") {
             const auto v = number(t[1]);
             if (!v || !std::isfinite(*v) || *v < 0)
-                fail(origin, lineNo, "amb '" + t[1] + "' is not a finite ambient luminance >= 0 cd/m²");
+                fail(origin, lineNo, "amb '" + printableText(t[1]) + "' is not a finite ambient luminance >= 0 cd/m²");
             m.ambient_cd_m2 = *v;
         } else if (key == "lum") {
             fail(origin, lineNo,
@@ -174,12 +212,12 @@ MeasurementSet parseDcmtkCharacteristic(const std::string& text, const std::stri
         } else if (key == "ord") {
             // DCMTK's polynomial-fit order; hdrvr always interpolates monotonically (characteristic_curve.h).
         } else if (key == "count" || key == "xMax" || key == "yMax") {
-            fail(origin, lineNo, "has a '" + key +
+            fail(origin, lineNo, "has a '" + printableText(key) +
                                      "' line: a DCMTK presentation LUT file, not a characteristic file; expected "
                                      "`max N` and `DDL cd/m²` pairs");
         } else {
             if (!number(key))
-                fail(origin, lineNo, "keyword '" + key + "' is unknown; expected max, amb, lum, ord or a DDL");
+                fail(origin, lineNo, "keyword '" + printableText(key) + "' is unknown; expected max, amb, lum, ord or a DDL");
             if (!maxDdl)
                 fail(origin, lineNo, "reading before the `max` line; expected `max N` first (as DCMTK requires)");
             m.readings.push_back(readingFrom(origin, lineNo, t[0], t[1]));

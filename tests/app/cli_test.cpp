@@ -167,6 +167,7 @@ TEST(Cli, UnusualValuesAreBadInputWithAClearMessage) {
         std::string args, mustName;
     };
     std::ofstream(dir / "huge.json") << R"({"name":"huge","kind":"sdr","peak_cd_m2":1e999,"black_cd_m2":0.1,"panel":{"response":"gamma"}})";
+    std::ofstream(dir / "bright.json") << R"({"name":"bright","kind":"sdr","peak_cd_m2":1e300,"black_cd_m2":0.1,"panel":{"response":"gamma"}})";
     fs::create_directories(dir / "folder.json");
     fs::create_symlink(dir / "loop.json", dir / "loop.json");
     const std::string tooth = std::string(HDRVR_SHARED_DATA) + "/vol_tooth/tooth_103x94x161_uint8.raw:103x94x161:uint8";
@@ -179,6 +180,11 @@ TEST(Cli, UnusualValuesAreBadInputWithAClearMessage) {
         {"render --raw " + tooth + " --size 8x8 --shading nan --out " + (dir / "o2").string(), "--shading nan"},
         {"render --raw " + tooth + " --size 8x8 --step 1e-9 --out " + (dir / "o3").string(), "step 1e-09 voxels"},
         {"render --raw " + tooth + " --size 16384x16384 --step 0.0625 --out " + (dir / "o4").string(), "samples"},
+        // A profile beyond the documented luminance range gave non-finite pixels with exit 0.
+        {"render --profile " + (dir / "bright.json").string() + " --size 8x8 --out " + (dir / "o5").string(),
+         "peak_cd_m2 1e+300 cd/m² is not within 1e-06 … 100000 cd/m²"},
+        // A mistyped preset names the choices and the closest one.
+        {"render --tf ct-bone-maxx --size 8x8 --out " + (dir / "o6").string(), "(did you mean 'ct-bone-max'?)"},
     };
     for (const auto& c : cases) {
         const CliRun r = runHdrvr(c.args);
@@ -186,6 +192,11 @@ TEST(Cli, UnusualValuesAreBadInputWithAClearMessage) {
         EXPECT_NE(r.err.find(c.mustName), std::string::npos) << c.args << ": " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     }
+    // A mistyped command says what it is instead of "A subcommand is required".
+    const CliRun typo = runHdrvr("rendr");
+    EXPECT_EQ(typo.code, 2);
+    EXPECT_NE(typo.err.find("'rendr' is not a command (did you mean 'render'?); commands: jnd, display"), std::string::npos) << typo.err;
+    for (const char* v : {"o5", "o6"}) EXPECT_FALSE(fs::exists(dir / v)) << v;
     // tonemap --exposure nan used to write an all-black PNG with exit 0.
     ASSERT_EQ(runHdrvr("present --size 32x18 --no-previews --out " + (dir / "p").string()).code, 0);
     const CliRun nanExposure = runHdrvr("tonemap " + (dir / "p/input.exr").string() + " --exposure nan --out " + (dir / "t.png").string());

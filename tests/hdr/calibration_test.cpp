@@ -102,6 +102,15 @@ TEST(Measurements, CsvWithHeaderCommentsAndSeparators) {
     EXPECT_EQ(parseMeasurementsCsv("0,1\n1000,500\n", "b.csv").maxDdl, 1023);
 }
 
+// Editors on Windows write a UTF-8 byte order mark; both formats read the same with it.
+TEST(Measurements, AByteOrderMarkIsReadAsNothing) {
+    const auto csv = parseMeasurementsCsv("\xEF\xBB\xBF" "0,0.5\n128,40\n255,300\n", "bom.csv");
+    ASSERT_EQ(csv.readings.size(), 3u);
+    const auto lut = parseDcmtkCharacteristic("\xEF\xBB\xBFmax 255\n0 0.5\n128 40\n255 300\n", "bom.lut");
+    ASSERT_EQ(lut.readings.size(), 3u);
+    EXPECT_EQ(lut.maxDdl, 255);
+}
+
 // Each broken file is written by the test, read back through readMeasurements, and must name the file,
 // the line and the value.
 TEST(Measurements, BadFilesNameTheLine) {
@@ -130,6 +139,13 @@ TEST(Measurements, BadFilesNameTheLine) {
         {"one-point.lut", "max 255\namb 1\n0 0.5\n", "line 3: only one reading"},
         {"negative-amb.lut", "max 255\namb -1\n0 0.5\n255 300\n", "line 2: amb '-1' is not a finite ambient"},
         {"non-monotone.lut", "max 255\n0 0.5\n100 50\n200 50\n255 300\n", "line 4: luminance 50 cd/m² at DDL 200 is not above 50"},
+        // A spike is blamed on its own line, not on the correct reading after it.
+        {"spike.csv", "0,0.5\n64,20\n128,200\n192,60\n255,300\n", "line 3: luminance 200 cd/m² at DDL 128 is above the readings after it"},
+        {"ambiguous.csv", "0,0.5\n64,20\n128,15\n255,300\n", "one of lines 2 and 3 is wrong"},
+        {"black-zero.csv", "0,0\n128,40\n255,300\n", "line 1: luminance 0 cd/m² at DDL 0 (the darkest reading) is below what the photometer"},
+        {"one-point-minimum.csv", "0,0.5\n", "expected at least 2 (black and peak) for PQ tracking and 5 for a characteristic curve"},
+        // The bytes of a binary file are quoted with its control characters escaped, never sent to the terminal.
+        {"binary.csv", "\x1b[2J\x07,\x01\n", "DDL '\\x1B[2J\\x07' is not a number"},
     };
     for (const auto& r : rows) {
         const fs::path f = scratch(r.name);

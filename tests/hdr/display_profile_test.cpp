@@ -77,6 +77,11 @@ TEST(DisplayProfile, BrokenProfilesAreRefusedByField) {
         {R"({"name":"t","kind":"sdr","peak_cd_m2":"bright","black_cd_m2":0.8,"panel":{"response":"gamma"}})", "expected a number"},
         {R"({"name":"t", )", "not valid JSON"},
         {R"({"name":"t","kind":"pq","peak_cd_m2":20000,"black_cd_m2":0.005,"panel":{"response":"gamma"}})", "10000 cd/m²"},
+        {R"({"name":"t","kind":"sdr","peak_cd_m2":1e300,"black_cd_m2":0.8,"panel":{"response":"gamma"}})",
+         "peak_cd_m2 1e+300 cd/m² is not within 1e-06 … 100000 cd/m²"},
+        {R"({"name":"t","kind":"sdr","peak_cd_m2":300,"black_cd_m2":1e-9,"panel":{"response":"gamma"}})", "black_cd_m2 1e-09 cd/m² is not within"},
+        {R"({"name":"t","kind":"sdr","peak_cd_m2":300,"black_cd_m2":0.8,"ambient_cd_m2":1e6,"panel":{"response":"gamma"}})",
+         "ambient_cd_m2 1e+06 cd/m² is not 0 or within"},
     };
     for (const auto& c : cases) {
         const std::string msg = messageOf(c.json);
