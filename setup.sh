@@ -62,13 +62,12 @@ run_main() {
 
 run_tests() {
   # Tests that render through VTK or Qt need an X server: xvfb-run starts one for the whole run.
-  # A test that fails is run once more (its first failure stays in the log): a GUI test was seen to
-  # fail now and then at start-up ("could not connect to display", or SIGPIPE while connecting) under
-  # Xvfb; a real failure fails twice. -noreset: by default the server resets when its last client
-  # disconnects — between two test processes — and a client connecting during the reset is dropped,
-  # the suspected cause (not yet confirmed).
+  # -noreset: by default the server resets when its last client disconnects — between two test
+  # processes — and a client connecting during the reset is refused ("could not connect to display"):
+  # 8 of 300 connections failed without it, 0 with it (tests/app/viewer/x_server_test.sh checks it).
+  # No test is rerun: a test that fails once is a bug to find.
   xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" \
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --repeat until-pass:2 ${CTEST_ARGS:-}
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" ${CTEST_ARGS:-}
 }
 
 case "${1:-}" in

@@ -19,3 +19,7 @@ hdrvr_add_viewer_test(calibration_window_tests calibration_window_test.cpp)
 if(TARGET hdrvr::render_vtk)
   hdrvr_add_viewer_test(hosted_view_tests vtk_gl_view_test.cpp)
 endif()
+
+# The shared X server takes every connection (the cause of the GUI tests' rare start-up failures).
+add_test(NAME XServer.TakesEveryConnectionBetweenTestProcesses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/x_server_test.sh)
+set_tests_properties(XServer.TakesEveryConnectionBetweenTestProcesses PROPERTIES LABELS xserver)
