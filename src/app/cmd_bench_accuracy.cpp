@@ -7,6 +7,7 @@
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/parallel.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
@@ -16,7 +17,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -63,13 +64,17 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         std::string profile = "hdr-projector-2700", out = "bench-accuracy", head;
         int headSize = 160, reps = 3;
         std::vector<double> steps{2, 1, 0.5, 0.25, 0.125};
-        bool json = false, noHead = false;
+        bool json = false, noHead = false, overwrite = false;
     };
     auto o = std::make_shared<Opts>();
     o->head = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
     auto* sub = bench.add_subcommand("accuracy", "JND error against closed forms and a converged CT reference, against render time");
     sub->add_option("--profile,-p", o->profile, "Display profile the errors are measured on")->capture_default_str();
-    sub->add_option("--out,-o", o->out, "Folder for accuracy.csv and accuracy.png")->capture_default_str();
+    sub->add_option("--out,-o", o->out,
+                    "Folder for accuracy.csv and accuracy.png, written as one set: a new or empty folder, or an earlier "
+                    "bench accuracy result (replaced whole)")
+        ->capture_default_str();
+    sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     sub->add_option("--head", o->head, "Stanford CT head folder")->capture_default_str();
     sub->add_option("--head-size", o->headSize, "CT head image size (square)")->capture_default_str();
     sub->add_option("--steps", o->steps, "Step sizes in voxels")->capture_default_str();
@@ -78,6 +83,9 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
     sub->add_flag("--json", o->json, "Print the rows as one JSON object");
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
+        // Refuses an unusable folder before minutes of measuring, and keeps an earlier result intact
+        // until the new one is complete.
+        OutputSet output(o->out, "bench-accuracy", o->overwrite);
         std::vector<Case> cases;
         auto addAnalytic = [&](AnalyticScene s) {
             Case c;
@@ -198,9 +206,8 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                 best = key.first + " step " + std::to_string(key.second).substr(0, 5) + " voxel";
             }
 
-        try {
-            fs::create_directories(o->out);
-            std::ofstream csv(fs::path(o->out) / "accuracy.csv");
+        {
+            std::ostringstream csv;
             csv << "scene,operator,sampling,step_voxels,seconds,cpu_seconds,samples,jnd_mean,jnd_p99,jnd_max,default\n";
             for (const Row& row : rows)
                 csv << row.scene << "," << row.op << "," << row.sampling << "," << row.step << "," << row.seconds << "," << row.cpu << ","
@@ -227,10 +234,9 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
             }
             const LinePlot plot =
                 plotErrorAgainstTime({aPlain, aPre, hPlain, hPre}, 0.5, "CPU TIME (S)", "P99 ERROR (JND)");
-            writePng8(fs::path(o->out) / "accuracy.png", plot.width(), plot.height(), 3, plot.render());
-        } catch (const Error& e) {
-            std::cerr << "hdrvr: " << e.what() << "\n";
-            return kOutput;
+            writeFileAtomically(output.path("accuracy.csv"), csv.str());
+            writePng8(output.path("accuracy.png"), plot.width(), plot.height(), 3, plot.render());
+            output.commit(app::cliProgress());
         }
 
         if (o->json) {

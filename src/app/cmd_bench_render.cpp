@@ -8,6 +8,7 @@
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/tone_map.h"
 #include "hdr/parallel.h"
 #include "render/auto_tf.h"
@@ -19,6 +20,7 @@
 #endif
 
 #include <map>
+#include <optional>
 #include <memory>
 
 #include <iomanip>
@@ -31,7 +33,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         std::string profile = "hdr-projector-2700", head;
         int size = 512, reps = 3;
         double step = 1.0;  // VTK's default SampleDistance is 1 (mm; the head's smallest spacing is 1 mm)
-        bool json = false, noVtk = false;
+        bool json = false, noVtk = false, overwrite = false;
         std::string dump;
     };
     auto o = std::make_shared<Opts>();
@@ -43,12 +45,17 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
     sub->add_option("--step", o->step, "Shared step in voxels (of the smallest spacing)")->capture_default_str();
     sub->add_option("--reps", o->reps, "Timing repetitions for our renderer (median)")->capture_default_str();
     sub->add_flag("--no-vtk", o->noVtk, "Skip the VTK peers");
-    sub->add_option("--dump", o->dump, "Write every image (EXR + 8-bit preview) into this folder");
+    sub->add_option("--dump", o->dump,
+                    "Write every image (EXR + 8-bit preview) into this folder, as one set: a new or empty folder, or an "
+                    "earlier bench render dump (replaced whole)");
+    sub->add_flag("--overwrite", o->overwrite, "Write --dump into a folder that holds other files (same-named files are replaced)");
     sub->add_flag("--json", o->json, "Print one JSON object");
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
         const ProgressCallback progress = app::cliProgress();
         const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
+        std::optional<OutputSet> dump;
+        if (!o->dump.empty()) dump.emplace(o->dump, "bench-render", o->overwrite);
         DerivedFields fields(in.volume);
         const double steps = profile.jndSteps();
         TransferFunction dvr;
@@ -94,12 +101,11 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             const RenderResult ref = ours.render(fields, t, cam, refS);
             auto add = [&](const std::string& who, const std::string& setting, const RenderResult& res, double first) {
                 const JndErrorStats e = jndDifference(res.luminance, ref.luminance);
-                if (!o->dump.empty()) {
-                    std::filesystem::create_directories(o->dump);
+                if (dump) {
                     const std::string stem = std::string(toString(c.op)) + "_" + std::to_string(rows.size());
-                    writeExr(std::filesystem::path(o->dump) / (stem + ".exr"), res.luminance);
+                    writeExr(dump->path(stem + ".exr"), res.luminance);
                     const DriveImage d = toneMapLogLinear(res.luminance, profileLibrary().load("lcd-desktop-300"), 0);
-                    writePng8(std::filesystem::path(o->dump) / (stem + ".png"), d.width, d.height, 1, to8bit(d));
+                    writePng8(dump->path(stem + ".png"), d.width, d.height, 1, to8bit(d));
                 }
                 rows.push_back({{"operator", toString(c.op)}, {"renderer", who}, {"setting", setting},
                                 {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
@@ -208,6 +214,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                {"cpu_speedup", peer["cpu_seconds"].get<double>() / std::max(1e-9, (*best)["cpu_seconds"].get<double>())},
                                {"p99", (*best)["jnd_error"]["p99"]}, {"vtk_p99", peer["jnd_error"]["p99"]}});
         }
+        if (dump) dump->commit(progress);
         if (o->json) {
             printJson({{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
                        {"gpu_vs_cpu", gpuVsCpu}, {"equal_or_lower_error_vs_vtk_cpu", matched},

@@ -19,6 +19,7 @@
 // Exit codes: 0 done (whether or not the display conforms: see `pass`), 2 usage, 3 bad input,
 // 4 cannot write the output.
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "hdr/backlight_psf_fit.h"
 #include "hdr/calibration.h"
 #include "hdr/calibration_json.h"
@@ -82,10 +83,12 @@ int writeOutputs(Outputs& o, const DisplayProfile& profile, const std::string& r
         writeFileAtomically(stage / "session.json", nlohmann::json::parse(sessionRecordToJson(rec)).dump(2) + "\n");
         o.files.push_back((o.dir / "session.json").string());
         if (historyInSet) appendSessionRecord(history, rec);
-        set.commit();
+        set.commit(app::cliProgress());
         // A history elsewhere records the session once its outputs are in place.
         if (!historyInSet) appendSessionRecord(history, rec);
     } catch (const InputError&) {
+        throw;
+    } catch (const Cancelled&) {
         throw;
     } catch (const Error& e) {
         std::cerr << "hdrvr: calibrate: " << e.what() << "\n";

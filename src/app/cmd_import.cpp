@@ -5,7 +5,6 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
-#include "hdr/output_set.h"
 #include "render/nrrd.h"
 
 #include <filesystem>
@@ -96,20 +95,9 @@ void addImportCommand(CLI::App& app, Registry& r) {
         lo.progress = app::cliProgress();
         const auto loaded = dicom::loadSeries(series, lo);
         if (!o->out.empty()) {
-            // Through a temporary sibling unique to this run: the NRRD appears complete or not at all.
-            const fs::path target(o->out), tmp = uniqueTemporarySibling(target);
-            try {
-                writeNrrd(tmp, loaded.volume);
-                fs::rename(tmp, target);
-            } catch (const InputError&) {
-                std::error_code ec;
-                fs::remove(tmp, ec);
-                throw;
-            } catch (const std::exception& e) {
-                std::error_code ec;
-                fs::remove(tmp, ec);
-                throw OutputError("cannot write NRRD " + target.string() + ": " + e.what());
-            }
+            // An AtomicFile: the NRRD appears complete or not at all; a cancel while it is written
+            // leaves nothing.
+            writeNrrd(o->out, loaded.volume, app::cliProgress());
         }
         const auto& v = loaded.volume;
         const auto& rep = loaded.report;

@@ -35,7 +35,7 @@ void addPhantomCommand(CLI::App& app, Registry& r) {
         } catch (const Error& e) {
             throw OutputError(e.what());
         }
-        set.commit();
+        set.commit(app::cliProgress());
         std::cout << "wrote " << spec->slices << " CT slices of " << spec->columns << "x" << spec->rows << " to " << *out << "\n";
         return kOk;
     });

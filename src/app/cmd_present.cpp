@@ -91,7 +91,7 @@ void addPresentCommand(CLI::App& app, Registry& r) {
         }
         text = report.dump(2) + "\n";
         writeFileAtomically(dir / "report.json", text);
-        output.commit();
+        output.commit(app::cliProgress());
         if (o->json) {
             std::cout << text;
         } else {

@@ -54,7 +54,7 @@ RenderInput resolveRenderInput(const std::string& input, const std::string& rawS
         return in;
     }
     if (isStanfordCtHeadFolder(path)) {
-        in.volume = std::make_shared<Volume>(readStanfordCtHead(path));
+        in.volume = std::make_shared<Volume>(readStanfordCtHead(path, progress));
         in.source = input;
         return in;
     }
@@ -185,6 +185,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
         const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
+        // fields, the tables): a cancel is looked for between them, so it is heard within a second.
+        app::throwIfCancelled();
         if (!in.warnings.empty()) app::clearCliProgress();
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         // Refuses an unusable output folder before the work, and keeps the earlier result intact
@@ -227,7 +230,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             }
             tfName = preset.name;
         }
+        app::throwIfCancelled();
         RenderTables tables = bind(tf, profile, op, fields, bo);
+        app::throwIfCancelled();
 
         Camera cam;
         cam.width = w;
@@ -302,7 +307,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             text = report.dump(2) + "\n";
             writeFileAtomically(dir / "report.json", text);
         }
-        output.commit();
+        output.commit(app::cliProgress());
         if (o->json) {
             std::cout << text;
         } else {

@@ -129,7 +129,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
         const std::string text = report.dump(2) + "\n";
         for (const auto& [file, img] : images) writePng8(file, img.width, img.height, 3, img.rgb);
         writeFileAtomically(dir / "report.json", text);
-        output.commit();
+        output.commit(app::cliProgress());
         if (o->json) {
             std::cout << text;
         } else {

@@ -13,6 +13,8 @@
 #endif
 
 int main(int argc, char** argv) {
+    // First of all: a SIGINT or SIGTERM from here on is a cancel (exit 5), never the default death.
+    hdrvr::app::cancelOnSignals();
     using namespace hdrvr::cli;
     CLI::App app{"hdrvr — volume rendering for high-dynamic-range displays, with perceptual (JND) transfer functions"};
     app.set_version_flag("--version", std::string("hdrvr ") + HDRVR_VERSION + " (built " + HDRVR_BUILD_DATE +
@@ -51,7 +53,6 @@ int main(int argc, char** argv) {
         a = next;
     }
     hdrvr::app::startCliProgress(hdrvr::app::wantProgressLine(forceProgress, quiet, json, ::isatty(STDERR_FILENO) == 1));
-    hdrvr::app::cancelOnSignals();
     // --quiet: what the subcommands print on stdout goes nowhere, except the JSON they were asked for.
     struct NullBuffer : std::streambuf {
         int overflow(int c) override { return traits_type::not_eof(c); }

@@ -1,5 +1,7 @@
 #include "app/progress_line.h"
 
+#include "hdr/error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -122,6 +124,10 @@ void cancelOnSignals() {
 }
 
 bool cancelRequested() { return cancelFlag.load(); }
+
+void throwIfCancelled() {
+    if (cancelRequested()) throw Cancelled();
+}
 
 void startCliProgress(bool draw) {
     winsize ws{};

@@ -62,6 +62,9 @@ bool wantProgressLine(bool forced, bool quiet, bool json, bool stderrIsTerminal)
 // exits 5. A second signal, when the work has not stopped, ends the process as the default would.
 void cancelOnSignals();
 bool cancelRequested();
+// Between the steps of a command, where no library reports progress: throws hdrvr::Cancelled once a
+// signal asked to stop, as the libraries do when the progress callback says so.
+void throwIfCancelled();
 
 // The CLI's progress for the command being run: set up once by main (after parsing), handed to the
 // libraries by every subcommand. It always checks cancelRequested(); it draws the line on stderr

@@ -15,7 +15,7 @@ add_library(hdrvr_dicom STATIC
 target_include_directories(hdrvr_dicom PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom
   PUBLIC hdrvr::volume Threads::Threads
-  PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::warnings)
+  PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::hdr hdrvr::warnings)
 add_library(hdrvr::dicom ALIAS hdrvr_dicom)
 
 # Fuzzing build (tests/dicom/CMakeLists.txt): instrument the library for libFuzzer coverage.

@@ -5,11 +5,13 @@
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
 #include "hdr/format_number.h"
+#include "hdr/output_set.h"
 #include "hdr/parallel.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcostrmb.h>
 #include <dcmtk/dcmdata/dcuid.h>
 
 #include <algorithm>
@@ -24,6 +26,32 @@
 namespace hdrvr::dicom {
 
 namespace {
+
+// The whole DICOM file (preamble, meta header, data set) as saveFile would write it, encoded in
+// memory: the file is then written with checked writes (writeFileAtomically), so a full disk is
+// reported with the system's reason rather than DCMTK's stream states ("I/O suspension").
+std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std::string& name) {
+    std::string bytes;
+    std::vector<char> buffer(size_t(1) << 20);
+    DcmOutputBufferStream out(buffer.data(), static_cast<offile_off_t>(buffer.size()));
+    const auto drain = [&] {
+        void* part = nullptr;
+        offile_off_t length = 0;
+        out.flushBuffer(part, length);
+        bytes.append(static_cast<const char*>(part), static_cast<size_t>(length));
+    };
+    ff.transferInit();
+    OFCondition c;
+    // The stream asks for its buffer to be emptied (EC_StreamNotifyClient) each time it is full.
+    while ((c = ff.write(out, xfer, EET_UndefinedLength, nullptr, EGL_recalcGL)) == EC_StreamNotifyClient) drain();
+    if (c.good()) {
+        out.flush();
+        drain();
+    }
+    ff.transferEnd();
+    if (c.bad()) throw Error("head phantom: cannot encode " + name + ": " + c.text());
+    return bytes;
+}
 
 // Ellipsoid test: (x−cx)²/a² + … ≤ 1.
 double ell(double x, double y, double z, double cx, double cy, double cz, double a, double b, double c) {
@@ -159,10 +187,10 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
     std::vector<std::string> errors(static_cast<size_t>(nz));
     std::mutex progressMutex;
     int written = 0;  // under progressMutex
-    std::atomic<bool> cancelled{false};
+    std::atomic<bool> cancelled{false}, failed{false};
     parallelFor(0, nz, [&](std::ptrdiff_t kb, std::ptrdiff_t ke) {
         std::vector<Uint16> px(static_cast<size_t>(nx) * ny);
-        for (std::ptrdiff_t k = kb; k < ke && !cancelled; ++k) {
+        for (std::ptrdiff_t k = kb; k < ke && !cancelled && !failed; ++k) {
             const double z = (z0 + static_cast<double>(k) * spec.slice_mm) * (spec.reverse_stack ? -1 : 1);
             std::array<double, 3> first{};  // centre of voxel (0, 0) of this slice
             for (int a = 0; a < 3; ++a) first[a] = x0 * row[a] + y0 * col[a] + z * normal[a];
@@ -236,17 +264,21 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
             char name[32];
             std::snprintf(name, sizeof name, "CT%04d.dcm", kk + 1);
             const auto file = dir / name;
-            const OFCondition c = ff.saveFile(file.c_str(), EXS_LittleEndianExplicit);
-            if (c.bad()) errors[static_cast<size_t>(k)] = "head phantom: cannot write '" + file.string() + "': " + c.text();
+            try {
+                writeFileAtomically(file, encodeDicomFile(ff, EXS_LittleEndianExplicit, file.string()));
+            } catch (const Error& e) {
+                errors[static_cast<size_t>(k)] = e.what();
+                failed = true;  // the first error ends the writing: the others would follow it
+            }
             if (progress) {
                 std::lock_guard lock(progressMutex);
                 if (!progress("write", ++written, nz, "slices")) cancelled = true;
             }
         }
     });
-    if (cancelled) throw Cancelled();
     for (const auto& e : errors)
-        if (!e.empty()) throw Error(e);
+        if (!e.empty()) throw OutputError(e);
+    if (cancelled) throw Cancelled();
 }
 
 Volume loadDefaultPhantom(const HeadPhantomSpec& spec, const ProgressCallback& progress) {

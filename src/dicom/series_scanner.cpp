@@ -2,6 +2,7 @@
 
 #include "dicom/dcmtk_io.h"
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 #include "hdr/parallel.h"
 
 #include <algorithm>
@@ -199,7 +200,8 @@ ScanReport scanSeries(const std::filesystem::path& path, const ProgressCallback&
         for (auto it = fs::recursive_directory_iterator(path, fs::directory_options::skip_permission_denied, ec);
              it != fs::recursive_directory_iterator(); it.increment(ec)) {
             if (ec) break;
-            if (it->is_regular_file(ec)) all.push_back(it->path());
+            // The marker of a folder hdrvr wrote as one set (a `phantom` series) is not a slice.
+            if (it->is_regular_file(ec) && it->path().filename() != OutputSet::kMarker) all.push_back(it->path());
         }
         std::sort(all.begin(), all.end());
         for (const auto& f : all) {

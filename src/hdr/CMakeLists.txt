@@ -1,5 +1,6 @@
 # hdrvr_hdr: photometry and perception (GSDF, PQ, colour, display profiles, display processors).
-# The standard library only (STYLE.md §1).
+# The standard library only (STYLE.md §1); output_set.cpp adds the POSIX calls that make an output
+# set atomic (every writer of files links it, the importer's phantom and the NRRD writer too).
 add_library(hdrvr_hdr STATIC
   gsdf.cpp
   display_profile.cpp
@@ -18,6 +19,7 @@ add_library(hdrvr_hdr STATIC
   pq_calibration.cpp
   backlight_psf_fit.cpp
   text_file.cpp
+  output_set.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)
@@ -33,7 +35,6 @@ add_library(hdrvr_hdr_io STATIC
   image_io.cpp
   present_io.cpp
   calibration_json.cpp
-  output_set.cpp
 )
 target_link_libraries(hdrvr_hdr_io PUBLIC hdrvr_hdr PRIVATE OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json hdrvr::warnings)
 add_library(hdrvr::hdr_io ALIAS hdrvr_hdr_io)

@@ -10,6 +10,7 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStdIO.h>
 #include <png.h>
 
 #include <cmath>
@@ -20,36 +21,6 @@
 
 namespace hdrvr {
 namespace fs = std::filesystem;
-
-namespace {
-
-// Writes through a sibling temporary file unique to this process and call (uniqueTemporarySibling)
-// and renames it over the target, so an existing file is only ever replaced by a complete one, and
-// two writers never share a temporary file. A failure to write is an OutputError.
-template <typename WriteFn>
-void writeAtomically(const fs::path& file, WriteFn&& write) {
-    const fs::path tmp = uniqueTemporarySibling(file);
-    try {
-        write(tmp);
-    } catch (const InputError&) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw;
-    } catch (const Error& e) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw OutputError(e.what());
-    }
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        const std::string reason = ec.message();
-        fs::remove(tmp, ec);
-        throw OutputError("cannot write " + file.string() + ": " + reason);
-    }
-}
-
-}  // namespace
 
 ExrImage readExr(const fs::path& file) {
     ExrImage out;
@@ -118,33 +89,39 @@ void writeExr(const fs::path& file, const Image& luminance, const Image* rgb) {
                     "; expected at least 1x1 with one channel");
     if (rgb && (rgb->width != luminance.width || rgb->height != luminance.height || rgb->channels != 3))
         throw Error("cannot write " + file.string() + ": RGB image does not match the luminance image");
-    writeAtomically(file, [&](const fs::path& tmp) {
-        try {
-            Imf::Header h(luminance.width, luminance.height);
-            h.channels().insert("Y", Imf::Channel(Imf::FLOAT));
-            // One unit is one cd/m² (OpenEXR's whiteLuminance: luminance of RGB (1,1,1) / Y = 1).
-            Imf::addWhiteLuminance(h, 1.0f);
-            Imf::addChromaticities(h, Imf::Chromaticities());
-            Imf::FrameBuffer fb;
-            const size_t xs = sizeof(float);
-            fb.insert("Y", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(luminance.data.data())), xs,
-                                      xs * luminance.width));
-            if (rgb) {
-                h.channels().insert("R", Imf::Channel(Imf::FLOAT));
-                h.channels().insert("G", Imf::Channel(Imf::FLOAT));
-                h.channels().insert("B", Imf::Channel(Imf::FLOAT));
-                char* b = const_cast<char*>(reinterpret_cast<const char*>(rgb->data.data()));
-                fb.insert("R", Imf::Slice(Imf::FLOAT, b, 3 * xs, 3 * xs * rgb->width));
-                fb.insert("G", Imf::Slice(Imf::FLOAT, b + xs, 3 * xs, 3 * xs * rgb->width));
-                fb.insert("B", Imf::Slice(Imf::FLOAT, b + 2 * xs, 3 * xs, 3 * xs * rgb->width));
-            }
-            Imf::OutputFile out(tmp.string().c_str(), h);
+    // Encoded in memory and written with checked writes (writeFileAtomically): a full disk is then
+    // reported with the system's reason, not as a failed seek inside the encoder.
+    std::string bytes;
+    try {
+        Imf::Header h(luminance.width, luminance.height);
+        h.channels().insert("Y", Imf::Channel(Imf::FLOAT));
+        // One unit is one cd/m² (OpenEXR's whiteLuminance: luminance of RGB (1,1,1) / Y = 1).
+        Imf::addWhiteLuminance(h, 1.0f);
+        Imf::addChromaticities(h, Imf::Chromaticities());
+        Imf::FrameBuffer fb;
+        const size_t xs = sizeof(float);
+        fb.insert("Y", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(luminance.data.data())), xs,
+                                  xs * luminance.width));
+        if (rgb) {
+            h.channels().insert("R", Imf::Channel(Imf::FLOAT));
+            h.channels().insert("G", Imf::Channel(Imf::FLOAT));
+            h.channels().insert("B", Imf::Channel(Imf::FLOAT));
+            char* b = const_cast<char*>(reinterpret_cast<const char*>(rgb->data.data()));
+            fb.insert("R", Imf::Slice(Imf::FLOAT, b, 3 * xs, 3 * xs * rgb->width));
+            fb.insert("G", Imf::Slice(Imf::FLOAT, b + xs, 3 * xs, 3 * xs * rgb->width));
+            fb.insert("B", Imf::Slice(Imf::FLOAT, b + 2 * xs, 3 * xs, 3 * xs * rgb->width));
+        }
+        Imf::StdOSStream stream;
+        {
+            Imf::OutputFile out(stream, h);  // completes the file (its offset table) when destroyed
             out.setFrameBuffer(fb);
             out.writePixels(luminance.height);
-        } catch (const std::exception& e) {
-            throw Error("cannot write " + file.string() + ": " + e.what());
         }
-    });
+        bytes = stream.str();
+    } catch (const std::exception& e) {
+        throw Error("cannot encode " + file.string() + " as EXR: " + e.what());
+    }
+    writeFileAtomically(file, bytes);
 }
 
 namespace {
@@ -155,41 +132,45 @@ void writePng(const fs::path& file, int width, int height, int channels, const s
         data.size() != static_cast<size_t>(width) * height * channels)
         throw Error("cannot write " + file.string() + ": PNG of " + std::to_string(width) + "x" + std::to_string(height) +
                     "x" + std::to_string(channels) + " does not match " + std::to_string(data.size()) + " samples");
-    writeAtomically(file, [&](const fs::path& tmp) {
-        std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(tmp.string().c_str(), "wb"), &std::fclose);
-        if (!fp) throw Error("cannot write " + file.string() + ": cannot create the file");
-        png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-        png_infop info = png ? png_create_info_struct(png) : nullptr;
-        if (!png || !info) {
-            png_destroy_write_struct(&png, &info);
-            throw Error("cannot write " + file.string() + ": libpng failed to start");
-        }
-        std::vector<png_byte> row(static_cast<size_t>(width) * channels * sizeof(T));
-        if (setjmp(png_jmpbuf(png))) {
-            png_destroy_write_struct(&png, &info);
-            throw Error("cannot write " + file.string() + ": libpng error");
-        }
-        png_init_io(png, fp.get());
-        png_set_IHDR(png, info, width, height, bitDepth, channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB,
-                     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-        png_set_compression_level(png, 3);
-        png_write_info(png, info);
-        for (int y = 0; y < height; ++y) {
-            const T* src = data.data() + static_cast<size_t>(y) * width * channels;
-            for (size_t i = 0; i < static_cast<size_t>(width) * channels; ++i) {
-                if constexpr (sizeof(T) == 1) {
-                    row[i] = src[i];
-                } else {  // PNG stores 16-bit samples big-endian
-                    row[2 * i] = static_cast<png_byte>(src[i] >> 8);
-                    row[2 * i + 1] = static_cast<png_byte>(src[i] & 0xff);
-                }
-            }
-            png_write_row(png, row.data());
-        }
-        png_write_end(png, nullptr);
+    // Encoded in memory, then written with checked writes (writeFileAtomically), for the same reason
+    // as the EXR: libpng's own file writing reports a full disk as "Write Error".
+    std::string bytes;
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
         png_destroy_write_struct(&png, &info);
-        if (std::fflush(fp.get()) != 0) throw Error("cannot write " + file.string() + ": disk full or I/O error");
-    });
+        throw Error("cannot encode " + file.string() + " as PNG: libpng failed to start");
+    }
+    std::vector<png_byte> row(static_cast<size_t>(width) * channels * sizeof(T));
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        throw Error("cannot encode " + file.string() + " as PNG: libpng error");
+    }
+    png_set_write_fn(
+        png, &bytes,
+        [](png_structp p, png_bytep part, png_size_t n) {
+            static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(part), n);
+        },
+        [](png_structp) {});
+    png_set_IHDR(png, info, width, height, bitDepth, channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 3);
+    png_write_info(png, info);
+    for (int y = 0; y < height; ++y) {
+        const T* src = data.data() + static_cast<size_t>(y) * width * channels;
+        for (size_t i = 0; i < static_cast<size_t>(width) * channels; ++i) {
+            if constexpr (sizeof(T) == 1) {
+                row[i] = src[i];
+            } else {  // PNG stores 16-bit samples big-endian
+                row[2 * i] = static_cast<png_byte>(src[i] >> 8);
+                row[2 * i + 1] = static_cast<png_byte>(src[i] & 0xff);
+            }
+        }
+        png_write_row(png, row.data());
+    }
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    writeFileAtomically(file, bytes);
 }
 
 }  // namespace

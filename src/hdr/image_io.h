@@ -1,7 +1,9 @@
 #pragma once
 // Image files: float EXR (OpenEXR, full 32-bit channels, luminance unit in the header) and PNG
-// (libpng, 8 or 16 bit). Part of hdrvr_hdr_io. Errors throw InputError (reading) or Error (writing)
-// naming the file.
+// (libpng, 8 or 16 bit). Part of hdrvr_hdr_io. Errors throw InputError (reading), OutputError (the
+// file cannot be written: the system's reason) or Error (the encoder failed), each naming the file.
+// Writers encode in memory and write through writeFileAtomically (hdr/output_set.h): an existing
+// file is replaced only by a complete one, and a link there is replaced, never written through.
 #include "hdr/image.h"
 
 #include <cstdint>
@@ -24,8 +26,7 @@ struct ExrImage {
 ExrImage readExr(const std::filesystem::path& file);
 
 // Writes a one-channel "Y" float EXR of luminance in cd/m² (whiteLuminance = 1: one unit is 1 cd/m²).
-// With `rgb` (3 channels, same size) also writes R, G, B. Writes to a temporary file and renames, so
-// an existing file is replaced only by a complete one.
+// With `rgb` (3 channels, same size) also writes R, G, B.
 void writeExr(const std::filesystem::path& file, const Image& luminance, const Image* rgb = nullptr);
 
 // 8-bit (values 0..255) or 16-bit (0..65535) grey or RGB PNG. `channels` 1 or 3.

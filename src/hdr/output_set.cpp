@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -22,6 +23,20 @@ namespace {
 std::atomic<unsigned> gTemporaryCounter{0};
 
 std::string systemReason(int err) { return std::strerror(err); }
+
+// The staging folders of this process's live output sets, each with its target: a file that cannot
+// be written in one is named by its place in the target, which is what the user asked for.
+std::mutex gStagingMutex;
+std::vector<std::pair<fs::path, fs::path>> gStaging;
+
+std::string shownName(const fs::path& file) {
+    std::lock_guard lock(gStagingMutex);
+    for (const auto& [staging, target] : gStaging) {
+        const fs::path rel = file.lexically_relative(staging);
+        if (!rel.empty() && *rel.begin() != "..") return (target / rel).string();
+    }
+    return file.string();
+}
 
 // A directory file descriptor closed on scope exit.
 struct DirFd {
@@ -59,71 +74,119 @@ fs::path uniqueTemporarySibling(const fs::path& file) {
                                  std::to_string(gTemporaryCounter.fetch_add(1)) + ".tmp");
 }
 
-void writeFileAtomically(const fs::path& file, std::string_view bytes) {
-    const fs::path tmp = uniqueTemporarySibling(file);
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd < 0) throw OutputError("cannot write " + file.string() + ": " + systemReason(errno));
-    const auto fail = [&](int err) {
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        throw OutputError("cannot write " + file.string() + ": " + systemReason(err));
-    };
+AtomicFile::AtomicFile(fs::path file) : file_(std::move(file)), tmp_(uniqueTemporarySibling(file_)) {
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputError("cannot write " + shownName(file_) + ": " + systemReason(errno));
+}
+
+AtomicFile::~AtomicFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!tmp_.empty()) ::unlink(tmp_.c_str());
+}
+
+void AtomicFile::fail(int err) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    ::unlink(tmp_.c_str());
+    tmp_.clear();
+    throw OutputError("cannot write " + shownName(file_) + ": " + systemReason(err));
+}
+
+void AtomicFile::write(std::string_view bytes) {
+    if (fd_ < 0) throw Error("AtomicFile::write after commit or failure: " + file_.string());
     for (size_t done = 0; done < bytes.size();) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) fail(n < 0 ? errno : ENOSPC);
         done += size_t(n);
     }
-    if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) fail(errno);  // EINVAL: /dev-like targets
-    if (::close(fd) != 0) {
-        const int err = errno;
-        ::unlink(tmp.c_str());
-        throw OutputError("cannot write " + file.string() + ": " + systemReason(err));
-    }
-    if (std::rename(tmp.c_str(), file.c_str()) != 0) {
-        const int err = errno;
-        ::unlink(tmp.c_str());
-        throw OutputError("cannot write " + file.string() + ": " + systemReason(err));
-    }
+}
+
+void AtomicFile::commit() {
+    if (fd_ < 0) throw Error("AtomicFile::commit twice or after a failure: " + file_.string());
+    // Space a file system only reserves at write-back (delayed allocation) fails here, not at write().
+    if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) fail(errno);
+    if (std::rename(tmp_.c_str(), file_.c_str()) != 0) fail(errno);
+    tmp_.clear();
+}
+
+void writeFileAtomically(const fs::path& file, std::string_view bytes) {
+    AtomicFile f(file);
+    f.write(bytes);
+    f.commit();
 }
 
 OutputSet::OutputSet(fs::path target, std::string command, bool overwrite)
     : command_(std::move(command)), overwrite_(overwrite) {
     std::error_code ec;
-    // A target given as a link to a folder means that folder.
-    target_ = fs::weakly_canonical(fs::absolute(target, ec), ec);
-    if (ec || target_.empty()) target_ = fs::absolute(target).lexically_normal();
-    if (target_.filename().empty()) target_ = target_.parent_path();
+    // Links above the target are resolved; the target itself is looked at as it is (checkTarget
+    // refuses a link).
+    fs::path given = fs::absolute(target, ec).lexically_normal();
+    if (given.filename().empty()) given = given.parent_path();
+    const fs::path parent = fs::weakly_canonical(given.parent_path(), ec);
+    target_ = (ec || parent.empty() ? given.parent_path() : parent) / given.filename();
     checkTarget();
-    const fs::path parent = target_.parent_path();
     fs::create_directories(parent, ec);
     const std::string unique = std::to_string(::getpid()) + "-" + std::to_string(gTemporaryCounter.fetch_add(1));
     staging_ = parent / ("." + target_.filename().string() + ".hdrvr-" + unique + ".staging");
-    if (::mkdir(staging_.c_str(), 0755) == 0) return;
-    const int besideErr = errno;
+    int besideErr = 0;
+    if (ec) besideErr = ec.value();
+    else if (::mkdir(staging_.c_str(), 0755) != 0) besideErr = errno;
+    if (besideErr == 0) {
+        registerStaging();
+        return;
+    }
     // No write access beside the target (or the target is the file system's root): stage inside it
     // and put the files in place one by one.
     if (fs::is_directory(target_)) {
         staging_ = target_ / (".hdrvr-" + unique + ".staging");
         if (::mkdir(staging_.c_str(), 0755) == 0) {
             stagedInside_ = true;
+            registerStaging();
             return;
         }
-        throw OutputError("cannot write into output folder " + target_.string() + ": " + systemReason(errno));
+        const int err = errno;
+        staging_.clear();
+        throw OutputError("cannot write into output folder " + target_.string() + ": " + systemReason(err));
     }
+    staging_.clear();
     throw OutputError("cannot create output folder " + target_.string() + ": " + systemReason(besideErr));
 }
 
+void OutputSet::registerStaging() {
+    std::lock_guard lock(gStagingMutex);
+    gStaging.emplace_back(staging_, target_);
+}
+
 OutputSet::~OutputSet() {
-    if (committed_ || staging_.empty()) return;
+    if (staging_.empty()) return;
+    {
+        std::lock_guard lock(gStagingMutex);
+        std::erase_if(gStaging, [&](const auto& e) { return e.first == staging_; });
+    }
+    if (committed_) return;
     std::error_code ec;
     fs::remove_all(staging_, ec);
+}
+
+bool OutputSet::usableWithoutOverwrite(const fs::path& target, const std::string& command) {
+    std::error_code ec;
+    const auto st = fs::symlink_status(target, ec);
+    if (ec || st.type() == fs::file_type::not_found) return true;
+    return st.type() == fs::file_type::directory && holdsOnlyResultOf(target, command, nullptr);
 }
 
 void OutputSet::checkTarget() const {
     std::error_code ec;
     const auto st = fs::symlink_status(target_, ec);
     if (ec || st.type() == fs::file_type::not_found) return;
+    if (st.type() == fs::file_type::symlink)
+        throw OutputError("output folder " + target_.string() + " is a symbolic link (to " +
+                          fs::read_symlink(target_, ec).string() +
+                          "); hdrvr writes no output through a link: give the folder it points to, or a new one");
     if (st.type() != fs::file_type::directory)
         throw OutputError("output folder " + target_.string() + " exists and is not a folder");
     std::string foreign;
@@ -133,8 +196,9 @@ void OutputSet::checkTarget() const {
                           "', among others); choose an empty or new folder, or pass --overwrite to replace its files");
 }
 
-void OutputSet::commit() {
+void OutputSet::commit(const ProgressCallback& progress) {
     if (committed_) return;
+    if (progress && !progress("commit", 0, 1, "sets")) throw Cancelled();
     writeFileAtomically(path(kMarker), command_ + "\n");
     // One writer at a time per output location: the lock is on the folder the swap happens in.
     const fs::path lockDir = stagedInside_ ? target_ : target_.parent_path();

@@ -6,12 +6,14 @@
 // exclusive lock with report.json last. Until commit() the target is untouched; a set that is not
 // committed (an error, a cancel) is removed with everything in it. Nothing is written through a
 // symlink: files are created in the staging folder and renamed, which replaces a link, never its
-// target.
+// target. A target that is itself a symlink is refused: writing the set would replace what the link
+// points to.
 //
 // The overwrite rule: a target that does not exist or is empty is used; one that holds an earlier
 // result of the same command (its marker file names the command) is replaced as a whole (no stale
 // files of the earlier set stay); anything else is refused with OutputError unless `overwrite`.
 #include "hdr/error.h"
+#include "hdr/progress.h"
 
 #include <filesystem>
 #include <string>
@@ -26,9 +28,30 @@ public:
     using Error::Error;
 };
 
-// Writes `bytes` to `file` through a sibling temporary file unique to this process and call, renamed
-// over the target only once it is complete (every write and the close checked): a reader sees the
-// old file or the new one, never a part. Throws OutputError naming the file and the system's reason.
+// A file written in parts (a volume too large to hold twice) and put in place whole: the parts go to
+// a sibling temporary file unique to this process and call, and commit() renames it over `file` once
+// every write, the fsync and the close succeeded — a reader sees the old file or the new one, never a
+// part. A link at `file` is replaced, never written through. Not committed (an error, a cancel), the
+// temporary file is removed. Failures throw OutputError naming the file (inside an OutputSet's
+// staging folder: the file's place in the target) and the system's reason ("No space left on
+// device").
+class AtomicFile {
+public:
+    explicit AtomicFile(std::filesystem::path file);
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    void write(std::string_view bytes);
+    void commit();
+
+private:
+    [[noreturn]] void fail(int err);
+    std::filesystem::path file_, tmp_;
+    int fd_ = -1;
+};
+
+// The whole of `bytes` written to `file` as one AtomicFile.
 void writeFileAtomically(const std::filesystem::path& file, std::string_view bytes);
 // A sibling temporary name for `file`, unique to this process and call: ".NAME.PID.N.tmp".
 std::filesystem::path uniqueTemporarySibling(const std::filesystem::path& file);
@@ -50,13 +73,20 @@ public:
 
     // Puts the set in place (see above). Throws OutputError ("folder busy" when another process holds
     // the target's lock for longer than a few seconds); the target then holds what it held before.
-    void commit();
+    // A cancel asked through `progress` before the set goes in place throws Cancelled instead: work
+    // that was cancelled while its last files were written leaves no result.
+    void commit(const ProgressCallback& progress = {});
+
+    // Whether `target` may be written without overwrite: it does not exist, is an empty folder or
+    // holds an earlier result of `command` (the rule above). For an interface that asks first.
+    static bool usableWithoutOverwrite(const std::filesystem::path& target, const std::string& command);
 
     // The marker file that names the command whose result a folder holds.
     static constexpr const char* kMarker = ".hdrvr-result";
 
 private:
     void checkTarget() const;
+    void registerStaging();
     std::filesystem::path target_, staging_;
     std::string command_;
     bool overwrite_, committed_ = false, stagedInside_ = false;

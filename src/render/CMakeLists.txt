@@ -35,7 +35,7 @@ add_library(hdrvr::render_io ALIAS hdrvr_render_io)
 # NRRD reader/writer for Volume (standard library only): used by `hdrvr import --out` and as render input.
 add_library(hdrvr_nrrd STATIC nrrd.cpp)
 target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::volume PRIVATE hdrvr::warnings)
+target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::volume PRIVATE hdrvr::hdr hdrvr::warnings)
 add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
 
 if(HDRVR_WITH_VTK)

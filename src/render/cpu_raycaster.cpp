@@ -11,6 +11,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -192,6 +193,8 @@ struct Scene {
     Shading sh;
     RenderResult* out = nullptr;
     std::vector<double>* sumAcc = nullptr;
+    // Asked before each row of a tile: false stops the tile (the render is being cancelled). Null: go on.
+    const std::function<bool()>* keepGoing = nullptr;
 };
 
 struct Counters {
@@ -484,7 +487,7 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
     std::array<float, kTile> rowA, rowB;
     float* maxRow = rowA.data();
     float* maxRowAbove = rowB.data();
-    for (int y = y0; y < y1; ++y, std::swap(maxRow, maxRowAbove))
+    for (int y = y0; y < y1 && (!S.keepGoing || (*S.keepGoing)()); ++y, std::swap(maxRow, maxRowAbove))
     for (int x = x0; x < x1; ++x) {
         const Ray ray = S.rig->ray(x + 0.5, y + 0.5);
         // World → voxel coordinates: p_vox[d] = dot(p − origin, axis_d) / spacing_d.
@@ -997,11 +1000,28 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
 
     constexpr int tile = kTile;
     const int tilesX = (W + tile - 1) / tile, tilesY = (H + tile - 1) / tile, tiles = tilesX * tilesY;
+    // The set-up above (fields, macro cells, skip tables) takes a good part of a second on a large
+    // volume: a cancel asked meanwhile is heard here, not after the first tile.
+    if (s.progress && !s.progress("render", 0, tiles, "tiles")) throw Cancelled();
     std::atomic<int> nextTile{0};
     int tilesDone = 0;  // under progressMutex
     std::atomic<bool> cancelled{false};
     std::atomic<std::uint64_t> samplesTotal{0}, skippedTotal{0};
     std::mutex progressMutex;
+    // A tile of a dense volume at a fine step takes a good part of a second on a loaded machine: each
+    // worker asks the progress callback (at most every 20 ms) between the rows of its tile too, so a
+    // cancel is heard within a row rather than after the tile.
+    const std::function<bool()> keepGoing = [&]() -> bool {
+        if (cancelled.load(std::memory_order_relaxed)) return false;
+        thread_local std::chrono::steady_clock::time_point lastAsked{};
+        const auto now = std::chrono::steady_clock::now();
+        if (now - lastAsked < std::chrono::milliseconds(20)) return true;
+        lastAsked = now;
+        std::lock_guard lock(progressMutex);
+        if (!s.progress("render", tilesDone, tiles, "tiles")) cancelled = true;
+        return !cancelled;
+    };
+    if (s.progress) S.keepGoing = &keepGoing;
     parallelFor(0, workerCount(), [&](std::ptrdiff_t w0, std::ptrdiff_t w1) {
         for (std::ptrdiff_t w = w0; w < w1; ++w) {
             Counters n;

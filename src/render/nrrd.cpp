@@ -1,6 +1,7 @@
 #include "render/nrrd.h"
 
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 
 #include <bit>
 #include <cmath>
@@ -68,12 +69,10 @@ void convert(const std::vector<char>& raw, bool swap, std::vector<float>& out) {
 
 }  // namespace
 
-void writeNrrd(const std::filesystem::path& path, const Volume& v) {
+void writeNrrd(const std::filesystem::path& path, const Volume& v, const ProgressCallback& progress) {
     if (v.hu.size() != v.voxelCount())
         throw InputError("volume for NRRD '" + path.string() + "': " + std::to_string(v.hu.size()) +
                          " voxels, expected " + std::to_string(v.voxelCount()) + " from its dims");
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw Error("cannot write NRRD '" + path.string() + "'");
     std::ostringstream h;
     h.precision(17);
     h << "NRRD0004\n# written by hdrvr; values in HU (or raw units), geometry in mm, LPS\n"
@@ -88,10 +87,19 @@ void writeNrrd(const std::filesystem::path& path, const Volume& v) {
     if (!v.modality.empty()) h << "modality:=" << v.modality << "\n";
     if (v.values_hu) h << "hdrvr_units:=HU\n";
     h << "\n";
-    out << h.str();
     static_assert(std::endian::native == std::endian::little, "NRRD writer assumes a little-endian host");
-    out.write(reinterpret_cast<const char*>(v.hu.data()), static_cast<std::streamsize>(v.hu.size() * sizeof(float)));
-    if (!out) throw Error("cannot write NRRD '" + path.string() + "': write failed");
+    AtomicFile out(path);
+    out.write(h.str());
+    // In parts, so a cancel is heard within a fraction of a second even for a large volume.
+    const std::string_view data(reinterpret_cast<const char*>(v.hu.data()), v.hu.size() * sizeof(float));
+    constexpr size_t kPart = size_t(8) << 20;
+    const auto total = static_cast<std::int64_t>(data.size());
+    for (size_t at = 0; at < data.size(); at += kPart) {
+        if (progress && !progress("write", static_cast<std::int64_t>(at), total, "bytes")) throw Cancelled();
+        out.write(data.substr(at, kPart));
+    }
+    if (progress && !progress("write", total, total, "bytes")) throw Cancelled();
+    out.commit();
 }
 
 Volume readNrrd(const std::filesystem::path& path) {

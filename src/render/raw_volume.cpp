@@ -147,7 +147,7 @@ bool isStanfordCtHeadFolder(const std::filesystem::path& folder) {
     return std::filesystem::is_directory(folder, ec) && std::filesystem::exists(folder / "CThead.1", ec);
 }
 
-Volume readStanfordCtHead(const std::filesystem::path& folder) {
+Volume readStanfordCtHead(const std::filesystem::path& folder, const ProgressCallback& progress) {
     if (!isStanfordCtHeadFolder(folder))
         throw InputError("Stanford CT head folder '" + folder.string() + "': no CThead.1 in it");
     int n = 0;
@@ -161,6 +161,7 @@ Volume readStanfordCtHead(const std::filesystem::path& folder) {
     v.hu.resize(v.voxelCount());
     const size_t slice = 256 * 256;
     for (int k = 0; k < n; ++k) {
+        if (progress && !progress("read", k, n, "slices")) throw Cancelled();
         const auto file = folder / ("CThead." + std::to_string(k + 1));
         const auto bytes = readAll(file);
         if (bytes.size() != 2 * slice)

@@ -1,6 +1,7 @@
 #pragma once
 // Raw classic volumes (no header): the Stanford CT head (113 slices of 256×256 16-bit big-endian),
 // the tooth and engine (uint8, the engine gzip-compressed). Part of hdrvr_render_io (zlib).
+#include "hdr/progress.h"
 #include "render/volume.h"
 
 #include <array>
@@ -27,8 +28,9 @@ Volume readRawVolume(const RawVolumeSpec& spec);
 
 // The Stanford CT head folder: files CThead.1 … CThead.N (N ≥ 1), each 256×256 uint16 big-endian,
 // voxel aspect 1:1:2 (read as 1 × 1 × 2 mm). Slice 1 is the top of the head, so the stacking axis is
-// inferior (axis[2] = −z in LPS) and a frontal view shows the face upright.
+// inferior (axis[2] = −z in LPS) and a frontal view shows the face upright. Reports ("read", slices)
+// through `progress`; a cancel there throws hdrvr::Cancelled.
 bool isStanfordCtHeadFolder(const std::filesystem::path& folder);
-Volume readStanfordCtHead(const std::filesystem::path& folder);
+Volume readStanfordCtHead(const std::filesystem::path& folder, const ProgressCallback& progress = {});
 
 }  // namespace hdrvr

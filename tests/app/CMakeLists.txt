@@ -12,3 +12,9 @@ if(HDRVR_WITH_QT)
   add_subdirectory(viewer)
 endif()
 hdrvr_add_test(progress_line_tests SOURCES progress_line_test.cpp LIBS hdrvr::app_progress LABELS unit)
+# hdrvr under faults on real files (races, full and read-only file systems, links, signals, how soon a
+# cancel ends a render): a bash script over the built executable. It mounts tmpfs file systems, so it
+# needs root (CI is root) and fails, saying why, without it. Alone, so that the cancel timing is not
+# measured beside other tests.
+add_test(NAME fault_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:hdrvr> ${HDRVR_SHARED_DATA})
+set_tests_properties(fault_test PROPERTIES LABELS "cli;faults" RUN_SERIAL TRUE TIMEOUT 900)

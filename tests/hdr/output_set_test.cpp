@@ -1,13 +1,19 @@
 // Output sets: all or nothing, the overwrite rule, no writes through symlinks, unique temporaries.
 #include "hdr/output_set.h"
 
+#include "hdr/image_io.h"
+
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <string>
+#include <sys/resource.h>
 #include <unistd.h>
 
 using namespace hdrvr;
@@ -131,4 +137,120 @@ TEST(OutputSet, TemporaryNamesAreUniquePerCallAndFailuresNameTheFile) {
     } catch (const OutputError& e) {
         EXPECT_NE(std::string(e.what()).find("/proc/hdrvr-no-such-dir/report.json"), std::string::npos) << e.what();
     }
+}
+
+TEST(OutputSet, AFolderThatIsALinkIsRefusedAndWhatItPointsToStaysAsItWas) {
+    const fs::path base = freshDir("linkdir"), real = base / "real", link = base / "link";
+    writeSet(real, {"report.json"}, "earlier");
+    fs::create_directory_symlink(real, link);
+    try {
+        OutputSet set(link, "render", false);
+        FAIL() << "an output folder that is a link was accepted";
+    } catch (const OutputError& e) {
+        EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(link.string()), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(OutputSet(link, "render", true), OutputError) << "--overwrite does not make a link writable";
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(slurp(real / "report.json"), "earlier");
+    EXPECT_FALSE(OutputSet::usableWithoutOverwrite(link, "render"));
+    EXPECT_TRUE(OutputSet::usableWithoutOverwrite(real, "render"));
+    EXPECT_FALSE(OutputSet::usableWithoutOverwrite(real, "present"));
+    EXPECT_TRUE(OutputSet::usableWithoutOverwrite(base / "new", "present"));
+    // A link above the target is followed: it is the path to the folder, not the output.
+    writeSet(link / "inner", {"report.json"}, "through a linked parent");
+    EXPECT_EQ(slurp(real / "inner" / "report.json"), "through a linked parent");
+    EXPECT_EQ(namesIn(real), (std::set<std::string>{"inner", "report.json", OutputSet::kMarker}));
+    fs::remove_all(base);
+}
+
+TEST(OutputSet, ACancelBeforeCommitLeavesTheEarlierSet) {
+    const fs::path base = freshDir("cancel"), target = base / "out";
+    writeSet(target, {"report.json"}, "earlier");
+    {
+        OutputSet set(target, "render", false);
+        writeFileAtomically(set.path("report.json"), "cancelled while written");
+        int asked = 0;
+        EXPECT_THROW(set.commit([&](const ProgressReport&) { return ++asked, false; }), Cancelled);
+        EXPECT_EQ(asked, 1);
+    }
+    EXPECT_EQ(slurp(target / "report.json"), "earlier");
+    EXPECT_EQ(namesIn(base), (std::set<std::string>{"out"}));
+    fs::remove_all(base);
+}
+
+TEST(OutputSet, AFileThatCannotBeWrittenIsNamedByItsPlaceInTheTarget) {
+    const fs::path base = freshDir("names"), target = base / "out";
+    OutputSet set(target, "render", false);
+    fs::create_directory(set.path("report.json"));  // a folder where the file is to go
+    try {
+        writeFileAtomically(set.path("report.json"), "{}");
+        FAIL() << "a file was renamed over a folder";
+    } catch (const OutputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find((target / "report.json").string()), std::string::npos) << m;
+        EXPECT_EQ(m.find(".staging"), std::string::npos) << "the staging folder is an implementation detail: " << m;
+        EXPECT_NE(m.find(std::strerror(EISDIR)), std::string::npos) << "the system's reason: " << m;
+    }
+    fs::remove_all(base);
+}
+
+TEST(AtomicFile, PartsAppearWholeOnCommitAndNothingWithoutIt) {
+    const fs::path base = freshDir("atomic"), file = base / "v.nrrd";
+    {
+        AtomicFile f(file);
+        f.write("NRRD0004\n");
+        EXPECT_FALSE(fs::exists(file));
+    }  // not committed: an error or a cancel
+    EXPECT_TRUE(namesIn(base).empty()) << "the temporary file stayed";
+    writeFileAtomically(file, "earlier");
+    {
+        AtomicFile f(file);
+        f.write("NRRD0004\n");
+        f.write("rest");
+        EXPECT_EQ(slurp(file), "earlier");
+        f.commit();
+    }
+    EXPECT_EQ(slurp(file), "NRRD0004\nrest");
+    EXPECT_EQ(namesIn(base), (std::set<std::string>{"v.nrrd"}));
+    fs::remove_all(base);
+}
+
+TEST(OutputSet, TheImageWritersReportAFullFileWithTheSystemsReasonAndLeaveNothing) {
+    // A file size limit stands in for a full disk (both fail write(2) part-way through the file): the
+    // message is the system's, not the encoder's ("libpng error: Write Error").
+    const fs::path base = freshDir("fsize");
+    std::vector<std::uint8_t> noise(256 * 256);
+    std::uint32_t x = 2463534242u;  // xorshift32: incompressible enough that the PNG exceeds the limit
+    for (auto& v : noise) {
+        x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+        v = static_cast<std::uint8_t>(x >> 24);
+    }
+    Image lum(256, 256, 1);
+    for (size_t i = 0; i < lum.pixels(); ++i) lum.data[i] = static_cast<float>(noise[i]) * 1.37f;
+    rlimit old{};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+    const auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = old;
+    small.rlim_cur = 4096;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    std::string png, exr;
+    try {
+        writePng8(base / "noise.png", 256, 256, 1, noise);
+    } catch (const OutputError& e) {
+        png = e.what();
+    }
+    try {
+        writeExr(base / "noise.exr", lum);
+    } catch (const OutputError& e) {
+        exr = e.what();
+    }
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    std::signal(SIGXFSZ, oldHandler);
+    for (const auto& [m, name] : {std::pair{png, "noise.png"}, std::pair{exr, "noise.exr"}}) {
+        EXPECT_NE(m.find((base / name).string()), std::string::npos) << "[" << m << "]";
+        EXPECT_NE(m.find(std::strerror(EFBIG)), std::string::npos) << "[" << m << "]";
+    }
+    EXPECT_TRUE(namesIn(base).empty()) << "a part of a file stayed";
+    fs::remove_all(base);
 }

@@ -7,6 +7,7 @@
 #include "hdr/conformance_plot.h"
 #include "hdr/error.h"
 #include "hdr/measurements.h"
+#include "hdr/output_set.h"
 #include "hdr/profile_json.h"
 
 #include <QCheckBox>
@@ -647,12 +648,7 @@ QString CalibrationWindow::save() {
     const QString file = fileOf(stem);
     try {
         auto out = session_->finish(outputBits(), stem.toStdString(), utcTimestamp());
-        {
-            std::ofstream f(file.toStdString(), std::ios::binary | std::ios::trunc);
-            f << displayProfileToJson(out.profile);
-            f.flush();
-            if (!f) throw Error(file.toStdString() + ": cannot be written");
-        }
+        writeFileAtomically(file.toStdString(), displayProfileToJson(out.profile));
         out.record.profile = file.toStdString();
         out.record.measurements = importedFrom_.toStdString();
         out.record.software = "hdrvr-viewer " HDRVR_VERSION;

@@ -10,6 +10,7 @@
 
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/present.h"
 #include "hdr/present_io.h"
 #include "hdr/tone_map.h"
@@ -23,6 +24,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QBuffer>
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -395,7 +397,18 @@ void MainWindow::buildMenus() {
     png->setShortcut(QKeySequence::Save);
     auto* present = file->addAction(tr("Save display &outputs…"), this, [this] {
         const QString d = QFileDialog::getExistingDirectory(this, tr("Folder for the display outputs"));
-        if (!d.isEmpty()) savePresentOutputs(d);
+        if (d.isEmpty()) return;
+        // The command line's rule: a folder with other files is written into only when asked to.
+        bool overwrite = false;
+        if (!OutputSet::usableWithoutOverwrite(d.toStdString(), "present")) {
+            if (QMessageBox::question(this, tr("Folder holds other files"),
+                                      tr("%1 holds files that are not earlier display outputs. Write into it anyway? "
+                                         "Files of the same names are replaced; the others stay.")
+                                          .arg(d)) != QMessageBox::Yes)
+                return;
+            overwrite = true;
+        }
+        savePresentOutputs(d, overwrite);
     });
     present->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
     file->addSeparator();
@@ -1124,11 +1137,20 @@ void MainWindow::saveLuminanceExr(const QString& file) {
 
 void MainWindow::savePreviewPng(const QString& file) {
     if (displayed_.isNull()) return showError(tr("nothing rendered yet"));
-    if (!displayed_.save(file, "PNG")) return showError(tr("cannot write '%1'").arg(file));
+    // Encoded in memory, then written whole or not at all (writeFileAtomically).
+    QByteArray png;
+    QBuffer buffer(&png);
+    buffer.open(QIODevice::WriteOnly);
+    if (!displayed_.save(&buffer, "PNG")) return showError(tr("cannot encode the preview of '%1' as PNG").arg(file));
+    try {
+        writeFileAtomically(file.toStdString(), std::string_view(png.constData(), static_cast<size_t>(png.size())));
+    } catch (const std::exception& e) {
+        return showError(QString::fromStdString(e.what()));
+    }
     statusBar()->showMessage(tr("Saved %1").arg(file), 5000);
 }
 
-QString MainWindow::savePresentOutputs(const QString& dir) {
+QString MainWindow::savePresentOutputs(const QString& dir, bool overwrite) {
     if (!lastFull_) {
         showError(tr("nothing rendered yet"));
         return {};
@@ -1138,8 +1160,11 @@ QString MainWindow::savePresentOutputs(const QString& dir) {
         PresentOptions o;
         o.jnd_range_map = profile_->kind() == DisplayKind::Sdr;
         const DisplayFrame frame = presentFrame(lastFull_->result.luminance, *lastFull_->profile, o);
-        const std::string report = writeDisplayFrame(frame, *lastFull_->profile, dir.toStdString());
-        writeExr((std::filesystem::path(dir.toStdString()) / "luminance.exr"), lastFull_->result.luminance);
+        // One set, as `hdrvr present` writes it: complete or not at all, an earlier one replaced whole.
+        OutputSet set(dir.toStdString(), "present", overwrite);
+        writeExr(set.path("luminance.exr"), lastFull_->result.luminance);
+        const std::string report = writeDisplayFrame(frame, *lastFull_->profile, set.staging());
+        set.commit();
         QApplication::restoreOverrideCursor();
         statusBar()->showMessage(tr("Display outputs written to %1 (JND error p99 %2)")
                                      .arg(dir).arg(frame.jnd_error_stats.p99, 0, 'f', 2), 8000);

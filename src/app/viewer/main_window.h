@@ -94,7 +94,9 @@ public:
     CalibrationWindow* calibrationWindow() const { return calibration_; }
     void saveLuminanceExr(const QString& file);
     void savePreviewPng(const QString& file);
-    QString savePresentOutputs(const QString& dir);  // report.json text
+    // The display outputs as one output set (hdr/output_set.h); `overwrite` writes into a folder that
+    // holds other files. Returns report.json's text, empty on an error (lastError()).
+    QString savePresentOutputs(const QString& dir, bool overwrite = false);
 
     // For tests and the benchmark
     void requestRender(bool preview);

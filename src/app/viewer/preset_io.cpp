@@ -1,6 +1,7 @@
 #include "app/viewer/preset_io.h"
 
 #include "hdr/error.h"
+#include "hdr/output_set.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,9 +53,7 @@ Preset makePreset(const std::string& name, Operator op, const TransferFunction& 
 }
 
 void savePreset(const Preset& preset, const std::filesystem::path& file) {
-    std::ofstream out(file);
-    out << presetToJson(preset);
-    if (!out) throw Error("preset: cannot write '" + file.string() + "'");
+    writeFileAtomically(file, presetToJson(preset));
 }
 
 }  // namespace hdrvr::viewer
