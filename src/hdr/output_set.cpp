@@ -156,6 +156,21 @@ OutputSet::OutputSet(fs::path target, std::string command, bool overwrite)
     throw OutputError("cannot create output folder " + target_.string() + ": " + systemReason(besideErr));
 }
 
+std::string OutputSet::otherWriters() const {
+    // The other writers' staging folders beside the target (or in it) carry their process ids.
+    const std::string prefix = stagedInside_ ? ".hdrvr-" : "." + target_.filename().string() + ".hdrvr-";
+    const std::string self = std::to_string(::getpid());
+    std::string pids;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(staging_.parent_path(), ec)) {
+        const std::string n = e.path().filename().string();
+        if (n.rfind(prefix, 0) != 0) continue;
+        const std::string pid = n.substr(prefix.size(), n.find('-', prefix.size()) - prefix.size());
+        if (pid != self && !pid.empty() && pids.find(pid) == std::string::npos) pids += (pids.empty() ? "" : ", ") + pid;
+    }
+    return pids.empty() ? "" : " (process " + pids + ")";
+}
+
 void OutputSet::registerStaging() {
     std::lock_guard lock(gStagingMutex);
     gStaging.emplace_back(staging_, target_);
@@ -210,7 +225,8 @@ void OutputSet::commit(const ProgressCallback& progress) {
         if (errno != EWOULDBLOCK && errno != EINTR)
             throw OutputError("cannot lock output folder " + lockDir.string() + ": " + systemReason(errno));
         if (Clock::now() > deadline)
-            throw OutputError("output folder " + target_.string() + " is busy: another hdrvr process is writing it");
+            throw OutputError("output folder " + target_.string() + " is busy: another hdrvr process" + otherWriters() +
+                              " is writing it; try again when it is done");
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     checkTarget();  // what is there now, under the lock

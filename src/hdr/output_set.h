@@ -87,6 +87,7 @@ public:
 private:
     void checkTarget() const;
     void registerStaging();
+    std::string otherWriters() const;
     std::filesystem::path target_, staging_;
     std::string command_;
     bool overwrite_, committed_ = false, stagedInside_ = false;

@@ -133,11 +133,12 @@ awk 'BEGIN { print "ddl,cd_m2"; for (d = 0; d < 256; d += 5) printf "%d,%.4f\n",
 HEAD=$DATA/vol_stanford_cthead
 [ -d "$HEAD" ] || HEAD=""
 
-# One command line per command, writing to OUT (a folder; import: a file).
+# One command line per command, writing to OUT (a folder; import: a file); "big" for a result larger
+# than the earlier one it replaces.
 cmd_args() {  # cmd_args COMMAND OUT [big]
   case $1 in
     render) if [ "${3:-}" = big ]; then echo "render $WORK/series --size 256x256 --out $2"; else echo "render $WORK/series --size 32x24 --out $2"; fi ;;
-    import) if [ "${3:-}" = big ]; then echo "import $WORK/bigseries --series 0 --out $2"; else echo "import $WORK/series --series 0 --out $2"; fi ;;
+    import) echo "import $WORK/series --series 0 --out $2" ;;  # 1 MiB of NRRD
     phantom) if [ "${3:-}" = big ]; then echo "phantom --size 128 --slices 48 --out $2"; else echo "phantom --size 16 --slices 4 --out $2"; fi ;;
     calibrate) echo "calibrate --measurements $READINGS --ambient 0.1 --out $2" ;;
   esac

@@ -13,6 +13,8 @@
 #include <iterator>
 #include <set>
 #include <string>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -252,5 +254,32 @@ TEST(OutputSet, TheImageWritersReportAFullFileWithTheSystemsReasonAndLeaveNothin
         EXPECT_NE(m.find(std::strerror(EFBIG)), std::string::npos) << "[" << m << "]";
     }
     EXPECT_TRUE(namesIn(base).empty()) << "a part of a file stayed";
+    fs::remove_all(base);
+}
+
+TEST(OutputSet, AFolderLockedByAnotherWriterIsBusyNamingItAndKeepsItsSet) {
+    // Another writer: its lock on the folder that holds the target (a second open file description
+    // conflicts with ours even in one process) and its staging folder, which carries its process id.
+    const fs::path base = freshDir("busy"), target = base / "out";
+    writeSet(target, {"report.json"}, "earlier");
+    fs::create_directory(base / ".out.hdrvr-4242-7.staging");
+    const int other = ::open(base.c_str(), O_RDONLY | O_DIRECTORY);
+    ASSERT_GE(other, 0);
+    ASSERT_EQ(::flock(other, LOCK_EX), 0);
+    {
+        OutputSet set(target, "render", false);
+        writeFileAtomically(set.path("report.json"), "waiting");
+        try {
+            set.commit();  // waits about 10 s for the lock
+            FAIL() << "committed while another writer held the lock";
+        } catch (const OutputError& e) {
+            EXPECT_NE(std::string(e.what()).find("busy"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("4242"), std::string::npos) << e.what();
+        }
+    }
+    ::close(other);
+    fs::remove(base / ".out.hdrvr-4242-7.staging");
+    EXPECT_EQ(slurp(target / "report.json"), "earlier");
+    EXPECT_EQ(namesIn(base), (std::set<std::string>{"out"}));
     fs::remove_all(base);
 }

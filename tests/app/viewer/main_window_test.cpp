@@ -26,6 +26,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 using namespace hdrvr;
 using namespace hdrvr::viewer;
@@ -354,9 +356,29 @@ TEST_F(MainWindowTest, SavesExrPngAndTheDisplayOutputs) {
     EXPECT_TRUE(report.contains("jnd_error")) << report.toStdString();
     for (const char* f : {"backlight.png", "panel.png", "simulated.exr", "jnd_error.exr", "report.json", "luminance.exr"})
         EXPECT_TRUE(std::filesystem::exists(dir / "present" / f)) << f;
+    EXPECT_TRUE(std::filesystem::exists(dir / "present" / ".hdrvr-result")) << "written as one output set";
+    // The command line's rule: a folder with other files is refused unless asked to write into it.
+    std::filesystem::create_directories(dir / "mine");
+    std::ofstream(dir / "mine" / "notes.txt") << "the user's own";
+    EXPECT_TRUE(w->savePresentOutputs(QString::fromStdString((dir / "mine").string())).isEmpty());
+    EXPECT_TRUE(w->lastError().contains("notes.txt")) << w->lastError().toStdString();
+    EXPECT_FALSE(std::filesystem::exists(dir / "mine" / "report.json"));
+    EXPECT_FALSE(w->savePresentOutputs(QString::fromStdString((dir / "mine").string()), true).isEmpty());
+    EXPECT_TRUE(std::filesystem::exists(dir / "mine" / "report.json"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "mine" / "notes.txt"));
+    // A link where a file is saved is replaced, never written through.
+    std::ofstream(dir / "victim.txt") << "precious";
+    std::filesystem::create_symlink(dir / "victim.txt", dir / "linked.png");
+    w->savePreviewPng(QString::fromStdString((dir / "linked.png").string()));
+    EXPECT_FALSE(std::filesystem::is_symlink(dir / "linked.png"));
+    EXPECT_EQ(QImage(QString::fromStdString((dir / "linked.png").string())).width(), 128);
+    std::ifstream victim(dir / "victim.txt");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(victim), {}), "precious");
     // An unwritable place is an error message, not a crash.
     w->saveLuminanceExr("/proc/hdrvr-no-such-dir/l.exr");
     EXPECT_FALSE(w->lastError().isEmpty());
+    w->savePreviewPng("/proc/hdrvr-no-such-dir/p.png");
+    EXPECT_TRUE(w->lastError().contains("/proc/hdrvr-no-such-dir/p.png")) << w->lastError().toStdString();
 }
 
 TEST_F(MainWindowTest, NoPatientIdentityInTheTitleUnlessAskedFor) {
