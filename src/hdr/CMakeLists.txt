@@ -18,6 +18,7 @@ add_library(hdrvr_hdr STATIC
   pq_calibration.cpp
   backlight_psf_fit.cpp
   text_file.cpp
+  screen_levels.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)

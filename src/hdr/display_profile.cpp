@@ -34,6 +34,23 @@ void checkChromaticity(const DisplayProfileSpec& s, const char* field, Chromatic
 
 }  // namespace
 
+const char* toString(BacklightEncoding e) {
+    switch (e) {
+        case BacklightEncoding::Grey8: return "grey8";
+        case BacklightEncoding::Grey10: return "grey10";
+        case BacklightEncoding::Rg16: return "rg16";
+    }
+    return "?";
+}
+
+int capacityBits(BacklightEncoding e) {
+    return e == BacklightEncoding::Grey8 ? 8 : e == BacklightEncoding::Grey10 ? 10 : 16;
+}
+
+BacklightEncoding defaultBacklightEncoding(int driveBits) {
+    return driveBits <= 8 ? BacklightEncoding::Grey8 : driveBits <= 10 ? BacklightEncoding::Grey10 : BacklightEncoding::Rg16;
+}
+
 const char* toString(DisplayKind k) {
     switch (k) {
         case DisplayKind::DualModulation: return "dual-modulation";
@@ -108,6 +125,9 @@ DisplayProfile::DisplayProfile(DisplayProfileSpec spec) : spec_(std::move(spec))
                           " is not within 1x1..8192x8192");
         if (b.drive_bits < 1 || b.drive_bits > 16)
             refuse(s, "backlight.drive_bits " + std::to_string(b.drive_bits) + " is not in 1..16");
+        if (b.drive_bits > capacityBits(b.encoding))
+            refuse(s, std::string("backlight.encoding ") + toString(b.encoding) + " holds " + std::to_string(capacityBits(b.encoding)) +
+                          " bits; backlight.drive_bits is " + std::to_string(b.drive_bits) + " (use rg16, or fewer drive bits)");
         if (b.psf_radial.empty()) {
             requireFinitePositive(s, "backlight.psf.sigma", b.psf_sigma);
         } else {

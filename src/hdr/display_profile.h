@@ -37,11 +37,25 @@ struct PanelResponse {
     double contrast = 1000.0;
 };
 
+// How a backlight's drive image leaves for its controller (a projector, or an LED controller that
+// reads the grid from a screen), bit-exact:
+//   grey8  — one 8-bit grey level (drive_bits ≤ 8);
+//   grey10 — one 10-bit grey level (drive_bits ≤ 10; needs a depth-30 screen);
+//   rg16   — the drive value left-aligned to 16 bits (v · 2^(16 − drive_bits)) and split over two
+//            8-bit channels, high byte in red, low byte in green, blue 0 (drive_bits ≤ 16): how
+//            research displays take 12 or 16 bits through an 8-bit link.
+enum class BacklightEncoding { Grey8, Grey10, Rg16 };
+const char* toString(BacklightEncoding e);  // "grey8", "grey10", "rg16"
+int capacityBits(BacklightEncoding e);      // 8, 10, 16
+// The encoding a profile without backlight.encoding gets: the narrowest that holds drive_bits.
+BacklightEncoding defaultBacklightEncoding(int driveBits);
+
 struct Backlight {
     enum class Type { Led, Projector };
     Type type = Type::Led;
     int cols = 0, rows = 0;  // LED grid or projector raster
     int drive_bits = 8;
+    BacklightEncoding encoding = BacklightEncoding::Grey8;
     // Point spread function of one element on the panel, as a Gaussian of this standard deviation in
     // element spacings (LEDs are wide: ~1–2; a defocused projector pixel: ~0.5–1) …
     double psf_sigma = 1.0;

@@ -3,17 +3,45 @@
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
+#include "hdr/pq.h"
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
+#include <algorithm>
 
 namespace hdrvr {
 namespace fs = std::filesystem;
 
 
+LightLevels pqLightLevels(const std::vector<std::uint16_t>& codes, int bits, bool narrowRange) {
+    LightLevels l;
+    if (codes.empty()) return l;
+    std::vector<double> cd(size_t(1) << bits);
+    for (size_t c = 0; c < cd.size(); ++c) cd[c] = pqDecode(pqSignalFromCode(double(c), bits, narrowRange)).cd_m2;
+    double sum = 0;
+    for (auto c : codes) {
+        const double v = cd[std::min<size_t>(c, cd.size() - 1)];
+        l.max_cll = std::max(l.max_cll, v);
+        sum += v;
+    }
+    l.max_fall = sum / double(codes.size());
+    return l;
+}
+
+std::vector<PngChunk> pqPngChunks(const std::vector<std::uint16_t>& codes, const DisplayProfile& profile) {
+    const auto& pq = profile.spec().pq;
+    // H.273: colour primaries 9 = BT.2020, transfer 16 = SMPTE ST 2084, matrix 0 = identity (RGB/grey).
+    constexpr int kBt2020 = 9, kPq = 16, kIdentity = 0;
+    // BT.2020's primaries and D65: the container the PQ signal is defined in.
+    const Chromaticity red{0.708, 0.292}, green{0.170, 0.797}, blue{0.131, 0.046}, d65{0.3127, 0.3290};
+    const LightLevels l = pqLightLevels(codes, pq.bits, pq.narrow_range);
+    return {pngCicpChunk(kBt2020, kPq, kIdentity, !pq.narrow_range),
+            pngMdcvChunk(red, green, blue, d65, profile.peak().cd_m2, profile.black().cd_m2),
+            pngClliChunk(l.max_cll, l.max_fall)};
+}
+
 std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profile, const fs::path& dir,
-                              const ProgressCallback& progress) {
+                              const ProgressCallback& progress, const ScreenReport* screen) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw Error("cannot create output folder " + dir.string() + ": " + ec.message());
@@ -38,7 +66,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
             std::vector<std::uint16_t> scaled(f.panel_drive.size());
             const int shift = 16 - profile.spec().pq.bits;
             for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = static_cast<std::uint16_t>(f.panel_drive[i] << shift);
-            writePng16(add("pq.png"), W, H, 1, scaled);
+            writePng16(add("pq.png"), W, H, 1, scaled, {profile.spec().pq.bits, pqPngChunks(f.panel_drive, profile)});
             break;
         }
         case DisplayKind::Sdr: {
@@ -49,7 +77,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
             } else {
                 std::vector<std::uint16_t> scaled(f.panel_drive.size());
                 for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = static_cast<std::uint16_t>(f.panel_drive[i] << (16 - bits));
-                writePng16(add("display.png"), W, H, 1, scaled);
+                writePng16(add("display.png"), W, H, 1, scaled, {bits, {}});
             }
             break;
         }
@@ -77,6 +105,18 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
         {"seconds_forward", f.seconds_forward},
     };
     if (f.kind == DisplayKind::DualModulation) report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
+    if (screen) {
+        nlohmann::json sj = {{"name", screen->name}, {"depth", screen->depth}, {"x", screen->x}, {"y", screen->y},
+                             {"width", screen->width}, {"height", screen->height}, {"bits_reaching", screen->bits_reaching},
+                             {"code_bits", screen->code_bits}, {"note", screen->note}};
+        if (screen->nearest && screen->dithered) {
+            const auto stats = [](const JndError& s) { return nlohmann::json{{"mean", s.mean}, {"p99", s.p99}, {"max", s.max}}; };
+            sj["dither"] = toString(screen->dither);
+            sj["jnd_error"] = {{"nearest", {{"pixel", stats(screen->nearest->pixel)}, {"box", stats(screen->nearest->box)}}},
+                               {toString(screen->dither), {{"pixel", stats(screen->dithered->pixel)}, {"box", stats(screen->dithered->box)}}}};
+        }
+        report["screen"] = sj;
+    }
     files.push_back("report.json");
     report["files"] = files;
     std::string text = report.dump(2) + "\n";

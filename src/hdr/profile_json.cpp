@@ -150,6 +150,11 @@ DisplayProfile parseDisplayProfile(const std::string& text, const std::string& o
             bl.cols = r[0].get<int>();
             bl.rows = r[1].get<int>();
             bl.drive_bits = b.integer("drive_bits", 8);
+            bl.encoding = b.has("encoding")
+                              ? choose(b, "encoding", b.text("encoding"),
+                                       {std::pair{"grey8", BacklightEncoding::Grey8}, std::pair{"grey10", BacklightEncoding::Grey10},
+                                        std::pair{"rg16", BacklightEncoding::Rg16}})
+                              : defaultBacklightEncoding(bl.drive_bits);
             bl.leak = b.number("leak", 0.0);
             Fields psf(b.get("psf"), "backlight.psf", origin);
             bl.psf_sigma = psf.number("sigma", 1.0);
@@ -240,6 +245,7 @@ std::string displayProfileToJson(const DisplayProfile& profile) {
         j["backlight"] = {{"type", b.type == Backlight::Type::Led ? "led" : "projector"},
                           {"resolution", {b.cols, b.rows}},
                           {"drive_bits", b.drive_bits},
+                          {"encoding", toString(b.encoding)},
                           {"leak", b.leak},
                           {"psf", psf}};
     }
