@@ -15,6 +15,7 @@ add_library(hdrvr_viewer_core STATIC
   import_dialog.cpp
   synthetic_head.cpp
   output_window.cpp
+  show_image.cpp
   pattern_window.cpp
   calibration_window.cpp
   preset_io.cpp

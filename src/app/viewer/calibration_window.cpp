@@ -551,12 +551,15 @@ void CalibrationWindow::refreshPattern() {
     current_ = std::clamp(current_, 0, int(ddls.size()) - 1);
     const int ddl = ddls[size_t(current_)];
     QString info = tr("Step %1 of %2: DDL %3 of 0–%4").arg(current_ + 1).arg(ddls.size()).arg(ddl).arg(maxDdl());
-    if (maxDdl() != 255) info += tr(" — drawn here as 8-bit grey %1").arg(nearestGrey8(ddl, maxDdl()));
-    levelInfo_->setText(info);
     prev_->setEnabled(current_ > 0);
     next_->setEnabled(current_ + 1 < int(ddls.size()));
+    if (pattern_) pattern_->setLevel(ddl, maxDdl(), current_ + 1, int(ddls.size()));
+    // The pattern window knows its screen: the DDL as it is where the screen has the bits.
+    if (maxDdl() != 255)
+        info += pattern_ && pattern_->exact() ? tr(" — drawn exactly")
+                                              : tr(" — drawn here as 8-bit grey %1").arg(nearestGrey8(ddl, maxDdl()));
+    levelInfo_->setText(info);
     if (pattern_) {
-        pattern_->setLevel(ddl, maxDdl(), current_ + 1, int(ddls.size()));
         const QString text = table_->item(current_, kReading)->text().trimmed();
         const QString problem = rowProblem(current_);
         pattern_->setNote(!problem.isEmpty() ? tr("✗ %1").arg(problem)

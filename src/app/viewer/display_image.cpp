@@ -1,7 +1,11 @@
 #include "app/viewer/display_image.h"
 
+#include "hdr/pq.h"
 #include "hdr/tone_map.h"
 #include "render/chroma.h"
+
+#include <QObject>
+#include <QScreen>
 
 #include <algorithm>
 #include <cmath>
@@ -45,39 +49,74 @@ QImage previewImage(const Image& lum, const Image& aStar, const Image& bStar, co
     return out;
 }
 
-QImage outputImage(const DisplayFrame& f) {
-    if (f.width <= 0 || f.height <= 0 || f.panel_drive.size() != static_cast<size_t>(f.width) * f.height) return {};
-    if (f.kind == DisplayKind::Pq) {
-        QImage out(f.width, f.height, QImage::Format_RGB30);
-        for (int y = 0; y < f.height; ++y) {
-            auto* line = reinterpret_cast<quint32*>(out.scanLine(y));
-            for (int x = 0; x < f.width; ++x) {
-                const quint32 c = std::min<quint32>(f.panel_drive[static_cast<size_t>(y) * f.width + x], 1023);
-                line[x] = 0xC0000000u | (c << 20) | (c << 10) | c;  // 2-bit alpha, 10-bit R, G, B
-            }
+int screenBitsPerChannel(const QScreen* screen) {
+    if (!screen) return 8;
+    return std::clamp(screen->depth() / 3, 1, 10);
+}
+
+QString bitsReachingNote(int codeBits, int screenBits) {
+    return QObject::tr("%1 of %2 bits reach this screen").arg(std::min(codeBits, screenBits)).arg(codeBits);
+}
+
+int screenImageBits(int codeBits, int screenBits) { return codeBits > 8 && screenBits >= 10 ? 10 : 8; }
+
+QImage screenImage(const std::vector<std::uint16_t>& codes, int width, int height, int codeBits, int screenBits,
+                   ScreenDither dither, int frame) {
+    if (width <= 0 || height <= 0 || codes.size() != size_t(width) * size_t(height) || codeBits < 1 || codeBits > 16) return {};
+    const int bits = screenImageBits(codeBits, screenBits);
+    // Codes of 8 bits or fewer go as they are (widened only when fewer than 8).
+    const std::vector<std::uint16_t> levels =
+        codeBits == 8 ? codes : toScreenLevels(codes, width, height, codeBits, bits, dither, frame);
+    if (bits == 8) {
+        QImage out(width, height, QImage::Format_Grayscale8);
+        for (int y = 0; y < height; ++y) {
+            auto* line = out.scanLine(y);
+            for (int x = 0; x < width; ++x) line[x] = uchar(std::min<int>(levels[size_t(y) * width + x], 255));
         }
         return out;
     }
-    std::uint16_t top = 255;
-    for (auto v : f.panel_drive) top = std::max(top, v);
-    const double scale = top > 255 ? 255.0 / double((1 << int(std::ceil(std::log2(double(top) + 1)))) - 1) : 1.0;
-    QImage out(f.width, f.height, QImage::Format_Grayscale8);
-    for (int y = 0; y < f.height; ++y) {
-        auto* line = out.scanLine(y);
-        for (int x = 0; x < f.width; ++x)
-            line[x] = static_cast<uchar>(std::lround(f.panel_drive[static_cast<size_t>(y) * f.width + x] * scale));
+    QImage out(width, height, QImage::Format_RGB30);
+    for (int y = 0; y < height; ++y) {
+        auto* line = reinterpret_cast<quint32*>(out.scanLine(y));
+        for (int x = 0; x < width; ++x) {
+            const quint32 c = std::min<quint32>(levels[size_t(y) * width + x], 1023);
+            line[x] = 0xC0000000u | (c << 20) | (c << 10) | c;  // 2-bit alpha, 10-bit R, G, B
+        }
     }
     return out;
 }
 
-QImage backlightImage(const DisplayFrame& f, int driveBits) {
+std::function<double(double)> driveLuminance(DisplayKind kind, const DisplayProfile& profile) {
+    if (kind == DisplayKind::Pq) {
+        const int bits = profile.spec().pq.bits;
+        const bool narrow = profile.spec().pq.narrow_range;
+        return [bits, narrow](double code) { return pqDecode(pqSignalFromCode(code, bits, narrow)).cd_m2; };
+    }
+    const double black = profile.black().cd_m2, peak = profile.peak().cd_m2, ambient = profile.ambient().cd_m2;
+    return [p = profile, black, peak, ambient](double ddl) { return black + p.panelOutput(ddl) * (peak - black) + ambient; };
+}
+
+int driveBits(const DisplayFrame& f, const DisplayProfile& profile) {
+    return f.kind == DisplayKind::Pq ? profile.spec().pq.bits : profile.spec().panel.bits;
+}
+
+QImage outputImage(const DisplayFrame& f, const DisplayProfile& profile, int screenBits, ScreenDither dither, int frameIndex) {
+    if (f.width <= 0 || f.height <= 0 || f.panel_drive.size() != static_cast<size_t>(f.width) * f.height) return {};
+    return screenImage(f.panel_drive, f.width, f.height, driveBits(f, profile), screenBits, dither, frameIndex);
+}
+
+QImage backlightImage(const DisplayFrame& f, const Backlight& b, int screenBits) {
     if (f.backlight_cols <= 0 || f.backlight_rows <= 0) return {};
-    const double scale = 255.0 / double((1 << driveBits) - 1);
-    QImage out(f.backlight_cols, f.backlight_rows, QImage::Format_Grayscale8);
-    for (int y = 0; y < f.backlight_rows; ++y)
-        for (int x = 0; x < f.backlight_cols; ++x)
-            out.scanLine(y)[x] = static_cast<uchar>(
-                std::clamp(std::lround(f.backlight_drive[static_cast<size_t>(y) * f.backlight_cols + x] * scale), 0L, 255L));
+    const EncodedDrive e = encodeBacklight(f.backlight_drive, f.backlight_cols, f.backlight_rows, b.drive_bits, b.encoding);
+    if (e.channels == 1) return screenImage(e.samples, e.width, e.height, e.bits, screenBits, ScreenDither::Nearest);
+    QImage out(e.width, e.height, QImage::Format_RGB32);
+    for (int y = 0; y < e.height; ++y) {
+        auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
+        for (int x = 0; x < e.width; ++x) {
+            const std::uint16_t* px = e.samples.data() + (size_t(y) * e.width + x) * 3;
+            line[x] = qRgb(px[0], px[1], px[2]);
+        }
+    }
     return out;
 }
 

@@ -5,11 +5,16 @@
 #include "hdr/display_profile.h"
 #include "hdr/image.h"
 #include "hdr/present.h"
+#include "hdr/screen_levels.h"
 
 #include <QImage>
+#include <QString>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
+
+class QScreen;
 
 namespace hdrvr::viewer {
 
@@ -25,12 +30,40 @@ const char* toString(ToneMap t);  // "log-linear", "jnd-range"
 QImage previewImage(const Image& luminance, const Image& aStar, const Image& bStar, const DisplayProfile& screen,
                     ToneMap toneMap, double exposureStops);
 
-// What the output window shows for a display frame: dual modulation → the panel drive image (8-bit
-// DDLs as grey); pq → the code values in a 10-bit-per-channel QImage (Format_RGB30, exact codes);
-// sdr → the drive levels as grey (scaled to 8 bits when the panel has more).
-QImage outputImage(const DisplayFrame& frame);
-// The backlight drive values of a dual-modulation frame as a grey image (cols × rows), scaled to 8 bits.
-QImage backlightImage(const DisplayFrame& frame, int driveBits);
+// Bits per colour channel that reach `screen`: 10 on a depth-30 X screen, 8 on depth 24 (depth / 3,
+// at most 10 and at least 1; 8 when there is no screen).
+int screenBitsPerChannel(const QScreen* screen);
+// "10 of 10 bits reach this screen", "8 of 10 bits reach this screen".
+QString bitsReachingNote(int codeBits, int screenBits);
+
+// Drive codes (width × height, 0 … 2^codeBits − 1) as the image a window on a screen with
+// `screenBits` per channel paints, grey in every channel: codes of 8 bits or fewer as Grayscale8
+// (the server widens them exactly); more bits on a 10-bit screen as Format_RGB30 (10-bit codes
+// unchanged, more bits brought to 10 through `dither`); more bits on an 8-bit screen as Grayscale8
+// through `dither` (hdr/screen_levels.h). `frame` moves an ordered-temporal dither. Null when the
+// sizes do not match.
+QImage screenImage(const std::vector<std::uint16_t>& codes, int width, int height, int codeBits, int screenBits,
+                   ScreenDither dither, int frame = 0);
+// The levels screenImage puts in each pixel (0 … 2^min(…) − 1), for reports and tests: 8 bits
+// where it paints Grayscale8, 10 where it paints Format_RGB30.
+int screenImageBits(int codeBits, int screenBits);
+
+// Bits of a frame's drive image under its profile: pq → pq.bits, sdr and dual-modulation panel → panel.bits.
+int driveBits(const DisplayFrame& frame, const DisplayProfile& profile);
+
+// The light a drive code stands for, cd/m², to judge what a screen with fewer bits does to it:
+// pq → the ST 2084 EOTF of the code (the profile's range and bits); sdr and a dual-modulation panel
+// → black + panel output · (peak − black) + ambient (the panel at full backlight).
+std::function<double(double code)> driveLuminance(DisplayKind kind, const DisplayProfile& profile);
+
+// What the output window shows for a display frame: dual modulation → the panel drive image;
+// pq → the code values; sdr → the drive levels; all through screenImage for a screen of `screenBits`.
+QImage outputImage(const DisplayFrame& frame, const DisplayProfile& profile, int screenBits = 10,
+                   ScreenDither dither = ScreenDither::Ordered, int frameIndex = 0);
+// The backlight drive values of a dual-modulation frame (cols × rows) in the backlight's encoding
+// (hdr/screen_levels.h encodeBacklight): grey8 as Grayscale8, grey10 through screenImage for a
+// screen of `screenBits`, rg16 as RGB (red the high byte, green the low byte, blue 0).
+QImage backlightImage(const DisplayFrame& frame, const Backlight& backlight, int screenBits = 10);
 
 // The 8-bit grey an ordinary desktop shows for driving level `ddl` of a display with levels
 // 0 … maxDdl: round(ddl · 255 / maxDdl) (the nearest 8-bit value; exact for maxDdl 255).

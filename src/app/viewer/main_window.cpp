@@ -22,6 +22,7 @@
 #endif
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QCheckBox>
 #include <QCloseEvent>
@@ -54,6 +55,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace hdrvr::viewer {
 
@@ -310,6 +312,10 @@ void MainWindow::buildUi() {
     statusBar()->addPermanentWidget(progress_);
     statusBar()->addPermanentWidget(cancelButton_);
     statusBar()->addPermanentWidget(budgetStatus_);
+    outputStatus_ = new QLabel;
+    outputStatus_->setObjectName("outputStatus");
+    statusBar()->addPermanentWidget(outputStatus_);
+    outputStatus_->setText(outputStatus());
 
     connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[i]); });
     connect(profileBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setProfile(n); });
@@ -412,6 +418,22 @@ void MainWindow::buildMenus() {
         openOutputWindow(QGuiApplication::screens().size() > 1 ? 1 : 0);
     });
     out->setShortcut(QKeySequence(Qt::Key_F11));
+    // Where the output screen has fewer bits than the profile (depth 24 for a 10-bit display).
+    auto* ditherMenu = view->addMenu(tr("Output &dither where bits are lost"));
+    auto* ditherGroup = new QActionGroup(ditherMenu);
+    for (auto d : {ScreenDither::Ordered, ScreenDither::OrderedTemporal, ScreenDither::Nearest}) {
+        QAction* a = ditherMenu->addAction(d == ScreenDither::Ordered           ? tr("8×8 ordered dither")
+                                           : d == ScreenDither::OrderedTemporal ? tr("8×8 ordered dither, moving each frame")
+                                                                                : tr("Nearest level (no dither)"));
+        a->setCheckable(true);
+        a->setChecked(d == outputDither_);
+        ditherGroup->addAction(a);
+        connect(a, &QAction::triggered, this, [this, d] {
+            outputDither_ = d;
+            if (output_) output_->setDither(d);
+            outputStatus_->setText(outputStatus());
+        });
+    }
     view->addAction(tr("&Backlight window on screen…"), this, [this] { openBacklightWindow(QGuiApplication::screens().size() > 2 ? 2 : 0); })
         ->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F11));
     view->addAction(tr("Exposure +1 stop"), this, [this] { setExposure(exposure_ + 1); })->setShortcut(QKeySequence(Qt::Key_BracketRight));
@@ -767,6 +789,7 @@ void MainWindow::setProfile(const QString& name) {
     lastFull_.reset();
     refreshBudget();
     refreshEditor();
+    if (outputStatus_) outputStatus_->setText(outputStatus());
     requestRender(false);
 }
 
@@ -1051,9 +1074,21 @@ void MainWindow::refreshDisplayed() {
 
 OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
     if (!output_) output_ = new OutputWindow(OutputWindow::Content::Display);
+    output_->setDither(outputDither_);
     output_->showOn(outputScreen(screenIndex));
     refreshOutputWindow();
+    outputStatus_->setText(outputStatus());
     return output_;
+}
+
+QString MainWindow::outputStatus() const {
+    if (output_ && output_->isVisible())
+        return tr("Profile %1 → %2").arg(QString::fromStdString(profile_->name()), output_->screenNote());
+    // Not open yet: the screen F11 would open it on.
+    const QScreen* s = outputScreen(QGuiApplication::screens().size() > 1 ? 1 : 0);
+    const int bits = profile_->kind() == DisplayKind::Pq ? profile_->spec().pq.bits : profile_->spec().panel.bits;
+    return tr("Profile %1 → output screen %2: %3")
+        .arg(QString::fromStdString(profile_->name()), describeScreen(s), bitsReachingNote(bits, screenBitsPerChannel(s)));
 }
 
 OutputWindow* MainWindow::openBacklightWindow(int screenIndex) {
@@ -1097,15 +1132,17 @@ void MainWindow::refreshOutputWindow() {
     auto out = lastFull_;
     auto profile = out->profile;
     QPointer<OutputWindow> win(output_), bl(backlight_);
+    QPointer<MainWindow> self(this);
     outputWatcher_.waitForFinished();
-    outputWatcher_.setFuture(QtConcurrent::run([out, profile, win, bl] {
+    outputWatcher_.setFuture(QtConcurrent::run([out, profile, win, bl, self] {
         try {
             PresentOptions o;
             o.jnd_range_map = profile->kind() == DisplayKind::Sdr;
             auto frame = std::make_shared<DisplayFrame>(presentFrame(out->result.luminance, *profile, o));
-            QMetaObject::invokeMethod(qApp, [win, bl, frame, profile] {
+            QMetaObject::invokeMethod(qApp, [win, bl, frame, profile, self] {
                 if (win) win->setFrame(*frame, *profile);
                 if (bl) bl->setFrame(*frame, *profile);
+                if (self) self->outputStatus_->setText(self->outputStatus());
             });
         } catch (const std::exception&) {
         }
@@ -1138,7 +1175,29 @@ QString MainWindow::savePresentOutputs(const QString& dir) {
         PresentOptions o;
         o.jnd_range_map = profile_->kind() == DisplayKind::Sdr;
         const DisplayFrame frame = presentFrame(lastFull_->result.luminance, *lastFull_->profile, o);
-        const std::string report = writeDisplayFrame(frame, *lastFull_->profile, dir.toStdString());
+        // With the output window open, the report says what reaches its screen.
+        std::optional<ScreenReport> screen;
+        if (output_ && output_->isVisible()) {
+            const OutputWindow* probe = output_;  // the frame it shows is this one, through its own path
+            const QScreen* s = output_->screen();
+            ScreenReport r;
+            r.name = s ? s->name().toStdString() : std::string();
+            r.depth = s ? s->depth() : 0;
+            if (s) {
+                r.x = s->geometry().x();
+                r.y = s->geometry().y();
+                r.width = s->geometry().width();
+                r.height = s->geometry().height();
+            }
+            r.bits_reaching = std::min(probe->codeBits(), probe->screenBits());
+            r.code_bits = probe->codeBits();
+            r.note = bitsReachingNote(probe->codeBits(), probe->screenBits()).toStdString();
+            r.dither = probe->dither();
+            r.nearest = probe->nearestError();
+            r.dithered = probe->ditherError();
+            screen = r;
+        }
+        const std::string report = writeDisplayFrame(frame, *lastFull_->profile, dir.toStdString(), {}, screen ? &*screen : nullptr);
         writeExr((std::filesystem::path(dir.toStdString()) / "luminance.exr"), lastFull_->result.luminance);
         QApplication::restoreOverrideCursor();
         statusBar()->showMessage(tr("Display outputs written to %1 (JND error p99 %2)")

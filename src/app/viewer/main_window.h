@@ -95,6 +95,9 @@ public:
     void saveLuminanceExr(const QString& file);
     void savePreviewPng(const QString& file);
     QString savePresentOutputs(const QString& dir);  // report.json text
+    // The status bar's output line: the profile being driven, the screen it goes to (name, geometry,
+    // depth) and how many of its bits reach that screen.
+    QString outputStatus() const;
 
     // For tests and the benchmark
     void requestRender(bool preview);
@@ -185,11 +188,12 @@ private:
     ImportDialog* import_ = nullptr;
     OutputWindow* output_ = nullptr;
     OutputWindow* backlight_ = nullptr;
+    ScreenDither outputDither_ = ScreenDither::Ordered;
     CalibrationWindow* calibration_ = nullptr;
     QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
               *screenBox_ = nullptr, *wlPresetBox_ = nullptr, *rendererBox_ = nullptr;
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,
-           *renderInfo_ = nullptr, *volumeInfo_ = nullptr;
+           *renderInfo_ = nullptr, *volumeInfo_ = nullptr, *outputStatus_ = nullptr;
     QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;
     QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr;
     QProgressBar* progress_ = nullptr;

@@ -8,12 +8,20 @@
 #ifndef Q_MOC_RUN
 #include "hdr/display_profile.h"
 #include "hdr/present.h"
+#include "hdr/screen_levels.h"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
 #endif
 
 #include <QImage>
+#include <QString>
 #include <QWidget>
 
 class QScreen;
+class QTimer;
 
 namespace hdrvr::viewer {
 
@@ -23,7 +31,12 @@ namespace hdrvr::viewer {
 QScreen* outputScreen(int index, bool preferFirst = false);
 // Moves `window` (a top-level widget) to `screen` and shows it full screen there (windowed at the
 // screen's size where the platform has no full-screen state, e.g. Xvfb without a window manager).
+// The native window is made with the screen's own bits per channel (10 on a depth-30 X screen):
+// created under the viewer's default surface format (8 bits, for the hosted VTK view) it would get
+// an 8-bit visual, and the server would widen 8 bits to 10 (v·4 + v/64) — two bits lost.
 void showFullScreenOn(QWidget* window, QScreen* screen);
+// What is known about a screen, for a status line: "NAME 1920×1080+0+0, depth 30".
+QString describeScreen(const QScreen* screen);
 
 class OutputWindow : public QWidget {
     Q_OBJECT
@@ -35,7 +48,23 @@ public:
     explicit OutputWindow(Content content = Content::Display, QWidget* parent = nullptr);
     Content content() const { return content_; }
     void setFrame(const DisplayFrame& frame, const DisplayProfile& profile);
+    // Shows drive codes directly (a drive image read from a file): width × height, codeBits each;
+    // `codeToCdM2` (display_image.h driveLuminance), when given, for the JND error of lost bits.
+    void setCodes(std::vector<std::uint16_t> codes, int width, int height, int codeBits,
+                  std::function<double(double)> codeToCdM2 = {});
     const QImage& image() const { return image_; }
+    // Where the screen has fewer bits than the codes: how the lost bits are spent (default ordered).
+    void setDither(ScreenDither dither);
+    ScreenDither dither() const { return dither_; }
+    // Bits per channel of the screen the window is on, and of the codes it shows.
+    int screenBits() const { return screenBits_; }
+    int codeBits() const { return codeBits_; }
+    // "8 of 10 bits reach this screen" and, where bits are lost, the dither and the JND error of
+    // both choices; with the screen's name, geometry and depth.
+    QString screenNote() const;
+    // The JND error of nearest and of the dither where bits are lost (nullopt where they all arrive).
+    const std::optional<ScreenLevelError>& nearestError() const { return nearestError_; }
+    const std::optional<ScreenLevelError>& ditherError() const { return ditherError_; }
     const QImage& backlight() const { return backlight_; }
     void setShowBacklightInset(bool on);
     // Moves to `screen` and goes full screen there (windowed at the screen's size where the platform
@@ -47,9 +76,18 @@ protected:
     void keyPressEvent(QKeyEvent*) override;
 
 private:
+    void rebuild();
     Content content_;
     QImage image_, backlight_;
     bool inset_ = false;
+    std::vector<std::uint16_t> codes_;
+    int width_ = 0, height_ = 0, codeBits_ = 8, screenBits_ = 8;
+    ScreenDither dither_ = ScreenDither::Ordered;
+    std::function<double(double)> codeToCdM2_;
+    std::optional<ScreenLevelError> nearestError_, ditherError_;
+    // ordered-temporal: the frame the dither pattern is at, moved on at the screen's refresh rate.
+    int frame_ = 0;
+    QTimer* temporal_ = nullptr;
 };
 
 }  // namespace hdrvr::viewer

@@ -7,13 +7,29 @@
 
 #include <QKeyEvent>
 #include <QPainter>
+#include <QWindow>
 
 namespace hdrvr::viewer {
 
 namespace {
 // The pattern's smallest size (tg18LnPattern's): below it the window shows black.
 constexpr int kMinSide = 16;
+// Bits of a display whose levels are 0 … maxDdl, or 0 when maxDdl is not 2^b − 1.
+int bitsOfMaxDdl(int maxDdl) {
+    for (int b = 1; b <= 16; ++b)
+        if (maxDdl == (1 << b) - 1) return b;
+    return 0;
+}
 }  // namespace
+
+int PatternWindow::screenBits() const {
+    return screenBitsPerChannel(windowHandle() && windowHandle()->screen() ? windowHandle()->screen() : screen());
+}
+
+bool PatternWindow::exact() const {
+    const int bits = bitsOfMaxDdl(maxDdl_);
+    return bits > 0 && (bits <= 8 || screenImageBits(bits, screenBits()) >= bits);
+}
 
 PatternWindow::PatternWindow(QWidget* parent) : QWidget(parent, Qt::Window | Qt::FramelessWindowHint) {
     setObjectName("calibrationPatternWindow");
@@ -46,9 +62,13 @@ int PatternWindow::surroundGrey() const {
 
 QString PatternWindow::cornerText() const {
     QString t = tr("DDL %1 of 0–%2 · step %3/%4").arg(ddl_).arg(maxDdl_).arg(step_).arg(steps_);
-    if (maxDdl_ != 255)
-        t += tr(" · drawn as 8-bit grey %1 on this desktop (a display with more bits is driven through its own LUT)")
-                 .arg(patchGrey());
+    const int bits = bitsOfMaxDdl(maxDdl_);
+    if (bits > 8 && exact())
+        t += tr(" · drawn as DDL %1 exactly: %2").arg(ddl_).arg(bitsReachingNote(bits, screenBits()));
+    else if (maxDdl_ != 255)
+        t += tr(" · drawn as 8-bit grey %1 on this desktop (%2; a display with more bits is driven through its own LUT)")
+                 .arg(patchGrey())
+                 .arg(bits > 0 ? bitsReachingNote(bits, screenBits()) : tr("its levels are not a power of two"));
     if (!note_.isEmpty()) t += " · " + note_;
     t += typed_.isEmpty() ? tr(" · type the reading, Enter") : tr(" · reading: %1 cd/m²_").arg(typed_);
     return t;
@@ -56,6 +76,7 @@ QString PatternWindow::cornerText() const {
 
 void PatternWindow::showOn(QScreen* screen) {
     showFullScreenOn(this, screen);
+    rebuild();  // the screen's bits decide the image
     activateWindow();
     setFocus();
 }
@@ -64,7 +85,11 @@ void PatternWindow::rebuild() {
     if (width() < kMinSide || height() < kMinSide) {
         pattern_ = QImage();
     } else {
-        pattern_ = ddlGreyImage(tg18LnPattern(width(), height(), ddl_, maxDdl_), width(), height(), maxDdl_);
+        const auto ddl = tg18LnPattern(width(), height(), ddl_, maxDdl_);
+        // Where the screen has the display's bits (10-bit DDLs on a depth-30 screen) the levels go as
+        // they are; otherwise each as its nearest 8-bit grey, a flat patch for the photometer.
+        pattern_ = exact() ? screenImage(ddl, width(), height(), bitsOfMaxDdl(maxDdl_), screenBits(), ScreenDither::Nearest)
+                           : ddlGreyImage(ddl, width(), height(), maxDdl_);
     }
     update();
 }

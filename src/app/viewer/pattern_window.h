@@ -4,9 +4,12 @@
 // a centred square patch at the DDL being measured, 10 % of the screen's area — with the DDL and
 // the step written small in the top-left corner. The photometer reads the patch.
 //
-// This desktop drives the screen with 8 bits: a DDL of a 10- or 12-bit display is drawn as its nearest
-// 8-bit grey (display_image.h nearestGrey8), and the corner says so. A medical display driven at more
-// bits takes its levels through its own LUT or vendor tool; the pattern then only places the patch.
+// On a screen with the display's bits (a 10-bit display on a depth-30 X screen) every DDL is drawn as
+// it is, through a window made at the screen's depth (output_window.h showFullScreenOn). On a screen
+// with fewer bits a DDL of a 10- or 12-bit display is drawn as its nearest 8-bit grey
+// (display_image.h nearestGrey8), and the corner says so ("8 of 10 bits reach this screen"). A
+// medical display driven at more bits takes its levels through its own LUT or vendor tool; the
+// pattern then only places the patch.
 //
 // Keys: Right, Down, Page Down, Space or N: next level; Left, Up, Page Up or P: previous; digits
 // (with . , e -) type a reading shown in the corner, Enter records it (readingTyped), Backspace
@@ -31,7 +34,10 @@ public:
     void setNote(const QString& note);
     int ddl() const { return ddl_; }
     int maxDdl() const { return maxDdl_; }
-    // The 8-bit grey the patch is drawn with on this desktop.
+    // Bits per channel of the screen the window is on; whether the DDLs reach it as they are.
+    int screenBits() const;
+    bool exact() const;
+    // The 8-bit grey the patch is drawn with where the DDLs do not reach the screen exactly.
     int patchGrey() const;
     int surroundGrey() const;
     // The corner text (DDL, step, the 8-bit note, what is being typed).

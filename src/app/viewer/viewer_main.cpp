@@ -3,6 +3,7 @@
 #include "app/viewer/bench_tf_edit.h"
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window.h"
+#include "app/viewer/show_image.h"
 #include "app/viewer/volume_import.h"
 #include "app/viewer/workstation_style.h"
 #ifdef HDRVR_VIEWER_VTK
@@ -14,6 +15,7 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QGuiApplication>
 #include <QTimer>
 
 #include <cstdio>
@@ -54,9 +56,38 @@ int main(int argc, char** argv) {
     QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
                                 "list", "dvr,sum-value,max-value");
+    QCommandLineOption show("show",
+                            "Show a drive image (PNG as `hdrvr present` writes them: 16-bit with the code in the high bits and "
+                            "sBIT naming its bits, or 8-bit) full screen, 1:1, until Esc. Its bits: sBIT, else --profile's drive "
+                            "bits, else the bits its samples use.",
+                            "file.png");
+    QCommandLineOption screenOpt("screen", "Screen (0, 1, …) for --show; default the last.", "n");
+    QCommandLineOption dither("dither",
+                              "Where the screen has fewer bits than the codes (depth 24): nearest, ordered (default) or "
+                              "ordered-temporal.",
+                              "name", "ordered");
     QCommandLineOption smoke("smoke-test", "Start, open the built-in phantom, render one full-quality frame, exit 0 (install checks).");
-    cl.addOptions({profile, op, renderer, size, neurological, bench, benchHosted, repeats, benchOps, smoke});
+    cl.addOptions({profile, op, renderer, size, neurological, bench, benchHosted, repeats, benchOps, show, screenOpt, dither, smoke});
     cl.process(app);
+    if (cl.isSet(show)) {
+        try {
+            hdrvr::viewer::ShowOptions o;
+            o.file = cl.value(show).toStdString();
+            if (cl.isSet(profile)) o.profile = cl.value(profile).toStdString();
+            if (cl.isSet(screenOpt)) {
+                bool ok = false;
+                o.screen = cl.value(screenOpt).toInt(&ok);
+                if (!ok || o.screen < 0 || o.screen >= QGuiApplication::screens().size())
+                    throw hdrvr::InputError("--screen '" + cl.value(screenOpt).toStdString() + "': expected 0 … " +
+                                            std::to_string(QGuiApplication::screens().size() - 1));
+            }
+            o.dither = hdrvr::parseScreenDither(cl.value(dither).toStdString());
+            return hdrvr::viewer::runShow(o);
+        } catch (const hdrvr::Error& e) {
+            std::fprintf(stderr, "hdrvr-viewer: %s\n", e.what());
+            return 3;
+        }
+    }
     // The benchmark runs with default preferences and never touches the user's.
     if (cl.isSet(bench) || cl.isSet(benchHosted)) QApplication::setApplicationName("hdrvr-viewer-bench");
 

@@ -19,3 +19,21 @@ hdrvr_add_viewer_test(calibration_window_tests calibration_window_test.cpp)
 if(TARGET hdrvr::render_vtk)
   hdrvr_add_viewer_test(hosted_view_tests vtk_gl_view_test.cpp)
 endif()
+# The output paths read back from an X screen (XGetImage through xcb): the binary starts its own
+# Xvfb at depth 30 and at depth 24 (--depth=N), so each depth is its own set of tests.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDRVR_XCB REQUIRED IMPORTED_TARGET xcb)
+add_executable(screen_readback_tests qt_test_env.cpp screen_readback_test.cpp)
+target_link_libraries(screen_readback_tests PRIVATE hdrvr::viewer_core Qt6::Test PkgConfig::HDRVR_XCB GTest::gtest hdrvr::warnings)
+target_compile_definitions(screen_readback_tests PRIVATE HDRVR_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/artifacts"
+  HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}" HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
+  HDRVR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+set_target_properties(screen_readback_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+if(TARGET hdrvr::render_vtk)
+  vtk_module_autoinit(TARGETS screen_readback_tests MODULES ${HDRVR_VTK_LIBRARIES})
+endif()
+add_dependencies(screen_readback_tests hdrvr-viewer)
+foreach(depth 30 24)
+  gtest_discover_tests(screen_readback_tests TEST_PREFIX "depth${depth}." EXTRA_ARGS --depth=${depth}
+    DISCOVERY_TIMEOUT 60 PROPERTIES LABELS xserver)
+endforeach()

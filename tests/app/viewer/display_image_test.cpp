@@ -1,7 +1,9 @@
 #include "qt_test_env.h"
 
 #include "app/viewer/display_image.h"
+#include "app/viewer/show_image.h"
 
+#include "hdr/error.h"
 #include "hdr/profile_json.h"
 #include "hdr/tone_map.h"
 
@@ -59,7 +61,7 @@ TEST(OutputImage, PqFrameCarriesTheCodeValues) {
     const DisplayProfile pq = profile("hdr10-pq-1000");
     const Image L = rampImage();
     const DisplayFrame f = presentFrame(L, pq);
-    const QImage img = outputImage(f);
+    const QImage img = outputImage(f, pq);
     ASSERT_EQ(img.format(), QImage::Format_RGB30);
     for (int x = 0; x < 64; ++x) {
         const quint32 px = reinterpret_cast<const quint32*>(img.constScanLine(2))[x];
@@ -71,16 +73,16 @@ TEST(OutputImage, PqFrameCarriesTheCodeValues) {
 TEST(OutputImage, DualModulationGivesPanelAndBacklight) {
     const DisplayProfile p = profile("hdr-projector-2700");
     const DisplayFrame f = presentFrame(rampImage(), p);
-    const QImage panel = outputImage(f);
+    const QImage panel = outputImage(f, p);
     ASSERT_EQ(panel.width(), 64);
     EXPECT_EQ(qGray(panel.pixel(5, 1)), f.panel_drive[64 + 5]);
-    const QImage bl = backlightImage(f, p.spec().backlight->drive_bits);
+    const QImage bl = backlightImage(f, *p.spec().backlight);
     EXPECT_EQ(bl.width(), f.backlight_cols);
     EXPECT_EQ(bl.height(), f.backlight_rows);
 }
 
 TEST(OutputImage, AnEmptyFrameGivesANullImage) {
-    EXPECT_TRUE(outputImage(DisplayFrame{}).isNull());
+    EXPECT_TRUE(outputImage(DisplayFrame{}, profile("hdr10-pq-1000")).isNull());
     EXPECT_TRUE(previewImage(Image{}, {}, {}, profile("lcd-desktop-300"), ToneMap::LogLinear, 0).isNull());
 }
 
@@ -103,5 +105,98 @@ TEST(DdlGreyImage, NearestEightBitGrey) {
     const int want[] = {0, 15, 51, 255, 255, 128};  // 2000 is beyond 1023: clamped to the top
     for (int i = 0; i < 6; ++i) EXPECT_EQ(qGray(img.pixel(i % 3, i / 3)), want[i]) << i;
     EXPECT_TRUE(ddlGreyImage(px, 4, 2, 1023).isNull());  // sizes do not match
+}
+}  // namespace
+
+namespace {
+// The image a window paints for a screen: 10-bit codes unchanged on a 10-bit screen, the ordered
+// dither of hdr/screen_levels.h on an 8-bit one, 8-bit codes as they are on either.
+TEST(ScreenImage, TenBitCodesExactOnTenBitsAndDitheredOnEight) {
+    std::vector<std::uint16_t> codes(1024 * 8);
+    for (size_t i = 0; i < codes.size(); ++i) codes[i] = std::uint16_t(i % 1024);
+    const QImage deep = screenImage(codes, 1024, 8, 10, 10, ScreenDither::Ordered);
+    ASSERT_EQ(deep.format(), QImage::Format_RGB30);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 1024; ++x) {
+            const quint32 px = reinterpret_cast<const quint32*>(deep.constScanLine(y))[x];
+            ASSERT_EQ((px >> 20) & 0x3FF, quint32(x));
+            ASSERT_EQ((px >> 10) & 0x3FF, quint32(x));
+            ASSERT_EQ(px & 0x3FF, quint32(x));
+        }
+    const QImage flat = screenImage(codes, 1024, 8, 10, 8, ScreenDither::Ordered);
+    ASSERT_EQ(flat.format(), QImage::Format_Grayscale8);
+    const auto levels = toScreenLevels(codes, 1024, 8, 10, 8, ScreenDither::Ordered);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 1024; ++x) ASSERT_EQ(flat.constScanLine(y)[x], levels[size_t(y) * 1024 + x]);
+    std::vector<std::uint16_t> c8{0, 17, 128, 255};
+    for (int bits : {8, 10}) {
+        const QImage img = screenImage(c8, 4, 1, 8, bits, ScreenDither::Ordered);
+        ASSERT_EQ(img.format(), QImage::Format_Grayscale8);
+        for (int x = 0; x < 4; ++x) EXPECT_EQ(img.constScanLine(0)[x], c8[size_t(x)]);
+    }
+    EXPECT_TRUE(screenImage(codes, 1000, 8, 10, 10, ScreenDither::Ordered).isNull());
+    EXPECT_EQ(bitsReachingNote(10, 8), "8 of 10 bits reach this screen");
+    EXPECT_EQ(bitsReachingNote(10, 10), "10 of 10 bits reach this screen");
+}
+
+TEST(OutputImage, TenBitGreyDdlsOfAMedicalDisplayStayTenBits) {
+    const DisplayProfile med = profile("lcd-medical-800");
+    PresentOptions o;
+    o.jnd_range_map = true;
+    const DisplayFrame f = presentFrame(rampImage(), med, o);
+    ASSERT_EQ(driveBits(f, med), 10);
+    const QImage img = outputImage(f, med, 10);
+    ASSERT_EQ(img.format(), QImage::Format_RGB30);
+    int above255 = 0;
+    for (int x = 0; x < 64; ++x) {
+        const quint32 px = reinterpret_cast<const quint32*>(img.constScanLine(1))[x];
+        ASSERT_EQ(px & 0x3FF, f.panel_drive[64 + size_t(x)]) << x;
+        above255 += f.panel_drive[64 + size_t(x)] > 255;
+    }
+    EXPECT_GT(above255, 10);  // the ramp uses the upper levels, which 8 bits would not hold
+}
+
+// The backlight in its profile's encoding: rg16 for the LED display's 12-bit drive.
+TEST(BacklightImage, TwelveBitDriveSplitOverRedAndGreen) {
+    const DisplayProfile led = profile("hdr-led-8500");
+    const DisplayFrame f = presentFrame(rampImage(), led);
+    const QImage bl = backlightImage(f, *led.spec().backlight);
+    ASSERT_EQ(bl.width(), f.backlight_cols);
+    for (int y = 0; y < f.backlight_rows; ++y)
+        for (int x = 0; x < f.backlight_cols; ++x) {
+            const QRgb px = bl.pixel(x, y);
+            const int v = ((qRed(px) << 8) | qGreen(px)) >> 4;
+            ASSERT_EQ(v, f.backlight_drive[size_t(y) * f.backlight_cols + x]) << x << "," << y;
+            ASSERT_EQ(qBlue(px), 0);
+        }
+}
+
+// --show's reading of a drive PNG: sBIT's bits and the high-bit layout; raw drive values without.
+TEST(DriveCodesFromPng, SbitHighBitsAndRawValues) {
+    PngImage pq;
+    pq.width = 3;
+    pq.height = 1;
+    pq.bit_depth = 16;
+    pq.significant_bits = 10;
+    pq.samples = {0, 5 << 6, 15 << 6};  // a dark PQ frame: every sample below 2^10
+    DriveCodes d = driveCodesFromPng(pq, 0, "pq.png");
+    EXPECT_EQ(d.bits, 10);
+    EXPECT_EQ(d.codes, (std::vector<std::uint16_t>{0, 5, 15}));
+    PngImage panel = pq;
+    panel.significant_bits = 0;
+    panel.samples = {0, 17, 255};  // panel.png: 8-bit drive values stored as they are
+    d = driveCodesFromPng(panel, 8, "panel.png");
+    EXPECT_EQ(d.bits, 8);
+    EXPECT_EQ(d.codes, (std::vector<std::uint16_t>{0, 17, 255}));
+    PngImage inferred = pq;
+    inferred.significant_bits = 0;
+    inferred.samples = {1 << 6, 700 << 6, 1023 << 6};
+    d = driveCodesFromPng(inferred, 0, "x.png");
+    EXPECT_EQ(d.bits, 10);  // the low 6 bits unused
+    EXPECT_EQ(d.codes, (std::vector<std::uint16_t>{1, 700, 1023}));
+    PngImage colour = pq;
+    colour.channels = 3;
+    colour.samples = {0, 0, 0, 1, 2, 3, 4, 4, 4};
+    EXPECT_THROW(driveCodesFromPng(colour, 0, "c.png"), InputError);
 }
 }  // namespace

@@ -23,6 +23,7 @@
 #include <QSettings>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -327,17 +328,45 @@ TEST_F(MainWindowTest, OutputWindowShowsTheDisplayProfileOutput) {
     }
     bl->close();
 
-    // HDR10: PQ code values, exactly those of the display processing, 10 bits per channel.
+    // HDR10: PQ code values, exactly those of the display processing, 10 bits per channel on a
+    // 10-bit screen; on an 8-bit one the window's ordered dither of them (hdr/screen_levels.h).
     w->setProfile("hdr10-pq-1000");
     ASSERT_TRUE(waitForFullRender(*w));
-    ASSERT_TRUE(waitFor([&] { return out->image().format() == QImage::Format_RGB30; }, 30000));
+    ASSERT_TRUE(waitFor([&] { return out->codeBits() == 10 && !out->image().isNull(); }, 30000));
     const DisplayFrame frame = presentFrame(w->lastOutput()->result.luminance, w->profile());
     const QImage& img = out->image();
+    const bool deep = out->screenBits() >= 10;
+    ASSERT_EQ(img.format(), deep ? QImage::Format_RGB30 : QImage::Format_Grayscale8);
+    const auto levels = toScreenLevels(frame.panel_drive, frame.width, frame.height, 10, deep ? 10 : 8, ScreenDither::Ordered);
     for (int y = 0; y < img.height(); y += 7)
         for (int x = 0; x < img.width(); x += 7) {
-            const quint32 px = reinterpret_cast<const quint32*>(img.constScanLine(y))[x];
-            ASSERT_EQ(px & 0x3FF, frame.panel_drive[size_t(y) * img.width() + x]) << x << "," << y;
+            const size_t i = size_t(y) * img.width() + x;
+            if (deep) {
+                const quint32 px = reinterpret_cast<const quint32*>(img.constScanLine(y))[x];
+                ASSERT_EQ(px & 0x3FF, frame.panel_drive[i]) << x << "," << y;
+            } else {
+                ASSERT_EQ(img.constScanLine(y)[x], levels[i]) << x << "," << y;
+            }
         }
+    EXPECT_TRUE(out->screenNote().contains(deep ? "10 of 10 bits reach this screen" : "8 of 10 bits reach this screen"))
+        << out->screenNote().toStdString();
+    EXPECT_TRUE(w->outputStatus().contains("hdr10-pq-1000")) << w->outputStatus().toStdString();
+    EXPECT_TRUE(w->outputStatus().contains(QString("depth %1").arg(out->screen()->depth()))) << w->outputStatus().toStdString();
+    {
+        // The saved report says what reaches this screen.
+        const QString dir = viewer_test::tempDir();
+        const auto report = nlohmann::json::parse(w->savePresentOutputs(dir).toStdString());
+        ASSERT_TRUE(report.contains("screen")) << report.dump();
+        EXPECT_EQ(report["screen"]["bits_reaching"], deep ? 10 : 8);
+        EXPECT_EQ(report["screen"]["depth"], out->screen()->depth());
+        if (!deep) {
+            EXPECT_EQ(report["screen"]["note"], "8 of 10 bits reach this screen");
+            EXPECT_EQ(report["screen"]["dither"], "ordered");
+            // Per 8 × 8 box the dither's error is below nearest's.
+            EXPECT_LT(report["screen"]["jnd_error"]["ordered"]["box"]["mean"].get<double>(),
+                      report["screen"]["jnd_error"]["nearest"]["box"]["mean"].get<double>());
+        }
+    }
     out->close();
 }
 
