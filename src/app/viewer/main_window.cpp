@@ -315,7 +315,7 @@ void MainWindow::buildUi() {
     outputStatus_ = new QLabel;
     outputStatus_->setObjectName("outputStatus");
     statusBar()->addPermanentWidget(outputStatus_);
-    outputStatus_->setText(outputStatus());
+    refreshOutputStatus();
 
     connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[i]); });
     connect(profileBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setProfile(n); });
@@ -431,7 +431,7 @@ void MainWindow::buildMenus() {
         connect(a, &QAction::triggered, this, [this, d] {
             outputDither_ = d;
             if (output_) output_->setDither(d);
-            outputStatus_->setText(outputStatus());
+            refreshOutputStatus();
         });
     }
     view->addAction(tr("&Backlight window on screen…"), this, [this] { openBacklightWindow(QGuiApplication::screens().size() > 2 ? 2 : 0); })
@@ -789,7 +789,7 @@ void MainWindow::setProfile(const QString& name) {
     lastFull_.reset();
     refreshBudget();
     refreshEditor();
-    if (outputStatus_) outputStatus_->setText(outputStatus());
+    if (outputStatus_) refreshOutputStatus();
     requestRender(false);
 }
 
@@ -1077,13 +1077,20 @@ OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
     output_->setDither(outputDither_);
     output_->showOn(outputScreen(screenIndex));
     refreshOutputWindow();
-    outputStatus_->setText(outputStatus());
+    refreshOutputStatus();
     return output_;
+}
+
+// The short line in the status bar; the JND error of the dither and of the nearest level, where
+// bits are lost, in its tooltip.
+void MainWindow::refreshOutputStatus() {
+    outputStatus_->setText(outputStatus());
+    outputStatus_->setToolTip(output_ && output_->isVisible() ? output_->screenNote() : outputStatus());
 }
 
 QString MainWindow::outputStatus() const {
     if (output_ && output_->isVisible())
-        return tr("Profile %1 → %2").arg(QString::fromStdString(profile_->name()), output_->screenNote());
+        return tr("Profile %1 → %2").arg(QString::fromStdString(profile_->name()), output_->screenNote(/*withErrors=*/false));
     // Not open yet: the screen F11 would open it on.
     const QScreen* s = outputScreen(QGuiApplication::screens().size() > 1 ? 1 : 0);
     const int bits = profile_->kind() == DisplayKind::Pq ? profile_->spec().pq.bits : profile_->spec().panel.bits;
@@ -1142,7 +1149,7 @@ void MainWindow::refreshOutputWindow() {
             QMetaObject::invokeMethod(qApp, [win, bl, frame, profile, self] {
                 if (win) win->setFrame(*frame, *profile);
                 if (bl) bl->setFrame(*frame, *profile);
-                if (self) self->outputStatus_->setText(self->outputStatus());
+                if (self) self->refreshOutputStatus();
             });
         } catch (const std::exception&) {
         }

@@ -98,6 +98,7 @@ public:
     // The status bar's output line: the profile being driven, the screen it goes to (name, geometry,
     // depth) and how many of its bits reach that screen.
     QString outputStatus() const;
+    QLabel* outputStatusLabel() const { return outputStatus_; }
 
     // For tests and the benchmark
     void requestRender(bool preview);
@@ -146,6 +147,7 @@ private:
     void refreshTitle();
     void refreshBudget();
     void refreshOutputWindow();
+    void refreshOutputStatus();
     void refreshProfileLists();
     TransferFunction defaultTf(Operator op) const;
     void tfChanged(bool dragging);

@@ -50,7 +50,7 @@ void showFullScreenOn(QWidget* window, QScreen* screen) {
 QString describeScreen(const QScreen* screen) {
     if (!screen) return QObject::tr("no screen");
     const QRect g = screen->geometry();
-    return QObject::tr("%1 %2×%3+%4+%5, depth %6")
+    return QObject::tr("“%1” %2×%3+%4+%5, depth %6")
         .arg(screen->name().isEmpty() ? QObject::tr("(unnamed)") : screen->name())
         .arg(g.width()).arg(g.height()).arg(g.x()).arg(g.y()).arg(screen->depth());
 }
@@ -129,12 +129,12 @@ void OutputWindow::rebuild() {
     update();
 }
 
-QString OutputWindow::screenNote() const {
+QString OutputWindow::screenNote(bool withErrors) const {
     const QScreen* s = windowHandle() && windowHandle()->screen() ? windowHandle()->screen() : screen();
     QString t = tr("Output screen %1: %2").arg(describeScreen(s), bitsReachingNote(codeBits_, screenBits_));
     if (screenImageBits(codeBits_, screenBits_) >= codeBits_ || codes_.empty()) return t;
     t += dither_ == ScreenDither::Nearest ? tr(" — nearest level") : tr(" — %1 dither").arg(toString(dither_));
-    if (nearestError_ && ditherError_)
+    if (withErrors && nearestError_ && ditherError_)
         t += tr(": JND error per %1×%1 box mean %2, max %3; per pixel mean %4, max %5 (nearest level: box mean %6, max %7)")
                  .arg(kDitherPeriod)
                  .arg(ditherError_->box.mean, 0, 'f', 2).arg(ditherError_->box.max, 0, 'f', 2)

@@ -59,9 +59,9 @@ public:
     // Bits per channel of the screen the window is on, and of the codes it shows.
     int screenBits() const { return screenBits_; }
     int codeBits() const { return codeBits_; }
-    // "8 of 10 bits reach this screen" and, where bits are lost, the dither and the JND error of
-    // both choices; with the screen's name, geometry and depth.
-    QString screenNote() const;
+    // "8 of 10 bits reach this screen" and, where bits are lost, the dither and (withErrors) the JND
+    // error of both choices; with the screen's name, geometry and depth.
+    QString screenNote(bool withErrors = true) const;
     // The JND error of nearest and of the dither where bits are lost (nullopt where they all arrive).
     const std::optional<ScreenLevelError>& nearestError() const { return nearestError_; }
     const std::optional<ScreenLevelError>& ditherError() const { return ditherError_; }

@@ -18,6 +18,7 @@
 
 #include <QApplication>
 #include <QFile>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QSettings>
@@ -351,6 +352,9 @@ TEST_F(MainWindowTest, OutputWindowShowsTheDisplayProfileOutput) {
     EXPECT_TRUE(out->screenNote().contains(deep ? "10 of 10 bits reach this screen" : "8 of 10 bits reach this screen"))
         << out->screenNote().toStdString();
     EXPECT_TRUE(w->outputStatus().contains("hdr10-pq-1000")) << w->outputStatus().toStdString();
+    if (!deep) {  // both choices' JND error, in the status line's tooltip
+        EXPECT_TRUE(w->outputStatusLabel()->toolTip().contains("JND error per 8×8 box")) << w->outputStatusLabel()->toolTip().toStdString();
+    }
     EXPECT_TRUE(w->outputStatus().contains(QString("depth %1").arg(out->screen()->depth()))) << w->outputStatus().toStdString();
     {
         // The saved report says what reaches this screen.
