@@ -191,6 +191,17 @@ TEST_F(ScreenReadback, ShowPutsEveryTenBitCodeOnTheScreen) {
     }
 }
 
+// --show ends on Esc: its window closes (and the application with its last window).
+TEST_F(ScreenReadback, EscapeClosesTheShowWindow) {
+    OutputWindow win;
+    win.setCodes({0, 512, 1023, 4}, 2, 2, 10);
+    win.showOn(QGuiApplication::primaryScreen());
+    ASSERT_TRUE(viewer_test::waitFor([&] { return win.isVisible(); }, 10000));
+    EXPECT_TRUE(QApplication::quitOnLastWindowClosed());
+    QTest::keyClick(&win, Qt::Key_Escape);
+    EXPECT_FALSE(win.isVisible());
+}
+
 TEST_F(ScreenReadback, ShowKeepsEightBitDriveImagesAsTheyAre) {
     std::vector<std::uint8_t> codes(256 * 4);
     for (size_t i = 0; i < codes.size(); ++i) codes[i] = std::uint8_t(i % 256);
@@ -236,7 +247,28 @@ TEST_F(ScreenReadback, F11PutsThePhantomsPqFrameOnTheScreenAsPresentComputedIt) 
     EXPECT_GT(distinct, 100);
     EXPECT_TRUE(w.outputStatus().contains(gDepth >= 30 ? "10 of 10 bits" : "8 of 10 bits")) << w.outputStatus().toStdString();
 
-    // The same file through --show, after the window is closed.
+    // The viewer's pq.png says what it is (cICP: BT.2020, PQ, full range).
+    bool cicp = false;
+    for (const auto& c : readPngChunks(dir_ / "present" / "pq.png")) cicp |= c.type == "cICP" && c.data == std::vector<std::uint8_t>{9, 16, 0, 1};
+    EXPECT_TRUE(cicp);
+
+    // A medical display's 10-bit grey DDLs through the same window: exactly display.png's levels.
+    w.setProfile("lcd-medical-800");
+    ASSERT_TRUE(viewer_test::waitForFullRender(w));
+    w.savePresentOutputs(QString::fromStdString((dir_ / "medical").string()));
+    const PngImage grey = readPng(dir_ / "medical" / "display.png");
+    ASSERT_EQ(grey.significant_bits, 10);
+    std::vector<std::uint16_t> ddl(grey.samples.size());
+    for (size_t i = 0; i < ddl.size(); ++i) ddl[i] = std::uint16_t(grey.samples[i] >> 6);
+    const auto wantGrey = expectedLevels(ddl, grey.width, grey.height, 10);
+    const Grab gm = waitForRegion(grey.width, grey.height, wantGrey, 30000);
+    first.clear();
+    EXPECT_EQ(mismatches(gm, wantGrey, &first), 0) << "lcd-medical-800 at depth " << gDepth << ":" << first;
+    int above255 = 0;
+    for (auto v : ddl) above255 += v > 255;
+    EXPECT_GT(above255, 100) << "the frame uses DDLs that 8 bits would not hold";
+
+    // The PQ file through --show, after the window is closed.
     out->close();
     QCoreApplication::processEvents();
     ShowProcess show(dir_ / "present" / "pq.png", "--screen 0");
