@@ -97,6 +97,10 @@ public:
     // The display outputs as one output set (hdr/output_set.h); `overwrite` writes into a folder that
     // holds other files. Returns report.json's text, empty on an error (lastError()).
     QString savePresentOutputs(const QString& dir, bool overwrite = false);
+    // The status bar's output line: the profile being driven, the screen it goes to (name, geometry,
+    // depth) and how many of its bits reach that screen.
+    QString outputStatus() const;
+    QLabel* outputStatusLabel() const { return outputStatus_; }
 
     // For tests and the benchmark
     void requestRender(bool preview);
@@ -145,6 +149,7 @@ private:
     void refreshTitle();
     void refreshBudget();
     void refreshOutputWindow();
+    void refreshOutputStatus();
     void refreshProfileLists();
     TransferFunction defaultTf(Operator op) const;
     void tfChanged(bool dragging);
@@ -187,11 +192,12 @@ private:
     ImportDialog* import_ = nullptr;
     OutputWindow* output_ = nullptr;
     OutputWindow* backlight_ = nullptr;
+    ScreenDither outputDither_ = ScreenDither::Ordered;
     CalibrationWindow* calibration_ = nullptr;
     QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
               *screenBox_ = nullptr, *wlPresetBox_ = nullptr, *rendererBox_ = nullptr;
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,
-           *renderInfo_ = nullptr, *volumeInfo_ = nullptr;
+           *renderInfo_ = nullptr, *volumeInfo_ = nullptr, *outputStatus_ = nullptr;
     QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;
     QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr;
     QProgressBar* progress_ = nullptr;
