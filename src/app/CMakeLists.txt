@@ -29,6 +29,7 @@ add_executable(hdrvr
   cmd_calibrate.cpp
   cmd_render.cpp
   cmd_slices.cpp
+  cmd_measure.cpp
   cmd_bench_accuracy.cpp
   cmd_bench_render.cpp
 )

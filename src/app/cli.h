@@ -61,6 +61,7 @@ void writeExposurePreviews(const Image& luminance, const std::filesystem::path& 
 void addImportCommand(CLI::App& app, Registry& r);
 void addPhantomCommand(CLI::App& app, Registry& r);
 void addSlicesCommand(CLI::App& app, Registry& r);
+void addMeasureCommand(CLI::App& app, Registry& r);
 void addBenchImportCommand(CLI::App& bench, Registry& r);
 
 }  // namespace hdrvr::cli

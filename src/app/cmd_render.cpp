@@ -32,6 +32,15 @@
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
+Vec3 parsePatientPoint(const std::string& text, const std::string& option) {
+    Vec3 p{};
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &p[0], &p[1], &p[2], &tail) != 3 || !std::isfinite(p[0]) ||
+        !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        throw InputError(option + " '" + text + "' is not X,Y,Z (three finite numbers, mm in LPS patient coordinates)");
+    return p;
+}
+
 RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series,
                                const ProgressCallback& progress) {
     // The one place that turns the command line's INPUT into a Volume.

@@ -29,15 +29,6 @@ struct SlicesOpts {
     bool crosshair = false, neurological = false, json = false, showPhi = false, overwrite = false;
 };
 
-Vec3 parsePoint(const std::string& text) {
-    Vec3 p{};
-    char tail = 0;
-    if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &p[0], &p[1], &p[2], &tail) != 3 || !std::isfinite(p[0]) ||
-        !std::isfinite(p[1]) || !std::isfinite(p[2]))
-        throw InputError("--at '" + text + "' is not X,Y,Z (three finite numbers, mm in LPS patient coordinates)");
-    return p;
-}
-
 nlohmann::json vec(const Vec3& v) {
     auto r = [](double x) { return std::round(x * 1e4) / 1e4 + 0.0; };
     return nlohmann::json::array({r(v[0]), r(v[1]), r(v[2])});
@@ -72,7 +63,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
     sub->add_flag("--show-phi", o->showPhi, "Store the input's path in report.json (folder names may carry patient names)");
     sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     r.add(sub, [o]() -> int {
-        const std::optional<Vec3> given = o->at.empty() ? std::nullopt : std::optional<Vec3>(parsePoint(o->at));
+        const std::optional<Vec3> given = o->at.empty() ? std::nullopt : std::optional<Vec3>(parsePatientPoint(o->at, "--at"));
         const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
         if (!in.warnings.empty()) app::clearCliProgress();
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     addImportCommand(app, registry);
     addPhantomCommand(app, registry);
     addSlicesCommand(app, registry);
+    addMeasureCommand(app, registry);
 
     try {
         app.parse(argc, argv);

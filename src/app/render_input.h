@@ -2,6 +2,7 @@
 // Where `hdrvr render` (and the benchmarks) get their volume from: one function, so the DICOM importer,
 // NRRD and the built-in phantom plug in at one place.
 #include "hdr/progress.h"
+#include "render/camera.h"
 #include "render/volume.h"
 
 #include <memory>
@@ -28,5 +29,8 @@ std::string sourceForReport(const RenderInput& in, bool showPhi);
 // `progress` (the DICOM scan and load, the phantom's writing) returns false.
 RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series = {},
                                const ProgressCallback& progress = {});
+
+// A patient point "X,Y,Z" (three finite numbers, mm, LPS) given to `option` (named in the error).
+Vec3 parsePatientPoint(const std::string& text, const std::string& option);
 
 }  // namespace hdrvr::cli

@@ -17,6 +17,7 @@ add_library(hdrvr_render STATIC
   image_compare.cpp
   tf_plot.cpp
   mpr.cpp
+  slice_measure.cpp
 )
 target_include_directories(hdrvr_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_render PUBLIC hdrvr::hdr hdrvr::volume PRIVATE hdrvr::warnings)

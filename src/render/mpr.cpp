@@ -17,22 +17,6 @@ Vec3 neg(const Vec3& a) { return {-a[0], -a[1], -a[2]}; }
 
 constexpr int kMaxSide = 8192;
 
-// The display frame of each plane (see mpr.h): image +x and +y as LPS directions.
-void planeFrame(SlicePlane p, SliceConvention c, Vec3& right, Vec3& down, Vec3& normal) {
-    const double lr = c == SliceConvention::Radiological ? 1 : -1;  // radiological: +x is the patient's left
-    switch (p) {
-    case SlicePlane::Axial:
-        right = {lr, 0, 0}, down = {0, 1, 0}, normal = {0, 0, 1};  // anterior (−y) up
-        return;
-    case SlicePlane::Coronal:
-        right = {lr, 0, 0}, down = {0, 0, -1}, normal = {0, 1, 0};  // superior up
-        return;
-    case SlicePlane::Sagittal:
-        right = {0, 1, 0}, down = {0, 0, -1}, normal = {1, 0, 0};  // anterior on the left, superior up
-        return;
-    }
-}
-
 // The eight corners of the voxel box (voxel centres ± half a voxel), in LPS.
 std::array<Vec3, 8> boxCorners(const Volume& v) {
     std::array<Vec3, 8> out{};
@@ -60,6 +44,36 @@ void requireVolume(const Volume& v, const char* what) {
                          " dims");
 }
 
+// Trilinear interpolation at voxel coordinates u (voxel centres at integers), inside the voxel box
+// (checked by the caller); padding voxels are left out. False where every neighbour is padding.
+bool interpolateVoxels(const Volume& v, const std::array<double, 3>& u, double& value) {
+    std::array<int, 3> i0{};
+    std::array<double, 3> f{};
+    for (int d = 0; d < 3; ++d) {
+        const double c = std::clamp(u[d], 0.0, double(v.dims[d] - 1));
+        i0[d] = std::min(int(c), std::max(0, v.dims[d] - 2));
+        f[d] = v.dims[d] > 1 ? c - i0[d] : 0.0;
+    }
+    double sum = 0, wsum = 0;
+    for (int c = 0; c < 8; ++c) {
+        std::array<int, 3> i{};
+        double w = 1;
+        for (int d = 0; d < 3; ++d) {
+            const int hi = (c >> d) & 1;
+            i[d] = std::min(i0[d] + hi, v.dims[d] - 1);
+            w *= hi ? f[d] : 1 - f[d];
+        }
+        if (w <= 0) continue;
+        const float val = v.at(i[0], i[1], i[2]);
+        if (v.isPadding(val)) continue;
+        sum += w * val;
+        wsum += w;
+    }
+    if (wsum <= 1e-9) return false;
+    value = sum / wsum;
+    return true;
+}
+
 }  // namespace
 
 const char* toString(SlicePlane p) {
@@ -69,6 +83,16 @@ const char* toString(SlicePlane p) {
     case SlicePlane::Sagittal: return "sagittal";
     }
     return "?";
+}
+
+PlaneFrame planeFrame(SlicePlane p, SliceConvention c) {
+    const double lr = c == SliceConvention::Radiological ? 1 : -1;  // radiological: +x is the patient's left
+    switch (p) {
+    case SlicePlane::Axial: return {{lr, 0, 0}, {0, 1, 0}, {0, 0, 1}};      // anterior (−y) up
+    case SlicePlane::Coronal: return {{lr, 0, 0}, {0, 0, -1}, {0, 1, 0}};   // superior up
+    case SlicePlane::Sagittal: return {{0, 1, 0}, {0, 0, -1}, {1, 0, 0}};   // anterior on the left, superior up
+    }
+    return {};
 }
 
 const char* toString(SliceConvention c) { return c == SliceConvention::Radiological ? "radiological" : "neurological"; }
@@ -103,7 +127,8 @@ SliceGeometry sliceGeometry(const Volume& v, SlicePlane plane, const Vec3& at, c
     SliceGeometry g;
     g.plane = plane;
     g.convention = o.convention;
-    planeFrame(plane, o.convention, g.right, g.down, g.normal);
+    const PlaneFrame f = planeFrame(plane, o.convention);
+    g.right = f.right, g.down = f.down, g.normal = f.normal;
     const Vec3 c = volumeCentre(v);
     // Centred on the volume in the plane; through `at` along the normal.
     g.centre_lps = axpy(c, g.normal, dot(axpy(at, c, -1), g.normal));
@@ -151,33 +176,51 @@ SliceImage resampleSlice(const Volume& v, const SliceGeometry& g) {
                 in = in && u[d] >= -0.5 - eps && u[d] <= v.dims[d] - 0.5 + eps;
             }
             if (!in) continue;
-            std::array<int, 3> i0{};
-            std::array<double, 3> f{};
-            for (int d = 0; d < 3; ++d) {
-                const double c = std::clamp(u[d], 0.0, double(v.dims[d] - 1));
-                i0[d] = std::min(int(c), std::max(0, v.dims[d] - 2));
-                f[d] = v.dims[d] > 1 ? c - i0[d] : 0.0;
-            }
-            double sum = 0, wsum = 0;
-            for (int c = 0; c < 8; ++c) {
-                std::array<int, 3> i{};
-                double w = 1;
-                for (int d = 0; d < 3; ++d) {
-                    const int hi = (c >> d) & 1;
-                    i[d] = std::min(i0[d] + hi, v.dims[d] - 1);
-                    w *= hi ? f[d] : 1 - f[d];
-                }
-                if (w <= 0) continue;
-                const float val = v.at(i[0], i[1], i[2]);
-                if (v.isPadding(val)) continue;
-                sum += w * val;
-                wsum += w;
-            }
-            if (wsum <= 1e-9) continue;
+            double value = 0;
+            if (!interpolateVoxels(v, u, value)) continue;
             const size_t k = size_t(y) * g.width + x;
-            out.values[k] = static_cast<float>(sum / wsum);
+            out.values[k] = static_cast<float>(value);
             out.inside[k] = 1;
         }
+    return out;
+}
+
+std::optional<double> sampleVolume(const Volume& v, const Vec3& p) {
+    requireVolume(v, "value probe");
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) return std::nullopt;
+    const Vec3 d = axpy(p, v.origin_mm, -1);
+    std::array<double, 3> u{};
+    constexpr double eps = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+        u[a] = dot(d, v.axis[a]) / v.spacing_mm[a];
+        if (!(u[a] >= -0.5 - eps && u[a] <= v.dims[a] - 0.5 + eps)) return std::nullopt;
+    }
+    double value = 0;
+    if (!interpolateVoxels(v, u, value)) return std::nullopt;
+    return value;
+}
+
+Rgb8 planeColour(SlicePlane p) {
+    switch (p) {
+    case SlicePlane::Axial: return {230, 60, 50};
+    case SlicePlane::Sagittal: return {235, 215, 50};
+    case SlicePlane::Coronal: return {70, 200, 70};
+    }
+    return {255, 255, 255};
+}
+
+std::array<ReferenceLine, 2> referenceLines(const SliceGeometry& g, const Vec3& at) {
+    std::array<ReferenceLine, 2> out{};
+    size_t n = 0;
+    const auto ip = g.imagePoint(at);
+    for (const SlicePlane q : {SlicePlane::Axial, SlicePlane::Coronal, SlicePlane::Sagittal}) {
+        if (q == g.plane) continue;
+        // The other plane meets this one in a line across the image; it is constant along the image
+        // axis its normal is most nearly perpendicular to (exactly, for these orthogonal planes).
+        const Vec3 nq = planeFrame(q).normal;
+        const bool vertical = std::abs(dot(nq, g.right)) >= std::abs(dot(nq, g.down));
+        out[n++] = {q, vertical, vertical ? ip[0] : ip[1]};
+    }
     return out;
 }
 
@@ -204,8 +247,7 @@ const char* sliceValueUnit(const Volume& v) { return v.values_hu ? "HU" : "store
 SliceStack sliceStack(const Volume& v, SlicePlane plane) {
     requireVolume(v, "slice");
     SliceStack s;
-    Vec3 r, d;
-    planeFrame(plane, SliceConvention::Radiological, r, d, s.normal);
+    s.normal = planeFrame(plane).normal;
     int best = 0;
     for (int a = 1; a < 3; ++a)
         if (std::abs(dot(v.axis[a], s.normal)) > std::abs(dot(v.axis[best], s.normal))) best = a;
@@ -258,13 +300,19 @@ LabelledSlice labelSlice(const std::vector<std::uint8_t>& grey, const SliceGeome
             p[0] = p[1] = p[2] = v;
         }
     if (crosshair) {
-        const auto [cx, cy] = g.imagePoint(at);
-        const int ix = int(std::floor(cx)), iy = int(std::floor(cy));
-        const std::uint8_t col[3] = {80, 220, 80};
-        for (int x = 0; x < g.width && iy >= 0 && iy < g.height; ++x)
-            std::copy(col, col + 3, &out.rgb[(size_t(iy + out.margin_y) * out.width + x + out.margin_x) * 3]);
-        for (int y = 0; y < g.height && ix >= 0 && ix < g.width; ++y)
-            std::copy(col, col + 3, &out.rgb[(size_t(y + out.margin_y) * out.width + ix + out.margin_x) * 3]);
+        // The other two planes' reference lines, each in its plane's colour (planeColour).
+        for (const ReferenceLine& line : referenceLines(g, at)) {
+            const Rgb8 c = planeColour(line.plane);
+            const std::uint8_t col[3] = {c.r, c.g, c.b};
+            const int i = int(std::floor(line.position_px));
+            if (line.vertical) {
+                for (int y = 0; y < g.height && i >= 0 && i < g.width; ++y)
+                    std::copy(col, col + 3, &out.rgb[(size_t(y + out.margin_y) * out.width + i + out.margin_x) * 3]);
+            } else {
+                for (int x = 0; x < g.width && i >= 0 && i < g.height; ++x)
+                    std::copy(col, col + 3, &out.rgb[(size_t(i + out.margin_y) * out.width + x + out.margin_x) * 3]);
+            }
+        }
     }
     const Rgb8 letter{255, 220, 64};
     const int th = bitmapTextHeight(scale);

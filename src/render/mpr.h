@@ -11,11 +11,13 @@
 //   sagittal  seen from the patient's left: superior up, anterior on the viewer's left.
 // The neurological convention mirrors axial and coronal left–right (the patient's right on the
 // viewer's right, axial seen from the head, coronal from behind); sagittal is the same in both.
+#include "hdr/plot.h"
 #include "render/camera.h"
 #include "render/volume.h"
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,13 @@ const char* toString(SliceConvention c);  // "radiological", "neurological"
 // oblique images. Empty for a zero vector.
 inline constexpr double kOrientationLetterMin = 0.25;  // about 15° off the plane of the other axes
 std::string orientationLabel(const Vec3& direction);
+
+// A plane's display frame (the conventions above): unit LPS directions of the image's +x and +y (y
+// down) and its stacking direction (axial +S, coronal +P, sagittal +L).
+struct PlaneFrame {
+    Vec3 right{}, down{}, normal{};
+};
+PlaneFrame planeFrame(SlicePlane p, SliceConvention c = SliceConvention::Radiological);
 
 struct EdgeLabels {
     std::string top, bottom, left, right;
@@ -74,6 +83,23 @@ struct SliceImage {
 // the interpolation (a pixel whose neighbours are all padding is outside).
 SliceImage resampleSlice(const Volume& v, const SliceGeometry& g);
 
+// The value at patient point p (mm), interpolated as resampleSlice does (trilinear, padding left out):
+// the viewer's cursor readout and `hdrvr measure`'s probe. Empty outside the voxel box, at a
+// non-finite point, or where every neighbouring voxel is padding. Throws InputError for an empty volume.
+std::optional<double> sampleVolume(const Volume& v, const Vec3& p);
+
+// The colour of a plane's reference line where the other views draw it, as 3D Slicer colours its
+// slice views: axial red, sagittal yellow, coronal green.
+Rgb8 planeColour(SlicePlane p);
+// Where the other two planes through patient point `at` cross the slice `g`: a vertical line at image
+// x = position_px or a horizontal one at y = position_px (pixels, the image's own frame).
+struct ReferenceLine {
+    SlicePlane plane = SlicePlane::Axial;
+    bool vertical = false;
+    double position_px = 0;
+};
+std::array<ReferenceLine, 2> referenceLines(const SliceGeometry& g, const Vec3& at);
+
 // Window and level in the volume's units (HU where values_hu, stored units otherwise).
 struct SliceWindow {
     double window = 400;
@@ -100,8 +126,8 @@ Vec3 slicePoint(const Volume& v, SlicePlane plane, int index, const Vec3& throug
 int sliceIndexAt(const Volume& v, SlicePlane plane, const Vec3& p);
 
 // The greyscale slice with its edge labels burnt in, in a black margin around the image (so no letter
-// covers anatomy): RGB, the image at (margin_x, margin_y). With `crosshair`, a line through the
-// image point of `at_lps` along each axis (the other two planes).
+// covers anatomy): RGB, the image at (margin_x, margin_y). With `crosshair`, the reference lines of
+// the other two planes through `at_lps` (referenceLines), one pixel wide, each in its planeColour.
 struct LabelledSlice {
     int width = 0, height = 0, margin_x = 0, margin_y = 0;
     std::vector<std::uint8_t> rgb;

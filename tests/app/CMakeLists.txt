@@ -12,3 +12,6 @@ if(HDRVR_WITH_QT)
   add_subdirectory(viewer)
 endif()
 hdrvr_add_test(progress_line_tests SOURCES progress_line_test.cpp LIBS hdrvr::app_progress LABELS unit)
+# hdrvr measure on a phantom series written for the purpose.
+hdrvr_add_test(measure_cli_tests SOURCES measure_cli_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(measure_cli_tests hdrvr)

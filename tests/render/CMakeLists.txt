@@ -1,6 +1,6 @@
 hdrvr_add_test(render_tests
   SOURCES derived_fields_test.cpp transfer_function_test.cpp auto_tf_test.cpp cpu_raycaster_test.cpp
-          stiff_cases_test.cpp camera_test.cpp mpr_test.cpp
+          stiff_cases_test.cpp camera_test.cpp mpr_test.cpp slice_measure_test.cpp
   LIBS hdrvr::render hdrvr::hdr_io LABELS unit)
 hdrvr_add_test(render_io_tests
   SOURCES raw_volume_test.cpp preset_json_test.cpp preset_regression_test.cpp cpu_raycaster_paths_test.cpp

@@ -215,11 +215,15 @@ TEST(LabelSlice, LettersInTheMarginImageUntouched) {
     EXPECT_GT(yellowIn(0, l.height - l.margin_y, l.width, l.height), 0);            // bottom: P
     EXPECT_GT(yellowIn(0, l.margin_y, l.margin_x, l.height - l.margin_y), 0);       // left: R
     EXPECT_GT(yellowIn(l.width - l.margin_x, l.margin_y, l.width, l.height - l.margin_y), 0);  // right: L
-    // With the crosshair, the point's row and column are drawn.
+    // With the crosshair, the other planes' reference lines: in the axial view the coronal plane is
+    // the point's row (green), the sagittal plane its column (yellow).
     const LabelledSlice c = labelSlice(grey, g, true, {0, 0, 0});
     const auto ip = g.imagePoint({0, 0, 0});
     const auto* q = &c.rgb[(size_t(int(ip[1]) + c.margin_y) * c.width + c.margin_x + 3) * 3];
-    EXPECT_EQ(q[1], 220);
+    const Rgb8 green = planeColour(SlicePlane::Coronal), yellow = planeColour(SlicePlane::Sagittal);
+    EXPECT_TRUE(q[0] == green.r && q[1] == green.g && q[2] == green.b);
+    const auto* col = &c.rgb[(size_t(c.margin_y + 3) * c.width + c.margin_x + int(ip[0])) * 3];
+    EXPECT_TRUE(col[0] == yellow.r && col[1] == yellow.g && col[2] == yellow.b);
 }
 
 TEST(OrientationMarker, FollowsTheCamera) {
