@@ -10,6 +10,7 @@
 
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/output_set.h"
 #include "hdr/present.h"
 #include "hdr/present_io.h"
 #include "hdr/tone_map.h"
@@ -36,6 +37,9 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QListWidget>
+#include <QBuffer>
+#include <QActionGroup>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -53,6 +57,8 @@
 #include <QtConcurrent/QtConcurrent>
 
 #include <algorithm>
+#include <filesystem>
+#include <tuple>
 #include <cmath>
 
 namespace hdrvr::viewer {
@@ -145,7 +151,7 @@ void MainWindow::buildUi() {
     view3d_ = new QStackedWidget;  // RenderView, or the hosted VTK view for the vtk-gpu renderer
     view3d_->addWidget(view_);
     central->addWidget(view3d_);
-    auto* sliceColumn = new QSplitter(Qt::Vertical);
+    auto* sliceColumn = sliceColumn_ = new QSplitter(Qt::Vertical);
     const SliceAxis axes[3] = {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal};
     for (int i = 0; i < 3; ++i) {
         slices_[i] = new SliceView(axes[i]);
@@ -154,6 +160,15 @@ void MainWindow::buildUi() {
             windowBox_->setValue(wl.window);
             levelBox_->setValue(wl.level);
         });
+        // Linked MPR: a click moves the shared point (and with it the other two planes); a slice step
+        // moves it along the view's normal, so the other views' reference lines follow.
+        connect(slices_[i], &SliceView::pointPicked, this, [this](Vec3 p) { setCrosshairPoint(p); });
+        connect(slices_[i], &SliceView::sliceChanged, this, [this, i](int index) {
+            if (!volume_) return;
+            cursor_ = slicePoint(*volume_, slices_[i]->axis(), index, cursor_);
+            for (auto* s : slices_) s->setCrosshair(cursor_);
+        });
+        connect(slices_[i], &SliceView::measurementsChanged, this, &MainWindow::refreshMeasurements);
     }
     central->addWidget(sliceColumn);
     central->setStretchFactor(0, 3);
@@ -293,6 +308,23 @@ void MainWindow::buildUi() {
     buttons->addWidget(loadP);
     buttons->addWidget(saveP);
     tfLayout->addLayout(buttons);
+    // The slice views' measurements, all planes, in the order they were made.
+    auto* measurePanel = new QWidget;
+    auto* measureLayout = new QVBoxLayout(measurePanel);
+    measurementsList_ = new QListWidget;
+    measurementsList_->setObjectName("measurementsList");
+    measureLayout->addWidget(measurementsList_);
+    auto* clearMeasurements = new QPushButton(tr("Clear measurements"));
+    clearMeasurements->setObjectName("clearMeasurements");
+    measureLayout->addWidget(clearMeasurements);
+    connect(clearMeasurements, &QPushButton::clicked, this, [this] {
+        for (auto* s : slices_) s->clearMeasurements();
+    });
+    auto* measureDock = new QDockWidget(tr("Measurements"), this);
+    measureDock->setObjectName("measurementsDock");
+    measureDock->setWidget(measurePanel);
+    addDockWidget(Qt::LeftDockWidgetArea, measureDock);
+
     auto* tfDock = new QDockWidget(tr("Transfer function"), this);
     tfDock->setObjectName("tfDock");
     tfDock->setWidget(tfPanel);
@@ -443,6 +475,29 @@ void MainWindow::buildMenus() {
     render->addAction(tr("Toggle focus+context"), this, [this] { fcBox_->toggle(); })->setShortcut(QKeySequence(Qt::Key_F));
     render->addAction(tr("Cancel render"), this, [this] { cancelButton_->click(); })->setShortcut(QKeySequence(Qt::Key_Escape));
 
+    // The slice views' left-button tool: the crosshair, or a measurement.
+    auto* measure = menuBar()->addMenu(tr("&Measure"));
+    toolGroup_ = new QActionGroup(this);
+    const std::tuple<SliceTool, QString, const char*, Qt::Key> toolList[] = {
+        {SliceTool::Navigate, tr("&Crosshair (move the linked planes)"), "toolNavigate", Qt::Key_C},
+        {SliceTool::Distance, tr("&Distance"), "toolDistance", Qt::Key_D},
+        {SliceTool::Ellipse, tr("&Ellipse ROI"), "toolEllipse", Qt::Key_E}};
+    QList<QAction*> toolActions;
+    for (const auto& [tool, title, name, key] : toolList) {
+        auto* a = measure->addAction(title);
+        a->setObjectName(name);
+        a->setCheckable(true);
+        a->setChecked(tool == SliceTool::Navigate);
+        a->setShortcut(QKeySequence(key));
+        toolGroup_->addAction(a);
+        toolActions << a;
+        connect(a, &QAction::triggered, this, [this, t = tool] { setSliceTool(t); });
+    }
+    measure->addSeparator();
+    measure->addAction(tr("Clear &measurements"), this, [this] {
+        for (auto* s : slices_) s->clearMeasurements();
+    });
+
     auto* tools = menuBar()->addMenu(tr("&Tools"));
     tools->addAction(tr("&Calibrate display…"), this, [this] { openCalibration(); })
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
@@ -463,6 +518,8 @@ void MainWindow::buildMenus() {
     tb->addAction(png);
     tb->addAction(present);
     tb->addAction(out);
+    tb->addSeparator();
+    tb->addActions(toolActions);
     tb->addSeparator();
     auto* budget = new QLabel;
     budget->setObjectName("toolbarBudget");
@@ -564,6 +621,7 @@ void MainWindow::restoreAfterFailedLoad() {
     loading_ = false;
     if (!volume_) return;
     for (auto* s : slices_) s->setVolume(volume_);
+    setCrosshairPoint(cursor_);
     warningsBanner_->setVisible(!warnings_.isEmpty());
     requestRender(false);
 }
@@ -613,8 +671,9 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     wlPresetBox_->setItemText(0, volume_->values_hu ? tr("Preset…") : tr("Presets: HU data only"));
     for (auto* s : slices_) {
         s->setWindowLevel({windowBox_->value(), levelBox_->value()});
-        s->setVolume(volume_);
+        s->setVolume(volume_);  // clears its measurements
     }
+    setCrosshairPoint(volumeCentre(*volume_));
     // The new study's 3D view starts empty: never the previous study's image beside its slices.
     view_->setImage(QImage(), tr("Rendering…"));
     const auto& v = *volume_;
@@ -684,6 +743,41 @@ void MainWindow::refreshBudget() {
 }
 
 SliceView* MainWindow::sliceView(SliceAxis a) const { return slices_[static_cast<int>(a)]; }
+
+void MainWindow::setCrosshairPoint(const Vec3& p) {
+    if (!volume_) return;
+    cursor_ = p;
+    // Each view's plane moves to the slice nearest the point; the point then lies on all three shown
+    // planes (snapped along each normal to its slice), and every view draws the other two through it.
+    for (auto* s : slices_) {
+        s->blockSignals(true);
+        s->setSlice(sliceIndexAt(*volume_, s->axis(), cursor_));
+        s->blockSignals(false);
+        cursor_ = slicePoint(*volume_, s->axis(), s->slice(), cursor_);
+    }
+    for (auto* s : slices_) s->setCrosshair(cursor_);
+}
+
+void MainWindow::setSliceTool(SliceTool t) {
+    for (auto* s : slices_) s->setTool(t);
+    if (!toolGroup_) return;
+    const char* name = t == SliceTool::Navigate ? "toolNavigate" : t == SliceTool::Distance ? "toolDistance" : "toolEllipse";
+    for (auto* a : toolGroup_->actions())
+        if (a->objectName() == name && !a->isChecked()) a->setChecked(true);
+}
+
+QStringList MainWindow::measurementLines() const {
+    QStringList out;
+    for (auto* s : slices_)
+        for (const auto& m : s->measurements()) out << m.text(s->valueUnit());
+    return out;
+}
+
+void MainWindow::refreshMeasurements() {
+    if (!measurementsList_) return;
+    measurementsList_->clear();
+    measurementsList_->addItems(measurementLines());
+}
 
 TransferFunction MainWindow::defaultTf(Operator op) const {
     const Operand o = operandOf(op);
@@ -1124,7 +1218,32 @@ void MainWindow::saveLuminanceExr(const QString& file) {
 
 void MainWindow::savePreviewPng(const QString& file) {
     if (displayed_.isNull()) return showError(tr("nothing rendered yet"));
-    if (!displayed_.save(file, "PNG")) return showError(tr("cannot write '%1'").arg(file));
+    // With measurements on the slice views: their values in the PNG's text ("Measurements", one per
+    // line) and the three slice views as drawn (crosshairs, measurements) beside it as
+    // <name>-slices.png.
+    const QStringList lines = measurementLines();
+    auto pngBytes = [](const QImage& image) {
+        QByteArray bytes;
+        QBuffer buffer(&bytes);
+        buffer.open(QIODevice::WriteOnly);
+        return image.save(&buffer, "PNG") ? bytes : QByteArray();
+    };
+    try {
+        QImage image = displayed_;
+        if (!lines.isEmpty()) image.setText("Measurements", lines.join('\n'));
+        const QByteArray bytes = pngBytes(image);
+        if (bytes.isEmpty()) return showError(tr("cannot encode the preview as PNG"));
+        const std::filesystem::path path = file.toStdString();
+        writeFileAtomically(path, std::string_view(bytes.constData(), size_t(bytes.size())));
+        if (!lines.isEmpty()) {
+            const QByteArray slices = pngBytes(sliceColumn_->grab().toImage());
+            std::filesystem::path side = path;
+            side.replace_filename(path.stem().string() + "-slices.png");
+            writeFileAtomically(side, std::string_view(slices.constData(), size_t(slices.size())));
+        }
+    } catch (const std::exception& e) {
+        return showError(QString::fromStdString(e.what()));
+    }
     statusBar()->showMessage(tr("Saved %1").arg(file), 5000);
 }
 

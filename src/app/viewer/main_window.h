@@ -29,6 +29,9 @@ class QSpinBox;
 class QDoubleSpinBox;
 class QAction;
 class QStackedWidget;
+class QListWidget;
+class QSplitter;
+class QActionGroup;
 
 namespace hdrvr::viewer {
 
@@ -112,6 +115,15 @@ public:
     bool hostedViewActive() const;
     TfEditor* tfEditor() const { return editor_; }
     SliceView* sliceView(SliceAxis a) const;
+    // Linked MPR: the patient point (LPS, mm) all three slice views pass through and draw the other
+    // planes' reference lines at; moving it moves the other views' planes.
+    void setCrosshairPoint(const Vec3& p);
+    Vec3 crosshairPoint() const { return cursor_; }
+    // The slice views' left-button tool (View toolbar and Measure menu).
+    void setSliceTool(SliceTool t);
+    // The measurements panel's lines, one per measurement, as saved with the preview PNG.
+    QStringList measurementLines() const;
+    QListWidget* measurementsList() const { return measurementsList_; }
     OutputWindow* outputWindow() const { return output_; }
     QString budgetText() const;
     QString lastError() const { return lastError_; }
@@ -144,6 +156,7 @@ private:
     void refreshBudget();
     void refreshOutputWindow();
     void refreshProfileLists();
+    void refreshMeasurements();
     TransferFunction defaultTf(Operator op) const;
     void tfChanged(bool dragging);
     void showError(const QString& message);
@@ -182,6 +195,10 @@ private:
     quint64 hostedCameraJob_ = 0;  // a full render for a camera the hosted view already shows
     TfEditor* editor_ = nullptr;
     SliceView* slices_[3] = {nullptr, nullptr, nullptr};
+    QSplitter* sliceColumn_ = nullptr;
+    Vec3 cursor_{};
+    QListWidget* measurementsList_ = nullptr;
+    QActionGroup* toolGroup_ = nullptr;
     ImportDialog* import_ = nullptr;
     OutputWindow* output_ = nullptr;
     OutputWindow* backlight_ = nullptr;

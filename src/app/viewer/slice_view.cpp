@@ -1,5 +1,7 @@
 #include "app/viewer/slice_view.h"
 
+#include "hdr/error.h"
+
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -28,7 +30,39 @@ QImage windowed(const SliceImage& s, WindowLevel wl) {
     return img;
 }
 
+double dot3(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 sub3(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+
+QColor qcolour(Rgb8 c) { return QColor(c.r, c.g, c.b); }
+
+// Measurement colours: clear of the reference lines' red, yellow and green.
+const QColor kDistanceColour(255, 150, 40);
+const QColor kRoiColour(40, 220, 255);
+
+// Text with a dark outline, readable over any grey.
+void outlinedText(QPainter& p, const QPointF& at, const QString& text, const QColor& colour) {
+    p.setPen(QColor(0, 0, 0));
+    for (const QPointF d : {QPointF(1, 1), QPointF(-1, -1), QPointF(1, -1), QPointF(-1, 1)}) p.drawText(at + d, text);
+    p.setPen(colour);
+    p.drawText(at, text);
+}
+
+constexpr int kFastStep = 10;  // slices per step with Shift
+
 }  // namespace
+
+QString SliceMeasurement::text(const QString& unit) const {
+    const QString name = QString(toString(plane));
+    if (kind == SliceTool::Distance) return QString("%1 · distance %2 mm").arg(name).arg(distance_mm, 0, 'f', 1);
+    return QString("%1 · ROI mean %2 %3, SD %4, min %5, max %6, area %7 mm²")
+        .arg(name)
+        .arg(stats.mean, 0, 'f', 1)
+        .arg(unit)
+        .arg(stats.sd, 0, 'f', 1)
+        .arg(stats.min, 0, 'f', 1)
+        .arg(stats.max, 0, 'f', 1)
+        .arg(stats.area_mm2, 0, 'f', 1);
+}
 
 QImage sliceImage(const Volume& v, SliceAxis axis, int index, WindowLevel wl, SliceConvention convention,
                   SliceGeometry* geometry) {
@@ -41,7 +75,11 @@ QImage sliceImage(const Volume& v, SliceAxis axis, int index, WindowLevel wl, Sl
 SliceView::SliceView(SliceAxis axis, QWidget* parent) : QWidget(parent), axis_(axis) {
     setMinimumSize(160, 160);
     setFocusPolicy(Qt::WheelFocus);
-    setToolTip(tr("Wheel or Page Up/Down: slice · right drag: window (horizontal) / level (vertical)"));
+    setMouseTracking(true);  // the cursor readout follows the mouse without a button held
+    setToolTip(tr("Left click/drag: move the crosshair (or measure, with a measurement tool) · wheel or Page Up/Down: "
+                  "slice, Shift: ×%1 · Ctrl+wheel: zoom · middle or Shift+left drag: pan · right drag: window "
+                  "(horizontal) / level (vertical)")
+                   .arg(kFastStep));
 }
 
 void SliceView::setVolume(std::shared_ptr<const Volume> v) {
@@ -49,6 +87,11 @@ void SliceView::setVolume(std::shared_ptr<const Volume> v) {
     stale_ = false;
     staleNote_.clear();
     index_ = volume_ ? sliceCount(*volume_, axis_) / 2 : 0;
+    crosshair_ = volume_ && volume_->voxelCount() ? volumeCentre(*volume_) : Vec3{};
+    zoom_ = 1;
+    pan_ = {};
+    readout_.clear();
+    clearMeasurements();
     refresh();
 }
 
@@ -58,6 +101,8 @@ void SliceView::setStale(const QString& note) {
     volume_.reset();
     image_ = QImage();
     slice_ = {};
+    readout_.clear();
+    clearMeasurements();
     update();
 }
 
@@ -80,7 +125,75 @@ void SliceView::setSlice(int index) {
     emit sliceChanged(index_);
 }
 
+void SliceView::setCrosshair(const Vec3& p) {
+    crosshair_ = p;
+    update();
+}
+
+void SliceView::setZoom(double zoom) {
+    zoom_ = std::clamp(zoom, 0.25, 32.0);
+    if (zoom_ == 1) pan_ = {};
+    update();
+}
+
+void SliceView::clearMeasurements() {
+    const bool had = !measurements_.empty() || pending_;
+    measurements_.clear();
+    pending_.reset();
+    if (drag_ == Drag::Measure) drag_ = Drag::None;
+    if (had) emit measurementsChanged();
+    update();
+}
+
+bool SliceView::addDistance(const Vec3& a, const Vec3& b) {
+    if (!volume_) return false;
+    SliceMeasurement m;
+    m.kind = SliceTool::Distance;
+    m.plane = axis_;
+    m.a = a, m.b = b;
+    try {
+        m.distance_mm = distanceMm(a, b);
+    } catch (const InputError&) {
+        return false;
+    }
+    if (!(m.distance_mm > 0)) return false;
+    measurements_.push_back(m);
+    emit measurementsChanged();
+    update();
+    return true;
+}
+
+bool SliceView::addEllipse(const Vec3& centre, const Vec3& corner) {
+    if (!volume_) return false;
+    SliceMeasurement m;
+    m.kind = SliceTool::Ellipse;
+    m.plane = axis_;
+    m.a = centre, m.b = corner;
+    const Vec3 d = sub3(corner, centre);
+    m.roi = {axis_, centre, std::abs(dot3(d, geometry_.right)), std::abs(dot3(d, geometry_.down))};
+    try {
+        m.stats = ellipseRoiStats(*volume_, m.roi);
+    } catch (const InputError&) {
+        return false;  // empty, or outside the volume
+    }
+    measurements_.push_back(m);
+    emit measurementsChanged();
+    update();
+    return true;
+}
+
 QString SliceView::valueUnit() const { return volume_ ? QString(sliceValueUnit(*volume_)) : QString(); }
+
+QString SliceView::slicePositionText() const {
+    if (!volume_ || image_.isNull()) return {};
+    const Vec3& n = geometry_.normal;
+    const double pos = dot3(geometry_.centre_lps, n);
+    const std::string letter = orientationLabel(pos >= 0 ? n : Vec3{-n[0], -n[1], -n[2]});
+    return QString("%1 %2 mm · %3 mm slice")
+        .arg(QString::fromStdString(letter))
+        .arg(std::abs(pos), 0, 'f', 1)
+        .arg(sliceStack(*volume_, axis_).step_mm, 0, 'f', 2);
+}
 
 void SliceView::refresh(bool resample) {
     // A window/level change re-windows the resampled plane; only a new plane resamples.
@@ -95,7 +208,7 @@ void SliceView::refresh(bool resample) {
     update();
 }
 
-QRectF SliceView::imageRect() const {
+QRectF SliceView::fitRect() const {
     if (image_.isNull()) return {};
     // Margins for the edge letters, so they never cover the image: above and below, a line for the
     // letter and one for the title or the window/level text beside it.
@@ -107,13 +220,121 @@ QRectF SliceView::imageRect() const {
             image_.height() * s};
 }
 
+QRectF SliceView::imageRect() const {
+    const QRectF f = fitRect();
+    if (f.isNull()) return f;
+    const QSizeF size = f.size() * zoom_;
+    return {f.center() + pan_ - QPointF(size.width() / 2, size.height() / 2), size};
+}
+
+QPointF SliceView::widgetPoint(const Vec3& p) const {
+    const QRectF r = imageRect();
+    if (r.isNull()) return {};
+    const auto ip = geometry_.imagePoint(p);
+    return {r.left() + ip[0] * r.width() / geometry_.width, r.top() + ip[1] * r.height() / geometry_.height};
+}
+
+Vec3 SliceView::patientPoint(const QPointF& w) const {
+    const QRectF r = imageRect();
+    if (r.isNull()) return {};
+    return geometry_.patientPoint((w.x() - r.left()) * geometry_.width / r.width(),
+                                  (w.y() - r.top()) * geometry_.height / r.height());
+}
+
+bool SliceView::onSlice(const Vec3& p) const {
+    if (!volume_) return false;
+    const double off = std::abs(dot3(sub3(p, geometry_.centre_lps), geometry_.normal));
+    return off <= 0.5 * sliceStack(*volume_, axis_).step_mm + 1e-6;
+}
+
+void SliceView::updateReadout(const QPointF& w) {
+    const QString before = readout_;
+    readout_.clear();
+    if (volume_ && !image_.isNull() && imageRect().contains(w) && fitRect().contains(w)) {
+        const Vec3 p = patientPoint(w);
+        QString value = tr("outside the volume");
+        if (const auto v = sampleVolume(*volume_, p))
+            value = volume_->values_hu ? QString("%1 HU").arg(*v, 0, 'f', 0)
+                                       : QString("value %1 %2").arg(*v, 0, 'g', 6).arg(valueUnit());
+        readout_ = QString("LPS (%1, %2, %3) mm  %4").arg(p[0], 0, 'f', 1).arg(p[1], 0, 'f', 1).arg(p[2], 0, 'f', 1).arg(value);
+    }
+    if (readout_ != before) update();
+}
+
+void SliceView::paintMeasurement(QPainter& p, const SliceMeasurement& m, bool pending, bool labels) const {
+    const QRectF r = imageRect();
+    const double scale = r.width() / geometry_.width / geometry_.pixel_mm;  // widget px per mm
+    p.setBrush(Qt::NoBrush);
+    if (m.kind == SliceTool::Distance) {
+        const QPointF a = widgetPoint(m.a), b = widgetPoint(m.b);
+        if (!labels) {
+            p.setPen(QPen(kDistanceColour, 2));
+            p.drawLine(a, b);
+            p.drawEllipse(a, 3, 3);
+            p.drawEllipse(b, 3, 3);
+            return;
+        }
+        const double d = pending ? std::hypot(m.a[0] - m.b[0], m.a[1] - m.b[1], m.a[2] - m.b[2]) : m.distance_mm;
+        outlinedText(p, (a + b) / 2 + QPointF(6, -6), QString("%1 mm").arg(d, 0, 'f', 1), kDistanceColour);
+        return;
+    }
+    const QPointF c = widgetPoint(m.a);
+    const Vec3 d = sub3(m.b, m.a);
+    const double rx = std::abs(dot3(d, geometry_.right)) * scale, ry = std::abs(dot3(d, geometry_.down)) * scale;
+    if (!labels) {
+        p.setPen(QPen(kRoiColour, 2));
+        p.drawEllipse(c, rx, ry);
+        return;
+    }
+    if (pending) return;
+    const QString unit = valueUnit() == "HU" ? QString("HU") : QString();
+    const QStringList lines{QString("mean %1 %2").arg(m.stats.mean, 0, 'f', 1).arg(unit).trimmed(),
+                            QString("SD %1").arg(m.stats.sd, 0, 'f', 1),
+                            QString("min %1 max %2").arg(m.stats.min, 0, 'f', 0).arg(m.stats.max, 0, 'f', 0),
+                            QString("%1 mm²").arg(m.stats.area_mm2, 0, 'f', 1)};
+    const double lh = p.fontMetrics().height();
+    double tw = 0;
+    for (const QString& l : lines) tw = std::max(tw, double(p.fontMetrics().horizontalAdvance(l)));
+    // Beside the ellipse on the right, or on the left where the right has no room.
+    const double x = c.x() + rx + 6 + tw <= width() ? c.x() + rx + 6 : c.x() - rx - 6 - tw;
+    for (int i = 0; i < lines.size(); ++i) outlinedText(p, QPointF(x, c.y() - ry + lh * (i + 1)), lines[i], kRoiColour);
+}
+
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
-    const QRectF target = imageRect();
+    const QRectF fit = fitRect();
     if (!image_.isNull()) {
+        const QRectF target = imageRect();
+        p.save();
+        p.setClipRect(fit);  // zoomed or panned, the image stays inside the letters' margins
         p.setRenderHint(QPainter::SmoothPixmapTransform, true);
         p.drawImage(target, image_);
+        // The other two planes' reference lines through the shared point, one pixel wide.
+        const QRectF lineArea = fit.intersected(target);
+        const QPointF at = widgetPoint(crosshair_);
+        for (const ReferenceLine& line : referenceLines(geometry_, crosshair_)) {
+            p.setPen(QPen(qcolour(planeColour(line.plane)), 1));
+            if (line.vertical) {
+                const double x = std::floor(at.x()) + 0.5;
+                p.drawLine(QPointF(x, lineArea.top()), QPointF(x, lineArea.bottom()));
+            } else {
+                const double y = std::floor(at.y()) + 0.5;
+                p.drawLine(QPointF(lineArea.left(), y), QPointF(lineArea.right(), y));
+            }
+        }
+        p.setRenderHint(QPainter::Antialiasing, true);
+        for (const auto& m : measurements_)
+            if (onSlice(m.a)) paintMeasurement(p, m, false, false);
+        if (pending_) paintMeasurement(p, *pending_, true, false);
+        p.restore();
+        // Their values may run into the margins (never cut off at the image's edge).
+        p.save();
+        p.setRenderHint(QPainter::Antialiasing, true);
+        for (const auto& m : measurements_)
+            if (onSlice(m.a) && fit.intersects(QRectF(widgetPoint(m.a), QSizeF(1, 1)))) paintMeasurement(p, m, false, true);
+        if (pending_) paintMeasurement(p, *pending_, true, true);
+        p.restore();
         // The orientation letters, centred on each edge of the image.
         p.setPen(QColor(255, 220, 64));
         QFont f = p.font();
@@ -122,14 +343,14 @@ void SliceView::paintEvent(QPaintEvent*) {
         const QFontMetrics fm(f);
         const EdgeLabels& l = geometry_.labels;
         const double gap = 3;
-        p.drawText(QRectF(target.left(), target.top() - fm.height() - gap, target.width(), fm.height()), Qt::AlignCenter,
+        p.drawText(QRectF(fit.left(), fit.top() - fm.height() - gap, fit.width(), fm.height()), Qt::AlignCenter,
                    QString::fromStdString(l.top));
-        p.drawText(QRectF(target.left(), target.bottom() + gap, target.width(), fm.height()), Qt::AlignCenter,
+        p.drawText(QRectF(fit.left(), fit.bottom() + gap, fit.width(), fm.height()), Qt::AlignCenter,
                    QString::fromStdString(l.bottom));
         const double lw = fm.horizontalAdvance("MMM");
-        p.drawText(QRectF(target.left() - lw - gap, target.center().y() - fm.height() / 2.0, lw, fm.height()),
+        p.drawText(QRectF(fit.left() - lw - gap, fit.center().y() - fm.height() / 2.0, lw, fm.height()),
                    Qt::AlignRight | Qt::AlignVCenter, QString::fromStdString(l.left));
-        p.drawText(QRectF(target.right() + gap, target.center().y() - fm.height() / 2.0, lw, fm.height()),
+        p.drawText(QRectF(fit.right() + gap, fit.center().y() - fm.height() / 2.0, lw, fm.height()),
                    Qt::AlignLeft | Qt::AlignVCenter, QString::fromStdString(l.right));
     }
     p.setPen(QColor(230, 200, 80));
@@ -139,32 +360,114 @@ void SliceView::paintEvent(QPaintEvent*) {
         return;
     }
     const int n = volume_ ? sliceCount(*volume_, axis_) : 0;
-    p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop,
-               QString("%1  %2/%3").arg(QString(toString(axis_)).toUpper()).arg(index_ + 1).arg(n));
-    if (volume_)
-        p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom,
+    const QRect text = rect().adjusted(6, 4, -6, -4);
+    QString title = QString("%1  %2/%3").arg(QString(toString(axis_)).toUpper()).arg(index_ + 1).arg(n);
+    if (volume_) title += "  " + slicePositionText();
+    p.drawText(text, Qt::AlignLeft | Qt::AlignTop, title);
+    if (zoom_ != 1) p.drawText(text, Qt::AlignRight | Qt::AlignTop, QString("×%1").arg(zoom_, 0, 'f', 2));
+    if (volume_) {
+        p.drawText(text, Qt::AlignLeft | Qt::AlignBottom,
                    QString("W %1  L %2 %3").arg(wl_.window, 0, 'f', 0).arg(wl_.level, 0, 'f', 0).arg(valueUnit()));
+        p.drawText(text, Qt::AlignRight | Qt::AlignBottom, readout_);
+    }
 }
 
-void SliceView::wheelEvent(QWheelEvent* e) { setSlice(index_ + (e->angleDelta().y() > 0 ? 1 : -1)); }
+void SliceView::wheelEvent(QWheelEvent* e) {
+    // Some platforms turn Shift+wheel into a horizontal wheel.
+    const int delta = e->angleDelta().y() != 0 ? e->angleDelta().y() : e->angleDelta().x();
+    if (delta == 0) return;
+    const int sign = delta > 0 ? 1 : -1;
+    if (e->modifiers() & Qt::ControlModifier) {
+        // Zoom about the cursor: the image point under it stays under it.
+        const QPointF w = e->position();
+        const QRectF before = imageRect();
+        if (before.isNull()) return;
+        const QPointF rel((w.x() - before.left()) / before.width(), (w.y() - before.top()) / before.height());
+        setZoom(zoom_ * (sign > 0 ? 1.25 : 0.8));
+        const QRectF after = imageRect();
+        pan_ += w - QPointF(after.left() + rel.x() * after.width(), after.top() + rel.y() * after.height());
+        update();
+        return;
+    }
+    setSlice(index_ + sign * (e->modifiers() & Qt::ShiftModifier ? kFastStep : 1));
+}
 
 void SliceView::keyPressEvent(QKeyEvent* e) {
-    if (e->key() == Qt::Key_PageUp || e->key() == Qt::Key_Up) setSlice(index_ + 1);
-    else if (e->key() == Qt::Key_PageDown || e->key() == Qt::Key_Down) setSlice(index_ - 1);
+    const int step = e->modifiers() & Qt::ShiftModifier ? kFastStep : 1;
+    if (e->key() == Qt::Key_PageUp || e->key() == Qt::Key_Up) setSlice(index_ + step);
+    else if (e->key() == Qt::Key_PageDown || e->key() == Qt::Key_Down) setSlice(index_ - step);
     else QWidget::keyPressEvent(e);
 }
 
-void SliceView::mousePressEvent(QMouseEvent* e) { last_ = e->position(); }
+void SliceView::mousePressEvent(QMouseEvent* e) {
+    last_ = e->position();
+    drag_ = Drag::None;
+    if (image_.isNull()) return;
+    if (e->button() == Qt::RightButton) {
+        drag_ = Drag::Window;
+    } else if (e->button() == Qt::MiddleButton ||
+               (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier))) {
+        drag_ = Drag::Pan;
+    } else if (e->button() == Qt::LeftButton && imageRect().contains(e->position())) {
+        const Vec3 p = patientPoint(e->position());
+        if (tool_ == SliceTool::Navigate) {
+            drag_ = Drag::Point;
+            emit pointPicked(p);
+        } else {
+            drag_ = Drag::Measure;
+            SliceMeasurement m;
+            m.kind = tool_;
+            m.plane = axis_;
+            m.a = m.b = p;
+            pending_ = m;
+        }
+    }
+}
 
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
-    if (!(e->buttons() & Qt::RightButton)) return;
+    updateReadout(e->position());
     const QPointF d = e->position() - last_;
     last_ = e->position();
-    WindowLevel wl = wl_;
-    wl.window = std::max(1.0, wl.window * std::exp(0.01 * d.x()));
-    wl.level += d.y() * std::max(1.0, wl.window / 200.0);
-    setWindowLevel(wl);
-    emit windowLevelDragged(wl);
+    switch (drag_) {
+    case Drag::Window: {
+        WindowLevel wl = wl_;
+        wl.window = std::max(1.0, wl.window * std::exp(0.01 * d.x()));
+        wl.level += d.y() * std::max(1.0, wl.window / 200.0);
+        setWindowLevel(wl);
+        emit windowLevelDragged(wl);
+        break;
+    }
+    case Drag::Pan:
+        pan_ += d;
+        update();
+        break;
+    case Drag::Point:
+        emit pointPicked(patientPoint(e->position()));
+        break;
+    case Drag::Measure:
+        if (pending_) pending_->b = patientPoint(e->position());
+        update();
+        break;
+    case Drag::None: break;
+    }
+}
+
+void SliceView::mouseReleaseEvent(QMouseEvent* e) {
+    if (drag_ == Drag::Measure && pending_) {
+        const SliceMeasurement m = *pending_;
+        pending_.reset();
+        const Vec3 end = patientPoint(e->position());
+        if (m.kind == SliceTool::Distance) addDistance(m.a, end);
+        else addEllipse(m.a, end);
+        update();
+    }
+    drag_ = Drag::None;
+}
+
+void SliceView::leaveEvent(QEvent*) {
+    if (readout_.isEmpty()) return;
+    readout_.clear();
+    update();
 }
 
 }  // namespace hdrvr::viewer

@@ -19,3 +19,5 @@ hdrvr_add_viewer_test(calibration_window_tests calibration_window_test.cpp)
 if(TARGET hdrvr::render_vtk)
   hdrvr_add_viewer_test(hosted_view_tests vtk_gl_view_test.cpp)
 endif()
+# Linked MPR (crosshairs, readout, zoom/pan) and the slice views' measurements.
+hdrvr_add_viewer_test(linked_mpr_tests linked_mpr_gui_test.cpp)
