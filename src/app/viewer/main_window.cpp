@@ -313,6 +313,7 @@ void MainWindow::buildUi() {
     auto* measureLayout = new QVBoxLayout(measurePanel);
     measurementsList_ = new QListWidget;
     measurementsList_->setObjectName("measurementsList");
+    measurementsList_->setWordWrap(true);  // an ROI's line is longer than the dock is wide
     measureLayout->addWidget(measurementsList_);
     auto* clearMeasurements = new QPushButton(tr("Clear measurements"));
     clearMeasurements->setObjectName("clearMeasurements");

@@ -295,8 +295,9 @@ void SliceView::paintMeasurement(QPainter& p, const SliceMeasurement& m, bool pe
     const double lh = p.fontMetrics().height();
     double tw = 0;
     for (const QString& l : lines) tw = std::max(tw, double(p.fontMetrics().horizontalAdvance(l)));
-    // Beside the ellipse on the right, or on the left where the right has no room.
-    const double x = c.x() + rx + 6 + tw <= width() ? c.x() + rx + 6 : c.x() - rx - 6 - tw;
+    // Beside the ellipse on the right, or on the left where the image has no room on the right (the
+    // values never cover the orientation letters).
+    const double x = c.x() + rx + 6 + tw <= fitRect().right() ? c.x() + rx + 6 : c.x() - rx - 6 - tw;
     for (int i = 0; i < lines.size(); ++i) outlinedText(p, QPointF(x, c.y() - ry + lh * (i + 1)), lines[i], kRoiColour);
 }
 

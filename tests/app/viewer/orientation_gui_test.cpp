@@ -77,7 +77,8 @@ std::shared_ptr<const LoadedSeries> loadFolder(const fs::path& dir) {
     return nullptr;
 }
 
-// Centroid of the bright pixels (grey > 128) inside the drawn image, as fractions of the image rect.
+// Centroid of the bright grey pixels (> 128) inside the drawn image, as fractions of the image rect;
+// the coloured reference lines drawn over the image are not grey and are left out.
 struct Spot {
     double x = 0, y = 0;
     int n = 0;
@@ -90,7 +91,8 @@ Spot brightSpot(SliceView* v) {
     double sx = 0, sy = 0;
     for (int y = int(r.top()) + 1; y < int(r.bottom()) - 1; ++y)
         for (int x = int(r.left()) + 1; x < int(r.right()) - 1; ++x)
-            if (qGray(g.pixel(x, y)) > 128) sx += x + 0.5, sy += y + 0.5, ++s.n;
+            if (const QRgb c = g.pixel(x, y); qRed(c) == qGreen(c) && qGreen(c) == qBlue(c) && qGray(c) > 128)
+                sx += x + 0.5, sy += y + 0.5, ++s.n;
     if (s.n) s.x = (sx / s.n - r.left()) / r.width(), s.y = (sy / s.n - r.top()) / r.height();
     return s;
 }
