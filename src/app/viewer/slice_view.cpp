@@ -208,13 +208,20 @@ void SliceView::refresh(bool resample) {
     update();
 }
 
-QRectF SliceView::fitRect() const {
-    if (image_.isNull()) return {};
+QRectF SliceView::viewport() const {
     // Margins for the edge letters, so they never cover the image: above and below, a line for the
     // letter and one for the title or the window/level text beside it.
     const double fh = fontMetrics().height();
     const double mx = fontMetrics().horizontalAdvance("MMM") + 8, my = 2 * fh + 8;
-    const double w = std::max(1.0, width() - 2 * mx), h = std::max(1.0, height() - 2 * my);
+    return QRectF(mx, my, std::max(1.0, width() - 2 * mx), std::max(1.0, height() - 2 * my));
+}
+
+QRectF SliceView::shownRect() const { return viewport().intersected(imageRect()); }
+
+QRectF SliceView::fitRect() const {
+    if (image_.isNull()) return {};
+    const QRectF vp = viewport();
+    const double w = vp.width(), h = vp.height();
     const double s = std::min(w / image_.width(), h / image_.height());
     return {(width() - image_.width() * s) / 2, (height() - image_.height() * s) / 2, image_.width() * s,
             image_.height() * s};
@@ -250,7 +257,7 @@ bool SliceView::onSlice(const Vec3& p) const {
 void SliceView::updateReadout(const QPointF& w) {
     const QString before = readout_;
     readout_.clear();
-    if (volume_ && !image_.isNull() && imageRect().contains(w) && fitRect().contains(w)) {
+    if (volume_ && !image_.isNull() && shownRect().contains(w)) {
         const Vec3 p = patientPoint(w);
         QString value = tr("outside the volume");
         if (const auto v = sampleVolume(*volume_, p))
@@ -297,18 +304,20 @@ void SliceView::paintMeasurement(QPainter& p, const SliceMeasurement& m, bool pe
     for (const QString& l : lines) tw = std::max(tw, double(p.fontMetrics().horizontalAdvance(l)));
     // Beside the ellipse on the right, or on the left where the image has no room on the right (the
     // values never cover the orientation letters).
-    const double x = c.x() + rx + 6 + tw <= fitRect().right() ? c.x() + rx + 6 : c.x() - rx - 6 - tw;
+    const double x = c.x() + rx + 6 + tw <= shownRect().right() ? c.x() + rx + 6 : c.x() - rx - 6 - tw;
     for (int i = 0; i < lines.size(); ++i) outlinedText(p, QPointF(x, c.y() - ry + lh * (i + 1)), lines[i], kRoiColour);
 }
 
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
-    const QRectF fit = fitRect();
+    // The part of the image shown: all of it at zoom 1, the part inside the letters' margins when
+    // zoomed or panned. The letters sit at its edges.
+    const QRectF fit = shownRect();
     if (!image_.isNull()) {
         const QRectF target = imageRect();
         p.save();
-        p.setClipRect(fit);  // zoomed or panned, the image stays inside the letters' margins
+        p.setClipRect(fit);
         p.setRenderHint(QPainter::SmoothPixmapTransform, true);
         p.drawImage(target, image_);
         // The other two planes' reference lines through the shared point, one pixel wide.
@@ -409,7 +418,7 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
     } else if (e->button() == Qt::MiddleButton ||
                (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier))) {
         drag_ = Drag::Pan;
-    } else if (e->button() == Qt::LeftButton && imageRect().contains(e->position())) {
+    } else if (e->button() == Qt::LeftButton && shownRect().contains(e->position())) {
         const Vec3 p = patientPoint(e->position());
         if (tool_ == SliceTool::Navigate) {
             drag_ = Drag::Point;

@@ -124,7 +124,9 @@ protected:
 
 private:
     void refresh(bool resample = true);
-    QRectF fitRect() const;   // the image at zoom 1: inside the margins for the letters
+    QRectF viewport() const;  // the widget less the margins for the letters
+    QRectF fitRect() const;   // the image at zoom 1: centred in the viewport, aspect kept
+    QRectF shownRect() const; // the part of imageRect() inside the viewport
     void updateReadout(const QPointF& widget);
     bool onSlice(const Vec3& p) const;  // within half a slice of the plane shown
     // The outline (labels false, clipped to the image) or the values beside it (labels true).
