@@ -98,7 +98,8 @@ void addMeasureCommand(CLI::App& app, Registry& r) {
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         const Volume& v = *in.volume;
         const std::string unit = sliceValueUnit(v);
-        nlohmann::json report = nlohmann::json::object();
+        // Keys in the documented order (roi: plane, mean, sd, min, max, area_mm2, unit).
+        nlohmann::ordered_json report = nlohmann::ordered_json::object();
         std::ostringstream text;
         text << std::fixed;
         if (roi) {
