@@ -73,10 +73,7 @@ void addMeasureCommand(CLI::App& app, Registry& r) {
         "Measure in patient space (mm, LPS): a circular ROI's mean, SD, min, max and area on an axial, coronal or "
         "sagittal plane, the distance between two points and the value at a point, as the viewer's slice views "
         "measure them");
-    sub->add_option("input", o->input, "DICOM folder/DICOMDIR/file, NRRD (.nrrd/.nhdr) or Stanford CT head folder; "
-                                       "none: the built-in CT head phantom through the DICOM importer");
-    sub->add_option("--series", o->series, "DICOM series: UID or index (default: the largest CT series)");
-    sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (as hdrvr render)");
+    addVolumeInputOptions(sub, o->input, o->raw, o->series);
     sub->add_option("--roi", o->roi, std::string("Circular ROI ") + kRoiForm);
     sub->add_option("--distance", o->distance, "Distance between two points X1,Y1,Z1:X2,Y2,Z2 (mm, LPS)");
     sub->add_option("--at", o->at, "The value (HU for CT, stored units otherwise) at point X,Y,Z (mm, LPS)");

@@ -32,6 +32,13 @@
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
+void addVolumeInputOptions(CLI::App* sub, std::string& input, std::string& raw, std::string& series) {
+    sub->add_option("input", input, "DICOM folder/DICOMDIR/file, NRRD (.nrrd/.nhdr) or Stanford CT head folder; "
+                                    "none: the built-in CT head phantom through the DICOM importer");
+    sub->add_option("--series", series, "DICOM series: UID or index (default: the largest CT series)");
+    sub->add_option("--raw", raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (as hdrvr render)");
+}
+
 Vec3 parsePatientPoint(const std::string& text, const std::string& option) {
     Vec3 p{};
     char tail = 0;

@@ -44,10 +44,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
         "their edges. Radiological convention: axial seen from the feet (anterior up, the patient's right on the "
         "viewer's left), coronal superior up with the patient's right on the left, sagittal superior up with anterior "
         "on the left");
-    sub->add_option("input", o->input, "DICOM folder/DICOMDIR/file, NRRD (.nrrd/.nhdr) or Stanford CT head folder; "
-                                       "none: the built-in CT head phantom through the DICOM importer");
-    sub->add_option("--series", o->series, "DICOM series: UID or index (default: the largest CT series)");
-    sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (as hdrvr render)");
+    addVolumeInputOptions(sub, o->input, o->raw, o->series);
     sub->add_option("--at", o->at, "Point X,Y,Z (mm, LPS patient coordinates) all three planes pass through "
                                    "(default: the volume's centre)");
     o->windowOpt = sub->add_option("--window", o->window, "Window width (HU for CT, stored units otherwise; default 400 HU, or the data range)");

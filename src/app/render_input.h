@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace hdrvr::cli {
 
 struct RenderInput {
@@ -29,6 +33,9 @@ std::string sourceForReport(const RenderInput& in, bool showPhi);
 // `progress` (the DICOM scan and load, the phantom's writing) returns false.
 RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series = {},
                                const ProgressCallback& progress = {});
+
+// INPUT, --series and --raw as resolveRenderInput takes them, for the commands that read a volume.
+void addVolumeInputOptions(CLI::App* sub, std::string& input, std::string& raw, std::string& series);
 
 // A patient point "X,Y,Z" (three finite numbers, mm, LPS) given to `option` (named in the error).
 Vec3 parsePatientPoint(const std::string& text, const std::string& option);

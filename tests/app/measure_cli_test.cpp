@@ -4,6 +4,7 @@
 // z = 15 mm), the distance between two points and the value at a point; stored units for raw data; and
 // the errors.
 #include "dicom/head_phantom.h"
+#include "phantom_regions.h"
 #include "run_cli.h"
 
 #include <gtest/gtest.h>
@@ -20,20 +21,11 @@ using hdrvr::test::runHdrvr;
 
 namespace {
 
-constexpr double kWhite = 28, kCsf = 5;
+constexpr double kWhite = hdrvr::test::kWhiteMatterHu, kCsf = hdrvr::test::kCsfHu;
 
-// The fraction of a disc of radius r centred on the ventricle's axis that lies inside its 7 × 32 mm
-// cross-section, by midpoint integration on a 0.01 mm grid (error < 1e-4).
+// The ventricle's cross-section in its central plane z = 15 mm: 7 × 32 mm.
 double ventricleFraction(double r) {
-    const double h = 0.01;
-    long in = 0, all = 0;
-    for (double x = -r + h / 2; x < r; x += h)
-        for (double y = -r + h / 2; y < r; y += h) {
-            if (x * x + y * y > r * r) continue;
-            ++all;
-            in += (x / 7) * (x / 7) + (y / 32) * (y / 32) <= 1;
-        }
-    return double(in) / double(all);
+    return hdrvr::test::ellipseFractionOfDisc(r, hdrvr::test::kVentricleA, hdrvr::test::kVentricleB);
 }
 
 class MeasureCli : public ::testing::Test {

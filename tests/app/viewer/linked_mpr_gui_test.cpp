@@ -14,6 +14,7 @@
 #include "app/viewer/volume_import.h"
 
 #include "dicom/head_phantom.h"
+#include "../phantom_regions.h"
 #include "render/mpr.h"
 
 #include <QAction>
@@ -39,14 +40,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kWhite = 28, kCsf = 5;
-
-std::shared_ptr<const LoadedSeries> loadFolder(const fs::path& dir) {
-    const ScanResult scan = scanForSeries(dir);
-    for (size_t i = 0; i < scan.series.size(); ++i)
-        if (scan.series[i].kind == "volume") return std::make_shared<LoadedSeries>(loadScannedSeries(scan, int(i)));
-    return nullptr;
-}
+constexpr double kWhite = hdrvr::test::kWhiteMatterHu, kCsf = hdrvr::test::kCsfHu;
+using hdrvr::test::ellipseFractionOfDisc;
 
 void mouse(QWidget* w, QEvent::Type type, const QPointF& pos, Qt::MouseButton button, Qt::MouseButtons buttons,
            Qt::KeyboardModifiers mods = Qt::NoModifier) {
@@ -113,20 +108,6 @@ int countColour(SliceView* v, Hue h) {
     return n;
 }
 
-// The fraction of a disc of radius r lying inside an ellipse of semi-axes a × b with the same centre,
-// by midpoint integration on a 0.01 mm grid.
-double ellipseFractionOfDisc(double r, double a, double b) {
-    const double h = 0.01;
-    long in = 0, all = 0;
-    for (double x = -r + h / 2; x < r; x += h)
-        for (double y = -r + h / 2; y < r; y += h) {
-            if (x * x + y * y > r * r) continue;
-            ++all;
-            in += (x / a) * (x / a) + (y / b) * (y / b) <= 1;
-        }
-    return double(in) / double(all);
-}
-
 double number(const QString& text, const QString& pattern) {
     const auto m = QRegularExpression(pattern).match(text);
     EXPECT_TRUE(m.hasMatch()) << pattern.toStdString() << " in " << text.toStdString();
@@ -153,7 +134,7 @@ protected:
         spec.columns = spec.rows = 128, spec.pixel_mm = 1.5;
         spec.slices = 48, spec.slice_mm = 2.5;
         dicom::writeHeadPhantom(dir, spec);
-        series_ = new std::shared_ptr<const LoadedSeries>(loadFolder(dir));
+        series_ = new std::shared_ptr<const LoadedSeries>(viewer_test::loadFirstVolume(dir));
     }
     static void TearDownTestSuite() { delete series_; }
     void SetUp() override {
@@ -366,7 +347,7 @@ TEST(LinkedMprGe, ScreenshotWithDistanceAndRoi) {
     w.resize(1600, 1000);
     w.setRenderSize(160);
     w.show();
-    auto series = loadFolder(ge);
+    auto series = viewer_test::loadFirstVolume(ge);
     ASSERT_TRUE(series);
     w.openVolume(series);
     ASSERT_TRUE(waitForFullRender(w));

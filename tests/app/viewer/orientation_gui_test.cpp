@@ -70,13 +70,6 @@ std::vector<Case> cases() {
     return out;
 }
 
-std::shared_ptr<const LoadedSeries> loadFolder(const fs::path& dir) {
-    const ScanResult scan = scanForSeries(dir);
-    for (size_t i = 0; i < scan.series.size(); ++i)
-        if (scan.series[i].kind == "volume") return std::make_shared<LoadedSeries>(loadScannedSeries(scan, int(i)));
-    return nullptr;
-}
-
 // Centroid of the bright grey pixels (> 128) inside the drawn image, as fractions of the image rect;
 // the coloured reference lines drawn over the image are not grey and are left out.
 struct Spot {
@@ -136,7 +129,7 @@ TEST_P(OrientationGui, SliceLabelsAndStructuresOnScreen) {
     const Case& c = GetParam();
     const fs::path dir = fs::path(viewer_test::tempDir().toStdString()) / c.name;
     dicom::writeHeadPhantom(dir, c.spec);
-    auto series = loadFolder(dir);
+    auto series = viewer_test::loadFirstVolume(dir);
     ASSERT_TRUE(series);
     w->setOperator(Operator::MaxValue);
     w->openVolume(series);
@@ -219,7 +212,7 @@ TEST(ViewerImportSafety, AllWarningsStayVisibleAndViewsGoStaleWhileLoading) {
     w.resize(1400, 900);
     w.setRenderSize(96);
     w.show();
-    auto series = loadFolder(ge);
+    auto series = viewer_test::loadFirstVolume(ge);
     ASSERT_TRUE(series);
     // The series browser's warnings (tilt, uneven spacing) travel with the loaded series.
     ASSERT_GE(series->warnings.size(), 2u);

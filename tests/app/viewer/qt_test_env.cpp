@@ -99,4 +99,12 @@ QString tempDir() {
     return dirs().back()->path();
 }
 
+std::shared_ptr<const hdrvr::viewer::LoadedSeries> loadFirstVolume(const std::filesystem::path& dir) {
+    using namespace hdrvr::viewer;
+    const ScanResult scan = scanForSeries(dir);
+    for (size_t i = 0; i < scan.series.size(); ++i)
+        if (scan.series[i].kind == "volume") return std::make_shared<LoadedSeries>(loadScannedSeries(scan, int(i)));
+    return nullptr;
+}
+
 }  // namespace viewer_test

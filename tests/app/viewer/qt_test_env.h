@@ -3,10 +3,13 @@
 // is required: the suite runs under xvfb-run), settings in a private folder, artifact paths.
 #include <QString>
 
+#include <filesystem>
 #include <functional>
+#include <memory>
 
 namespace hdrvr::viewer {
 class MainWindow;
+struct LoadedSeries;
 }
 
 namespace viewer_test {
@@ -17,6 +20,8 @@ bool waitFor(const std::function<bool()>& done, int ms = 60000);
 bool waitForFullRender(hdrvr::viewer::MainWindow& w, int ms = 60000);
 // build/artifacts/<name>, the folder created.
 QString artifactPath(const QString& name);
+// The first volume series found in `dir` (series browser, then loader), or null.
+std::shared_ptr<const hdrvr::viewer::LoadedSeries> loadFirstVolume(const std::filesystem::path& dir);
 // A fresh temporary folder for one test (removed at exit).
 QString tempDir();
 
