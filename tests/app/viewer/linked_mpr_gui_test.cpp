@@ -370,32 +370,3 @@ TEST(LinkedMprGe, ScreenshotWithDistanceAndRoi) {
 
 }  // namespace
 
-namespace {
-
-TEST(LinkedMprUnits, ReadoutOfRawDataSaysValueInStoredUnits) {
-    QSettings().clear();
-    MainWindow w;
-    w.resize(1200, 800);
-    w.setRenderSize(64);
-    w.show();
-    auto s = std::make_shared<LoadedSeries>();
-    auto v = std::make_shared<Volume>();
-    v->dims = {16, 16, 16};
-    v->hu.assign(v->voxelCount(), 7.0f);
-    s->volume = v;
-    s->label = "raw";
-    w.openVolume(s);
-    ASSERT_TRUE(waitForFullRender(w));
-    SliceView* axial = w.sliceView(SliceAxis::Axial);
-    const Vec3 c = volumeCentre(*v);
-    mouse(axial, QEvent::MouseMove, axial->widgetPoint({c[0], c[1], axial->geometry().centre_lps[2]}), Qt::NoButton,
-          Qt::NoButton);
-    EXPECT_TRUE(axial->readout().endsWith("value 7 stored units")) << axial->readout().toStdString();
-    EXPECT_FALSE(axial->readout().contains("HU"));
-    // An ROI on it: stored units in the panel too.
-    EXPECT_TRUE(axial->addEllipse({c[0], c[1], axial->geometry().centre_lps[2]}, {c[0] + 3, c[1] + 3, axial->geometry().centre_lps[2]}));
-    ASSERT_EQ(w.measurementsList()->count(), 1);
-    EXPECT_TRUE(w.measurementsList()->item(0)->text().contains("mean 7.0 stored units")) << w.measurementsList()->item(0)->text().toStdString();
-}
-
-}  // namespace

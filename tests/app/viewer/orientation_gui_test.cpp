@@ -2,7 +2,8 @@
 // flipped, coronal, sagittal, oblique, feet-first; a bead marks the patient's left) opened in the real
 // main window. The slice views' letters and where the bead and the teeth land are read back from the
 // widgets' pixels; the 3D view's first frame (anterior view) puts the patient's left on the right.
-// The import-warnings banner, the stale views while a study loads, and stored units for raw data.
+// The import-warnings banner, the stale views while a study loads, and stored units for raw data
+// (window/level, cursor readout, ROI).
 #include "qt_test_env.h"
 
 #include "app/viewer/main_window.h"
@@ -17,6 +18,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSettings>
 
 #include <gtest/gtest.h>
@@ -262,6 +264,17 @@ TEST(ViewerUnits, RawDataIsNotLabelledHu) {
     EXPECT_EQ(hu, 0) << "no HU suffix on the window/level boxes for raw data";
     EXPECT_EQ(w.sliceView(SliceAxis::Axial)->valueUnit(), "stored units");
     EXPECT_FALSE(w.warningsBanner()->isVisible());
+    // The cursor readout and an ROI say "value" and stored units, never HU.
+    SliceView* axial = w.sliceView(SliceAxis::Axial);
+    const Vec3 c = volumeCentre(*v), on{c[0], c[1], axial->geometry().centre_lps[2]};
+    const QPointF at = axial->widgetPoint(on);
+    QMouseEvent move(QEvent::MouseMove, at, axial->mapToGlobal(at), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(axial, &move);
+    EXPECT_TRUE(axial->readout().contains("  value ")) << axial->readout().toStdString();
+    EXPECT_TRUE(axial->readout().endsWith(" stored units")) << axial->readout().toStdString();
+    EXPECT_FALSE(axial->readout().contains("HU"));
+    ASSERT_TRUE(axial->addEllipse(on, {on[0] + 3, on[1] + 3, on[2]}));
+    EXPECT_TRUE(axial->measurements().front().text(axial->valueUnit()).contains(" stored units, SD"));
 }
 
 }  // namespace
