@@ -2,11 +2,16 @@
 // Where `hdrvr render` (and the benchmarks) get their volume from: one function, so the DICOM importer,
 // NRRD and the built-in phantom plug in at one place.
 #include "hdr/progress.h"
+#include "render/camera.h"
 #include "render/volume.h"
 
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace hdrvr::cli {
 
@@ -28,5 +33,11 @@ std::string sourceForReport(const RenderInput& in, bool showPhi);
 // `progress` (the DICOM scan and load, the phantom's writing) returns false.
 RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series = {},
                                const ProgressCallback& progress = {});
+
+// INPUT, --series and --raw as resolveRenderInput takes them, for the commands that read a volume.
+void addVolumeInputOptions(CLI::App* sub, std::string& input, std::string& raw, std::string& series);
+
+// A patient point "X,Y,Z" (three finite numbers, mm, LPS) given to `option` (named in the error).
+Vec3 parsePatientPoint(const std::string& text, const std::string& option);
 
 }  // namespace hdrvr::cli

@@ -18,3 +18,6 @@ hdrvr_add_test(progress_line_tests SOURCES progress_line_test.cpp LIBS hdrvr::ap
 # measured beside other tests.
 add_test(NAME fault_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:hdrvr> ${HDRVR_SHARED_DATA})
 set_tests_properties(fault_test PROPERTIES LABELS "cli;faults" RUN_SERIAL TRUE TIMEOUT 900)
+# hdrvr measure on a phantom series written for the purpose.
+hdrvr_add_test(measure_cli_tests SOURCES measure_cli_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(measure_cli_tests hdrvr)

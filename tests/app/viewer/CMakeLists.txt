@@ -41,3 +41,5 @@ endforeach()
 # The shared X server takes every connection (the cause of the GUI tests' rare start-up failures).
 add_test(NAME XServer.TakesEveryConnectionBetweenTestProcesses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/x_server_test.sh)
 set_tests_properties(XServer.TakesEveryConnectionBetweenTestProcesses PROPERTIES LABELS xserver)
+# Linked MPR (crosshairs, readout, zoom/pan) and the slice views' measurements.
+hdrvr_add_viewer_test(linked_mpr_tests linked_mpr_gui_test.cpp)

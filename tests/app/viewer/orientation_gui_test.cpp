@@ -2,7 +2,8 @@
 // flipped, coronal, sagittal, oblique, feet-first; a bead marks the patient's left) opened in the real
 // main window. The slice views' letters and where the bead and the teeth land are read back from the
 // widgets' pixels; the 3D view's first frame (anterior view) puts the patient's left on the right.
-// The import-warnings banner, the stale views while a study loads, and stored units for raw data.
+// The import-warnings banner, the stale views while a study loads, and stored units for raw data
+// (window/level, cursor readout, ROI).
 #include "qt_test_env.h"
 
 #include "app/viewer/main_window.h"
@@ -17,6 +18,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSettings>
 
 #include <gtest/gtest.h>
@@ -70,14 +72,8 @@ std::vector<Case> cases() {
     return out;
 }
 
-std::shared_ptr<const LoadedSeries> loadFolder(const fs::path& dir) {
-    const ScanResult scan = scanForSeries(dir);
-    for (size_t i = 0; i < scan.series.size(); ++i)
-        if (scan.series[i].kind == "volume") return std::make_shared<LoadedSeries>(loadScannedSeries(scan, int(i)));
-    return nullptr;
-}
-
-// Centroid of the bright pixels (grey > 128) inside the drawn image, as fractions of the image rect.
+// Centroid of the bright grey pixels (> 128) inside the drawn image, as fractions of the image rect;
+// the coloured reference lines drawn over the image are not grey and are left out.
 struct Spot {
     double x = 0, y = 0;
     int n = 0;
@@ -90,7 +86,8 @@ Spot brightSpot(SliceView* v) {
     double sx = 0, sy = 0;
     for (int y = int(r.top()) + 1; y < int(r.bottom()) - 1; ++y)
         for (int x = int(r.left()) + 1; x < int(r.right()) - 1; ++x)
-            if (qGray(g.pixel(x, y)) > 128) sx += x + 0.5, sy += y + 0.5, ++s.n;
+            if (const QRgb c = g.pixel(x, y); qRed(c) == qGreen(c) && qGreen(c) == qBlue(c) && qGray(c) > 128)
+                sx += x + 0.5, sy += y + 0.5, ++s.n;
     if (s.n) s.x = (sx / s.n - r.left()) / r.width(), s.y = (sy / s.n - r.top()) / r.height();
     return s;
 }
@@ -134,7 +131,7 @@ TEST_P(OrientationGui, SliceLabelsAndStructuresOnScreen) {
     const Case& c = GetParam();
     const fs::path dir = fs::path(viewer_test::tempDir().toStdString()) / c.name;
     dicom::writeHeadPhantom(dir, c.spec);
-    auto series = loadFolder(dir);
+    auto series = viewer_test::loadFirstVolume(dir);
     ASSERT_TRUE(series);
     w->setOperator(Operator::MaxValue);
     w->openVolume(series);
@@ -217,7 +214,7 @@ TEST(ViewerImportSafety, AllWarningsStayVisibleAndViewsGoStaleWhileLoading) {
     w.resize(1400, 900);
     w.setRenderSize(96);
     w.show();
-    auto series = loadFolder(ge);
+    auto series = viewer_test::loadFirstVolume(ge);
     ASSERT_TRUE(series);
     // The series browser's warnings (tilt, uneven spacing) travel with the loaded series.
     ASSERT_GE(series->warnings.size(), 2u);
@@ -267,6 +264,17 @@ TEST(ViewerUnits, RawDataIsNotLabelledHu) {
     EXPECT_EQ(hu, 0) << "no HU suffix on the window/level boxes for raw data";
     EXPECT_EQ(w.sliceView(SliceAxis::Axial)->valueUnit(), "stored units");
     EXPECT_FALSE(w.warningsBanner()->isVisible());
+    // The cursor readout and an ROI say "value" and stored units, never HU.
+    SliceView* axial = w.sliceView(SliceAxis::Axial);
+    const Vec3 c = volumeCentre(*v), on{c[0], c[1], axial->geometry().centre_lps[2]};
+    const QPointF at = axial->widgetPoint(on);
+    QMouseEvent move(QEvent::MouseMove, at, axial->mapToGlobal(at), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(axial, &move);
+    EXPECT_TRUE(axial->readout().contains("  value ")) << axial->readout().toStdString();
+    EXPECT_TRUE(axial->readout().endsWith(" stored units")) << axial->readout().toStdString();
+    EXPECT_FALSE(axial->readout().contains("HU"));
+    ASSERT_TRUE(axial->addEllipse(on, {on[0] + 3, on[1] + 3, on[2]}));
+    EXPECT_TRUE(axial->measurements().front().text(axial->valueUnit()).contains(" stored units, SD"));
 }
 
 }  // namespace
