@@ -40,7 +40,6 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
-#include <QBuffer>
 #include <QActionGroup>
 #include <QMenuBar>
 #include <QMessageBox>
