@@ -74,6 +74,12 @@ CharacteristicCurve::CharacteristicCurve(std::vector<CurvePoint> points, int max
     if (!bad.empty())
         throw InputError(who + "not monotone:" + bad.substr(0, bad.size() - 1) +
                          "; expected luminance strictly increasing with DDL");
+    // A photometer shows 0 below its range: that is its floor, not the display's black, and a GSDF
+    // calibration needs a black above 0 cd/m² (the JND scale is logarithmic).
+    if (!points_.empty() && points_.front().cd_m2 == 0)
+        throw InputError(who + "the darkest reading, 0 cd/m² at DDL " + formatNumber(points_.front().ddl) +
+                         ", is below what the photometer measures; expected the display's black above 0 cd/m² (measure it "
+                         "with a more sensitive meter or a longer integration)");
     if (points_.size() < size_t(kMinReadings))
         throw InputError(who + "too sparse: " + std::to_string(points_.size()) + " readings; expected at least " +
                          std::to_string(kMinReadings) + " for a characteristic curve (TG18-LN measures 18)");

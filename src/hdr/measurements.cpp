@@ -89,13 +89,6 @@ void checkSet(const MeasurementSet& m) {
         fail(m.origin, m.readings[0].line,
              "only one reading (DDL " + std::to_string(m.readings[0].ddl) + "); expected at least 2 (black and peak) for PQ tracking and " +
                  std::to_string(CharacteristicCurve::kMinReadings) + " for a characteristic curve (TG18-LN measures 18)");
-    // A photometer shows 0 below its range: that is its floor, not the display's black, and no
-    // profile can have a black of 0 cd/m² (the JND scale is logarithmic).
-    if (const auto& b = m.readings.front(); b.emitted.cd_m2 == 0)
-        fail(m.origin, b.line,
-             "luminance 0 cd/m² at DDL " + std::to_string(b.ddl) +
-                 " (the darkest reading) is below what the photometer measures; expected the display's black above 0 cd/m² "
-                 "(measure it with a more sensitive meter or a longer integration)");
     for (size_t i = 0; i < m.readings.size(); ++i) {
         const auto& r = m.readings[i];
         if (r.ddl > m.maxDdl)

@@ -142,7 +142,6 @@ TEST(Measurements, BadFilesNameTheLine) {
         // A spike is blamed on its own line, not on the correct reading after it.
         {"spike.csv", "0,0.5\n64,20\n128,200\n192,60\n255,300\n", "line 3: luminance 200 cd/m² at DDL 128 is above the readings after it"},
         {"ambiguous.csv", "0,0.5\n64,20\n128,15\n255,300\n", "one of lines 2 and 3 is wrong"},
-        {"black-zero.csv", "0,0\n128,40\n255,300\n", "line 1: luminance 0 cd/m² at DDL 0 (the darkest reading) is below what the photometer"},
         {"one-point-minimum.csv", "0,0.5\n", "expected at least 2 (black and peak) for PQ tracking and 5 for a characteristic curve"},
         // The bytes of a binary file are quoted with its control characters escaped, never sent to the terminal.
         {"binary.csv", "\x1b[2J\x07,\x01\n", "DDL '\\x1B[2J\\x07' is not a number"},
@@ -201,6 +200,10 @@ TEST(CharacteristicCurve, RefusesNonMonotoneAndSparseListingThePoints) {
     EXPECT_NE(m2.find("(DDL 48, 4 cd/m²) → (DDL 250, 250 cd/m²)"), std::string::npos) << m2;
     const auto m3 = errorOf([] { CharacteristicCurve({{0, 1}, {128, 50}, {255, 200}}, 255, "three.csv"); });
     EXPECT_NE(m3.find("too sparse: 3 readings; expected at least 5"), std::string::npos) << m3;
+    // A reading of 0 at black is the photometer's floor, named as such (it was reported as a
+    // "display profile" error when the calibrated profile was built).
+    const auto m0 = errorOf([] { CharacteristicCurve({{0, 0}, {64, 5}, {128, 20}, {192, 50}, {255, 90}}, 255, "zero.csv"); });
+    EXPECT_NE(m0.find("zero.csv: the darkest reading, 0 cd/m² at DDL 0, is below what the photometer measures"), std::string::npos) << m0;
     const auto m4 = errorOf([] { CharacteristicCurve({{0, 1}, {50, 5}, {100, 20}, {150, 50}, {200, 90}}, 255, "short.csv"); });
     EXPECT_NE(m4.find("span DDL 0..200; expected them to include black (DDL 0) and peak (DDL 255)"), std::string::npos) << m4;
 }
