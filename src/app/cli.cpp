@@ -1,5 +1,7 @@
 #include "app/cli.h"
+#include "app/progress_line.h"
 #include "hdr/error.h"
+#include "hdr/present.h"
 
 #include <charconv>
 #include <cstdio>
@@ -34,6 +36,20 @@ std::pair<int, int> parseImageSize(const std::string& s) {
         w > 16384 || h > 16384)
         throw bad();
     return {w, h};
+}
+
+void addFactorizationOption(CLI::App* sub, std::string& value) {
+    sub->add_option("--factorization", value,
+                    "dual-modulation: jnd-optimal (backlight chosen to minimise the JND error of the shown image) or "
+                    "seetzen (local maxima, panel = target / backlight; Seetzen et al. 2004)")
+        ->check(CLI::IsMember({toString(FactorizationMethod::JndOptimal), toString(FactorizationMethod::Seetzen)}))
+        ->capture_default_str();
+}
+
+void printDisplayWarnings(const DisplayFrame& frame) {
+    if (frame.warnings.empty()) return;
+    app::clearCliProgress();
+    for (const auto& w : frame.warnings) std::cerr << "hdrvr: warning: " << w << "\n";
 }
 
 }  // namespace hdrvr::cli

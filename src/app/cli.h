@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+namespace hdrvr {
+struct DisplayFrame;
+}
+
 namespace hdrvr::cli {
 
 // Documented exit codes (README "Exit codes").
@@ -58,6 +62,10 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r);
 // "previews" counting them.
 void writeExposurePreviews(const Image& luminance, const std::filesystem::path& dir, const std::string& stem,
                            nlohmann::json& files, const ProgressCallback& progress = {});
+// --factorization jnd-optimal|seetzen (dual-modulation profiles), shared by present and render.
+void addFactorizationOption(CLI::App* sub, std::string& value);
+// A presented frame's warnings (DisplayFrame::warnings) on stderr, after clearing the progress line.
+void printDisplayWarnings(const DisplayFrame& frame);
 void addImportCommand(CLI::App& app, Registry& r);
 void addPhantomCommand(CLI::App& app, Registry& r);
 void addSlicesCommand(CLI::App& app, Registry& r);

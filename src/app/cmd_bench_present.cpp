@@ -1,10 +1,17 @@
-// hdrvr bench present: how long the display processors take for a frame, per profile.
+// hdrvr bench present: how long the display processors take for a frame, per profile, and for the
+// dual-modulation displays both factorizations (jnd-optimal, seetzen) on the same frames — the
+// synthetic frame, a DVR of the built-in phantom and of the Stanford CT head — with their JND error.
 #include "app/cli.h"
 #include "app/progress_line.h"
+#include "app/render_input.h"
 #include "hdr/dual_modulation.h"
+#include "hdr/error.h"
 #include "hdr/parallel.h"
 #include "hdr/present.h"
 #include "hdr/test_images.h"
+#include "render/auto_tf.h"
+#include "render/cpu_raycaster.h"
+#include "render/raw_volume.h"
 
 #include <algorithm>
 #include <array>
@@ -13,86 +20,178 @@
 #include <iostream>
 
 namespace hdrvr::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+double median(std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+// What `hdrvr render INPUT --profile P --azimuth 30 --size N×N` renders (dvr, JND ramp, defaults).
+Image renderDvr(const std::shared_ptr<Volume>& volume, const DisplayProfile& p, int size) {
+    DerivedFields fields(volume);
+    const RenderTables tables = bind(linearRamp(fields, Operand::Value, p), p, Operator::Dvr, fields, BindOptions{});
+    Camera cam;
+    cam.width = cam.height = size;
+    cam.azimuth_deg = 30;
+    CpuRaycaster rc;
+    return rc.render(fields, tables, cam, RenderSettings{}).luminance;
+}
+
+}  // namespace
 
 void addBenchPresentCommand(CLI::App& bench, Registry& r) {
     struct Opts {
-        int width = 1920, height = 1080, repeat = 7;
-        bool json = false;
+        int width = 1920, height = 1080, repeat = 7, renderSize = 512, threads = 2;
+        std::string head;
+        bool json = false, noRenders = false;
     };
     auto o = std::make_shared<Opts>();
-    auto* sub = bench.add_subcommand("present", "Time dual-modulation factorization, PQ encoding and sdr drive for one frame");
+    o->head = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
+    auto* sub = bench.add_subcommand("present", "Time dual-modulation factorization (jnd-optimal and seetzen), PQ encoding "
+                                                "and sdr drive, with the JND error of what each display shows");
     sub->add_option("--width", o->width)->capture_default_str()->check(CLI::Range(1, 16384));
     sub->add_option("--height", o->height)->capture_default_str()->check(CLI::Range(1, 16384));
     sub->add_option("--repeat", o->repeat, "Runs per figure (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
+    sub->add_option("--head", o->head, "Stanford CT head folder (rendered per dual-modulation profile)")->capture_default_str();
+    sub->add_option("--render-size", o->renderSize, "Size of the phantom and CT head renders (square)")
+        ->capture_default_str()->check(CLI::Range(16, 4096));
+    sub->add_option("--threads", o->threads, "Worker threads (the 50 ms target is for 2; 0: all hardware threads)")
+        ->capture_default_str()->check(CLI::Range(0, 1024));
+    sub->add_flag("--no-renders", o->noRenders, "Only the synthetic frame (no phantom or CT head render)");
     sub->add_flag("--json", o->json);
     r.add(sub, [o]() -> int {
+        const ScopedWorkerCount threads(static_cast<unsigned>(o->threads));
         const auto lib = profileLibrary();
         const Image img = syntheticTestImage("default", o->width, o->height);
         nlohmann::json rows = nlohmann::json::array();
-        constexpr double kTargetMs = 50.0;  // issue: factorization of a 1920×1080 frame under 50 ms on 2 cores
-        if (!o->json)
-            std::cout << "frame " << o->width << "x" << o->height << ", median of " << o->repeat << " runs, " << workerCount()
-                      << " threads\n"
-                      << std::left << std::setw(22) << "profile" << std::setw(30) << "stage" << std::right << std::setw(10)
-                      << "ms" << std::setw(16) << "vs 50 ms target" << std::setw(10) << "p99 JND" << "\n";
-        // The progress line counts frames: each profile's runs, and the dual-modulation profiles'
-        // warm-up and steady-state factorizations.
-        const ProgressCallback progress = app::cliProgress();
+        constexpr double kTargetMs = 50.0;  // factorization of a 1920×1080 frame under 50 ms on 2 cores
         const std::array<const char*, 4> names{"hdr-projector-2700", "hdr-led-8500", "hdr10-pq-1000", "lcd-medical-800"};
+        const std::array<FactorizationMethod, 2> methods{FactorizationMethod::JndOptimal, FactorizationMethod::Seetzen};
+
+        // The frames the factorizations are compared on, per dual-modulation profile.
+        struct Frame { std::string name; Image luminance; };
+        std::vector<std::pair<std::string, std::vector<Frame>>> renders;  // profile → rendered frames
+        std::string headNote;
+        const bool head = !o->noRenders && fs::is_directory(o->head) && isStanfordCtHeadFolder(o->head);
+        if (!o->noRenders && !head)
+            headNote = "CT head skipped: no Stanford CT head at " + o->head + " (--head FOLDER; the data is in shared/data)";
+        const ProgressCallback progress = app::cliProgress();
+        if (!o->noRenders) {
+            const RenderInput phantom = resolveRenderInput("", "", {}, progress);
+            std::shared_ptr<Volume> ct;
+            if (head) ct = resolveRenderInput(o->head, "", {}, progress).volume;
+            for (const char* name : names) {
+                const auto p = lib.load(name);
+                if (p.kind() != DisplayKind::DualModulation) continue;
+                std::vector<Frame> frames;
+                if (progress && !progress("bench present: rendering", 0, 1, "")) throw Cancelled();
+                frames.push_back({"phantom dvr", renderDvr(phantom.volume, p, o->renderSize)});
+                if (ct) frames.push_back({"ct-head dvr", renderDvr(ct, p, o->renderSize)});
+                renders.emplace_back(name, std::move(frames));
+            }
+        }
+        if (!headNote.empty()) {
+            app::clearCliProgress();
+            std::cerr << "hdrvr: bench present: " << headNote << "\n";
+        }
+
+        // The progress line counts frames: each profile's runs, and per factorization of each
+        // dual-modulation frame a warm-up and the steady-state runs.
         int frames = 0;
-        for (const char* name : names)
-            frames += o->repeat + (lib.load(name).kind() == DisplayKind::DualModulation ? 1 + o->repeat : 0);
+        for (const char* name : names) {
+            const bool dm = lib.load(name).kind() == DisplayKind::DualModulation;
+            frames += o->repeat + (dm ? int(methods.size()) * (1 + o->repeat) : 0);
+        }
+        for (const auto& [name, list] : renders) frames += int(list.size() * methods.size()) * (2 + o->repeat);
         int done = 0;
         const auto frameDone = [&] {
             if (progress && !progress("bench present", ++done, frames, "frames")) throw Cancelled();
         };
+        if (!o->json)
+            std::cout << "median of " << o->repeat << " runs, " << workerCount() << " threads; JND error of the simulated "
+                      << "display image against the target luminance\n"
+                      << std::left << std::setw(20) << "profile" << std::setw(24) << "frame" << std::setw(14) << "stage"
+                      << std::right << std::setw(10) << "ms" << std::setw(10) << "/ 50 ms" << std::setw(10) << "mean"
+                      << std::setw(10) << "p99" << std::setw(10) << "max" << std::setw(10) << "clipped" << "\n";
+        const auto row = [&](const std::string& profile, const std::string& frame, const std::string& stage, double ms,
+                             const DisplayFrame& f, double totalMs) {
+            const auto& e = f.jnd_error_stats;
+            const double clipped = double(f.clipped_pixels) / double(std::max<size_t>(1, size_t(f.width) * f.height));
+            rows.push_back({{"profile", profile}, {"frame", frame}, {"width", f.width}, {"height", f.height}, {"stage", stage},
+                            {"ms", ms}, {"ratio_to_target", ms / kTargetMs}, {"total_ms_with_error_map", totalMs},
+                            {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}, {"clipped_fraction", clipped}});
+            if (o->json) return;
+            app::clearCliProgress();  // the row goes where the line was
+            std::cout << std::left << std::setw(20) << profile << std::setw(24) << frame << std::setw(14) << stage << std::right
+                      << std::fixed << std::setprecision(2) << std::setw(10) << ms << std::setw(9) << ms / kTargetMs << "x"
+                      << std::setw(10) << e.mean << std::setw(10) << e.p99 << std::setw(10) << e.max << std::setw(9)
+                      << std::setprecision(1) << 100 * clipped << "%\n";
+        };
+        // Steady state of a display loop: one backlight model and reused buffers, frame after frame
+        // (the first frame also pays for the model and for fresh memory pages).
+        const auto factorizationMs = [&](const DisplayProfile& p, const Image& target, FactorizationMethod m) {
+            const BacklightModel model(p, target.width, target.height);
+            Factorization fz;
+            factorizeDualModulation(target, p, model, PresentOptions{}.dual_modulation_iterations, fz, m);  // warm-up
+            frameDone();
+            std::vector<double> ms;
+            for (int i = 0; i < o->repeat; ++i) {
+                const auto t0 = std::chrono::steady_clock::now();
+                factorizeDualModulation(target, p, model, PresentOptions{}.dual_modulation_iterations, fz, m);
+                ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                frameDone();
+            }
+            return median(ms);
+        };
+        const std::string synthetic = "synthetic " + std::to_string(o->width) + "x" + std::to_string(o->height);
         for (const char* name : names) {
             const auto p = lib.load(name);
-            std::vector<double> core, fwd, total;
+            if (p.kind() == DisplayKind::DualModulation) {
+                for (FactorizationMethod m : methods) {
+                    PresentOptions po;
+                    po.factorization = m;
+                    std::vector<double> total;
+                    DisplayFrame f;
+                    for (int i = 0; i < o->repeat; ++i) {
+                        f = presentFrame(img, p, po);
+                        total.push_back(f.seconds_total * 1e3);
+                        frameDone();
+                    }
+                    row(name, synthetic, toString(m), factorizationMs(p, f.target, m), f, median(total));
+                }
+                continue;
+            }
+            std::vector<double> core, total;
             DisplayFrame f;
             for (int i = 0; i < o->repeat; ++i) {
                 f = presentFrame(img, p);
-                fwd.push_back(f.seconds_forward * 1e3);
                 total.push_back(f.seconds_total * 1e3);
                 core.push_back(f.seconds_factorize * 1e3);
                 frameDone();
             }
-            if (p.kind() == DisplayKind::DualModulation) {
-                // Steady state of a display loop: one backlight model and reused buffers, frame after
-                // frame (the first frame also pays for the model and for fresh memory pages).
-                core.clear();
-                const BacklightModel model(p, img.width, img.height);
-                Factorization fz;
-                factorizeDualModulation(f.target, p, model, PresentOptions{}.dual_modulation_iterations, fz);  // warm-up
-                frameDone();
-                for (int i = 0; i < o->repeat; ++i) {
-                    const auto t0 = std::chrono::steady_clock::now();
-                    factorizeDualModulation(f.target, p, model, PresentOptions{}.dual_modulation_iterations, fz);
-                    core.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-                    frameDone();
-                }
-            }
-            const auto median = [](std::vector<double> v) {
-                std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-                return v[v.size() / 2];
-            };
-            const std::string stage = p.kind() == DisplayKind::DualModulation ? "factorization"
-                                      : p.kind() == DisplayKind::Pq          ? "PQ encode + decode"
-                                                                             : "sdr drive";
-            const double ms = median(core);
-            rows.push_back({{"profile", name}, {"stage", stage}, {"ms", ms}, {"forward_ms", median(fwd)},
-                            {"total_ms_with_error_map", median(total)}, {"ratio_to_target", ms / kTargetMs},
-                            {"jnd_error", {{"p99", f.jnd_error_stats.p99}, {"max", f.jnd_error_stats.max}}}});
-            if (!o->json) {
-                app::clearCliProgress();  // the row goes where the line was
-                std::cout << std::left << std::setw(22) << name << std::setw(30) << stage << std::right << std::fixed
-                          << std::setprecision(2) << std::setw(10) << ms << std::setw(15) << ms / kTargetMs << "x"
-                          << std::setw(10) << f.jnd_error_stats.p99 << "\n"
-                          << std::left << std::setw(22) << "" << std::setw(30) << "  total incl. forward + JND map"
-                          << std::right << std::setw(10) << median(total) << "\n";
-            }
+            row(name, synthetic, p.kind() == DisplayKind::Pq ? "PQ encode" : "sdr drive", median(core), f, median(total));
         }
-        if (o->json) printJson({{"width", o->width}, {"height", o->height}, {"threads", workerCount()}, {"results", rows}});
+        for (const auto& [name, list] : renders) {
+            const auto p = lib.load(name);
+            for (const Frame& fr : list)
+                for (FactorizationMethod m : methods) {
+                    PresentOptions po;
+                    po.factorization = m;
+                    const DisplayFrame f = presentFrame(fr.luminance, p, po);
+                    frameDone();
+                    const std::string label = fr.name + " " + std::to_string(fr.luminance.width) + "²";
+                    row(name, label, toString(m), factorizationMs(p, f.target, m), f, f.seconds_total * 1e3);
+                }
+        }
+        if (!o->json && !headNote.empty()) std::cout << headNote << "\n";
+        if (o->json) {
+            nlohmann::json j = {{"width", o->width}, {"height", o->height}, {"threads", workerCount()}, {"results", rows}};
+            if (!headNote.empty()) j["skipped"] = headNote;
+            printJson(j);
+        }
         return kOk;
     });
 }

@@ -45,7 +45,8 @@ void writeExposurePreviews(const Image& luminance, const fs::path& dir, const st
 
 void addPresentCommand(CLI::App& app, Registry& r) {
     struct Opts {
-        std::string input, profile = "hdr-projector-2700", out = "out", testImage = "default", size = "1280x720";
+        std::string input, profile = "hdr-projector-2700", out = "out", testImage = "default", size = "1280x720",
+                    factorization = "jnd-optimal";
         bool json = false, jndMap = false, noPreviews = false, overwrite = false;
     };
     auto o = std::make_shared<Opts>();
@@ -60,6 +61,7 @@ void addPresentCommand(CLI::App& app, Registry& r) {
     sub->add_option("--size", o->size, "Built-in image size WIDTHxHEIGHT")->capture_default_str();
     sub->add_flag("--jnd-map", o->jndMap, "sdr: map the image's JND range onto the display's instead of clipping");
     sub->add_flag("--no-previews", o->noPreviews, "Skip the tone-mapped preview PNGs");
+    addFactorizationOption(sub, o->factorization);
     sub->add_flag("--json", o->json, "Print report.json on stdout");
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
@@ -78,8 +80,10 @@ void addPresentCommand(CLI::App& app, Registry& r) {
         const ProgressCallback progress = app::cliProgress();
         PresentOptions opts;
         opts.jnd_range_map = o->jndMap;
+        opts.factorization = parseFactorizationMethod(o->factorization);
         opts.progress = progress;
         const DisplayFrame frame = presentFrame(lum, profile, opts);
+        printDisplayWarnings(frame);
         std::string text = writeDisplayFrame(frame, profile, dir, progress);
         if (o->input.empty()) writeExr(dir / "input.exr", lum);
         nlohmann::json report = nlohmann::json::parse(text);

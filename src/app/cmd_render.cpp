@@ -108,7 +108,7 @@ struct Opts {
     std::string input, raw, series, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
-    std::string renderer = "cpu";
+    std::string renderer = "cpu", factorization = "jnd-optimal";
     bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
 };
 
@@ -180,8 +180,10 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--renderer", o->renderer, "cpu (the reference) or gpu (VTK's GPU ray caster; needs an X server)")
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
+    addFactorizationOption(sub, o->factorization);
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
+        const FactorizationMethod factorization = parseFactorizationMethod(o->factorization);
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
         const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
@@ -262,7 +264,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             writeExr(dir / "luminance.exr", res.luminance, rgb.empty() ? nullptr : &rgb);
             PresentOptions po;
             po.progress = rs.progress;
+            po.factorization = factorization;
             const DisplayFrame frame = presentFrame(res.luminance, profile, po);
+            printDisplayWarnings(frame);
             text = writeDisplayFrame(frame, profile, dir, rs.progress);
             nlohmann::json report = nlohmann::json::parse(text);
             nlohmann::json files = report["files"];
@@ -277,7 +281,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             report["files"] = files;
             const JndUsage use = jndUsage(res.luminance, profile);
             report["input"] = sourceForReport(in, o->showPhi);
-            report["warnings"] = in.warnings;
+            nlohmann::json warnings = in.warnings;
+            for (const auto& warning : frame.warnings) warnings.push_back(warning);
+            report["warnings"] = warnings;
             report["render"] = {
                 {"renderer", renderer->name()},
                 {"operator", toString(op)},

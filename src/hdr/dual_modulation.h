@@ -13,9 +13,25 @@
 #include "hdr/image.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hdrvr {
+
+// How the backlight drive is chosen.
+//   JndOptimal: starts from Seetzen's drive and moves it, by a few Jacobi-preconditioned gradient
+//     steps with backtracking on drive values the backlight can show, to minimise Σ e⁴ over the pixels,
+//     e = the JND error (DICOM GSDF) the forward model predicts: where the panel cannot compensate, a
+//     pixel brighter than its backlight (panel fully open) or darker than the backlight times
+//     1/contrast (halo); elsewhere the rms of the panel's rounding, which grows where a bright
+//     backlight forces the panel down to its coarse steps. Dimming an LED next to bright bone trades a
+//     little of the bone's error for much of its halo's. The panel then gets t = target / backlight
+//     as for Seetzen.
+//   Seetzen: local maxima of the need, raised until the field covers it, then panel = target / backlight.
+enum class FactorizationMethod { JndOptimal, Seetzen };
+const char* toString(FactorizationMethod m);  // "jnd-optimal", "seetzen"
+// Throws InputError naming `text` and the accepted names.
+FactorizationMethod parseFactorizationMethod(const std::string& text);
 
 // The backlight as a field on a regular grid (elements × oversampling) that is bilinearly
 // interpolated to image pixels. Built once per (profile, image size); one thread at a time.
@@ -30,6 +46,13 @@ public:
 
     // Field on the grid (values 0 … 1, leak included) for element drives in 0 … 1 (cols × rows).
     void field(const std::vector<float>& drives, std::vector<float>& gridField) const;
+    // The adjoint of field(): given ∂loss/∂field per grid cell and the field it was taken at, the
+    // gradient ∂loss/∂drive per element (cells where the field saturates at 1 pass nothing back).
+    void fieldAdjoint(const std::vector<float>& perCell, const std::vector<float>& gridField,
+                      std::vector<float>& perElement) const;
+    // Fractional grid coordinates of image pixel column x / row y (what sample() interpolates at).
+    float gridCoordX(int x) const { return mapX_[x]; }
+    float gridCoordY(int y) const { return mapY_[y]; }
     // Bilinear interpolation of a grid field at image pixel (x, y).
     float sample(const std::vector<float>& g, int x, int y) const {
         const float fx = mapX_[x], fy = mapY_[y];
@@ -51,22 +74,29 @@ private:
     int cols_, rows_, over_, gw_, gh_, iw_, ih_;
     double leak_;
     std::vector<float> kernel_;     // separable 1-D PSF on the grid (radial profiles: see .cpp)
+    // The PSF summed over each element's cells, per grid coordinate: grid x (or y) sees elements
+    // bandFirst … bandFirst + band − 1 with these weights (the field is separable in elements).
+    int bandX_ = 1, bandY_ = 1;
+    std::vector<int> firstX_, firstY_;
+    std::vector<float> weightX_, weightY_;
     std::vector<float> normField_;  // Σ_e PSF_e on the grid, for normalisation
     std::vector<float> mapX_, mapY_;  // image pixel → fractional grid coordinate
     std::vector<int> gridXOf_, gridYOf_;  // image pixel → nearest grid cell
-    mutable std::vector<float> scratch_;  // blur's intermediate (a model serves one thread at a time)
+    mutable std::vector<float> scratch_;  // field's intermediate (a model serves one thread at a time)
 
 public:
     // Work buffers reused from frame to frame (a display loop factorizes many frames of one size;
     // fresh multi-megabyte buffers cost more in page faults than the arithmetic).
     struct Workspace {
         std::vector<float> need, dilated, drive, ratio, quantized, field;
+        // jnd-optimal: relative light per pixel, gradient and curvature per cell and per element
+        std::vector<float> relative, rms, asked, cellGrad, cellCurv, grad, curv, trial;
     };
     Workspace& workspace() const { return work_; }
 
 private:
     mutable Workspace work_;
-    void blur(std::vector<float>& g) const;
+    void separable(const std::vector<float>& drives, std::vector<float>& g) const;
 };
 
 struct Factorization {
@@ -75,14 +105,21 @@ struct Factorization {
     std::vector<float> field;                    // the backlight field of the quantized drives, on the grid
     size_t clipped_high = 0;  // pixels where the panel would need t > 1 (backlight too dim)
     size_t clipped_low = 0;   // pixels where the panel would need t < 1/c (halo: backlight too bright)
+    FactorizationMethod method = FactorizationMethod::JndOptimal;
+    // jnd-optimal only: the optimised backlight showed no lower p99 and mean JND error than Seetzen's
+    // on this frame, so Seetzen's is used.
+    bool kept_seetzen = false;
 };
 
 // Splits `target` (cd/m² at the eye, already clamped to the display's range) into drive values.
+// `iterations`: Seetzen's refinement passes (the starting point of jnd-optimal too). Deterministic:
+// the same bits for any thread count.
 Factorization factorizeDualModulation(const Image& target, const DisplayProfile& profile, const BacklightModel& model,
-                                      int iterations = 3);
+                                      int iterations = 3, FactorizationMethod method = FactorizationMethod::JndOptimal);
 // The same, reusing `out`'s buffers (for display loops and benchmarks).
 void factorizeDualModulation(const Image& target, const DisplayProfile& profile, const BacklightModel& model,
-                             int iterations, Factorization& out);
+                             int iterations, Factorization& out,
+                             FactorizationMethod method = FactorizationMethod::JndOptimal);
 
 // The forward model: what the display shows (cd/m² at the eye) for given drive values.
 Image simulateDualModulation(const Factorization& f, const DisplayProfile& profile, const BacklightModel& model,

@@ -2,16 +2,37 @@
 // parallelFor over [begin, end) in contiguous chunks on std::thread (no pool: the work items here are
 // whole images or volumes, so a thread start, ~20 µs, is noise). Body must not throw.
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <thread>
 #include <vector>
 
 namespace hdrvr {
 
+// 0: as many workers as hardware threads; else this many (ScopedWorkerCount).
+inline std::atomic<unsigned>& workerCountOverride() {
+    static std::atomic<unsigned> n{0};
+    return n;
+}
+
 inline unsigned workerCount() {
+    if (const unsigned o = workerCountOverride().load()) return o;
     const unsigned n = std::thread::hardware_concurrency();
     return n == 0 ? 1u : n;
 }
+
+// Pins parallelFor's worker count while it lives (benchmarks measure on a stated count; tests check
+// that results do not depend on it). Process-wide: one at a time.
+class ScopedWorkerCount {
+public:
+    explicit ScopedWorkerCount(unsigned n) : previous_(workerCountOverride().exchange(n)) {}
+    ~ScopedWorkerCount() { workerCountOverride().store(previous_); }
+    ScopedWorkerCount(const ScopedWorkerCount&) = delete;
+    ScopedWorkerCount& operator=(const ScopedWorkerCount&) = delete;
+
+private:
+    unsigned previous_;
+};
 
 template <typename Body>
 void parallelFor(std::ptrdiff_t begin, std::ptrdiff_t end, Body&& body, std::ptrdiff_t minChunk = 1) {

@@ -2,6 +2,7 @@
 
 #include "hdr/dual_modulation.h"
 #include "hdr/error.h"
+#include "hdr/format_number.h"
 #include "hdr/gsdf.h"
 #include "hdr/jnd_error.h"
 #include "hdr/parallel.h"
@@ -12,6 +13,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace hdrvr {
 namespace {
@@ -39,13 +42,48 @@ Image clampToDisplay(const Image& in, const DisplayProfile& p, InputCensus& c) {
     return out;
 }
 
-void finish(DisplayFrame& f) {
+std::string percent(size_t n, size_t of) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(1) << 100.0 * double(n) / double(std::max<size_t>(of, 1)) << " %";
+    return o.str();
+}
+
+// The warning for a frame shown visibly wrong, naming the causes by their share of the pixels.
+void warn(DisplayFrame& f, const DisplayProfile& p) {
+    const size_t n = static_cast<size_t>(f.width) * f.height;
+    const double p99 = f.jnd_error_stats.p99;
+    const bool errorHigh = p99 > kWarnP99Jnd, clipHigh = double(f.clipped_pixels) > kWarnClippedFraction * double(n);
+    if (!errorHigh && !clipHigh) return;
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(1) << "display " << p.name() << ": JND error p99 " << p99 << " (warning above "
+      << kWarnP99Jnd << " JND), " << percent(f.clipped_pixels, n) << " of pixels clipped (warning above "
+      << 100 * kWarnClippedFraction << " %)";
+    std::vector<std::pair<size_t, std::string>> causes;
+    const auto& s = p.spec();
+    if (f.clipped_halo)
+        causes.push_back({f.clipped_halo, "halo: darker than the panel's " + formatNumber(s.panel.contrast) +
+                                              ":1 contrast allows under the backlight"});
+    if (f.clipped_backlight_dim)
+        causes.push_back({f.clipped_backlight_dim, "brighter than the backlight behind them shows through the open panel "
+                                                   "(the panel's contrast under the backlight: dimmed for darker neighbours)"});
+    if (f.census.above_peak)
+        causes.push_back({f.census.above_peak, "above peak: asked for more than " + formatNumber(p.maxLuminance().cd_m2) + " cd/m²"});
+    if (f.census.below_black)
+        causes.push_back({f.census.below_black, "below black: asked for less than " + formatNumber(p.minLuminance().cd_m2) + " cd/m²"});
+    std::stable_sort(causes.begin(), causes.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (causes.empty()) o << "; no pixel clipped: the error is the drive quantization";
+    for (size_t i = 0; i < causes.size(); ++i) o << (i ? ", " : "; ") << percent(causes[i].first, n) << " " << causes[i].second;
+    f.warnings.push_back(o.str());
+}
+
+void finish(DisplayFrame& f, const DisplayProfile& p) {
     Image map;
     const JndError e = compareInJnd(f.simulated, f.target, &map);
     f.jnd_error = std::move(map);
     f.jnd_error_stats = {e.mean, e.p99, e.max, e.worst_x, e.worst_y};
     // Pixels the display could not show as asked: outside its range, plus what the display path clipped.
     f.clipped_pixels += f.census.below_black + f.census.above_peak;
+    warn(f, p);
 }
 
 }  // namespace
@@ -74,7 +112,10 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
         case DisplayKind::DualModulation: {
             const auto t1 = Clock::now();
             const BacklightModel model(profile, f.width, f.height);
-            Factorization fz = factorizeDualModulation(f.target, profile, model, options.dual_modulation_iterations);
+            Factorization fz = factorizeDualModulation(f.target, profile, model, options.dual_modulation_iterations,
+                                                       options.factorization);
+            f.factorization = fz.method;
+            f.factorization_kept_seetzen = fz.kept_seetzen;
             f.seconds_factorize = since(t1);
             report(0.45);
             const auto t2 = Clock::now();
@@ -85,6 +126,8 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
             f.backlight_drive = std::move(fz.backlight_drive);
             f.panel_drive = std::move(fz.panel_drive);
             f.clipped_pixels = fz.clipped_high + fz.clipped_low;
+            f.clipped_backlight_dim = fz.clipped_high;
+            f.clipped_halo = fz.clipped_low;
             break;
         }
         case DisplayKind::Pq: {
@@ -127,7 +170,7 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
         }
     }
     report(0.6);
-    finish(f);
+    finish(f, profile);
     report(1);
     f.seconds_total = since(t0);
     return f;

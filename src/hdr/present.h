@@ -7,6 +7,7 @@
 //                     after mapping the image's JND range onto the display's (jndRangeMap)
 // Every path ends in a forward model of the display and a per-pixel error in JND against the target.
 #include "hdr/display_profile.h"
+#include "hdr/dual_modulation.h"
 #include "hdr/image.h"
 #include "hdr/progress.h"
 
@@ -41,14 +42,28 @@ struct DisplayFrame {
     JndErrorStats jnd_error_stats;
     InputCensus census;
     size_t clipped_pixels = 0;  // pixels where the display could not reach the (clamped) target
+    // dual-modulation: the part of clipped_pixels the backlight/panel split could not reach —
+    // brighter than the backlight behind them, or darker than the panel's contrast allows under it (halo)
+    size_t clipped_backlight_dim = 0, clipped_halo = 0;
+    FactorizationMethod factorization = FactorizationMethod::JndOptimal;  // dual-modulation: which ran
+    bool factorization_kept_seetzen = false;  // jnd-optimal found nothing better than Seetzen's backlight
+    // When the frame is shown visibly wrong (see kWarnP99Jnd, kWarnClippedFraction), what and why.
+    std::vector<std::string> warnings;
     double seconds_factorize = 0, seconds_forward = 0, seconds_total = 0;
 };
+
+// A frame gets a warning when its JND error p99 exceeds kWarnP99Jnd or more than kWarnClippedFraction
+// of its pixels clip; the warning names the causes (halo under the backlight, backlight too dim,
+// above peak, below black) with their share of the pixels.
+inline constexpr double kWarnP99Jnd = 5.0;
+inline constexpr double kWarnClippedFraction = 0.01;
 
 struct PresentOptions {
     // sdr only: map the image's own JND range linearly onto the display's (true), or show absolute
     // luminance clipped to the display's range (false).
     bool jnd_range_map = false;
-    int dual_modulation_iterations = 3;  // backlight refinement passes
+    int dual_modulation_iterations = 3;  // backlight refinement passes (Seetzen's, also jnd-optimal's start)
+    FactorizationMethod factorization = FactorizationMethod::JndOptimal;
     ProgressCallback progress;  // "present", by fraction; false cancels (throws hdrvr::Cancelled)
 };
 

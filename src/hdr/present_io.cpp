@@ -76,7 +76,14 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
         {"seconds_factorize", f.seconds_factorize},
         {"seconds_forward", f.seconds_forward},
     };
-    if (f.kind == DisplayKind::DualModulation) report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
+    if (f.kind == DisplayKind::DualModulation) {
+        report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
+        report["factorization"] = toString(f.factorization);
+        if (f.factorization == FactorizationMethod::JndOptimal) report["factorization_kept_seetzen"] = f.factorization_kept_seetzen;
+        report["clipped_halo_pixels"] = f.clipped_halo;
+        report["clipped_backlight_dim_pixels"] = f.clipped_backlight_dim;
+    }
+    report["warnings"] = f.warnings;
     files.push_back("report.json");
     report["files"] = files;
     std::string text = report.dump(2) + "\n";

@@ -4,7 +4,9 @@
 //   pq: pq.png (10-bit codes in a 16-bit PNG, value = code × 64), simulated.exr, jnd_error.exr
 //   sdr: display.png (8/16-bit drive levels), simulated.exr, jnd_error.exr
 // report.json: {"profile", "kind", "width", "height", "jnd_error": {"mean","p99","max","worst_x","worst_y"},
-//   "clipped_pixels", "extrapolated_pixels", "nonfinite_pixels", "seconds", "jnd_min", "jnd_max", "jnd_steps", "files"}
+//   "clipped_pixels", "extrapolated_pixels", "nonfinite_pixels", "seconds", "jnd_min", "jnd_max", "jnd_steps",
+//   "warnings" (DisplayFrame::warnings), "files"}; dual-modulation adds "backlight", "factorization"
+//   ("jnd-optimal" or "seetzen"; jnd-optimal adds "factorization_kept_seetzen"), "clipped_halo_pixels" and "clipped_backlight_dim_pixels"
 #include "hdr/present.h"
 #include "hdr/progress.h"
 

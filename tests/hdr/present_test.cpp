@@ -60,7 +60,11 @@ TEST(Present, DualModulationReportsHalosAtSharpEdges) {
     Image img(256, 64, 1, 0.06f);
     for (int y = 0; y < 64; ++y)
         for (int x = 120; x < 136; ++x) img.at(x, y) = 2600.0f;  // a 16 px bar, narrower than one LED cell
-    const DisplayFrame f = presentFrame(img, p);
+    // Seetzen's factorization keeps the bar's LEDs on (jnd-optimal dims them a little to shrink the
+    // halo; dual_modulation_test.cpp compares the two).
+    PresentOptions seetzen;
+    seetzen.factorization = FactorizationMethod::Seetzen;
+    const DisplayFrame f = presentFrame(img, p, seetzen);
     EXPECT_GT(f.jnd_error_stats.max, 10.0) << "a halo of a sharp edge on a 46x26 LED grid must show";
     EXPECT_GT(f.clipped_pixels, 0u);
     EXPECT_NEAR(f.jnd_error_stats.worst_x, 128, 60) << "worst error should sit beside the bar";

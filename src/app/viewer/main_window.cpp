@@ -185,6 +185,20 @@ void MainWindow::buildUi() {
     for (const auto& n : library_.names()) profileBox_->addItem(QString::fromStdString(n));
     profileBox_->setCurrentText(QString::fromStdString(profile_->name()));
     form->addRow(tr("Display"), profileBox_);
+    factorizationBox_ = new QComboBox;
+    factorizationBox_->setObjectName("factorizationBox");
+    factorizationBox_->addItem(tr("JND-optimal backlight"), QString(toString(FactorizationMethod::JndOptimal)));
+    factorizationBox_->addItem(tr("Seetzen 2004 (local maxima)"), QString(toString(FactorizationMethod::Seetzen)));
+    factorizationBox_->setToolTip(tr("Dual-modulation displays: how the backlight drive is chosen. JND-optimal minimises "
+                                     "the JND error of the shown image; Seetzen takes local maxima and divides."));
+    form->addRow(tr("Factorization"), factorizationBox_);
+    displayCheck_ = new QLabel;
+    displayCheck_->setObjectName("displayCheck");
+    displayCheck_->setWordWrap(true);
+    displayCheck_->setToolTip(tr("The JND error of what the display would show (forward model) against the rendered "
+                                 "luminance; a warning above %1 JND at p99 or %2 % clipped pixels")
+                                  .arg(kWarnP99Jnd).arg(100 * kWarnClippedFraction));
+    form->addRow(tr("Display check"), displayCheck_);
     budgetValue_ = new QLabel;
     budgetValue_->setWordWrap(true);
     form->addRow(tr("JND budget"), budgetValue_);
@@ -313,6 +327,10 @@ void MainWindow::buildUi() {
 
     connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[i]); });
     connect(profileBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setProfile(n); });
+    connect(factorizationBox_, &QComboBox::currentIndexChanged, this, [this](int) {
+        factorization_ = parseFactorizationMethod(factorizationBox_->currentData().toString().toStdString());
+        refreshOutputWindow();
+    });
     connect(toneMapBox_, &QComboBox::currentIndexChanged, this,
             [this](int i) { setToneMap(i == 0 ? ToneMap::LogLinear : ToneMap::JndRange); });
     connect(exposureSlider_, &QSlider::valueChanged, this, [this](int v) { setExposure(v / 4.0); });
@@ -479,6 +497,8 @@ void MainWindow::restoreSettings() {
     restoreState(s.value("window/state").toByteArray());
     const QString profile = s.value("display/profile").toString();
     if (!profile.isEmpty() && profileBox_->findText(profile) >= 0) profileBox_->setCurrentText(profile);
+    const int fz = factorizationBox_->findData(s.value("display/factorization").toString());
+    if (fz >= 0) factorizationBox_->setCurrentIndex(fz);
     const QString screen = s.value("display/screen").toString();
     if (!screen.isEmpty() && screenBox_->findText(screen) >= 0) screenBox_->setCurrentText(screen);
     const QString op = s.value("render/operator").toString();
@@ -502,6 +522,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     s.setValue("window/geometry", saveGeometry());
     s.setValue("window/state", saveState());
     s.setValue("display/profile", QString::fromStdString(profile_->name()));
+    s.setValue("display/factorization", factorizationBox_->currentData().toString());
     s.setValue("display/screen", QString::fromStdString(screenProfile_->name()));
     s.setValue("render/operator", QString(toString(op_)));
     s.setValue("view/toneMap", QString(toString(toneMap_)));
@@ -1091,25 +1112,43 @@ void MainWindow::refreshProfileLists() {
 }
 
 void MainWindow::refreshOutputWindow() {
-    const bool display = output_ && output_->isVisible(), backlight = backlight_ && backlight_->isVisible();
-    if (!(display || backlight) || !lastFull_) return;
-    // The display processing (dual-modulation factorization, PQ) runs off the GUI thread.
+    factorizationBox_->setEnabled(profile_->kind() == DisplayKind::DualModulation);
+    if (!lastFull_) {
+        displayCheck_->clear();
+        return;
+    }
+    // The display processing (dual-modulation factorization, PQ) runs off the GUI thread, after every
+    // full render: the display check beside the output settings, and the output windows when shown.
     auto out = lastFull_;
     auto profile = out->profile;
+    const FactorizationMethod method = factorization_;
     QPointer<OutputWindow> win(output_), bl(backlight_);
+    QPointer<MainWindow> self(this);
     outputWatcher_.waitForFinished();
-    outputWatcher_.setFuture(QtConcurrent::run([out, profile, win, bl] {
+    outputWatcher_.setFuture(QtConcurrent::run([out, profile, method, win, bl, self] {
         try {
             PresentOptions o;
             o.jnd_range_map = profile->kind() == DisplayKind::Sdr;
+            o.factorization = method;
             auto frame = std::make_shared<DisplayFrame>(presentFrame(out->result.luminance, *profile, o));
-            QMetaObject::invokeMethod(qApp, [win, bl, frame, profile] {
-                if (win) win->setFrame(*frame, *profile);
-                if (bl) bl->setFrame(*frame, *profile);
+            QMetaObject::invokeMethod(qApp, [win, bl, self, out, frame, profile] {
+                if (win && win->isVisible()) win->setFrame(*frame, *profile);
+                if (bl && bl->isVisible()) bl->setFrame(*frame, *profile);
+                if (self && self->lastFull_ == out) self->showDisplayCheck(*frame);
             });
         } catch (const std::exception&) {
         }
     }));
+}
+
+void MainWindow::showDisplayCheck(const DisplayFrame& f) {
+    const auto& e = f.jnd_error_stats;
+    const double clipped = 100.0 * double(f.clipped_pixels) / double(std::max(1, f.width * f.height));
+    QString text = tr("p99 %1 JND, mean %2, %3 % clipped").arg(e.p99, 0, 'f', 2).arg(e.mean, 0, 'f', 2).arg(clipped, 0, 'f', 1);
+    if (f.kind == DisplayKind::DualModulation) text += tr(" (%1)").arg(toString(f.factorization));
+    for (const auto& w : f.warnings) text += "\n" + tr("Warning: ") + QString::fromStdString(w);
+    displayCheck_->setText(text);
+    displayCheck_->setStyleSheet(f.warnings.empty() ? QString() : QStringLiteral("color: #b35900;"));
 }
 
 void MainWindow::saveLuminanceExr(const QString& file) {
@@ -1137,7 +1176,9 @@ QString MainWindow::savePresentOutputs(const QString& dir) {
         QApplication::setOverrideCursor(Qt::WaitCursor);
         PresentOptions o;
         o.jnd_range_map = profile_->kind() == DisplayKind::Sdr;
+        o.factorization = factorization_;
         const DisplayFrame frame = presentFrame(lastFull_->result.luminance, *lastFull_->profile, o);
+        showDisplayCheck(frame);
         const std::string report = writeDisplayFrame(frame, *lastFull_->profile, dir.toStdString());
         writeExr((std::filesystem::path(dir.toStdString()) / "luminance.exr"), lastFull_->result.luminance);
         QApplication::restoreOverrideCursor();

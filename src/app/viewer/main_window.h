@@ -143,6 +143,8 @@ private:
     void refreshTitle();
     void refreshBudget();
     void refreshOutputWindow();
+    // The display check beside the output settings: the frame's JND error and its warnings.
+    void showDisplayCheck(const DisplayFrame& frame);
     void refreshProfileLists();
     TransferFunction defaultTf(Operator op) const;
     void tfChanged(bool dragging);
@@ -186,6 +188,9 @@ private:
     OutputWindow* output_ = nullptr;
     OutputWindow* backlight_ = nullptr;
     CalibrationWindow* calibration_ = nullptr;
+    QComboBox* factorizationBox_ = nullptr;
+    QLabel* displayCheck_ = nullptr;
+    FactorizationMethod factorization_ = FactorizationMethod::JndOptimal;
     QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
               *screenBox_ = nullptr, *wlPresetBox_ = nullptr, *rendererBox_ = nullptr;
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,

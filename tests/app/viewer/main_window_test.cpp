@@ -17,6 +17,8 @@
 #include "render/cpu_raycaster.h"
 
 #include <QApplication>
+#include <QComboBox>
+#include <QLabel>
 #include <QFile>
 #include <QMouseEvent>
 #include <QPushButton>
@@ -378,6 +380,31 @@ TEST_F(MainWindowTest, SettingsPersistAcrossSessions) {
     EXPECT_EQ(again.profile().name(), "hdr-led-8500");
     EXPECT_EQ(again.currentOperator(), Operator::MaxGradient);
     EXPECT_DOUBLE_EQ(again.exposure(), 1.5);
+}
+
+// Beside the output settings: the factorization choice and the display check of the last full render,
+// the same figures as the display processing gives (p99 to the label's 2 decimals).
+TEST_F(MainWindowTest, DisplayCheckShowsTheFactorizationAndItsError) {
+    w->setProfile("hdr-led-8500");
+    ASSERT_TRUE(waitForFullRender(*w));
+    auto* box = w->findChild<QComboBox*>("factorizationBox");
+    auto* check = w->findChild<QLabel*>("displayCheck");
+    ASSERT_TRUE(box && check);
+    EXPECT_TRUE(box->isEnabled()) << "dual modulation: the factorization can be chosen";
+    ASSERT_TRUE(waitFor([&] { return check->text().contains("jnd-optimal"); }, 30000)) << check->text().toStdString();
+    PresentOptions o;
+    const DisplayFrame opt = presentFrame(w->lastOutput()->result.luminance, w->profile(), o);
+    EXPECT_TRUE(check->text().contains(QString::number(opt.jnd_error_stats.p99, 'f', 2))) << check->text().toStdString();
+    EXPECT_EQ(check->text().contains("Warning"), !opt.warnings.empty()) << check->text().toStdString();
+    box->setCurrentIndex(box->findData("seetzen"));
+    ASSERT_TRUE(waitFor([&] { return check->text().contains("seetzen"); }, 30000)) << check->text().toStdString();
+    o.factorization = FactorizationMethod::Seetzen;
+    const DisplayFrame ref = presentFrame(w->lastOutput()->result.luminance, w->profile(), o);
+    EXPECT_TRUE(check->text().contains(QString::number(ref.jnd_error_stats.p99, 'f', 2))) << check->text().toStdString();
+    screenshot("viewer_display_check.png");
+    w->setProfile("lcd-medical-800");
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_FALSE(box->isEnabled()) << "no backlight to factorize on an sdr display";
 }
 
 TEST_F(MainWindowTest, ChangingTheDisplayKeepsTheTfsFractionOfTheBudget) {
