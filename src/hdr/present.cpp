@@ -64,8 +64,8 @@ void warn(DisplayFrame& f, const DisplayProfile& p) {
         causes.push_back({f.clipped_halo, "halo: darker than the panel's " + formatNumber(s.panel.contrast) +
                                               ":1 contrast allows under the backlight"});
     if (f.clipped_backlight_dim)
-        causes.push_back({f.clipped_backlight_dim, "brighter than the backlight behind them shows through the open panel "
-                                                   "(the panel's contrast under the backlight: dimmed for darker neighbours)"});
+        causes.push_back({f.clipped_backlight_dim, "brighter than their backlight shows through the open panel (the "
+                                                   "panel's contrast under the backlight)"});
     if (f.census.above_peak)
         causes.push_back({f.census.above_peak, "above peak: asked for more than " + formatNumber(p.maxLuminance().cd_m2) + " cd/m²"});
     if (f.census.below_black)
