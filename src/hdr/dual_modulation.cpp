@@ -373,7 +373,9 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
         const double next = loss(field, &w.cellGrad, &w.cellCurv);
         if (next < current) {
             drive.swap(trial);
+            const bool stalled = next > 0.995 * current;  // under 0.5 % a step: what is left is not worth a pass
             current = next;
+            if (stalled) break;
             gradients(grad, curv);
             omega = std::min(omega * 2, cap);
         } else {
