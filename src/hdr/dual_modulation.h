@@ -19,14 +19,15 @@
 namespace hdrvr {
 
 // How the backlight drive is chosen.
-//   JndOptimal: starts from Seetzen's drive and moves it, by a few Jacobi-preconditioned gradient
+//   JndOptimal: starts from Seetzen's drive and moves it, by up to 24 Jacobi-preconditioned gradient
 //     steps with backtracking on drive values the backlight can show, to minimise Σ e⁴ over the pixels,
 //     e = the JND error (DICOM GSDF) the forward model predicts: where the panel cannot compensate, a
 //     pixel brighter than its backlight (panel fully open) or darker than the backlight times
 //     1/contrast (halo); elsewhere the rms of the panel's rounding, which grows where a bright
 //     backlight forces the panel down to its coarse steps. Dimming an LED next to bright bone trades a
 //     little of the bone's error for much of its halo's. The panel then gets t = target / backlight
-//     as for Seetzen.
+//     as for Seetzen. The result is kept only where its p99 and mean JND error on what the display
+//     shows (compareInJnd) are no higher than Seetzen's; else Seetzen's is (Factorization::kept_seetzen).
 //   Seetzen: local maxima of the need, raised until the field covers it, then panel = target / backlight.
 enum class FactorizationMethod { JndOptimal, Seetzen };
 const char* toString(FactorizationMethod m);  // "jnd-optimal", "seetzen"
