@@ -162,6 +162,8 @@ private:
     void refreshBudget();
     void refreshOutputWindow();
     void refreshOutputStatus();
+    // The display check beside the output settings: the frame's JND error and its warnings.
+    void showDisplayCheck(const DisplayFrame& frame);
     void refreshProfileLists();
     void refreshMeasurements();
     TransferFunction defaultTf(Operator op) const;
@@ -211,6 +213,9 @@ private:
     OutputWindow* backlight_ = nullptr;
     ScreenDither outputDither_ = ScreenDither::Ordered;
     CalibrationWindow* calibration_ = nullptr;
+    QComboBox* factorizationBox_ = nullptr;
+    QLabel* displayCheck_ = nullptr;
+    FactorizationMethod factorization_ = FactorizationMethod::JndOptimal;
     QComboBox *operatorBox_ = nullptr, *profileBox_ = nullptr, *toneMapBox_ = nullptr, *channelBox_ = nullptr,
               *screenBox_ = nullptr, *wlPresetBox_ = nullptr, *rendererBox_ = nullptr;
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,
