@@ -326,8 +326,14 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     // Where an image pixel is much smaller than a grid cell (LED grids), the field is smooth across
     // pixels and a subset of them (about 6 per cell) gives the same descent for a fraction of the
     // work; the result is judged on every pixel afterwards.
+    // The error being reduced is where a halo or a too-dim backlight meets the target: smooth at the
+    // PSF's scale, which is wider than a grid cell, so the descent also needs no more than about
+    // kMaxSamples pixels (a projector's raster has near one cell per two pixels; every pixel there
+    // made each step a full-resolution pass for no better a drive).
+    constexpr double kMaxSamples = 1 << 17;
     const double pixelsPerCell = double(W) * H / (double(m.gridWidth()) * m.gridHeight());
-    const int stride = std::max(1, static_cast<int>(std::sqrt(pixelsPerCell / 6.0)));
+    const int stride = std::max({1, static_cast<int>(std::sqrt(pixelsPerCell / 6.0)),
+                                 static_cast<int>(std::sqrt(double(W) * H / kMaxSamples))});
     std::vector<float>& rel = w.relative;
     std::vector<float>& rms = w.rms;
     std::vector<float>& asked = w.asked;
@@ -542,19 +548,26 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     f.kept_seetzen = false;
     if (method == FactorizationMethod::Seetzen) return split(drive, f);
 
-    const std::vector<float> seetzen = drive;
+    Factorization start;
+    split(drive, start);
+    start.method = FactorizationMethod::JndOptimal;
+    start.kept_seetzen = true;
+    // Compute only what a scene needs: where Seetzen's leaves at most kNegligibleClipped of the pixels
+    // clipped, its p99 is set by pixels the panel compensates (rounding error only, under a JND on
+    // the paper's displays) and there is no halo for the descent to trade against.
+    constexpr double kNegligibleClipped = 0.005;
+    if (double(start.clipped_high + start.clipped_low) <= kNegligibleClipped * double(target.pixels())) {
+        f = std::move(start);
+        return;
+    }
     optimizeDrive(target, profile, m, floorL, span, panel.t, drive);
     split(drive, f);
     // Σ e⁴ is not the p99: where few pixels clip, spreading their error over more pixels lowers the
     // sum and can raise the p99. What the display shows decides (compareInJnd, as the report measures).
-    Factorization start;
-    split(seetzen, start);
     if (start.backlight_drive == f.backlight_drive) return;
     const JndError mine = compareInJnd(simulateDualModulation(f, profile, m, W, H), target);
     const JndError theirs = compareInJnd(simulateDualModulation(start, profile, m, W, H), target);
     if (mine.p99 <= theirs.p99 && mine.mean <= theirs.mean) return;
-    start.method = FactorizationMethod::JndOptimal;
-    start.kept_seetzen = true;
     f = std::move(start);
 }
 
