@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace hdrvr {
 namespace {
@@ -392,6 +393,59 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     }
 }
 
+// Whether what `mine` shows has a p99 and a mean JND error against `target` no higher than what
+// `theirs` shows: compareInJnd's figures of both simulations (the same per-pixel luminance as
+// simulateDualModulation, the same table and histogram), in one pass without the two images, and
+// the target's index taken once — where both show the same luminance, once for both. Sums go per
+// row and are added in row order, so the answer is the same for any thread count.
+bool shownErrorIsLower(const Factorization& mine, const Factorization& theirs, const Image& target,
+                       const DisplayProfile& profile, const BacklightModel& m, const std::vector<float>& panelLevels) {
+    const auto& s = profile.spec();
+    const double floorL = modelFloor(profile);
+    const float span = static_cast<float>(s.peak_cd_m2 - floorL);
+    const float base = static_cast<float>(floorL + s.ambient_cd_m2);
+    const int W = target.width, H = target.height;
+    const JndTable& table = jndTable();
+    std::vector<double> sumMine(H, 0.0), sumTheirs(H, 0.0), maxMine(H, 0.0), maxTheirs(H, 0.0);
+    std::vector<size_t> counted(H, 0);
+    JndErrorHistogram histMine, histTheirs;
+    std::mutex merge;
+    parallelFor(0, H, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
+        JndErrorHistogram hm, ht;
+        for (std::ptrdiff_t y = y0; y < y1; ++y)
+            for (int x = 0; x < W; ++x) {
+                const size_t i = static_cast<size_t>(y) * W + x;
+                const float ref = target.data[i];
+                if (!std::isfinite(ref)) continue;  // compareInJnd scores it alike for both
+                const float a = base + span * m.sample(mine.field, x, static_cast<int>(y)) * panelLevels[mine.panel_drive[i]];
+                const float b = base + span * m.sample(theirs.field, x, static_cast<int>(y)) * panelLevels[theirs.panel_drive[i]];
+                const double j = table.index(ref);
+                const double ea = std::abs(table.index(a) - j);
+                const double eb = a == b ? ea : std::abs(table.index(b) - j);
+                hm.add(ea);
+                ht.add(eb);
+                sumMine[y] += ea;
+                sumTheirs[y] += eb;
+                maxMine[y] = std::max(maxMine[y], ea);
+                maxTheirs[y] = std::max(maxTheirs[y], eb);
+                ++counted[y];
+            }
+        std::lock_guard lock(merge);
+        histMine.merge(hm);
+        histTheirs.merge(ht);
+    }, 16);
+    double sm = 0, st = 0, mm = 0, mt = 0;
+    size_t n = 0;
+    for (int y = 0; y < H; ++y) {
+        sm += sumMine[y];
+        st += sumTheirs[y];
+        mm = std::max(mm, maxMine[y]);
+        mt = std::max(mt, maxTheirs[y]);
+        n += counted[y];
+    }
+    return histMine.p99(n, mm) <= histTheirs.p99(n, mt) && sm <= st;
+}
+
 }  // namespace
 
 const char* toString(FactorizationMethod m) { return m == FactorizationMethod::Seetzen ? "seetzen" : "jnd-optimal"; }
@@ -565,9 +619,7 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     // Σ e⁴ is not the p99: where few pixels clip, spreading their error over more pixels lowers the
     // sum and can raise the p99. What the display shows decides (compareInJnd, as the report measures).
     if (start.backlight_drive == f.backlight_drive) return;
-    const JndError mine = compareInJnd(simulateDualModulation(f, profile, m, W, H), target);
-    const JndError theirs = compareInJnd(simulateDualModulation(start, profile, m, W, H), target);
-    if (mine.p99 <= theirs.p99 && mine.mean <= theirs.mean) return;
+    if (shownErrorIsLower(f, start, target, profile, m, panel.t)) return;
     f = std::move(start);
 }
 

@@ -11,6 +11,22 @@
 
 namespace hdrvr {
 
+void JndErrorHistogram::merge(const JndErrorHistogram& other) {
+    for (size_t i = 0; i < bins_.size(); ++i) bins_[i] += other.bins_[i];
+}
+
+double JndErrorHistogram::p99(size_t count, double max) const {
+    if (count == 0) return 0.0;
+    const auto binTop = [](size_t i) { return i < kFineBins ? (i + 1) * kFine : kSplit + (i - kFineBins + 1) * kCoarse; };
+    const size_t rank = static_cast<size_t>(std::ceil(0.99 * count));
+    size_t acc = 0;
+    for (size_t i = 0; i < bins_.size(); ++i) {
+        acc += bins_[i];
+        if (acc >= rank) return std::min(binTop(i), max);
+    }
+    return max;
+}
+
 JndError compareInJnd(const Image& test, const Image& ref, Image* map) {
     if (test.width != ref.width || test.height != ref.height || test.channels != 1 || ref.channels != 1)
         throw Error("JND comparison: images are " + std::to_string(test.width) + "x" + std::to_string(test.height) +
@@ -20,21 +36,13 @@ JndError compareInJnd(const Image& test, const Image& ref, Image* map) {
     const size_t n = ref.pixels();
     if (n == 0) return out;
     if (map) *map = Image(ref.width, ref.height, 1);
-    // Histogram for the percentile: 1e-3 JND bins up to 10 JND, 0.1 JND bins up to 2000 JND.
-    constexpr double kFine = 1e-3, kCoarse = 0.1, kSplit = 10.0;
-    constexpr int kFineBins = 10000, kBins = kFineBins + 19900;
-    const auto binOf = [](double e) {
-        if (e < kSplit) return static_cast<size_t>(e / kFine);
-        return std::min<size_t>(kFineBins + static_cast<size_t>((e - kSplit) / kCoarse), kBins);
-    };
-    const auto binTop = [](int i) { return i < kFineBins ? (i + 1) * kFine : kSplit + (i - kFineBins + 1) * kCoarse; };
     const auto& table = jndTable();
     std::mutex merge;
-    std::vector<std::uint32_t> hist(kBins + 1, 0);
+    JndErrorHistogram hist;
     double sum = 0, worst = -1;
     size_t worstAt = 0, nonfinite = 0;
     parallelFor(0, static_cast<std::ptrdiff_t>(ref.height), [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
-        std::vector<std::uint32_t> h(kBins + 1, 0);
+        JndErrorHistogram h;
         double s = 0, w = -1;
         size_t wAt = 0, bad = 0;
         for (std::ptrdiff_t y = y0; y < y1; ++y) {
@@ -49,11 +57,11 @@ JndError compareInJnd(const Image& test, const Image& ref, Image* map) {
                 if (map) map->data[i] = static_cast<float>(e);
                 s += e;
                 if (e > w) { w = e; wAt = i; }
-                h[binOf(e)]++;
+                h.add(e);
             }
         }
         std::lock_guard lock(merge);
-        for (int i = 0; i <= kBins; ++i) hist[i] += h[i];
+        hist.merge(h);
         sum += s;
         nonfinite += bad;
         if (w > worst) { worst = w; worstAt = wAt; }
@@ -65,17 +73,7 @@ JndError compareInJnd(const Image& test, const Image& ref, Image* map) {
     out.worst_x = static_cast<int>(worstAt % ref.width);
     out.worst_y = static_cast<int>(worstAt / ref.width);
     out.mean = finite ? sum / finite : 0.0;
-    if (finite) {
-        const size_t rank = static_cast<size_t>(std::ceil(0.99 * finite));
-        size_t acc = 0;
-        for (int i = 0; i <= kBins; ++i) {
-            acc += hist[i];
-            if (acc >= rank) {
-                out.p99 = std::min(binTop(i), out.max);
-                break;
-            }
-        }
-    }
+    out.p99 = hist.p99(finite, out.max);
     if (map && nonfinite) {
         for (size_t i = 0; i < n; ++i)
             if (!std::isfinite(test.data[i]) || !std::isfinite(ref.data[i])) map->data[i] = 1e9f;
