@@ -397,9 +397,11 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
 // `theirs` shows: compareInJnd's figures of both simulations (the same per-pixel luminance as
 // simulateDualModulation, the same table and histogram), in one pass without the two images, and
 // the target's index taken once — where both show the same luminance, once for both. Sums go per
-// row and are added in row order, so the answer is the same for any thread count.
+// row and are added in row order, so the answer is the same for any thread count. With stride > 1,
+// the same on every stride-th pixel of every stride-th row: an estimate, for a quick refusal.
 bool shownErrorIsLower(const Factorization& mine, const Factorization& theirs, const Image& target,
-                       const DisplayProfile& profile, const BacklightModel& m, const std::vector<float>& panelLevels) {
+                       const DisplayProfile& profile, const BacklightModel& m, const std::vector<float>& panelLevels,
+                       int stride) {
     const auto& s = profile.spec();
     const double floorL = modelFloor(profile);
     const float span = static_cast<float>(s.peak_cd_m2 - floorL);
@@ -412,8 +414,9 @@ bool shownErrorIsLower(const Factorization& mine, const Factorization& theirs, c
     std::mutex merge;
     parallelFor(0, H, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
         JndErrorHistogram hm, ht;
-        for (std::ptrdiff_t y = y0; y < y1; ++y)
-            for (int x = 0; x < W; ++x) {
+        for (std::ptrdiff_t y = y0; y < y1; ++y) {
+            if (y % stride) continue;
+            for (int x = 0; x < W; x += stride) {
                 const size_t i = static_cast<size_t>(y) * W + x;
                 const float ref = target.data[i];
                 if (!std::isfinite(ref)) continue;  // compareInJnd scores it alike for both
@@ -430,6 +433,7 @@ bool shownErrorIsLower(const Factorization& mine, const Factorization& theirs, c
                 maxTheirs[y] = std::max(maxTheirs[y], eb);
                 ++counted[y];
             }
+        }
         std::lock_guard lock(merge);
         histMine.merge(hm);
         histTheirs.merge(ht);
@@ -619,7 +623,13 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     // Σ e⁴ is not the p99: where few pixels clip, spreading their error over more pixels lowers the
     // sum and can raise the p99. What the display shows decides (compareInJnd, as the report measures).
     if (start.backlight_drive == f.backlight_drive) return;
-    if (shownErrorIsLower(f, start, target, profile, m, panel.t)) return;
+    // A sample of every 4th pixel of every 4th row costs a sixteenth of the exact comparison and
+    // refuses most results that are not better; only a result it accepts is checked on every pixel,
+    // so a kept result is never worse than Seetzen's on what the display shows.
+    constexpr int kEstimateStride = 4;
+    if (shownErrorIsLower(f, start, target, profile, m, panel.t, kEstimateStride) &&
+        shownErrorIsLower(f, start, target, profile, m, panel.t, 1))
+        return;
     f = std::move(start);
 }
 
