@@ -27,7 +27,8 @@ namespace hdrvr {
 //     backlight forces the panel down to its coarse steps. Dimming an LED next to bright bone trades a
 //     little of the bone's error for much of its halo's. The panel then gets t = target / backlight
 //     as for Seetzen. The result is kept only where its p99 and mean JND error on what the display
-//     shows (compareInJnd) are no higher than Seetzen's; else Seetzen's is (Factorization::kept_seetzen).
+//     shows (compareInJnd's) are no higher than Seetzen's; else Seetzen's is (Factorization::kept_seetzen).
+//     Where Seetzen's clips at most 0.5 % of the pixels the descent is skipped and Seetzen's kept.
 //   Seetzen: local maxima of the need, raised until the field covers it, then panel = target / backlight.
 enum class FactorizationMethod { JndOptimal, Seetzen };
 const char* toString(FactorizationMethod m);  // "jnd-optimal", "seetzen"
