@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace hdrvr {
 namespace {
@@ -326,8 +327,14 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     // Where an image pixel is much smaller than a grid cell (LED grids), the field is smooth across
     // pixels and a subset of them (about 6 per cell) gives the same descent for a fraction of the
     // work; the result is judged on every pixel afterwards.
+    // The error being reduced is where a halo or a too-dim backlight meets the target: smooth at the
+    // PSF's scale, which is wider than a grid cell, so the descent also needs no more than about
+    // kMaxSamples pixels (a projector's raster has near one cell per two pixels; every pixel there
+    // made each step a full-resolution pass for no better a drive).
+    constexpr double kMaxSamples = 1 << 17;
     const double pixelsPerCell = double(W) * H / (double(m.gridWidth()) * m.gridHeight());
-    const int stride = std::max(1, static_cast<int>(std::sqrt(pixelsPerCell / 6.0)));
+    const int stride = std::max({1, static_cast<int>(std::sqrt(pixelsPerCell / 6.0)),
+                                 static_cast<int>(std::sqrt(double(W) * H / kMaxSamples))});
     std::vector<float>& rel = w.relative;
     std::vector<float>& rms = w.rms;
     std::vector<float>& asked = w.asked;
@@ -384,6 +391,63 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
             if (omega < 1e-3) break;  // no step the backlight can show lowers the error further
         }
     }
+}
+
+// Whether what `mine` shows has a p99 and a mean JND error against `target` no higher than what
+// `theirs` shows: compareInJnd's figures of both simulations (the same per-pixel luminance as
+// simulateDualModulation, the same table and histogram), in one pass without the two images, and
+// the target's index taken once — where both show the same luminance, once for both. Sums go per
+// row and are added in row order, so the answer is the same for any thread count. With stride > 1,
+// the same on every stride-th pixel of every stride-th row: an estimate, for a quick refusal.
+bool shownErrorIsLower(const Factorization& mine, const Factorization& theirs, const Image& target,
+                       const DisplayProfile& profile, const BacklightModel& m, const std::vector<float>& panelLevels,
+                       int stride) {
+    const auto& s = profile.spec();
+    const double floorL = modelFloor(profile);
+    const float span = static_cast<float>(s.peak_cd_m2 - floorL);
+    const float base = static_cast<float>(floorL + s.ambient_cd_m2);
+    const int W = target.width, H = target.height;
+    const JndTable& table = jndTable();
+    std::vector<double> sumMine(H, 0.0), sumTheirs(H, 0.0), maxMine(H, 0.0), maxTheirs(H, 0.0);
+    std::vector<size_t> counted(H, 0);
+    JndErrorHistogram histMine, histTheirs;
+    std::mutex merge;
+    parallelFor(0, H, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
+        JndErrorHistogram hm, ht;
+        for (std::ptrdiff_t y = y0; y < y1; ++y) {
+            if (y % stride) continue;
+            for (int x = 0; x < W; x += stride) {
+                const size_t i = static_cast<size_t>(y) * W + x;
+                const float ref = target.data[i];
+                if (!std::isfinite(ref)) continue;  // compareInJnd scores it alike for both
+                const float a = base + span * m.sample(mine.field, x, static_cast<int>(y)) * panelLevels[mine.panel_drive[i]];
+                const float b = base + span * m.sample(theirs.field, x, static_cast<int>(y)) * panelLevels[theirs.panel_drive[i]];
+                const double j = table.index(ref);
+                const double ea = std::abs(table.index(a) - j);
+                const double eb = a == b ? ea : std::abs(table.index(b) - j);
+                hm.add(ea);
+                ht.add(eb);
+                sumMine[y] += ea;
+                sumTheirs[y] += eb;
+                maxMine[y] = std::max(maxMine[y], ea);
+                maxTheirs[y] = std::max(maxTheirs[y], eb);
+                ++counted[y];
+            }
+        }
+        std::lock_guard lock(merge);
+        histMine.merge(hm);
+        histTheirs.merge(ht);
+    }, 16);
+    double sm = 0, st = 0, mm = 0, mt = 0;
+    size_t n = 0;
+    for (int y = 0; y < H; ++y) {
+        sm += sumMine[y];
+        st += sumTheirs[y];
+        mm = std::max(mm, maxMine[y]);
+        mt = std::max(mt, maxTheirs[y]);
+        n += counted[y];
+    }
+    return histMine.p99(n, mm) <= histTheirs.p99(n, mt) && sm <= st;
 }
 
 }  // namespace
@@ -542,19 +606,30 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     f.kept_seetzen = false;
     if (method == FactorizationMethod::Seetzen) return split(drive, f);
 
-    const std::vector<float> seetzen = drive;
+    Factorization start;
+    split(drive, start);
+    start.method = FactorizationMethod::JndOptimal;
+    start.kept_seetzen = true;
+    // Compute only what a scene needs: where Seetzen's leaves at most kNegligibleClipped of the pixels
+    // clipped, its p99 is set by pixels the panel compensates (rounding error only, under a JND on
+    // the paper's displays) and there is no halo for the descent to trade against.
+    constexpr double kNegligibleClipped = 0.005;
+    if (double(start.clipped_high + start.clipped_low) <= kNegligibleClipped * double(target.pixels())) {
+        f = std::move(start);
+        return;
+    }
     optimizeDrive(target, profile, m, floorL, span, panel.t, drive);
     split(drive, f);
     // Σ e⁴ is not the p99: where few pixels clip, spreading their error over more pixels lowers the
     // sum and can raise the p99. What the display shows decides (compareInJnd, as the report measures).
-    Factorization start;
-    split(seetzen, start);
     if (start.backlight_drive == f.backlight_drive) return;
-    const JndError mine = compareInJnd(simulateDualModulation(f, profile, m, W, H), target);
-    const JndError theirs = compareInJnd(simulateDualModulation(start, profile, m, W, H), target);
-    if (mine.p99 <= theirs.p99 && mine.mean <= theirs.mean) return;
-    start.method = FactorizationMethod::JndOptimal;
-    start.kept_seetzen = true;
+    // A sample of every 4th pixel of every 4th row costs a sixteenth of the exact comparison and
+    // refuses most results that are not better; only a result it accepts is checked on every pixel,
+    // so a kept result is never worse than Seetzen's on what the display shows.
+    constexpr int kEstimateStride = 4;
+    if (shownErrorIsLower(f, start, target, profile, m, panel.t, kEstimateStride) &&
+        shownErrorIsLower(f, start, target, profile, m, panel.t, 1))
+        return;
     f = std::move(start);
 }
 
