@@ -140,11 +140,11 @@ TEST(Measurements, BadFilesNameTheLine) {
         {"negative-amb.lut", "max 255\namb -1\n0 0.5\n255 300\n", "line 2: amb '-1' is not a finite ambient"},
         {"non-monotone.lut", "max 255\n0 0.5\n100 50\n200 50\n255 300\n", "line 4: luminance 50 cd/m² at DDL 200 is not above 50"},
         // A spike is blamed on its own line, not on the correct reading after it.
-        {"spike.csv", "0,0.5\n64,20\n128,200\n192,60\n255,300\n", "line 3: luminance 200 cd/m² at DDL 128 is above the readings after it"},
+        {"spike.csv", "0,0.5\n64,20\n128,200\n160,60\n192,100\n255,300\n", "line 3: luminance 200 cd/m² at DDL 128 is above the readings after it"},
         {"ambiguous.csv", "0,0.5\n64,20\n128,15\n255,300\n", "one of lines 2 and 3 is wrong"},
         {"one-point-minimum.csv", "0,0.5\n", "expected at least 2 (black and peak) for PQ tracking and 5 for a characteristic curve"},
         // The bytes of a binary file are quoted with its control characters escaped, never sent to the terminal.
-        {"binary.csv", "\x1b[2J\x07,\x01\n", "DDL '\\x1B[2J\\x07' is not a number"},
+        {"binary.csv", "0,0.5\n\x1b[2J\x07,\x01\n", "line 2: DDL '\\x1B[2J\\x07' is not a number"},
     };
     for (const auto& r : rows) {
         const fs::path f = scratch(r.name);
