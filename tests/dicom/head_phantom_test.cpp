@@ -8,6 +8,7 @@
 #include "dicom/uid.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
+#include "test_support.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -176,16 +177,9 @@ TEST(HeadPhantom, DefaultLoadsThroughTheImporter) {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        static int n = 0;
-        path = fs::temp_directory_path() / ("hdrvr-phantom-conf-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
+// Writers here make their own output folder.
+struct TempDir : test::TempDir {
+    TempDir() : test::TempDir("hdrvr-phantom-conf", false) {}
 };
 
 // What `hdrvr phantom --size N --slices M` writes (src/app/cmd_phantom.cpp): a 200 × 200 × 160 mm field.

@@ -3,6 +3,7 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
+#include "test_support.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -25,18 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        static int n = 0;
-        path = fs::temp_directory_path() / ("hdrvr-dicom-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+using test::TempDir;
 
 // "s<k>.dcm" (snprintf: GCC 12 warns falsely, -Wrestrict, on literal + std::string chains).
 std::string sliceName(int k) {

@@ -13,11 +13,31 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+#include <unistd.h>
 #include <vector>
 
 namespace hdrvr::test {
 
 inline std::string sharedData() { return HDRVR_SHARED_DATA; }
+
+// A folder under the system's temporary folder, unique to this process and object, removed with
+// everything in it at the end of its scope. Created unless `create` is false (for a writer that must
+// make its output folder itself).
+struct TempDir {
+    std::filesystem::path path;
+    explicit TempDir(const std::string& prefix = "hdrvr-dicom-test", bool create = true) {
+        static int n = 0;
+        path = std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+        if (create) std::filesystem::create_directories(path);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+};
 
 inline std::string hexDigest(const EVP_MD* md, const void* data, size_t n) {
     unsigned char out[EVP_MAX_MD_SIZE];
