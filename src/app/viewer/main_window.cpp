@@ -212,6 +212,7 @@ void MainWindow::buildUi() {
     displayCheck_ = new QLabel;
     displayCheck_->setObjectName("displayCheck");
     displayCheck_->setWordWrap(true);
+    displayCheck_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     displayCheck_->setToolTip(tr("The JND error of what the display would show (forward model) against the rendered "
                                  "luminance; a warning above %1 JND at p99 or %2 % clipped pixels")
                                   .arg(kWarnP99Jnd).arg(100 * kWarnClippedFraction));
@@ -1298,6 +1299,9 @@ void MainWindow::showDisplayCheck(const DisplayFrame& f) {
     for (const auto& w : f.warnings) text += "\n" + tr("Warning: ") + QString::fromStdString(w);
     displayCheck_->setText(text);
     displayCheck_->setStyleSheet(f.warnings.empty() ? QString() : QStringLiteral("color: #b35900;"));
+    // A dock shares its height with the others and squeezes a wrapped label below its text (the
+    // warnings were cut off at both ends): the label claims the height its text needs.
+    displayCheck_->setMinimumHeight(displayCheck_->heightForWidth(std::max(displayCheck_->width(), 200)));
 }
 
 void MainWindow::saveLuminanceExr(const QString& file) {
