@@ -41,6 +41,7 @@ set(HDRVR_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data")
 
 find_package(Threads REQUIRED)
 
+add_subdirectory(src/core)
 add_subdirectory(src/hdr)
 add_subdirectory(src/render)
 add_subdirectory(src/dicom)

@@ -48,7 +48,7 @@ sanitize() {
 
 tidy() {
   # clang-tidy with the checked-in .clang-tidy over the project's own library sources.
-  mapfile -t files < <(git ls-files 'src/hdr/*.cpp' 'src/render/*.cpp' 'src/dicom/*.cpp' | grep -v '/vtk/')
+  mapfile -t files < <(git ls-files 'src/core/*.cpp' 'src/hdr/*.cpp' 'src/render/*.cpp' 'src/dicom/*.cpp' | grep -v '/vtk/')
   echo "clang-tidy: ${#files[@]} files"
   printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -n 4 clang-tidy -p "$BUILD_DIR" --quiet --extra-arg=-Wno-unknown-warning-option --warnings-as-errors='*' 2>/dev/null
   echo "clang-tidy: clean"

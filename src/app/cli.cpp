@@ -1,7 +1,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
-#include "hdr/error.h"
-#include "hdr/present.h"
+#include "core/error.h"
+#include "hdr/display/present.h"
 
 #include <algorithm>
 #include <charconv>

@@ -1,8 +1,8 @@
 #pragma once
 // Shared plumbing for hdrvr's subcommands: exit codes, JSON output, resource folders.
-#include "hdr/image.h"
-#include "hdr/profile_json.h"
-#include "hdr/progress.h"
+#include "core/image.h"
+#include "hdr/io/profile_json.h"
+#include "core/progress.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

@@ -20,13 +20,13 @@
 // 4 cannot write the output.
 #include "app/cli.h"
 #include "app/progress_line.h"
-#include "hdr/backlight_psf_fit.h"
-#include "hdr/calibration.h"
-#include "hdr/calibration_json.h"
-#include "hdr/conformance_plot.h"
-#include "hdr/image_io.h"
-#include "hdr/output_set.h"
-#include "hdr/pq_calibration.h"
+#include "hdr/calibration/backlight_psf_fit.h"
+#include "hdr/calibration/calibration.h"
+#include "hdr/io/calibration_json.h"
+#include "hdr/calibration/conformance_plot.h"
+#include "hdr/io/image_io.h"
+#include "core/output_set.h"
+#include "hdr/calibration/pq_calibration.h"
 
 #include <fstream>
 #include <iomanip>

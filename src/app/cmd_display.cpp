@@ -1,6 +1,6 @@
 // hdrvr display list | show NAME|FILE.json
 #include "app/cli.h"
-#include "hdr/gsdf.h"
+#include "hdr/perception/gsdf.h"
 
 #include <iomanip>
 #include <iostream>

@@ -4,7 +4,7 @@
 #include "app/progress_line.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/nrrd.h"
 
 #include <filesystem>

@@ -1,7 +1,7 @@
 // hdrvr jnd: the GSDF both ways, with the region (standard or extension) that produced the value.
 #include "app/cli.h"
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
 
 #include <iomanip>
 #include <iostream>

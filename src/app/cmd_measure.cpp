@@ -5,8 +5,8 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
-#include "hdr/error.h"
-#include "hdr/format_number.h"
+#include "core/error.h"
+#include "core/format_number.h"
 #include "render/mpr.h"
 #include "render/slice_measure.h"
 

@@ -2,8 +2,8 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "dicom/head_phantom.h"
-#include "hdr/error.h"
-#include "hdr/output_set.h"
+#include "core/error.h"
+#include "core/output_set.h"
 
 #include <iostream>
 

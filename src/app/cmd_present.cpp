@@ -1,12 +1,12 @@
 // hdrvr present [IN.exr] --profile P --out DIR   and   hdrvr tonemap IN.exr --profile P --exposure S… --out OUT.png
 #include "app/cli.h"
 #include "app/progress_line.h"
-#include "hdr/error.h"
-#include "hdr/image_io.h"
-#include "hdr/output_set.h"
-#include "hdr/present_io.h"
-#include "hdr/test_images.h"
-#include "hdr/tone_map.h"
+#include "core/error.h"
+#include "hdr/io/image_io.h"
+#include "core/output_set.h"
+#include "hdr/io/present_io.h"
+#include "hdr/display/test_images.h"
+#include "hdr/display/tone_map.h"
 
 #include <cmath>
 #include <cstdio>

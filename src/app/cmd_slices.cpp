@@ -4,9 +4,9 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
-#include "hdr/error.h"
-#include "hdr/image_io.h"
-#include "hdr/output_set.h"
+#include "core/error.h"
+#include "hdr/io/image_io.h"
+#include "core/output_set.h"
 #include "render/mpr.h"
 
 #include <cmath>

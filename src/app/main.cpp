@@ -1,8 +1,8 @@
 // hdrvr: the command-line tool. One thin subcommand per job; the work lives in the libraries.
 #include "app/cli.h"
 #include "app/progress_line.h"
-#include "hdr/error.h"
-#include "hdr/output_set.h"
+#include "core/error.h"
+#include "core/output_set.h"
 
 #include <algorithm>
 #include <iostream>

@@ -1,6 +1,6 @@
 #include "app/progress_line.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <algorithm>
 #include <atomic>

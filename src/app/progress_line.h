@@ -2,7 +2,7 @@
 // The command line's view of the libraries' progress reports (hdr/progress.h): one line on stderr,
 // redrawn in place, and the cancel that Ctrl+C (SIGINT) or SIGTERM asks for. The viewer's progress
 // bar listens to the same reports.
-#include "hdr/progress.h"
+#include "core/progress.h"
 
 #include <chrono>
 #include <cstdint>

@@ -1,9 +1,9 @@
 #pragma once
 // Where `hdrvr render` (and the benchmarks) get their volume from: one function, so the DICOM importer,
 // NRRD and the built-in phantom plug in at one place.
-#include "hdr/progress.h"
+#include "core/progress.h"
 #include "render/camera.h"
-#include "render/volume.h"
+#include "core/volume.h"
 
 #include <memory>
 #include <string>

@@ -1,4 +1,4 @@
-# hdrvr_dicom: the only DCMTK user (issue 3). Scanning, grouping, loading, the head phantom.
+# hdrvr_dicom: the only DCMTK user. Scanning, grouping, loading, the head phantom.
 find_package(DCMTK REQUIRED CONFIG)
 find_package(OpenJPEG REQUIRED CONFIG)  # JPEG 2000, which DCMTK's free codecs lack
 
@@ -14,7 +14,7 @@ add_library(hdrvr_dicom STATIC
 )
 target_include_directories(hdrvr_dicom PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom
-  PUBLIC hdrvr::volume hdrvr::hdr Threads::Threads
+  PUBLIC hdrvr::core Threads::Threads
   PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::warnings)
 add_library(hdrvr::dicom ALIAS hdrvr_dicom)
 

@@ -3,8 +3,8 @@
 #include "dicom/dcmtk_io.h"
 
 #include "dicom/jpeg2000_decoder.h"
-#include "hdr/error.h"
-#include "hdr/utf8.h"
+#include "core/error.h"
+#include "core/utf8.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>

@@ -3,10 +3,10 @@
 #include "dicom/series_scanner.h"
 #include "dicom/uid.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
-#include "hdr/format_number.h"
-#include "hdr/output_set.h"
-#include "hdr/parallel.h"
+#include "core/error.h"
+#include "core/format_number.h"
+#include "core/output_set.h"
+#include "core/parallel.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>

@@ -3,8 +3,8 @@
 // lateral ventricles, frontal and maxillary sinuses with air, dense teeth) integrated over the voxels of
 // an anisotropic grid (partial volume, as a scanner's voxels are) and written as a real DICOM CT series through DCMTK (12-bit unsigned, intercept −1024 HU).
 // It is hdrvr's default input: `hdrvr render` with no input reads it back through the importer.
-#include "hdr/progress.h"
-#include "render/volume.h"
+#include "core/progress.h"
+#include "core/volume.h"
 
 #include <array>
 #include <filesystem>

@@ -1,9 +1,9 @@
 #include "dicom/series_scanner.h"
 
 #include "dicom/dcmtk_io.h"
-#include "hdr/error.h"
-#include "hdr/output_set.h"
-#include "hdr/parallel.h"
+#include "core/error.h"
+#include "core/output_set.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <atomic>

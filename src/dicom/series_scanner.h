@@ -4,7 +4,7 @@
 // listed with their reason, never fatal.
 #include "dicom/dicom_header.h"
 #include "dicom/stack_geometry.h"
-#include "hdr/progress.h"
+#include "core/progress.h"
 
 #include <array>
 #include <filesystem>

@@ -1,8 +1,8 @@
 #include "dicom/volume_loader.h"
 
 #include "dicom/dcmtk_io.h"
-#include "hdr/error.h"
-#include "hdr/parallel.h"
+#include "core/error.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <bit>

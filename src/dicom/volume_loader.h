@@ -4,8 +4,8 @@
 // BitsStored and sign-extends, resamples non-uniform and gantry-tilted stacks onto a regular
 // orthogonal grid (linear along the normal, like dcm2niix's tilt correction), and says so in the report.
 #include "dicom/series_scanner.h"
-#include "hdr/progress.h"
-#include "render/volume.h"
+#include "core/progress.h"
+#include "core/volume.h"
 
 #include <optional>
 #include <string>

@@ -1,9 +1,6 @@
-# hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
-add_library(hdrvr_volume INTERFACE)
-target_include_directories(hdrvr_volume INTERFACE ${PROJECT_SOURCE_DIR}/src)
-add_library(hdrvr::volume ALIAS hdrvr_volume)
+# src/render: derived fields, transfer functions, the renderers and the views of a volume.
 
-# hdrvr_render, the numeric core: the standard library only (STYLE.md §1): it links hdrvr_hdr and nothing else.
+# hdrvr_render, the numeric core: the standard library only (STYLE.md §1): it links hdrvr_core and src/hdr's numeric targets, nothing else.
 add_library(hdrvr_render STATIC
   operators.cpp
   derived_fields.cpp
@@ -20,7 +17,7 @@ add_library(hdrvr_render STATIC
   slice_measure.cpp
 )
 target_include_directories(hdrvr_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(hdrvr_render PUBLIC hdrvr::hdr hdrvr::volume PRIVATE hdrvr::warnings)
+target_link_libraries(hdrvr_render PUBLIC hdrvr::core hdrvr::display hdrvr::plot PRIVATE hdrvr::warnings)
 add_library(hdrvr::render ALIAS hdrvr_render)
 
 # hdrvr_render_io: file formats around the renderer — raw classic volumes (zlib for .gz) and TF
@@ -36,9 +33,9 @@ add_library(hdrvr::render_io ALIAS hdrvr_render_io)
 # NRRD reader/writer for Volume (standard library only): used by `hdrvr import --out` and as render input.
 add_library(hdrvr_nrrd STATIC nrrd.cpp)
 target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::volume PRIVATE hdrvr::hdr hdrvr::warnings)
+target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::core PRIVATE hdrvr::warnings)
 add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
 
 if(HDRVR_WITH_VTK)
-  add_subdirectory(vtk)  # the VTK GPU render path (issue 5)
+  add_subdirectory(vtk)  # the VTK GPU render path
 endif()

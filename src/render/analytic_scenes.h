@@ -10,8 +10,8 @@
 // sphere's rim pixels whose chord is shorter than 8 voxels (there the voxelisation of the surface, not
 // the integration, dominates: a chord c is off by ~h²·R/(2c·R) relative, which the JND metric at low
 // luminance magnifies).
-#include "hdr/display_profile.h"
-#include "hdr/image.h"
+#include "hdr/display/display_profile.h"
+#include "core/image.h"
 #include "render/camera.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"

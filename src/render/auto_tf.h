@@ -1,7 +1,7 @@
 #pragma once
 // Transfer functions made from the data (paper §3.2 and §4): the JND-space linear ramp, JND-space
 // histogram equalization (data space for sum, image space for max) and automatic focus+context.
-#include "hdr/display_profile.h"
+#include "hdr/display/display_profile.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
 #include "render/volume_renderer.h"

@@ -1,6 +1,6 @@
 #include "render/camera.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <algorithm>
 #include <cmath>

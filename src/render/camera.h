@@ -4,7 +4,7 @@
 // patient's left is on the image's right (the radiological frontal view). Azimuth turns about the
 // superior axis (positive: the viewer moves towards the patient's left), elevation tilts the viewer up
 // towards superior. Zoom 1 fits the volume's bounding sphere into the image height.
-#include "render/volume.h"
+#include "core/volume.h"
 
 #include <array>
 

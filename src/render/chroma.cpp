@@ -1,6 +1,6 @@
 #include "render/chroma.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 // Chroma (paper §3.1.1): the renderer carries CIE a*, b* next to luminance; L* follows from the
 // luminance relative to the display's white (its peak), so colour never changes the luminance.
-#include "hdr/image.h"
+#include "core/image.h"
 
 namespace hdrvr {
 

@@ -1,9 +1,9 @@
 #include "render/cpu_raycaster.h"
 #include "render/shade_table.h"
 
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
-#include "hdr/parallel.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <bit>

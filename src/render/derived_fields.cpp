@@ -1,7 +1,7 @@
 #include "render/derived_fields.h"
 
-#include "hdr/error.h"
-#include "hdr/parallel.h"
+#include "core/error.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 // ramp down to e.g. −2000 HU), their gradient and product are 0, and the renderer treats a sample whose
 // nearest voxel is padding as empty (isPaddingAt).
 #include "render/operators.h"
-#include "render/volume.h"
+#include "core/volume.h"
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "render/image_compare.h"
 
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
 
 #include <algorithm>
 #include <cmath>

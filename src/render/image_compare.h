@@ -1,8 +1,8 @@
 #pragma once
 // Comparing luminance images in the unit that is perceived: JNDs (GSDF index differences).
-#include "hdr/display_profile.h"
-#include "hdr/image.h"
-#include "hdr/present.h"
+#include "hdr/display/display_profile.h"
+#include "core/image.h"
+#include "hdr/display/present.h"
 
 #include <cstdint>
 #include <vector>

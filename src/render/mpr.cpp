@@ -1,7 +1,7 @@
 #include "render/mpr.h"
 
-#include "hdr/error.h"
-#include "hdr/plot.h"
+#include "core/error.h"
+#include "hdr/plot/plot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,9 +11,9 @@
 //   sagittal  seen from the patient's left: superior up, anterior on the viewer's left.
 // The neurological convention mirrors axial and coronal left–right (the patient's right on the
 // viewer's right, axial seen from the head, coronal from behind); sagittal is the same in both.
-#include "hdr/plot.h"
+#include "hdr/plot/plot.h"
 #include "render/camera.h"
-#include "render/volume.h"
+#include "core/volume.h"
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "render/nrrd.h"
 
-#include "hdr/error.h"
-#include "hdr/output_set.h"
+#include "core/error.h"
+#include "core/output_set.h"
 
 #include <bit>
 #include <cmath>

@@ -2,8 +2,8 @@
 // NRRD (teem's "nearly raw raster data", http://teem.sourceforge.net/nrrd/format.html) for Volume:
 // the geometry travels as `space: left-posterior-superior`, `space directions` (axis × spacing, mm)
 // and `space origin` (mm), so any NRRD viewer (3D Slicer, ITK-SNAP) can check it. Standard library only.
-#include "hdr/progress.h"
-#include "render/volume.h"
+#include "core/progress.h"
+#include "core/volume.h"
 
 #include <filesystem>
 

@@ -1,6 +1,6 @@
 #include "render/operators.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <array>
 #include <utility>

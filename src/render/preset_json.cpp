@@ -1,7 +1,7 @@
 #include "render/preset_json.h"
 
-#include "hdr/error.h"
-#include "hdr/text_file.h"
+#include "core/error.h"
+#include "core/text_file.h"
 
 #include <nlohmann/json.hpp>
 

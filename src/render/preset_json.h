@@ -7,7 +7,7 @@
 //    "level": [[x, y], …], "a_star": [[x, a], …], "b_star": [[x, b], …],          (chroma optional)
 //    "reference_mm": 10,                                                          (optional)
 //    "focus_context": {"budget_fraction": 0.416}}                                 (optional)
-#include "hdr/display_profile.h"
+#include "hdr/display/display_profile.h"
 #include "render/auto_tf.h"
 #include "render/transfer_function.h"
 

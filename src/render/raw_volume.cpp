@@ -1,6 +1,6 @@
 #include "render/raw_volume.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <zlib.h>
 

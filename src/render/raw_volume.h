@@ -1,8 +1,8 @@
 #pragma once
 // Raw classic volumes (no header): the Stanford CT head (113 slices of 256×256 16-bit big-endian),
 // the tooth and engine (uint8, the engine gzip-compressed). Part of hdrvr_render_io (zlib).
-#include "hdr/progress.h"
-#include "render/volume.h"
+#include "core/progress.h"
+#include "core/volume.h"
 
 #include <array>
 #include <filesystem>

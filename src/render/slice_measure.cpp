@@ -1,6 +1,6 @@
 #include "render/slice_measure.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 // measure the same as a plain axial stack. The one measurement code of `hdrvr measure` and the
 // viewer's slice views. Standard library only.
 #include "render/mpr.h"
-#include "render/volume.h"
+#include "core/volume.h"
 
 #include <cstddef>
 

@@ -1,7 +1,7 @@
 #pragma once
 // The render layer's report plots, drawn by the one plot module (hdr/plot.h): the TF over the
 // operand's histogram (render's tf_histogram.png) and JND error against run time for the benchmarks.
-#include "hdr/plot.h"
+#include "hdr/plot/plot.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
 

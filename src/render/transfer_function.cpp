@@ -1,7 +1,7 @@
 #include "render/transfer_function.h"
 
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
 #include "render/derived_fields.h"
 
 #include <algorithm>

@@ -27,7 +27,7 @@
 //
 // Focus+context (paper §4, auto_tf.h focusContextRemap): a TF with `context` set shows the focus TF
 // where level(x) > 0 and, where it is 0, the context TF over the gradient magnitude.
-#include "hdr/display_profile.h"
+#include "hdr/display/display_profile.h"
 #include "render/operators.h"
 
 #include <algorithm>

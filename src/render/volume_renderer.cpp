@@ -1,7 +1,7 @@
 #include "render/volume_renderer.h"
 
-#include "hdr/error.h"
-#include "hdr/format_number.h"
+#include "core/error.h"
+#include "core/format_number.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 // fields + bound tables + a camera into an absolute-luminance image in cd/m² (plus chroma); it knows
 // nothing about displays beyond the tables' black and peak. CpuRaycaster is the reference; the GPU
 // path (src/render/vtk) is tested against it.
-#include "hdr/image.h"
-#include "hdr/progress.h"
+#include "core/image.h"
+#include "core/progress.h"
 #include "render/camera.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"

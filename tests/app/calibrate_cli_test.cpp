@@ -1,6 +1,6 @@
 // `hdrvr calibrate` end to end, through the real executable: outputs, exit codes, QA history.
-#include "hdr/image_io.h"
-#include "hdr/pq.h"
+#include "hdr/io/image_io.h"
+#include "hdr/perception/pq.h"
 #include "run_cli.h"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 #include "dicom/dcmtk_io.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
+#include "core/error.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

@@ -7,7 +7,7 @@
 #include "dicom/series_scanner.h"
 #include "dicom/uid.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
+#include "core/error.h"
 #include "test_support.h"
 
 #include <dcmtk/config/osconfig.h>

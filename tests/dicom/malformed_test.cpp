@@ -2,7 +2,7 @@
 // per-file message (STYLE.md §6, "Malformed inputs").
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
+#include "core/error.h"
 #include "test_support.h"
 
 #include <dcmtk/config/osconfig.h>

@@ -1,6 +1,6 @@
 // SeriesScanner on the shared data (MANIFEST.md): what is found, how series are split, what is skipped.
 #include "dicom/series_scanner.h"
-#include "hdr/error.h"
+#include "core/error.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

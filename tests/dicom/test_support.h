@@ -1,7 +1,7 @@
 #pragma once
 // Helpers for the DICOM tests: digests (OpenSSL libcrypto), a small NIfTI-1 reader (zlib), and
 // dcm2niix's voxel order (rows flipped: NIfTI j runs anterior→posterior reversed).
-#include "render/volume.h"
+#include "core/volume.h"
 
 #include <nlohmann/json.hpp>
 #include <openssl/evp.h>

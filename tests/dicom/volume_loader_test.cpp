@@ -2,7 +2,7 @@
 // per-file rescale, compressed variants, tilt correction within a stated tolerance.
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
+#include "core/error.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

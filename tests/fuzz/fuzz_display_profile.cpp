@@ -1,6 +1,6 @@
 // libFuzzer target: the display-profile JSON parser and validator must refuse or accept, never crash.
-#include "hdr/error.h"
-#include "hdr/profile_json.h"
+#include "core/error.h"
+#include "hdr/io/profile_json.h"
 
 #include <cstddef>
 #include <cstdint>

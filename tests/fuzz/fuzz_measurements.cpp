@@ -1,8 +1,8 @@
 // libFuzzer target: photometer measurement files (CSV and DCMTK .lut). The first byte picks the
 // reader ('L' → .lut, else CSV) so one corpus exercises both; bad input must be refused, never crash.
-#include "hdr/characteristic_curve.h"
-#include "hdr/error.h"
-#include "hdr/measurements.h"
+#include "hdr/display/characteristic_curve.h"
+#include "core/error.h"
+#include "hdr/display/measurements.h"
 
 #include <cstddef>
 #include <cstdint>

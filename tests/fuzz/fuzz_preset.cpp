@@ -1,5 +1,5 @@
 // libFuzzer target: transfer-function presets (JSON). Accepted presets must bind to a display.
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/preset_json.h"
 
 #include <cstddef>

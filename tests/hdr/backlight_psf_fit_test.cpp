@@ -1,10 +1,10 @@
 // Backlight PSF fit on synthetic captures of one lit LED.
-#include "hdr/backlight_psf_fit.h"
+#include "hdr/calibration/backlight_psf_fit.h"
 
-#include "hdr/calibration.h"
-#include "hdr/error.h"
-#include "hdr/image_io.h"
-#include "hdr/profile_json.h"
+#include "hdr/calibration/calibration.h"
+#include "core/error.h"
+#include "hdr/io/image_io.h"
+#include "hdr/io/profile_json.h"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // Display calibration: readers, characteristic curve, GSDF LUT against DCMTK's dcmdspfn, synthetic
 // displays through the conformance report, calibrated profiles and the session state.
-#include "hdr/calibration.h"
-#include "hdr/calibration_json.h"
-#include "hdr/characteristic_curve.h"
-#include "hdr/conformance.h"
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
-#include "hdr/measurements.h"
-#include "hdr/profile_json.h"
+#include "hdr/calibration/calibration.h"
+#include "hdr/io/calibration_json.h"
+#include "hdr/display/characteristic_curve.h"
+#include "hdr/calibration/conformance.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/display/measurements.h"
+#include "hdr/io/profile_json.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,14 +1,14 @@
 // What leaves hdrvr for a display carries its meaning: the PQ PNG's cICP, mDCv and cLLi chunks
 // (parsed back, CRCs checked), sBIT, luminance EXR headers, and the backlight drive image in the
 // encoding its profile names, bit for bit.
-#include "hdr/error.h"
-#include "hdr/image_io.h"
-#include "hdr/pq.h"
-#include "hdr/present.h"
-#include "hdr/present_io.h"
-#include "hdr/profile_json.h"
-#include "hdr/screen_levels.h"
-#include "hdr/test_images.h"
+#include "core/error.h"
+#include "hdr/io/image_io.h"
+#include "hdr/perception/pq.h"
+#include "hdr/display/present.h"
+#include "hdr/io/present_io.h"
+#include "hdr/io/profile_json.h"
+#include "hdr/display/screen_levels.h"
+#include "hdr/display/test_images.h"
 
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>

@@ -1,6 +1,6 @@
-#include "hdr/display_profile.h"
-#include "hdr/error.h"
-#include "hdr/profile_json.h"
+#include "hdr/display/display_profile.h"
+#include "core/error.h"
+#include "hdr/io/profile_json.h"
 
 #include <gtest/gtest.h>
 

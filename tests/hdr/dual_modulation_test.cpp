@@ -1,10 +1,10 @@
 // The dual-modulation backlight model and the two factorizations (jnd-optimal, seetzen).
-#include "hdr/dual_modulation.h"
-#include "hdr/error.h"
-#include "hdr/parallel.h"
-#include "hdr/present.h"
-#include "hdr/profile_json.h"
-#include "hdr/test_images.h"
+#include "hdr/display/dual_modulation.h"
+#include "core/error.h"
+#include "core/parallel.h"
+#include "hdr/display/present.h"
+#include "hdr/io/profile_json.h"
+#include "hdr/display/test_images.h"
 
 #include <gtest/gtest.h>
 

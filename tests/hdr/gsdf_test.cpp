@@ -1,4 +1,4 @@
-#include "hdr/gsdf.h"
+#include "hdr/perception/gsdf.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmimgle/digsdfn.h>

@@ -1,7 +1,7 @@
 // Output sets: all or nothing, the overwrite rule, no writes through symlinks, unique temporaries.
-#include "hdr/output_set.h"
+#include "core/output_set.h"
 
-#include "hdr/image_io.h"
+#include "hdr/io/image_io.h"
 
 #include <gtest/gtest.h>
 

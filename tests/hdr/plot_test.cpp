@@ -1,8 +1,8 @@
 // The report plot rasterizer and the conformance charts.
-#include "hdr/conformance_plot.h"
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
-#include "hdr/plot.h"
+#include "hdr/calibration/conformance_plot.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/plot/plot.h"
 
 #include <gtest/gtest.h>
 

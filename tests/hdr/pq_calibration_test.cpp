@@ -1,10 +1,10 @@
 // PQ monitors: tracking of ST 2084 and the correction LUT, on synthetic monitors with known errors.
-#include "hdr/pq_calibration.h"
+#include "hdr/calibration/pq_calibration.h"
 
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
-#include "hdr/pq.h"
-#include "hdr/profile_json.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/perception/pq.h"
+#include "hdr/io/profile_json.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // ST 2084 PQ: published reference points, edge rows, and the round trip.
-#include "hdr/pq.h"
+#include "hdr/perception/pq.h"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
-#include "hdr/dual_modulation.h"
-#include "hdr/error.h"
-#include "hdr/gsdf.h"
-#include "hdr/image_io.h"
-#include "hdr/jnd_error.h"
-#include "hdr/present.h"
-#include "hdr/present_io.h"
-#include "hdr/profile_json.h"
-#include "hdr/test_images.h"
-#include "hdr/tone_map.h"
+#include "hdr/display/dual_modulation.h"
+#include "core/error.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/io/image_io.h"
+#include "hdr/perception/jnd_error.h"
+#include "hdr/display/present.h"
+#include "hdr/io/present_io.h"
+#include "hdr/io/profile_json.h"
+#include "hdr/display/test_images.h"
+#include "hdr/display/tone_map.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 // The one progress callback: both listener forms see the same reports; counted reports and parts of
 // larger work give the fraction the listener sees.
-#include "hdr/progress.h"
+#include "core/progress.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "hdr/quantize.h"
+#include "core/quantize.h"
 
 #include <gtest/gtest.h>
 

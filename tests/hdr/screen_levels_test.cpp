@@ -1,8 +1,8 @@
 // Codes onto screens with fewer bits: identity where the bits are there, nearest level, and the
 // ordered dither whose 8 × 8 mean keeps the code; the JND error of both choices on a PQ ramp.
-#include "hdr/error.h"
-#include "hdr/pq.h"
-#include "hdr/screen_levels.h"
+#include "core/error.h"
+#include "hdr/perception/pq.h"
+#include "hdr/display/screen_levels.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include "render/mpr.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <gtest/gtest.h>
 

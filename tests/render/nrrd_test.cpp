@@ -1,5 +1,5 @@
 // NRRD writer and reader: geometry and values round-trip; bad headers are InputErrors.
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/nrrd.h"
 
 #include <gtest/gtest.h>

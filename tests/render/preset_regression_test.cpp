@@ -1,5 +1,5 @@
 // Inputs the fuzzers found (tests/fuzz/corpus/*/regression_*): each must be refused cleanly.
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/preset_json.h"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // field exactly, so over a circle of radius r on a plane the mean is f(centre), the SD is |g∥|·r/2
 // (g∥ the gradient's in-plane part: the variance of u·e over a uniform disc is r²/4), min and max are
 // f(centre) ∓ |g∥|·r, and the area is π·r².
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/mpr.h"
 #include "render/slice_measure.h"
 

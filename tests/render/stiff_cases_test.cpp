@@ -1,7 +1,7 @@
 // Stiff and extreme cases (issue 4): extinction up to 1e6/mm, targets at peak and at black, a display
 // spanning 1e-3 … 1e4 cd/m², degenerate volumes (1×1×1, one slice), anisotropic spacing, padding.
 // Everywhere: no NaN or Inf, errors bounded as stated per test.
-#include "hdr/gsdf.h"
+#include "hdr/perception/gsdf.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"

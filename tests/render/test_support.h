@@ -1,8 +1,8 @@
 #pragma once
 // Shared helpers for the render tests: built-in display profiles and small synthetic volumes.
-#include "hdr/error.h"
-#include "hdr/profile_json.h"
-#include "render/volume.h"
+#include "core/error.h"
+#include "hdr/io/profile_json.h"
+#include "core/volume.h"
 
 #include <filesystem>
 #include <memory>

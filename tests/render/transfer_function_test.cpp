@@ -1,6 +1,6 @@
 // Transfer functions in JND space and their binding: piecewise-linear evaluation, the DVR log mapping
 // (Eq. 4: a slab of D_ref reaches its target), the sum/max luminance tables, pre-integration tables.
-#include "hdr/gsdf.h"
+#include "hdr/perception/gsdf.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
 #include "test_support.h"

@@ -4,11 +4,11 @@
 #include "app/viewer/output_window.h"
 #include "app/viewer/pattern_window.h"
 
-#include "hdr/conformance_plot.h"
-#include "hdr/error.h"
-#include "hdr/measurements.h"
-#include "hdr/output_set.h"
-#include "hdr/profile_json.h"
+#include "hdr/calibration/conformance_plot.h"
+#include "core/error.h"
+#include "hdr/display/measurements.h"
+#include "core/output_set.h"
+#include "hdr/io/profile_json.h"
 
 #include <QCheckBox>
 #include <QCloseEvent>

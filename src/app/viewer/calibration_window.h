@@ -14,8 +14,8 @@
 // All arithmetic is the library's: this window parses, lays out and paints.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
-#include "hdr/calibration.h"
-#include "hdr/calibration_json.h"
+#include "hdr/calibration/calibration.h"
+#include "hdr/io/calibration_json.h"
 #include <filesystem>
 #include <memory>
 #include <optional>

@@ -1,7 +1,7 @@
 #include "app/viewer/display_image.h"
 
-#include "hdr/pq.h"
-#include "hdr/tone_map.h"
+#include "hdr/perception/pq.h"
+#include "hdr/display/tone_map.h"
 #include "render/chroma.h"
 
 #include <QObject>

@@ -2,10 +2,10 @@
 // Turning the renderer's absolute luminance into pixels for the ordinary screen the workstation runs
 // on (the "preview screen", an sdr DisplayProfile such as lcd-desktop-300), and the display-profile
 // outputs into pixels for the full-screen output window.
-#include "hdr/display_profile.h"
-#include "hdr/image.h"
-#include "hdr/present.h"
-#include "hdr/screen_levels.h"
+#include "hdr/display/display_profile.h"
+#include "core/image.h"
+#include "hdr/display/present.h"
+#include "hdr/display/screen_levels.h"
 
 #include <QImage>
 #include <QString>

@@ -1,6 +1,6 @@
 #include "app/viewer/import_dialog.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <QDialogButtonBox>
 #include <QFileDialog>

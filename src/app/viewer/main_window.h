@@ -8,7 +8,7 @@
 #include "app/viewer/render_controller.h"
 #include "app/viewer/slice_view.h"
 #include "app/viewer/volume_import.h"
-#include "hdr/profile_json.h"
+#include "hdr/io/profile_json.h"
 #include <map>
 #include <memory>
 #include <optional>

@@ -6,9 +6,9 @@
 // Escape closes it.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
-#include "hdr/display_profile.h"
-#include "hdr/present.h"
-#include "hdr/screen_levels.h"
+#include "hdr/display/display_profile.h"
+#include "hdr/display/present.h"
+#include "hdr/display/screen_levels.h"
 
 #include <cstdint>
 #include <functional>

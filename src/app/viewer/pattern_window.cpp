@@ -3,7 +3,7 @@
 #include "app/viewer/display_image.h"
 #include "app/viewer/output_window.h"
 
-#include "hdr/calibration.h"
+#include "hdr/calibration/calibration.h"
 
 #include <QKeyEvent>
 #include <QPainter>

@@ -1,7 +1,7 @@
 #include "app/viewer/preset_io.h"
 
-#include "hdr/error.h"
-#include "hdr/output_set.h"
+#include "core/error.h"
+#include "core/output_set.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Saving a TF preset in the format render/preset_json.h reads (levels in JND of the display it was
 // made on, "unit": "jnd"; or as fractions of its JND budget, "unit": "fraction").
-#include "hdr/display_profile.h"
+#include "hdr/display/display_profile.h"
 #include "render/preset_json.h"
 
 #include <filesystem>

@@ -1,6 +1,6 @@
 #include "app/viewer/render_controller.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <QMetaObject>
 #include <QtConcurrent/QtConcurrent>

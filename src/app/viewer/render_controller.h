@@ -7,7 +7,7 @@
 // applied to the projected maxima (applyMaxTf), exact and without rendering again.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
-#include "hdr/display_profile.h"
+#include "hdr/display/display_profile.h"
 #include "render/auto_tf.h"
 #include "render/camera.h"
 #include "render/derived_fields.h"

@@ -4,8 +4,8 @@
 #include "app/viewer/display_image.h"
 #include "app/viewer/output_window.h"
 
-#include "hdr/error.h"
-#include "hdr/profile_json.h"
+#include "core/error.h"
+#include "hdr/io/profile_json.h"
 
 #include <QApplication>
 

@@ -2,8 +2,8 @@
 // `hdrvr-viewer --show FILE.png`: a drive image full screen, 1:1, through the output window's path
 // (a window at the screen's own depth), until Esc — for QA patterns and for tests that read the
 // screen back.
-#include "hdr/image_io.h"
-#include "hdr/screen_levels.h"
+#include "hdr/io/image_io.h"
+#include "hdr/display/screen_levels.h"
 
 #include <cstdint>
 #include <string>

@@ -1,6 +1,6 @@
 #include "app/viewer/slice_view.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <QKeyEvent>
 #include <QMouseEvent>

@@ -19,7 +19,7 @@
 #ifndef Q_MOC_RUN
 #include "render/mpr.h"
 #include "render/slice_measure.h"
-#include "render/volume.h"
+#include "core/volume.h"
 #include <memory>
 #include <optional>
 #include <vector>

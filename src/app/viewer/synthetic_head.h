@@ -2,7 +2,7 @@
 // A synthetic CT head built in code (HU): skin, fat, skull with diploë, brain with grey/white contrast,
 // ventricles, a sinus with air and dense teeth, in air. The viewer's default volume in a build without
 // the DICOM importer, and a small input for the GUI tests.
-#include "render/volume.h"
+#include "core/volume.h"
 
 namespace hdrvr::viewer {
 

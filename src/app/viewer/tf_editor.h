@@ -7,7 +7,7 @@
 // the same canvas when selected as the channel.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
-#include "hdr/display_profile.h"
+#include "hdr/display/display_profile.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
 #include <memory>

@@ -10,7 +10,7 @@
 #include "app/viewer/vtk_gl_view.h"
 #endif
 
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/operators.h"
 
 #include <QApplication>

@@ -1,6 +1,6 @@
 #include "app/viewer/volume_import.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/raw_volume.h"
 
 #include <algorithm>

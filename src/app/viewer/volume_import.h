@@ -4,8 +4,8 @@
 // raw classic volumes (the Stanford CT head folder, "FILE:WxHxD:TYPE[:SXxSYxSZ]"). Nothing here takes
 // the application down: a broken file becomes a skipped entry with its reason, a failed load an
 // InputError the dialog shows. Patient identity travels separately and is shown only on request.
-#include "hdr/progress.h"
-#include "render/volume.h"
+#include "core/progress.h"
+#include "core/volume.h"
 
 #include <array>
 #include <filesystem>

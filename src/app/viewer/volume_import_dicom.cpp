@@ -4,7 +4,7 @@
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
-#include "hdr/error.h"
+#include "core/error.h"
 
 namespace hdrvr::viewer {
 

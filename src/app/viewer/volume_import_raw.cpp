@@ -3,7 +3,7 @@
 #include "app/viewer/synthetic_head.h"
 #include "app/viewer/volume_import.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 namespace hdrvr::viewer {
 

@@ -1,5 +1,5 @@
 # hdrvr_render_vtk: the VTK render paths (the only VTK user, STYLE.md §1):
-#  - VtkGpuRenderer (issue 5, vtk_renderer.h): vtkGPUVolumeRayCastMapper with the CPU reference's
+#  - VtkGpuRenderer (vtk_renderer.h): vtkGPUVolumeRayCastMapper with the CPU reference's
 #    integral in a shader replacement, float read-back; its public header includes no VTK header;
 #  - VTK's stock CPU and GPU ray casters as peers for `hdrvr bench render` (vtk_raycaster.h).
 # Needs an X server at run time (Debian's VTK has no EGL/OSMesa): run under `xvfb-run -a`.

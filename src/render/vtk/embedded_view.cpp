@@ -1,6 +1,6 @@
 #include "render/vtk/embedded_view.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/vtk/gpu_scene.h"
 
 #include <vtkCommand.h>

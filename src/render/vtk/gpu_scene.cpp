@@ -1,6 +1,6 @@
 #include "render/vtk/gpu_scene.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/vtk/exact_raycast_glsl.h"
 #include "render/vtk/float_readback_pass.h"
 #include "render/shade_table.h"

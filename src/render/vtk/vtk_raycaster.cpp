@@ -1,6 +1,6 @@
 #include "render/vtk/vtk_raycaster.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>

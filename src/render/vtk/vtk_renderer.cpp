@@ -1,6 +1,6 @@
 #include "render/vtk/vtk_renderer.h"
 
-#include "hdr/error.h"
+#include "core/error.h"
 #include "render/vtk/gpu_scene.h"
 
 #include <vtkNew.h>

@@ -9,11 +9,11 @@
 #include "app/viewer/main_window.h"
 #include "app/viewer/pattern_window.h"
 
-#include "hdr/calibration.h"
-#include "hdr/calibration_json.h"
-#include "hdr/gsdf.h"
-#include "hdr/measurements.h"
-#include "hdr/profile_json.h"
+#include "hdr/calibration/calibration.h"
+#include "hdr/io/calibration_json.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/display/measurements.h"
+#include "hdr/io/profile_json.h"
 
 #include <QAction>
 #include <QApplication>

@@ -3,9 +3,9 @@
 #include "app/viewer/display_image.h"
 #include "app/viewer/show_image.h"
 
-#include "hdr/error.h"
-#include "hdr/profile_json.h"
-#include "hdr/tone_map.h"
+#include "core/error.h"
+#include "hdr/io/profile_json.h"
+#include "hdr/display/tone_map.h"
 
 #include <gtest/gtest.h>
 

@@ -10,9 +10,9 @@
 #include "app/viewer/synthetic_head.h"
 #include "app/viewer/tf_editor.h"
 
-#include "hdr/gsdf.h"
-#include "hdr/image_io.h"
-#include "hdr/present.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/io/image_io.h"
+#include "hdr/display/present.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 

@@ -1,6 +1,6 @@
 #include "app/viewer/preset_io.h"
 
-#include "hdr/profile_json.h"
+#include "hdr/io/profile_json.h"
 #include "render/preset_json.h"
 
 #include <gtest/gtest.h>

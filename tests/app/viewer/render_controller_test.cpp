@@ -5,7 +5,7 @@
 #include "app/viewer/render_controller.h"
 #include "app/viewer/synthetic_head.h"
 
-#include "hdr/profile_json.h"
+#include "hdr/io/profile_json.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 

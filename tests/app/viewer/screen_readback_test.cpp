@@ -10,10 +10,10 @@
 #include "app/viewer/output_window.h"
 #include "app/viewer/pattern_window.h"
 
-#include "hdr/calibration.h"
-#include "hdr/image_io.h"
-#include "hdr/present.h"
-#include "hdr/screen_levels.h"
+#include "hdr/calibration/calibration.h"
+#include "hdr/io/image_io.h"
+#include "hdr/display/present.h"
+#include "hdr/display/screen_levels.h"
 
 #include <QAction>
 #include <QApplication>

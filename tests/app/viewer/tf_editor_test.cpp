@@ -2,7 +2,7 @@
 
 #include "app/viewer/tf_editor.h"
 
-#include "hdr/profile_json.h"
+#include "hdr/io/profile_json.h"
 
 #include <QApplication>
 #include <QMouseEvent>

@@ -13,8 +13,8 @@
 #include "app/viewer/synthetic_head.h"
 #include "app/viewer/vtk_gl_view.h"
 
-#include "hdr/gsdf.h"
-#include "hdr/profile_json.h"
+#include "hdr/perception/gsdf.h"
+#include "hdr/io/profile_json.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 

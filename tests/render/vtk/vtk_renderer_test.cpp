@@ -3,8 +3,8 @@
 // GPU luminance image matches the CPU reference within 1 JND at p99 and 3 JND max, with no NaN/Inf.
 // Needs an X server (CTest label `xserver`; the README's test command runs ctest under xvfb-run).
 // Each comparison prints its figures: "[gpu-vs-cpu] <scene> <case>: p99 … max … mean … JND".
-#include "hdr/error.h"
-#include "hdr/jnd_error.h"
+#include "core/error.h"
+#include "hdr/perception/jnd_error.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 #include "render/image_compare.h"

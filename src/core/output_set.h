@@ -1,0 +1,96 @@
+#pragma once
+// A command's whole output folder written as one set: every file goes into a private staging
+// folder on the same file system (unique per process), and commit() puts the set in place at once —
+// the staging folder swapped with the target (renameat2 RENAME_EXCHANGE), or, where the target
+// cannot be swapped (a mount point, ".", no write access to its parent), file by file under an
+// exclusive lock with report.json last. Until commit() the target is untouched; a set that is not
+// committed (an error, a cancel) is removed with everything in it. Nothing is written through a
+// symlink: files are created in the staging folder and renamed, which replaces a link, never its
+// target. A target that is itself a symlink is refused: writing the set would replace what the link
+// points to.
+//
+// The overwrite rule: a target that does not exist or is empty is used; one that holds an earlier
+// result of the same command (its marker file names the command) is replaced as a whole (no stale
+// files of the earlier set stay); anything else is refused with OutputError unless `overwrite`.
+#include "core/error.h"
+#include "core/progress.h"
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace hdrvr {
+
+// The output cannot be written (a folder that is busy, refused, read-only, full…); the CLI maps it
+// to exit code 4. The message names the file or folder and the system's reason.
+class OutputError : public Error {
+public:
+    using Error::Error;
+};
+
+// A file written in parts (a volume too large to hold twice) and put in place whole: the parts go to
+// a sibling temporary file unique to this process and call, and commit() renames it over `file` once
+// every write, the fsync and the close succeeded — a reader sees the old file or the new one, never a
+// part. A link at `file` is replaced, never written through. Not committed (an error, a cancel), the
+// temporary file is removed. Failures throw OutputError naming the file (inside an OutputSet's
+// staging folder: the file's place in the target) and the system's reason ("No space left on
+// device").
+class AtomicFile {
+public:
+    explicit AtomicFile(std::filesystem::path file);
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    void write(std::string_view bytes);
+    void commit();
+
+private:
+    [[noreturn]] void fail(int err);
+    std::filesystem::path file_, tmp_;
+    int fd_ = -1;
+};
+
+// The whole of `bytes` written to `file` as one AtomicFile.
+void writeFileAtomically(const std::filesystem::path& file, std::string_view bytes);
+// A sibling temporary name for `file`, unique to this process and call: ".NAME.PID.N.tmp".
+std::filesystem::path uniqueTemporarySibling(const std::filesystem::path& file);
+
+class OutputSet {
+public:
+    // `command` names the kind of result ("render", "present", …) for the overwrite rule. Creates the
+    // staging folder; throws OutputError when the target is a file, or refused by the rule (checked
+    // again at commit), or the staging folder cannot be made.
+    OutputSet(std::filesystem::path target, std::string command, bool overwrite);
+    ~OutputSet();
+    OutputSet(const OutputSet&) = delete;
+    OutputSet& operator=(const OutputSet&) = delete;
+
+    // Where to write the set's file `name` before commit().
+    std::filesystem::path path(std::string_view name) const { return staging_ / std::string(name); }
+    const std::filesystem::path& staging() const { return staging_; }
+    const std::filesystem::path& target() const { return target_; }
+
+    // Puts the set in place (see above). Throws OutputError ("folder busy" when another process holds
+    // the target's lock for longer than a few seconds); the target then holds what it held before.
+    // A cancel asked through `progress` before the set goes in place throws Cancelled instead: work
+    // that was cancelled while its last files were written leaves no result.
+    void commit(const ProgressCallback& progress = {});
+
+    // Whether `target` may be written without overwrite: it does not exist, is an empty folder or
+    // holds an earlier result of `command` (the rule above). For an interface that asks first.
+    static bool usableWithoutOverwrite(const std::filesystem::path& target, const std::string& command);
+
+    // The marker file that names the command whose result a folder holds.
+    static constexpr const char* kMarker = ".hdrvr-result";
+
+private:
+    void checkTarget() const;
+    void registerStaging();
+    std::string otherWriters() const;
+    std::filesystem::path target_, staging_;
+    std::string command_;
+    bool overwrite_, committed_ = false, stagedInside_ = false;
+};
+
+}  // namespace hdrvr
