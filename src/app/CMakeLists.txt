@@ -15,6 +15,16 @@ target_include_directories(hdrvr_app_progress PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_app_progress PRIVATE hdrvr::warnings)
 add_library(hdrvr::app_progress ALIAS hdrvr_app_progress)
 
+# The renderer registry with this build's factories (the CPU reference; the VTK GPU path with VTK),
+# shared by the CLI and the viewer.
+add_library(hdrvr_app_renderers STATIC renderers.cpp)
+target_include_directories(hdrvr_app_renderers PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_app_renderers PUBLIC hdrvr::render_cpu PRIVATE hdrvr::warnings)
+if(TARGET hdrvr_render_vtk)
+  target_link_libraries(hdrvr_app_renderers PUBLIC hdrvr::render_vtk)
+endif()
+add_library(hdrvr::app_renderers ALIAS hdrvr_app_renderers)
+
 add_executable(hdrvr
   main.cpp
   cli.cpp
@@ -46,7 +56,7 @@ target_compile_definitions(hdrvr PRIVATE
   HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
   HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::dicom hdrvr::nrrd hdrvr::render
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::app_renderers hdrvr::dicom hdrvr::nrrd hdrvr::render
   hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 if(TARGET hdrvr_render_vtk)
   target_link_libraries(hdrvr PRIVATE hdrvr::render_vtk)

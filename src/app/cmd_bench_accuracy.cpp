@@ -11,7 +11,7 @@
 #include "hdr/parallel.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "render/tf_plot.h"
 
@@ -106,9 +106,15 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
 
         // The progress line counts measurements: the CT head's three references, then one per row.
         const ProgressCallback progress = app::cliProgress();
-        int measurements = o->noHead ? 0 : 3;
-        for (const Case& c : cases) measurements += (c.tables.kind == OperatorKind::Max ? 1 : 2) * int(o->steps.size());
-        if (!o->noHead) measurements += (2 + 2 + 1) * int(o->steps.size());
+        // The CT head is rendered with the value operator of each kind: the table's rows over the value.
+        std::vector<const OperatorInfo*> headOps;
+        for (const OperatorInfo& i : kOperators)
+            if (i.operand == Operand::Value) headOps.push_back(&i);
+        const auto settingsOf = [](Operator op) { return operatorInfo(op).preintegrable ? 2 : 1; };  // plain, pre-int.
+        int measurements = o->noHead ? 0 : int(headOps.size());
+        for (const Case& c : cases) measurements += settingsOf(c.tables.op) * int(o->steps.size());
+        if (!o->noHead)
+            for (const OperatorInfo* h : headOps) measurements += settingsOf(h->op) * int(o->steps.size());
         int started = 0;
         const auto nextMeasurement = [&]() {
             if (progress && !progress("bench accuracy", started, measurements, "measurements")) throw Cancelled();
@@ -132,14 +138,12 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
             cam.width = cam.height = o->headSize;
             cam.elevation_deg = 10;
             cam.azimuth_deg = 30;
-            struct HeadOp { Operator op; TransferFunction tf; };
-            for (const HeadOp& h : {HeadOp{Operator::Dvr, dvr}, HeadOp{Operator::SumValue, linearRamp(*fields, Operand::Value, profile)},
-                                    HeadOp{Operator::MaxValue, linearRamp(*fields, Operand::Value, profile)}}) {
+            for (const OperatorInfo* h : headOps) {
                 Case c;
                 c.scene = "ct-head";
-                c.op = toString(h.op);
+                c.op = h->name;
                 c.fields = fields;
-                c.tables = bind(h.tf, profile, h.op, *fields);
+                c.tables = bind(h->kind == OperatorKind::Dvr ? dvr : linearRamp(*fields, Operand::Value, profile), profile, h->op, *fields);
                 c.camera = cam;
                 c.analytic = false;
                 RenderSettings ref;
@@ -155,9 +159,9 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         std::vector<Row> rows;
         const RenderSettings defaults;
         for (const Case& c : cases) {
-            const bool isMax = c.tables.kind == OperatorKind::Max;
+            const bool isMax = c.tables.kind == OperatorKind::Max, preintegrable = operatorInfo(c.tables.op).preintegrable;
             for (bool pre : {false, true}) {
-                if (isMax && pre) continue;  // max has no pre-integration
+                if (pre && !preintegrable) continue;  // max has no pre-integration
                 for (double step : o->steps) {
                     RenderSettings s;
                     s.step_voxels = step;

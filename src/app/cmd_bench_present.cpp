@@ -10,7 +10,7 @@
 #include "hdr/present.h"
 #include "hdr/test_images.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/raw_volume.h"
 
 #include <algorithm>

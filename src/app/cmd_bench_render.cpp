@@ -6,13 +6,13 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/renderers.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
 #include "hdr/tone_map.h"
 #include "hdr/parallel.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_raycaster.h"
@@ -66,7 +66,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         cam.elevation_deg = 10;
         const size_t volumeBytes = in.volume->hu.size() * sizeof(float);
         nlohmann::json rows = nlohmann::json::array();
-        CpuRaycaster ours;
+        const std::unique_ptr<VolumeRenderer> ours = app::renderers().make(kCpuRaycasterName);
 #ifdef HDRVR_HAVE_VTK
         // Our GPU path (issue 5): one renderer (one context, shaders compiled once per operator).
         const bool vtkPeers = !o->noVtk && vtkDisplayAvailable();
@@ -98,7 +98,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             refS.step_voxels = 1.0 / 8;
             refS.early_termination = 0;
             refS.progress = renderPart(nextSetting(), 0, 1);
-            const RenderResult ref = ours.render(fields, t, cam, refS);
+            const RenderResult ref = ours->render(fields, t, cam, refS);
             auto add = [&](const std::string& who, const std::string& setting, const RenderResult& res, double first) {
                 const JndErrorStats e = jndDifference(res.luminance, ref.luminance);
                 if (dump) {
@@ -128,17 +128,17 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 s.preintegrate = pre;
                 s.split_at_cells = split;
                 // Max ignores pre-integration: its "pre-int." and "plain" rows would repeat others.
-                if (c.op != Operator::Dvr && ((pre && std::string(label) == "shared step, pre-int.") ||
+                if (!operatorInfo(c.op).preintegrable && ((pre && std::string(label) == "shared step, pre-int.") ||
                                               std::string(label).find("plain") != std::string::npos))
                     continue;
                 std::vector<RenderResult> runs;
                 const int reps = std::max(1, o->reps);
                 for (int i = 0; i < reps; ++i) {
                     s.progress = renderPart(setting, i, reps);
-                    runs.push_back(ours.render(fields, t, cam, s));
+                    runs.push_back(ours->render(fields, t, cam, s));
                 }
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
-                add(ours.name(), std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)", runs[runs.size() / 2], 0);
+                add(ours->name(), std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)", runs[runs.size() / 2], 0);
                 oursBySetting[label] = runs[runs.size() / 2];
             }
 #ifdef HDRVR_HAVE_VTK
@@ -148,7 +148,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 if (!gpuPath) break;
                 const int part = nextSetting();
                 // Max ignores pre-integration: its "pre-int." and "plain" rows would repeat others.
-                if (c.op != Operator::Dvr && ((pre && std::string(label) == "shared step, pre-int.") ||
+                if (!operatorInfo(c.op).preintegrable && ((pre && std::string(label) == "shared step, pre-int.") ||
                                               std::string(label).find("plain") != std::string::npos))
                     continue;
                 RenderSettings s;
@@ -202,7 +202,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             if (peer["renderer"] != "vtkFixedPointVolumeRayCastMapper") continue;
             const nlohmann::json* best = nullptr;
             for (const auto& j : rows)
-                if (j["renderer"] == ours.name() && j["operator"] == peer["operator"] &&
+                if (j["renderer"] == ours->name() && j["operator"] == peer["operator"] &&
                     j["jnd_error"]["p99"].get<double>() <= peer["jnd_error"]["p99"].get<double>() &&
                     j["jnd_error"]["mean"].get<double>() <= peer["jnd_error"]["mean"].get<double>() &&
                     (!best || j["seconds"].get<double>() < (*best)["seconds"].get<double>()))
@@ -235,7 +235,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << j["jnd_error"]["mean"].get<double>() << std::setw(9) << j["jnd_error"]["p99"].get<double>()
                       << std::setw(9) << j["jnd_error"]["max"].get<double>() << "\n";
         for (const auto& j : gpuVsCpu)
-            std::cout << std::fixed << std::setprecision(3) << "vtk-gpu vs cpu-raycaster, " << j["operator"].get<std::string>()
+            std::cout << std::fixed << std::setprecision(3) << kVtkGpuName << " vs " << kCpuRaycasterName << ", " << j["operator"].get<std::string>()
                       << " " << j["setting"].get<std::string>() << ": p99 " << j["jnd_error"]["p99"].get<double>() << " max "
                       << j["jnd_error"]["max"].get<double>() << " JND; " << std::setprecision(1)
                       << j["gpu_seconds"].get<double>() * 1e3 << " ms vs " << j["cpu_seconds"].get<double>() * 1e3

@@ -2,6 +2,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/renderers.h"
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
@@ -12,15 +13,11 @@
 #include "hdr/present_io.h"
 #include "render/auto_tf.h"
 #include "render/chroma.h"
-#include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "render/nrrd.h"
 #include "render/preset_json.h"
 #include "render/raw_volume.h"
 #include "render/tf_plot.h"
-#ifdef HDRVR_HAVE_VTK
-#include "render/vtk/vtk_renderer.h"
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -120,7 +117,7 @@ struct Opts {
     std::string input, raw, series, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
-    std::string renderer = "cpu", factorization = "jnd-optimal";
+    std::string renderer = kCpuRaycasterName, factorization = "jnd-optimal";
     bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
 };
 
@@ -144,14 +141,11 @@ TransferFunction focusSelection(const Opts& o, const DerivedFields& f, const Dis
     return user;
 }
 
-// --renderer: the CPU reference or the VTK GPU path (issue 5; needs an X server, e.g. xvfb-run -a).
-std::unique_ptr<VolumeRenderer> makeRenderer(const std::string& name) {
-    if (name == "cpu") return std::make_unique<CpuRaycaster>();
-#ifdef HDRVR_HAVE_VTK
-    return makeVtkRenderer();
-#else
-    throw InputError("--renderer gpu: this hdrvr was built without VTK; expected --renderer cpu");
-#endif
+// --operator's help: every row of the operator table, "name: description".
+std::string operatorHelp() {
+    std::string help;
+    for (const OperatorInfo& i : kOperators) help += std::string(help.empty() ? "" : "; ") + i.name + ": " + i.description;
+    return help;
 }
 
 }  // namespace
@@ -164,8 +158,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                                        "none: the built-in CT head phantom through the DICOM importer");
     sub->add_option("--series", o->series, "DICOM series to render: UID or index (default: the largest intact CT volume)");
     sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (TYPE uint8, uint16le/be, int16le/be, float32le; .gz ok)");
-    sub->add_option("--operator", o->op, "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product")
-        ->capture_default_str();
+    sub->add_option("--operator", o->op, operatorHelp())->capture_default_str();
     sub->add_option("--tf", o->tf, "ramp (JND-linear), auto (JND histogram equalization), focus-context, or PRESET.json")
         ->capture_default_str();
     sub->add_option("--profile,-p", o->profile, "Display profile name or JSON file")->capture_default_str();
@@ -189,8 +182,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--focus", o->focus, "focus-context: value range LO:HI of the focus (default: Otsu threshold … max)");
     sub->add_option("--context-budget", o->budget, "focus-context: JNDs reserved for context")->capture_default_str();
     sub->add_flag("--json", o->json, "Print report.json on stdout");
-    sub->add_option("--renderer", o->renderer, "cpu (the reference) or gpu (VTK's GPU ray caster; needs an X server)")
-        ->check(CLI::IsMember({"cpu", "gpu"}))
+    // An unknown name is a usage error (exit 2); a renderer this build lacks, an input error (exit 3).
+    sub->add_option("--renderer", o->renderer, app::renderers().help())
+        ->check(CLI::IsMember(app::renderers().spellings()))
         ->capture_default_str();
     addFactorizationOption(sub, o->factorization);
     r.add(sub, [o]() -> int {
@@ -226,8 +220,12 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 tf = jndHistogramEqualize(fields, operand, profile);
             }
         } else if (o->tf == "focus-context") {
-            if (kindOf(op) == OperatorKind::Max)
-                throw InputError("--tf focus-context applies to dvr and sum-value, not " + o->op);
+            if (!operatorInfo(op).focus_context) {
+                std::string valid;
+                for (const OperatorInfo& i : kOperators)
+                    if (i.focus_context) valid += std::string(valid.empty() ? "" : ", ") + i.name;
+                throw InputError("--tf focus-context applies to " + valid + ", not " + o->op);
+            }
             FocusContextOptions fo;
             fo.budget_jnd = o->budget;
             tf = focusContextRemap(focusSelection(*o, fields, profile), fields, profile, fo);
@@ -278,7 +276,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             rs.shading.enabled = true;
             rs.shading.limit_jnd = o->shading;
         }
-        const auto renderer = makeRenderer(o->renderer);
+        const auto renderer = app::renderers().make(o->renderer);
         RenderResult res = renderer->render(fields, tables, cam, rs);
         if (equalizeProjected) {
             tf = jndHistogramEqualizeProjected(res, operand, profile);
@@ -333,7 +331,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 {"step_mm", res.step_mm},
                 {"steps", res.samples},
                 {"skipped_steps", res.skipped_samples},
-                {"preintegrated", rs.preintegrate && kindOf(op) != OperatorKind::Max && !tables.context},
+                {"preintegrated", rs.preintegrate && operatorInfo(op).preintegrable && !tables.context},
                 {"reference_mm", tables.reference_mm},
                 {"clipped_pixels", res.clipped_pixels},
                 {"volume", {{"dims", in.volume->dims}, {"spacing_mm", in.volume->spacing_mm}}},

@@ -1,4 +1,5 @@
-# hdrvr_render: volume, derived fields, transfer functions, CPU reference renderer (issue 4).
+# hdrvr_render: volume, derived fields, transfer functions, the renderer interface and registry;
+# the CPU reference renderer is cpu/ (hdrvr_render_cpu), the VTK GPU path vtk/.
 add_library(hdrvr_volume INTERFACE)
 target_include_directories(hdrvr_volume INTERFACE ${PROJECT_SOURCE_DIR}/src)
 add_library(hdrvr::volume ALIAS hdrvr_volume)
@@ -10,8 +11,8 @@ add_library(hdrvr_render STATIC
   transfer_function.cpp
   auto_tf.cpp
   camera.cpp
-  cpu_raycaster.cpp
   volume_renderer.cpp
+  renderer_registry.cpp
   chroma.cpp
   analytic_scenes.cpp
   image_compare.cpp
@@ -39,6 +40,7 @@ target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::volume PRIVATE hdrvr::hdr hdrvr::warnings)
 add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
 
+add_subdirectory(cpu)
 if(HDRVR_WITH_VTK)
   add_subdirectory(vtk)  # the VTK GPU render path (issue 5)
 endif()

@@ -3,7 +3,7 @@
 // m(ℓ, s) = (L(ℓ − N(1 − s)) − L_black) / (L(ℓ) − L_black), the factor by which a sample of TF level ℓ
 // and Phong factor s ∈ [0, 1] scales its emission, tabulated at the integer levels 0 … ⌈ℓ_max⌉ + 1 and
 // 33 Phong factors, bilinear between (the GPU path uploads `m` and interpolates it the same way).
-// The same table as CpuRaycaster's (cpu_raycaster.cpp), which should use this header.
+// The same table as CpuRaycaster's (cpu/march_exact.h, shadeAt).
 #include "render/transfer_function.h"
 
 #include <algorithm>

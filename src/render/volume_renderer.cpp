@@ -33,4 +33,45 @@ void checkRenderSettings(const RenderSettings& s, const Camera& camera, const Vo
                          ": a larger step or a smaller image");
 }
 
+// The result helpers every renderer shares (volume_renderer.h).
+void sumToLuminance(const std::vector<double>& sumAcc, const RenderTables& t, RenderResult& out) {
+    double scale = 1.0 / t.reference_mm;
+    if (t.sum_normalization == SumNormalization::ImageMax) {
+        const double top = *std::max_element(t.level.y.begin(), t.level.y.end());
+        const double mx = sumAcc.empty() ? 0.0 : *std::max_element(sumAcc.begin(), sumAcc.end());
+        scale = mx > 0 ? (t.luminanceAtLevel(top) - t.black_cd_m2) / mx : 0.0;
+    }
+    for (size_t i = 0; i < sumAcc.size(); ++i) {
+        double L = t.black_cd_m2 + sumAcc[i] * scale;
+        if (L > t.peak_cd_m2) {
+            L = t.peak_cd_m2;
+            ++out.clipped_pixels;
+        }
+        out.luminance.data[i] = static_cast<float>(L);
+    }
+}
+
+RenderResult blankResult(int W, int H, const RenderTables& t, double step_mm) {
+    RenderResult out;
+    out.step_mm = step_mm;
+    out.luminance = Image(W, H, 1, static_cast<float>(t.black_cd_m2));
+    if (t.chroma) {
+        out.a_star = Image(W, H, 1, 0.0f);
+        out.b_star = Image(W, H, 1, 0.0f);
+    }
+    if (t.kind == OperatorKind::Max) {
+        out.projected = Image(W, H, 1, 0.0f);
+        out.hit.assign(size_t(W) * H, 0);
+    }
+    return out;
+}
+
+Image applyMaxTf(const RenderResult& r, const RenderTables& t) {
+    Image out(r.projected.width, r.projected.height, 1, static_cast<float>(t.black_cd_m2));
+    for (size_t i = 0; i < out.data.size(); ++i)
+        if (i < r.hit.size() && r.hit[i])
+            out.data[i] = static_cast<float>(t.luminanceAtLevel(t.level_tf(r.projected.data[i])));
+    return out;
+}
+
 }  // namespace hdrvr

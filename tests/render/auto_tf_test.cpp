@@ -1,7 +1,7 @@
 // Automatic TFs: JND-space ramp, histogram equalization (data space, image space; degenerate
 // histograms), focus+context remapping (paper §4).
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

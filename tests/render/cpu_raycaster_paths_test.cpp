@@ -3,7 +3,7 @@
 // and neighbour guess), the tight loop for uniform steps, and DVR by optical depth alone (no chroma,
 // shading or context) against the transmittance product the rich path keeps.
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "render/raw_volume.h"
 #include "test_support.h"

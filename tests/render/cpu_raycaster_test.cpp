@@ -1,7 +1,7 @@
 // The CPU reference ray caster against closed forms (analytic_scenes.h): homogeneous slab and sphere
 // (DVR, several optical depths), constant cube (sum and max, exact).
 #include "render/analytic_scenes.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "test_support.h"
 

@@ -7,7 +7,7 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/mpr.h"
 #include "render/raw_volume.h"
 #include "test_support.h"

@@ -44,8 +44,10 @@ TEST(RenderCli, EveryOperatorAndTfKindWritesTheDocumentedOutputs) {
         {"max-value", "auto"}, {"max-product", "ramp"}, {"sum-value", "focus-context"}};
     int i = 0;
     for (const auto& r : rows) {
+        // The renderer by its name and by its older CLI alias, alternately: report.json says the name.
+        const std::string renderer = i % 2 ? "cpu" : "cpu-raycaster";
         const fs::path out = base / std::to_string(i++);
-        ASSERT_EQ(run("render --raw " + toothSpec() + " --operator " + r.op + " --tf " + r.tf +
+        ASSERT_EQ(run("render --raw " + toothSpec() + " --operator " + r.op + " --tf " + r.tf + " --renderer " + renderer +
                       " --profile lcd-medical-800 --size 24x20 --step 1 --out " + out.string()),
                   0)
             << r.op << " " << r.tf;
@@ -54,6 +56,7 @@ TEST(RenderCli, EveryOperatorAndTfKindWritesTheDocumentedOutputs) {
         const auto rep = readJson(out / "report.json");
         const auto& ren = rep["render"];
         EXPECT_EQ(ren["operator"], r.op);
+        EXPECT_EQ(ren["renderer"], "cpu-raycaster") << renderer;
         EXPECT_GT(ren["steps"].get<double>(), 0);
         EXPECT_GE(ren["seconds"].get<double>(), 0);
         EXPECT_EQ(ren["jnd_steps"], rep["jnd_steps"]);
@@ -87,6 +90,7 @@ TEST(RenderCli, BadInputAndOutputGiveTheDocumentedExitCodes) {
     EXPECT_EQ(run("render --operator mip --raw f.raw:2x2x2:uint8"), 3);
     EXPECT_NE(run("render --size 10"), 0);
     EXPECT_EQ(run("render --bogus-option"), 2);
+    EXPECT_EQ(run("render --renderer opengl --raw f.raw:2x2x2:uint8"), 2);  // not a renderer's name
     if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
     EXPECT_EQ(run("render --raw " + toothSpec() + " --tf max-only.json --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --operator max-value --tf focus-context --size 8x8"), 3);

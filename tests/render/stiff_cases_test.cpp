@@ -4,7 +4,7 @@
 #include "hdr/gsdf.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "test_support.h"
 
@@ -120,9 +120,9 @@ TEST(StiffCases, OneVoxelAndOneSliceVolumes) {
     auto slice = test::constantVolume(12, 10, 1, 0, {0.5, 0.5, 3});
     for (size_t i = 0; i < slice->hu.size(); ++i) slice->hu[i] = float(i % 7);
     DerivedFields fs(slice);
-    for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::SumGradient, Operator::SumProduct,
-                        Operator::MaxValue, Operator::MaxGradient, Operator::MaxProduct}) {
-        const Operand operand = operandOf(op);
+    for (const OperatorInfo& info : kOperators) {
+        const Operator op = info.op;
+        const Operand operand = info.operand;
         const RenderTables ts = bind(linearRamp(fs, operand, p), p, op, fs);
         for (double el : {0.0, 90.0}) {
             Camera c = smallCamera(12);

@@ -25,7 +25,7 @@ add_library(hdrvr_viewer_core STATIC
 set_target_properties(hdrvr_viewer_core PROPERTIES AUTOMOC ON)
 target_include_directories(hdrvr_viewer_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_viewer_core
-  PUBLIC hdrvr::render hdrvr::render_io hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources
+  PUBLIC hdrvr::render hdrvr::render_io hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_renderers
          Qt6::Widgets Qt6::Concurrent
   PRIVATE nlohmann_json::nlohmann_json hdrvr::warnings)
 

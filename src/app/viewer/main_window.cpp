@@ -1,5 +1,6 @@
 #include "app/viewer/main_window.h"
 
+#include "app/renderers.h"
 #include "app/resources.h"
 #include "app/viewer/calibration_window.h"
 #include "app/viewer/import_dialog.h"
@@ -15,7 +16,7 @@
 #include "hdr/present_io.h"
 #include "hdr/tone_map.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/preset_json.h"
 #ifdef HDRVR_VIEWER_VTK
 #include "app/viewer/vtk_gl_view.h"
@@ -66,21 +67,8 @@
 namespace hdrvr::viewer {
 
 namespace {
-const Operator kOperators[] = {Operator::Dvr,      Operator::SumValue, Operator::SumGradient, Operator::SumProduct,
-                               Operator::MaxValue, Operator::MaxGradient, Operator::MaxProduct};
-
-QString operatorTitle(Operator op) {
-    switch (op) {
-    case Operator::Dvr: return QObject::tr("DVR (emission–absorption)");
-    case Operator::SumValue: return QObject::tr("Sum of value");
-    case Operator::SumGradient: return QObject::tr("Sum of gradient");
-    case Operator::SumProduct: return QObject::tr("Sum of value × gradient");
-    case Operator::MaxValue: return QObject::tr("Max of value (MIP)");
-    case Operator::MaxGradient: return QObject::tr("Max of gradient");
-    case Operator::MaxProduct: return QObject::tr("Max of value × gradient");
-    }
-    return {};
-}
+// The operator table's label, through Qt's translation hook.
+QString operatorTitle(Operator op) { return QCoreApplication::translate("hdrvr::Operator", operatorInfo(op).label); }
 
 PiecewiseLinear scaleLevels(PiecewiseLinear f, double s) {
     for (auto& p : f.points) p.y *= s;
@@ -97,7 +85,7 @@ const WlPreset kWlPresets[] = {{"Soft tissue", 400, 40}, {"Brain", 80, 40},    {
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), library_(app::displayFolders()),
-      controller_(std::make_unique<RenderController>(std::make_unique<CpuRaycaster>())) {
+      controller_(std::make_unique<RenderController>(app::renderers().make(kCpuRaycasterName))) {
     setObjectName("hdrvrMainWindow");
     // Display profiles: the HDR target (default the projector-backlit display of the paper) and the
     // ordinary screen this window runs on (the preview tone maps to it).
@@ -195,7 +183,7 @@ void MainWindow::buildUi() {
     auto* controls = new QWidget;
     auto* form = new QFormLayout(controls);
     operatorBox_ = new QComboBox;
-    for (Operator op : kOperators) operatorBox_->addItem(operatorTitle(op), QString(toString(op)));
+    for (const OperatorInfo& o : kOperators) operatorBox_->addItem(operatorTitle(o.op), QString(o.name));
     form->addRow(tr("Operator"), operatorBox_);
     profileBox_ = new QComboBox;
     profileBox_->setObjectName("profileBox");
@@ -241,7 +229,7 @@ void MainWindow::buildUi() {
     form->addRow(tr("Preview screen"), screenBox_);
     rendererBox_ = new QComboBox;
     for (const QString& n : rendererNames()) rendererBox_->addItem(n);
-    rendererBox_->setToolTip(tr("cpu-raycaster: the CPU reference; vtk-gpu: the VTK GPU path (same integral)"));
+    rendererBox_->setToolTip(QString::fromStdString(app::renderers().help()));
     form->addRow(tr("Renderer"), rendererBox_);
     sizeBox_ = new QSpinBox;
     sizeBox_->setRange(64, 2048);
@@ -365,7 +353,7 @@ void MainWindow::buildUi() {
     statusBar()->addPermanentWidget(outputStatus_);
     refreshOutputStatus();
 
-    connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[i]); });
+    connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[size_t(i)].op); });
     connect(profileBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setProfile(n); });
     connect(factorizationBox_, &QComboBox::currentIndexChanged, this, [this](int) {
         factorization_ = parseFactorizationMethod(factorizationBox_->currentData().toString().toStdString());
@@ -516,8 +504,8 @@ void MainWindow::buildMenus() {
     connect(phiAction_, &QAction::toggled, this, &MainWindow::setShowPatientIdentity);
 
     auto* render = menuBar()->addMenu(tr("&Render"));
-    for (int i = 0; i < 7; ++i) {
-        const Operator op = kOperators[i];
+    for (int i = 0; i < int(kOperators.size()); ++i) {
+        const Operator op = kOperators[size_t(i)].op;
         render->addAction(operatorTitle(op), this, [this, op] { setOperator(op); })
             ->setShortcut(QKeySequence(Qt::CTRL | (Qt::Key_1 + i)));
     }
@@ -596,7 +584,7 @@ void MainWindow::restoreSettings() {
     const QString op = s.value("render/operator").toString();
     const int opIndex = operatorBox_->findData(op);
     if (opIndex >= 0) {
-        op_ = kOperators[opIndex];
+        op_ = kOperators[size_t(opIndex)].op;
         operatorBox_->blockSignals(true);
         operatorBox_->setCurrentIndex(opIndex);
         operatorBox_->blockSignals(false);
@@ -880,7 +868,7 @@ void MainWindow::tfChanged(bool dragging) {
 }
 
 void MainWindow::setOperator(Operator op) {
-    const int i = int(std::find(std::begin(kOperators), std::end(kOperators), op) - std::begin(kOperators));
+    const int i = int(op);  // the combo lists kOperators, which is in the enum's order
     if (operatorBox_->currentIndex() != i) {
         operatorBox_->blockSignals(true);
         operatorBox_->setCurrentIndex(i);
@@ -938,23 +926,23 @@ void MainWindow::setExposure(double stops) {
 }
 
 QStringList MainWindow::rendererNames() {
-    QStringList names{"cpu-raycaster"};
-#ifdef HDRVR_VIEWER_VTK
-    names << "vtk-gpu";
-#endif
+    QStringList names;
+    for (const std::string& n : app::renderers().availableNames()) names << QString::fromStdString(n);
     return names;
 }
 
-void MainWindow::setRenderer(const QString& name) {
+void MainWindow::setRenderer(const QString& requested) {
+    const RendererEntry* entry = nullptr;
+    try {
+        entry = &app::renderers().find(requested.toStdString());  // a canonical name or an alias
+    } catch (const InputError& e) {
+        return showError(QString::fromStdString(e.what()));
+    }
+    const QString name = QString::fromStdString(entry->name);
     if (name == controller_->rendererName()) return;
-    std::unique_ptr<VolumeRenderer> r;
-    if (name == "cpu-raycaster") r = std::make_unique<CpuRaycaster>();
-#ifdef HDRVR_VIEWER_VTK
-    else if (name == "vtk-gpu") r = makeVtkRenderer();
-#endif
-    if (!r) return showError(tr("renderer '%1' is not in this build (%2)").arg(name, rendererNames().join(", ")));
+    std::unique_ptr<VolumeRenderer> r = entry->make();
     controller_->setRenderer(std::move(r));
-    useHostedView(name == "vtk-gpu");
+    useHostedView(name == kVtkGpuName);
     if (rendererBox_->currentText() != name) {
         rendererBox_->blockSignals(true);
         rendererBox_->setCurrentText(name);
@@ -1027,7 +1015,7 @@ void MainWindow::loadPreset(const QString& file) {
     try {
         const Preset p = hdrvr::loadPreset(file.toStdString());
         op_ = p.op;
-        const int i = int(std::find(std::begin(kOperators), std::end(kOperators), p.op) - std::begin(kOperators));
+        const int i = int(p.op);  // the combo lists kOperators, which is in the enum's order
         operatorBox_->blockSignals(true);
         operatorBox_->setCurrentIndex(i);
         operatorBox_->blockSignals(false);
@@ -1173,7 +1161,7 @@ void MainWindow::refreshHostedView() {
         // A job for a new camera only (the view already has its tables) needs no new scene.
         if (last_->id != hostedCameraJob_) glView_->setScene(fields_, last_->tables, renderSettings(false), last_->preview);
         // The worker's full-quality frame of the GPU path is the hosted view's full-quality frame.
-        if (!last_->preview && last_->error.empty() && last_->renderer == "vtk-gpu")
+        if (!last_->preview && last_->error.empty() && last_->renderer == kVtkGpuName)
             glView_->showResult(last_->result, last_->camera);
     } catch (const std::exception& e) {
         showError(QString::fromStdString(e.what()));

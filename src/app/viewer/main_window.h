@@ -67,7 +67,8 @@ public:
     void setToneMap(ToneMap t);
     void setExposure(double stops);
     double exposure() const { return exposure_; }
-    // Renderers this build offers: "cpu-raycaster", and "vtk-gpu" when built with src/render/vtk.
+    // Renderers this build offers (app/renderers.h): "cpu-raycaster", and "vtk-gpu" when built with
+    // src/render/vtk. setRenderer() takes those names or their aliases ("cpu", "gpu").
     static QStringList rendererNames();
     void setRenderer(const QString& name);
     QString rendererName() const { return controller_->rendererName(); }

@@ -1,5 +1,6 @@
 // hdrvr-viewer: the Qt6 workstation. `hdrvr-viewer [PATH]` opens a folder, DICOMDIR or file (the
 // series browser; a single loadable series opens directly); with no PATH the built-in phantom.
+#include "app/renderers.h"
 #include "app/viewer/bench_tf_edit.h"
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window.h"
@@ -46,8 +47,8 @@ int main(int argc, char** argv) {
     cl.addVersionOption();
     cl.addPositionalArgument("path", "DICOM folder, DICOMDIR, file, Stanford CT head folder or FILE:WxHxD:TYPE");
     QCommandLineOption profile("profile", "Display profile (name or .json).", "name");
-    QCommandLineOption op("operator", "dvr, sum-value, sum-gradient, sum-product, max-value, max-gradient, max-product.", "name");
-    QCommandLineOption renderer("renderer", "cpu-raycaster or vtk-gpu (when built with VTK).", "name");
+    QCommandLineOption op("operator", QString::fromStdString(hdrvr::operatorNameList() + "."), "name");
+    QCommandLineOption renderer("renderer", QString::fromStdString(hdrvr::app::renderers().help() + "."), "name");
     QCommandLineOption size("size", "Full-quality image size in pixels (square).", "px");
     QCommandLineOption neurological("neurological", "Slices in the neurological convention (the patient's right on the right).");
     QCommandLineOption bench("bench-tf-edit", "Benchmark: time from a TF edit to the updated image (preview and full), then exit.");
@@ -98,10 +99,9 @@ int main(int argc, char** argv) {
         if (cl.isSet(size)) w.setRenderSize(cl.value(size).toInt());
         if (cl.isSet(neurological)) w.setSliceConvention(hdrvr::SliceConvention::Neurological);
         if (cl.isSet(renderer)) {
-            if (!hdrvr::viewer::MainWindow::rendererNames().contains(cl.value(renderer)))
-                throw hdrvr::InputError("--renderer '" + cl.value(renderer).toStdString() + "' is not one of " +
-                                        hdrvr::viewer::MainWindow::rendererNames().join(", ").toStdString());
-            w.setRenderer(cl.value(renderer));
+            // InputError for an unknown name, listing those of this build.
+            const std::string name = hdrvr::app::renderers().find(cl.value(renderer).toStdString()).name;
+            w.setRenderer(QString::fromStdString(name));
         }
         w.show();
         const QStringList args = cl.positionalArguments();

@@ -171,6 +171,16 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
     return p;
 }
 
+// HD_KIND in the shader (exact_raycast_glsl.cpp): one march per operator kind.
+int shaderKind(OperatorKind k) {
+    switch (k) {
+        case OperatorKind::Dvr: return 0;
+        case OperatorKind::Sum: return 1;
+        case OperatorKind::Max: return 2;
+    }
+    throw Error("vtk-gpu renderer: operator kind " + std::to_string(static_cast<int>(k)) + " has no shader march");
+}
+
 }  // namespace
 
 std::string vtkMessagesSince(size_t offset) {
@@ -289,7 +299,7 @@ void GpuScene::setView(const DerivedFields& fields, const RenderTables& t, const
                        const RenderSettings& s, bool hardwareTrilinear) {
     const Volume& vol = fields.volume();
     const CameraRig rig(camera, vol);  // validates the camera (InputError)
-    const bool isDvr = t.kind == OperatorKind::Dvr, isSum = t.kind == OperatorKind::Sum, isMax = t.kind == OperatorKind::Max;
+    const bool isMax = t.kind == OperatorKind::Max;
     const bool context = t.context && !isMax;
     const bool preint = s.preintegrate && !isMax && !context;
     const bool chroma = t.chroma;
@@ -366,7 +376,7 @@ void GpuScene::setView(const DerivedFields& fields, const RenderTables& t, const
                        ax[0][2] * (ax[1][0] * ax[2][1] - ax[1][1] * ax[2][0]);
     const bool mirror = det < 0;
     u->SetUniformi("hd_mirror", mirror ? 1 : 0);
-    impl_->setShaderDefines("#define HD_KIND " + std::to_string(isDvr ? 0 : isSum ? 1 : 2) +
+    impl_->setShaderDefines("#define HD_KIND " + std::to_string(shaderKind(t.kind)) +
                             "\n#define HD_PREINT " + std::to_string(preint ? 1 : 0) +
                             "\n#define HD_CHROMA " + std::to_string(chroma ? 1 : 0) +
                             "\n#define HD_CONTEXT " + std::to_string(context ? 1 : 0) +
@@ -426,8 +436,7 @@ RenderResult GpuScene::result(const RenderTables& t, size_t messagesFrom) const 
     if (fragments == 0)
         throw Error("vtk-gpu renderer: no fragment ran the ray-casting shader (shader or context failure); VTK said: " +
                     vtkMessagesSince(messagesFrom));
-    const bool isDvr = impl_->kind == OperatorKind::Dvr, isSum = impl_->kind == OperatorKind::Sum;
-    const bool isMax = impl_->kind == OperatorKind::Max;
+    const bool isSum = impl_->kind == OperatorKind::Sum, isMax = impl_->kind == OperatorKind::Max;
     const bool chroma = impl_->chroma, mirror = impl_->mirror;
 
     // Assemble the result exactly as CpuRaycaster does after its loop.
@@ -446,18 +455,20 @@ RenderResult GpuScene::result(const RenderTables& t, size_t messagesFrom) const 
             const int xr = mirror ? Wi - 1 - x : x;
             const float* p = &px[(size_t(Hi - 1 - y) * Wi + xr) * 4];  // GL rows run upwards
             const size_t pix = size_t(y) * Wi + x;
-            if (isDvr) {
-                out.luminance.data[pix] = static_cast<float>(t.black_cd_m2 + LA * double(p[0]));
-            } else if (isSum) {
-                sumAcc[pix] = p[0];
-            } else if (p[1] > 0.5f) {
-                out.hit[pix] = 1;
-                out.projected.data[pix] = p[0];
-                out.luminance.data[pix] = static_cast<float>(t.luminanceAtLevel(t.level_tf(p[0])));
-                if (chroma) {
-                    out.a_star.data[pix] = static_cast<float>(t.a_star.at(p[0]));
-                    out.b_star.data[pix] = static_cast<float>(t.b_star.at(p[0]));
-                }
+            switch (impl_->kind) {
+                case OperatorKind::Dvr: out.luminance.data[pix] = static_cast<float>(t.black_cd_m2 + LA * double(p[0])); break;
+                case OperatorKind::Sum: sumAcc[pix] = p[0]; break;
+                case OperatorKind::Max:
+                    if (p[1] > 0.5f) {
+                        out.hit[pix] = 1;
+                        out.projected.data[pix] = p[0];
+                        out.luminance.data[pix] = static_cast<float>(t.luminanceAtLevel(t.level_tf(p[0])));
+                        if (chroma) {
+                            out.a_star.data[pix] = static_cast<float>(t.a_star.at(p[0]));
+                            out.b_star.data[pix] = static_cast<float>(t.b_star.at(p[0]));
+                        }
+                    }
+                    break;
             }
             if (chroma && !isMax) {
                 out.a_star.data[pix] = p[1];

@@ -122,8 +122,11 @@ RenderResult VtkRaycaster::render(const DerivedFields& fields, const RenderTable
         mapper = m;
     }
     mapper->SetInputData(image);
-    if (t.kind == OperatorKind::Max) mapper->SetBlendModeToMaximumIntensity();
-    else mapper->SetBlendModeToComposite();
+    switch (t.kind) {
+        case OperatorKind::Dvr: mapper->SetBlendModeToComposite(); break;
+        case OperatorKind::Max: mapper->SetBlendModeToMaximumIntensity(); break;
+        case OperatorKind::Sum: throw Error("VTK peers: sum operators are not offered (VTK's ADDITIVE clamps at 1)");
+    }
     vtkNew<vtkVolume> volume;
     volume->SetMapper(mapper);
     volume->SetProperty(prop);

@@ -118,4 +118,6 @@ RenderResult VtkGpuRenderer::render(const DerivedFields& fields, const RenderTab
 
 std::unique_ptr<VolumeRenderer> makeVtkRenderer() { return std::make_unique<VtkGpuRenderer>(); }
 
+void provideVtkRenderers(RendererRegistry& registry) { registry.provide(kVtkGpuName, makeVtkRenderer); }
+
 }  // namespace hdrvr

@@ -2,7 +2,7 @@
 // The VTK GPU render path (issue 5): the VolumeRenderer interface on vtkGPUVolumeRayCastMapper.
 //
 // VTK rasterises the volume's bounding box and launches one fragment per pixel; a shader replacement
-// (exact_raycast_glsl.cpp) then integrates the ray as the CPU reference does (cpu_raycaster.h): the
+// (exact_raycast_glsl.cpp) then integrates the ray as the CPU reference does (cpu/cpu_raycaster.h): the
 // same camera rays through pixel centres, the same voxel box [−0.5, n − 0.5], steps of Δs mm cut at the
 // planes through voxel centres (split_at_cells), midpoint or pre-integrated sampling, clamped
 // trilinear interpolation, α = 1 − exp(−σ·Δs), sum, max with its kink samples, focus+context,
@@ -22,6 +22,7 @@
 //
 // Needs an X server (Xvfb works: Mesa llvmpipe) — toolchain.md §2. Not thread-safe: one renderer
 // owns one OpenGL context; call it from one thread. No VTK header is included here (pimpl).
+#include "render/renderer_registry.h"
 #include "render/volume_renderer.h"
 
 #include <atomic>
@@ -39,7 +40,7 @@ public:
     VtkGpuRenderer(const VtkGpuRenderer&) = delete;
     VtkGpuRenderer& operator=(const VtkGpuRenderer&) = delete;
 
-    std::string name() const override { return "vtk-gpu"; }
+    std::string name() const override { return kVtkGpuName; }
     // Throws InputError for bad settings (as the CPU renderer) or shading, Cancelled when progress
     // returns false or cancel() was called, Error when OpenGL cannot render (no X server, shader
     // compile failure).
@@ -82,7 +83,9 @@ private:
     std::optional<bool> hwTrilinear_;
 };
 
-// Factory for the CLI (`--renderer gpu`) and the viewer; throws as the constructor.
+// Factory for the renderer registry; throws as the constructor.
 std::unique_ptr<VolumeRenderer> makeVtkRenderer();
+// Gives `registry` the VTK GPU path's factory (kVtkGpuName).
+void provideVtkRenderers(RendererRegistry& registry);
 
 }  // namespace hdrvr

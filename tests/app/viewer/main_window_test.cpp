@@ -14,7 +14,7 @@
 #include "hdr/image_io.h"
 #include "hdr/present.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 
 #include <QApplication>
 #include <QComboBox>
@@ -111,8 +111,9 @@ TEST_F(MainWindowTest, OpensAVolumeAndShowsItInAllViews) {
 }
 
 TEST_F(MainWindowTest, EveryOperatorRenders) {
-    for (Operator op : {Operator::SumValue, Operator::SumGradient, Operator::SumProduct, Operator::MaxValue,
-                        Operator::MaxGradient, Operator::MaxProduct, Operator::Dvr}) {
+    // Every row of the operator table, the first (DVR, where the window starts) last: each is a change.
+    for (size_t k = 1; k <= kOperators.size(); ++k) {
+        const Operator op = kOperators[k % kOperators.size()].op;
         w->setOperator(op);
         ASSERT_TRUE(waitForFullRender(*w)) << toString(op);
         auto out = w->lastOutput();

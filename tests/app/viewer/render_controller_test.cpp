@@ -7,7 +7,7 @@
 
 #include "hdr/profile_json.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 
 #include <QSignalSpy>
 #include <QThread>

@@ -16,7 +16,7 @@
 #include "hdr/gsdf.h"
 #include "hdr/profile_json.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 
 #include <QApplication>
 #include <QMouseEvent>

@@ -6,7 +6,7 @@
 #include "hdr/error.h"
 #include "hdr/jnd_error.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "render/raw_volume.h"
 #include "render/vtk/vtk_renderer.h"
@@ -175,14 +175,18 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         std::fflush(stdout);
         EXPECT_LE(worst, 0.5) << "a*/b* differ by more than 0.5 (ΔE*ab units)";
     }
-    for (Operator op : {Operator::SumValue, Operator::SumGradient, Operator::SumProduct}) {
+    for (const OperatorInfo& info : kOperators) {  // every sum operator of the table
+        if (info.kind != OperatorKind::Sum) continue;
+        const Operator op = info.op;
         SCOPED_TRACE(toString(op));
         const auto tf = jndHistogramEqualize(fields, operandOf(op), p);
         BindOptions bo;
         bo.sum_normalization = SumNormalization::ImageMax;
         compare(scene + " " + toString(op), fields, bind(tf, p, op, fields, bo), cam, s);
     }
-    for (Operator op : {Operator::MaxValue, Operator::MaxGradient, Operator::MaxProduct}) {
+    for (const OperatorInfo& info : kOperators) {  // every max operator of the table
+        if (info.kind != OperatorKind::Max) continue;
+        const Operator op = info.op;
         SCOPED_TRACE(toString(op));
         const auto tf = linearRamp(fields, operandOf(op), p);
         const auto c = compare(scene + " " + toString(op), fields, bind(tf, p, op, fields), cam, s);

@@ -9,15 +9,19 @@
 // steps of Δs mm, the last one shorter. Plain sampling evaluates each step at its midpoint;
 // pre-integrated sampling takes the operand at both ends and integrates the tabulated TF exactly under
 // the assumption that the operand varies linearly between them.
+#include "render/renderer_registry.h"
 #include "render/volume_renderer.h"
 
 namespace hdrvr {
 
 class CpuRaycaster final : public VolumeRenderer {
 public:
-    std::string name() const override { return "cpu-raycaster"; }
+    std::string name() const override { return kCpuRaycasterName; }
     RenderResult render(const DerivedFields& fields, const RenderTables& tables, const Camera& camera,
                         const RenderSettings& settings) override;
 };
+
+// Gives `registry` the CPU reference's factory (kCpuRaycasterName).
+void provideCpuRenderers(RendererRegistry& registry);
 
 }  // namespace hdrvr

@@ -1,0 +1,128 @@
+#include "render/cpu/cpu_raycaster.h"
+
+#include "hdr/error.h"
+#include "hdr/parallel.h"
+#include "render/cpu/scene.h"
+#include "render/cpu/skip_tables.h"
+#include "render/cpu/tile_caster.h"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <optional>
+
+namespace hdrvr {
+
+RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTables& t, const Camera& camera,
+                                  const RenderSettings& s) {
+    checkRenderSettings(s, camera, fields.volume());
+    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpuStart = std::clock();
+    const Volume& vol = fields.volume();
+    const CameraRig rig(camera, vol);
+
+    const bool isSum = t.kind == OperatorKind::Sum, isMax = t.kind == OperatorKind::Max;
+    cpu::Scene S;
+    S.fields = &fields;
+    S.t = &t;
+    S.vol = &vol;
+    S.rig = &rig;
+    S.shading = s.shading.enabled && !isMax;
+    S.context = t.context && !isMax;
+    S.chroma = t.chroma;
+    S.pad = fields.hasPadding();
+    S.sh = s.shading;
+    const bool preint = s.preintegrate && !isMax && !S.context;
+
+    const cpu::Grid g(fields.field(t.operand), vol);
+    S.g = &g;
+    std::optional<cpu::Grid> valueGrid, gradGrid;
+    if (S.shading) S.gv = &valueGrid.emplace(fields.field(Operand::Value), vol);
+    if (S.context) S.gg = &gradGrid.emplace(fields.field(Operand::Gradient), vol);
+    ShadeTable shade;
+    if (S.shading) shade.build(t, s.shading.limit_jnd);
+    S.shade = &shade;
+
+    const double minSpacing = std::min({vol.spacing_mm[0], vol.spacing_mm[1], vol.spacing_mm[2]});
+    S.h = s.step_voxels * minSpacing;
+    S.eps = s.early_termination;
+    S.tauStop = S.eps > 0 ? -std::log(S.eps) : std::numeric_limits<double>::infinity();
+    for (int d = 0; d < 3; ++d) S.inv[d] = 1.0 / vol.spacing_mm[d];
+
+    // Macro cells: per cell "nothing to integrate" (DVR/sum) or the cell max (max).
+    std::vector<std::uint8_t> emptyDist;
+    if (s.empty_space_skipping) cpu::bindSkipTables(S, fields, t, emptyDist);
+
+    // Steps of a quarter cell or more: finding each midpoint's cell is cheaper than walking the cells.
+    // (Measured on the CT head at 512²: at 2 voxels 15–30 % faster, at 1.5 even, at 1 voxel slower.)
+    S.stepMarch = S.mc && std::has_single_bit(unsigned(S.mc->block)) && s.step_voxels >= 0.25 * S.mc->block;
+
+    const int W = camera.width, H = camera.height;
+    RenderResult out = blankResult(W, H, t, S.h);
+    std::vector<double> sumAcc(isSum ? size_t(W) * H : 0, 0.0);
+    S.out = &out;
+    S.sumAcc = &sumAcc;
+
+    const bool rich = S.chroma || S.shading || S.context;
+    const cpu::TileCaster cast = cpu::pickTileCaster(t.kind, preint, s.split_at_cells, rich);
+
+    constexpr int tile = cpu::kTile;
+    const int tilesX = (W + tile - 1) / tile, tilesY = (H + tile - 1) / tile, tiles = tilesX * tilesY;
+    // The set-up above (fields, macro cells, skip tables) takes a good part of a second on a large
+    // volume: a cancel asked meanwhile is heard here, not after the first tile.
+    if (s.progress && !s.progress("render", 0, tiles, "tiles")) throw Cancelled();
+    std::atomic<int> nextTile{0};
+    int tilesDone = 0;  // under progressMutex
+    std::atomic<bool> cancelled{false};
+    std::atomic<std::uint64_t> samplesTotal{0}, skippedTotal{0};
+    std::mutex progressMutex;
+    // A tile of a dense volume at a fine step takes a good part of a second on a loaded machine: each
+    // worker asks the progress callback (at most every 20 ms) between the rows of its tile too, so a
+    // cancel is heard within a row rather than after the tile.
+    const std::function<bool()> keepGoing = [&]() -> bool {
+        if (cancelled.load(std::memory_order_relaxed)) return false;
+        thread_local std::chrono::steady_clock::time_point lastAsked{};
+        const auto now = std::chrono::steady_clock::now();
+        if (now - lastAsked < std::chrono::milliseconds(20)) return true;
+        lastAsked = now;
+        std::lock_guard lock(progressMutex);
+        if (!s.progress("render", tilesDone, tiles, "tiles")) cancelled = true;
+        return !cancelled;
+    };
+    if (s.progress) S.keepGoing = &keepGoing;
+    parallelFor(0, workerCount(), [&](std::ptrdiff_t w0, std::ptrdiff_t w1) {
+        for (std::ptrdiff_t w = w0; w < w1; ++w) {
+            cpu::Counters n;
+            for (int i = nextTile++; i < tiles && !cancelled; i = nextTile++) {
+                const int tx = (i % tilesX) * tile, ty = (i / tilesX) * tile;
+                cast(S, tx, ty, std::min(W, tx + tile), std::min(H, ty + tile), n);
+                if (s.progress) {  // from whichever thread finished the tile, one call at a time, counts in order
+                    std::lock_guard lock(progressMutex);
+                    if (!s.progress("render", ++tilesDone, tiles, "tiles")) cancelled = true;
+                }
+            }
+            samplesTotal += n.samples;
+            skippedTotal += n.skipped;
+        }
+    });
+    if (cancelled) throw Cancelled();
+
+    if (isSum) sumToLuminance(sumAcc, t, out);
+    out.samples = samplesTotal;
+    out.skipped_samples = skippedTotal;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.cpu_seconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
+    return out;
+}
+
+void provideCpuRenderers(RendererRegistry& registry) {
+    registry.provide(kCpuRaycasterName, [] { return std::make_unique<CpuRaycaster>(); });
+}
+
+}  // namespace hdrvr

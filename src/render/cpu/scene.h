@@ -1,0 +1,52 @@
+#pragma once
+// What the CPU ray caster's marches share: the scene bound once per render (fields, tables, skip
+// tables, settings, outputs) and the per-worker counters.
+#include "render/cpu/sampling.h"
+#include "render/camera.h"
+#include "render/shade_table.h"
+#include "render/volume_renderer.h"
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace hdrvr::cpu {
+
+// Everything a ray needs, bound once per render.
+struct Scene {
+    const DerivedFields* fields = nullptr;
+    const RenderTables* t = nullptr;
+    const Volume* vol = nullptr;
+    const CameraRig* rig = nullptr;
+    const Grid* g = nullptr;   // the operand
+    const Grid* gv = nullptr;  // value field (shading normals)
+    const Grid* gg = nullptr;  // gradient field (context)
+    const ShadeTable* shade = nullptr;
+    const MacroCells* mc = nullptr;               // null: no empty-space skipping
+    // DVR/sum: per cell, the Chebyshev distance (in cells, ≤ 255) to the nearest cell with something
+    // to integrate; 0 for those cells themselves.
+    const std::vector<std::uint8_t>* emptyDist = nullptr;
+    Vec3 inv{};         // 1 / spacing (mm⁻¹)
+    double h = 1;       // step, mm of ray parameter
+    double eps = 0;     // DVR early termination: transmittance
+    double tauStop = 0; // … as optical depth, −ln eps (∞ when eps = 0)
+    float maxMargin = 0;  // max: the neighbours' guess is lowered by this (operand units)
+    std::vector<float> cellCoarseMax;  // max: per macro cell, the maximum of its coarse block of kCoarse³ cells
+    bool pad = false, chroma = false, shading = false, context = false;
+    bool stepMarch = false;  // DVR/sum, plain: step by samples (marchSteps) rather than cells
+    Shading sh;
+    RenderResult* out = nullptr;
+    std::vector<double>* sumAcc = nullptr;
+    // Asked before each row of a tile: false stops the tile (the render is being cancelled). Null: go on.
+    const std::function<bool()>* keepGoing = nullptr;
+};
+
+struct Counters {
+    std::uint64_t samples = 0, skipped = 0, retries = 0;
+};
+
+constexpr int kTile = 64;   // tile side in pixels (one work item)
+constexpr int kCoarse = 4;  // max: macro cells per coarse block side
+
+}  // namespace hdrvr::cpu
