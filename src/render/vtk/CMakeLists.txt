@@ -12,6 +12,7 @@ add_library(hdrvr_render_vtk STATIC
   embedded_view.cpp
   float_readback_pass.cpp
   exact_raycast_glsl.cpp
+  gpu_layout.cpp
   vtk_raycaster.cpp
 )
 target_include_directories(hdrvr_render_vtk PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,18 +1,9 @@
 #include "render/vtk/exact_raycast_glsl.h"
 
-// Data layout (one R32F 3D texture, VTK's in_volume[0], read with texelFetch only, so no filtering
-// or normalisation by the GPU can change a value):
-//  - blocks of (nx + 2)·(ny + 2)·(nz + 2) texels: voxel (i, j, k) of a field at texel
-//    (i + 1, j + 1, zoff + k + 1), the one-texel shell a copy of the border (it only enlarges the box
-//    VTK rasterises, so that every pixel whose ray meets the voxel box [−0.5, n − 0.5] gets a fragment).
-//    Block 0: the operand field; at hd_zG the gradient magnitude (focus+context); at hd_zM the
-//    padding mask (1 = padding).
-//  - from slice hd_zT: the tables, row r node i at linear index r·hd_N + i, then the macro cells from
-//    hd_cellBase (see hd_lin for the addressing).
-//  - with shading, at hd_zV the value field (when the operand is not the value), and after the macro
-//    cells from hd_shadeBase the shading table (ShadeTable, render/shade_table.h).
-// Uniforms (vtkUniforms, set per render): the camera in voxel coordinates of the operand field,
-// relative to the volume's centre hd_C.
+// The texture layout, the uniforms and the table rows' indices (HD_ROW_*, HD_Z_OPERAND, defined
+// before these declarations by layoutGlsl()) are gpu_layout.h's: pack() fills the texture by the same
+// tables. The camera uniforms are in voxel coordinates of the operand field, relative to the volume's
+// centre hd_C.
 //
 // Precision (float here, double on the CPU): a ray is parametrised by s, the distance in mm from its
 // entry into the voxel box, and starts at its entry point hd_o = P0 (voxel coordinates), which is
@@ -67,9 +58,9 @@ float hd_lin(int L) {
 }
 float hd_tab(int row, int i) { return hd_lin(row * hd_N + i); }
 
-// x − x_i for the node x_i = x0 + i·dx, held as two floats (rows 13, 14) so that neither the rounding
+// x − x_i for the node x_i = x0 + i·dx, held as two floats (rows HD_ROW_X_HI, HD_ROW_X_LO) so that neither the rounding
 // of x0 + i·dx nor that of (x − x0) / dx (ulp ≈ 5e-4 cell at node 4095) enters.
-float hd_fromNode(float x, int i) { return (x - hd_tab(13, i)) - hd_tab(14, i); }
+float hd_fromNode(float x, int i) { return (x - hd_tab(HD_ROW_X_HI, i)) - hd_tab(HD_ROW_X_LO, i); }
 
 // Table1D::at of the quantity (row 0, on the nodes of rows 13, 14), with the CPU's (double) sign:
 // positive iff a node it interpolates with non-zero weight is positive (float rounding cannot turn a
@@ -80,8 +71,8 @@ float hd_atPos(float x, out bool pos) {
   float dx = hd_dx;
   float u = (x - hd_x0) / dx;
   float last = float(hd_N - 1);
-  if (!(u > 0.0)) { float y = hd_tab(0, 0); pos = y > 0.0; return y; }
-  if (u >= last) { float y = hd_tab(0, hd_N - 1); pos = y > 0.0; return y; }
+  if (!(u > 0.0)) { float y = hd_tab(HD_ROW_Q, 0); pos = y > 0.0; return y; }
+  if (u >= last) { float y = hd_tab(HD_ROW_Q, hd_N - 1); pos = y > 0.0; return y; }
   int i = int(u);
 #if HD_CONTEXT
   if (i + 1 < hd_N - 1 && hd_fromNode(x, i + 1) >= 0.0) ++i;
@@ -91,7 +82,7 @@ float hd_atPos(float x, out bool pos) {
 #else  // the sign is not used without context: no exact nodes needed
   float f = u - float(i), r = f;
 #endif
-  float y0 = hd_tab(0, i), y1 = hd_tab(0, i + 1);
+  float y0 = hd_tab(HD_ROW_Q, i), y1 = hd_tab(HD_ROW_Q, i + 1);
   pos = y0 > 0.0 || (r > 0.0 && y1 > 0.0);
   return max(0.0, y0 + f * (y1 - y0));
 }
@@ -190,7 +181,7 @@ float hd_shade(vec3 p, float lvl) {
   if (!(len > 0.0)) return 1.0;
   float nl = abs(dot(g, hd_dv)) / len;
   float f = min(1.0, hd_ambient + hd_diffuse * nl + hd_specular * pow(nl, hd_shininess));
-  return hd_shadeAt(hd_at(12, hd_x0, hd_dx, lvl), f);
+  return hd_shadeAt(hd_at(HD_ROW_LEVEL, hd_x0, hd_dx, lvl), f);
 }
 #endif
 
@@ -220,9 +211,9 @@ bool hd_piece(float a, float b, bool planeAtB) {
   hd_samples += 1.0;
 #if HD_KIND == 2
   if (!pad) {
-    float xv = hd_sample(p, 0);
+    float xv = hd_sample(p, HD_Z_OPERAND);
     if (planeAtB) {  // the kink between cells
-      xv = max(xv, hd_sample(hd_o + b * hd_dv, 0));
+      xv = max(xv, hd_sample(hd_o + b * hd_dv, HD_Z_OPERAND));
       hd_samples += 1.0;
     }
     if (!hd_hit || xv > hd_maxX) hd_maxX = xv;
@@ -233,15 +224,15 @@ bool hd_piece(float a, float b, bool planeAtB) {
   float q = 0.0, qa = 0.0, qb = 0.0;
   float xmid = 0.0;
 #if HD_PREINT
-  if (!hd_haveFront) hd_xf = hd_sample(hd_o + a * hd_dv, 0);
-  float xb = hd_sample(hd_o + b * hd_dv, 0);
+  if (!hd_haveFront) hd_xf = hd_sample(hd_o + a * hd_dv, HD_Z_OPERAND);
+  float xb = hd_sample(hd_o + b * hd_dv, HD_Z_OPERAND);
   if (!pad) {
     xmid = 0.5 * (hd_xf + xb);
-    q = hd_mean(0, hd_xf, xb);
+    q = hd_mean(HD_ROW_Q, hd_xf, xb);
 #if HD_CHROMA
     if (q > 0.0) {
-      qa = hd_mean(5, hd_xf, xb) / q;
-      qb = hd_mean(8, hd_xf, xb) / q;
+      qa = hd_mean(HD_ROW_QA, hd_xf, xb) / q;
+      qb = hd_mean(HD_ROW_QB, hd_xf, xb) / q;
     }
 #endif
   }
@@ -249,16 +240,16 @@ bool hd_piece(float a, float b, bool planeAtB) {
   hd_haveFront = true;
 #else
   if (!pad) {
-    float xm = hd_sample(p, 0);
+    float xm = hd_sample(p, HD_Z_OPERAND);
     xmid = xm;
     bool pos;
     q = hd_atPos(xm, pos);
 #if HD_CONTEXT
-    if (!pos) q = hd_at(11, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
+    if (!pos) q = hd_at(HD_ROW_CONTEXT, hd_gx0, hd_gdx, hd_sample(p, hd_zG));
 #endif
 #if HD_CHROMA
-    qa = hd_at(3, hd_x0, hd_dx, xm);
-    qb = hd_at(4, hd_x0, hd_dx, xm);
+    qa = hd_at(HD_ROW_A, hd_x0, hd_dx, xm);
+    qb = hd_at(HD_ROW_B, hd_x0, hd_dx, xm);
 #endif
   }
 #endif

@@ -1,6 +1,9 @@
 #pragma once
 // GLSL (version 150, inserted into VTK's raycasterfs.glsl) that integrates one ray exactly as
-// CpuRaycaster does; see exact_raycast_glsl.cpp for the layout of the data it reads.
+// CpuRaycaster does. The layout of the data it reads and its uniforms: gpu_layout.h, whose
+// layoutGlsl() must precede kDeclarations.
+#include "render/vtk/gpu_layout.h"
+
 namespace hdrvr::vtkglsl {
 
 // Declarations and functions, inserted after //VTK::DepthPeeling::Dec (so after VTK's own
@@ -11,13 +14,5 @@ extern const char* const kCastRay;
 // Inserted after //VTK::RenderToImage::Exit (the end of finalizeRayCast): the fragment's outputs,
 // 0: the result, 1: (samples, skipped samples) of the ray.
 extern const char* const kWriteResult;
-
-// Rows of the table area (each `nodes` floats, see RenderTables): q, ∫q (hi, lo), a*, b*, q·a*,
-// ∫q·a* (hi, lo), q·b*, ∫q·b* (hi, lo), context q over the gradient, the TF level (shading), the node
-// positions x0 + i·dx (hi, lo).
-enum TableRow : int {
-    kRowQ = 0, kRowFHi, kRowFLo, kRowA, kRowB, kRowQa, kRowFaHi, kRowFaLo, kRowQb, kRowFbHi, kRowFbLo,
-    kRowContext, kRowLevel, kRowXHi, kRowXLo, kRowCount
-};
 
 }  // namespace hdrvr::vtkglsl

@@ -32,6 +32,12 @@
 
 namespace hdrvr {
 
+using vtkglsl::Block;
+using vtkglsl::BlockInfo;
+using vtkglsl::kBlocks;
+using vtkglsl::Uniform;
+using vtkglsl::uniformName;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -53,7 +59,8 @@ vtkStringOutputWindow* vtkMessages() {
 // What the texture holds; a render re-uploads only when this changes.
 struct Packed {
     std::array<int, 3> dims{0, 0, 0};  // texture dims
-    int zG = 0, zM = 0, zV = 0, zT = 0, nodes = 0;
+    std::array<int, kBlocks.size()> z{};  // first slice per block (kBlocks' order; 0 where absent)
+    int zT = 0, nodes = 0;
     int shiftX = 0, shiftY = 0;   // table area addressing (hd_lin): 2^shiftX × 2^shiftY texels a slice
     int cellBase = 0, block = 8;  // macro cells: linear index of cell 0 in the table area
     std::array<int, 3> cells{1, 1, 1};
@@ -82,14 +89,22 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
     const Volume& v = fields.volume();
     Packed p;
     const int TW = v.dims[0] + 2, TH = v.dims[1] + 2, block = v.dims[2] + 2;
-    int z = block;
-    p.zG = context ? z : 0;
-    if (context) z += block;
-    p.zM = fields.hasPadding() ? z : 0;
-    if (fields.hasPadding()) z += block;
-    const bool valueBlock = shade && t.operand != Operand::Value;
-    p.zV = valueBlock ? z : 0;
-    if (valueBlock) z += block;
+    // The field of each block this render needs (kBlocks' order), stacked from slice 0.
+    std::array<const float*, kBlocks.size()> blockField{};
+    std::vector<float> mask;
+    blockField[size_t(Block::Operand)] = fields.field(t.operand).data.data();
+    if (context) blockField[size_t(Block::Gradient)] = fields.field(Operand::Gradient).data.data();
+    if (fields.hasPadding()) {
+        mask.resize(v.voxelCount());
+        for (size_t i = 0; i < mask.size(); ++i) mask[i] = fields.paddingMask()[i] ? 1.0f : 0.0f;
+        blockField[size_t(Block::Padding)] = mask.data();
+    }
+    if (shade && t.operand != Operand::Value) blockField[size_t(Block::Value)] = fields.field(Operand::Value).data.data();
+    int z = 0;
+    for (const BlockInfo& b : kBlocks) {
+        p.z[size_t(b.block)] = blockField[size_t(b.block)] ? z : 0;
+        if (blockField[size_t(b.block)]) z += block;
+    }
     p.zT = z;
     p.nodes = static_cast<int>(t.quantity.y.size());
     const MacroCells* mc = skipping ? &fields.macroCells(t.operand) : nullptr;
@@ -109,14 +124,8 @@ Packed pack(const DerivedFields& fields, const RenderTables& t, bool context, bo
     p.dims = {TW, TH, z + tableSlices};
     const size_t per = size_t(TW) * TH;
     p.data.assign(per * size_t(p.dims[2]), 0.0f);
-    fillBlock(p, 0, v, fields.field(t.operand).data.data());
-    if (context) fillBlock(p, p.zG, v, fields.field(Operand::Gradient).data.data());
-    if (fields.hasPadding()) {
-        std::vector<float> mask(v.voxelCount());
-        for (size_t i = 0; i < mask.size(); ++i) mask[i] = fields.paddingMask()[i] ? 1.0f : 0.0f;
-        fillBlock(p, p.zM, v, mask.data());
-    }
-    if (valueBlock) fillBlock(p, p.zV, v, fields.field(Operand::Value).data.data());
+    for (const BlockInfo& b : kBlocks)
+        if (blockField[size_t(b.block)]) fillBlock(p, p.z[size_t(b.block)], v, blockField[size_t(b.block)]);
     // The table area is filled linearly, then scattered to its texels (hd_lin).
     std::vector<float> area(tableValues, 0.0f);
     float* tab = area.data();
@@ -253,7 +262,7 @@ struct GpuScene::Impl {
         vtkShaderProperty* sp = volume->GetShaderProperty();
         sp->ClearAllFragmentShaderReplacements();
         sp->AddFragmentShaderReplacement("//VTK::DepthPeeling::Dec", true,
-                                         "//VTK::DepthPeeling::Dec\n" + defines + vtkglsl::kDeclarations, false);
+                                         "//VTK::DepthPeeling::Dec\n" + defines + vtkglsl::layoutGlsl() + vtkglsl::kDeclarations, false);
         sp->AddFragmentShaderReplacement("//VTK::Shading::Init", true,
                                          std::string("//VTK::Shading::Init\n") + vtkglsl::kCastRay, false);
         sp->AddFragmentShaderReplacement("//VTK::RenderToImage::Exit", true,
@@ -360,22 +369,22 @@ void GpuScene::setView(const DerivedFields& fields, const RenderTables& t, const
     const float centre[3] = {0.5f * float(vol.dims[0] - 1), 0.5f * float(vol.dims[1] - 1), 0.5f * float(vol.dims[2] - 1)};
     const float spacing[3] = {float(vol.spacing_mm[0]), float(vol.spacing_mm[1]), float(vol.spacing_mm[2])};
     const float size[2] = {float(W), float(H)};
-    u->SetUniform3f("hd_C", centre);
-    u->SetUniformf("hd_D", float(D));
-    u->SetUniform3f("hd_spacing", spacing);
-    u->SetUniform3f("hd_F", Fv.data());
-    u->SetUniform3f("hd_R", Rv.data());
-    u->SetUniform3f("hd_U", Uv.data());
-    u->SetUniform3f("hd_dims", dims);
-    u->SetUniform2f("hd_size", size);
-    u->SetUniformf("hd_t", float(tanHalf));
-    u->SetUniformi("hd_persp", persp ? 1 : 0);
+    u->SetUniform3f(uniformName(Uniform::C), centre);
+    u->SetUniformf(uniformName(Uniform::D), float(D));
+    u->SetUniform3f(uniformName(Uniform::Spacing), spacing);
+    u->SetUniform3f(uniformName(Uniform::F), Fv.data());
+    u->SetUniform3f(uniformName(Uniform::R), Rv.data());
+    u->SetUniform3f(uniformName(Uniform::U), Uv.data());
+    u->SetUniform3f(uniformName(Uniform::Dims), dims);
+    u->SetUniform2f(uniformName(Uniform::Size), size);
+    u->SetUniformf(uniformName(Uniform::TanHalf), float(tanHalf));
+    u->SetUniformi(uniformName(Uniform::Persp), persp ? 1 : 0);
     const auto& ax = vol.axis;
     const double det = ax[0][0] * (ax[1][1] * ax[2][2] - ax[1][2] * ax[2][1]) -
                        ax[0][1] * (ax[1][0] * ax[2][2] - ax[1][2] * ax[2][0]) +
                        ax[0][2] * (ax[1][0] * ax[2][1] - ax[1][1] * ax[2][0]);
     const bool mirror = det < 0;
-    u->SetUniformi("hd_mirror", mirror ? 1 : 0);
+    u->SetUniformi(uniformName(Uniform::Mirror), mirror ? 1 : 0);
     impl_->setShaderDefines("#define HD_KIND " + std::to_string(shaderKind(t.kind)) +
                             "\n#define HD_PREINT " + std::to_string(preint ? 1 : 0) +
                             "\n#define HD_CHROMA " + std::to_string(chroma ? 1 : 0) +
@@ -385,33 +394,32 @@ void GpuScene::setView(const DerivedFields& fields, const RenderTables& t, const
                             "\n#define HD_SPLIT " + std::to_string(s.split_at_cells ? 1 : 0) +
                             "\n#define HD_SHADE " + std::to_string(shading ? 1 : 0) +
                             "\n#define HD_HW_TRILINEAR " + std::to_string(hardwareTrilinear ? 1 : 0) + "\n");
-    u->SetUniformi("hd_N", impl_->packed.nodes);
-    u->SetUniformi("hd_shiftX", impl_->packed.shiftX);
-    u->SetUniformi("hd_shiftXY", impl_->packed.shiftX + impl_->packed.shiftY);
-    u->SetUniformi("hd_maskX", (1 << impl_->packed.shiftX) - 1);
-    u->SetUniformi("hd_maskY", (1 << impl_->packed.shiftY) - 1);
-    u->SetUniformi("hd_zG", impl_->packed.zG);
-    u->SetUniformi("hd_zM", impl_->packed.zM);
-    u->SetUniformi("hd_zT", impl_->packed.zT);
-    u->SetUniformi("hd_zV", impl_->packed.zV);
-    u->SetUniformi("hd_shadeBase", impl_->packed.shadeBase);
-    u->SetUniformi("hd_shadeNl", impl_->packed.shadeLevels);
-    u->SetUniformf("hd_ambient", float(s.shading.ambient));
-    u->SetUniformf("hd_diffuse", float(s.shading.diffuse));
-    u->SetUniformf("hd_specular", float(s.shading.specular));
-    u->SetUniformf("hd_shininess", float(s.shading.shininess));
+    u->SetUniformi(uniformName(Uniform::N), impl_->packed.nodes);
+    u->SetUniformi(uniformName(Uniform::ShiftX), impl_->packed.shiftX);
+    u->SetUniformi(uniformName(Uniform::ShiftXY), impl_->packed.shiftX + impl_->packed.shiftY);
+    u->SetUniformi(uniformName(Uniform::MaskX), (1 << impl_->packed.shiftX) - 1);
+    u->SetUniformi(uniformName(Uniform::MaskY), (1 << impl_->packed.shiftY) - 1);
+    for (const BlockInfo& b : kBlocks)
+        if (b.first != Uniform::Count) u->SetUniformi(uniformName(b.first), impl_->packed.z[static_cast<size_t>(b.block)]);
+    u->SetUniformi(uniformName(Uniform::ZT), impl_->packed.zT);
+    u->SetUniformi(uniformName(Uniform::ShadeBase), impl_->packed.shadeBase);
+    u->SetUniformi(uniformName(Uniform::ShadeNl), impl_->packed.shadeLevels);
+    u->SetUniformf(uniformName(Uniform::Ambient), float(s.shading.ambient));
+    u->SetUniformf(uniformName(Uniform::Diffuse), float(s.shading.diffuse));
+    u->SetUniformf(uniformName(Uniform::Specular), float(s.shading.specular));
+    u->SetUniformf(uniformName(Uniform::Shininess), float(s.shading.shininess));
     const float texDims[3] = {float(impl_->packed.dims[0]), float(impl_->packed.dims[1]), float(impl_->packed.dims[2])};
     const float cells[3] = {float(impl_->packed.cells[0]), float(impl_->packed.cells[1]), float(impl_->packed.cells[2])};
-    u->SetUniform3f("hd_texDims", texDims);
-    u->SetUniform3f("hd_cells", cells);
-    u->SetUniformi("hd_block", impl_->packed.block);
-    u->SetUniformi("hd_cellBase", impl_->packed.cellBase);
-    u->SetUniformf("hd_h", float(h));
-    u->SetUniformf("hd_eps", float(s.early_termination));
-    u->SetUniformf("hd_x0", float(t.quantity.x0));
-    u->SetUniformf("hd_dx", float(t.quantity.dx));
-    u->SetUniformf("hd_gx0", float(context ? t.context_quantity.x0 : 0.0));
-    u->SetUniformf("hd_gdx", float(context ? t.context_quantity.dx : 1.0));
+    u->SetUniform3f(uniformName(Uniform::TexDims), texDims);
+    u->SetUniform3f(uniformName(Uniform::Cells), cells);
+    u->SetUniformi(uniformName(Uniform::Block), impl_->packed.block);
+    u->SetUniformi(uniformName(Uniform::CellBase), impl_->packed.cellBase);
+    u->SetUniformf(uniformName(Uniform::H), float(h));
+    u->SetUniformf(uniformName(Uniform::Eps), float(s.early_termination));
+    u->SetUniformf(uniformName(Uniform::X0), float(t.quantity.x0));
+    u->SetUniformf(uniformName(Uniform::Dx), float(t.quantity.dx));
+    u->SetUniformf(uniformName(Uniform::GX0), float(context ? t.context_quantity.x0 : 0.0));
+    u->SetUniformf(uniformName(Uniform::GDx), float(context ? t.context_quantity.dx : 1.0));
     impl_->mapper->SetSampleDistance(static_cast<float>(h));
     impl_->kind = t.kind;
     impl_->chroma = chroma;
