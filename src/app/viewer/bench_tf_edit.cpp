@@ -2,6 +2,7 @@
 
 #include "app/viewer/main_window.h"
 #include "app/viewer/tf_editor.h"
+#include "render/renderer_registry.h"
 #ifdef HDRVR_VIEWER_VTK
 #include "app/viewer/vtk_gl_view.h"
 #endif
@@ -121,7 +122,7 @@ int runTfEditBenchmark(MainWindow& w, int repeats, const QString& operators) {
 
 int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators) {
 #ifdef HDRVR_VIEWER_VTK
-    w.setRenderer("vtk-gpu");
+    w.setRenderer(kVtkGpuName);
     VtkGlView* v = w.hostedView();
     if (!v || !w.hostedViewActive()) {
         std::fprintf(stderr, "hdrvr-viewer: bench: the hosted VTK view is not available\n");
