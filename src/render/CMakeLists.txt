@@ -1,4 +1,5 @@
-# src/render: derived fields, transfer functions, the renderers and the views of a volume.
+# src/render: derived fields, transfer functions, the renderer interface and registry, the views of
+# a volume; the CPU reference renderer is cpu/ (hdrvr_render_cpu), the VTK GPU path vtk/.
 
 # hdrvr_render, the numeric core: the standard library only (STYLE.md §1): it links hdrvr_core and src/hdr's numeric targets, nothing else.
 add_library(hdrvr_render STATIC
@@ -7,8 +8,8 @@ add_library(hdrvr_render STATIC
   transfer_function.cpp
   auto_tf.cpp
   camera.cpp
-  cpu_raycaster.cpp
   volume_renderer.cpp
+  renderer_registry.cpp
   chroma.cpp
   analytic_scenes.cpp
   image_compare.cpp
@@ -36,6 +37,7 @@ target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::core PRIVATE hdrvr::warnings)
 add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
 
+add_subdirectory(cpu)
 if(HDRVR_WITH_VTK)
   add_subdirectory(vtk)  # the VTK GPU render path
 endif()

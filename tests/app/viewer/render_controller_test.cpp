@@ -7,7 +7,7 @@
 
 #include "hdr/io/profile_json.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 
 #include <QSignalSpy>
 #include <QThread>

@@ -16,7 +16,7 @@
 #include "hdr/perception/gsdf.h"
 #include "hdr/io/profile_json.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 
 #include <QApplication>
 #include <QMouseEvent>
