@@ -7,12 +7,12 @@
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/jnd_error.h"
 #include "hdr/output_set.h"
 #include "hdr/parallel.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
-#include "render/image_compare.h"
 #include "render/tf_plot.h"
 
 #include <algorithm>
@@ -20,6 +20,7 @@
 #include <sstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 
 namespace hdrvr::cli {
@@ -171,7 +172,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                     row.seconds = res.seconds;
                     row.cpu = res.cpu_seconds;
                     row.samples = res.samples;
-                    row.err = jndDifference(res.luminance, c.reference, c.mask.empty() ? nullptr : &c.mask);
+                    row.err = compareInJnd(res.luminance, c.reference, c.mask.empty() ? nullptr : &c.mask);
                     row.isDefault = step == defaults.step_voxels && (pre == defaults.preintegrate || isMax);
                     rows.push_back(row);
                 }
@@ -182,6 +183,10 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
 
         // The default's verdict and the best trade-off: the fastest setting (by CT head time, else by
         // total time) whose p99 stays under 0.5 JND on every scene — by CPU time summed over all scenes.
+        // A render with a NaN or Inf pixel fails whatever its p99 over the finite ones.
+        const auto p99OrFail = [](const Row& row) {
+            return row.err.nonfinite ? std::numeric_limits<double>::infinity() : row.err.p99;
+        };
         std::map<std::pair<std::string, double>, std::pair<double, double>> bySetting;  // → worst p99, seconds
         bool defaultOk = true;
         double defaultWorst = 0;
@@ -190,12 +195,12 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
             for (const std::string& m : row.sampling == "max" ? std::vector<std::string>{"plain", "preintegrated"}
                                                                : std::vector<std::string>{mode}) {
                 auto& e = bySetting[{m, row.step}];
-                e.first = std::max(e.first, row.err.p99);
+                e.first = std::max(e.first, p99OrFail(row));
                 e.second += row.cpu;
             }
             if (row.isDefault) {
-                defaultWorst = std::max(defaultWorst, row.err.p99);
-                defaultOk = defaultOk && row.err.p99 < 0.5;
+                defaultWorst = std::max(defaultWorst, p99OrFail(row));
+                defaultOk = defaultOk && p99OrFail(row) < 0.5;
             }
         }
         std::string best = "none";
@@ -208,11 +213,11 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
 
         {
             std::ostringstream csv;
-            csv << "scene,operator,sampling,step_voxels,seconds,cpu_seconds,samples,jnd_mean,jnd_p99,jnd_max,default\n";
+            csv << "scene,operator,sampling,step_voxels,seconds,cpu_seconds,samples,jnd_mean,jnd_p99,jnd_max,jnd_nonfinite,default\n";
             for (const Row& row : rows)
                 csv << row.scene << "," << row.op << "," << row.sampling << "," << row.step << "," << row.seconds << "," << row.cpu << ","
                     << row.samples << "," << row.err.mean << "," << row.err.p99 << "," << row.err.max << ","
-                    << (row.isDefault ? 1 : 0) << "\n";
+                    << row.err.nonfinite << "," << (row.isDefault ? 1 : 0) << "\n";
             // Plot: p99 against CPU seconds; analytic scenes (worst p99, summed time) and the CT head DVR.
             PlotSeries aPlain{{}, {230, 120, 0}, true, true, false, "ANALYTIC SCENES, PLAIN (WORST P99)"},
                 aPre{{}, {0, 90, 230}, true, true, false, "ANALYTIC SCENES, PRE-INTEGRATED (WORST P99)"},
@@ -246,7 +251,8 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
             for (const Row& row : rows)
                 j["rows"].push_back({{"scene", row.scene}, {"operator", row.op}, {"sampling", row.sampling},
                                      {"step_voxels", row.step}, {"seconds", row.seconds}, {"cpu_seconds", row.cpu}, {"samples", row.samples},
-                                     {"jnd_error", {{"mean", row.err.mean}, {"p99", row.err.p99}, {"max", row.err.max}}},
+                                     {"jnd_error", {{"mean", row.err.mean}, {"p99", row.err.p99}, {"max", row.err.max},
+                                                    {"nonfinite", row.err.nonfinite}}},
                                      {"default", row.isDefault}});
             j["default_ok"] = defaultOk;
             j["default_worst_p99"] = defaultWorst;
@@ -263,7 +269,8 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
             std::cout << std::left << std::setw(14) << row.scene << std::setw(11) << row.op << std::setw(14) << row.sampling
                       << std::right << std::fixed << std::setprecision(3) << std::setw(7) << row.step << std::setprecision(2)
                       << std::setw(10) << row.seconds * 1e3 << std::setw(10) << row.cpu * 1e3 << std::setprecision(4) << std::setw(10) << row.err.mean
-                      << std::setw(10) << row.err.p99 << std::setw(10) << row.err.max << (row.isDefault ? "  *" : "") << "\n";
+                      << std::setw(10) << row.err.p99 << std::setw(10) << row.err.max << (row.isDefault ? "  *" : "")
+                      << (row.err.nonfinite ? "  " + std::to_string(row.err.nonfinite) + " NaN/Inf pixels" : "") << "\n";
         std::cout << "default (* step " << defaults.step_voxels << " voxel, "
                   << (defaults.preintegrate ? "pre-integrated" : "plain") << "): worst p99 " << std::setprecision(3)
                   << defaultWorst << " JND — " << (defaultOk ? "under" : "NOT under") << " 0.5 JND on every scene\n"

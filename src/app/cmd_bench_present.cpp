@@ -122,7 +122,8 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
             const double clipped = double(f.clipped_pixels) / double(std::max<size_t>(1, size_t(f.width) * f.height));
             rows.push_back({{"profile", profile}, {"frame", frame}, {"width", f.width}, {"height", f.height}, {"stage", stage},
                             {"ms", ms}, {"ratio_to_target", ms / kTargetMs}, {"total_ms_with_error_map", totalMs},
-                            {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}, {"clipped_fraction", clipped}});
+                            {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"nonfinite", e.nonfinite}}},
+                            {"clipped_fraction", clipped}});
             if (o->json) return;
             app::clearCliProgress();  // the row goes where the line was
             std::cout << std::left << std::setw(20) << profile << std::setw(24) << frame << std::setw(14) << stage << std::right

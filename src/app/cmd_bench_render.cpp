@@ -8,12 +8,12 @@
 #include "app/render_input.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
+#include "hdr/jnd_error.h"
 #include "hdr/output_set.h"
 #include "hdr/tone_map.h"
 #include "hdr/parallel.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
-#include "render/image_compare.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_raycaster.h"
 #include "render/vtk/vtk_renderer.h"
@@ -100,7 +100,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             refS.progress = renderPart(nextSetting(), 0, 1);
             const RenderResult ref = ours.render(fields, t, cam, refS);
             auto add = [&](const std::string& who, const std::string& setting, const RenderResult& res, double first) {
-                const JndErrorStats e = jndDifference(res.luminance, ref.luminance);
+                const JndErrorStats e = compareInJnd(res.luminance, ref.luminance);
                 if (dump) {
                     const std::string stem = std::string(toString(c.op)) + "_" + std::to_string(rows.size());
                     writeExr(dump->path(stem + ".exr"), res.luminance);
@@ -110,7 +110,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 rows.push_back({{"operator", toString(c.op)}, {"renderer", who}, {"setting", setting},
                                 {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
                                 {"samples", res.samples}, {"skipped_samples", res.skipped_samples},
-                                {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
+                                {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"nonfinite", e.nonfinite}}}});
             };
             std::map<std::string, RenderResult> oursBySetting;
             // Ours at the shared step, at the default quality, and coarser (to find the setting that is
@@ -167,10 +167,10 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 const std::string setting = std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)";
                 add(gpuPath->name() + " (" + gpuPath->glRenderer().substr(0, 18) + ")", setting, res, first);
                 // Against our CPU renderer at the same settings (issue 5: ≤ 1 JND p99, ≤ 3 JND max).
-                const JndErrorStats e = jndDifference(res.luminance, oursBySetting[label].luminance);
+                const JndErrorStats e = compareInJnd(res.luminance, oursBySetting[label].luminance);
                 gpuVsCpu.push_back({{"operator", toString(c.op)}, {"setting", setting}, {"gpu_seconds", res.seconds},
                                     {"cpu_seconds", oursBySetting[label].seconds},
-                                    {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}}}});
+                                    {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"nonfinite", e.nonfinite}}}});
             }
             if (vtkPeers) {
                 for (auto m : {VtkRaycaster::Mapper::FixedPointCpu, VtkRaycaster::Mapper::Gpu}) {
@@ -196,13 +196,15 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
         });
         // The issue's goal, per operator: our fastest setting whose JND error (mean and p99) is no higher
-        // than VTK's CPU mapper's, and the time ratio against it (wall clock and CPU time).
+        // than VTK's CPU mapper's, and the time ratio against it (wall clock and CPU time). A setting
+        // with a NaN/Inf pixel matches nothing (its figures cover only the finite pixels).
         nlohmann::json matched = nlohmann::json::array();
         for (const auto& peer : rows) {
             if (peer["renderer"] != "vtkFixedPointVolumeRayCastMapper") continue;
             const nlohmann::json* best = nullptr;
             for (const auto& j : rows)
                 if (j["renderer"] == ours.name() && j["operator"] == peer["operator"] &&
+                    j["jnd_error"]["nonfinite"].get<size_t>() == 0 &&
                     j["jnd_error"]["p99"].get<double>() <= peer["jnd_error"]["p99"].get<double>() &&
                     j["jnd_error"]["mean"].get<double>() <= peer["jnd_error"]["mean"].get<double>() &&
                     (!best || j["seconds"].get<double>() < (*best)["seconds"].get<double>()))

@@ -78,9 +78,8 @@ void warn(DisplayFrame& f, const DisplayProfile& p) {
 
 void finish(DisplayFrame& f, const DisplayProfile& p) {
     Image map;
-    const JndError e = compareInJnd(f.simulated, f.target, &map);
+    f.jnd_error_stats = compareInJnd(f.simulated, f.target, nullptr, &map);
     f.jnd_error = std::move(map);
-    f.jnd_error_stats = {e.mean, e.p99, e.max, e.worst_x, e.worst_y};
     // Pixels the display could not show as asked: outside its range, plus what the display path clipped.
     f.clipped_pixels += f.census.below_black + f.census.above_peak;
     warn(f, p);

@@ -9,6 +9,7 @@
 #include "hdr/display_profile.h"
 #include "hdr/dual_modulation.h"
 #include "hdr/image.h"
+#include "hdr/jnd_error.h"
 #include "hdr/progress.h"
 
 #include <cstdint>
@@ -16,11 +17,6 @@
 #include <vector>
 
 namespace hdrvr {
-
-struct JndErrorStats {
-    double mean = 0, p99 = 0, max = 0;
-    int worst_x = 0, worst_y = 0;  // where max is
-};
 
 struct InputCensus {
     size_t nonfinite = 0;      // NaN/Inf pixels (treated as black for NaN/−Inf, peak for +Inf)
@@ -39,7 +35,7 @@ struct DisplayFrame {
     Image simulated;  // what the display would show, at the eye, cd/m² (forward model)
     Image target;     // what was asked for, clamped to the display's range, cd/m²
     Image jnd_error;  // |j(simulated) − j(target)| per pixel
-    JndErrorStats jnd_error_stats;
+    JndErrorStats jnd_error_stats;  // compareInJnd(simulated, target)
     InputCensus census;
     size_t clipped_pixels = 0;  // pixels where the display could not reach the (clamped) target
     // dual-modulation: the part of clipped_pixels the backlight/panel split could not reach —

@@ -94,7 +94,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
         {"jnd_min", profile.jndMin().value},
         {"jnd_max", profile.jndMax().value},
         {"jnd_steps", profile.jndSteps()},
-        {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"worst_x", e.worst_x}, {"worst_y", e.worst_y}}},
+        {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"worst_x", e.worst_x}, {"worst_y", e.worst_y}, {"nonfinite", e.nonfinite}}},
         {"clipped_pixels", f.clipped_pixels},
         {"below_black_pixels", f.census.below_black},
         {"above_peak_pixels", f.census.above_peak},
@@ -117,7 +117,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
                              {"width", screen->width}, {"height", screen->height}, {"bits_reaching", screen->bits_reaching},
                              {"code_bits", screen->code_bits}, {"note", screen->note}};
         if (screen->nearest && screen->dithered) {
-            const auto stats = [](const JndError& s) { return nlohmann::json{{"mean", s.mean}, {"p99", s.p99}, {"max", s.max}}; };
+            const auto stats = [](const JndErrorStats& s) { return nlohmann::json{{"mean", s.mean}, {"p99", s.p99}, {"max", s.max}}; };
             sj["dither"] = toString(screen->dither);
             sj["jnd_error"] = {{"nearest", {{"pixel", stats(screen->nearest->pixel)}, {"box", stats(screen->nearest->box)}}},
                                {toString(screen->dither), {{"pixel", stats(screen->dithered->pixel)}, {"box", stats(screen->dithered->box)}}}};

@@ -48,7 +48,7 @@ double codeOfScreenLevel(int level, int codeBits, int screenBits);
 // the acuity limit). Truncation or rounding errs on both alike; a dither errs per pixel and not
 // per box.
 struct ScreenLevelError {
-    JndError pixel, box;
+    JndErrorStats pixel, box;
 };
 ScreenLevelError screenLevelError(const std::vector<std::uint16_t>& codes, const std::vector<std::uint16_t>& levels, int width,
                                   int height, int codeBits, int screenBits, const std::function<double(double code)>& codeToCdM2);

@@ -1,18 +1,14 @@
 #pragma once
-// Comparing luminance images in the unit that is perceived: JNDs (GSDF index differences).
+// What a rendered luminance image holds, in the unit that is perceived (JNDs). Comparing two images
+// is compareInJnd (hdr/jnd_error.h), the one comparison every layer uses.
 #include "hdr/display_profile.h"
 #include "hdr/image.h"
-#include "hdr/present.h"
 
-#include <cstdint>
-#include <vector>
+#include <cstddef>
 
 namespace hdrvr {
 
-// |j(a) − j(b)| per pixel through the GSDF (jndTable), over the pixels where mask is non-zero (all
-// when mask is null). Throws Error when the sizes differ. Non-finite pixels count as an error of +Inf.
-JndErrorStats jndDifference(const Image& a, const Image& b, const std::vector<std::uint8_t>* mask = nullptr);
-
+// NaN/Inf pixels in `image`.
 size_t nonFiniteCount(const Image& image);
 
 // How much of a display's JND budget an image uses.

@@ -5,6 +5,7 @@
 #include "hdr/present.h"
 #include "hdr/profile_json.h"
 #include "hdr/test_images.h"
+#include "../support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 
@@ -193,7 +194,7 @@ TEST(Present, WarnsWhenTheErrorOrClippingIsHigh) {
     EXPECT_NE(bad.warnings[0].find("halo"), std::string::npos) << bad.warnings[0];
     EXPECT_NE(bad.warnings[0].find("1000:1"), std::string::npos) << "names the panel contrast: " << bad.warnings[0];
     const DisplayFrame good = present(syntheticTestImage("smooth", 480, 270), builtin("hdr-projector-2700"), FactorizationMethod::JndOptimal);
-    EXPECT_LT(good.jnd_error_stats.p99, kWarnP99Jnd);
+    EXPECT_PRED_FORMAT2(test::jndP99Below, good.jnd_error_stats, kWarnP99Jnd);
     EXPECT_TRUE(good.warnings.empty()) << good.warnings[0];
     Image above(64, 64, 1, 1e5f);
     const DisplayFrame clipped = present(above, p, FactorizationMethod::JndOptimal);

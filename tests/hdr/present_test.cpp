@@ -8,6 +8,7 @@
 #include "hdr/profile_json.h"
 #include "hdr/test_images.h"
 #include "hdr/tone_map.h"
+#include "../support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -46,8 +47,8 @@ TEST(Present, DualModulationReproducesSmoothImageWithin1JndP99) {
         const auto p = builtin(name);
         const Image img = syntheticTestImage("smooth", 640, 360);
         const DisplayFrame f = presentFrame(img, p);
-        EXPECT_LT(f.jnd_error_stats.p99, 1.0) << name << ": p99 " << f.jnd_error_stats.p99 << " JND (tolerance 1 JND)";
-        EXPECT_LT(f.jnd_error_stats.max, 2.0) << name << " max at (" << f.jnd_error_stats.worst_x << ", " << f.jnd_error_stats.worst_y << ")";
+        EXPECT_PRED_FORMAT2(test::jndP99Below, f.jnd_error_stats, 1.0) << name;
+        EXPECT_PRED_FORMAT2(test::jndMaxBelow, f.jnd_error_stats, 2.0) << name;
         EXPECT_TRUE(allFinite(f.simulated));
         EXPECT_EQ(f.backlight_drive.size(), size_t(f.backlight_cols) * f.backlight_rows);
     }
@@ -76,7 +77,7 @@ TEST(Present, PqQuantizationErrorIsBelowOneJnd) {
     const auto p = builtin("hdr10-pq-1000");
     const DisplayFrame f = presentFrame(syntheticTestImage("smooth", 512, 256), p);
     // 10-bit PQ steps are designed to stay below the Barten threshold: under 1 JND here.
-    EXPECT_LT(f.jnd_error_stats.max, 1.0);
+    EXPECT_PRED_FORMAT2(test::jndMaxBelow, f.jnd_error_stats, 1.0);
     for (auto c : f.panel_drive) ASSERT_LE(c, 1023);
 }
 
@@ -115,7 +116,7 @@ TEST(Present, TinyAndExtremeShapes) {
             const DisplayFrame f = presentFrame(img, p);
             EXPECT_EQ(f.simulated.width, w);
             EXPECT_TRUE(allFinite(f.simulated)) << name << " " << w << "x" << h;
-            EXPECT_LT(f.jnd_error_stats.p99, 3.0) << name << " " << w << "x" << h;
+            EXPECT_PRED_FORMAT2(test::jndP99Below, f.jnd_error_stats, 3.0) << name << " " << w << "x" << h;
         }
     }
     EXPECT_THROW(presentFrame(Image(), builtin("hdr-led-8500")), InputError);
@@ -125,10 +126,10 @@ TEST(Present, BlackAndSaturatedImages) {
     for (const char* name : {"hdr-projector-2700", "hdr-led-8500"}) {
         const auto p = builtin(name);
         const DisplayFrame black = presentFrame(Image(64, 64, 1, 0.0f), p);
-        EXPECT_LT(black.jnd_error_stats.max, 0.5) << name << ": an all-black frame shows black";
+        EXPECT_PRED_FORMAT2(test::jndMaxBelow, black.jnd_error_stats, 0.5) << name << ": an all-black frame shows black";
         EXPECT_EQ(black.census.below_black, 64u * 64u);
         const DisplayFrame white = presentFrame(Image(64, 64, 1, 1e6f), p);
-        EXPECT_LT(white.jnd_error_stats.max, 0.5) << name << ": an all-saturated frame shows peak";
+        EXPECT_PRED_FORMAT2(test::jndMaxBelow, white.jnd_error_stats, 0.5) << name << ": an all-saturated frame shows peak";
         for (auto d : white.backlight_drive) EXPECT_EQ(d, (1 << p.spec().backlight->drive_bits) - 1);
     }
 }
@@ -252,7 +253,7 @@ TEST(JndError, StatisticsAndSizeMismatch) {
     Image a(100, 1, 1, 100.0f), b(100, 1, 1, 100.0f);
     const double step = gsdfLuminance({gsdfIndex({100}).value + 2.0}).cd_m2;
     b.data[42] = static_cast<float>(step);  // one pixel 2 JND off
-    const JndError e = compareInJnd(b, a);
+    const JndErrorStats e = compareInJnd(b, a);
     EXPECT_NEAR(e.max, 2.0, 1e-4);
     EXPECT_EQ(e.worst_x, 42);
     EXPECT_NEAR(e.mean, 0.02, 1e-5);

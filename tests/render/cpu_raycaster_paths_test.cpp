@@ -2,10 +2,12 @@
 // march. Empty-space skipping (macro-cell DDA, distance-field jumps, the max operator's coarse blocks
 // and neighbour guess), the tight loop for uniform steps, and DVR by optical depth alone (no chroma,
 // shading or context) against the transmittance product the rich path keeps.
+#include "hdr/jnd_error.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
 #include "render/raw_volume.h"
+#include "../support/jnd_expect.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -67,7 +69,7 @@ TEST(CpuRaycasterPaths, SkippingGivesThePlainMarchOnTheCtHead) {
                     EXPECT_GT(b.skipped_samples, 0u) << what;
                     EXPECT_LT(b.samples, a.samples) << what;
                     // Positions along a run of uniform steps are accumulated, not recomputed: a few ulps.
-                    EXPECT_LT(jndDifference(a.luminance, b.luminance).max, 1e-3) << what;
+                    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 1e-3) << what;
                     EXPECT_EQ(nonFiniteCount(b.luminance), 0u) << what;
                     if (t.kind == OperatorKind::Max) {
                         EXPECT_EQ(a.hit, b.hit) << what;
@@ -158,8 +160,8 @@ TEST(CpuRaycasterPaths, DvrByOpticalDepthEqualsTheTransmittanceProduct) {
         s.split_at_cells = false;
         const auto a = rc.render(fields, tg, camera(), s);
         const auto b = rc.render(fields, tn, camera(), s);
-        EXPECT_LT(jndDifference(a.luminance, b.luminance).max, 1e-3) << (preint ? "preint" : "plain");
-        EXPECT_GT(jndDifference(a.luminance, Image(128, 128, 1, float(tg.black_cd_m2))).max, 100) << "the image shows the bone";
+        EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 1e-3) << (preint ? "preint" : "plain");
+        EXPECT_GT(compareInJnd(a.luminance, Image(128, 128, 1, float(tg.black_cd_m2))).max, 100) << "the image shows the bone";
     }
 }
 

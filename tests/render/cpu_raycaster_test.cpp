@@ -1,8 +1,10 @@
 // The CPU reference ray caster against closed forms (analytic_scenes.h): homogeneous slab and sphere
 // (DVR, several optical depths), constant cube (sum and max, exact).
+#include "hdr/jnd_error.h"
 #include "render/analytic_scenes.h"
 #include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
+#include "../support/jnd_expect.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -24,7 +26,7 @@ SceneRun renderScene(AnalyticScene& s, const DisplayProfile& p, RenderSettings s
     computeExpected(s, t);
     CpuRaycaster rc;
     SceneRun r{{}, rc.render(fields, t, s.camera, settings)};
-    r.err = jndDifference(r.result.luminance, s.expected, &s.mask);
+    r.err = compareInJnd(r.result.luminance, s.expected, &s.mask);
     EXPECT_EQ(nonFiniteCount(r.result.luminance), 0u) << s.name;
     return r;
 }
@@ -39,7 +41,7 @@ TEST(CpuRaycaster, SlabMatchesClosedFormAtEveryOpticalDepth) {
             RenderSettings rs;
             rs.preintegrate = pre;
             const SceneRun r = renderScene(s, p, rs);
-            EXPECT_LT(r.err.max, 0.05) << "tau " << tau << " preintegrated " << pre;
+            EXPECT_PRED_FORMAT2(test::jndMaxBelow, r.err, 0.05) << "tau " << tau << " preintegrated " << pre;
         }
     }
 }
@@ -56,10 +58,10 @@ TEST(CpuRaycaster, SphereMatchesClosedFormPreintegrated) {
             rs.preintegrate = pre;
             const SceneRun r = renderScene(s, p, rs);
             if (pre) {
-                EXPECT_LT(r.err.p99, 0.5) << "tau " << tau;
-                EXPECT_LT(r.err.max, 1.0) << "tau " << tau;
+                EXPECT_PRED_FORMAT2(test::jndP99Below, r.err, 0.5) << "tau " << tau;
+                EXPECT_PRED_FORMAT2(test::jndMaxBelow, r.err, 1.0) << "tau " << tau;
             } else {
-                EXPECT_LT(r.err.p99, 5.0) << "tau " << tau;
+                EXPECT_PRED_FORMAT2(test::jndP99Below, r.err, 5.0) << "tau " << tau;
             }
         }
     }
@@ -81,7 +83,7 @@ TEST(CpuRaycaster, SkippingAndEarlyTerminationDoNotChangeTheImage) {
     const auto b = rc.render(fields, t, s.camera, none);
     EXPECT_GT(a.skipped_samples, 0u);
     EXPECT_LT(a.samples, b.samples);
-    EXPECT_LT(jndDifference(a.luminance, b.luminance).max, 0.02);
+    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(a.luminance, b.luminance), 0.02);
     RenderSettings skipOnly = none;
     skipOnly.empty_space_skipping = true;
     const auto c = rc.render(fields, t, s.camera, skipOnly);
@@ -98,7 +100,7 @@ TEST(CpuRaycaster, ConstantCubeSumAndMaxAreExact) {
                 rs.preintegrate = pre;
                 rs.step_voxels = 0.37;  // not a divisor of any chord
                 const SceneRun r = renderScene(s, p, rs);
-                EXPECT_LT(r.err.max, 1e-3) << toString(op) << " level " << level;
+                EXPECT_PRED_FORMAT2(test::jndMaxBelow, r.err, 1e-3) << toString(op) << " level " << level;
             }
         }
     }

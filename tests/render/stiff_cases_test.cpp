@@ -2,10 +2,12 @@
 // spanning 1e-3 … 1e4 cd/m², degenerate volumes (1×1×1, one slice), anisotropic spacing, padding.
 // Everywhere: no NaN or Inf, errors bounded as stated per test.
 #include "hdr/gsdf.h"
+#include "hdr/jnd_error.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
+#include "../support/jnd_expect.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -95,7 +97,7 @@ TEST(StiffCases, DisplaySpanningMilliToTenThousandCdM2) {
         CpuRaycaster rc;
         const RenderResult r = rc.render(f, t, s.camera, {});
         expectFinite(r, "extreme display");
-        EXPECT_LT(jndDifference(r.luminance, s.expected, &s.mask).max, 0.05) << "tau " << tau;
+        EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(r.luminance, s.expected, &s.mask), 0.05) << "tau " << tau;
     }
 }
 
@@ -216,10 +218,10 @@ TEST(StiffCases, ShadingIsLimitedToItsJndBudget) {
     const RenderResult b = rc.render(f, t, s.camera, shaded);
     const RenderResult z = rc.render(f, t, s.camera, zero);
     expectFinite(b, "shaded");
-    EXPECT_LT(jndDifference(a.luminance, z.luminance).max, 1e-3);
-    const JndErrorStats d = jndDifference(a.luminance, b.luminance);
+    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(a.luminance, z.luminance), 1e-3);
+    const JndErrorStats d = compareInJnd(b.luminance, a.luminance);
     EXPECT_GT(d.max, 1.0);
-    EXPECT_LE(d.max, 20.0 + 0.05);
+    EXPECT_PRED_FORMAT2(test::jndMaxAtMost, d, 20.0 + 0.05);
 }
 
 }  // namespace

@@ -12,9 +12,11 @@
 
 #include "hdr/gsdf.h"
 #include "hdr/image_io.h"
+#include "hdr/jnd_error.h"
 #include "hdr/present.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
+#include "../../support/jnd_expect.h"
 
 #include <QApplication>
 #include <QComboBox>
@@ -495,7 +497,8 @@ TEST_F(MainWindowTest, TheVtkGpuRendererAgreesWithTheCpuReferenceInTheViewer) {
     for (size_t i = 0; i < d.size(); ++i) d[i] = std::abs(jc[i] - jg[i]);
     std::sort(d.begin(), d.end());
     EXPECT_LT(d[d.size() / 2], 0.5) << "median |ΔJND| between the GPU path and the CPU reference";
-    EXPECT_LT(d[d.size() * 99 / 100], 1.0) << "p99 |ΔJND| (issue 5's bound)";
+    EXPECT_PRED_FORMAT2(hdrvr::test::jndP99Below, compareInJnd(gpu->result.luminance, ref.luminance), 1.0)
+        << "p99 |ΔJND| (issue 5's bound)";
     screenshot("viewer_main_vtk_gpu_mip.png");
     w->setRenderer("cpu-raycaster");
     ASSERT_TRUE(waitForFullRender(*w));

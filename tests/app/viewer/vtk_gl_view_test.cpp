@@ -13,10 +13,11 @@
 #include "app/viewer/synthetic_head.h"
 #include "app/viewer/vtk_gl_view.h"
 
-#include "hdr/gsdf.h"
+#include "hdr/jnd_error.h"
 #include "hdr/profile_json.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
+#include "../../support/jnd_expect.h"
 
 #include <QApplication>
 #include <QMouseEvent>
@@ -177,17 +178,14 @@ TEST_F(HostedViewTest, ShowsTheCpuReferencesToneMappedImage) {
         // ... which agrees with the CPU reference's: p99 ≤ 1 code, max ≤ 12 codes (8-bit, largest
         // channel; a handful of pixels at silhouettes differ by float rounding, see vtk_renderer.h).
         const CodeDiff d = codeDiff(hosted, reference);
-        std::vector<double> dj(cpu.luminance.pixels());
-        for (size_t i = 0; i < dj.size(); ++i)
-            dj[i] = std::abs(jndTable().index(cpu.luminance.data[i]) - jndTable().index(gpu.luminance.data[i]));
-        std::sort(dj.begin(), dj.end());
+        const JndErrorStats dj = compareInJnd(gpu.luminance, cpu.luminance);
         std::printf("[hosted] %s %s %+.1f stops, az %.0f el %.0f: vs CPU p99 %.0f max %.0f mean %.3f codes; luminance p99 %.3f JND; "
                     "frame %.1f ms\n",
                     toString(c.op), toString(c.toneMap), c.exposure, c.azimuth, c.elevation, d.p99, d.max, d.mean,
-                    dj[size_t(0.99 * double(dj.size() - 1))], view->embedded().lastRenderSeconds() * 1e3);
+                    dj.p99, view->embedded().lastRenderSeconds() * 1e3);
         EXPECT_LE(d.p99, 1.0);
         EXPECT_LE(d.max, 12.0);
-        EXPECT_LE(dj[size_t(0.99 * double(dj.size() - 1))], 0.1) << "p99 |ΔJND| of the luminance vs the CPU";
+        EXPECT_PRED_FORMAT2(hdrvr::test::jndP99AtMost, dj, 0.1) << "p99 |ΔJND| of the luminance vs the CPU";
     }
 }
 

@@ -14,6 +14,7 @@
 #include "dicom/head_phantom.h"
 #endif
 #include "../test_support.h"
+#include "../../support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 
@@ -79,7 +80,7 @@ std::shared_ptr<Volume> stanfordHead() {
 }
 
 struct Compared {
-    JndError err;
+    JndErrorStats err;
     RenderResult cpu, gpu;
 };
 
@@ -99,7 +100,7 @@ Compared compare(const std::string& label, const DerivedFields& fields, const Re
     c.cpu = cpu.render(fields, t, cam, s);
     c.gpu = gpu().render(fields, t, cam, s);
     Image map;
-    c.err = compareInJnd(c.gpu.luminance, c.cpu.luminance, &map);
+    c.err = compareInJnd(c.gpu.luminance, c.cpu.luminance, nullptr, &map);
     const size_t above1 = countAbove(map, 1.0f), above3 = countAbove(map, 3.0f);
     std::printf("[gpu-vs-cpu] %s: p99 %.4f max %.4f mean %.5f JND (worst at %d,%d; %zu px > 1 JND, %zu px > 3 JND), "
                 "non-finite %zu; cpu %.3f s, gpu %.3f s (draw %.3f s); samples gpu/cpu %llu/%llu, skipped %llu/%llu\n",
@@ -110,9 +111,8 @@ Compared compare(const std::string& label, const DerivedFields& fields, const Re
                 static_cast<unsigned long long>(c.cpu.skipped_samples));
     std::fflush(stdout);
     EXPECT_EQ(nonFiniteCount(c.gpu.luminance), 0u) << label;
-    EXPECT_LE(c.err.p99, 1.0) << label;
-    EXPECT_LE(c.err.max, 3.0) << label << ": " << above3 << " px above 3 JND, worst at " << c.err.worst_x << ","
-                              << c.err.worst_y;
+    EXPECT_PRED_FORMAT2(test::jndP99AtMost, c.err, 1.0) << label;
+    EXPECT_PRED_FORMAT2(test::jndMaxAtMost, c.err, 3.0) << label << ": " << above3 << " px above 3 JND";
     EXPECT_EQ(c.err.nonfinite, 0u) << label;
     EXPECT_GT(c.gpu.samples, 0u) << label;
     return c;
@@ -149,11 +149,11 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         shaded.shading.enabled = true;
         shaded.shading.limit_jnd = 30;
         const Compared sh = compare(scene + " dvr shaded (30 JND)", fields, t, cam, shaded);
-        const JndError effect = compareInJnd(sh.cpu.luminance, plain.cpu.luminance);
+        const JndErrorStats effect = compareInJnd(sh.cpu.luminance, plain.cpu.luminance);
         std::printf("[gpu-vs-cpu] %s shading effect (cpu shaded vs unshaded): p99 %.2f max %.2f JND\n", scene.c_str(),
                     effect.p99, effect.max);
         EXPECT_GT(effect.p99, 3.0) << "shading changed the image by less than 3 JND at p99";
-        EXPECT_LE(effect.max, 30.0 + 1.0) << "shading darkened by more than its 30 JND limit";
+        EXPECT_PRED_FORMAT2(test::jndMaxAtMost, effect, 30.0 + 1.0) << "shading darkened by more than its 30 JND limit";
         if (!variants) break;
         RenderSettings mid = s;
         mid.preintegrate = false;
@@ -190,12 +190,12 @@ void runOperatorSuite(const std::string& scene, std::shared_ptr<Volume> vol, dou
         const auto eqCpu = bind(jndHistogramEqualizeProjected(c.cpu, operandOf(op), p), p, op, fields);
         const auto eqGpu = bind(jndHistogramEqualizeProjected(c.gpu, operandOf(op), p), p, op, fields);
         Image map;
-        const JndError e = compareInJnd(applyMaxTf(c.gpu, eqGpu), applyMaxTf(c.cpu, eqCpu), &map);
+        const JndErrorStats e = compareInJnd(applyMaxTf(c.gpu, eqGpu), applyMaxTf(c.cpu, eqCpu), nullptr, &map);
         const size_t above3 = countAbove(map, 3.0f);
         std::printf("[gpu-vs-cpu] %s %s equalized (image space): p99 %.4f max %.4f JND (%zu px > 3 JND)\n",
                     scene.c_str(), toString(op), e.p99, e.max, above3);
-        EXPECT_LE(e.p99, 1.0);
-        EXPECT_LE(e.max, 3.0) << above3 << " px above 3 JND";
+        EXPECT_PRED_FORMAT2(test::jndP99AtMost, e, 1.0);
+        EXPECT_PRED_FORMAT2(test::jndMaxAtMost, e, 3.0) << above3 << " px above 3 JND";
         size_t hitDiff = 0;
         for (size_t i = 0; i < c.cpu.hit.size(); ++i) hitDiff += c.cpu.hit[i] != c.gpu.hit[i];
         EXPECT_LE(hitDiff, c.cpu.hit.size() / 1000) << "hit masks differ in " << hitDiff << " pixels";
