@@ -237,8 +237,20 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                     if (row.step == step && row.scene == "ct-head" && row.op == "dvr")
                         (row.sampling == "plain" ? hPlain : hPre).points.emplace_back(row.cpu, std::max(row.err.p99, 1e-4));
             }
-            const LinePlot plot =
-                plotErrorAgainstTime({aPlain, aPre, hPlain, hPre}, 0.5, "CPU TIME (S)", "P99 ERROR (JND)");
+            // Each curve is one sampling mode; its points are the step sizes, which the x title names
+            // (a curve with no points, the CT head under --no-head, stays out of the legend).
+            std::string stepList;
+            for (double step : o->steps) {
+                char text[32];
+                std::snprintf(text, sizeof text, "%s%g", stepList.empty() ? "" : ", ", step);
+                stepList += text;
+            }
+            std::vector<PlotSeries> curves;
+            for (PlotSeries* s : {&aPlain, &aPre, &hPlain, &hPre})
+                if (!s->points.empty()) curves.push_back(std::move(*s));
+            const LinePlot plot = plotErrorAgainstTime(
+                std::move(curves), 0.5, "CPU TIME (S), ONE POINT PER STEP: " + stepList + " VOXEL (SHORTER STEPS TAKE LONGER)",
+                "P99 ERROR (JND)");
             writeFileAtomically(output.path("accuracy.csv"), csv.str());
             writePng8(output.path("accuracy.png"), plot.width(), plot.height(), 3, plot.render());
             output.commit(app::cliProgress());
