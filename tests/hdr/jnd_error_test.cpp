@@ -172,7 +172,7 @@ TEST(JndExpect, FailurePrintsTheWorstPixelAndTheMultipleOfTheTolerance) {
     bad.data[0] = std::numeric_limits<float>::quiet_NaN();
     const auto rn = test::jndP99Below("s", "1", compareInJnd(bad, expected), 1.0);
     ASSERT_FALSE(rn) << "a NaN pixel fails whatever the figures";
-    EXPECT_NE(std::string(rn.message()).find("1 pixels NaN/Inf (must be none)"), std::string::npos) << rn.message();
+    EXPECT_NE(std::string(rn.message()).find("NaN/Inf pixels: 1 (must be none)"), std::string::npos) << rn.message();
     const std::vector<std::uint8_t> none(100, 0);
     EXPECT_FALSE(test::jndMaxBelow("s", "1", compareInJnd(got, expected, &none), 1.0)) << "nothing compared";
 }

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -21,20 +22,24 @@ inline ::testing::AssertionResult jndWithin(const char* statsExpr, const char* t
     const bool inside = strict ? value < tol : value <= tol;
     if (inside && e.nonfinite == 0 && e.compared > 0) return ::testing::AssertionSuccess();
     std::ostringstream o;
+    // The tolerance's expression, where it is more than the number itself.
+    char* end = nullptr;
+    std::strtod(tolExpr, &end);
+    const std::string named = *end == '\0' ? "" : std::string(tolExpr) + " = ";
     o << statsExpr << ": ";
     if (e.compared == 0) {
         o << "no pixel compared";
     } else if (!inside) {
-        o << figure << " " << value << " JND is " << value / tol << "x the tolerance " << tolExpr << " = " << tol
-          << " JND (must be " << (strict ? "below it" : "at most it") << ")";
+        o << figure << " " << value << " JND is " << value / tol << "x the tolerance " << named << tol << " JND (must be "
+          << (strict ? "below it" : "at most it") << ")";
     } else {
-        o << figure << " " << value << " JND is within the tolerance " << tolExpr << " = " << tol << " JND";
+        o << figure << " " << value << " JND is within the tolerance " << named << tol << " JND";
     }
     if (e.compared > 0)
         o << "; worst pixel (" << e.worst_x << ", " << e.worst_y << "): expected " << e.worst_expected_cd_m2 << " cd/m², got "
-          << e.worst_got_cd_m2 << " cd/m², " << e.max << " JND = " << e.max / tol << "x the tolerance; mean " << e.mean
+          << e.worst_got_cd_m2 << " cd/m² (" << e.max << " JND, " << e.max / tol << "x the tolerance); mean " << e.mean
           << " JND, p99 " << e.p99 << " JND over " << e.compared << " pixels";
-    o << "; " << e.nonfinite << " pixels NaN/Inf" << (e.nonfinite ? " (must be none)" : "");
+    o << "; NaN/Inf pixels: " << e.nonfinite << (e.nonfinite ? " (must be none)" : "");
     return ::testing::AssertionFailure() << o.str();
 }
 
