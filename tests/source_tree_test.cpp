@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -217,4 +218,24 @@ TEST(SourceTree, ThirdPartyHeadersStayInTheirLayer) {
             }
         }
     }
+}
+
+// What differs between display kinds lives in the kind's processor (src/hdr/display/): code
+// elsewhere asks the processor and never compares a kind with a named one. Naming a kind to build a
+// profile of it (calibration yields an sdr or pq profile) is not a branch and is allowed.
+TEST(SourceTree, OnlyDisplayProcessorsBranchOnTheDisplayKind) {
+    const std::regex branch(R"((case\s+|[=!]=\s*)DisplayKind\s*::|DisplayKind\s*::\s*\w+\s*[=!]=)");
+    int scanned = 0;
+    for (const auto& f : sourceFiles()) {
+        const std::string rel = fs::relative(f, kSourceDir).generic_string();
+        if (rel.rfind("hdr/display/", 0) == 0) continue;
+        ++scanned;
+        std::istringstream lines(codeOnly(readFile(f)));
+        std::string line;
+        for (int n = 1; std::getline(lines, line); ++n)
+            EXPECT_FALSE(std::regex_search(line, branch))
+                << rel << ":" << n << " branches on a display kind (" << line
+                << "); ask its processor instead (hdr/display/display_processor.h)";
+    }
+    EXPECT_GT(scanned, 50);
 }

@@ -5,6 +5,7 @@
 #include "app/progress_line.h"
 #include "app/render_input.h"
 #include "hdr/dual_modulation.h"
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/parallel.h"
 #include "hdr/present.h"
@@ -85,7 +86,7 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
             if (head) ct = resolveRenderInput(o->head, "", {}, progress).volume;
             for (const char* name : names) {
                 const auto p = lib.load(name);
-                if (p.kind() != DisplayKind::DualModulation) continue;
+                if (!displayProcessor(p).factorizes()) continue;
                 std::vector<Frame> frames;
                 if (progress && !progress("bench present: rendering", 0, 1, "")) throw Cancelled();
                 frames.push_back({"phantom dvr", renderDvr(phantom.volume, p, o->renderSize)});
@@ -102,7 +103,7 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
         // dual-modulation frame a warm-up and the steady-state runs.
         int frames = 0;
         for (const char* name : names) {
-            const bool dm = lib.load(name).kind() == DisplayKind::DualModulation;
+            const bool dm = displayProcessor(lib.load(name)).factorizes();
             frames += o->repeat + (dm ? int(methods.size()) * (1 + o->repeat) : 0);
         }
         for (const auto& [name, list] : renders) frames += int(list.size() * methods.size()) * (2 + o->repeat);
@@ -149,7 +150,7 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
         const std::string synthetic = "synthetic " + std::to_string(o->width) + "x" + std::to_string(o->height);
         for (const char* name : names) {
             const auto p = lib.load(name);
-            if (p.kind() == DisplayKind::DualModulation) {
+            if (displayProcessor(p).factorizes()) {
                 for (FactorizationMethod m : methods) {
                     PresentOptions po;
                     po.factorization = m;
@@ -172,7 +173,7 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                 core.push_back(f.seconds_factorize * 1e3);
                 frameDone();
             }
-            row(name, synthetic, p.kind() == DisplayKind::Pq ? "PQ encode" : "sdr drive", median(core), f, median(total));
+            row(name, synthetic, displayProcessor(p).benchStage(), median(core), f, median(total));
         }
         for (const auto& [name, list] : renders) {
             const auto p = lib.load(name);

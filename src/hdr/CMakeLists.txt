@@ -22,6 +22,10 @@ add_library(hdrvr_hdr STATIC
   utf8.cpp
   output_set.cpp
   screen_levels.cpp
+  display/display_processor.cpp
+  display/dual_modulation_processor.cpp
+  display/pq_processor.cpp
+  display/sdr_processor.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)

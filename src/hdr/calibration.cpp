@@ -1,5 +1,6 @@
 #include "hdr/calibration.h"
 
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/format_number.h"
 #include "hdr/gsdf.h"
@@ -118,7 +119,7 @@ GsdfAssessment assessGsdfCalibration(const CharacteristicCurve& curve, Luminance
 
 DisplayProfile dualModulationCalibratedProfile(const DisplayProfile& base, const std::string& name,
                                                const BacklightPsfFit& psf, const CharacteristicCurve* panel) {
-    if (base.kind() != DisplayKind::DualModulation || !base.spec().backlight)
+    if (!displayProcessor(base).factorizes() || !base.spec().backlight)
         throw InputError("display profile '" + base.name() + "' is " + toString(base.kind()) +
                          "; expected a dual-modulation profile to take the backlight geometry from");
     DisplayProfileSpec s = base.spec();

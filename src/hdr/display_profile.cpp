@@ -1,6 +1,7 @@
 #include "hdr/display_profile.h"
 
 #include "hdr/characteristic_curve.h"
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/gsdf.h"
 
@@ -11,20 +12,9 @@
 namespace hdrvr {
 namespace {
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
+std::string fmt(double v) { return profileNumber(v); }
 
-[[noreturn]] void refuse(const DisplayProfileSpec& s, const std::string& what) {
-    throw InputError("display profile '" + s.name + "': " + what);
-}
-
-void requireFinitePositive(const DisplayProfileSpec& s, const char* field, double v, double unitsMin = 0.0) {
-    if (!std::isfinite(v) || !(v > unitsMin))
-        refuse(s, std::string(field) + " " + fmt(v) + " is not a finite value above " + fmt(unitsMin));
-}
+[[noreturn]] void refuse(const DisplayProfileSpec& s, const std::string& what) { refuseProfile(s, what); }
 
 void checkChromaticity(const DisplayProfileSpec& s, const char* field, Chromaticity c) {
     if (!(c.x > 0 && c.y > 0 && c.x + c.y <= 1.0))
@@ -33,6 +23,16 @@ void checkChromaticity(const DisplayProfileSpec& s, const char* field, Chromatic
 }
 
 }  // namespace
+
+std::string profileNumber(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+void refuseProfile(const DisplayProfileSpec& s, const std::string& what) {
+    throw InputError("display profile '" + s.name + "': " + what);
+}
 
 const char* toString(BacklightEncoding e) {
     switch (e) {
@@ -49,15 +49,6 @@ int capacityBits(BacklightEncoding e) {
 
 BacklightEncoding defaultBacklightEncoding(int driveBits) {
     return driveBits <= 8 ? BacklightEncoding::Grey8 : driveBits <= 10 ? BacklightEncoding::Grey10 : BacklightEncoding::Rg16;
-}
-
-const char* toString(DisplayKind k) {
-    switch (k) {
-        case DisplayKind::DualModulation: return "dual-modulation";
-        case DisplayKind::Pq: return "pq";
-        case DisplayKind::Sdr: return "sdr";
-    }
-    return "?";
 }
 
 DisplayProfile::DisplayProfile(DisplayProfileSpec spec) : spec_(std::move(spec)) {
@@ -120,40 +111,7 @@ DisplayProfile::DisplayProfile(DisplayProfileSpec spec) : spec_(std::move(spec))
         if (!c.display_class.empty() && c.display_class != "primary" && c.display_class != "secondary")
             refuse(s, "calibration.class '" + c.display_class + "' is not one of: primary, secondary");
     }
-    if (s.kind == DisplayKind::DualModulation) {
-        requireFinitePositive(s, "panel.contrast", p.contrast, 1.0);
-        if (!s.backlight) refuse(s, "kind dual-modulation needs a 'backlight' section; none given");
-        const auto& b = *s.backlight;
-        if (b.cols < 1 || b.rows < 1 || b.cols > 8192 || b.rows > 8192)
-            refuse(s, "backlight resolution " + std::to_string(b.cols) + "x" + std::to_string(b.rows) +
-                          " is not within 1x1..8192x8192");
-        if (b.drive_bits < 1 || b.drive_bits > 16)
-            refuse(s, "backlight.drive_bits " + std::to_string(b.drive_bits) + " is not in 1..16");
-        if (b.drive_bits > capacityBits(b.encoding))
-            refuse(s, std::string("backlight.encoding ") + toString(b.encoding) + " holds " + std::to_string(capacityBits(b.encoding)) +
-                          " bits; backlight.drive_bits is " + std::to_string(b.drive_bits) + " (use rg16, or fewer drive bits)");
-        if (b.psf_radial.empty()) {
-            requireFinitePositive(s, "backlight.psf.sigma", b.psf_sigma);
-        } else {
-            double sum = 0;
-            for (size_t i = 0; i < b.psf_radial.size(); ++i) {
-                if (!std::isfinite(b.psf_radial[i]) || b.psf_radial[i] < 0)
-                    refuse(s, "backlight.psf.radial[" + std::to_string(i) + "] " + fmt(b.psf_radial[i]) +
-                                  " is not a finite weight >= 0");
-                sum += b.psf_radial[i];
-            }
-            if (!(sum > 0)) refuse(s, "backlight.psf.radial sums to " + fmt(sum) + "; expected a positive sum");
-            requireFinitePositive(s, "backlight.psf.radial_step", b.psf_radial_step);
-        }
-        if (!(b.leak >= 0 && b.leak < 1)) refuse(s, "backlight.leak " + fmt(b.leak) + " is not in [0, 1)");
-        // Black of the model (backlight at leak through a closed panel) may not exceed the stated black.
-        // We take the stated black as the model's floor: leak·peak/contrast ≤ black.
-    }
-    if (s.kind == DisplayKind::Pq) {
-        if (s.pq.bits < 8 || s.pq.bits > 16) refuse(s, "pq.bits " + std::to_string(s.pq.bits) + " is not in 8..16");
-        if (s.peak_cd_m2 > 10000.0)
-            refuse(s, "peak " + fmt(s.peak_cd_m2) + " cd/m² is above the 10000 cd/m² that ST 2084 can encode");
-    }
+    displayProcessor(s.kind).validate(s);
 
     jndMin_ = gsdfIndex(minLuminance());
     jndMax_ = gsdfIndex(maxLuminance());

@@ -7,13 +7,31 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace hdrvr {
 
-enum class DisplayKind { DualModulation, Pq, Sdr };
-const char* toString(DisplayKind k);  // "dual-modulation", "pq", "sdr"
+// A display kind: the JSON "kind" of a profile, the key of its processor (display/display_processor.h).
+// A value names a registered kind: parseDisplayProfile takes it from the registry, code that builds
+// a profile of a built-in kind names one of the constants below.
+class DisplayKind {
+public:
+    static const DisplayKind DualModulation, Pq, Sdr;
+
+    constexpr DisplayKind() = default;  // sdr
+    constexpr explicit DisplayKind(const char* name) : name_(name) {}
+    constexpr const char* name() const { return name_; }
+    friend bool operator==(DisplayKind a, DisplayKind b) { return std::string_view(a.name_) == b.name_; }
+
+private:
+    const char* name_ = "sdr";  // static storage: a literal
+};
+inline constexpr DisplayKind DisplayKind::DualModulation{"dual-modulation"};
+inline constexpr DisplayKind DisplayKind::Pq{"pq"};
+inline constexpr DisplayKind DisplayKind::Sdr{"sdr"};
+inline const char* toString(DisplayKind k) { return k.name(); }  // "dual-modulation", "pq", "sdr"
 
 struct Chromaticity {
     double x = 0.0, y = 0.0;  // CIE 1931 xy
@@ -96,7 +114,7 @@ inline constexpr double kMaxProfileLuminanceCdM2 = 1e5;
 struct DisplayProfileSpec {
     std::string name;
     std::string description;
-    DisplayKind kind = DisplayKind::Sdr;
+    DisplayKind kind;  // sdr unless set
     double peak_cd_m2 = 0.0;
     double black_cd_m2 = 0.0;
     double ambient_cd_m2 = 0.0;  // reflected ambient luminance; adds to black and peak (PS3.14 §6)

@@ -1,14 +1,10 @@
 #include "hdr/present.h"
 
-#include "hdr/dual_modulation.h"
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/format_number.h"
 #include "hdr/gsdf.h"
 #include "hdr/jnd_error.h"
-#include "hdr/parallel.h"
-#include "hdr/pq.h"
-#include "hdr/quantize.h"
-#include "hdr/tone_map.h"
 
 #include <algorithm>
 #include <chrono>
@@ -106,69 +102,7 @@ DisplayFrame presentFrame(const Image& luminance, const DisplayProfile& profile,
     report(0);
     f.target = clampToDisplay(luminance, profile, f.census);
     report(0.15);
-    const auto& s = profile.spec();
-
-    switch (profile.kind()) {
-        case DisplayKind::DualModulation: {
-            const auto t1 = Clock::now();
-            const BacklightModel model(profile, f.width, f.height);
-            Factorization fz = factorizeDualModulation(f.target, profile, model, options.dual_modulation_iterations,
-                                                       options.factorization);
-            f.factorization = fz.method;
-            f.factorization_kept_seetzen = fz.kept_seetzen;
-            f.seconds_factorize = since(t1);
-            report(0.45);
-            const auto t2 = Clock::now();
-            f.simulated = simulateDualModulation(fz, profile, model, f.width, f.height);
-            f.seconds_forward = since(t2);
-            f.backlight_cols = model.cols();
-            f.backlight_rows = model.rows();
-            f.backlight_drive = std::move(fz.backlight_drive);
-            f.panel_drive = std::move(fz.panel_drive);
-            f.clipped_pixels = fz.clipped_high + fz.clipped_low;
-            f.clipped_backlight_dim = fz.clipped_high;
-            f.clipped_halo = fz.clipped_low;
-            break;
-        }
-        case DisplayKind::Pq: {
-            // ST 2084 encodes emitted light: the request at the eye less reflected ambient.
-            const auto t1 = Clock::now();
-            const int bits = s.pq.bits;
-            const bool narrow = s.pq.narrow_range;
-            const double amb = s.ambient_cd_m2, black = s.black_cd_m2, peak = s.peak_cd_m2;
-            // Code k+1 is chosen from the luminance where the signal crosses k + ½ (ST 2084 rounding),
-            // so per pixel only a threshold lookup remains; the monitor shows each code's decoded
-            // light, limited to what its panel can make.
-            const int lo = static_cast<int>(pqCodeFromSignal(0.0, bits, narrow)), hi = static_cast<int>(pqCodeFromSignal(1.0, bits, narrow));
-            std::vector<float> thresholds;
-            std::vector<float> shown;
-            for (int k = lo; k < hi; ++k) thresholds.push_back(static_cast<float>(pqDecode(pqSignalFromCode(k + 0.5, bits, narrow)).cd_m2));
-            for (int k = lo; k <= hi; ++k)
-                shown.push_back(static_cast<float>(std::clamp(pqDecode(pqSignalFromCode(k, bits, narrow)).cd_m2, black, peak) + amb));
-            const ThresholdIndex codeOf(std::move(thresholds));
-            f.panel_drive.resize(f.target.pixels());
-            f.simulated = Image(f.width, f.height, 1);
-            parallelFor(0, static_cast<std::ptrdiff_t>(f.target.pixels()), [&](std::ptrdiff_t a, std::ptrdiff_t b) {
-                for (std::ptrdiff_t i = a; i < b; ++i) {
-                    const float emitted = static_cast<float>(std::clamp(f.target.data[i] - amb, black, peak));
-                    const std::uint32_t c = codeOf(emitted);
-                    f.panel_drive[i] = static_cast<std::uint16_t>(lo + c);
-                    f.simulated.data[i] = shown[c];
-                }
-            }, 4096);
-            f.seconds_factorize = since(t1);
-            break;
-        }
-        case DisplayKind::Sdr: {
-            const auto t1 = Clock::now();
-            if (options.jnd_range_map) f.target = jndRangeMap(f.target, profile);
-            const DriveImage d = driveSdr(f.target, profile);
-            f.seconds_factorize = since(t1);
-            f.panel_drive = d.ddl;
-            f.simulated = simulateSdr(d, profile);
-            break;
-        }
-    }
+    displayProcessor(profile).present(f, profile, options, report);
     report(0.6);
     finish(f, profile);
     report(1);

@@ -1,6 +1,7 @@
 #pragma once
 // Display processing: from an absolute-luminance image to what a display needs, through one
 // DisplayProfile (STYLE.md §3). Renderers know nothing of this; this knows nothing of volumes.
+// The profile's kind picks its processor (hdr/display/, one file per kind):
 //   dual-modulation → backlight drive + panel drive (Seetzen et al. 2004), forward-simulated
 //   pq              → SMPTE ST 2084 code values
 //   sdr             → drive levels through the panel response (gamma, GSDF-calibrated or measured),
@@ -30,7 +31,7 @@ struct InputCensus {
 };
 
 struct DisplayFrame {
-    DisplayKind kind = DisplayKind::Sdr;
+    DisplayKind kind;
     int width = 0, height = 0;
     // dual-modulation: backlight drive values (backlight cols × rows) and panel drive values (image size)
     int backlight_cols = 0, backlight_rows = 0;

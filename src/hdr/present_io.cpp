@@ -1,5 +1,6 @@
 #include "hdr/present_io.h"
 
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
@@ -46,40 +47,22 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
     fs::create_directories(dir, ec);
     if (ec) throw Error("cannot create output folder " + dir.string() + ": " + ec.message());
     nlohmann::json files = nlohmann::json::array();
+    const std::vector<DriveFile> drive = displayProcessor(f.kind).driveFiles(f, profile);
     // The drive image(s), simulated.exr and jnd_error.exr; report.json is small.
-    const int images = (f.kind == DisplayKind::DualModulation ? 2 : 1) + 2;
+    const int images = static_cast<int>(drive.size()) + 2;
     const auto add = [&](const std::string& name) {
         if (progress && !progress("write", static_cast<std::int64_t>(files.size()), images, "files")) throw Cancelled();
         files.push_back(name);
         return dir / name;
     };
     const int W = f.width, H = f.height;
-    switch (f.kind) {
-        case DisplayKind::DualModulation: {
-            // Drive values stored as they are (16-bit PNG sample = drive value).
-            writePng16(add("backlight.png"), f.backlight_cols, f.backlight_rows, 1, f.backlight_drive);
-            writePng16(add("panel.png"), W, H, 1, f.panel_drive);
-            break;
-        }
-        case DisplayKind::Pq: {
-            // 10-bit (or n-bit) code values scaled to fill 16 bits: sample = code << (16 − bits).
-            std::vector<std::uint16_t> scaled(f.panel_drive.size());
-            const int shift = 16 - profile.spec().pq.bits;
-            for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = static_cast<std::uint16_t>(f.panel_drive[i] << shift);
-            writePng16(add("pq.png"), W, H, 1, scaled, {profile.spec().pq.bits, pqPngChunks(f.panel_drive, profile)});
-            break;
-        }
-        case DisplayKind::Sdr: {
-            const int bits = profile.spec().panel.bits;
-            if (bits <= 8) {
-                std::vector<std::uint8_t> v(f.panel_drive.begin(), f.panel_drive.end());
-                writePng8(add("display.png"), W, H, 1, v);
-            } else {
-                std::vector<std::uint16_t> scaled(f.panel_drive.size());
-                for (size_t i = 0; i < scaled.size(); ++i) scaled[i] = static_cast<std::uint16_t>(f.panel_drive[i] << (16 - bits));
-                writePng16(add("display.png"), W, H, 1, scaled, {bits, {}});
-            }
-            break;
+    for (const DriveFile& d : drive) {
+        if (d.png_bits == 8) {
+            const std::vector<std::uint8_t> v(d.samples.begin(), d.samples.end());
+            writePng8(add(d.name), d.width, d.height, 1, v);
+        } else {
+            writePng16(add(d.name), d.width, d.height, 1, d.samples,
+                       {d.significant_bits, d.pq_signal ? pqPngChunks(f.panel_drive, profile) : std::vector<PngChunk>{}});
         }
     }
     writeExr(add("simulated.exr"), f.simulated);
@@ -104,7 +87,7 @@ std::string writeDisplayFrame(const DisplayFrame& f, const DisplayProfile& profi
         {"seconds_factorize", f.seconds_factorize},
         {"seconds_forward", f.seconds_forward},
     };
-    if (f.kind == DisplayKind::DualModulation) {
+    if (displayProcessor(f.kind).factorizes()) {
         report["backlight"] = {{"cols", f.backlight_cols}, {"rows", f.backlight_rows}};
         report["factorization"] = toString(f.factorization);
         if (f.factorization == FactorizationMethod::JndOptimal) report["factorization_kept_seetzen"] = f.factorization_kept_seetzen;

@@ -1,5 +1,6 @@
 #include "hdr/profile_json.h"
 
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/text_file.h"
 
@@ -87,6 +88,12 @@ E choose(Fields& f, const std::string& field, const std::string& value,
     f.fail(f.path(field), "'" + value + "' is not one of: " + valid);
 }
 
+// The kind as the registry names it; an unknown one is refused with the registered kinds.
+DisplayKind displayKindNamed(Fields& f, const std::string& value) {
+    if (const DisplayProcessor* p = findDisplayProcessor(value)) return p->kind();
+    f.fail(f.path("kind"), "'" + value + "' is not one of: " + displayKindList());
+}
+
 Chromaticity chroma(Fields& f, const std::string& k) {
     auto [x, y] = f.pair(k);
     return {x, y};
@@ -107,9 +114,7 @@ DisplayProfile parseDisplayProfile(const std::string& text, const std::string& o
         Fields top(doc, "", origin);
         s.name = top.text("name");
         s.description = top.text("description", "");
-        s.kind = choose(top, "kind", top.text("kind"),
-                        {std::pair{"dual-modulation", DisplayKind::DualModulation},
-                         std::pair{"pq", DisplayKind::Pq}, std::pair{"sdr", DisplayKind::Sdr}});
+        s.kind = displayKindNamed(top, top.text("kind"));
         s.peak_cd_m2 = top.number("peak_cd_m2");
         s.black_cd_m2 = top.number("black_cd_m2");
         s.ambient_cd_m2 = top.number("ambient_cd_m2", 0.0);
@@ -211,6 +216,7 @@ DisplayProfile loadDisplayProfile(const std::filesystem::path& file) {
 
 std::string displayProfileToJson(const DisplayProfile& profile) {
     const auto& s = profile.spec();
+    const DisplayProcessor& processor = displayProcessor(profile);
     json j;
     j["name"] = s.name;
     if (!s.description.empty()) j["description"] = s.description;
@@ -227,7 +233,7 @@ std::string displayProfileToJson(const DisplayProfile& profile) {
                                                                       : "table";
     panel["bits"] = s.panel.bits;
     if (s.panel.model == PanelResponse::Model::Gamma) panel["gamma"] = s.panel.gamma;
-    if (s.kind == DisplayKind::DualModulation) panel["contrast"] = s.panel.contrast;
+    if (processor.writesProfileField("panel.contrast")) panel["contrast"] = s.panel.contrast;
     if (!s.panel.table.empty()) {
         json t = json::array();
         for (auto [d, L] : s.panel.table) t.push_back({d, L});
@@ -262,7 +268,7 @@ std::string displayProfileToJson(const DisplayProfile& profile) {
         cal["lut"] = c.lut;
         j["calibration"] = cal;
     }
-    if (s.kind == DisplayKind::Pq)
+    if (processor.writesProfileField("pq"))
         j["pq"] = {{"bits", s.pq.bits}, {"range", s.pq.narrow_range ? "narrow" : "full"}};
     return j.dump(2) + "\n";
 }

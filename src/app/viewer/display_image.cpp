@@ -1,6 +1,6 @@
 #include "app/viewer/display_image.h"
 
-#include "hdr/pq.h"
+#include "hdr/display/display_processor.h"
 #include "hdr/tone_map.h"
 #include "render/chroma.h"
 
@@ -87,18 +87,10 @@ QImage screenImage(const std::vector<std::uint16_t>& codes, int width, int heigh
 }
 
 std::function<double(double)> driveLuminance(DisplayKind kind, const DisplayProfile& profile) {
-    if (kind == DisplayKind::Pq) {
-        const int bits = profile.spec().pq.bits;
-        const bool narrow = profile.spec().pq.narrow_range;
-        return [bits, narrow](double code) { return pqDecode(pqSignalFromCode(code, bits, narrow)).cd_m2; };
-    }
-    const double black = profile.black().cd_m2, peak = profile.peak().cd_m2, ambient = profile.ambient().cd_m2;
-    return [p = profile, black, peak, ambient](double ddl) { return black + p.panelOutput(ddl) * (peak - black) + ambient; };
+    return displayProcessor(kind).driveLuminance(profile);
 }
 
-int driveBits(const DisplayFrame& f, const DisplayProfile& profile) {
-    return f.kind == DisplayKind::Pq ? profile.spec().pq.bits : profile.spec().panel.bits;
-}
+int driveBits(const DisplayFrame& f, const DisplayProfile& profile) { return displayProcessor(f.kind).driveBits(profile); }
 
 QImage outputImage(const DisplayFrame& f, const DisplayProfile& profile, int screenBits, ScreenDither dither, int frameIndex) {
     if (f.width <= 0 || f.height <= 0 || f.panel_drive.size() != static_cast<size_t>(f.width) * f.height) return {};

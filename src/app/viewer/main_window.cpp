@@ -8,6 +8,7 @@
 #include "app/viewer/render_view.h"
 #include "app/viewer/tf_editor.h"
 
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
@@ -1221,7 +1222,7 @@ QString MainWindow::outputStatus() const {
         return tr("Profile %1 → %2").arg(QString::fromStdString(profile_->name()), output_->screenNote(/*withErrors=*/false));
     // Not open yet: the screen F11 would open it on.
     const QScreen* s = outputScreen(QGuiApplication::screens().size() > 1 ? 1 : 0);
-    const int bits = profile_->kind() == DisplayKind::Pq ? profile_->spec().pq.bits : profile_->spec().panel.bits;
+    const int bits = displayProcessor(*profile_).driveBits(*profile_);
     return tr("Profile %1 → output screen %2: %3")
         .arg(QString::fromStdString(profile_->name()), describeScreen(s), bitsReachingNote(bits, screenBitsPerChannel(s)));
 }
@@ -1261,7 +1262,7 @@ void MainWindow::refreshProfileLists() {
 }
 
 void MainWindow::refreshOutputWindow() {
-    factorizationBox_->setEnabled(profile_->kind() == DisplayKind::DualModulation);
+    factorizationBox_->setEnabled(displayProcessor(*profile_).factorizes());
     if (!lastFull_) {
         displayCheck_->clear();
         return;
@@ -1277,7 +1278,7 @@ void MainWindow::refreshOutputWindow() {
     outputWatcher_.setFuture(QtConcurrent::run([out, profile, method, win, bl, self] {
         try {
             PresentOptions o;
-            o.jnd_range_map = profile->kind() == DisplayKind::Sdr;
+            o.jnd_range_map = displayProcessor(*profile).viewerMapsJndRange();
             o.factorization = method;
             auto frame = std::make_shared<DisplayFrame>(presentFrame(out->result.luminance, *profile, o));
             QMetaObject::invokeMethod(qApp, [win, bl, self, out, frame, profile] {
@@ -1295,7 +1296,7 @@ void MainWindow::showDisplayCheck(const DisplayFrame& f) {
     const auto& e = f.jnd_error_stats;
     const double clipped = 100.0 * double(f.clipped_pixels) / double(std::max(1, f.width * f.height));
     QString text = tr("p99 %1 JND, mean %2, %3 % clipped").arg(e.p99, 0, 'f', 2).arg(e.mean, 0, 'f', 2).arg(clipped, 0, 'f', 1);
-    if (f.kind == DisplayKind::DualModulation) text += tr(" (%1)").arg(toString(f.factorization));
+    if (displayProcessor(f.kind).factorizes()) text += tr(" (%1)").arg(toString(f.factorization));
     for (const auto& w : f.warnings) text += "\n" + tr("Warning: ") + QString::fromStdString(w);
     displayCheck_->setText(text);
     displayCheck_->setStyleSheet(f.warnings.empty() ? QString() : QStringLiteral("color: #b35900;"));
@@ -1353,7 +1354,7 @@ QString MainWindow::savePresentOutputs(const QString& dir, bool overwrite) {
     try {
         QApplication::setOverrideCursor(Qt::WaitCursor);
         PresentOptions o;
-        o.jnd_range_map = profile_->kind() == DisplayKind::Sdr;
+        o.jnd_range_map = displayProcessor(*profile_).viewerMapsJndRange();
         o.factorization = factorization_;
         const DisplayFrame frame = presentFrame(lastFull_->result.luminance, *lastFull_->profile, o);
         showDisplayCheck(frame);

@@ -2,6 +2,8 @@
 
 #include "app/viewer/display_image.h"
 
+#include "hdr/display/display_processor.h"
+
 #include <QGuiApplication>
 #include <QKeyEvent>
 #include <QPainter>
@@ -69,7 +71,7 @@ OutputWindow::OutputWindow(Content content, QWidget* parent)
 }
 
 void OutputWindow::setFrame(const DisplayFrame& frame, const DisplayProfile& profile) {
-    backlight_ = frame.kind == DisplayKind::DualModulation && profile.spec().backlight
+    backlight_ = displayProcessor(frame.kind).factorizes() && profile.spec().backlight
                      ? backlightImage(frame, *profile.spec().backlight, screenBits_)
                      : QImage();
     if (content_ == Content::Backlight) {

@@ -4,6 +4,7 @@
 #include "app/viewer/display_image.h"
 #include "app/viewer/output_window.h"
 
+#include "hdr/display/display_processor.h"
 #include "hdr/error.h"
 #include "hdr/profile_json.h"
 
@@ -53,7 +54,7 @@ int runShow(const ShowOptions& o) {
     std::optional<DisplayProfile> profile;
     if (!o.profile.empty()) {
         profile = ProfileLibrary(app::displayFolders()).load(o.profile);
-        profileBits = profile->kind() == DisplayKind::Pq ? profile->spec().pq.bits : profile->spec().panel.bits;
+        profileBits = displayProcessor(*profile).driveBits(*profile);
     }
     DriveCodes d = driveCodesFromPng(png, profileBits, o.file);
     auto* w = new OutputWindow(OutputWindow::Content::Display);
