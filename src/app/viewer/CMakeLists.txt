@@ -20,6 +20,12 @@ add_library(hdrvr_viewer_core STATIC
   calibration_window.cpp
   preset_io.cpp
   main_window.cpp
+  main_window_files.cpp
+  main_window_measurements.cpp
+  main_window_output.cpp
+  main_window_settings.cpp
+  main_window_tf.cpp
+  main_window_views.cpp
   workstation_style.cpp
 )
 set_target_properties(hdrvr_viewer_core PROPERTIES AUTOMOC ON)

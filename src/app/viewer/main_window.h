@@ -150,7 +150,12 @@ protected:
 
 private:
     void restoreAfterFailedLoad();  // a load failed or was cancelled: the open study is shown again
-    void buildUi();
+    void buildUi();  // the parts below, in order
+    void buildViews();
+    void buildRenderingDock();
+    void buildMeasurementsDock();
+    void buildTfDock();
+    void buildStatusBar();
     void buildMenus();
     void restoreSettings();
     void onRendered(std::shared_ptr<const RenderOutput> out);

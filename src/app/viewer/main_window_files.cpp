@@ -1,0 +1,284 @@
+// MainWindow's file actions: opening a study (import dialog, built-in default), TF presets, and
+// saving the luminance EXR, the preview PNG and the display outputs.
+#include "app/viewer/main_window.h"
+
+#include "app/viewer/import_dialog.h"
+#include "app/viewer/main_window_operators.h"
+#include "app/viewer/output_window.h"
+#include "app/viewer/preset_io.h"
+#include "app/viewer/render_view.h"
+#include "hdr/display/display_processor.h"
+#include "hdr/image_io.h"
+#include "hdr/output_set.h"
+#include "hdr/present.h"
+#include "hdr/present_io.h"
+#include "render/preset_json.h"
+#ifdef HDRVR_VIEWER_VTK
+#include "app/viewer/vtk_gl_view.h"
+#endif
+
+#include <QApplication>
+#include <QBuffer>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
+#include <QLabel>
+#include <QScreen>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QtConcurrent/QtConcurrent>
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+
+namespace hdrvr::viewer {
+
+ImportDialog* MainWindow::showImport(const QString& path) {
+    if (!import_) {
+        import_ = new ImportDialog(this);
+        connect(import_, &ImportDialog::loaded, this, &MainWindow::openVolume);
+        connect(import_, &ImportDialog::failed, this, [this](const QString& m) {
+            statusBar()->showMessage(m, 8000);
+            restoreAfterFailedLoad();
+        });
+        connect(import_, &ImportDialog::loadStarted, this, &MainWindow::markLoading);
+    }
+    import_->show();
+    import_->raise();
+    if (!path.isEmpty()) import_->scan(path);
+    return import_;
+}
+
+void MainWindow::markLoading(const QString& what) {
+    // From the moment a new study starts loading, nothing of the open one may pass for it.
+    controller_->cancel();
+    loading_ = true;
+    const QString note = tr("Loading %1…").arg(what);
+    for (auto* s : slices_) s->setStale(note);
+    view_->setImage(QImage(), note);
+    if (glView_) glView_->setCaption(note + tr(" (the image shown is the previous study)"));
+    warningsBanner_->setVisible(false);
+}
+
+void MainWindow::restoreAfterFailedLoad() {
+    if (!loading_) return;
+    loading_ = false;
+    if (!volume_) return;
+    for (auto* s : slices_) s->setVolume(volume_);
+    setCrosshairPoint(cursor_);
+    warningsBanner_->setVisible(!warnings_.isEmpty());
+    requestRender(false);
+}
+
+void MainWindow::openDefaultVolume() {
+    try {
+        openVolume(std::make_shared<const LoadedSeries>(defaultVolume()));
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
+    if (!series || !series->volume) return;
+    loading_ = false;
+    try {
+        auto fields = std::make_shared<const DerivedFields>(series->volume);
+        controller_->cancel();
+        volume_ = series->volume;
+        fields_ = fields;
+        patientName_ = series->patientName;
+        patientId_ = series->patientId;
+        seriesLabel_ = series->label;
+        tfs_.clear();
+        last_.reset();
+        lastFull_.reset();
+        pendingImageEqualize_ = false;
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+        return;
+    }
+    // Window/level: soft tissue for HU data, the data range otherwise (render/mpr.h, as `hdrvr slices`);
+    // the spin boxes and presets say HU only where the values are HU.
+    const SliceWindow wl = defaultSliceWindow(*volume_);
+    const QString unit = QString(" ") + sliceValueUnit(*volume_);
+    for (auto* box : {windowBox_, levelBox_}) {
+        box->blockSignals(true);
+        box->setSuffix(volume_->values_hu ? QString(" HU") : QString(" (stored)"));
+        box->setToolTip(tr("In %1").arg(sliceValueUnit(*volume_)));
+        box->setRange(volume_->values_hu ? -2000 : -1e7, volume_->values_hu ? 10000 : 1e7);
+        box->setMinimum(box == windowBox_ ? 1 : box->minimum());
+    }
+    windowBox_->setValue(wl.window);
+    levelBox_->setValue(wl.level);
+    for (auto* box : {windowBox_, levelBox_}) box->blockSignals(false);
+    wlPresetBox_->setEnabled(volume_->values_hu);
+    wlPresetBox_->setItemText(0, volume_->values_hu ? tr("Preset…") : tr("Presets: HU data only"));
+    for (auto* s : slices_) {
+        s->setWindowLevel({windowBox_->value(), levelBox_->value()});
+        s->setVolume(volume_);  // clears its measurements
+    }
+    setCrosshairPoint(volumeCentre(*volume_));
+    // The new study's 3D view starts empty: never the previous study's image beside its slices.
+    view_->setImage(QImage(), tr("Rendering…"));
+    const auto& v = *volume_;
+    QString info = QString("%1 × %2 × %3 voxels, %4 × %5 × %6 mm, values in %7")
+                       .arg(v.dims[0]).arg(v.dims[1]).arg(v.dims[2])
+                       .arg(v.spacing_mm[0], 0, 'g', 3).arg(v.spacing_mm[1], 0, 'g', 3).arg(v.spacing_mm[2], 0, 'g', 3)
+                       .arg(unit.trimmed());
+    warnings_.clear();
+    for (const auto& w : series->warnings) warnings_ << QString::fromStdString(w);
+    if (!warnings_.isEmpty()) {
+        info += tr("\n%1 import warning(s), listed above the views").arg(warnings_.size());
+        QStringList lines;
+        for (const auto& w : warnings_) lines << "• " + w.toHtmlEscaped();
+        warningsBanner_->setText(tr("<b>Import warnings (%1)</b> — check the images against them:<br>%2")
+                                     .arg(warnings_.size()).arg(lines.join("<br>")));
+    }
+    warningsBanner_->setVisible(!warnings_.isEmpty());
+    volumeInfo_->setText(info);
+    refreshTitle();
+    refreshEditor();
+    emit volumeOpened();
+    requestRender(false);
+    // The gradient and product fields (the other operators' operands) are computed in the background,
+    // so switching the operator later does not compute them on the GUI thread.
+    fieldsWatcher_.waitForFinished();
+    fieldsWatcher_.setFuture(QtConcurrent::run([f = fields_] {
+        f->field(Operand::Gradient);
+        f->field(Operand::Product);
+    }));
+}
+
+void MainWindow::loadPreset(const QString& file) {
+    try {
+        const Preset p = hdrvr::loadPreset(file.toStdString());
+        op_ = p.op;
+        const int i = int(std::find(std::begin(kOperators), std::end(kOperators), p.op) - std::begin(kOperators));
+        operatorBox_->blockSignals(true);
+        operatorBox_->setCurrentIndex(i);
+        operatorBox_->blockSignals(false);
+        tfs_[op_] = p.forDisplay(*profile_);
+        if (p.context_budget_fraction) {
+            budget_ = *p.context_budget_fraction * profile_->jndSteps();
+            focusContext_ = true;
+        } else {
+            focusContext_ = false;
+        }
+        fcBox_->blockSignals(true);
+        fcBox_->setChecked(focusContext_);
+        fcBox_->blockSignals(false);
+        setContextBudget(budget_);
+        refreshEditor();
+        requestRender(false);
+        statusBar()->showMessage(tr("Preset '%1' loaded").arg(QString::fromStdString(p.name)), 5000);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::savePresetTo(const QString& file) {
+    try {
+        const bool fc = focusContext_ && fcBox_->isEnabled();
+        const Preset p = makePreset(QFileInfo(file).completeBaseName().toStdString(), op_, userTf(), *profile_,
+                                    fc ? std::optional<double>(budget_) : std::nullopt);
+        savePreset(p, file.toStdString());
+        statusBar()->showMessage(tr("Preset saved to %1").arg(file), 5000);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::saveLuminanceExr(const QString& file) {
+    if (!lastFull_) return showError(tr("nothing rendered yet"));
+    try {
+        writeExr(file.toStdString(), lastFull_->result.luminance);
+        statusBar()->showMessage(tr("Saved %1").arg(file), 5000);
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::savePreviewPng(const QString& file) {
+    if (displayed_.isNull()) return showError(tr("nothing rendered yet"));
+    // With measurements on the slice views: their values in the PNG's text ("Measurements", one per
+    // line) and the three slice views as drawn (crosshairs, measurements) beside it as
+    // <name>-slices.png.
+    const QStringList lines = measurementLines();
+    auto pngBytes = [](const QImage& image) {
+        QByteArray bytes;
+        QBuffer buffer(&bytes);
+        buffer.open(QIODevice::WriteOnly);
+        return image.save(&buffer, "PNG") ? bytes : QByteArray();
+    };
+    try {
+        QImage image = displayed_;
+        if (!lines.isEmpty()) image.setText("Measurements", lines.join('\n'));
+        const QByteArray bytes = pngBytes(image);
+        if (bytes.isEmpty()) return showError(tr("cannot encode the preview as PNG"));
+        const std::filesystem::path path = file.toStdString();
+        writeFileAtomically(path, std::string_view(bytes.constData(), size_t(bytes.size())));
+        if (!lines.isEmpty()) {
+            const QByteArray slices = pngBytes(sliceColumn_->grab().toImage());
+            std::filesystem::path side = path;
+            side.replace_filename(path.stem().string() + "-slices.png");
+            writeFileAtomically(side, std::string_view(slices.constData(), size_t(slices.size())));
+        }
+    } catch (const std::exception& e) {
+        return showError(QString::fromStdString(e.what()));
+    }
+    statusBar()->showMessage(tr("Saved %1").arg(file), 5000);
+}
+
+QString MainWindow::savePresentOutputs(const QString& dir, bool overwrite) {
+    if (!lastFull_) {
+        showError(tr("nothing rendered yet"));
+        return {};
+    }
+    try {
+        QApplication::setOverrideCursor(Qt::WaitCursor);
+        PresentOptions o;
+        o.jnd_range_map = displayProcessor(*profile_).viewerMapsJndRange();
+        o.factorization = factorization_;
+        const DisplayFrame frame = presentFrame(lastFull_->result.luminance, *lastFull_->profile, o);
+        showDisplayCheck(frame);
+        // One set, as `hdrvr present` writes it: complete or not at all, an earlier one replaced whole.
+        // With the output window open, the report says what reaches its screen.
+        std::optional<ScreenReport> screen;
+        if (output_ && output_->isVisible()) {
+            const OutputWindow* probe = output_;  // the frame it shows is this one, through its own path
+            const QScreen* s = output_->screen();
+            ScreenReport r;
+            r.name = s ? s->name().toStdString() : std::string();
+            r.depth = s ? s->depth() : 0;
+            if (s) {
+                r.x = s->geometry().x();
+                r.y = s->geometry().y();
+                r.width = s->geometry().width();
+                r.height = s->geometry().height();
+            }
+            r.bits_reaching = std::min(probe->codeBits(), probe->screenBits());
+            r.code_bits = probe->codeBits();
+            r.note = bitsReachingNote(probe->codeBits(), probe->screenBits()).toStdString();
+            r.dither = probe->dither();
+            r.nearest = probe->nearestError();
+            r.dithered = probe->ditherError();
+            screen = r;
+        }
+        OutputSet set(dir.toStdString(), "present", overwrite);
+        writeExr(set.path("luminance.exr"), lastFull_->result.luminance);
+        const std::string report = writeDisplayFrame(frame, *lastFull_->profile, set.staging(), {}, screen ? &*screen : nullptr);
+        set.commit();
+        QApplication::restoreOverrideCursor();
+        statusBar()->showMessage(tr("Display outputs written to %1 (JND error p99 %2)")
+                                     .arg(dir).arg(frame.jnd_error_stats.p99, 0, 'f', 2), 8000);
+        return QString::fromStdString(report);
+    } catch (const std::exception& e) {
+        QApplication::restoreOverrideCursor();
+        showError(QString::fromStdString(e.what()));
+        return {};
+    }
+}
+
+}  // namespace hdrvr::viewer

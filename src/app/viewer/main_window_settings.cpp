@@ -1,0 +1,267 @@
+// MainWindow's rendering and display settings: the Rendering dock (operator, display profile and
+// factorization, tone map, preview screen, renderer, image size, window/level) and the setters it drives.
+#include "app/viewer/main_window.h"
+
+#include "app/viewer/main_window_operators.h"
+#include "hdr/present.h"
+#include "render/cpu_raycaster.h"
+#ifdef HDRVR_VIEWER_VTK
+#include "app/viewer/vtk_gl_view.h"
+#include "render/vtk/vtk_renderer.h"
+#endif
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSlider>
+#include <QSpinBox>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hdrvr::viewer {
+
+namespace {
+
+PiecewiseLinear scaleLevels(PiecewiseLinear f, double s) {
+    for (auto& p : f.points) p.y *= s;
+    return f;
+}
+
+struct WlPreset {
+    const char* name;
+    double window, level;
+};
+const WlPreset kWlPresets[] = {{"Soft tissue", 400, 40}, {"Brain", 80, 40},    {"Bone", 2000, 500},
+                               {"Lung", 1500, -600},     {"Subdural", 200, 75}};
+}  // namespace
+void MainWindow::buildRenderingDock() {
+    // Rendering and display controls.
+    auto* controls = new QWidget;
+    auto* form = new QFormLayout(controls);
+    operatorBox_ = new QComboBox;
+    for (Operator op : kOperators) operatorBox_->addItem(operatorTitle(op), QString(toString(op)));
+    form->addRow(tr("Operator"), operatorBox_);
+    profileBox_ = new QComboBox;
+    profileBox_->setObjectName("profileBox");
+    for (const auto& n : library_.names()) profileBox_->addItem(QString::fromStdString(n));
+    profileBox_->setCurrentText(QString::fromStdString(profile_->name()));
+    form->addRow(tr("Display"), profileBox_);
+    factorizationBox_ = new QComboBox;
+    factorizationBox_->setObjectName("factorizationBox");
+    factorizationBox_->addItem(tr("JND-optimal backlight"), QString(toString(FactorizationMethod::JndOptimal)));
+    factorizationBox_->addItem(tr("Seetzen 2004 (local maxima)"), QString(toString(FactorizationMethod::Seetzen)));
+    factorizationBox_->setToolTip(tr("Dual-modulation displays: how the backlight drive is chosen. JND-optimal minimises "
+                                     "the JND error of the shown image; Seetzen takes local maxima and divides."));
+    form->addRow(tr("Factorization"), factorizationBox_);
+    displayCheck_ = new QLabel;
+    displayCheck_->setObjectName("displayCheck");
+    displayCheck_->setWordWrap(true);
+    displayCheck_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    displayCheck_->setToolTip(tr("The JND error of what the display would show (forward model) against the rendered "
+                                 "luminance; a warning above %1 JND at p99 or %2 % clipped pixels")
+                                  .arg(kWarnP99Jnd).arg(100 * kWarnClippedFraction));
+    form->addRow(tr("Display check"), displayCheck_);
+    budgetValue_ = new QLabel;
+    budgetValue_->setWordWrap(true);
+    form->addRow(tr("JND budget"), budgetValue_);
+    toneMapBox_ = new QComboBox;
+    toneMapBox_->addItem(tr("Log-linear (f-stops)"), "log-linear");
+    toneMapBox_->addItem(tr("JND range"), "jnd-range");
+    form->addRow(tr("Tone map"), toneMapBox_);
+    auto* expRow = new QHBoxLayout;
+    exposureSlider_ = new QSlider(Qt::Horizontal);
+    exposureSlider_->setRange(-32, 32);  // quarter stops, −8 … +8
+    exposureSlider_->setPageStep(4);
+    exposureLabel_ = new QLabel;
+    exposureLabel_->setMinimumWidth(70);
+    expRow->addWidget(exposureSlider_, 1);
+    expRow->addWidget(exposureLabel_);
+    form->addRow(tr("Exposure"), expRow);
+    screenBox_ = new QComboBox;
+    screenBox_->setObjectName("screenProfileBox");
+    for (const auto& n : library_.names()) screenBox_->addItem(QString::fromStdString(n));
+    screenBox_->setCurrentText(QString::fromStdString(screenProfile_->name()));
+    screenBox_->setToolTip(tr("The display profile of the screen this window is on (the preview tone maps to it)"));
+    form->addRow(tr("Preview screen"), screenBox_);
+    rendererBox_ = new QComboBox;
+    for (const QString& n : rendererNames()) rendererBox_->addItem(n);
+    rendererBox_->setToolTip(tr("cpu-raycaster: the CPU reference; vtk-gpu: the VTK GPU path (same integral)"));
+    form->addRow(tr("Renderer"), rendererBox_);
+    sizeBox_ = new QSpinBox;
+    sizeBox_->setRange(64, 2048);
+    sizeBox_->setSingleStep(64);
+    sizeBox_->setSuffix(" px");
+    sizeBox_->setValue(renderSize_);
+    form->addRow(tr("Image size"), sizeBox_);
+    shadingBox_ = new QCheckBox(tr("Shading limited to 30 JND"));
+    form->addRow(QString(), shadingBox_);
+    renderInfo_ = new QLabel;
+    renderInfo_->setWordWrap(true);
+    renderInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    form->addRow(tr("Render"), renderInfo_);
+    volumeInfo_ = new QLabel;
+    volumeInfo_->setWordWrap(true);
+    form->addRow(tr("Volume"), volumeInfo_);
+
+    // Window/level for the slice views.
+    windowBox_ = new QDoubleSpinBox;
+    windowBox_->setRange(1, 10000);
+    windowBox_->setDecimals(0);
+    windowBox_->setSuffix(" HU");
+    windowBox_->setValue(400);
+    levelBox_ = new QDoubleSpinBox;
+    levelBox_->setRange(-2000, 5000);
+    levelBox_->setDecimals(0);
+    levelBox_->setSuffix(" HU");
+    levelBox_->setValue(40);
+    wlPresetBox_ = new QComboBox;
+    wlPresetBox_->addItem(tr("Preset…"));
+    wlPresetBox_->setToolTip(tr("CT window presets in HU (only for HU data)"));
+    for (const auto& p : kWlPresets) wlPresetBox_->addItem(tr(p.name));
+    auto* wlRow = new QHBoxLayout;
+    wlRow->addWidget(new QLabel(tr("W")));
+    wlRow->addWidget(windowBox_);
+    wlRow->addWidget(new QLabel(tr("L")));
+    wlRow->addWidget(levelBox_);
+    form->addRow(tr("Slices"), wlRow);
+    form->addRow(QString(), wlPresetBox_);
+
+    auto* controlsDock = new QDockWidget(tr("Rendering"), this);
+    controlsDock->setObjectName("renderingDock");
+    controlsDock->setWidget(controls);
+    addDockWidget(Qt::LeftDockWidgetArea, controlsDock);
+
+    connect(operatorBox_, &QComboBox::currentIndexChanged, this, [this](int i) { setOperator(kOperators[i]); });
+    connect(profileBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setProfile(n); });
+    connect(factorizationBox_, &QComboBox::currentIndexChanged, this, [this](int) {
+        factorization_ = parseFactorizationMethod(factorizationBox_->currentData().toString().toStdString());
+        refreshOutputWindow();
+    });
+    connect(toneMapBox_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { setToneMap(i == 0 ? ToneMap::LogLinear : ToneMap::JndRange); });
+    connect(exposureSlider_, &QSlider::valueChanged, this, [this](int v) { setExposure(v / 4.0); });
+    connect(screenBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) {
+        try {
+            screenProfile_ = std::make_shared<const DisplayProfile>(library_.load(n.toStdString()));
+            refreshDisplayed();
+        } catch (const std::exception& e) {
+            showError(QString::fromStdString(e.what()));
+        }
+    });
+    connect(rendererBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setRenderer(n); });
+    connect(sizeBox_, &QSpinBox::valueChanged, this, [this](int v) { setRenderSize(v); });
+    connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
+        shading_ = on;
+        requestRender(false);
+    });
+    auto applyWl = [this] {
+        for (auto* s : slices_) s->setWindowLevel({windowBox_->value(), levelBox_->value()});
+    };
+    connect(windowBox_, &QDoubleSpinBox::valueChanged, this, applyWl);
+    connect(levelBox_, &QDoubleSpinBox::valueChanged, this, applyWl);
+    connect(wlPresetBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        if (i <= 0) return;
+        windowBox_->setValue(kWlPresets[i - 1].window);
+        levelBox_->setValue(kWlPresets[i - 1].level);
+        wlPresetBox_->setCurrentIndex(0);
+    });
+    exposureLabel_->setText(tr("%1 stops").arg(exposure_, 0, 'f', 2));
+}
+
+void MainWindow::setOperator(Operator op) {
+    const int i = int(std::find(std::begin(kOperators), std::end(kOperators), op) - std::begin(kOperators));
+    if (operatorBox_->currentIndex() != i) {
+        operatorBox_->blockSignals(true);
+        operatorBox_->setCurrentIndex(i);
+        operatorBox_->blockSignals(false);
+    }
+    op_ = op;
+    refreshEditor();
+    requestRender(false);
+}
+
+void MainWindow::setProfile(const QString& name) {
+    std::shared_ptr<const DisplayProfile> p;
+    try {
+        p = std::make_shared<const DisplayProfile>(library_.load(name.toStdString()));
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
+        return;
+    }
+    // TFs keep their fraction of the JND budget when the display changes (like presets do).
+    const double s = double(p->jndSteps()) / std::max(1, profile_->jndSteps());
+    for (auto& [op, tf] : tfs_) tf.level = scaleLevels(tf.level, s);
+    budget_ = std::min(budget_ * s, double(p->jndSteps() - 1));
+    profile_ = p;
+    if (profileBox_->currentText() != name) {
+        profileBox_->blockSignals(true);
+        profileBox_->setCurrentText(name);
+        profileBox_->blockSignals(false);
+    }
+    budgetSlider_->blockSignals(true);
+    budgetSlider_->setRange(0, p->jndSteps() - 1);
+    budgetSlider_->setValue(int(std::lround(budget_)));
+    budgetSlider_->blockSignals(false);
+    budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+    lastFull_.reset();
+    refreshBudget();
+    refreshEditor();
+    if (outputStatus_) refreshOutputStatus();
+    requestRender(false);
+}
+
+void MainWindow::setToneMap(ToneMap t) {
+    toneMap_ = t;
+    if (toneMapBox_->currentIndex() != (t == ToneMap::LogLinear ? 0 : 1))
+        toneMapBox_->setCurrentIndex(t == ToneMap::LogLinear ? 0 : 1);
+    exposureSlider_->setEnabled(t == ToneMap::LogLinear);
+    refreshDisplayed();
+}
+
+void MainWindow::setExposure(double stops) {
+    exposure_ = std::clamp(stops, -8.0, 8.0);
+    const int v = int(std::lround(exposure_ * 4));
+    if (exposureSlider_->value() != v) exposureSlider_->setValue(v);
+    exposureLabel_->setText(tr("%1%2 stops").arg(exposure_ > 0 ? "+" : "").arg(exposure_, 0, 'f', 2));
+    refreshDisplayed();
+}
+
+QStringList MainWindow::rendererNames() {
+    QStringList names{"cpu-raycaster"};
+#ifdef HDRVR_VIEWER_VTK
+    names << "vtk-gpu";
+#endif
+    return names;
+}
+
+void MainWindow::setRenderer(const QString& name) {
+    if (name == controller_->rendererName()) return;
+    std::unique_ptr<VolumeRenderer> r;
+    if (name == "cpu-raycaster") r = std::make_unique<CpuRaycaster>();
+#ifdef HDRVR_VIEWER_VTK
+    else if (name == "vtk-gpu") r = makeVtkRenderer();
+#endif
+    if (!r) return showError(tr("renderer '%1' is not in this build (%2)").arg(name, rendererNames().join(", ")));
+    controller_->setRenderer(std::move(r));
+    useHostedView(name == "vtk-gpu");
+    if (rendererBox_->currentText() != name) {
+        rendererBox_->blockSignals(true);
+        rendererBox_->setCurrentText(name);
+        rendererBox_->blockSignals(false);
+    }
+    lastFull_.reset();
+    requestRender(false);
+}
+
+void MainWindow::setRenderSize(int px) {
+    renderSize_ = std::clamp(px, 32, 4096);
+    if (sizeBox_->value() != renderSize_) sizeBox_->setValue(renderSize_);
+    requestRender(false);
+}
+
+}  // namespace hdrvr::viewer

@@ -1,0 +1,193 @@
+// MainWindow's transfer function: the editor dock and its buttons, the per-operator TFs and the
+// automatic ones (linear ramp, JND histogram equalization, focus+context).
+#include "app/viewer/main_window.h"
+
+#include "app/viewer/tf_editor.h"
+#include "render/auto_tf.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QSlider>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace hdrvr::viewer {
+
+void MainWindow::buildTfDock() {
+    // Transfer-function editor and its buttons.
+    auto* tfPanel = new QWidget;
+    auto* tfLayout = new QVBoxLayout(tfPanel);
+    editor_ = new TfEditor;
+    tfLayout->addWidget(editor_, 1);
+    auto* buttons = new QHBoxLayout;
+    channelBox_ = new QComboBox;
+    channelBox_->addItem(tr("Level (JND)"));
+    channelBox_->addItem(tr("Chroma a*"));
+    channelBox_->addItem(tr("Chroma b*"));
+    auto* ramp = new QPushButton(tr("Linear ramp"));
+    auto* equalize = new QPushButton(tr("Equalize histogram"));
+    equalize->setObjectName("equalizeButton");
+    equalize->setToolTip(tr("JND-space histogram equalization: data space for the sum operators and DVR, "
+                            "image space (projected maxima) for the max operators"));
+    fcBox_ = new QCheckBox(tr("Focus+context"));
+    budgetSlider_ = new QSlider(Qt::Horizontal);
+    budgetSlider_->setRange(0, profile_->jndSteps() - 1);
+    budgetSlider_->setValue(int(budget_));
+    budgetSlider_->setMinimumWidth(140);
+    budgetLabel_ = new QLabel;
+    budgetLabel_->setMinimumWidth(90);
+    auto* loadP = new QPushButton(tr("Load preset…"));
+    auto* saveP = new QPushButton(tr("Save preset…"));
+    auto* clearChroma = new QPushButton(tr("No chroma"));
+    buttons->addWidget(channelBox_);
+    buttons->addWidget(clearChroma);
+    buttons->addWidget(ramp);
+    buttons->addWidget(equalize);
+    buttons->addSpacing(12);
+    buttons->addWidget(fcBox_);
+    buttons->addWidget(new QLabel(tr("context budget")));
+    buttons->addWidget(budgetSlider_);
+    buttons->addWidget(budgetLabel_);
+    buttons->addStretch(1);
+    buttons->addWidget(loadP);
+    buttons->addWidget(saveP);
+    tfLayout->addLayout(buttons);
+    auto* tfDock = new QDockWidget(tr("Transfer function"), this);
+    tfDock->setObjectName("tfDock");
+    tfDock->setWidget(tfPanel);
+    addDockWidget(Qt::BottomDockWidgetArea, tfDock);
+
+    connect(channelBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        editor_->setChannel(static_cast<TfEditor::Channel>(i));
+        if (i != 0) tfChanged(false);  // a new chroma channel starts neutral: render with it
+    });
+    connect(clearChroma, &QPushButton::clicked, this, [this] {
+        TransferFunction tf = userTf();
+        tf.a_star.reset();
+        tf.b_star.reset();
+        channelBox_->setCurrentIndex(0);
+        setUserTf(tf);
+    });
+    connect(editor_, &TfEditor::edited, this, [this](bool dragging) { tfChanged(dragging); });
+    connect(ramp, &QPushButton::clicked, this, &MainWindow::applyLinearRamp);
+    connect(equalize, &QPushButton::clicked, this, &MainWindow::applyHistogramEqualization);
+    connect(fcBox_, &QCheckBox::toggled, this, &MainWindow::setFocusContext);
+    connect(budgetSlider_, &QSlider::valueChanged, this, [this](int v) { setContextBudget(v); });
+    connect(budgetSlider_, &QSlider::sliderReleased, this, [this] { requestRender(false); });
+    connect(loadP, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getOpenFileName(this, tr("Load TF preset"), {}, tr("Presets (*.json)"));
+        if (!f.isEmpty()) loadPreset(f);
+    });
+    connect(saveP, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getSaveFileName(this, tr("Save TF preset"), "preset.json", tr("Presets (*.json)"));
+        if (!f.isEmpty()) savePresetTo(f);
+    });
+    budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+}
+
+TransferFunction MainWindow::defaultTf(Operator op) const {
+    const Operand o = operandOf(op);
+    const Field& f = fields_->field(o);
+    const double top = profile_->jndSteps();
+    // DVR: a ramp over the upper 70 % of the value range (bone and contrast for CT); the sums and
+    // maxima: the paper's baseline ramp over the whole operand range. A middle point gives a handle.
+    const double lo = op == Operator::Dvr ? f.min + 0.3 * (f.max - f.min) : f.min;
+    const double hi = f.max > lo ? f.max : lo + 1;
+    TransferFunction tf = linearRamp(o, lo, hi, top);
+    if (tf.level.points.size() == 2)
+        tf.level.points.insert(tf.level.points.begin() + 1, {0.5 * (lo + hi), 0.5 * top});
+    return tf;
+}
+
+const TransferFunction& MainWindow::userTf() const {
+    static const TransferFunction empty;
+    const auto it = tfs_.find(op_);
+    return it == tfs_.end() ? empty : it->second;
+}
+
+void MainWindow::setUserTf(const TransferFunction& tf) {
+    tfs_[op_] = tf;
+    editor_->setTransferFunction(tf);
+    requestRender(false);
+}
+
+void MainWindow::refreshEditor() {
+    if (!fields_) return;
+    if (!tfs_.count(op_)) tfs_[op_] = defaultTf(op_);
+    editor_->setDisplay(profile_);
+    editor_->setHistogram(fields_->histogram(operandOf(op_), 256));
+    editor_->setTransferFunction(tfs_[op_]);
+    editor_->setChannel(static_cast<TfEditor::Channel>(channelBox_->currentIndex()));
+    const bool fcAllowed = kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value;
+    fcBox_->setEnabled(fcAllowed);
+    budgetSlider_->setEnabled(fcAllowed && focusContext_);
+    editor_->setContextBudget(fcAllowed && focusContext_ ? std::optional<double>(budget_) : std::nullopt);
+}
+
+void MainWindow::tfChanged(bool dragging) {
+    tfs_[op_] = editor_->transferFunction();
+    requestRender(dragging);
+}
+
+void MainWindow::applyLinearRamp() {
+    if (!fields_) return;
+    TransferFunction tf = linearRamp(*fields_, operandOf(op_), *profile_);
+    const TransferFunction& old = userTf();
+    tf.a_star = old.a_star;
+    tf.b_star = old.b_star;
+    setUserTf(tf);
+}
+
+void MainWindow::applyHistogramEqualization() {
+    if (!fields_) return;
+    const TransferFunction& old = userTf();
+    TransferFunction tf;
+    if (kindOf(op_) == OperatorKind::Max) {
+        // Image space: the histogram of the projected maxima of the current view (auto_tf.h).
+        if (!lastFull_ || lastFull_->op != op_ || lastFull_->profile != profile_) {
+            pendingImageEqualize_ = true;
+            requestRender(false);
+            return;
+        }
+        tf = jndHistogramEqualizeProjected(lastFull_->result, operandOf(op_), *profile_);
+    } else {
+        tf = jndHistogramEqualize(*fields_, operandOf(op_), *profile_);
+    }
+    pendingImageEqualize_ = false;
+    tf.a_star = old.a_star;
+    tf.b_star = old.b_star;
+    setUserTf(tf);
+}
+
+void MainWindow::setFocusContext(bool on) {
+    focusContext_ = on;
+    if (fcBox_->isChecked() != on) {
+        fcBox_->blockSignals(true);
+        fcBox_->setChecked(on);
+        fcBox_->blockSignals(false);
+    }
+    refreshEditor();
+    requestRender(false);
+}
+
+void MainWindow::setContextBudget(double jnd) {
+    budget_ = std::clamp(jnd, 0.0, double(profile_->jndSteps() - 1));
+    budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+    if (budgetSlider_->value() != int(std::lround(budget_))) {
+        budgetSlider_->blockSignals(true);
+        budgetSlider_->setValue(int(std::lround(budget_)));
+        budgetSlider_->blockSignals(false);
+    }
+    refreshEditor();
+    requestRender(budgetSlider_->isSliderDown());
+}
+
+}  // namespace hdrvr::viewer
