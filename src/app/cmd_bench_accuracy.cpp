@@ -12,7 +12,7 @@
 #include "core/parallel.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "render/tf_plot.h"
 
 #include <algorithm>

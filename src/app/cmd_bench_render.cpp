@@ -13,7 +13,7 @@
 #include "hdr/display/tone_map.h"
 #include "core/parallel.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_raycaster.h"
 #include "render/vtk/vtk_renderer.h"

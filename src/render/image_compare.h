@@ -1,6 +1,6 @@
 #pragma once
 // What a rendered luminance image holds, in the unit that is perceived (JNDs). Comparing two images
-// is compareInJnd (hdr/jnd_error.h), the one comparison every layer uses.
+// is compareInJnd (hdr/perception/jnd_error.h), the one comparison every layer uses.
 #include "hdr/display/display_profile.h"
 #include "core/image.h"
 

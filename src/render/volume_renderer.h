@@ -53,9 +53,9 @@ struct RenderResult {
     size_t clipped_pixels = 0;          // sum: pixels above the display's peak (clamped)
 };
 
-// The finest step a render takes, in voxels: half the accuracy reference's 1/8 voxel, so that a
-// converged reference can still be checked against a finer one.
-constexpr double kMinStepVoxels = 1.0 / 16;
+// The finest step a render takes, in voxels: bench accuracy's 1/32 voxel, the render that checks the
+// 1/8-voxel converged reference every other error figure is measured against (a quarter of its step).
+constexpr double kMinStepVoxels = 1.0 / 32;
 // The most samples one render may estimate to take (pixels × steps along the volume's diagonal):
 // ~1e11 is hours on a workstation, beyond anything a reader waits for.
 constexpr double kMaxRenderSamples = 1e11;

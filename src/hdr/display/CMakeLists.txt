@@ -10,6 +10,10 @@ add_library(hdrvr_display STATIC
   present.cpp
   screen_levels.cpp
   test_images.cpp
+  display_processor.cpp
+  dual_modulation_processor.cpp
+  pq_processor.cpp
+  sdr_processor.cpp
 )
 target_link_libraries(hdrvr_display PUBLIC hdrvr::perception hdrvr::core PRIVATE hdrvr::warnings)
 add_library(hdrvr::display ALIAS hdrvr_display)

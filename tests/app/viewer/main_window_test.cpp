@@ -15,7 +15,7 @@
 #include "hdr/perception/jnd_error.h"
 #include "hdr/display/present.h"
 #include "render/auto_tf.h"
-#include "render/cpu_raycaster.h"
+#include "render/cpu/cpu_raycaster.h"
 #include "../../support/jnd_expect.h"
 
 #include <QApplication>
