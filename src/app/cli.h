@@ -18,7 +18,9 @@ struct DisplayFrame;
 
 namespace hdrvr::cli {
 
-// Documented exit codes (README "Exit codes").
+// Documented exit codes (README "Exit codes"). main() maps the typed errors of hdr/error.h to them;
+// a command returns kOk, or a result that is not an error (bench accuracy: kInternal when the
+// default settings miss their bound).
 enum ExitCode : int {
     kOk = 0,
     kInternal = 1,  // a bug or an environment failure
@@ -36,7 +38,8 @@ std::vector<std::filesystem::path> displayFolders();
 std::filesystem::path resourceFolder();  // share/hdrvr or the source tree's resources
 ProfileLibrary profileLibrary();
 
-// A subcommand's action: runs after parsing; returns an exit code. Exceptions are mapped by main.
+// A subcommand's action: runs after parsing; returns an exit code (see ExitCode). Errors are thrown
+// (UsageError, InputError, OutputError, Cancelled) and mapped by main.
 using Action = std::function<int()>;
 
 struct Registry {

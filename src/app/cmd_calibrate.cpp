@@ -24,6 +24,7 @@
 #include "hdr/calibration.h"
 #include "hdr/calibration_json.h"
 #include "hdr/conformance_plot.h"
+#include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
 #include "hdr/pq_calibration.h"
@@ -56,48 +57,38 @@ struct Outputs {
     bool overwrite = false;
 };
 
-// Writes what every mode writes (profile, report, plots, session record, history line). Error → exit 4.
-int writeOutputs(Outputs& o, const DisplayProfile& profile, const std::string& reportJson,
-                 const std::vector<std::pair<std::string, LinePlot>>& plots, SessionRecord& rec) {
-    try {
-        OutputSet set(o.dir, "calibrate", o.overwrite);
-        const fs::path stage = set.staging();
-        // A history inside the output folder (the default one is) moves into the new set with its
-        // earlier sessions, at the same place.
-        const fs::path inSet = fs::absolute(o.history).lexically_normal().lexically_relative(fs::absolute(o.dir).lexically_normal());
-        const bool historyInSet = !inSet.empty() && *inSet.begin() != "..";
-        const fs::path history = historyInSet ? stage / inSet : o.history;
-        std::error_code ec;
-        if (historyInSet) {
-            fs::create_directories(history.parent_path());
-            if (fs::exists(o.history, ec)) fs::copy_file(o.history, history);
-        }
-        rec.profile = (o.dir / "profile.json").string();
-        writeFileAtomically(stage / "profile.json", displayProfileToJson(profile));
-        writeFileAtomically(stage / "report.json", reportJson);
-        o.files = {(o.dir / "profile.json").string(), (o.dir / "report.json").string()};
-        for (const auto& [name, plot] : plots) {
-            writePlot(stage / name, plot);
-            o.files.push_back((o.dir / name).string());
-        }
-        writeFileAtomically(stage / "session.json", nlohmann::json::parse(sessionRecordToJson(rec)).dump(2) + "\n");
-        o.files.push_back((o.dir / "session.json").string());
-        if (historyInSet) appendSessionRecord(history, rec);
-        set.commit(app::cliProgress());
-        // A history elsewhere records the session once its outputs are in place.
-        if (!historyInSet) appendSessionRecord(history, rec);
-    } catch (const InputError&) {
-        throw;
-    } catch (const Cancelled&) {
-        throw;
-    } catch (const Error& e) {
-        std::cerr << "hdrvr: calibrate: " << e.what() << "\n";
-        return kOutput;
-    } catch (const fs::filesystem_error& e) {
-        std::cerr << "hdrvr: calibrate: " << e.what() << "\n";
-        return kOutput;
+// Writes what every mode writes (profile, report, plots, session record, history line). Throws
+// OutputError naming the file that cannot be written.
+void writeOutputs(Outputs& o, const DisplayProfile& profile, const std::string& reportJson,
+                  const std::vector<std::pair<std::string, LinePlot>>& plots, SessionRecord& rec) {
+    OutputSet set(o.dir, "calibrate", o.overwrite);
+    const fs::path stage = set.staging();
+    // A history inside the output folder (the default one is) moves into the new set with its
+    // earlier sessions, at the same place.
+    const fs::path inSet = fs::absolute(o.history).lexically_normal().lexically_relative(fs::absolute(o.dir).lexically_normal());
+    const bool historyInSet = !inSet.empty() && *inSet.begin() != "..";
+    const fs::path history = historyInSet ? stage / inSet : o.history;
+    std::error_code ec;
+    if (historyInSet) {
+        if (fs::create_directories(history.parent_path(), ec); ec)
+            throw OutputError("cannot create folder " + history.parent_path().string() + ": " + ec.message());
+        if (fs::exists(o.history, ec) && (fs::copy_file(o.history, history, ec), ec))
+            throw OutputError("cannot copy QA history " + o.history.string() + " into the new set: " + ec.message());
     }
-    return kOk;
+    rec.profile = (o.dir / "profile.json").string();
+    writeFileAtomically(stage / "profile.json", displayProfileToJson(profile));
+    writeFileAtomically(stage / "report.json", reportJson);
+    o.files = {(o.dir / "profile.json").string(), (o.dir / "report.json").string()};
+    for (const auto& [name, plot] : plots) {
+        writePlot(stage / name, plot);
+        o.files.push_back((o.dir / name).string());
+    }
+    writeFileAtomically(stage / "session.json", nlohmann::json::parse(sessionRecordToJson(rec)).dump(2) + "\n");
+    o.files.push_back((o.dir / "session.json").string());
+    if (historyInSet) appendSessionRecord(history, rec);
+    set.commit(app::cliProgress());
+    // A history elsewhere records the session once its outputs are in place.
+    if (!historyInSet) appendSessionRecord(history, rec);
 }
 
 int runCalibrate(const CalibrateOptions& o) {
@@ -105,17 +96,14 @@ int runCalibrate(const CalibrateOptions& o) {
     const MeasurementSet m = readMeasurements(o.measurements, o.pq ? MonotoneRule::AllowClippedTop : MonotoneRule::Strict);
     const std::optional<double> ambient = o.ambient ? o.ambient : m.ambient_cd_m2;
     if (!ambient) {
-        std::cerr << "hdrvr: calibrate: no ambient luminance: give --ambient L (cd/m²; 0 for a dark room) — "
-                  << o.measurements << " has no `amb` line\n";
-        return kUsage;
+        throw UsageError("calibrate: no ambient luminance: give --ambient L (cd/m²; 0 for a dark room) — " +
+                         o.measurements + " has no `amb` line");
     }
     if (!o.dualModulation.empty() && (o.psfCapture.empty() || !o.ledSpacing)) {
-        std::cerr << "hdrvr: calibrate: --dual-modulation needs --psf-capture LED.exr and --led-spacing PX\n";
-        return kUsage;
+        throw UsageError("calibrate: --dual-modulation needs --psf-capture LED.exr and --led-spacing PX");
     }
     if (o.pq && !o.dualModulation.empty()) {
-        std::cerr << "hdrvr: calibrate: --pq and --dual-modulation exclude each other\n";
-        return kUsage;
+        throw UsageError("calibrate: --pq and --dual-modulation exclude each other");
     }
     const DisplayClass cls = displayClassFromString(o.displayClass);
     std::vector<CurvePoint> points;
@@ -147,9 +135,8 @@ int runCalibrate(const CalibrateOptions& o) {
             name, o.description.empty() ? "PQ monitor, ST 2084 correction from " + source + " (" + date + ")" : o.description,
             curve, bits, narrow, amb, lut, date, source);
         rec.pqTracking = measured;
-        const int rc = writeOutputs(out, profile, pqTrackingReportToJson(measured, &corrected),
-                                    {{"pq_tracking.png", pqTrackingPlot(measured, &corrected)}}, rec);
-        if (rc != kOk) return rc;
+        writeOutputs(out, profile, pqTrackingReportToJson(measured, &corrected),
+                     {{"pq_tracking.png", pqTrackingPlot(measured, &corrected)}}, rec);
         summary = {{"pass", measured.pass},
                    {"max_error_jnd", measured.maxAbsErrorJnd},
                    {"mean_error_jnd", measured.meanAbsErrorJnd},
@@ -193,11 +180,10 @@ int runCalibrate(const CalibrateOptions& o) {
                 name, o.description.empty() ? "GSDF-calibrated from " + source + " (" + date + ")" : o.description, curve,
                 lut, meta);
         }
-        const int rc = writeOutputs(out, *profile, jsonText(report) + "\n",
-                                    {{"response.png", conformanceResponsePlot(measured, &predicted)},
-                                     {"deviation.png", conformanceDeviationPlot(measured, &predicted)}},
-                                    rec);
-        if (rc != kOk) return rc;
+        writeOutputs(out, *profile, jsonText(report) + "\n",
+                     {{"response.png", conformanceResponsePlot(measured, &predicted)},
+                      {"deviation.png", conformanceDeviationPlot(measured, &predicted)}},
+                     rec);
         summary = {{"pass", measured.pass},
                    {"max_deviation_percent", measured.maxDeviationPercent},
                    {"failing_steps", measured.failingSteps},

@@ -82,9 +82,8 @@ void addMeasureCommand(CLI::App& app, Registry& r) {
                   "\"distance_mm\", \"value\": {\"at_lps_mm\", \"value\", \"unit\"}}: the keys of what was asked");
     r.add(sub, [o]() -> int {
         if (o->roi.empty() && o->distance.empty() && o->at.empty()) {
-            std::cerr << "hdrvr measure: nothing to measure; give --roi X,Y,Z:RADIUS_MM[:PLANE], --distance "
-                         "X1,Y1,Z1:X2,Y2,Z2 or --at X,Y,Z\n";
-            return kUsage;
+            throw UsageError("measure: nothing to measure; give --roi X,Y,Z:RADIUS_MM[:PLANE], --distance "
+                             "X1,Y1,Z1:X2,Y2,Z2 or --at X,Y,Z");
         }
         // Every value is checked before the (possibly slow) load.
         const std::optional<EllipseRoi> roi = o->roi.empty() ? std::nullopt : std::optional(parseRoi(o->roi));

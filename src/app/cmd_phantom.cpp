@@ -2,7 +2,6 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "dicom/head_phantom.h"
-#include "hdr/error.h"
 #include "hdr/output_set.h"
 
 #include <iostream>
@@ -26,15 +25,7 @@ void addPhantomCommand(CLI::App& app, Registry& r) {
         spec->pixel_mm = 200.0 / spec->columns;
         spec->slice_mm = 160.0 / spec->slices;
         OutputSet set(*out, "phantom", *overwrite);
-        try {
-            dicom::writeHeadPhantom(set.staging(), *spec, app::cliProgress());
-        } catch (const InputError&) {
-            throw;
-        } catch (const Cancelled&) {
-            throw;
-        } catch (const Error& e) {
-            throw OutputError(e.what());
-        }
+        dicom::writeHeadPhantom(set.staging(), *spec, app::cliProgress());
         set.commit(app::cliProgress());
         std::cout << "wrote " << spec->slices << " CT slices of " << spec->columns << "x" << spec->rows << " to " << *out << "\n";
         return kOk;

@@ -133,29 +133,18 @@ void addTonemapCommand(CLI::App& app, Registry& r) {
         const fs::path out(o->out);
         nlohmann::json written = nlohmann::json::array();
         const auto save = [&](const DriveImage& d, const fs::path& file) {
-            try {
-                writePng8(file, d.width, d.height, 1, to8bit(d));
-            } catch (const Error& e) {
-                std::cerr << "hdrvr: " << e.what() << "\n";
-                throw;
-            }
+            writePng8(file, d.width, d.height, 1, to8bit(d));
             written.push_back(file.string());
         };
-        try {
-            if (o->map == "jnd") {
-                save(driveSdr(jndRangeMap(lum, profile), profile), out);
-            } else {
-                for (double s : o->exposures) {
-                    fs::path file = out;
-                    if (o->exposures.size() > 1)
-                        file = out.parent_path() / (out.stem().string() + "_" + stopsLabel(s) + "stops" + out.extension().string());
-                    save(toneMapLogLinear(lum, profile, s), file);
-                }
+        if (o->map == "jnd") {
+            save(driveSdr(jndRangeMap(lum, profile), profile), out);
+        } else {
+            for (double s : o->exposures) {
+                fs::path file = out;
+                if (o->exposures.size() > 1)
+                    file = out.parent_path() / (out.stem().string() + "_" + stopsLabel(s) + "stops" + out.extension().string());
+                save(toneMapLogLinear(lum, profile, s), file);
             }
-        } catch (const InputError&) {
-            throw;
-        } catch (const Error&) {
-            return kOutput;
         }
         if (o->json) printJson({{"files", written}, {"profile", profile.name()}, {"map", o->map}});
         else for (const auto& f : written) std::cout << f.get<std::string>() << "\n";

@@ -2,7 +2,6 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "hdr/error.h"
-#include "hdr/output_set.h"
 
 #include <algorithm>
 #include <iostream>
@@ -77,9 +76,13 @@ int main(int argc, char** argv) {
         std::streambuf* buffer;
         ~RestoreStdout() { std::cout.rdbuf(buffer); }
     } restoreStdout{stdoutBuffer};
-    const auto fail = [](const char* what) {
+    // The one place where an error becomes an exit code (README "Exit codes") and one line on stderr.
+    // Commands throw the typed errors of hdr/error.h; what they return is success or a result
+    // that is not an error.
+    const auto fail = [](const char* what, int code) {
         hdrvr::app::clearCliProgress();
         std::cerr << "hdrvr: " << what << "\n";
+        return code;
     };
     try {
         for (auto& [sub, action] : registry.actions)
@@ -89,17 +92,15 @@ int main(int argc, char** argv) {
                 return code;
             }
         return kUsage;
-    } catch (const hdrvr::Cancelled&) {
-        fail("cancelled");
-        return kCancelled;
-    } catch (const hdrvr::OutputError& e) {
-        fail(e.what());
-        return kOutput;
+    } catch (const hdrvr::Cancelled& e) {
+        return fail(e.what(), kCancelled);
+    } catch (const hdrvr::UsageError& e) {
+        return fail(e.what(), kUsage);
     } catch (const hdrvr::InputError& e) {
-        fail(e.what());
-        return kInput;
+        return fail(e.what(), kInput);
+    } catch (const hdrvr::OutputError& e) {
+        return fail(e.what(), kOutput);
     } catch (const std::exception& e) {
-        fail(e.what());
-        return kInternal;
+        return fail(e.what(), kInternal);
     }
 }

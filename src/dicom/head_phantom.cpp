@@ -49,7 +49,7 @@ std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std:
         drain();
     }
     ff.transferEnd();
-    if (c.bad()) throw Error("head phantom: cannot encode " + name + ": " + c.text());
+    if (c.bad()) throw OutputError("head phantom: cannot encode " + name + ": " + c.text());
     return bytes;
 }
 
@@ -156,15 +156,15 @@ float headPhantomVoxelHu(double x, double y, double z, const std::array<double, 
 void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec, const ProgressCallback& progress) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error("head phantom: cannot create folder '" + dir.string() + "': " + ec.message());
+    if (ec) throw OutputError("head phantom: cannot create folder '" + dir.string() + "': " + ec.message());
     const int nx = spec.columns, ny = spec.rows, nz = spec.slices;
     if (nx <= 0 || ny <= 0 || nz <= 0 || !(spec.pixel_mm > 0) || !(spec.slice_mm > 0))
-        throw Error("head phantom: size " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) +
+        throw InputError("head phantom: size " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) +
                     " and spacing must be positive");
     if (std::find(kPatientPositions.begin(), kPatientPositions.end(), spec.patient_position) == kPatientPositions.end()) {
         std::string valid;
         for (const char* p : kPatientPositions) valid += std::string(valid.empty() ? "" : ", ") + p;
-        throw Error("head phantom: patient position '" + spec.patient_position + "' is not a PS3.3 C.7.3.1.1.2 term (" + valid + ")");
+        throw InputError("head phantom: patient position '" + spec.patient_position + "' is not a PS3.3 C.7.3.1.1.2 term (" + valid + ")");
     }
     // One study, series and frame of reference per write, one SOP instance per slice (PS3.5 §9.1, §B.2).
     const std::string studyUid = generateUid(), seriesUid = generateUid(), frameUid = generateUid();

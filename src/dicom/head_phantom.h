@@ -47,9 +47,10 @@ std::string headPhantomSeriesDescription(const HeadPhantomSpec& spec);
 // are the time of the write (UTC), so two writes of the same spec give the same pixels and geometry
 // but not identical files. SliceThickness is spec.slice_mm (the voxels integrate over that depth)
 // and SeriesDescription names the thickness and grid. Each file is written whole or not at all
-// (writeFileAtomically), and the first that fails ends the writing. Throws hdrvr::Error when the spec
-// is not positive, hdrvr::OutputError naming the file and the system's reason when a file cannot be
-// written, hdrvr::Cancelled when progress ("write", slices) returns false.
+// (writeFileAtomically), and the first that fails ends the writing. Throws hdrvr::InputError when the
+// spec is not positive or names no PS3.3 patient position, hdrvr::OutputError naming the file or
+// folder and the system's reason when it cannot be written or encoded, hdrvr::Cancelled when
+// progress ("write", slices) returns false.
 void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& spec = {}, const ProgressCallback& progress = {});
 
 // Writes the phantom into a private temporary folder, reads it back through SeriesScanner and

@@ -146,10 +146,10 @@ void appendSessionRecord(const std::filesystem::path& history, const SessionReco
     std::error_code ec;
     if (history.has_parent_path()) std::filesystem::create_directories(history.parent_path(), ec);
     std::ofstream out(history, std::ios::app | std::ios::binary);
-    if (!out) throw Error("QA history " + history.string() + ": cannot be opened for appending");
+    if (!out) throw OutputError("QA history " + history.string() + ": cannot be opened for appending");
     out << sessionRecordToJson(record) << "\n";
     out.flush();
-    if (!out) throw Error("QA history " + history.string() + ": write failed");
+    if (!out) throw OutputError("QA history " + history.string() + ": write failed");
 }
 
 SessionHistory readSessionHistory(const std::filesystem::path& history) {

@@ -25,8 +25,8 @@ std::string pqTrackingReportToJson(const PqTrackingReport& measured, const PqTra
 // and the software that ran the session ("hdrvr").
 std::string sessionRecordToJson(const SessionRecord& record);
 
-// Appends the record as one line to `history` (created if missing, folders included). Throws Error
-// naming the file when it cannot be written.
+// Appends the record as one line to `history` (created if missing, folders included). Throws
+// OutputError naming the file when it cannot be written.
 void appendSessionRecord(const std::filesystem::path& history, const SessionRecord& record);
 
 // One session of a QA history as read back: what a history list shows.

@@ -123,7 +123,7 @@ void writeExr(const fs::path& file, const Image& luminance, const Image* rgb) {
         }
         bytes = stream.str();
     } catch (const std::exception& e) {
-        throw Error("cannot encode " + file.string() + " as EXR: " + e.what());
+        throw OutputError("cannot encode " + file.string() + " as EXR: " + e.what());
     }
     writeFileAtomically(file, bytes);
 }
@@ -144,12 +144,12 @@ void writePng(const fs::path& file, int width, int height, int channels, const s
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info) {
         png_destroy_write_struct(&png, &info);
-        throw Error("cannot encode " + file.string() + " as PNG: libpng failed to start");
+        throw OutputError("cannot encode " + file.string() + " as PNG: libpng failed to start");
     }
     std::vector<png_byte> row(static_cast<size_t>(width) * channels * sizeof(T));
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        throw Error("cannot encode " + file.string() + " as PNG: libpng error");
+        throw OutputError("cannot encode " + file.string() + " as PNG: libpng error");
     }
     png_set_write_fn(
         png, &bytes,

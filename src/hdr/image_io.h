@@ -1,7 +1,8 @@
 #pragma once
 // Image files: float EXR (OpenEXR, full 32-bit channels, luminance unit in the header) and PNG
 // (libpng, 8 or 16 bit). Part of hdrvr_hdr_io. Errors throw InputError (reading), OutputError (the
-// file cannot be written: the system's reason) or Error (the encoder failed), each naming the file.
+// file cannot be written: the system's reason, or the encoder failed) or Error (an image the writer
+// was handed that no file can hold), each naming the file.
 // Writers encode in memory and write through writeFileAtomically (hdr/output_set.h): an existing
 // file is replaced only by a complete one, and a link there is replaced, never written through.
 #include "hdr/display_profile.h"

@@ -12,7 +12,7 @@
 // The overwrite rule: a target that does not exist or is empty is used; one that holds an earlier
 // result of the same command (its marker file names the command) is replaced as a whole (no stale
 // files of the earlier set stay); anything else is refused with OutputError unless `overwrite`.
-#include "hdr/error.h"
+#include "hdr/error.h"  // OutputError
 #include "hdr/progress.h"
 
 #include <filesystem>
@@ -20,13 +20,6 @@
 #include <string_view>
 
 namespace hdrvr {
-
-// The output cannot be written (a folder that is busy, refused, read-only, full…); the CLI maps it
-// to exit code 4. The message names the file or folder and the system's reason.
-class OutputError : public Error {
-public:
-    using Error::Error;
-};
 
 // A file written in parts (a volume too large to hold twice) and put in place whole: the parts go to
 // a sibling temporary file unique to this process and call, and commit() renames it over `file` once
