@@ -15,6 +15,8 @@ target_include_directories(hdrvr_app_progress PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_app_progress PRIVATE hdrvr::warnings)
 add_library(hdrvr::app_progress ALIAS hdrvr_app_progress)
 
+add_subdirectory(sources)
+
 add_executable(hdrvr
   main.cpp
   cli.cpp
@@ -46,7 +48,7 @@ target_compile_definitions(hdrvr PRIVATE
   HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
   HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::dicom hdrvr::nrrd hdrvr::render
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::sources hdrvr::dicom hdrvr::nrrd hdrvr::render
   hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 if(TARGET hdrvr_render_vtk)
   target_link_libraries(hdrvr PRIVATE hdrvr::render_vtk)

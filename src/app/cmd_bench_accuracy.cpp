@@ -5,6 +5,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/sources/volume_source.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
@@ -122,7 +123,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         };
         CpuRaycaster rc;
         if (!o->noHead) {
-            const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
+            const sources::LoadedVolume in = sources::resolveVolume(o->head, "", {}, progress);
             auto fields = std::make_shared<DerivedFields>(in.volume);
             // Stanford CT head values ≈ HU + 1024: faint soft tissue, bright bone (levels in JND).
             const double steps = profile.jndSteps();

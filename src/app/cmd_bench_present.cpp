@@ -4,6 +4,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/sources/volume_source.h"
 #include "hdr/dual_modulation.h"
 #include "hdr/error.h"
 #include "hdr/parallel.h"
@@ -80,9 +81,9 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
             headNote = "CT head skipped: no Stanford CT head at " + o->head + " (--head FOLDER; the data is in shared/data)";
         const ProgressCallback progress = app::cliProgress();
         if (!o->noRenders) {
-            const RenderInput phantom = resolveRenderInput("", "", {}, progress);
+            const sources::LoadedVolume phantom = sources::loadBuiltInPhantom(progress);
             std::shared_ptr<Volume> ct;
-            if (head) ct = resolveRenderInput(o->head, "", {}, progress).volume;
+            if (head) ct = sources::resolveVolume(o->head, "", {}, progress).volume;
             for (const char* name : names) {
                 const auto p = lib.load(name);
                 if (p.kind() != DisplayKind::DualModulation) continue;

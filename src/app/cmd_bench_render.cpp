@@ -6,6 +6,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/sources/volume_source.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
@@ -53,7 +54,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
         const ProgressCallback progress = app::cliProgress();
-        const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
+        const sources::LoadedVolume in = sources::resolveVolume(o->head, "", {}, progress);
         std::optional<OutputSet> dump;
         if (!o->dump.empty()) dump.emplace(o->dump, "bench-render", o->overwrite);
         DerivedFields fields(in.volume);

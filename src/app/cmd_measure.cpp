@@ -5,6 +5,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/sources/volume_source.h"
 #include "hdr/error.h"
 #include "hdr/format_number.h"
 #include "render/mpr.h"
@@ -89,7 +90,7 @@ void addMeasureCommand(CLI::App& app, Registry& r) {
         const std::optional<EllipseRoi> roi = o->roi.empty() ? std::nullopt : std::optional(parseRoi(o->roi));
         const auto ends = o->distance.empty() ? std::nullopt : std::optional(parseDistance(o->distance));
         const auto at = o->at.empty() ? std::nullopt : std::optional(parsePatientPoint(o->at, "--at"));
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         app::clearCliProgress();
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         const Volume& v = *in.volume;

@@ -2,9 +2,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
-#include "dicom/head_phantom.h"
-#include "dicom/series_scanner.h"
-#include "dicom/volume_loader.h"
+#include "app/sources/volume_source.h"
 #include "hdr/error.h"
 #include "hdr/format_number.h"
 #include "hdr/image_io.h"
@@ -14,9 +12,7 @@
 #include "render/chroma.h"
 #include "render/cpu_raycaster.h"
 #include "render/image_compare.h"
-#include "render/nrrd.h"
 #include "render/preset_json.h"
-#include "render/raw_volume.h"
 #include "render/tf_plot.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_renderer.h"
@@ -46,72 +42,6 @@ Vec3 parsePatientPoint(const std::string& text, const std::string& option) {
         !std::isfinite(p[1]) || !std::isfinite(p[2]))
         throw InputError(option + " '" + text + "' is not X,Y,Z (three finite numbers, mm in LPS patient coordinates)");
     return p;
-}
-
-RenderInput resolveRenderInput(const std::string& input, const std::string& rawSpec, const std::string& series,
-                               const ProgressCallback& progress) {
-    // The one place that turns the command line's INPUT into a Volume.
-    RenderInput in;
-    if (!rawSpec.empty()) {
-        in.volume = std::make_shared<Volume>(readRawVolume(parseRawVolumeSpec(rawSpec)));
-        in.source = "raw:" + rawSpec;
-        return in;
-    }
-    if (input.empty()) {  // the built-in CT head phantom, written and read back through the DICOM importer
-        in.volume = std::make_shared<Volume>(dicom::loadDefaultPhantom({}, progress));
-        in.source = "built-in phantom";
-        return in;
-    }
-    const fs::path path(input);
-    const std::string ext = path.extension().string();
-    if (ext == ".nrrd" || ext == ".nhdr") {
-        in.volume = std::make_shared<Volume>(readNrrd(path));
-        in.source = input;
-        return in;
-    }
-    if (isStanfordCtHeadFolder(path)) {
-        in.volume = std::make_shared<Volume>(readStanfordCtHead(path, progress));
-        in.source = input;
-        return in;
-    }
-    // A DICOM folder, DICOMDIR or file: the given series, else dicom::defaultSeries (the largest intact CT volume).
-    const auto scan = dicom::scanSeries(path, progress);
-    if (scan.series.empty())
-        throw InputError("render: INPUT '" + input + "' holds no DICOM series, NRRD or Stanford CT head; expected one of "
-                         "them or --raw FILE:WxHxD:TYPE[:SXxSYxSZ]");
-    const dicom::SeriesInfo* pick = nullptr;
-    if (!series.empty()) {
-        pick = &dicom::selectSeries(scan, series);
-    } else {
-        pick = dicom::defaultSeries(scan);
-    }
-    dicom::LoadOptions lo;
-    lo.progress = progress;
-    auto loaded = dicom::loadSeries(*pick, lo);
-    in.volume = std::make_shared<Volume>(std::move(loaded.volume));
-    in.source = input + " (series " + std::to_string(pick->number) + ")";
-    // The series' warnings come again in the loader's report: each is listed once.
-    const auto warn = [&](const std::string& w) {
-        if (std::find(in.warnings.begin(), in.warnings.end(), w) == in.warnings.end()) in.warnings.push_back(w);
-    };
-    for (const auto& w : scan.warnings) warn(w);
-    for (const auto& s : scan.skipped) warn("skipped " + fs::path(s.path).filename().string() + ": " + s.reason);
-    if (scan.duplicateInstances > 0)
-        warn(std::to_string(scan.duplicateInstances) + " duplicate instances (same SOP Instance UID) dropped");
-    for (const auto& w : pick->warnings) warn(w);
-    for (const auto& w : loaded.report.warnings) warn(w);
-    return in;
-}
-
-std::string sourceForReport(const RenderInput& in, bool showPhi) {
-    if (showPhi || in.source == "built-in phantom") return in.source;
-    // FNV-1a (64 bit) of the whole text: stable across runs and machines, and says nothing of it.
-    std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : in.source) h = (h ^ c) * 1099511628211ull;
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-    const std::string kind = in.source.rfind("raw:", 0) == 0 ? "raw volume" : "input";
-    return kind + " #" + hex + " (path withheld; --show-phi stores it)";
 }
 
 namespace {
@@ -198,7 +128,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const FactorizationMethod factorization = parseFactorizationMethod(o->factorization);
         const Operator op = parseOperator(o->op);
         const auto [w, h] = parseImageSize(o->size);
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
         // fields, the tables): a cancel is looked for between them, so it is heard within a second.
         app::throwIfCancelled();
@@ -321,7 +251,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             files.push_back("tf_histogram.png");
             report["files"] = files;
             const JndUsage use = jndUsage(res.luminance, profile);
-            report["input"] = sourceForReport(in, o->showPhi);
+            report["input"] = sources::reportSource(in, o->showPhi);
             nlohmann::json warnings = in.warnings;
             for (const auto& warning : frame.warnings) warnings.push_back(warning);
             report["warnings"] = warnings;

@@ -4,6 +4,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/sources/volume_source.h"
 #include "hdr/error.h"
 #include "hdr/image_io.h"
 #include "hdr/output_set.h"
@@ -61,7 +62,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
     sub->add_flag("--overwrite", o->overwrite, "Write into an output folder that holds other files (same-named files are replaced)");
     r.add(sub, [o]() -> int {
         const std::optional<Vec3> given = o->at.empty() ? std::nullopt : std::optional<Vec3>(parsePatientPoint(o->at, "--at"));
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         if (!in.warnings.empty()) app::clearCliProgress();
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         OutputSet output(o->out, "slices", o->overwrite);
@@ -103,7 +104,7 @@ void addSlicesCommand(CLI::App& app, Registry& r) {
             images.emplace_back(dir / file, img);
         }
         nlohmann::json report = {
-            {"input", sourceForReport(in, o->showPhi)},
+            {"input", sources::reportSource(in, o->showPhi)},
             {"warnings", in.warnings},
             {"volume", {{"dims", v.dims}, {"spacing_mm", v.spacing_mm}, {"modality", v.modality}}},
             {"convention", toString(so.convention)},

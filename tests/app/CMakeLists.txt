@@ -21,3 +21,8 @@ set_tests_properties(fault_test PROPERTIES LABELS "cli;faults" RUN_SERIAL TRUE T
 # hdrvr measure on a phantom series written for the purpose.
 hdrvr_add_test(measure_cli_tests SOURCES measure_cli_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(measure_cli_tests hdrvr)
+# The volume resolver of the CLI and the viewer (src/app/sources) on real files.
+find_package(OpenSSL REQUIRED)  # tests/dicom/test_support.h (TempDir beside its digests)
+find_package(ZLIB REQUIRED)
+hdrvr_add_test(sources_tests SOURCES sources/volume_source_test.cpp LIBS hdrvr::sources hdrvr::dicom hdrvr::nrrd
+  OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS unit)

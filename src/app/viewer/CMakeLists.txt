@@ -11,7 +11,6 @@ add_library(hdrvr_viewer_core STATIC
   tf_editor.cpp
   slice_view.cpp
   orientation_marker.cpp
-  volume_import.cpp
   import_dialog.cpp
   synthetic_head.cpp
   output_window.cpp
@@ -29,15 +28,9 @@ target_link_libraries(hdrvr_viewer_core
          Qt6::Widgets Qt6::Concurrent
   PRIVATE nlohmann_json::nlohmann_json hdrvr::warnings)
 
-# The DICOM importer (issue 3) when its library is part of the build; otherwise the viewer imports
-# the raw classic volumes (Stanford CT head folder, FILE:WxHxD:TYPE) and defaults to a synthetic head.
-if(TARGET hdrvr::dicom)
-  target_sources(hdrvr_viewer_core PRIVATE volume_import_dicom.cpp)
-  target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::dicom)
-  target_compile_definitions(hdrvr_viewer_core PUBLIC HDRVR_VIEWER_DICOM=1)
-else()
-  target_sources(hdrvr_viewer_core PRIVATE volume_import_raw.cpp)
-endif()
+# Volumes come through the resolver the CLI uses (src/app/sources), which always has the DICOM importer.
+target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::sources)
+target_compile_definitions(hdrvr_viewer_core PUBLIC HDRVR_VIEWER_DICOM=1)
 # The VTK GPU path (issue 5) as a second renderer when it is part of the build.
 if(TARGET hdrvr::render_vtk)
   target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::render_vtk Qt6::OpenGLWidgets)

@@ -1,6 +1,8 @@
 #pragma once
 // Shared helpers for the viewer's GUI tests: one QApplication for the test binary (xcb, an X server
 // is required: the suite runs under xvfb-run), settings in a private folder, artifact paths.
+#include "app/viewer/volume_import.h"  // LoadedSeries
+
 #include <QString>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 
 namespace hdrvr::viewer {
 class MainWindow;
-struct LoadedSeries;
 }
 
 namespace viewer_test {

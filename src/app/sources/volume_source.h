@@ -1,0 +1,89 @@
+#pragma once
+// Where a volume comes from, for the command line and the viewer alike: a path or spec → the
+// candidate volumes it holds → one of them loaded, with its warnings and a description that is safe
+// to store in a report. The formats:
+//   - DICOM: a folder (scanned recursively), a DICOMDIR or one file, through src/dicom's
+//     SeriesScanner and VolumeLoader; every series (stack) is a candidate, and the one chosen when
+//     none is named is dicom::defaultSeries's (the largest intact CT volume);
+//   - NRRD: a file ending in .nrrd or .nhdr (render/nrrd.h);
+//   - the Stanford CT head folder, CThead.1 … CThead.N (render/raw_volume.h);
+//   - a raw spec FILE:WxHxD:TYPE[:SXxSYxSZ] (render/raw_volume.h), read only when loaded;
+//   - no input: the built-in CT head phantom, written as DICOM and read back through the importer.
+// Standard library, src/dicom and the render layer's readers; no Qt (the viewer wraps it). Nothing
+// here prints: warnings come back in the result.
+#include "hdr/progress.h"
+#include "render/volume.h"
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hdrvr::sources {
+
+// One volume a source holds, as a series browser lists it.
+struct Candidate {
+    std::string label;  // "series 201 #1" (DICOM), else the file or folder name
+    // DICOM: "volume", "localizer", "secondary_capture", "single_image"; NRRD: "volume"; the
+    // Stanford CT head and raw specs: "raw".
+    std::string kind;
+    std::string modality, description;
+    std::array<int, 3> dims{0, 0, 0};
+    std::array<double, 3> spacing_mm{0, 0, 0};
+    int slices = 0;
+    std::vector<std::string> warnings;   // the scanner's for this candidate (tilt, spacing, why it was split)
+    std::string patientName, patientId;  // PHI: show only on request
+};
+
+struct SourceDetail;  // the reader's own scan (volume_source.cpp)
+
+struct SourceScan {
+    std::filesystem::path path;  // as given (a raw spec as its text)
+    std::vector<Candidate> series;
+    int filesSeen = 0, skippedFiles = 0;
+    std::vector<std::string> skipped;   // "file: reason"
+    std::vector<std::string> warnings;  // the source's own (DICOMDIR refusals, duplicate instances dropped)
+    std::shared_ptr<const SourceDetail> detail;
+};
+
+struct LoadedVolume {
+    std::shared_ptr<Volume> volume;
+    // All of them, each once: the candidate's, the source's, the files skipped, then the loader's.
+    std::vector<std::string> warnings;
+    std::string patientName, patientId;  // PHI
+    std::string label;                   // the candidate's label
+    // What was read, as given: "built-in phantom", "raw:SPEC", PATH or "PATH (series N)". A path may
+    // carry patient identity: store reportSource() instead.
+    std::string source;
+};
+
+// Scans `path`: a raw spec (a FILE:WxHxD:TYPE text naming no existing file), a NRRD file, a Stanford
+// CT head folder or DICOM. A DICOM folder without series scans to an empty list. Throws InputError
+// when `path` does not exist or a raw spec does not parse, Cancelled when `progress` returns false.
+SourceScan scanSource(const std::filesystem::path& path, const ProgressCallback& progress = {});
+
+// The candidate `uidOrIndex` names (a DICOM series UID, "UID#stack", or an index in scan.series), or
+// with "" the default one (dicom::defaultSeries for DICOM, else the only one). Throws InputError
+// listing the valid choices, or saying the scan holds no volume.
+int chooseCandidate(const SourceScan& scan, const std::string& uidOrIndex = {});
+
+// Loads scan.series[index] (index from chooseCandidate or a browser). Throws InputError (undecodable,
+// inconsistent, too short, an index not in the scan…) or Cancelled.
+LoadedVolume loadCandidate(const SourceScan& scan, int index, const ProgressCallback& progress = {});
+
+// The built-in CT head phantom (dicom/head_phantom.h), written and read back through the importer.
+LoadedVolume loadBuiltInPhantom(const ProgressCallback& progress = {});
+
+// The command line's one call: `rawSpec` when given, else INPUT (empty: the built-in phantom), with
+// `series` as chooseCandidate takes it. Throws InputError naming what is wrong and what is accepted
+// (a source with no volume included), Cancelled.
+LoadedVolume resolveVolume(const std::string& input, const std::string& rawSpec, const std::string& series = {},
+                           const ProgressCallback& progress = {});
+
+// `loaded.source` for a stored report: as given with `showPhi` (and for the built-in phantom);
+// otherwise the path is withheld (folder names often carry patient names) and replaced by its kind
+// and a hash that tells two inputs apart.
+std::string reportSource(const LoadedVolume& loaded, bool showPhi);
+
+}  // namespace hdrvr::sources
