@@ -1,8 +1,9 @@
 #pragma once
-// The built-in CT head phantom: an analytic head (skin, fat, skull with diploë, grey and white matter,
-// lateral ventricles, frontal and maxillary sinuses with air, dense teeth) integrated over the voxels of
-// an anisotropic grid (partial volume, as a scanner's voxels are) and written as a real DICOM CT series through DCMTK (12-bit unsigned, intercept −1024 HU).
+// The built-in CT head phantom (hdr/head_phantom_model.h: an analytic head integrated over the voxels
+// of an anisotropic grid, partial volume as a scanner's voxels are) written as a real DICOM CT series
+// through DCMTK (12-bit unsigned, intercept −1024 HU).
 // It is hdrvr's default input: `hdrvr render` with no input reads it back through the importer.
+#include "hdr/head_phantom_model.h"
 #include "hdr/progress.h"
 #include "render/volume.h"
 
@@ -26,16 +27,10 @@ struct HeadPhantomSpec {
     bool left_marker = false;         // a dense bead (3000 HU, radius 8 mm) at (40, 0, 30) mm: the patient's left
 };
 
-// HU of the phantom at LPS point (x, y, z) in mm, head centred at the origin; rounded to whole HU
-// and limited to the 12-bit stored range (−1024 … 3071), i.e. exactly what the DICOM files hold.
-float headPhantomHu(double x_mm, double y_mm, double z_mm);
-
-// What a CT voxel of size `size_mm` centred at (x, y, z) holds: the partial-volume mean of
-// headPhantomHu over a 4×4×4 grid of points in the voxel's box, rounded to whole HU. A voxel whose
-// centre and outermost sub-samples agree is taken as uniform (most are), so only boundary voxels pay
-// for the grid. Without it, hard-edged voxels seen end-on show the slices as terraces (rings) in
-// every rendering of the default volume.
-float headPhantomVoxelHu(double x_mm, double y_mm, double z_mm, const std::array<double, 3>& size_mm);
+// The model and its voxels (headPhantomHu, headPhantomVoxelHu) live in hdr/head_phantom_model.h,
+// below this writer and the renderer alike; named here too for the importer's callers.
+using hdrvr::headPhantomHu;
+using hdrvr::headPhantomVoxelHu;
 
 // The phantom's SeriesDescription: "HEAD PHANTOM 2.5MM 160x160x64" (slice thickness, then columns,
 // rows and slices), as CT scanners name a series by its thickness.

@@ -22,6 +22,7 @@ add_library(hdrvr_hdr STATIC
   utf8.cpp
   output_set.cpp
   screen_levels.cpp
+  head_phantom_model.cpp
 )
 target_include_directories(hdrvr_hdr PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_hdr PUBLIC Threads::Threads PRIVATE hdrvr::warnings)

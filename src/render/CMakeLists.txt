@@ -18,6 +18,7 @@ add_library(hdrvr_render STATIC
   tf_plot.cpp
   mpr.cpp
   slice_measure.cpp
+  head_phantom_volume.cpp
 )
 target_include_directories(hdrvr_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_render PUBLIC hdrvr::hdr hdrvr::volume PRIVATE hdrvr::warnings)

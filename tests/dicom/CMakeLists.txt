@@ -11,7 +11,7 @@ endif()
 hdrvr_add_test(dicom_tests
   SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp malformed_test.cpp head_phantom_test.cpp
           stack_geometry_test.cpp uid_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
-  LIBS hdrvr::dicom hdrvr::nrrd DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
+  LIBS hdrvr::dicom hdrvr::nrrd hdrvr::render DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
 # What hdrvr writes is checked by an independent validator, dicom3tools (a build dependency): when it
 # is missing the conformance test fails and says so, it does not skip.

@@ -8,6 +8,7 @@
 #include "dicom/uid.h"
 #include "dicom/volume_loader.h"
 #include "hdr/error.h"
+#include "render/head_phantom_volume.h"
 #include "test_support.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -58,6 +59,33 @@ TEST(HeadPhantom, WritingReportsSlicesAndCancels) {
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
     EXPECT_LT(files, 24u);
     std::filesystem::remove_all(dir);
+}
+
+// One generator of the phantom's voxels: the volume built straight from the model (for the viewer's
+// and the renderers' tests) holds exactly what the DICOM series of the same grid holds.
+TEST(HeadPhantom, TheModelVolumeIsWhatTheSeriesHolds) {
+    test::TempDir t("hdrvr-phantom-model");
+    HeadPhantomSpec spec;
+    spec.columns = spec.rows = 48;
+    spec.slices = 20;
+    spec.pixel_mm = 200.0 / 48;
+    spec.slice_mm = 8;
+    writeHeadPhantom(t.path, spec);
+    const auto scan = scanSeries(t.path);
+    ASSERT_EQ(scan.series.size(), 1u);
+    const Volume read = loadSeries(scan.series.front()).volume;
+    const Volume model = headPhantomVolume({48, 48, 20}, {spec.pixel_mm, spec.pixel_mm, spec.slice_mm});
+    ASSERT_EQ(model.dims, read.dims);
+    // ImagePositionPatient and PixelSpacing are written with 4 decimals.
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(model.origin_mm[a], read.origin_mm[a], 1e-4) << "axis " << a;
+        EXPECT_NEAR(model.spacing_mm[a], read.spacing_mm[a], 1e-4) << "axis " << a;
+    }
+    size_t wrong = 0;
+    for (size_t i = 0; i < model.hu.size(); ++i) wrong += model.hu[i] != read.hu[i];
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_TRUE(model.values_hu);
+    EXPECT_EQ(model.modality, "CT");
 }
 
 TEST(HeadPhantom, RoundTripsExactlyThroughDicom) {

@@ -1,12 +1,11 @@
 #pragma once
-// A synthetic CT head built in code (HU): skin, fat, skull with diploë, brain with grey/white contrast,
-// ventricles, a sinus with air and dense teeth, in air. The viewer's default volume in a build without
-// the DICOM importer, and a small input for the GUI tests.
+// The built-in head phantom (hdr/head_phantom_model.h) on a small grid, straight from the model
+// without DICOM: the quick input of the GUI tests.
 #include "render/volume.h"
 
 namespace hdrvr::viewer {
 
-// n × n × (3n/4) voxels over a 220 mm field of view (anisotropic: slices 4/3 thicker).
+// n × n × (3n/4) voxels over the built-in phantom's 200 × 200 × 160 mm field (anisotropic).
 Volume syntheticHead(int n = 96);
 
 }  // namespace hdrvr::viewer

@@ -2,7 +2,7 @@
 # QT_QPA_PLATFORM=xcb) and write screenshots into build/artifacts/.
 find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
 function(hdrvr_add_viewer_test name)
-  hdrvr_add_test(${name} SOURCES qt_test_env.cpp ${ARGN} LIBS hdrvr::viewer_core hdrvr::dicom Qt6::Test LABELS xserver)
+  hdrvr_add_test(${name} SOURCES qt_test_env.cpp ${ARGN} LIBS hdrvr::viewer_core hdrvr::dicom hdrvr::nrrd Qt6::Test LABELS xserver)
   target_compile_definitions(${name} PRIVATE HDRVR_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/artifacts")
   if(TARGET hdrvr::render_vtk)
     vtk_module_autoinit(TARGETS ${name} MODULES ${HDRVR_VTK_LIBRARIES})

@@ -4,6 +4,8 @@
 
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window.h"
+#include "app/viewer/synthetic_head.h"
+#include "render/nrrd.h"
 
 #include <QFile>
 #include <QTableWidget>
@@ -43,6 +45,32 @@ TEST(ImportDialog, ScansAndLoadsTheStanfordHead) {
     EXPECT_EQ(w.volume()->dims, (std::array<int, 3>{256, 256, 113}));
     ASSERT_TRUE(viewer_test::waitForFullRender(w));
     EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_main_stanford_head.png")));
+}
+
+// A NRRD opens as the command line reads it: one volume in the browser, loaded with its geometry.
+TEST(ImportDialog, ScansAndLoadsANrrd) {
+    const std::filesystem::path file = std::filesystem::path(viewer_test::tempDir().toStdString()) / "head.nrrd";
+    const Volume head = syntheticHead(64);
+    writeNrrd(file, head);
+    MainWindow w;
+    w.setRenderSize(96);
+    w.show();
+    ImportDialog* d = w.showImport(QString::fromStdString(file.string()));
+    int series = -1;
+    QObject::connect(d, &ImportDialog::scanned, [&](int n) { series = n; });
+    ASSERT_TRUE(waitFor([&] { return series >= 0; }));
+    ASSERT_EQ(series, 1);
+    EXPECT_EQ(d->table()->item(0, 0)->text(), "head.nrrd");
+    EXPECT_EQ(d->table()->item(0, 1)->text(), "volume");
+    bool opened = false;
+    QObject::connect(&w, &MainWindow::volumeOpened, [&] { opened = true; });
+    d->load(0);
+    ASSERT_TRUE(waitFor([&] { return opened; })) << d->lastError().toStdString();
+    ASSERT_TRUE(w.volume());
+    EXPECT_EQ(w.volume()->dims, head.dims);
+    EXPECT_EQ(w.volume()->hu, head.hu);
+    ASSERT_TRUE(viewer_test::waitForFullRender(w));
+    EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_main_nrrd.png")));
 }
 
 TEST(ImportDialog, AMissingPathIsAMessage) {
