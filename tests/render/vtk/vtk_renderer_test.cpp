@@ -1,5 +1,5 @@
-// The VTK GPU render path against the CPU reference (issue 5): for every operator, on a synthetic
-// CT-head-like volume (anisotropic, rotated, with padding) and on the Stanford CT head, at 512×512, the
+// The VTK GPU render path against the CPU reference (issue 5): for every operator, on the head
+// phantom's voxels on a rotated, padded, anisotropic grid and on the Stanford CT head, at 512×512, the
 // GPU luminance image matches the CPU reference within 1 JND at p99 and 3 JND max, with no NaN/Inf.
 // Needs an X server (CTest label `xserver`; the README's test command runs ctest under xvfb-run).
 // Each comparison prints its figures: "[gpu-vs-cpu] <scene> <case>: p99 … max … mean … JND".
@@ -7,6 +7,7 @@
 #include "hdr/jnd_error.h"
 #include "render/auto_tf.h"
 #include "render/cpu_raycaster.h"
+#include "render/head_phantom_volume.h"
 #include "render/image_compare.h"
 #include "render/raw_volume.h"
 #include "render/vtk/vtk_renderer.h"
@@ -31,43 +32,20 @@ VtkGpuRenderer& gpu() {
     return r;
 }
 
-// A synthetic CT head (HU): air, a padded field of view (outside a cylinder, −2048), soft tissue with
-// a smooth texture, a skull shell, ventricles; 1 × 1 × 2 mm voxels, axes rotated 12° about z.
+// The built-in head phantom's voxels (render/head_phantom_volume.h: skin, fat, skull with diploë,
+// grey and white matter, ventricles, sinuses, teeth; partial-volume edges) on an anisotropic grid
+// over its 200 × 200 × 160 mm field, the axes rotated 12° about z, and the field outside a cylinder
+// padding (−2048), as a scanner's reconstruction circle leaves it.
 std::shared_ptr<Volume> syntheticHead(int n = 112, int nz = 56) {
-    auto v = std::make_shared<Volume>();
-    v->dims = {n, n, nz};
-    v->spacing_mm = {1.0, 1.0, 2.0};
-    v->origin_mm = {-57.0, -61.0, 15.0};
+    auto v = std::make_shared<Volume>(headPhantomVolume({n, n, nz}, {200.0 / n, 200.0 / n, 160.0 / nz}));
     const double a = 12 * std::numbers::pi / 180;
     v->axis = {{{std::cos(a), std::sin(a), 0}, {-std::sin(a), std::cos(a), 0}, {0, 0, 1}}};
     v->padding = -2048.0f;
-    v->hu.resize(v->voxelCount());
-    const double cx = 0.5 * (n - 1), cy = 0.5 * (n - 1), cz = 0.5 * (nz - 1) * 2.0;
-    auto smooth = [](double e0, double e1, double x) {
-        const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-        return t * t * (3 - 2 * t);
-    };
+    const double c = 0.5 * (n - 1);
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const double x = i - cx, y = j - cy, z = k * 2.0 - cz;
-                float hu;
-                if (x * x + y * y > std::pow(0.49 * n, 2)) {
-                    hu = -2048.0f;  // outside the scanned field
-                } else {
-                    const double r = std::sqrt(std::pow(x / (0.40 * n), 2) + std::pow(y / (0.45 * n), 2) +
-                                               std::pow(z / (0.42 * nz * 2.0), 2));
-                    const double tissue = 40 + 25 * std::sin(x / 6.0) * std::cos(y / 8.0) + 10 * std::sin(z / 5.0);
-                    double val = -1000 + (tissue + 1000) * (1 - smooth(0.97, 1.0, r));
-                    const double bone = smooth(0.86, 0.89, r) * (1 - smooth(0.94, 0.97, r));
-                    val += bone * (1250 + 150 * std::sin(3 * std::atan2(y, x)) - tissue);
-                    const double rv = std::sqrt(std::pow((std::abs(x) - 0.12 * n) / (0.07 * n), 2) +
-                                                std::pow(y / (0.2 * n), 2) + std::pow(z / (0.15 * nz * 2.0), 2));
-                    val += (1 - smooth(0.8, 1.0, rv)) * (10 - tissue);
-                    hu = static_cast<float>(val);
-                }
-                v->hu[v->index(i, j, k)] = hu;
-            }
+            for (int i = 0; i < n; ++i)
+                if ((i - c) * (i - c) + (j - c) * (j - c) > std::pow(0.49 * n, 2)) v->hu[v->index(i, j, k)] = -2048.0f;
     v->description = "synthetic CT head";
     return v;
 }
