@@ -10,6 +10,7 @@
 #include "hdr/perception/jnd_error.h"
 #include "core/output_set.h"
 #include "core/parallel.h"
+#include "app/sources/volume_source.h"
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
@@ -129,7 +130,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         };
         CpuRaycaster rc;
         if (!o->noHead) {
-            const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
+            const sources::LoadedVolume in = sources::resolveVolume(o->head, "", {}, progress);
             auto fields = std::make_shared<DerivedFields>(in.volume);
             // Stanford CT head values ≈ HU + 1024: faint soft tissue, bright bone (levels in JND).
             const double steps = profile.jndSteps();

@@ -10,6 +10,7 @@
 #include "core/parallel.h"
 #include "hdr/display/present.h"
 #include "hdr/display/test_images.h"
+#include "app/sources/volume_source.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
 #include "render/raw_volume.h"
@@ -81,9 +82,9 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
             headNote = "CT head skipped: no Stanford CT head at " + o->head + " (--head FOLDER; the data is in shared/data)";
         const ProgressCallback progress = app::cliProgress();
         if (!o->noRenders) {
-            const RenderInput phantom = resolveRenderInput("", "", {}, progress);
+            const sources::LoadedVolume phantom = sources::loadBuiltInPhantom(progress);
             std::shared_ptr<Volume> ct;
-            if (head) ct = resolveRenderInput(o->head, "", {}, progress).volume;
+            if (head) ct = sources::resolveVolume(o->head, "", {}, progress).volume;
             for (const char* name : names) {
                 const auto p = lib.load(name);
                 if (!displayProcessor(p).factorizes()) continue;

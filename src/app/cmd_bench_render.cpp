@@ -12,6 +12,7 @@
 #include "core/output_set.h"
 #include "hdr/display/tone_map.h"
 #include "core/parallel.h"
+#include "app/sources/volume_source.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
 #ifdef HDRVR_HAVE_VTK
@@ -53,7 +54,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
     r.add(sub, [o]() -> int {
         const auto profile = profileLibrary().load(o->profile);
         const ProgressCallback progress = app::cliProgress();
-        const RenderInput in = resolveRenderInput(o->head, "", {}, progress);
+        const sources::LoadedVolume in = sources::resolveVolume(o->head, "", {}, progress);
         std::optional<OutputSet> dump;
         if (!o->dump.empty()) dump.emplace(o->dump, "bench-render", o->overwrite);
         DerivedFields fields(in.volume);

@@ -7,6 +7,7 @@
 #include "app/render_input.h"
 #include "core/error.h"
 #include "core/format_number.h"
+#include "app/sources/volume_source.h"
 #include "render/mpr.h"
 #include "render/slice_measure.h"
 
@@ -82,15 +83,14 @@ void addMeasureCommand(CLI::App& app, Registry& r) {
                   "\"distance_mm\", \"value\": {\"at_lps_mm\", \"value\", \"unit\"}}: the keys of what was asked");
     r.add(sub, [o]() -> int {
         if (o->roi.empty() && o->distance.empty() && o->at.empty()) {
-            std::cerr << "hdrvr measure: nothing to measure; give --roi X,Y,Z:RADIUS_MM[:PLANE], --distance "
-                         "X1,Y1,Z1:X2,Y2,Z2 or --at X,Y,Z\n";
-            return kUsage;
+            throw UsageError("measure: nothing to measure; give --roi X,Y,Z:RADIUS_MM[:PLANE], --distance "
+                             "X1,Y1,Z1:X2,Y2,Z2 or --at X,Y,Z");
         }
         // Every value is checked before the (possibly slow) load.
         const std::optional<EllipseRoi> roi = o->roi.empty() ? std::nullopt : std::optional(parseRoi(o->roi));
         const auto ends = o->distance.empty() ? std::nullopt : std::optional(parseDistance(o->distance));
         const auto at = o->at.empty() ? std::nullopt : std::optional(parsePatientPoint(o->at, "--at"));
-        const RenderInput in = resolveRenderInput(o->input, o->raw, o->series, app::cliProgress());
+        const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         app::clearCliProgress();
         for (const auto& warning : in.warnings) std::cerr << "hdrvr: warning: " << warning << "\n";
         const Volume& v = *in.volume;

@@ -14,19 +14,13 @@
 // files of the earlier set stay); anything else is refused with OutputError unless `overwrite`.
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/error.h"  // OutputError
 
 #include <filesystem>
 #include <string>
 #include <string_view>
 
 namespace hdrvr {
-
-// The output cannot be written (a folder that is busy, refused, read-only, full…); the CLI maps it
-// to exit code 4. The message names the file or folder and the system's reason.
-class OutputError : public Error {
-public:
-    using Error::Error;
-};
 
 // A file written in parts (a volume too large to hold twice) and put in place whole: the parts go to
 // a sibling temporary file unique to this process and call, and commit() renames it over `file` once
