@@ -6,6 +6,8 @@ function(hdrvr_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main hdrvr::warnings)
+  # Shared test helpers are included rooted at tests/ ("support/jnd_expect.h").
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}"
     HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
@@ -14,6 +16,7 @@ function(hdrvr_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(hdr)
 add_subdirectory(render)
 if(HDRVR_FUZZ)

@@ -6,6 +6,7 @@
 //   includes VTK, only src/app includes Qt.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -238,4 +239,84 @@ TEST(SourceTree, OnlyDisplayProcessorsBranchOnTheDisplayKind) {
                 << "); ask its processor instead (hdr/display/display_processor.h)";
     }
     EXPECT_GT(scanned, 50);
+}
+
+// The layers, bottom up: a folder includes its own headers and those of the layers below it, never
+// one beside or above it (src/dicom and src/render are siblings over src/core and src/hdr).
+TEST(SourceTree, EachLayerIncludesOnlyItselfAndTheLayersBelow) {
+    const std::vector<std::pair<std::string, std::vector<std::string>>> layers = {
+        {"core/", {"core/"}},
+        {"hdr/perception/", {"core/", "hdr/perception/"}},
+        {"hdr/plot/", {"core/", "hdr/plot/"}},
+        {"hdr/display/", {"core/", "hdr/perception/", "hdr/display/"}},
+        {"hdr/calibration/", {"core/", "hdr/perception/", "hdr/display/", "hdr/plot/", "hdr/calibration/"}},
+        {"hdr/io/", {"core/", "hdr/"}},
+        {"dicom/", {"core/", "dicom/"}},
+        {"render/vtk/", {"core/", "hdr/perception/", "hdr/display/", "render/"}},
+        {"render/", {"core/", "hdr/perception/", "hdr/display/", "hdr/plot/", "hdr/io/", "render/"}},
+    };
+    for (const auto& f : sourceFiles()) {
+        const std::string rel = fs::relative(f, kSourceDir).generic_string();
+        const auto layer = std::find_if(layers.begin(), layers.end(), [&](const auto& l) { return rel.rfind(l.first, 0) == 0; });
+        if (layer == layers.end()) continue;  // src/app: the top, it may use everything
+        std::istringstream lines(readFile(f));
+        std::string line;
+        for (int n = 1; std::getline(lines, line); ++n) {
+            const auto at = line.find("#include \"");
+            if (at == std::string::npos) continue;
+            const std::string header = line.substr(at + 10, line.find('"', at + 10) - at - 10);
+            // A name without a folder is a file the build generates for this target (its own).
+            const bool allowed = header.find('/') == std::string::npos ||
+                                 std::any_of(layer->second.begin(), layer->second.end(),
+                                             [&](const std::string& p) { return header.rfind(p, 0) == 0; });
+            EXPECT_TRUE(allowed) << rel << ":" << n << " includes \"" << header << "\": src/" << layer->first
+                                 << " may include only its own folder and the layers below it";
+        }
+    }
+}
+
+// tests/ mirrors src/: tests/X/name_test.cpp tests src/X/name.{h,cpp} (or an aspect of it:
+// tests/X/name_aspect_test.cpp), so the test of a file is found where the file is.
+TEST(SourceTree, TestsMirrorTheSources) {
+    const fs::path testDir = fs::path(HDRVR_SOURCE_DIR) / "tests";
+    int checked = 0;
+    for (const auto& e : fs::recursive_directory_iterator(testDir)) {
+        const std::string file = e.path().filename().string();
+        const std::string suffix = "_test.cpp";
+        if (!e.is_regular_file() || file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        const fs::path relDir = fs::relative(e.path().parent_path(), testDir);
+        if (relDir == "." || *relDir.begin() == "fuzz") continue;  // checks of the tree itself; fuzz targets, named by input
+        const std::string name = file.substr(0, file.size() - suffix.size());
+        bool found = false;
+        for (std::string stem = name;; stem = stem.substr(0, stem.rfind('_'))) {
+            if (fs::exists(kSourceDir / relDir / (stem + ".cpp")) || fs::exists(kSourceDir / relDir / (stem + ".h"))) found = true;
+            if (found || stem.find('_') == std::string::npos) break;
+        }
+        ++checked;
+        EXPECT_TRUE(found) << "tests/" << (relDir / file).generic_string() << " has no source it mirrors: expected src/"
+                           << (relDir / name).generic_string() << ".{h,cpp} (or a prefix of that name before an underscore)";
+    }
+    EXPECT_GT(checked, 30);
+}
+
+// Comments say why, not which tracker entry asked: "issue" and a number mean nothing to the next reader.
+TEST(SourceTree, NoTrackerNumbersInCode) {
+    const fs::path root(HDRVR_SOURCE_DIR);
+    for (const char* dir : {"src", "tests"}) {
+        for (const auto& e : fs::recursive_directory_iterator(root / dir)) {
+            if (!e.is_regular_file()) continue;
+            const auto ext = e.path().extension();
+            if (ext != ".h" && ext != ".cpp" && ext != ".txt" && ext != ".sh" && ext != ".glsl") continue;
+            std::istringstream lines(readFile(e.path()));
+            std::string line;
+            for (int n = 1; std::getline(lines, line); ++n) {
+                for (const char* word : {"issue ", "Issue ", "issues ", "Issues "}) {
+                    const auto at = line.find(word);
+                    const size_t d = at == std::string::npos ? at : at + std::string(word).size();
+                    if (d != std::string::npos && d < line.size() && std::isdigit(static_cast<unsigned char>(line[d])))
+                        ADD_FAILURE() << fs::relative(e.path(), root).generic_string() << ":" << n << " names a tracker entry: " << line;
+                }
+            }
+        }
+    }
 }

@@ -18,7 +18,7 @@ struct DisplayFrame;
 
 namespace hdrvr::cli {
 
-// Documented exit codes (README "Exit codes"). main() maps the typed errors of hdr/error.h to them;
+// Documented exit codes (README "Exit codes"). main() maps the typed errors of core/error.h to them;
 // a command returns kOk, or a result that is not an error (bench accuracy: kInternal when the
 // default settings miss their bound).
 enum ExitCode : int {

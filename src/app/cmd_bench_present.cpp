@@ -13,7 +13,7 @@
 #include "app/sources/volume_source.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
-#include "render/raw_volume.h"
+#include "render/io/raw_volume.h"
 
 #include <algorithm>
 #include <array>

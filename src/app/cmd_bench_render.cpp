@@ -6,6 +6,7 @@
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
+#include "app/renderers.h"
 #include "core/error.h"
 #include "hdr/io/image_io.h"
 #include "hdr/perception/jnd_error.h"
@@ -69,7 +70,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         nlohmann::json rows = nlohmann::json::array();
         const std::unique_ptr<VolumeRenderer> ours = app::renderers().make(kCpuRaycasterName);
 #ifdef HDRVR_HAVE_VTK
-        // Our GPU path (issue 5): one renderer (one context, shaders compiled once per operator).
+        // Our GPU path: one renderer (one context, shaders compiled once per operator).
         const bool vtkPeers = !o->noVtk && vtkDisplayAvailable();
         std::unique_ptr<VtkGpuRenderer> gpuPath;
         if (vtkPeers) gpuPath = std::make_unique<VtkGpuRenderer>();
@@ -167,7 +168,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 const RenderResult& res = runs[runs.size() / 2];
                 const std::string setting = std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)";
                 add(gpuPath->name() + " (" + gpuPath->glRenderer().substr(0, 18) + ")", setting, res, first);
-                // Against our CPU renderer at the same settings (issue 5: ≤ 1 JND p99, ≤ 3 JND max).
+                // Against our CPU renderer at the same settings (the GPU path's bound: ≤ 1 JND p99, ≤ 3 JND max).
                 const JndErrorStats e = compareInJnd(res.luminance, oursBySetting[label].luminance);
                 gpuVsCpu.push_back({{"operator", toString(c.op)}, {"setting", setting}, {"gpu_seconds", res.seconds},
                                     {"cpu_seconds", oursBySetting[label].seconds},

@@ -5,7 +5,7 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "core/error.h"
-#include "render/nrrd.h"
+#include "render/io/nrrd.h"
 
 #include <filesystem>
 #include <iomanip>

@@ -15,7 +15,7 @@
 #include "render/auto_tf.h"
 #include "render/chroma.h"
 #include "render/image_compare.h"
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 #include "render/tf_plot.h"
 
 #include <algorithm>

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
         ~RestoreStdout() { std::cout.rdbuf(buffer); }
     } restoreStdout{stdoutBuffer};
     // The one place where an error becomes an exit code (README "Exit codes") and one line on stderr.
-    // Commands throw the typed errors of hdr/error.h; what they return is success or a result
+    // Commands throw the typed errors of core/error.h; what they return is success or a result
     // that is not an error.
     const auto fail = [](const char* what, int code) {
         hdrvr::app::clearCliProgress();

@@ -22,22 +22,7 @@ target_include_directories(hdrvr_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_render PUBLIC hdrvr::core hdrvr::display hdrvr::plot PRIVATE hdrvr::warnings)
 add_library(hdrvr::render ALIAS hdrvr_render)
 
-# hdrvr_render_io: file formats around the renderer — raw classic volumes (zlib for .gz) and TF
-# presets / tf.json (nlohmann-json). Kept apart so the numeric core links only the standard library.
-find_package(ZLIB REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-add_library(hdrvr_render_io STATIC
-  raw_volume.cpp
-  preset_json.cpp
-)
-target_link_libraries(hdrvr_render_io PUBLIC hdrvr_render PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json hdrvr::warnings)
-add_library(hdrvr::render_io ALIAS hdrvr_render_io)
-# NRRD reader/writer for Volume (standard library only): used by `hdrvr import --out` and as render input.
-add_library(hdrvr_nrrd STATIC nrrd.cpp)
-target_include_directories(hdrvr_nrrd PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(hdrvr_nrrd PUBLIC hdrvr::core PRIVATE hdrvr::warnings)
-add_library(hdrvr::nrrd ALIAS hdrvr_nrrd)
-
+add_subdirectory(io)
 add_subdirectory(cpu)
 if(HDRVR_WITH_VTK)
   add_subdirectory(vtk)  # the VTK GPU render path

@@ -2,10 +2,10 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 hdrvr_add_test(cli_tests SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(cli_tests hdrvr)
 # hdrvr slices on phantom series written for the purpose (src/dicom's writer).
-hdrvr_add_test(slices_cli_tests SOURCES slices_cli_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
+hdrvr_add_test(slices_cli_tests SOURCES cmd_slices_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(slices_cli_tests hdrvr)
 find_path(HDRVR_DCMTK_DATA monitor.lut PATHS /usr/share/dcmtk /usr/local/share/dcmtk PATH_SUFFIXES dcmtk REQUIRED)
-hdrvr_add_test(calibrate_cli_tests SOURCES calibrate_cli_test.cpp LIBS hdrvr::hdr hdrvr::hdr_io nlohmann_json::nlohmann_json LABELS cli)
+hdrvr_add_test(calibrate_cli_tests SOURCES cmd_calibrate_test.cpp LIBS hdrvr::hdr hdrvr::hdr_io nlohmann_json::nlohmann_json LABELS cli)
 target_compile_definitions(calibrate_cli_tests PRIVATE HDRVR_DCMTK_DATA="${HDRVR_DCMTK_DATA}")
 add_dependencies(calibrate_cli_tests hdrvr)
 if(HDRVR_WITH_QT)
@@ -19,10 +19,17 @@ hdrvr_add_test(progress_line_tests SOURCES progress_line_test.cpp LIBS hdrvr::ap
 add_test(NAME fault_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:hdrvr> ${HDRVR_SHARED_DATA})
 set_tests_properties(fault_test PROPERTIES LABELS "cli;faults" RUN_SERIAL TRUE TIMEOUT 900)
 # hdrvr measure on a phantom series written for the purpose.
-hdrvr_add_test(measure_cli_tests SOURCES measure_cli_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
+hdrvr_add_test(measure_cli_tests SOURCES cmd_measure_test.cpp LIBS hdrvr::dicom nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(measure_cli_tests hdrvr)
 # The volume resolver of the CLI and the viewer (src/app/sources) on real files.
-find_package(OpenSSL REQUIRED)  # tests/dicom/test_support.h (TempDir beside its digests)
+find_package(OpenSSL REQUIRED)  # tests/support/dicom_files.h (TempDir beside its digests)
 find_package(ZLIB REQUIRED)
-hdrvr_add_test(sources_tests SOURCES sources/volume_source_test.cpp LIBS hdrvr::sources hdrvr::dicom hdrvr::nrrd
+hdrvr_add_test(sources_tests SOURCES sources/volume_source_test.cpp LIBS hdrvr::sources hdrvr::dicom hdrvr::render_io
   OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS unit)
+# hdrvr render and bench accuracy end to end on the real tooth volume, small images.
+hdrvr_add_test(render_cli_tests SOURCES cmd_render_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(render_cli_tests hdrvr)
+# hdrvr import: series listing, PHI only on request, NRRD and DICOM out, against dcm2niix's voxels.
+hdrvr_add_test(import_cli_tests SOURCES cmd_import_test.cpp LIBS hdrvr::dicom hdrvr::render_io
+  OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(import_cli_tests hdrvr)

@@ -1,5 +1,5 @@
 // Runs the real `hdrvr` executable: the CLI conventions (--json, exit codes, one-line errors).
-#include "run_cli.h"
+#include "support/run_cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -2,25 +2,17 @@ find_package(OpenSSL REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(DCMTK REQUIRED CONFIG)
-# The tests write their own broken files with DCMTK (malformed_test.cpp), so they link it too.
-# The CLI test runs the real hdrvr, which the sanitizer build (HDRVR_WITH_APP=OFF) does not build.
-set(dicom_cli_tests)
-if(HDRVR_WITH_APP)
-  set(dicom_cli_tests import_cli_test.cpp)
-endif()
+# The tests write their own broken files with DCMTK (volume_loader_malformed_test.cpp), so they link it too.
 hdrvr_add_test(dicom_tests
-  SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp malformed_test.cpp head_phantom_test.cpp
-          stack_geometry_test.cpp uid_test.cpp ${dicom_cli_tests} ../render/nrrd_test.cpp
-  LIBS hdrvr::dicom hdrvr::nrrd hdrvr::render DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
+  SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp volume_loader_malformed_test.cpp head_phantom_test.cpp
+          stack_geometry_test.cpp uid_test.cpp
+  LIBS hdrvr::dicom hdrvr::render DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
 # What hdrvr writes is checked by an independent validator, dicom3tools (a build dependency): when it
 # is missing the conformance test fails and says so, it does not skip.
 find_program(HDRVR_DCIODVFY dciodvfy)
 find_program(HDRVR_DCENTVFY dcentvfy)
 target_compile_definitions(dicom_tests PRIVATE HDRVR_DCIODVFY="${HDRVR_DCIODVFY}" HDRVR_DCENTVFY="${HDRVR_DCENTVFY}")
-if(HDRVR_WITH_APP)
-  add_dependencies(dicom_tests hdrvr)  # import_cli_test runs the CLI
-endif()
 
 # Fuzzing (optional, clang only): configure a separate build with
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DHDRVR_FUZZ=ON && ninja -C build-fuzz dicom_fuzz

@@ -4,7 +4,7 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "core/error.h"
-#include "test_support.h"
+#include "support/dicom_files.h"
 
 #include <gtest/gtest.h>
 

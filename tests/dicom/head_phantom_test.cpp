@@ -9,7 +9,7 @@
 #include "dicom/volume_loader.h"
 #include "core/error.h"
 #include "render/head_phantom_volume.h"
-#include "test_support.h"
+#include "support/dicom_files.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>

@@ -1,7 +1,7 @@
 // SeriesScanner on the shared data (MANIFEST.md): what is found, how series are split, what is skipped.
 #include "dicom/series_scanner.h"
 #include "core/error.h"
-#include "test_support.h"
+#include "support/dicom_files.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // libFuzzer target: transfer-function presets (JSON). Accepted presets must bind to a display.
 #include "core/error.h"
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -2,7 +2,7 @@
 // histograms), focus+context remapping (paper §4).
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
-#include "test_support.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

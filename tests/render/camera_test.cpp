@@ -1,6 +1,6 @@
 // Camera: the frontal view's orientation in LPS, orthographic/perspective rays, refused settings.
 #include "render/camera.h"
-#include "test_support.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

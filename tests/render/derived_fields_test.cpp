@@ -1,7 +1,7 @@
 // Derived fields: gradient magnitude in mm (anisotropic spacing, borders, padding), lazy caching,
 // histograms without padding, macro cells that bound trilinear samples.
 #include "render/derived_fields.h"
-#include "test_support.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

@@ -9,8 +9,8 @@
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
 #include "render/mpr.h"
-#include "render/raw_volume.h"
-#include "test_support.h"
+#include "render/io/raw_volume.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include "render/cpu/cpu_raycaster.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
-#include "test_support.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

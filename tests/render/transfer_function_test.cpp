@@ -3,7 +3,7 @@
 #include "hdr/perception/gsdf.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
-#include "test_support.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "core/error.h"
-#include "render/nrrd.h"
-#include "render/raw_volume.h"
+#include "render/io/nrrd.h"
+#include "render/io/raw_volume.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,4 +1,4 @@
-# hdrvr-viewer: the Qt6 workstation (issue 6). src/app is the only place that includes Qt.
+# hdrvr-viewer: the Qt6 workstation. src/app is the only place that includes Qt.
 # hdrvr_viewer_core holds every widget and the render controller, so the GUI tests drive the same
 # code the executable runs; the executable is main() and the --bench-tf-edit benchmark.
 find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets Test Concurrent)
@@ -37,7 +37,7 @@ target_link_libraries(hdrvr_viewer_core
 # Volumes come through the resolver the CLI uses (src/app/sources), which always has the DICOM importer.
 target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::sources)
 target_compile_definitions(hdrvr_viewer_core PUBLIC HDRVR_VIEWER_DICOM=1)
-# The VTK GPU path (issue 5) as a second renderer when it is part of the build.
+# The VTK GPU path as a second renderer when it is part of the build.
 if(TARGET hdrvr::render_vtk)
   target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::render_vtk Qt6::OpenGLWidgets)
   target_sources(hdrvr_viewer_core PRIVATE vtk_gl_view.cpp)  # the VTK GPU path hosted in a QOpenGLWidget

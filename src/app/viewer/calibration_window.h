@@ -1,5 +1,5 @@
 #pragma once
-// Tools → Calibrate display…: an interactive display calibration session (issue 7). The form names the
+// Tools → Calibrate display…: an interactive display calibration session. The form names the
 // display (name, optional serial), its class (primary ±10 % / secondary ±20 %), its output bits
 // (8, 10 or 12: DDL 0 … 2^n − 1, and the GSDF LUT's input bits), the number of TG18-LN levels to
 // measure and the reflected ambient luminance. A full-screen TG18-LN pattern (pattern_window.h) shows

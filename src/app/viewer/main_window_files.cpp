@@ -12,7 +12,7 @@
 #include "core/output_set.h"
 #include "hdr/display/present.h"
 #include "hdr/io/present_io.h"
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 #ifdef HDRVR_VIEWER_VTK
 #include "app/viewer/vtk_gl_view.h"
 #endif

@@ -2,7 +2,7 @@
 // Saving a TF preset in the format render/preset_json.h reads (levels in JND of the display it was
 // made on, "unit": "jnd"; or as fractions of its JND budget, "unit": "fraction").
 #include "hdr/display/display_profile.h"
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 
 #include <filesystem>
 #include <string>

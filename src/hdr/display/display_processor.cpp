@@ -5,13 +5,18 @@
 
 namespace hdrvr {
 
-// Each kind's file defines its processor; this table is the one place that lists them.
-const DisplayProcessor& dualModulationProcessor();
-const DisplayProcessor& pqProcessor();
-const DisplayProcessor& sdrProcessor();
+// Each kind's file (<kind>_processor.cpp) defines its processor; the build lists them
+// (src/hdr/display/CMakeLists.txt writes display_processor_list.inc from the files it finds).
+#define HDRVR_DISPLAY_PROCESSOR(function) const DisplayProcessor& function();
+#include "display_processor_list.inc"
+#undef HDRVR_DISPLAY_PROCESSOR
 
 const std::vector<const DisplayProcessor*>& displayProcessors() {
-    static const std::vector<const DisplayProcessor*> all = {&dualModulationProcessor(), &pqProcessor(), &sdrProcessor()};
+#define HDRVR_DISPLAY_PROCESSOR(function) &function(),
+    static const std::vector<const DisplayProcessor*> all = {
+#include "display_processor_list.inc"
+    };
+#undef HDRVR_DISPLAY_PROCESSOR
     return all;
 }
 

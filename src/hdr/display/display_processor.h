@@ -7,8 +7,9 @@
 // the JND error map, the warnings, report.json) is the same for every kind and stays in
 // present.cpp / present_io.cpp.
 //
-// A new display kind is one file here (a DisplayProcessor and its entry in display_processor.cpp's
-// registry) plus its profiles in resources/displays/. Outside this folder nothing branches on a kind
+// A new display kind is one file here, <kind>_processor.cpp defining `const DisplayProcessor&
+// <kind>Processor()` (the build finds it and lists it in the registry), plus its profiles in
+// resources/displays/. Outside this folder nothing branches on a kind
 // (tests/source_tree_test.cpp keeps it so).
 #include "hdr/display/display_profile.h"
 #include "hdr/display/present.h"

@@ -1,5 +1,5 @@
 #pragma once
-// The VTK GPU path drawn interactively in a host's OpenGL context (issue 6: the viewer's
+// The VTK GPU path drawn interactively in a host's OpenGL context (the viewer's
 // QOpenGLWidget; no Qt here, src/app/viewer/vtk_gl_view.h is the Qt side).
 //
 // A vtkGenericOpenGLRenderWindow that owns no context (toolchain.md §5): VTK asks the host to make

@@ -1,5 +1,5 @@
 #pragma once
-// The VTK GPU render path (issue 5): the VolumeRenderer interface on vtkGPUVolumeRayCastMapper.
+// The VTK GPU render path: the VolumeRenderer interface on vtkGPUVolumeRayCastMapper.
 //
 // VTK rasterises the volume's bounding box and launches one fragment per pixel; a shader replacement
 // (exact_raycast_glsl.cpp) then integrates the ray as the CPU reference does (cpu/cpu_raycaster.h): the

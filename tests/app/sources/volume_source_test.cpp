@@ -2,10 +2,10 @@
 // DICOM series (src/dicom's writer), a raw file, the Stanford CT head from ../shared/data.
 #include "app/sources/volume_source.h"
 
-#include "../../dicom/test_support.h"
+#include "support/dicom_files.h"
 #include "dicom/head_phantom.h"
 #include "core/error.h"
-#include "render/nrrd.h"
+#include "render/io/nrrd.h"
 
 #include <gtest/gtest.h>
 

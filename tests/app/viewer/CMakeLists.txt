@@ -2,7 +2,7 @@
 # QT_QPA_PLATFORM=xcb) and write screenshots into build/artifacts/.
 find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
 function(hdrvr_add_viewer_test name)
-  hdrvr_add_test(${name} SOURCES qt_test_env.cpp ${ARGN} LIBS hdrvr::viewer_core hdrvr::dicom hdrvr::nrrd Qt6::Test LABELS xserver)
+  hdrvr_add_test(${name} SOURCES qt_test_env.cpp ${ARGN} LIBS hdrvr::viewer_core hdrvr::dicom hdrvr::render_io Qt6::Test LABELS xserver)
   target_compile_definitions(${name} PRIVATE HDRVR_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/artifacts")
   if(TARGET hdrvr::render_vtk)
     vtk_module_autoinit(TARGETS ${name} MODULES ${HDRVR_VTK_LIBRARIES})
@@ -11,11 +11,11 @@ endfunction()
 
 hdrvr_add_viewer_test(viewer_tests
   main_window_test.cpp render_controller_test.cpp import_dialog_test.cpp slice_view_test.cpp tf_editor_test.cpp
-  display_image_test.cpp preset_io_test.cpp orientation_gui_test.cpp)
-# The display calibration session (Tools → Calibrate display…, issue 7): its own binary, so it builds
+  display_image_test.cpp preset_io_test.cpp orientation_marker_test.cpp)
+# The display calibration session (Tools → Calibrate display…): its own binary, so it builds
 # and runs without the render-heavy tests above.
 hdrvr_add_viewer_test(calibration_window_tests calibration_window_test.cpp)
-# The VTK GPU path hosted in a QOpenGLWidget (issue 6).
+# The VTK GPU path hosted in a QOpenGLWidget.
 if(TARGET hdrvr::render_vtk)
   hdrvr_add_viewer_test(hosted_view_tests vtk_gl_view_test.cpp)
 endif()
@@ -23,11 +23,12 @@ endif()
 # Xvfb at depth 30 and at depth 24 (--depth=N), so each depth is its own set of tests.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDRVR_XCB REQUIRED IMPORTED_TARGET xcb)
-add_executable(screen_readback_tests qt_test_env.cpp screen_readback_test.cpp)
+add_executable(screen_readback_tests qt_test_env.cpp output_window_readback_test.cpp)
 target_link_libraries(screen_readback_tests PRIVATE hdrvr::viewer_core Qt6::Test PkgConfig::HDRVR_XCB GTest::gtest hdrvr::warnings)
 target_compile_definitions(screen_readback_tests PRIVATE HDRVR_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/artifacts"
   HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}" HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
   HDRVR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_include_directories(screen_readback_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 set_target_properties(screen_readback_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 if(TARGET hdrvr::render_vtk)
   vtk_module_autoinit(TARGETS screen_readback_tests MODULES ${HDRVR_VTK_LIBRARIES})
@@ -42,4 +43,4 @@ endforeach()
 add_test(NAME XServer.TakesEveryConnectionBetweenTestProcesses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/x_server_test.sh)
 set_tests_properties(XServer.TakesEveryConnectionBetweenTestProcesses PROPERTIES LABELS xserver)
 # Linked MPR (crosshairs, readout, zoom/pan) and the slice views' measurements.
-hdrvr_add_viewer_test(linked_mpr_tests linked_mpr_gui_test.cpp)
+hdrvr_add_viewer_test(linked_mpr_tests main_window_linked_mpr_test.cpp)

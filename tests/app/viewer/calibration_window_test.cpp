@@ -119,7 +119,7 @@ TEST_F(CalibrationWindowTest, PerfectGsdfDisplayPassesAsReadingsComeIn) {
     EXPECT_TRUE(w->grab().save(viewer_test::artifactPath("calibration_session_window.png")));
 }
 
-// The library's stated margin (tests/hdr/calibration_test.cpp, Gamma22PanelFailsPrimary): the worst
+// The library's stated margin (tests/hdr/calibration/calibration_test.cpp, Gamma22PanelFailsPrimary): the worst
 // step, DDL 15→30, is 45–55 % off and 14 of the 17 steps fail primary.
 TEST_F(CalibrationWindowTest, Gamma22PanelFailsPrimaryByTheLibrarysMargin) {
     w->setDisplayName("desk-7");

@@ -5,7 +5,7 @@
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window.h"
 #include "app/viewer/synthetic_head.h"
-#include "render/nrrd.h"
+#include "render/io/nrrd.h"
 
 #include <QFile>
 #include <QTableWidget>

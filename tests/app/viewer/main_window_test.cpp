@@ -16,7 +16,7 @@
 #include "hdr/display/present.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
-#include "../../support/jnd_expect.h"
+#include "support/jnd_expect.h"
 
 #include <QApplication>
 #include <QComboBox>
@@ -499,7 +499,7 @@ TEST_F(MainWindowTest, TheVtkGpuRendererAgreesWithTheCpuReferenceInTheViewer) {
     std::sort(d.begin(), d.end());
     EXPECT_LT(d[d.size() / 2], 0.5) << "median |ΔJND| between the GPU path and the CPU reference";
     EXPECT_PRED_FORMAT2(hdrvr::test::jndP99Below, compareInJnd(gpu->result.luminance, ref.luminance), 1.0)
-        << "p99 |ΔJND| (issue 5's bound)";
+        << "p99 |ΔJND| (the GPU path's bound)";
     screenshot("viewer_main_vtk_gpu_mip.png");
     w->setRenderer("cpu-raycaster");
     ASSERT_TRUE(waitForFullRender(*w));

@@ -1,7 +1,7 @@
 #include "app/viewer/preset_io.h"
 
 #include "hdr/io/profile_json.h"
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 
 #include <gtest/gtest.h>
 

@@ -17,7 +17,7 @@
 #include "hdr/io/profile_json.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
-#include "../../support/jnd_expect.h"
+#include "support/jnd_expect.h"
 
 #include <QApplication>
 #include <QMouseEvent>

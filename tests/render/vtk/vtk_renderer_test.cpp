@@ -1,4 +1,4 @@
-// The VTK GPU render path against the CPU reference (issue 5): for every operator, on the head
+// The VTK GPU render path against the CPU reference: for every operator, on the head
 // phantom's voxels on a rotated, padded, anisotropic grid and on the Stanford CT head, at 512×512, the
 // GPU luminance image matches the CPU reference within 1 JND at p99 and 3 JND max, with no NaN/Inf.
 // Needs an X server (CTest label `xserver`; the README's test command runs ctest under xvfb-run).
@@ -9,13 +9,13 @@
 #include "render/cpu/cpu_raycaster.h"
 #include "render/head_phantom_volume.h"
 #include "render/image_compare.h"
-#include "render/raw_volume.h"
+#include "render/io/raw_volume.h"
 #include "render/vtk/vtk_renderer.h"
 #ifdef HDRVR_TEST_PHANTOM
 #include "dicom/head_phantom.h"
 #endif
-#include "../test_support.h"
-#include "../../support/jnd_expect.h"
+#include "support/render_scenes.h"
+#include "support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 

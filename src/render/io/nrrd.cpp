@@ -1,4 +1,4 @@
-#include "render/nrrd.h"
+#include "render/io/nrrd.h"
 
 #include "core/error.h"
 #include "core/output_set.h"

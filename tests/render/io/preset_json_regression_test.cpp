@@ -1,6 +1,6 @@
 // Inputs the fuzzers found (tests/fuzz/corpus/*/regression_*): each must be refused cleanly.
 #include "core/error.h"
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 
 #include <gtest/gtest.h>
 

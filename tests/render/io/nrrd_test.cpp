@@ -1,6 +1,6 @@
 // NRRD writer and reader: geometry and values round-trip; bad headers are InputErrors.
 #include "core/error.h"
-#include "render/nrrd.h"
+#include "render/io/nrrd.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // `hdrvr calibrate` end to end, through the real executable: outputs, exit codes, QA history.
 #include "hdr/io/image_io.h"
 #include "hdr/perception/pq.h"
-#include "run_cli.h"
+#include "support/run_cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,8 +1,8 @@
 // Presets: every shipped preset parses and binds; fractions transfer between displays; malformed
 // presets are refused naming the field.
 #include "render/derived_fields.h"
-#include "render/preset_json.h"
-#include "test_support.h"
+#include "render/io/preset_json.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

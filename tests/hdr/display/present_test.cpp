@@ -8,7 +8,7 @@
 #include "hdr/io/profile_json.h"
 #include "hdr/display/test_images.h"
 #include "hdr/display/tone_map.h"
-#include "../support/jnd_expect.h"
+#include "support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -41,7 +41,7 @@ fs::path tempDir(const std::string& name) {
 }
 }  // namespace
 
-// Issue 2: a smooth HDR image on the projector display is reproduced within 1 JND at p99.
+// A smooth HDR image on the projector display is reproduced within 1 JND at p99.
 TEST(Present, DualModulationReproducesSmoothImageWithin1JndP99) {
     for (const char* name : {"hdr-projector-2700", "hdr-led-8500"}) {
         const auto p = builtin(name);

@@ -1,7 +1,7 @@
 // Raw classic volumes: spec parsing, the real tooth / engine (gzip) / Stanford CT head from
 // ../shared/data, and refused inputs.
-#include "render/raw_volume.h"
-#include "test_support.h"
+#include "render/io/raw_volume.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include "hdr/perception/gsdf.h"
 #include "hdr/perception/jnd_error.h"
 #include "core/parallel.h"
-#include "../support/jnd_expect.h"
+#include "support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Stiff and extreme cases (issue 4): extinction up to 1e6/mm, targets at peak and at black, a display
+// Stiff and extreme cases: extinction up to 1e6/mm, targets at peak and at black, a display
 // spanning 1e-3 … 1e4 cd/m², degenerate volumes (1×1×1, one slice), anisotropic spacing, padding.
 // Everywhere: no NaN or Inf, errors bounded as stated per test.
 #include "hdr/perception/gsdf.h"
@@ -7,8 +7,8 @@
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
-#include "../support/jnd_expect.h"
-#include "test_support.h"
+#include "support/jnd_expect.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

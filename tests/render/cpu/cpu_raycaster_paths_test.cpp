@@ -6,9 +6,9 @@
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
-#include "render/raw_volume.h"
-#include "../support/jnd_expect.h"
-#include "test_support.h"
+#include "render/io/raw_volume.h"
+#include "support/jnd_expect.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

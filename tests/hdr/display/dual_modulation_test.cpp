@@ -5,7 +5,7 @@
 #include "hdr/display/present.h"
 #include "hdr/io/profile_json.h"
 #include "hdr/display/test_images.h"
-#include "../support/jnd_expect.h"
+#include "support/jnd_expect.h"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 #include "render/analytic_scenes.h"
 #include "render/cpu/cpu_raycaster.h"
 #include "render/image_compare.h"
-#include "../support/jnd_expect.h"
-#include "test_support.h"
+#include "support/jnd_expect.h"
+#include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 

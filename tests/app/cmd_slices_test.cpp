@@ -1,7 +1,7 @@
 // `hdrvr slices` end to end: a phantom series written for the purpose (rows flipped and stacked
 // superior → inferior, the patient's left marked), raw data, and the errors.
 #include "dicom/head_phantom.h"
-#include "run_cli.h"
+#include "support/run_cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -14,7 +14,7 @@
 #include "app/viewer/volume_import.h"
 
 #include "dicom/head_phantom.h"
-#include "../phantom_regions.h"
+#include "support/phantom_regions.h"
 #include "render/mpr.h"
 
 #include <QAction>

@@ -1,7 +1,7 @@
 // `hdrvr import` and `hdrvr phantom` as a user runs them: the JSON schema of the issue, patient
 // identity hidden unless --show-phi, NRRD output, documented exit codes.
-#include "render/nrrd.h"
-#include "test_support.h"
+#include "render/io/nrrd.h"
+#include "support/dicom_files.h"
 
 #include <gtest/gtest.h>
 

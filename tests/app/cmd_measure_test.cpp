@@ -4,8 +4,8 @@
 // z = 15 mm), the distance between two points and the value at a point; stored units for raw data; and
 // the errors.
 #include "dicom/head_phantom.h"
-#include "phantom_regions.h"
-#include "run_cli.h"
+#include "support/phantom_regions.h"
+#include "support/run_cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

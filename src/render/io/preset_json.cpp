@@ -1,4 +1,4 @@
-#include "render/preset_json.h"
+#include "render/io/preset_json.h"
 
 #include "core/error.h"
 #include "core/text_file.h"

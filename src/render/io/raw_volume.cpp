@@ -1,4 +1,4 @@
-#include "render/raw_volume.h"
+#include "render/io/raw_volume.h"
 
 #include "core/error.h"
 
