@@ -336,6 +336,11 @@ void MainWindow::dropEvent(QDropEvent* e) {
     if (!urls.isEmpty()) showImport(urls.front().toLocalFile());
 }
 
+void MainWindow::setWrappedText(QLabel* label, const QString& text) {
+    label->setText(text);
+    label->setMinimumHeight(label->heightForWidth(std::max(label->width(), 200)));
+}
+
 void MainWindow::refreshTitle() {
     QString t = "hdrvr-viewer";
     if (volume_) {

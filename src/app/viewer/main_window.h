@@ -150,6 +150,9 @@ protected:
     void dropEvent(QDropEvent*) override;
 
 private:
+    // Sets a word-wrapped label of a dock and has it claim the height its text needs: a dock shares its
+    // height with the others and squeezes a wrapped label below its text (cut off at both ends).
+    static void setWrappedText(QLabel* label, const QString& text);
     void restoreAfterFailedLoad();  // a load failed or was cancelled: the open study is shown again
     void buildUi();  // the parts below, in order
     void buildViews();

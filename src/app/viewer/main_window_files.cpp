@@ -137,7 +137,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
                                      .arg(warnings_.size()).arg(lines.join("<br>")));
     }
     warningsBanner_->setVisible(!warnings_.isEmpty());
-    volumeInfo_->setText(info);
+    setWrappedText(volumeInfo_, info);
     refreshTitle();
     refreshEditor();
     emit volumeOpened();

@@ -115,11 +115,8 @@ void MainWindow::showDisplayCheck(const DisplayFrame& f) {
     QString text = tr("p99 %1 JND, mean %2, %3 % clipped").arg(e.p99, 0, 'f', 2).arg(e.mean, 0, 'f', 2).arg(clipped, 0, 'f', 1);
     if (displayProcessor(f.kind).factorizes()) text += tr(" (%1)").arg(toString(f.factorization));
     for (const auto& w : f.warnings) text += "\n" + tr("Warning: ") + QString::fromStdString(w);
-    displayCheck_->setText(text);
+    setWrappedText(displayCheck_, text);
     displayCheck_->setStyleSheet(f.warnings.empty() ? QString() : QStringLiteral("color: #b35900;"));
-    // A dock shares its height with the others and squeezes a wrapped label below its text (the
-    // warnings were cut off at both ends): the label claims the height its text needs.
-    displayCheck_->setMinimumHeight(displayCheck_->heightForWidth(std::max(displayCheck_->width(), 200)));
 }
 
 }  // namespace hdrvr::viewer

@@ -103,10 +103,12 @@ void MainWindow::buildRenderingDock() {
     form->addRow(QString(), shadingBox_);
     renderInfo_ = new QLabel;
     renderInfo_->setWordWrap(true);
+    renderInfo_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     renderInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     form->addRow(tr("Render"), renderInfo_);
     volumeInfo_ = new QLabel;
     volumeInfo_->setWordWrap(true);
+    volumeInfo_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     form->addRow(tr("Volume"), volumeInfo_);
 
     // Window/level for the slice views.

@@ -117,7 +117,7 @@ void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
     view_->setProgress(-1);
     lastError_.clear();
     const auto& r = out->result;
-    renderInfo_->setText(tr("%1 %2 %3×%4 px, %5 s%6%7")
+    setWrappedText(renderInfo_, tr("%1 %2 %3×%4 px, %5 s%6%7")
                              .arg(QString::fromStdString(out->renderer), out->preview ? tr("preview") : tr("full"))
                              .arg(r.luminance.width).arg(r.luminance.height)
                              .arg(out->seconds, 0, 'f', 3)
