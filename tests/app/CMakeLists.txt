@@ -33,3 +33,6 @@ add_dependencies(render_cli_tests hdrvr)
 hdrvr_add_test(import_cli_tests SOURCES cmd_import_test.cpp LIBS hdrvr::dicom hdrvr::render_io
   OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(import_cli_tests hdrvr)
+# hdrvr bench accuracy, small: the analytic scenes and the CT head against its checked reference.
+hdrvr_add_test(bench_accuracy_cli_tests SOURCES cmd_bench_accuracy_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(bench_accuracy_cli_tests hdrvr)
