@@ -5,7 +5,7 @@ find_package(CLI11 REQUIRED CONFIG)
 add_library(hdrvr_app_resources STATIC resources.cpp)
 target_include_directories(hdrvr_app_resources PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hdrvr_app_resources PRIVATE HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}")
-target_link_libraries(hdrvr_app_resources PRIVATE hdrvr::warnings)
+target_link_libraries(hdrvr_app_resources PUBLIC hdrvr::render_io PRIVATE hdrvr::warnings)
 add_library(hdrvr::app_resources ALIAS hdrvr_app_resources)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 
@@ -42,6 +42,7 @@ add_executable(hdrvr
   cmd_render.cpp
   cmd_slices.cpp
   cmd_measure.cpp
+  cmd_presets.cpp
   cmd_bench_accuracy.cpp
   cmd_bench_render.cpp
 )

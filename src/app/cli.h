@@ -79,6 +79,7 @@ void addImportCommand(CLI::App& app, Registry& r);
 void addPhantomCommand(CLI::App& app, Registry& r);
 void addSlicesCommand(CLI::App& app, Registry& r);
 void addMeasureCommand(CLI::App& app, Registry& r);
+void addPresetsCommand(CLI::App& app, Registry& r);
 void addBenchImportCommand(CLI::App& bench, Registry& r);
 
 }  // namespace hdrvr::cli

@@ -1,8 +1,9 @@
-// hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET.json --profile P --out DIR
+// hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET|PRESET.json --profile P --out DIR
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
 #include "app/renderers.h"
+#include "app/resources.h"
 #include "dicom/head_phantom.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
@@ -24,6 +25,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 namespace hdrvr::cli {
 namespace fs = std::filesystem;
@@ -83,6 +85,24 @@ std::string operatorHelp() {
 
 }  // namespace
 
+// --tf's preset: empty for ramp, auto and focus-context; else a preset file, or the name of a user or
+// built-in preset (`hdrvr presets list`). Throws InputError listing what --tf takes.
+std::optional<Preset> presetForTf(const std::string& tf) {
+    if (tf == "ramp" || tf == "auto" || tf == "focus-context") return std::nullopt;
+    if (std::error_code ec; fs::exists(tf, ec)) return loadPreset(tf);
+    std::vector<std::string> problems;
+    const std::vector<PresetEntry> all = listPresets(app::presetFolders(), &problems);
+    if (const PresetEntry* e = findPreset(all, tf)) return e->preset;
+    std::vector<std::string> names{"ramp", "auto", "focus-context"};
+    std::string list;
+    for (const PresetEntry& e : all) {
+        names.push_back(e.preset.name);
+        list += (list.empty() ? "" : ", ") + e.preset.name;
+    }
+    throw InputError("--tf '" + tf + "' is not ramp, auto, focus-context, a preset file or a preset's name" +
+                     didYouMean(fs::path(tf).stem().string(), names) + "; presets (hdrvr presets list): " + list);
+}
+
 void addRenderCommand(CLI::App& app, Registry& r) {
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand("render", "Render a CT volume to absolute luminance with a JND-space transfer function, "
@@ -92,7 +112,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--series", o->series, "DICOM series to render: UID or index (default: the largest intact CT volume)");
     sub->add_option("--raw", o->raw, "Raw volume FILE:WxHxD:TYPE[:SXxSYxSZ] (TYPE uint8, uint16le/be, int16le/be, float32le; .gz ok)");
     sub->add_option("--operator", o->op, operatorHelp())->capture_default_str();
-    sub->add_option("--tf", o->tf, "ramp (JND-linear), auto (JND histogram equalization), focus-context, or PRESET.json")
+    sub->add_option("--tf", o->tf, "ramp (JND-linear), auto (JND histogram equalization), focus-context, a preset's name (hdrvr presets list; its operator unless --operator is given) or PRESET.json")
         ->capture_default_str();
     sub->add_option("--profile,-p", o->profile, "Display profile name or JSON file")->capture_default_str();
     sub->add_option("--out,-o", o->out,
@@ -120,10 +140,16 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         ->check(CLI::IsMember(app::renderers().spellings()))
         ->capture_default_str();
     addFactorizationOption(sub, o->factorization);
-    r.add(sub, [o]() -> int {
+    r.add(sub, [o, sub]() -> int {
         const auto profile = profileLibrary().load(o->profile);
         const FactorizationMethod factorization = parseFactorizationMethod(o->factorization);
-        const Operator op = parseOperator(o->op);
+        // --tf PRESET (a file or a preset's name) brings its operator, unless --operator names one.
+        const std::optional<Preset> preset = presetForTf(o->tf);
+        const bool operatorGiven = sub->get_option("--operator")->count() > 0;
+        const Operator op = preset && !operatorGiven ? preset->op : parseOperator(o->op);
+        if (preset && preset->op != op)
+            throw InputError("--tf " + o->tf + ": preset '" + preset->name + "' is for operator " + toString(preset->op) +
+                             ", not " + o->op + " (leave out --operator to use the preset's)");
         const auto [w, h] = parseImageSize(o->size);
         const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
@@ -163,30 +189,14 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             fo.budget_jnd = o->budget;
             tf = focusContextRemap(focusSelection(*o, fields, profile), fields, profile, fo);
         } else {
-            if (std::error_code ec; !fs::exists(o->tf, ec)) {
-                std::vector<std::string> names{"ramp", "auto", "focus-context"}, files;
-                for (const auto& e : fs::directory_iterator(resourceFolder() / "presets", ec))
-                    if (e.path().extension() == ".json") files.push_back(e.path().string());
-                std::sort(files.begin(), files.end());
-                std::string presets;
-                for (const auto& f : files) {
-                    names.push_back(fs::path(f).stem().string());
-                    presets += (presets.empty() ? "" : ", ") + f;
-                }
-                throw InputError("--tf '" + o->tf + "' is not ramp, auto or focus-context, and no such preset file exists" +
-                                 didYouMean(fs::path(o->tf).stem().string(), names) + "; the presets that come with hdrvr: " + presets);
-            }
-            const Preset preset = loadPreset(o->tf);
-            if (preset.op != op)
-                throw InputError("preset '" + o->tf + "' is for operator " + toString(preset.op) + ", not " + o->op);
-            tf = preset.forDisplay(profile);
-            if (preset.reference_mm > 0 && o->reference == 0) bo.reference_mm = preset.reference_mm;
-            if (preset.context_budget_fraction) {
+            tf = preset->forDisplay(profile);
+            if (preset->reference_mm > 0 && o->reference == 0) bo.reference_mm = preset->reference_mm;
+            if (preset->context_budget_fraction) {
                 FocusContextOptions fo;
-                fo.budget_jnd = std::round(*preset.context_budget_fraction * profile.jndSteps());
+                fo.budget_jnd = std::round(*preset->context_budget_fraction * profile.jndSteps());
                 tf = focusContextRemap(tf, fields, profile, fo);
             }
-            tfName = preset.name;
+            tfName = preset->name;
         }
         app::throwIfCancelled();
         RenderTables tables = bind(tf, profile, op, fields, bo);

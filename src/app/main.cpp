@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
     addPhantomCommand(app, registry);
     addSlicesCommand(app, registry);
     addMeasureCommand(app, registry);
+    addPresetsCommand(app, registry);
 
     try {
         app.parse(argc, argv);

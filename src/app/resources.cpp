@@ -38,10 +38,22 @@ std::vector<fs::path> displayFolders() {
             start = end + 1;
         }
     }
-    if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) out.push_back(fs::path(x) / "hdrvr" / "displays");
-    else if (const char* h = std::getenv("HOME"); h && *h) out.push_back(fs::path(h) / ".config" / "hdrvr" / "displays");
+    if (fs::path user = userConfigFolder("displays"); !user.empty()) out.push_back(std::move(user));
     out.emplace_back("/etc/hdrvr/displays");
     out.push_back(resourceFolder() / "displays");
+    return out;
+}
+
+fs::path userConfigFolder(const std::string& kind) {
+    if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return fs::path(x) / "hdrvr" / kind;
+    if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".config" / "hdrvr" / kind;
+    return {};
+}
+
+std::vector<PresetFolder> presetFolders() {
+    std::vector<PresetFolder> out;
+    if (fs::path user = userConfigFolder("presets"); !user.empty()) out.push_back({std::move(user), "user"});
+    out.push_back({resourceFolder() / "presets", "built-in"});
     return out;
 }
 

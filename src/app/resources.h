@@ -1,7 +1,10 @@
 #pragma once
 // Where hdrvr's executables (the CLI and the viewer) find their resources at run time. Standard
 // library only, so both `hdrvr` (CLI11) and `hdrvr-viewer` (Qt) link it.
+#include "render/io/preset_json.h"
+
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace hdrvr::app {
@@ -13,5 +16,13 @@ std::filesystem::path resourceFolder();
 // $HDRVR_DISPLAY_PATH (colon-separated), $XDG_CONFIG_HOME/hdrvr/displays (or ~/.config/…),
 // /etc/hdrvr/displays, and resourceFolder()/displays.
 std::vector<std::filesystem::path> displayFolders();
+
+// The user's configuration folder for `kind` ("displays", "presets"): $XDG_CONFIG_HOME/hdrvr/KIND,
+// or ~/.config/hdrvr/KIND; empty when neither variable is set.
+std::filesystem::path userConfigFolder(const std::string& kind);
+
+// The folders searched for TF presets (listPresets), highest priority first: the user's own
+// (userConfigFolder("presets"), source "user"), then resourceFolder()/presets ("built-in").
+std::vector<PresetFolder> presetFolders();
 
 }  // namespace hdrvr::app

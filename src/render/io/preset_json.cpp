@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/text_file.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -78,7 +79,11 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
     p.description = j.value("description", "");
     if (!j.contains("operator") || !j["operator"].is_string())
         throw InputError("preset '" + origin + "': 'operator' is missing; expected one of dvr, sum-value, …");
-    p.op = parseOperator(j["operator"].get<std::string>());
+    try {
+        p.op = parseOperator(j["operator"].get<std::string>());
+    } catch (const InputError& e) {
+        throw InputError("preset '" + origin + "': " + e.what());
+    }
     const std::string unit = j.value("unit", "fraction");
     if (unit != "fraction" && unit != "jnd")
         throw InputError("preset '" + origin + "': unit '" + unit + "'; expected 'fraction' or 'jnd'");
@@ -110,6 +115,32 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
 
 Preset loadPreset(const std::filesystem::path& file) {
     return parsePreset(readTextInput(file, "preset"), file.string());
+}
+
+std::vector<PresetEntry> listPresets(const std::vector<PresetFolder>& folders, std::vector<std::string>* problems) {
+    std::vector<PresetEntry> out;
+    for (const PresetFolder& folder : folders) {
+        std::error_code ec;
+        std::vector<std::filesystem::path> files;
+        for (const auto& e : std::filesystem::directory_iterator(folder.path, ec))
+            if (e.path().extension() == ".json") files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        for (const auto& file : files) {
+            try {
+                Preset p = loadPreset(file);
+                if (!findPreset(out, p.name)) out.push_back({std::move(p), file, folder.source});
+            } catch (const Error& e) {
+                if (problems) problems->emplace_back(e.what());
+            }
+        }
+    }
+    return out;
+}
+
+const PresetEntry* findPreset(const std::vector<PresetEntry>& presets, const std::string& name) {
+    for (const PresetEntry& e : presets)
+        if (e.preset.name == name) return &e;
+    return nullptr;
 }
 
 std::string transferFunctionToJson(const TransferFunction& tf, Operator op, const DisplayProfile& profile,

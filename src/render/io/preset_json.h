@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace hdrvr {
 
@@ -33,6 +34,23 @@ Preset parsePreset(const std::string& jsonText, const std::string& origin);
 Preset loadPreset(const std::filesystem::path& file);
 
 // tf.json: the bound TF in JND and as fractions, with the display's figures and the operator.
+// The presets a user can name: every *.json in `folders`, highest priority first (the user's own,
+// then the built-in ones), by the preset's "name"; a name found twice is the first folder's (a user
+// preset of the same name shadows the built-in one). A file that does not parse is left out and
+// its error added to `problems` (when given), so one broken file hides no other preset.
+struct PresetFolder {
+    std::filesystem::path path;
+    std::string source;  // "user", "built-in"
+};
+struct PresetEntry {
+    Preset preset;
+    std::filesystem::path file;
+    std::string source;
+};
+std::vector<PresetEntry> listPresets(const std::vector<PresetFolder>& folders, std::vector<std::string>* problems = nullptr);
+// The preset named `name` among `presets`; nullptr when there is none.
+const PresetEntry* findPreset(const std::vector<PresetEntry>& presets, const std::string& name);
+
 std::string transferFunctionToJson(const TransferFunction& tf, Operator op, const DisplayProfile& profile,
                                    const RenderTables& tables);
 
