@@ -225,6 +225,27 @@ void MainWindow::buildMenus() {
     render->addAction(tr("Toggle focus+context"), this, [this] { fcBox_->toggle(); })->setShortcut(QKeySequence(Qt::Key_F));
     render->addAction(tr("Cancel render"), this, [this] { cancelButton_->click(); })->setShortcut(QKeySequence(Qt::Key_Escape));
 
+    // One click to a preset: the user's own (~/.config/hdrvr/presets) and the built-in ones, listed
+    // anew each time the menu opens so that a preset saved meanwhile is there (`hdrvr presets list`).
+    auto* presets = menuBar()->addMenu(tr("&Presets"));
+    presets->setObjectName("presetsMenu");
+    connect(presets, &QMenu::aboutToShow, this, [this, presets] {
+        presets->clear();
+        std::vector<std::string> problems;
+        std::string source;
+        for (const PresetEntry& e : listPresets(app::presetFolders(), &problems)) {
+            if (e.source != source) presets->addSection(e.source == "user" ? tr("Your presets") : tr("Built-in presets"));
+            source = e.source;
+            QAction* a = presets->addAction(tr("%1  (%2)").arg(QString::fromStdString(e.preset.name), operatorTitle(e.preset.op)));
+            a->setToolTip(QString::fromStdString(e.preset.description));
+            a->setStatusTip(QString::fromStdString(e.preset.description));
+            const QString presetFile = QString::fromStdString(e.file.string());
+            connect(a, &QAction::triggered, this, [this, presetFile] { loadPreset(presetFile); });
+        }
+        presets->setToolTipsVisible(true);
+        for (const auto& p : problems) presets->addAction(tr("Left out: %1").arg(QString::fromStdString(p)))->setEnabled(false);
+    });
+
     // The slice views' left-button tool: the crosshair, or a measurement.
     auto* measure = menuBar()->addMenu(tr("&Measure"));
     toolGroup_ = new QActionGroup(this);

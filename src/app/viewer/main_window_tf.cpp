@@ -2,6 +2,7 @@
 // automatic ones (linear ramp, JND histogram equalization, focus+context).
 #include "app/viewer/main_window.h"
 
+#include "app/resources.h"
 #include "app/viewer/tf_editor.h"
 #include "render/auto_tf.h"
 
@@ -17,9 +18,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 
 namespace hdrvr::viewer {
+
+namespace {
+// The user's preset folder (created on first use), or the built-in one when there is no home.
+QString presetFolderForDialogs() {
+    const auto folders = app::presetFolders();
+    std::error_code ec;
+    std::filesystem::create_directories(folders.front().path, ec);
+    return QString::fromStdString((ec ? folders.back().path : folders.front().path).string());
+}
+}  // namespace
 
 void MainWindow::buildTfDock() {
     // Transfer-function editor and its buttons.
@@ -83,11 +95,14 @@ void MainWindow::buildTfDock() {
     connect(budgetSlider_, &QSlider::valueChanged, this, [this](int v) { setContextBudget(v); });
     connect(budgetSlider_, &QSlider::sliderReleased, this, [this] { requestRender(false); });
     connect(loadP, &QPushButton::clicked, this, [this] {
-        const QString f = QFileDialog::getOpenFileName(this, tr("Load TF preset"), {}, tr("Presets (*.json)"));
+        // The dialog opens in the user's preset folder (where Save preset… puts them), not the last
+        // DICOM folder; the Presets menu lists the built-in ones.
+        const QString f = QFileDialog::getOpenFileName(this, tr("Load TF preset"), presetFolderForDialogs(), tr("Presets (*.json)"));
         if (!f.isEmpty()) loadPreset(f);
     });
     connect(saveP, &QPushButton::clicked, this, [this] {
-        const QString f = QFileDialog::getSaveFileName(this, tr("Save TF preset"), "preset.json", tr("Presets (*.json)"));
+        const QString f = QFileDialog::getSaveFileName(this, tr("Save TF preset"), presetFolderForDialogs() + "/preset.json",
+                                                       tr("Presets (*.json)"));
         if (!f.isEmpty()) savePresetTo(f);
     });
     budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));

@@ -25,6 +25,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPushButton>
+#include <QMenu>
 #include <QSettings>
 
 #include <gtest/gtest.h>
@@ -110,6 +111,26 @@ TEST_F(MainWindowTest, OpensAVolumeAndShowsItInAllViews) {
     // The display's JND budget is on screen.
     EXPECT_TRUE(w->budgetText().contains(QString::number(w->profile().jndSteps()) + " JND"));
     screenshot("viewer_main_dvr.png");
+}
+
+TEST_F(MainWindowTest, ThePresetsMenuListsTheBuiltInPresetsAndLoadsOneInOneClick) {
+    auto* menu = w->findChild<QMenu*>("presetsMenu");
+    ASSERT_TRUE(menu);
+    QMetaObject::invokeMethod(menu, "aboutToShow");  // the menu lists the presets as it opens
+    QAction* mip = nullptr;
+    int presets = 0;
+    for (QAction* a : menu->actions()) {
+        if (a->isSeparator() || !a->isEnabled()) continue;
+        ++presets;
+        if (a->text().startsWith("ct-bone-max ")) mip = a;
+    }
+    EXPECT_GE(presets, 6) << "the built-in presets of resources/presets";
+    ASSERT_TRUE(mip) << "ct-bone-max is not in the Presets menu";
+    EXPECT_FALSE(mip->toolTip().isEmpty()) << "its description";
+    mip->trigger();
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->currentOperator(), Operator::MaxValue) << "the preset brings its operator";
+    EXPECT_EQ(w->lastOutput()->op, Operator::MaxValue);
 }
 
 TEST_F(MainWindowTest, EveryOperatorRenders) {
