@@ -274,10 +274,33 @@ void MainWindow::buildMenus() {
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
 
     auto* help = menuBar()->addMenu(tr("&Help"));
+    // Every shortcut, read from the menus' own actions, so the list cannot drift from what the keys do.
+    help->addAction(tr("&Keyboard shortcuts"), this, [this] {
+        QString rows;
+        for (QAction* top : menuBar()->actions()) {
+            if (!top->menu()) continue;
+            for (QAction* a : top->menu()->actions()) {
+                const QList<QAction*> inner = a->menu() ? a->menu()->actions() : QList<QAction*>{a};
+                for (QAction* b : inner)
+                    if (!b->shortcut().isEmpty())
+                        rows += QStringLiteral("<tr><td><b>%1</b></td><td>&nbsp;&nbsp;%2 › %3</td></tr>")
+                                    .arg(b->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(),
+                                         top->text().remove('&').toHtmlEscaped(), b->text().remove('&').toHtmlEscaped());
+            }
+        }
+        QMessageBox box(QMessageBox::NoIcon, tr("Keyboard shortcuts"), QStringLiteral("<table>%1</table>").arg(rows),
+                        QMessageBox::Close, this);
+        box.setObjectName("shortcutsBox");
+        box.exec();
+    })->setShortcut(QKeySequence(Qt::Key_F1));
     help->addAction(tr("&About hdrvr"), this, [this] {
         QMessageBox::about(this, tr("About hdrvr"),
                            tr("<b>hdrvr-viewer %1</b> (built %2)<br>Volume rendering for high-dynamic-range displays "
-                              "with transfer functions in JND space (DICOM PS3.14).<br><br>Built with %3; running on Qt %4.")
+                              "with transfer functions in JND space (DICOM PS3.14).<br><br><b>Intended use.</b> Viewing "
+                              "CT volume renderings and reformatted slices on calibrated displays, beside the original "
+                              "images. It is not a certified medical device: a finding is made on the original "
+                              "DICOM images at a diagnostic workstation, never on a rendering alone.<br><br>"
+                              "Built with %3; running on Qt %4.")
                                .arg(QStringLiteral(HDRVR_VERSION), QStringLiteral(HDRVR_BUILD_DATE),
                                     QStringLiteral(HDRVR_BUILT_WITH), QString::fromLatin1(qVersion())));
     });
