@@ -4,6 +4,9 @@ include(GNUInstallDirs)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/displays ${PROJECT_SOURCE_DIR}/resources/presets
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hdrvr OPTIONAL)
+# The README is the viewer's manual (Help → Manual); images it shows are installed beside it.
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/hdrvr/manual)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION ${CMAKE_INSTALL_DATADIR}/hdrvr/manual FILES_MATCHING PATTERN "*.png")
 install(FILES hdrvr-viewer.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES hdrvr.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 

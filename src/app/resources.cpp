@@ -57,4 +57,11 @@ std::vector<PresetFolder> presetFolders() {
     return out;
 }
 
+fs::path manualFile() {
+    std::error_code ec;
+    const fs::path installed = executableDir() / ".." / "share" / "hdrvr" / "manual" / "README.md";
+    if (fs::is_regular_file(installed, ec)) return fs::weakly_canonical(installed, ec);
+    return fs::path(HDRVR_SOURCE_RESOURCES).parent_path() / "README.md";
+}
+
 }  // namespace hdrvr::app

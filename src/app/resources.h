@@ -25,4 +25,8 @@ std::filesystem::path userConfigFolder(const std::string& kind);
 // (userConfigFolder("presets"), source "user"), then resourceFolder()/presets ("built-in").
 std::vector<PresetFolder> presetFolders();
 
+// The manual: the README, as installed (share/hdrvr/manual/README.md, its images beside it) or, in a
+// build, the source tree's. The viewer's Help → Manual shows it; it may be absent (a stripped install).
+std::filesystem::path manualFile();
+
 }  // namespace hdrvr::app

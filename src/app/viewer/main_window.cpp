@@ -26,7 +26,9 @@
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDragEnterEvent>
+#include <QDialog>
 #include <QDropEvent>
+#include <QFile>
 #include <QFileDialog>
 #include <QGuiApplication>
 #include <QLabel>
@@ -37,6 +39,8 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QSpinBox>
+#include <QTextBrowser>
+#include <QVBoxLayout>
 #include <QStatusBar>
 #include <QToolBar>
 
@@ -130,6 +134,36 @@ void MainWindow::buildStatusBar() {
         cancelButton_->setEnabled(false);
         statusBar()->showMessage(tr("Render cancelled"), 3000);
     });
+}
+
+void MainWindow::showManual() {
+    const std::filesystem::path file = app::manualFile();
+    QFile in(QString::fromStdString(file.string()));
+    if (!in.open(QIODevice::ReadOnly)) {
+        QMessageBox::warning(this, tr("Manual"),
+                             tr("The manual is not installed: %1 cannot be read (%2).")
+                                 .arg(QString::fromStdString(file.string()), in.errorString()));
+        return;
+    }
+    auto* dialog = findChild<QDialog*>("manualWindow");
+    if (!dialog) {
+        dialog = new QDialog(this);
+        dialog->setObjectName("manualWindow");
+        dialog->setWindowTitle(tr("hdrvr manual"));
+        auto* browser = new QTextBrowser(dialog);
+        browser->setObjectName("manualBrowser");
+        browser->setOpenExternalLinks(false);
+        auto* layout = new QVBoxLayout(dialog);
+        layout->setContentsMargins(0, 0, 0, 0);
+        layout->addWidget(browser);
+        dialog->resize(900, 800);
+    }
+    auto* browser = dialog->findChild<QTextBrowser*>("manualBrowser");
+    // Relative image paths (docs/…) resolve against the README's own folder.
+    browser->setSearchPaths({QString::fromStdString(file.parent_path().string())});
+    browser->setMarkdown(QString::fromUtf8(in.readAll()));
+    dialog->show();
+    dialog->raise();
 }
 
 void MainWindow::buildMenus() {
@@ -274,6 +308,7 @@ void MainWindow::buildMenus() {
         ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
 
     auto* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&Manual"), this, [this] { showManual(); });
     // Every shortcut, read from the menus' own actions, so the list cannot drift from what the keys do.
     help->addAction(tr("&Keyboard shortcuts"), this, [this] {
         QString rows;

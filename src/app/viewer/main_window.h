@@ -95,6 +95,9 @@ public:
     // Tools → Calibrate display…: the calibration session window (calibration_window.h); a profile it
     // saves joins the display lists.
     CalibrationWindow* openCalibration();
+    // Help → Manual: the README (resources.h manualFile) in a browser window, its images beside it.
+    // A missing file is named in a warning instead.
+    void showManual();
     CalibrationWindow* calibrationWindow() const { return calibration_; }
     void saveLuminanceExr(const QString& file);
     void savePreviewPng(const QString& file);

@@ -26,6 +26,12 @@
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QTextBrowser>
+#include <QTextDocument>
+#include <QTimer>
+#include <QUrl>
 #include <QSettings>
 
 #include <gtest/gtest.h>
@@ -131,6 +137,53 @@ TEST_F(MainWindowTest, ThePresetsMenuListsTheBuiltInPresetsAndLoadsOneInOneClick
     ASSERT_TRUE(waitForFullRender(*w));
     EXPECT_EQ(w->currentOperator(), Operator::MaxValue) << "the preset brings its operator";
     EXPECT_EQ(w->lastOutput()->op, Operator::MaxValue);
+}
+
+// The Help menu's action called `text` (without its '&').
+QAction* helpAction(MainWindow& w, const QString& text) {
+    for (QAction* top : w.menuBar()->actions())
+        if (top->menu() && top->text().remove('&') == "Help")
+            for (QAction* a : top->menu()->actions())
+                if (a->text().remove('&') == text) return a;
+    return nullptr;
+}
+
+TEST_F(MainWindowTest, HelpManualShowsTheReadmeWithItsImages) {
+    QAction* manual = helpAction(*w, "Manual");
+    ASSERT_TRUE(manual) << "Help → Manual";
+    manual->trigger();
+    auto* browser = w->findChild<QTextBrowser*>("manualBrowser");
+    ASSERT_TRUE(browser);
+    EXPECT_TRUE(browser->isVisible());
+    const QString text = browser->toPlainText();
+    EXPECT_TRUE(text.contains("What the main job does")) << "the README's sections";
+    EXPECT_TRUE(text.contains("Architecture"));
+    EXPECT_FALSE(text.contains("](docs/")) << "Markdown images rendered as images, not left as text";
+    // The README's screenshots resolve against its folder: the document holds their pixels.
+    const QVariant image = browser->document()->resource(QTextDocument::ImageResource, QUrl("docs/viewer_orientation.png"));
+    EXPECT_TRUE(image.isValid() && !image.value<QImage>().isNull()) << "docs/viewer_orientation.png not loaded";
+    browser->scrollToAnchor("Orientation");
+    QCoreApplication::processEvents();
+    EXPECT_TRUE(browser->window()->grab().save(viewer_test::artifactPath("viewer_manual.png")));
+}
+
+TEST_F(MainWindowTest, HelpKeyboardShortcutsListsTheMenusShortcuts) {
+    QAction* keys = helpAction(*w, "Keyboard shortcuts");
+    ASSERT_TRUE(keys);
+    EXPECT_EQ(keys->shortcut(), QKeySequence(Qt::Key_F1));
+    QString shown;
+    // The box is modal: read it and close it from the event loop it runs.
+    QTimer::singleShot(0, w.get(), [&] {
+        if (auto* box = w->findChild<QMessageBox*>("shortcutsBox")) {
+            shown = box->text();
+            box->accept();
+        }
+    });
+    keys->trigger();
+    EXPECT_TRUE(shown.contains("F1")) << shown.toStdString();
+    EXPECT_TRUE(shown.contains(QKeySequence(Qt::CTRL | Qt::Key_K).toString(QKeySequence::NativeText)))
+        << "Tools › Calibrate display's shortcut";
+    EXPECT_TRUE(shown.contains("Calibrate display"));
 }
 
 TEST_F(MainWindowTest, EveryOperatorRenders) {
