@@ -1,6 +1,7 @@
 #include "app/viewer/bench_tf_edit.h"
 
 #include "app/viewer/main_window.h"
+#include "app/viewer/render_view.h"
 #include "app/viewer/tf_editor.h"
 #include "render/renderer_registry.h"
 #ifdef HDRVR_VIEWER_VTK
@@ -13,9 +14,11 @@
 #include <QMouseEvent>
 #include <QStringList>
 #include <QTimer>
+#include <QWheelEvent>
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -70,6 +73,13 @@ void send(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButtons buttons) 
     QApplication::sendEvent(w, &e);
 }
 
+// The benchmark's one JSON object on stdout; the exit code.
+int printResult(const std::string& json) {
+    std::printf("%s\n", json.c_str());
+    std::fflush(stdout);
+    return 0;
+}
+
 double median(std::vector<double> v) {
     if (v.empty()) return -1;
     std::sort(v.begin(), v.end());
@@ -80,7 +90,6 @@ double median(std::vector<double> v) {
 int runTfEditBenchmark(MainWindow& w, int repeats, const QString& operators) {
     std::string json = "{\"benchmark\": \"tf-edit\", \"renderer\": \"" + w.rendererName().toStdString() +
                        "\", \"size\": " + std::to_string(w.renderSize()) +
-                       ", \"preview_size\": " + std::to_string(std::max(32, w.renderSize() / 3)) +
                        ", \"threads\": " + std::to_string(QThread::idealThreadCount()) + ", \"operators\": [";
     bool first = true;
     for (const QString& name : operators.split(',', Qt::SkipEmptyParts)) {
@@ -106,18 +115,82 @@ int runTfEditBenchmark(MainWindow& w, int repeats, const QString& operators) {
         }
         char buf[512];
         std::snprintf(buf, sizeof buf,
-                      "%s{\"operator\": \"%s\", \"repeats\": %d, \"preview_ms_median\": %.1f, \"preview_ms_max\": %.1f, "
-                      "\"full_ms_median\": %.1f, \"full_ms_max\": %.1f}",
-                      first ? "" : ", ", toString(op), repeats, median(preview),
+                      "%s{\"operator\": \"%s\", \"repeats\": %d, \"preview_size\": %d, \"preview_ms_median\": %.1f, "
+                      "\"preview_ms_max\": %.1f, \"full_ms_median\": %.1f, \"full_ms_max\": %.1f}",
+                      first ? "" : ", ", toString(op), repeats, w.previewSize(), median(preview),
                       *std::max_element(preview.begin(), preview.end()), median(full),
                       *std::max_element(full.begin(), full.end()));
         json += buf;
         first = false;
     }
-    json += "]}";
-    std::printf("%s\n", json.c_str());
-    std::fflush(stdout);
-    return 0;
+    return printResult(json + "]}");
+}
+
+int runInteractionBenchmark(MainWindow& w, int repeats) {
+    QElapsedTimer t0;
+    t0.start();
+    if (waitForImage(w, false, t0) < 0) return 1;  // the study's first full frame
+    RenderView* view = w.renderView();
+    const int size = w.renderSize();
+    const QString profile = QString::fromStdString(w.profile().name());
+    const QString otherProfile = profile == "hdr-led-8500" ? "hdr-projector-2700" : "hdr-led-8500";
+    const QPointF c(view->width() / 2.0, view->height() / 2.0);
+    struct Interaction {
+        const char* name;
+        std::function<void(int)> act;  // repetition i
+    };
+    const std::vector<Interaction> interactions = {
+        {"wheel-zoom", [&](int i) {
+             QWheelEvent e(c, view->mapToGlobal(c), QPoint(), QPoint(0, i % 2 ? -120 : 120), Qt::NoButton,
+                           Qt::NoModifier, Qt::NoScrollPhase, false);
+             QApplication::sendEvent(view, &e);
+         }},
+        {"rotate-drag", [&](int i) {
+             const QPointF to = c + QPointF(i % 2 ? -15 : 15, 0);
+             send(view, QEvent::MouseButtonPress, c, Qt::LeftButton);
+             send(view, QEvent::MouseMove, to, Qt::LeftButton);
+             send(view, QEvent::MouseButtonRelease, to, Qt::NoButton);
+         }},
+        {"operator-change", [&](int i) { w.setOperator(i % 2 ? Operator::Dvr : Operator::MaxValue); }},
+        {"display-change", [&](int i) { w.setProfile(i % 2 ? profile : otherProfile); }},
+        {"image-size-change", [&](int i) { w.setRenderSize(i % 2 ? size : std::max(64, size - 64)); }},
+    };
+    std::string json = "{\"benchmark\": \"interactions\", \"renderer\": \"" + w.rendererName().toStdString() +
+                       "\", \"size\": " + std::to_string(size) + ", \"operator\": \"" + toString(w.currentOperator()) +
+                       "\", \"threads\": " + std::to_string(QThread::idealThreadCount()) + ", \"interactions\": [";
+    bool first = true;
+    for (const Interaction& it : interactions) {
+        std::vector<double> preview, full;
+        for (int i = 0; i < 2 * repeats; ++i) {  // even: there, odd: back
+            QElapsedTimer t;
+            t.start();
+            double firstImage = -1, fullImage = -1;
+            auto c1 = QObject::connect(&w, &MainWindow::imageUpdated, &w, [&](bool isPreview) {
+                if (firstImage < 0) firstImage = double(t.nsecsElapsed()) / 1e6;
+                if (!isPreview) fullImage = double(t.nsecsElapsed()) / 1e6;
+            });
+            it.act(i);
+            runUntil(120000, [&](QEventLoop& loop, auto quit) {
+                return QObject::connect(&w, &MainWindow::imageUpdated, &loop, [&, quit](bool isPreview) {
+                    if (!isPreview && w.lastOutput()->id == w.latestRenderId()) quit();
+                });
+            });
+            QObject::disconnect(c1);
+            if (fullImage < 0) return 1;
+            preview.push_back(firstImage);
+            full.push_back(fullImage);
+        }
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "%s{\"interaction\": \"%s\", \"repeats\": %d, \"first_image_ms_median\": %.1f, "
+                      "\"first_image_ms_max\": %.1f, \"full_ms_median\": %.1f, \"full_ms_max\": %.1f}",
+                      first ? "" : ", ", it.name, int(preview.size()), median(preview),
+                      *std::max_element(preview.begin(), preview.end()), median(full),
+                      *std::max_element(full.begin(), full.end()));
+        json += buf;
+        first = false;
+    }
+    return printResult(json + "]}");
 }
 
 int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators) {
@@ -185,10 +258,7 @@ int runHostedViewBenchmark(MainWindow& w, int repeats, const QString& operators)
         json += buf;
         first = false;
     }
-    json += "]}";
-    std::printf("%s\n", json.c_str());
-    std::fflush(stdout);
-    return 0;
+    return printResult(json + "]}");
 #else
     (void)w;
     (void)repeats;

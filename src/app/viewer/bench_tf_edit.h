@@ -12,4 +12,9 @@ int runTfEditBenchmark(MainWindow& window, int repeats, const QString& operators
 // the release to the painted full-quality frame (the widget's own paint, its ray cast in ms beside),
 // at the hosted view's size. Selects the vtk-gpu renderer. Prints one JSON object.
 int runHostedViewBenchmark(MainWindow& window, int repeats, const QString& operators);
+// `hdrvr-viewer --bench-interactions`: for each change a reader makes to the 3D view — wheel zoom,
+// rotate drag, operator change, display change, image-size change — the time from the event to the
+// first image shown (the preview) and to the full-quality frame, with the renderer the window uses.
+// Prints one JSON object.
+int runInteractionBenchmark(MainWindow& window, int repeats);
 }  // namespace hdrvr::viewer

@@ -65,6 +65,9 @@ MainWindow::MainWindow(QWidget* parent)
     screenProfile_ = std::make_shared<const DisplayProfile>(library_.load(pick("lcd-desktop-300")));
 
     connect(controller_.get(), &RenderController::finished, this, &MainWindow::onRendered);
+    connect(&outputWatcher_, &QFutureWatcher<void>::finished, this, [this] {
+        if (processingPending_) startDisplayProcessing();
+    });
     connect(controller_.get(), &RenderController::progress, this, [this](quint64 id, double f) {
         if (id != controller_->latestId()) return;
         progress_->setVisible(true);
@@ -379,7 +382,8 @@ void MainWindow::restoreSettings() {
     }
     toneMapBox_->setCurrentIndex(s.value("view/toneMap").toString() == "jnd-range" ? 1 : 0);
     exposureSlider_->setValue(int(std::lround(s.value("view/exposure", 0.0).toDouble() * 4)));
-    sizeBox_->setValue(s.value("render/size", renderSize_).toInt());
+    if (s.value("render/followView", true).toBool()) setRenderSizeFollowsView(true);
+    else setRenderSize(s.value("render/size", renderSize_).toInt());
     const QString renderer = s.value("render/renderer").toString();
     if (rendererNames().contains(renderer)) setRenderer(renderer);
     phiAction_->setChecked(s.value("privacy/showPatientIdentity", false).toBool());
@@ -396,6 +400,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     s.setValue("view/toneMap", QString(toString(toneMap_)));
     s.setValue("view/exposure", exposure_);
     s.setValue("render/size", renderSize_);
+    s.setValue("render/followView", fitSize_);
     s.setValue("render/renderer", controller_->rendererName());
     s.setValue("privacy/showPatientIdentity", showPhi_);
     controller_->cancel();

@@ -28,6 +28,7 @@ class QPushButton;
 class QSpinBox;
 class QDoubleSpinBox;
 class QAction;
+class QTimer;
 class QStackedWidget;
 class QListWidget;
 class QSplitter;
@@ -72,8 +73,16 @@ public:
     static QStringList rendererNames();
     void setRenderer(const QString& name);
     QString rendererName() const { return controller_->rendererName(); }
-    void setRenderSize(int pixels);  // full-quality image size (square); previews are a third of it
+    // Full-quality image size (square). Setting it fixes it; by default it follows the 3D view (its
+    // shorter side in device pixels, so a HiDPI screen gets its own resolution).
+    void setRenderSize(int pixels);
     int renderSize() const { return renderSize_; }
+    void setRenderSizeFollowsView(bool on);
+    bool renderSizeFollowsView() const { return fitSize_; }
+    // The side of the next preview of the current operator: as large as renders within
+    // kPreviewBudgetS at the cost per pixel its last preview took, at most a third of the full size.
+    int previewSize() const;
+    static constexpr double kPreviewBudgetS = 0.08;
 
     // Transfer function
     const TransferFunction& userTf() const;
@@ -165,6 +174,10 @@ private:
     void buildStatusBar();
     void buildMenus();
     void restoreSettings();
+    // The render size that fills `view` at one image pixel per device pixel: its shorter side (the
+    // square image is fitted into it), rounded up to 16 px so a resize drag is not a render per pixel.
+    static int fittedRenderSize(const QWidget& view);
+    void refreshSizeBox();  // the size controls from renderSize_ and fitSize_, without feedback
     void onRendered(std::shared_ptr<const RenderOutput> out);
     void refreshDisplayed();
     void refreshHostedView();  // the hosted view's scene and tone map from last_
@@ -172,7 +185,11 @@ private:
     void refreshEditor();
     void refreshTitle();
     void refreshBudget();
-    void refreshOutputWindow();
+    // Processes the last full frame for the display (off the GUI thread) when it, the factorization or
+    // (force) the output windows changed; a preview changes none of them. The GUI never waits for a
+    // processing still running: the newest request starts when it ends.
+    void refreshOutputWindow(bool force = false);
+    void startDisplayProcessing();
     void refreshOutputStatus();
     // The display check beside the output settings: the frame's JND error and its warnings.
     void showDisplayCheck(const DisplayFrame& frame);
@@ -197,12 +214,19 @@ private:
     ToneMap toneMap_ = ToneMap::LogLinear;
     double exposure_ = 0;
     int renderSize_ = 384;
+    bool fitSize_ = true;
+    // Seconds per pixel of the last preview of each operator (bind and render, at the preview step),
+    // for the open study and renderer: what previewSize() sizes the next one by.
+    std::map<Operator, double> previewCost_;
     bool shading_ = false;
     std::unique_ptr<RenderController> controller_;
     std::shared_ptr<const RenderOutput> last_, lastFull_;
     QImage displayed_;
     QString lastError_;
     QFutureWatcher<void> outputWatcher_, fieldsWatcher_;
+    quint64 processedId_ = 0;  // the full frame (RenderOutput::id) last sent to display processing
+    FactorizationMethod processedMethod_ = FactorizationMethod::JndOptimal;
+    bool processingPending_ = false;
 
     // Widgets
     RenderView* view_ = nullptr;
@@ -237,6 +261,8 @@ private:
     QProgressBar* progress_ = nullptr;
     QPushButton* cancelButton_ = nullptr;
     QSpinBox* sizeBox_ = nullptr;
+    QCheckBox* fitSizeBox_ = nullptr;
+    QTimer* fitTimer_ = nullptr;  // coalesces a resize drag into one new render size
     QDoubleSpinBox *windowBox_ = nullptr, *levelBox_ = nullptr;
     QAction* phiAction_ = nullptr;
 };

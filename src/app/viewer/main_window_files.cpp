@@ -88,6 +88,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         controller_->cancel();
         volume_ = series->volume;
         fields_ = fields;
+        previewCost_.clear();
         patientName_ = series->patientName;
         patientId_ = series->patientId;
         seriesLabel_ = series->label;

@@ -22,7 +22,7 @@ OutputWindow* MainWindow::openOutputWindow(int screenIndex) {
     if (!output_) output_ = new OutputWindow(OutputWindow::Content::Display);
     output_->setDither(outputDither_);
     output_->showOn(outputScreen(screenIndex));
-    refreshOutputWindow();
+    refreshOutputWindow(/*force=*/true);
     refreshOutputStatus();
     return output_;
 }
@@ -47,7 +47,7 @@ QString MainWindow::outputStatus() const {
 OutputWindow* MainWindow::openBacklightWindow(int screenIndex) {
     if (!backlight_) backlight_ = new OutputWindow(OutputWindow::Content::Backlight);
     backlight_->showOn(outputScreen(screenIndex, /*preferFirst=*/true));
-    refreshOutputWindow();
+    refreshOutputWindow(/*force=*/true);
     return backlight_;
 }
 
@@ -78,20 +78,32 @@ void MainWindow::refreshProfileLists() {
     }
 }
 
-void MainWindow::refreshOutputWindow() {
+void MainWindow::refreshOutputWindow(bool force) {
     factorizationBox_->setEnabled(displayProcessor(*profile_).factorizes());
     if (!lastFull_) {
         displayCheck_->clear();
         return;
     }
+    if (!force && lastFull_->id == processedId_ && factorization_ == processedMethod_) return;
+    processedId_ = lastFull_->id;
+    processedMethod_ = factorization_;
+    if (outputWatcher_.isRunning()) {
+        processingPending_ = true;  // startDisplayProcessing again when the running one ends
+        return;
+    }
+    startDisplayProcessing();
+}
+
+void MainWindow::startDisplayProcessing() {
     // The display processing (dual-modulation factorization, PQ) runs off the GUI thread, after every
     // full render: the display check beside the output settings, and the output windows when shown.
+    processingPending_ = false;
+    if (!lastFull_) return;  // reset since it was asked for (a new display or renderer)
     auto out = lastFull_;
     auto profile = out->profile;
     const FactorizationMethod method = factorization_;
     QPointer<OutputWindow> win(output_), bl(backlight_);
     QPointer<MainWindow> self(this);
-    outputWatcher_.waitForFinished();
     outputWatcher_.setFuture(QtConcurrent::run([out, profile, method, win, bl, self] {
         try {
             PresentOptions o;

@@ -98,7 +98,16 @@ void MainWindow::buildRenderingDock() {
     sizeBox_->setSingleStep(64);
     sizeBox_->setSuffix(" px");
     sizeBox_->setValue(renderSize_);
-    form->addRow(tr("Image size"), sizeBox_);
+    sizeBox_->setObjectName("renderSizeBox");
+    fitSizeBox_ = new QCheckBox(tr("Follow the view"));
+    fitSizeBox_->setObjectName("fitSizeBox");
+    fitSizeBox_->setToolTip(tr("Render at the 3D view's own resolution (device pixels); uncheck to fix the size"));
+    auto* sizeRow = new QWidget;
+    auto* sizeLayout = new QHBoxLayout(sizeRow);
+    sizeLayout->setContentsMargins(0, 0, 0, 0);
+    sizeLayout->addWidget(sizeBox_);
+    sizeLayout->addWidget(fitSizeBox_, 1);
+    form->addRow(tr("Image size"), sizeRow);
     shadingBox_ = new QCheckBox(tr("Shading limited to 30 JND"));
     form->addRow(QString(), shadingBox_);
     renderInfo_ = new QLabel;
@@ -158,8 +167,11 @@ void MainWindow::buildRenderingDock() {
     });
     connect(rendererBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setRenderer(n); });
     connect(sizeBox_, &QSpinBox::valueChanged, this, [this](int v) { setRenderSize(v); });
+    connect(fitSizeBox_, &QCheckBox::toggled, this, [this](bool on) { setRenderSizeFollowsView(on); });
+    refreshSizeBox();
     connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
         shading_ = on;
+        previewCost_.clear();  // shading costs per sample: the old previews size the next one wrongly
         requestRender(false);
     });
     auto applyWl = [this] {
@@ -258,13 +270,34 @@ void MainWindow::setRenderer(const QString& requested) {
         rendererBox_->blockSignals(false);
     }
     lastFull_.reset();
+    previewCost_.clear();
     requestRender(false);
 }
 
 void MainWindow::setRenderSize(int px) {
+    fitSize_ = false;
     renderSize_ = std::clamp(px, 32, 4096);
-    if (sizeBox_->value() != renderSize_) sizeBox_->setValue(renderSize_);
+    refreshSizeBox();
     requestRender(false);
+}
+
+void MainWindow::setRenderSizeFollowsView(bool on) {
+    fitSize_ = on;
+    if (on) renderSize_ = fittedRenderSize(*view_);
+    refreshSizeBox();
+    requestRender(false);
+}
+
+int MainWindow::fittedRenderSize(const QWidget& view) {
+    const double side = std::min(view.width(), view.height()) * view.devicePixelRatioF();
+    return std::clamp(int(std::ceil(side / 16.0)) * 16, 64, 2048);
+}
+
+void MainWindow::refreshSizeBox() {
+    const QSignalBlocker a(sizeBox_), b(fitSizeBox_);
+    sizeBox_->setValue(renderSize_);
+    sizeBox_->setEnabled(!fitSize_);
+    fitSizeBox_->setChecked(fitSize_);
 }
 
 }  // namespace hdrvr::viewer

@@ -68,6 +68,25 @@ void MainWindow::buildViews() {
     centreLayout->addWidget(central, 1);
     setCentralWidget(centre);
     connect(view_, &RenderView::cameraChanged, this, [this](bool preview) { requestRender(preview); });
+    fitTimer_ = new QTimer(this);
+    fitTimer_->setSingleShot(true);
+    fitTimer_->setInterval(250);
+    connect(view_, &RenderView::resized, fitTimer_, qOverload<>(&QTimer::start));
+    connect(fitTimer_, &QTimer::timeout, this, [this] {
+        if (!fitSize_) return;
+        const int side = fittedRenderSize(*view_);
+        if (side == renderSize_) return;
+        renderSize_ = side;
+        refreshSizeBox();
+        requestRender(false);
+    });
+}
+
+int MainWindow::previewSize() const {
+    const int cap = std::max(32, renderSize_ / 3);
+    const auto it = previewCost_.find(op_);
+    if (it == previewCost_.end() || !(it->second > 0)) return cap;
+    return std::clamp(int(std::sqrt(kPreviewBudgetS / it->second)), 32, cap);
 }
 
 SliceView* MainWindow::sliceView(SliceAxis a) const { return slices_[static_cast<int>(a)]; }
@@ -99,12 +118,19 @@ void MainWindow::requestRender(bool preview) {
 #else
     job.camera = view_->camera();
 #endif
-    // Level of detail: a third of the size and a 4× coarser step while interacting. The hosted view
-    // shows the worker's full-quality frame itself, so that one is rendered at the view's own size
-    // (and is what is saved and presented).
-    const int size = preview ? std::max(32, renderSize_ / 3) : renderSize_;
-    if (!hosted || preview) job.camera.width = job.camera.height = size;
+    // Level of detail: a smaller image (previewSize) and a 4× coarser step while interacting, and
+    // before every full frame the CPU renders (a change of operator, display, zoom or size shows
+    // something at once). The hosted view draws its own level-of-detail frames and shows the
+    // worker's full-quality frame itself, so that one is rendered at the view's own size (and is what
+    // is saved and presented).
+    const int quick = previewSize();
+    if (!hosted || preview) job.camera.width = job.camera.height = preview ? quick : renderSize_;
     job.settings = renderSettings(preview);
+    if (!preview && !hosted && quick < renderSize_) {
+        LeadPass lead{job.camera, renderSettings(true)};
+        lead.camera.width = lead.camera.height = quick;
+        job.lead = lead;
+    }
     controller_->submit(std::move(job));
     cancelButton_->setEnabled(true);
 }
@@ -112,6 +138,8 @@ void MainWindow::requestRender(bool preview) {
 void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
     last_ = out;
     if (!out->preview) lastFull_ = out;
+    if (out->preview && out->error.empty() && out->result.luminance.pixels() > 0)
+        previewCost_[out->op] = out->seconds / double(out->result.luminance.pixels());
     progress_->setVisible(false);
     cancelButton_->setEnabled(controller_->busy());
     view_->setProgress(-1);
@@ -217,3 +245,4 @@ void MainWindow::refreshDisplayed() {
 }
 
 }  // namespace hdrvr::viewer
+

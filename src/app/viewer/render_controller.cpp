@@ -93,6 +93,18 @@ void RenderController::run(std::uint64_t id, RenderJob job) {
                 sameView(lastMax_->camera, job.camera) && !job.preview)
                 previous = lastMax_;
         }
+        if (job.lead && !previous && !job.preview) {
+            auto quick = std::make_shared<RenderOutput>(*out);
+            quick->preview = true;
+            quick->camera = job.lead->camera;
+            RenderSettings s = job.lead->settings;
+            s.progress = [this, id](double, std::string_view) { return id == latest_.load(); };
+            quick->result = renderer_->render(*job.fields, out->tables, quick->camera, s);
+            quick->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::shared_ptr<const RenderOutput> shown = quick;
+            QMetaObject::invokeMethod(this, [this, shown] { if (shown->id == latest_.load()) emit finished(shown); },
+                                      Qt::QueuedConnection);
+        }
         if (previous) {
             out->result = previous->result;
             out->result.luminance = applyMaxTf(previous->result, out->tables);

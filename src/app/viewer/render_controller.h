@@ -27,6 +27,13 @@
 
 namespace hdrvr::viewer {
 
+// A quick pass rendered and delivered (as a preview) before the job's own render, with the same bound
+// tables: every change the user makes shows something within a fraction of a second, then the full frame.
+struct LeadPass {
+    Camera camera;
+    RenderSettings settings;
+};
+
 struct RenderJob {
     std::shared_ptr<const DerivedFields> fields;
     std::shared_ptr<const DisplayProfile> profile;
@@ -38,6 +45,9 @@ struct RenderJob {
     Camera camera;
     RenderSettings settings;  // progress is set by the controller
     bool preview = false;     // level of detail while interacting
+    // Progressive refinement for a full-quality job: rendered first unless the TF can be applied to
+    // the previous projected maxima (that is exact and faster than any preview).
+    std::optional<LeadPass> lead;
 };
 
 struct RenderOutput {

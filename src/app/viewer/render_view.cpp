@@ -131,6 +131,11 @@ void RenderView::wheelEvent(QWheelEvent* e) {
     settle_.start();
 }
 
+void RenderView::resizeEvent(QResizeEvent* e) {
+    QWidget::resizeEvent(e);
+    emit resized();
+}
+
 void RenderView::keyPressEvent(QKeyEvent* e) {
     if (e->key() == Qt::Key_R) resetCamera();
     else QWidget::keyPressEvent(e);

@@ -43,6 +43,7 @@ public:
 signals:
     // The camera changed; preview = true while the mouse is dragging.
     void cameraChanged(bool preview);
+    void resized();  // the widget's size changed (the render size may follow it)
 
 protected:
     void paintEvent(QPaintEvent*) override;
@@ -52,6 +53,7 @@ protected:
     void mouseDoubleClickEvent(QMouseEvent*) override;
     void wheelEvent(QWheelEvent*) override;
     void keyPressEvent(QKeyEvent*) override;
+    void resizeEvent(QResizeEvent*) override;
 
 private:
     using Drag = ViewDrag;

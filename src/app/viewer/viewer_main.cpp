@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
     QCommandLineOption bench("bench-tf-edit", "Benchmark: time from a TF edit to the updated image (preview and full), then exit.");
     QCommandLineOption benchHosted("bench-hosted-view",
                                    "Benchmark: frame time of the hosted VTK view (level of detail while dragging, full quality after), then exit.");
+    QCommandLineOption benchInteractions("bench-interactions",
+                                         "Benchmark: time from each view change (wheel zoom, rotate, operator, display, image size) "
+                                         "to the first image and to the full frame, then exit.");
     QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",
                                 "list", "dvr,sum-value,max-value");
@@ -68,7 +71,7 @@ int main(int argc, char** argv) {
                               "ordered-temporal.",
                               "name", "ordered");
     QCommandLineOption smoke("smoke-test", "Start, open the built-in phantom, render one full-quality frame, exit 0 (install checks).");
-    cl.addOptions({profile, op, renderer, size, neurological, bench, benchHosted, repeats, benchOps, show, screenOpt, dither, smoke});
+    cl.addOptions({profile, op, renderer, size, neurological, bench, benchHosted, benchInteractions, repeats, benchOps, show, screenOpt, dither, smoke});
     cl.process(app);
     if (cl.isSet(show)) {
         try {
@@ -90,7 +93,8 @@ int main(int argc, char** argv) {
         }
     }
     // The benchmark runs with default preferences and never touches the user's.
-    if (cl.isSet(bench) || cl.isSet(benchHosted)) QApplication::setApplicationName("hdrvr-viewer-bench");
+    const bool benchmark = cl.isSet(bench) || cl.isSet(benchHosted) || cl.isSet(benchInteractions);
+    if (benchmark) QApplication::setApplicationName("hdrvr-viewer-bench");
 
     try {
         hdrvr::viewer::MainWindow w;
@@ -105,7 +109,7 @@ int main(int argc, char** argv) {
         }
         w.show();
         const QStringList args = cl.positionalArguments();
-        if (cl.isSet(bench) || cl.isSet(benchHosted)) {
+        if (benchmark) {
             // The benchmark's volume: PATH (its first volume series, loaded before timing) or the phantom.
             if (args.isEmpty()) {
                 w.openDefaultVolume();
@@ -117,6 +121,8 @@ int main(int argc, char** argv) {
                 if (pick < 0) throw hdrvr::InputError("bench: no volume series in '" + args.front().toStdString() + "'");
                 w.openVolume(std::make_shared<const hdrvr::viewer::LoadedSeries>(hdrvr::viewer::loadScannedSeries(scan, pick)));
             }
+            if (cl.isSet(benchInteractions))
+                return hdrvr::viewer::runInteractionBenchmark(w, std::max(1, cl.value(repeats).toInt()));
             if (cl.isSet(benchHosted))
                 return hdrvr::viewer::runHostedViewBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));
             return hdrvr::viewer::runTfEditBenchmark(w, std::max(1, cl.value(repeats).toInt()), cl.value(benchOps));

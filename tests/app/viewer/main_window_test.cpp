@@ -31,6 +31,8 @@
 #include <QTextBrowser>
 #include <QTextDocument>
 #include <QTimer>
+#include <QTest>
+#include <QWheelEvent>
 #include <QUrl>
 #include <QSettings>
 
@@ -280,6 +282,63 @@ TEST_F(MainWindowTest, DraggingGivesAPreviewThenFullQuality) {
     EXPECT_GE(fulls, 1);
     EXPECT_EQ(w->lastOutput()->result.luminance.width, 128);
     QObject::disconnect(c);
+}
+
+// Every change that needs a new full frame shows a smaller, coarser image of it first (then the full
+// one), for the operator, the display, the image size and a wheel zoom; the preview is at most a
+// third of the full size.
+TEST_F(MainWindowTest, EveryChangeShowsAPreviewBeforeTheFullFrame) {
+    std::vector<std::pair<bool, int>> shown;  // (preview, width) of each image, in order
+    auto c = QObject::connect(w.get(), &MainWindow::imageUpdated, [&](bool preview) {
+        shown.emplace_back(preview, w->lastOutput()->result.luminance.width);
+    });
+    const auto expectPreviewThenFull = [&](const char* what) {
+        ASSERT_TRUE(waitForFullRender(*w)) << what;
+        ASSERT_GE(shown.size(), 2u) << what;
+        EXPECT_TRUE(shown.front().first) << what << ": the first image shown is a preview";
+        EXPECT_LE(shown.front().second, std::max(32, w->renderSize() / 3)) << what;
+        EXPECT_FALSE(shown.back().first) << what << ": then the full frame";
+        EXPECT_EQ(shown.back().second, w->renderSize()) << what;
+        shown.clear();
+    };
+    w->setOperator(Operator::SumValue);
+    expectPreviewThenFull("operator change");
+    w->setProfile("hdr-led-8500");
+    expectPreviewThenFull("display change");
+    w->setRenderSize(160);
+    expectPreviewThenFull("image size change");
+    QWheelEvent wheel(QPointF(50, 50), w->renderView()->mapToGlobal(QPointF(50, 50)), QPoint(), QPoint(0, 120),
+                      Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(w->renderView(), &wheel);
+    expectPreviewThenFull("wheel zoom");
+    QObject::disconnect(c);
+}
+
+TEST_F(MainWindowTest, TheRenderSizeFollowsTheViewUntilTheUserFixesIt) {
+    RenderView* view = w->renderView();
+    const auto fitted = [&] {
+        const double side = std::min(view->width(), view->height()) * view->devicePixelRatioF();
+        return std::clamp(int(std::ceil(side / 16.0)) * 16, 64, 2048);
+    };
+    w->setRenderSizeFollowsView(true);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_TRUE(w->renderSizeFollowsView());
+    EXPECT_EQ(w->renderSize(), fitted());
+    EXPECT_EQ(w->lastOutput()->result.luminance.width, fitted()) << "one image pixel per device pixel";
+    const int before = w->renderSize();
+    w->resize(1000, 700);
+    ASSERT_TRUE(waitFor([&] { return w->renderSize() != before; }, 5000)) << "a smaller view, a smaller render";
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->renderSize(), fitted());
+    EXPECT_EQ(w->lastOutput()->result.luminance.width, fitted());
+    // A size the user sets stays, whatever the view does.
+    w->setRenderSize(144);
+    EXPECT_FALSE(w->renderSizeFollowsView());
+    w->resize(1400, 900);
+    QTest::qWait(600);  // past the resize coalescing
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->renderSize(), 144);
+    EXPECT_EQ(w->lastOutput()->result.luminance.width, 144);
 }
 
 TEST_F(MainWindowTest, TheCancelButtonStopsARender) {
@@ -537,6 +596,25 @@ TEST_F(MainWindowTest, DisplayCheckShowsTheFactorizationAndItsError) {
     w->setProfile("lcd-medical-800");
     ASSERT_TRUE(waitForFullRender(*w));
     EXPECT_FALSE(box->isEnabled()) << "no backlight to factorize on an sdr display";
+}
+
+// Changes faster than the display processing: the GUI never waits for it, and the check shows the
+// last frame's figures once the changes stop (a display change that dropped the frame it was asked
+// for crashed once).
+TEST_F(MainWindowTest, TheDisplayCheckKeepsUpWithChangesFasterThanItsProcessing) {
+    auto* check = w->findChild<QLabel*>("displayCheck");
+    ASSERT_TRUE(check);
+    for (int i = 0; i < 6; ++i) {
+        w->setProfile(i % 2 ? "hdr-projector-2700" : "hdr-led-8500");
+        QTest::qWait(i * 15);  // caught at different stages of render and processing
+    }
+    ASSERT_TRUE(waitForFullRender(*w));
+    ASSERT_EQ(w->profile().name(), "hdr-projector-2700");
+    PresentOptions o;
+    const DisplayFrame f = presentFrame(w->lastOutput()->result.luminance, w->profile(), o);
+    const QString want = QString::number(f.jnd_error_stats.p99, 'f', 2);
+    EXPECT_TRUE(waitFor([&] { return check->text().startsWith("p99 " + want + " JND"); }, 30000))
+        << check->text().toStdString() << " (want p99 " << want.toStdString() << ")";
 }
 
 TEST_F(MainWindowTest, ChangingTheDisplayKeepsTheTfsFractionOfTheBudget) {
