@@ -19,6 +19,7 @@ struct Camera {
     double zoom = 1;         // > 0
     double fov_deg = 30;     // perspective: vertical field of view at zoom 1
     int width = 256, height = 256;
+    bool operator==(const Camera&) const = default;
 };
 
 struct Ray {

@@ -43,6 +43,7 @@ class DerivedFields;
 struct ControlPoint {
     double x = 0;  // operand value
     double y = 0;  // JND level (level TFs) or a*/b* (chroma TFs)
+    bool operator==(const ControlPoint&) const = default;
 };
 
 // Piecewise linear through points sorted by x (equal x allowed: a step), constant beyond the ends;
@@ -53,11 +54,13 @@ struct PiecewiseLinear {
     bool empty() const { return points.empty(); }
     // Throws InputError naming `what` when a point is not finite or x decreases.
     void validate(const std::string& what) const;
+    bool operator==(const PiecewiseLinear&) const = default;
 };
 
 struct ContextTf {
     PiecewiseLinear gradient_level;  // gradient magnitude (value units/mm) → level, 0 … budget
     double budget = 400;             // JNDs reserved for context (paper §4)
+    bool operator==(const ContextTf&) const = default;
 };
 
 struct TransferFunction {
@@ -66,6 +69,7 @@ struct TransferFunction {
     std::optional<PiecewiseLinear> a_star, b_star;
     std::optional<ContextTf> context;
     bool hasChroma() const { return a_star.has_value() || b_star.has_value(); }
+    bool operator==(const TransferFunction&) const = default;
 };
 
 enum class SumNormalization { ReferenceLength, ImageMax };

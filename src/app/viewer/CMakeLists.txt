@@ -20,6 +20,7 @@ add_library(hdrvr_viewer_core STATIC
   preset_io.cpp
   main_window.cpp
   main_window_files.cpp
+  main_window_history.cpp
   main_window_measurements.cpp
   main_window_output.cpp
   main_window_settings.cpp

@@ -204,6 +204,16 @@ void MainWindow::buildMenus() {
     file->addSeparator();
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
+    auto* edit = menuBar()->addMenu(tr("&Edit"));
+    undoAction_ = edit->addAction(tr("&Undo"), this, [this] { undoView(); });
+    undoAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Z));
+    redoAction_ = edit->addAction(tr("&Redo"), this, [this] { redoView(); });
+    redoAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
+    for (QAction* a : {undoAction_, redoAction_}) {
+        a->setToolTip(tr("The operator, transfer function, focus+context and camera"));
+        a->setEnabled(false);
+    }
+
     auto* view = menuBar()->addMenu(tr("&View"));
     view->addAction(tr("&Reset camera"), this, [this] {
 #ifdef HDRVR_VIEWER_VTK

@@ -7,6 +7,7 @@
 #include "app/viewer/display_image.h"
 #include "app/viewer/render_controller.h"
 #include "app/viewer/slice_view.h"
+#include "app/viewer/view_history.h"
 #include "app/viewer/volume_import.h"
 #include "hdr/io/profile_json.h"
 #include <map>
@@ -42,6 +43,17 @@ class TfEditor;
 class ImportDialog;
 class OutputWindow;
 class CalibrationWindow;
+
+// What undo/redo restores: the reader's choices for the 3D view (not the display, which is the
+// room's, nor the image size). The camera's width and height are 0.
+struct ViewState {
+    Operator op = Operator::Dvr;
+    TransferFunction tf;
+    bool focusContext = false;
+    double budget = 0;
+    Camera camera;
+    bool operator==(const ViewState&) const = default;
+};
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -83,6 +95,13 @@ public:
     // kPreviewBudgetS at the cost per pixel its last preview took, at most a third of the full size.
     int previewSize() const;
     static constexpr double kPreviewBudgetS = 0.08;
+
+    // Undo/redo (Ctrl+Z / Ctrl+Shift+Z) of the operator, TF, focus+context and camera: each full
+    // render request records the view if it changed.
+    void undoView();
+    void redoView();
+    bool canUndoView() const { return history_.canUndo(); }
+    bool canRedoView() const { return history_.canRedo(); }
 
     // Transfer function
     const TransferFunction& userTf() const;
@@ -174,6 +193,10 @@ private:
     void buildStatusBar();
     void buildMenus();
     void restoreSettings();
+    ViewState currentViewState() const;
+    void recordViewState();
+    void applyViewState(const ViewState& s);
+    void refreshUndoActions();
     // The render size that fills `view` at one image pixel per device pixel: its shorter side (the
     // square image is fitted into it), rounded up to 16 px so a resize drag is not a render per pixel.
     static int fittedRenderSize(const QWidget& view);
@@ -215,6 +238,9 @@ private:
     double exposure_ = 0;
     int renderSize_ = 384;
     bool fitSize_ = true;
+    ViewHistory<ViewState> history_;
+    bool restoringView_ = false;
+    QAction *undoAction_ = nullptr, *redoAction_ = nullptr;
     // Seconds per pixel of the last preview of each operator (bind and render, at the preview step),
     // for the open study and renderer: what previewSize() sizes the next one by.
     std::map<Operator, double> previewCost_;

@@ -93,6 +93,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         patientId_ = series->patientId;
         seriesLabel_ = series->label;
         tfs_.clear();
+        history_.clear();  // a new study: the old one's views do not apply
         last_.reset();
         lastFull_.reset();
         pendingImageEqualize_ = false;

@@ -212,6 +212,10 @@ void MainWindow::setProfile(const QString& name) {
     const double s = double(p->jndSteps()) / std::max(1, profile_->jndSteps());
     for (auto& [op, tf] : tfs_) tf.level = scaleLevels(tf.level, s);
     budget_ = std::min(budget_ * s, double(p->jndSteps() - 1));
+    history_.transform([&](ViewState& v) {
+        v.tf.level = scaleLevels(v.tf.level, s);
+        v.budget = std::min(v.budget * s, double(p->jndSteps() - 1));
+    });
     profile_ = p;
     if (profileBox_->currentText() != name) {
         profileBox_->blockSignals(true);

@@ -100,6 +100,7 @@ void MainWindow::setSliceConvention(SliceConvention c) {
 void MainWindow::requestRender(bool preview) {
     if (!fields_) return;
     if (!tfs_.count(op_)) tfs_[op_] = defaultTf(op_);
+    if (!preview) recordViewState();
     RenderJob job;
     job.fields = fields_;
     job.profile = profile_;

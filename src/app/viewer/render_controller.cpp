@@ -9,13 +9,6 @@
 
 namespace hdrvr::viewer {
 
-namespace {
-bool sameView(const Camera& a, const Camera& b) {
-    return a.projection == b.projection && a.azimuth_deg == b.azimuth_deg && a.elevation_deg == b.elevation_deg &&
-           a.zoom == b.zoom && a.fov_deg == b.fov_deg && a.width == b.width && a.height == b.height;
-}
-}  // namespace
-
 RenderController::RenderController(std::unique_ptr<VolumeRenderer> renderer, QObject* parent)
     : QObject(parent), renderer_(std::move(renderer)), name_(QString::fromStdString(renderer_->name())) {
     // One worker: a newer job waits for the cancelled one to unwind (a few rows of work).
@@ -90,7 +83,7 @@ void RenderController::run(std::uint64_t id, RenderJob job) {
         if (kindOf(job.op) == OperatorKind::Max) {
             std::lock_guard lock(cacheMutex_);
             if (lastMax_ && lastMaxFields_ == job.fields && lastMax_->op == job.op &&
-                sameView(lastMax_->camera, job.camera) && !job.preview)
+                lastMax_->camera == job.camera && !job.preview)
                 previous = lastMax_;
         }
         if (job.lead && !previous && !job.preview) {

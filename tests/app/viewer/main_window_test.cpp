@@ -341,6 +341,55 @@ TEST_F(MainWindowTest, TheRenderSizeFollowsTheViewUntilTheUserFixesIt) {
     EXPECT_EQ(w->lastOutput()->result.luminance.width, 144);
 }
 
+// Ctrl+Z / Ctrl+Shift+Z step back and forth through the reader's choices — a TF edit, an operator,
+// a rotation — and each step renders the restored view.
+TEST_F(MainWindowTest, UndoAndRedoRestoreTheTfTheOperatorAndTheCamera) {
+    const TransferFunction tf0 = w->userTf();
+    const Camera cam0 = w->renderView()->camera();
+    dragPoint(w->tfEditor(), 1, QPointF(0, -40));
+    ASSERT_TRUE(waitForFullRender(*w));
+    const TransferFunction tf1 = w->userTf();
+    ASSERT_FALSE(tf1 == tf0);
+    w->setOperator(Operator::MaxValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    Camera turned = w->renderView()->camera();
+    turned.azimuth_deg += 40;
+    w->renderView()->setCamera(turned);
+    ASSERT_TRUE(waitForFullRender(*w));
+
+    w->activateWindow();  // shortcuts go to the active window
+    ASSERT_TRUE(QTest::qWaitForWindowActive(w.get()));
+    const auto press = [&](QKeySequence keys) {
+        QTest::keySequence(w.get(), keys);
+        ASSERT_TRUE(waitForFullRender(*w));
+    };
+    ASSERT_TRUE(w->canUndoView());
+    press(QKeySequence(Qt::CTRL | Qt::Key_Z));  // the rotation
+    EXPECT_EQ(w->renderView()->camera().azimuth_deg, cam0.azimuth_deg);
+    EXPECT_EQ(w->lastOutput()->camera.azimuth_deg, cam0.azimuth_deg) << "the restored view is rendered";
+    EXPECT_EQ(w->currentOperator(), Operator::MaxValue);
+    press(QKeySequence(Qt::CTRL | Qt::Key_Z));  // the operator
+    EXPECT_EQ(w->currentOperator(), Operator::Dvr);
+    EXPECT_EQ(w->lastOutput()->op, Operator::Dvr);
+    EXPECT_TRUE(w->userTf() == tf1);
+    press(QKeySequence(Qt::CTRL | Qt::Key_Z));  // the TF edit
+    EXPECT_TRUE(w->userTf() == tf0);
+    EXPECT_TRUE(w->tfEditor()->transferFunction() == tf0) << "the editor shows the restored TF";
+    EXPECT_FALSE(w->canUndoView());
+    press(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
+    EXPECT_TRUE(w->userTf() == tf1);
+    press(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
+    EXPECT_EQ(w->currentOperator(), Operator::MaxValue);
+    press(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
+    EXPECT_EQ(w->renderView()->camera().azimuth_deg, turned.azimuth_deg);
+    EXPECT_FALSE(w->canRedoView());
+    // A new change after an undo starts a new branch: redo has nothing left.
+    press(QKeySequence(Qt::CTRL | Qt::Key_Z));
+    w->setOperator(Operator::SumValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_FALSE(w->canRedoView());
+}
+
 TEST_F(MainWindowTest, TheCancelButtonStopsARender) {
     const auto before = w->lastOutput();
     int updates = 0;
