@@ -54,7 +54,76 @@ struct Opts {
     std::string focus;  // LO:HI value range for focus-context
     std::string renderer = kCpuRaycasterName, factorization = "jnd-optimal";
     bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
+    std::string crop, slab;
+    std::vector<std::string> clips;
 };
+
+// "A,B,…" as `count` finite numbers separated by `sep`, or nullopt.
+std::optional<std::vector<double>> parseNumbers(const std::string& text, size_t count, const char* seps) {
+    std::vector<double> v;
+    size_t at = 0;
+    for (size_t i = 0; i < count; ++i) {
+        const size_t end = i + 1 < count ? text.find(seps[i], at) : text.size();
+        if (end == std::string::npos) return std::nullopt;
+        const std::string part = text.substr(at, end - at);
+        size_t used = 0;
+        double x = 0;
+        try {
+            x = std::stod(part, &used);
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+        if (used != part.size() || !std::isfinite(x)) return std::nullopt;
+        v.push_back(x);
+        at = end + 1;
+    }
+    return v;
+}
+
+// --crop, --clip (repeatable) and --slab as render cuts; InputError naming the option, the value and
+// what it takes.
+Cuts parseCuts(const Opts& o) {
+    Cuts c;
+    if (!o.crop.empty()) {
+        const auto v = parseNumbers(o.crop, 6, ":,:,:");
+        if (!v) throw InputError("--crop '" + o.crop + "' is not X0:X1,Y0:Y1,Z0:Z1 (six finite numbers, mm in LPS patient coordinates)");
+        c.crop = CropBox{{(*v)[0], (*v)[2], (*v)[4]}, {(*v)[1], (*v)[3], (*v)[5]}};
+        for (int d = 0; d < 3; ++d)
+            if (!(c.crop->lo[d] <= c.crop->hi[d]))
+                throw InputError("--crop '" + o.crop + "': the " + std::string(1, "XYZ"[d]) + " range " + formatNumber(c.crop->lo[d]) +
+                                 ":" + formatNumber(c.crop->hi[d]) + " mm is empty; expected LOW:HIGH with LOW <= HIGH");
+    }
+    if (o.clips.size() > size_t(kMaxClipPlanes))
+        throw InputError("--clip given " + std::to_string(o.clips.size()) + " times; at most " + std::to_string(kMaxClipPlanes) + " clip planes");
+    for (const std::string& text : o.clips) {
+        const auto v = parseNumbers(text, 4, ",,,");
+        if (!v) throw InputError("--clip '" + text + "' is not NX,NY,NZ,D (four finite numbers: keep NX·x + NY·y + NZ·z >= D, mm in LPS)");
+        if ((*v)[0] == 0 && (*v)[1] == 0 && (*v)[2] == 0)
+            throw InputError("--clip '" + text + "': the normal NX,NY,NZ is zero; expected a non-zero vector");
+        c.clips.push_back({{(*v)[0], (*v)[1], (*v)[2]}, (*v)[3]});
+    }
+    if (!o.slab.empty()) {
+        const auto v = parseNumbers(o.slab, 4, ",,:");
+        if (!v) throw InputError("--slab '" + o.slab + "' is not X,Y,Z:THICKNESS (four finite numbers, mm in LPS patient coordinates)");
+        if (!((*v)[3] > 0)) throw InputError("--slab '" + o.slab + "': thickness " + formatNumber((*v)[3]) + " mm; expected > 0 mm");
+        c.slab = Slab{{(*v)[0], (*v)[1], (*v)[2]}, (*v)[3], std::nullopt};
+    }
+    checkCuts(c);
+    return c;
+}
+
+// report.json's record of the cuts (empty object: none).
+nlohmann::json cutsJson(const Cuts& c, const Vec3& viewDir) {
+    nlohmann::json j = nlohmann::json::object();
+    if (c.crop) j["crop_mm"] = {{"lo", c.crop->lo}, {"hi", c.crop->hi}};
+    if (!c.clips.empty()) {
+        nlohmann::json clips = nlohmann::json::array();
+        for (const HalfSpace& h : c.clips) clips.push_back({{"normal", h.normal}, {"offset", h.offset}});
+        j["clip"] = clips;
+    }
+    if (c.slab) j["slab"] = {{"centre_mm", c.slab->centre}, {"thickness_mm", c.slab->thickness_mm}, {"normal", c.slab->normal.value_or(viewDir)}};
+    return j;
+}
 
 // The user TF that selects the focus for focus-context: a JND ramp over LO … HI (value units), zero
 // elsewhere; without --focus, from the Otsu threshold of the value histogram to the maximum.
@@ -134,6 +203,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--shading", o->shading, "Phong shading limited to this many JNDs (0: off)")->capture_default_str();
     sub->add_option("--focus", o->focus, "focus-context: value range LO:HI of the focus (default: Otsu threshold … max)");
     sub->add_option("--context-budget", o->budget, "focus-context: JNDs reserved for context")->capture_default_str();
+    sub->add_option("--crop", o->crop, "Keep the box X0:X1,Y0:Y1,Z0:Z1 (mm, LPS patient coordinates)");
+    sub->add_option("--clip", o->clips, "Keep the half-space NX·x + NY·y + NZ·z >= D, given as NX,NY,NZ,D (mm, LPS; repeatable, at most 6)");
+    sub->add_option("--slab", o->slab, "Keep a slab X,Y,Z:THICKNESS perpendicular to the viewing direction, centred on the patient point X,Y,Z (mm)");
     sub->add_flag("--json", o->json, "Print report.json on stdout");
     // An unknown name is a usage error (exit 2); a renderer this build lacks, an input error (exit 3).
     sub->add_option("--renderer", o->renderer, app::renderers().help())
@@ -151,6 +223,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             throw InputError("--tf " + o->tf + ": preset '" + preset->name + "' is for operator " + toString(preset->op) +
                              ", not " + o->op + " (leave out --operator to use the preset's)");
         const auto [w, h] = parseImageSize(o->size);
+        const Cuts cuts = parseCuts(*o);
         const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
         // fields, the tables): a cancel is looked for between them, so it is heard within a second.
@@ -213,6 +286,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         rs.progress = app::cliProgress();
         rs.step_voxels = o->step;
         rs.preintegrate = !o->plain;
+        rs.cuts = cuts;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
             throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");
         if (o->shading > 0) {
@@ -280,6 +354,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 {"volume", {{"dims", in.volume->dims}, {"spacing_mm", in.volume->spacing_mm}}},
                 {"camera", {{"width", w}, {"height", h}, {"azimuth_deg", o->azimuth}, {"elevation_deg", o->elevation},
                             {"zoom", o->zoom}, {"projection", o->perspective ? "perspective" : "orthographic"}}},
+                {"cuts", cutsJson(cuts, CameraRig(cam, *in.volume).forward())},
                 {"jnd_min", profile.jndMin().value},
                 {"jnd_max", profile.jndMax().value},
                 {"jnd_steps", profile.jndSteps()},

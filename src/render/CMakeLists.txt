@@ -8,6 +8,7 @@ add_library(hdrvr_render STATIC
   transfer_function.cpp
   auto_tf.cpp
   camera.cpp
+  cuts.cpp
   volume_renderer.cpp
   renderer_registry.cpp
   chroma.cpp

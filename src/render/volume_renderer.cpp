@@ -18,6 +18,7 @@ void checkRenderSettings(const RenderSettings& s) {
                          "; expected a transmittance in [0, 1)");
     if (s.shading.enabled && !(s.shading.limit_jnd >= 0 && std::isfinite(s.shading.limit_jnd)))
         throw InputError("render: shading limit " + std::to_string(s.shading.limit_jnd) + " JND; expected >= 0 JND");
+    checkCuts(s.cuts);
 }
 
 void checkRenderSettings(const RenderSettings& s, const Camera& camera, const Volume& volume) {

@@ -6,6 +6,7 @@
 #include "core/image.h"
 #include "core/progress.h"
 #include "render/camera.h"
+#include "render/cuts.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
 
@@ -35,6 +36,8 @@ struct RenderSettings {
     // its kinks): more samples, but O(h²) instead of O(h) convergence on sharp data (see bench accuracy).
     bool split_at_cells = true;
     Shading shading;
+    // Crop box, clip planes, thick slab (render/cuts.h); none by default.
+    Cuts cuts;
     // Fraction of rows done, called from the render's threads one call at a time (a GUI marshals it to
     // its own thread); returning false cancels: render() then throws Cancelled.
     ProgressCallback progress;
@@ -61,7 +64,7 @@ constexpr double kMinStepVoxels = 1.0 / 32;
 constexpr double kMaxRenderSamples = 1e11;
 
 // InputError for settings no renderer takes: a step outside [1/16, 64] voxels, an early termination
-// outside [0, 1), a negative or non-finite shading limit. Every renderer calls it first.
+// outside [0, 1), a negative or non-finite shading limit, cuts checkCuts refuses. Every renderer calls it first.
 void checkRenderSettings(const RenderSettings& s);
 // The same, and InputError when the render of `volume` by `camera` would take more than
 // kMaxRenderSamples samples (the estimate is in the message).

@@ -1,5 +1,7 @@
 // `hdrvr render` end to end: every operator and TF kind writes the documented files and report
 // fields; bad input and unwritable output give the documented exit codes (cli.h).
+#include "hdr/io/image_io.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +19,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using hdrvr::ExrImage;
+using hdrvr::PngImage;
+using hdrvr::readExr;
+using hdrvr::readPng;
 
 const fs::path kTooth = fs::path(HDRVR_SHARED_DATA) / "vol_tooth/tooth_103x94x161_uint8.raw";
 
@@ -95,6 +101,79 @@ TEST(RenderCli, BadInputAndOutputGiveTheDocumentedExitCodes) {
     EXPECT_EQ(run("render --raw " + toothSpec() + " --tf max-only.json --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --operator max-value --tf focus-context --size 8x8"), 3);
     EXPECT_EQ(run("render --raw " + toothSpec() + " --size 8x8 --step 1 --out /proc/hdrvr-cannot-write"), 4);
+}
+
+// stdout and stderr of a run, and its exit code.
+std::pair<int, std::string> runCaptured(const std::string& args) {
+    const fs::path log = fs::temp_directory_path() / ("hdrvr_render_cli_log_" + std::to_string(getpid()));
+    const std::string cmd = std::string(HDRVR_BIN_DIR) + "/hdrvr " + args + " > " + log.string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    fs::remove(log);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+TEST(RenderCli, CropClipAndSlabCutTheVolumeAndAreRecorded) {
+    // The tooth (103 × 94 × 161 voxels of 1 mm, x from 0 to 102 mm), seen along +y: 40 px columns of
+    // 2R/40 = 5.33 mm about x = 51 mm. --crop keeps x >= 52.6 mm, between the rays of columns 19 and
+    // 20: columns 0 … 19 are black on the display (the drive of a pixel no ray hits), columns 20 … 39
+    // the uncropped render's, exactly.
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path base = fs::temp_directory_path() / "hdrvr_render_cli_cuts";
+    fs::remove_all(base);
+    const std::string common = "render --raw " + toothSpec() + " --operator max-value --profile lcd-medical-800 --size 40x40 --step 1 --out ";
+    ASSERT_EQ(run(common + (base / "whole").string()), 0);
+    ASSERT_EQ(run(common + (base / "crop").string() + " --crop 52.6:1000,-1000:1000,-1000:1000"), 0);
+    const ExrImage whole = readExr(base / "whole/luminance.exr"), crop = readExr(base / "crop/luminance.exr");
+    const PngImage drive = readPng(base / "crop/display.png");
+    ASSERT_EQ(crop.luminance.width, 40);
+    const float black = whole.luminance.data[0];  // the corner: no ray meets the volume
+    const std::uint16_t blackDrive = drive.samples[0];
+    int blackened = 0;
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 40; ++x) {
+            const size_t i = size_t(y) * 40 + x;
+            if (x < 20) {
+                EXPECT_EQ(crop.luminance.data[i], black) << x << "," << y;
+                EXPECT_EQ(drive.samples[i * size_t(drive.channels)], blackDrive) << x << "," << y;
+                blackened += whole.luminance.data[i] > black;
+            } else {
+                EXPECT_EQ(crop.luminance.data[i], whole.luminance.data[i]) << x << "," << y;
+            }
+        }
+    EXPECT_GT(blackened, 200);
+    const auto rep = readJson(base / "crop/report.json");
+    EXPECT_EQ(rep["render"]["cuts"]["crop_mm"]["lo"][0], 52.6);
+    EXPECT_EQ(rep["render"]["cuts"]["crop_mm"]["hi"][2], 1000);
+    EXPECT_TRUE(readJson(base / "whole/report.json")["render"]["cuts"].empty());
+
+    ASSERT_EQ(run(common + (base / "cuts").string() + " --clip 1,0,0,30 --clip 0,0,-2,-200 --slab 51,47,80:12.5"), 0);
+    const auto cuts = readJson(base / "cuts/report.json")["render"]["cuts"];
+    ASSERT_EQ(cuts["clip"].size(), 2u);
+    EXPECT_EQ(cuts["clip"][1]["normal"][2], -2);
+    EXPECT_EQ(cuts["clip"][1]["offset"], -200);
+    EXPECT_EQ(cuts["slab"]["thickness_mm"], 12.5);
+    EXPECT_EQ(cuts["slab"]["centre_mm"][1], 47);
+    EXPECT_NEAR(cuts["slab"]["normal"][1].get<double>(), 1.0, 1e-12);  // the viewing direction, +y
+
+    // Bad values: exit 3, the option, the value and what it takes named.
+    struct Bad { std::string args, says; };
+    std::string sevenClips;
+    for (int i = 0; i < 7; ++i) sevenClips += " --clip 1,0,0," + std::to_string(i);
+    for (const Bad& b : {Bad{" --crop 1:2,3:4", "--crop '1:2,3:4' is not X0:X1,Y0:Y1,Z0:Z1"},
+                         Bad{" --crop 5:1,0:1,0:1", "the X range 5:1 mm is empty"},
+                         Bad{" --crop 0:1,0:1,0:nan", "is not X0:X1,Y0:Y1,Z0:Z1"},
+                         Bad{" --clip 0,0,0,5", "--clip '0,0,0,5': the normal NX,NY,NZ is zero"},
+                         Bad{" --clip 1,0,x,5", "--clip '1,0,x,5' is not NX,NY,NZ,D"}, Bad{sevenClips, "--clip given 7 times"},
+                         Bad{" --slab 1,2,3:0", "--slab '1,2,3:0': thickness 0 mm"},
+                         Bad{" --slab 1,2,3", "--slab '1,2,3' is not X,Y,Z:THICKNESS"}}) {
+        const auto [code, text] = runCaptured(common + (base / "bad").string() + b.args);
+        EXPECT_EQ(code, 3) << b.args;
+        EXPECT_NE(text.find(b.says), std::string::npos) << b.args << ": " << text;
+        EXPECT_FALSE(fs::exists(base / "bad" / "report.json")) << b.args;
+    }
+    fs::remove_all(base);
 }
 
 // The importer's warnings reach stderr and report.json; the input's path is stored only when asked.

@@ -1,7 +1,7 @@
 # src/render: the operator table, the renderer registry, fields, TFs, cameras, MPR and measurements.
 hdrvr_add_test(render_tests
   SOURCES operators_test.cpp renderer_registry_test.cpp derived_fields_test.cpp transfer_function_test.cpp auto_tf_test.cpp
-          camera_test.cpp mpr_test.cpp slice_measure_test.cpp
+          camera_test.cpp cuts_test.cpp mpr_test.cpp slice_measure_test.cpp
   LIBS hdrvr::render_cpu hdrvr::hdr_io LABELS unit)
 # The orientation matrix: phantom DICOM series in every orientation through the importer, reformatted
 # (mpr) and rendered; the shared real heads.

@@ -38,6 +38,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     S.chroma = t.chroma;
     S.pad = fields.hasPadding();
     S.sh = s.shading;
+    S.cuts = cutHalfSpaces(s.cuts, rig.forward());
     const bool preint = s.preintegrate && !isMax && !S.context;
 
     const cpu::Grid g(fields.field(t.operand), vol);

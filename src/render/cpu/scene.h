@@ -36,6 +36,7 @@ struct Scene {
     bool pad = false, chroma = false, shading = false, context = false;
     bool stepMarch = false;  // DVR/sum, plain: step by samples (marchSteps) rather than cells
     Shading sh;
+    std::vector<HalfSpace> cuts;  // RenderSettings::cuts as half-spaces (none: the whole voxel box)
     RenderResult* out = nullptr;
     std::vector<double>* sumAcc = nullptr;
     // Asked before each row of a tile: false stops the tile (the render is being cancelled). Null: go on.

@@ -56,6 +56,10 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
             t0 = std::max(t0, ta);
             t1 = std::min(t1, tb);
         }
+        // Cuts narrow the segment in the same ray parameter (mm along the unit LPS direction), so every
+        // march below starts and ends exactly at the cut planes.
+        bool cutStart = false, cutEnd = false;
+        if (!miss && !S.cuts.empty() && !clipRayInterval(S.cuts, ray.origin, ray.dir, t0, t1, cutStart, cutEnd)) miss = true;
         if (miss || !(t1 > t0)) {
             maxRow[x - x0] = -std::numeric_limits<float>::infinity();  // no hit: no guess for the next rays
             continue;
@@ -85,6 +89,18 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 run(lower);
                 if (!(r.hit && r.maxX > lower)) run(none);
             }
+            // The kept segment is closed: the value at a cut is part of it (a ramp cut mid-cell has its
+            // maximum there, which the steps' midpoints never reach).
+            auto endSample = [&](double te) {
+                const double px = o[0] + te * dv[0], py = o[1] + te * dv[1], pz = o[2] + te * dv[2];
+                ++n.samples;
+                if (S.pad && S.fields->isPaddingAt(px, py, pz)) return;
+                const float xv = g.sample(px, py, pz);
+                if (!r.hit || xv > r.maxX) r.maxX = xv;
+                r.hit = true;
+            };
+            if (cutStart) endSample(t0);
+            if (cutEnd) endSample(t1);
             maxRow[x - x0] = r.hit ? r.maxX : -std::numeric_limits<float>::infinity();
         } else {
             run(-std::numeric_limits<float>::infinity());  // (no guess: DVR and sum skip by the TF alone)

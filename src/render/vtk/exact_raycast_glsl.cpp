@@ -275,6 +275,21 @@ bool hd_piece(float a, float b, bool planeAtB) {
 #endif
 }
 
+#if HD_KIND == 2
+// Max: the value at a cut end of the ray's segment (s, mm from the entry), which is part of the kept
+// closed segment (CpuRaycaster's castTile).
+void hd_cutEndSample(float s) {
+  vec3 p = hd_o + s * hd_dv;
+  hd_samples += 1.0;
+#if HD_PADDING
+  if (hd_isPad(p)) return;
+#endif
+  float xv = hd_sample(p, HD_Z_OPERAND);
+  if (!hd_hit || xv > hd_maxX) hd_maxX = xv;
+  hd_hit = true;
+}
+#endif
+
 void hd_castRay() {
   float W = hd_size.x, H = hd_size.y;
   // Pixel centres; CPU rows run downwards. hd_mirror: the volume's axes are left-handed, so VTK's
@@ -310,6 +325,22 @@ void hd_castRay() {
     if (ta > tb) { float s = ta; ta = tb; tb = s; }
     t0 = max(t0, ta);
     t1 = min(t1, tb);
+  }
+  // Cuts (render/cuts.h) narrow the segment in the same parameter, as CpuRaycaster's clipRayInterval.
+  bool cutA = false, cutB = false;
+  for (int i = 0; i < hd_nCuts; ++i) {
+    float nd = dot(hd_cuts[i].xyz, dv), rest = hd_cuts[i].w - dot(hd_cuts[i].xyz, o);
+    if (nd == 0.0) {
+      if (rest > 0.0) miss = true;
+      continue;
+    }
+    float tc = rest / nd;
+    if (nd > 0.0) {
+      if (tc > t0) { t0 = tc; cutA = true; }
+    } else if (tc < t1) {
+      t1 = tc;
+      cutB = true;
+    }
   }
   if (miss || !(t1 > t0)) return;
   hd_o = (o + t0 * dv) + hd_C;  // the entry point; from here on s = mm from the entry
@@ -394,6 +425,10 @@ void hd_castRay() {
 #endif
     if (hd_piece(a, tb, false)) done = true;
   }
+#if HD_KIND == 2
+  if (cutA) hd_cutEndSample(0.0);
+  if (cutB) hd_cutEndSample(len);
+#endif
 #if HD_KIND == 0
   hd_result.r = hd_I;
 #elif HD_KIND == 1

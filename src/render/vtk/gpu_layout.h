@@ -27,6 +27,7 @@ enum class Uniform : int {
     TexDims, Cells, Block,                                                         // texture, macro cells
     Ambient, Diffuse, Specular, Shininess,                                         // shading
     H, Eps, X0, Dx, GX0, GDx,                                                      // march, tables
+    CutCount, CutPlanes,                                                           // cuts
     Count
 };
 struct UniformInfo {
@@ -71,6 +72,8 @@ inline constexpr std::array<UniformInfo, static_cast<std::size_t>(Uniform::Count
     {Uniform::Dx, "hd_dx", "node spacing of the quantity's table, operand units"},
     {Uniform::GX0, "hd_gx0", "first node of the context table, gradient units"},
     {Uniform::GDx, "hd_gdx", "node spacing of the context table, gradient units"},
+    {Uniform::CutCount, "hd_nCuts", "cut half-spaces in use (render/cuts.h)"},
+    {Uniform::CutPlanes, "hd_cuts", "cut half-spaces m·q >= w, q in voxels relative to hd_C (|m| = 1; kMaxCutHalfSpaces rows)"},
 }};
 constexpr const char* uniformName(Uniform u) { return kUniforms[static_cast<std::size_t>(u)].name; }
 

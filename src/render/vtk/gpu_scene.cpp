@@ -420,6 +420,21 @@ void GpuScene::setView(const DerivedFields& fields, const RenderTables& t, const
     u->SetUniformf(uniformName(Uniform::Dx), float(t.quantity.dx));
     u->SetUniformf(uniformName(Uniform::GX0), float(context ? t.context_quantity.x0 : 0.0));
     u->SetUniformf(uniformName(Uniform::GDx), float(context ? t.context_quantity.dx : 1.0));
+    // Cuts in the shader's frame: with x = origin + Σ_d p_d·spacing_d·axis_d (p the voxel index) and
+    // p = C + q, n·x ≥ off is m·q ≥ off − n·origin − m·C, m_d = spacing_d·(n·axis_d); scaled to
+    // |m| = 1 (in double here, so the float uniforms carry numbers of the volume's size).
+    const std::vector<HalfSpace> cuts = cutHalfSpaces(s.cuts, rig.forward());
+    float planes[kMaxCutHalfSpaces][4] = {};
+    for (size_t i = 0; i < cuts.size(); ++i) {
+        Vec3 m;
+        for (int d = 0; d < 3; ++d) m[d] = vol.spacing_mm[d] * dot3(cuts[i].normal, vol.axis[d]);
+        const Vec3 C{0.5 * (vol.dims[0] - 1), 0.5 * (vol.dims[1] - 1), 0.5 * (vol.dims[2] - 1)};
+        const double len = std::sqrt(dot3(m, m)), w = cuts[i].offset - dot3(cuts[i].normal, vol.origin_mm) - dot3(m, C);
+        for (int d = 0; d < 3; ++d) planes[i][d] = float(m[d] / len);
+        planes[i][3] = float(w / len);
+    }
+    u->SetUniformi(uniformName(Uniform::CutCount), int(cuts.size()));
+    u->SetUniform4fv(uniformName(Uniform::CutPlanes), kMaxCutHalfSpaces, planes);
     impl_->mapper->SetSampleDistance(static_cast<float>(h));
     impl_->kind = t.kind;
     impl_->chroma = chroma;

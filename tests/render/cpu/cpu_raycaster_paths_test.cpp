@@ -39,6 +39,33 @@ TransferFunction boneTf(double steps) {
     return tf;
 }
 
+// The plain march: no empty-space skipping, no early termination.
+RenderSettings plainMarch(double step, bool split, bool preint) {
+    RenderSettings s;
+    s.step_voxels = step;
+    s.split_at_cells = split;
+    s.preintegrate = preint;
+    s.early_termination = 0;
+    s.empty_space_skipping = false;
+    return s;
+}
+
+// A skipping render `b` against the plain march `a`: fewer samples, within 1e-3 JND (positions along a
+// run of uniform steps are accumulated, not recomputed: a few ulps), the same hits and projected maxima
+// within 1e-3 operand units (HU or HU/mm).
+void expectThePlainMarch(const RenderResult& b, const RenderResult& a, const RenderTables& t, const std::string& what) {
+    EXPECT_LT(b.samples, a.samples) << what;
+    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 1e-3) << what;
+    EXPECT_EQ(nonFiniteCount(b.luminance), 0u) << what;
+    if (t.kind == OperatorKind::Max) {
+        EXPECT_EQ(a.hit, b.hit) << what;
+        float worst = 0;
+        for (size_t i = 0; i < a.projected.data.size(); ++i)
+            worst = std::max(worst, std::abs(a.projected.data[i] - b.projected.data[i]));
+        EXPECT_LT(worst, 1e-3f) << what;
+    }
+}
+
 TEST(CpuRaycasterPaths, SkippingGivesThePlainMarchOnTheCtHead) {
     if (!std::filesystem::exists(kHead)) GTEST_SKIP() << "shared data not found at " << kHead;
     const auto p = test::profile();
@@ -54,12 +81,7 @@ TEST(CpuRaycasterPaths, SkippingGivesThePlainMarchOnTheCtHead) {
         for (bool split : {false, true})
             for (bool preint : {false, true})
                 for (double step : {0.7, 2.0}) {
-                    RenderSettings plain;
-                    plain.step_voxels = step;
-                    plain.split_at_cells = split;
-                    plain.preintegrate = preint;
-                    plain.early_termination = 0;
-                    plain.empty_space_skipping = false;
+                    const RenderSettings plain = plainMarch(step, split, preint);
                     RenderSettings skip = plain;
                     skip.empty_space_skipping = true;
                     const auto a = rc.render(fields, t, camera(), plain);
@@ -67,18 +89,55 @@ TEST(CpuRaycasterPaths, SkippingGivesThePlainMarchOnTheCtHead) {
                     const std::string what = std::string(toString(c.op)) + (split ? " split" : "") +
                                              (preint ? " preint" : "") + " step " + std::to_string(step);
                     EXPECT_GT(b.skipped_samples, 0u) << what;
-                    EXPECT_LT(b.samples, a.samples) << what;
-                    // Positions along a run of uniform steps are accumulated, not recomputed: a few ulps.
-                    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 1e-3) << what;
-                    EXPECT_EQ(nonFiniteCount(b.luminance), 0u) << what;
-                    if (t.kind == OperatorKind::Max) {
-                        EXPECT_EQ(a.hit, b.hit) << what;
-                        float worst = 0;
-                        for (size_t i = 0; i < a.projected.data.size(); ++i)
-                            worst = std::max(worst, std::abs(a.projected.data[i] - b.projected.data[i]));
-                        EXPECT_LT(worst, 1e-3f) << what;  // operand units (HU or HU/mm)
-                    }
+                    expectThePlainMarch(b, a, t, what);
                 }
+    }
+}
+
+TEST(CpuRaycasterPaths, CutsGiveThePlainMarchOnTheCtHead) {
+    // Crop box, an oblique clip plane and a thick slab, all at non-integer voxel positions, so every
+    // march starts and ends mid-cell: each shortcut (empty-space skipping, the uniform-step loop, the
+    // cell and step marches, max's neighbour guess) against the plain march under the same cuts.
+    // Tolerance as without cuts: 1e-3 JND max, 1e-3 operand units for the projected maxima.
+    if (!std::filesystem::exists(kHead)) GTEST_SKIP() << "shared data not found at " << kHead;
+    const auto p = test::profile();
+    DerivedFields fields(head());
+    const Volume& v = fields.volume();
+    const Vec3 c = volumeCentre(v);
+    Cuts cuts[3];
+    cuts[0].crop = CropBox{{c[0] - 61.3, c[1] - 47.7, c[2] - 33.1}, {c[0] + 39.9, c[1] + 70.2, c[2] + 20.6}};
+    cuts[1].clips = {HalfSpace{{0.6, -0.3, 0.74}, 0.6 * c[0] - 0.3 * c[1] + 0.74 * c[2] + 3.3},
+                     HalfSpace{{-1, 0, 0}, -(c[0] + 51.7)}};
+    cuts[2].slab = Slab{{c[0] + 2.2, c[1] - 3.1, c[2] + 1.7}, 21.7, std::nullopt};
+    CpuRaycaster rc;
+    struct Case { Operator op; TransferFunction tf; };
+    const Case cases[] = {{Operator::Dvr, boneTf(p.jndSteps())},
+                          {Operator::SumValue, boneTf(p.jndSteps())},
+                          {Operator::MaxValue, linearRamp(fields, Operand::Value, p)}};
+    for (const Case& cs : cases) {
+        const RenderTables t = bind(cs.tf, p, cs.op, fields);
+        for (int ci = 0; ci < 3; ++ci)
+            for (bool split : {false, true})
+                for (bool preint : {false, true})
+                    for (double step : {0.7, 2.0}) {
+                        if (t.kind == OperatorKind::Max && preint) continue;  // (max is never pre-integrated)
+                        RenderSettings plain = plainMarch(step, split, preint);
+                        plain.cuts = cuts[ci];
+                        RenderSettings skip = plain;
+                        skip.empty_space_skipping = true;
+                        const auto a = rc.render(fields, t, camera(), plain);
+                        const auto b = rc.render(fields, t, camera(), skip);
+                        const std::string what = std::string(toString(cs.op)) + " cut " + std::to_string(ci) + (split ? " split" : "") +
+                                                 (preint ? " preint" : "") + " step " + std::to_string(step);
+                        if (!split && !preint && step == 2.0) {  // once per cut: it cuts something away
+                            RenderSettings whole = plain;
+                            whole.cuts = {};
+                            const auto w = rc.render(fields, t, camera(), whole);
+                            EXPECT_LT(a.samples, w.samples) << what;
+                            EXPECT_NE(a.luminance.data, w.luminance.data) << what << ": the cut must change the image";
+                        }
+                        expectThePlainMarch(b, a, t, what);
+                    }
     }
 }
 

@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -224,6 +225,43 @@ TEST(VtkGpuRenderer, MatchesCpuOnStanfordCtHead) {
     // Step 1 voxel (1 mm; the default is 1/4) to keep the run short on llvmpipe; both paths use the same
     // step and the default cell splitting, pre-integration and skipping.
     runOperatorSuite("cthead", vol, 1300, 2600, 1.0, false);
+}
+
+// Crop box, clip planes and thick slab (render/cuts.h) on the synthetic head, whose axes are rotated
+// and spacing anisotropic (the shader takes the planes in its voxel frame): CPU = GPU within 1 JND
+// at p99 and 3 JND max, as without cuts, and each cut visibly changes the image (p99 > 3 JND vs uncut).
+TEST(VtkGpuRenderer, MatchesCpuUnderCropClipAndSlab) {
+    const auto p = test::profile();
+    DerivedFields fields(syntheticHead());
+    const Volume& v = fields.volume();
+    const Vec3 c = volumeCentre(v);
+    Cuts crop, clip, slab, all;
+    crop.crop = CropBox{{c[0] - 61.3, c[1] - 77.7, c[2] - 33.1}, {c[0] + 19.9, c[1] + 70.2, c[2] + 40.6}};
+    clip.clips = {HalfSpace{{0.6, -0.3, 0.74}, 0.6 * c[0] - 0.3 * c[1] + 0.74 * c[2] + 3.3}, HalfSpace{{0, 0, -1}, -(c[2] + 30.7)}};
+    slab.slab = Slab{{c[0] + 2.2, c[1] - 3.1, c[2] + 1.7}, 31.7, std::nullopt};
+    all.crop = CropBox{{c[0] - 95.3, c[1] - 77.7, c[2] - 43.1}, {c[0] + 19.9, c[1] + 70.2, c[2] + 40.6}};  // the skull's left side kept
+    all.clips = {HalfSpace{{-0.6, 0.3, -0.74}, -clip.clips[0].offset}};  // the other side of the first clip plane
+    all.slab = Slab{slab.slab->centre, 61.3, Vec3{0.2, 1, -0.1}};
+    Camera cam = camera512(25, 15);
+    cam.width = cam.height = 256;
+    RenderSettings s;
+    s.step_voxels = 0.5;
+    const double top = p.jndSteps();
+    const auto dvr = bind(linearRamp(Operand::Value, 200, 1500, 0.9 * top), p, Operator::Dvr, fields);
+    const auto sum = bind(jndHistogramEqualize(fields, Operand::Value, p), p, Operator::SumValue, fields);
+    const auto mip = bind(linearRamp(fields, Operand::Value, p), p, Operator::MaxValue, fields);
+    struct Case { const char* name; const RenderTables* t; const Cuts* cuts; };
+    for (const Case& k : {Case{"dvr crop", &dvr, &crop}, Case{"sum-value clip", &sum, &clip}, Case{"max-value slab", &mip, &slab},
+                          Case{"dvr crop+clip+slab", &dvr, &all}, Case{"max-value crop", &mip, &crop}}) {
+        RenderSettings cut = s;
+        cut.cuts = *k.cuts;
+        const Compared r = compare(std::string("synthetic ") + k.name, fields, *k.t, cam, cut);
+        const RenderResult whole = CpuRaycaster().render(fields, *k.t, cam, s);
+        EXPECT_GT(compareInJnd(r.cpu.luminance, whole.luminance).p99, 3.0) << k.name << ": the cut must change the image";
+        const auto seen = std::count_if(r.cpu.luminance.data.begin(), r.cpu.luminance.data.end(),
+                                        [&](float L) { return L > float(k.t->black_cd_m2) + 1; });
+        EXPECT_GT(seen, 1000) << k.name << ": the cut must leave something to compare (" << seen << " px above black)";
+    }
 }
 
 // Max operators sample every plane through voxel centres where the ray crosses it (the kink of
