@@ -1,7 +1,8 @@
 // hdrvr bench render: the CPU reference renderer against VTK's own ray casters on the Stanford CT head
 // (256×256×113) at 512×512, DVR and max-value, same camera and step, in one run: times, ratios, and each
 // one's JND error against a converged reference (ours at step 1/8 voxel, pre-integrated, no early
-// termination; within 0.05 JND p99 of step 1/32 in bench accuracy). VTK peers need an X server
+// termination; within 0.05 JND p99 of step 1/32 in bench accuracy), and a cropped DVR row (ours and
+// the GPU path against the reference cropped the same way). VTK peers need an X server
 // (run under `xvfb-run -a`); without one, or without VTK, only our figures are printed.
 #include "app/cli.h"
 #include "app/progress_line.h"
@@ -78,11 +79,15 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         // The progress line counts settings, per operator: the reference, our ten, the GPU path's
         // three and VTK's two mappers (those skipped count as done at once). Each render moves the
         // line within its setting's share.
-        int settings = 1 + 10;
+        // The cropped DVR case: the reference and our default quality, and the GPU path's.
+        int settings = 1 + 10, croppedSettings = 1 + 1;
 #ifdef HDRVR_HAVE_VTK
-        if (vtkPeers) settings += 3 + 2;
+        if (vtkPeers) {
+            settings += 3 + 2;
+            croppedSettings += 1;
+        }
 #endif
-        const int total = 2 * settings;
+        const int total = 2 * settings + croppedSettings;
         int started = 0;
         const auto nextSetting = [&]() {
             if (progress && !progress("bench render", started, total, "settings")) throw Cancelled();
@@ -93,12 +98,21 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                 (setting + double(rep) / reps) / total, (setting + double(rep + 1) / reps) / total);
         };
         nlohmann::json gpuVsCpu = nlohmann::json::array();
-        struct OpCase { Operator op; TransferFunction tf; };
-        for (const OpCase& c : {OpCase{Operator::Dvr, dvr}, OpCase{Operator::MaxValue, linearRamp(fields, Operand::Value, profile)}}) {
+        // Cropped DVR: the head's right half (patient x below the centre + 0.37 mm) above 20.3 mm under
+        // its centre, faces off the voxel grid, seen from the same camera; its error against the
+        // reference cropped the same way.
+        const Vec3 centre = volumeCentre(*in.volume);
+        Cuts crop;
+        crop.crop = CropBox{{-1e4, -1e4, centre[2] - 20.3}, {centre[0] + 0.37, 1e4, 1e4}};
+        struct OpCase { Operator op; TransferFunction tf; Cuts cuts; };
+        for (const OpCase& c : {OpCase{Operator::Dvr, dvr, {}}, OpCase{Operator::MaxValue, linearRamp(fields, Operand::Value, profile), {}},
+                                OpCase{Operator::Dvr, dvr, crop}}) {
             const RenderTables t = bind(c.tf, profile, c.op, fields);
+            const bool cropped = !c.cuts.empty();
             RenderSettings refS;
             refS.step_voxels = 1.0 / 8;
             refS.early_termination = 0;
+            refS.cuts = c.cuts;
             refS.progress = renderPart(nextSetting(), 0, 1);
             const RenderResult ref = ours->render(fields, t, cam, refS);
             auto add = [&](const std::string& who, const std::string& setting, const RenderResult& res, double first) {
@@ -109,7 +123,8 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                     const DriveImage d = toneMapLogLinear(res.luminance, profileLibrary().load("lcd-desktop-300"), 0);
                     writePng8(dump->path(stem + ".png"), d.width, d.height, 1, to8bit(d));
                 }
-                rows.push_back({{"operator", toString(c.op)}, {"renderer", who}, {"setting", setting},
+                rows.push_back({{"operator", toString(c.op)}, {"renderer", who}, {"setting", (cropped ? "cropped, " : "") + setting},
+                                {"cropped", cropped},
                                 {"seconds", res.seconds}, {"cpu_seconds", res.cpu_seconds}, {"first_frame_seconds", first},
                                 {"samples", res.samples}, {"skipped_samples", res.skipped_samples},
                                 {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"nonfinite", e.nonfinite}}}});
@@ -124,8 +139,10 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                   std::tuple{"coarse", 2.0, true, true}, std::tuple{"coarse, no split", 2.0, true, false},
                   std::tuple{"coarse, no split", 3.0, true, false}, std::tuple{"coarse, no split", 4.0, true, false},
                   std::tuple{"coarse, no split, plain", 3.0, false, false}, std::tuple{"coarse, no split, plain", 4.0, false, false}}) {
+                if (cropped && std::string(label) != "default quality") continue;
                 const int setting = nextSetting();
                 RenderSettings s;
+                s.cuts = c.cuts;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
                 s.split_at_cells = split;
@@ -148,6 +165,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                                     std::tuple{"shared step, pre-int.", o->step, true},
                                                     std::tuple{"default quality", RenderSettings{}.step_voxels, true}}) {
                 if (!gpuPath) break;
+                if (cropped && std::string(label) != "default quality") continue;
                 const int part = nextSetting();
                 // Max ignores pre-integration: its "pre-int." and "plain" rows would repeat others.
                 if (!operatorInfo(c.op).preintegrable && ((pre && std::string(label) == "shared step, pre-int.") ||
@@ -156,6 +174,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 RenderSettings s;
                 s.step_voxels = stepV;
                 s.preintegrate = pre;
+                s.cuts = c.cuts;
                 const int reps = std::max(1, o->reps);
                 s.progress = renderPart(part, 0, reps + 1);
                 const double first = gpuPath->render(fields, t, cam, s).seconds;  // includes the shader build
@@ -167,14 +186,15 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                 std::sort(runs.begin(), runs.end(), [](const RenderResult& a, const RenderResult& b) { return a.seconds < b.seconds; });
                 const RenderResult& res = runs[runs.size() / 2];
                 const std::string setting = std::string(label) + " (" + std::to_string(stepV).substr(0, 5) + " voxel)";
+                const std::string what = (cropped ? "cropped, " : "") + setting;
                 add(gpuPath->name() + " (" + gpuPath->glRenderer().substr(0, 18) + ")", setting, res, first);
                 // Against our CPU renderer at the same settings (the GPU path's bound: ≤ 1 JND p99, ≤ 3 JND max).
                 const JndErrorStats e = compareInJnd(res.luminance, oursBySetting[label].luminance);
-                gpuVsCpu.push_back({{"operator", toString(c.op)}, {"setting", setting}, {"gpu_seconds", res.seconds},
+                gpuVsCpu.push_back({{"operator", toString(c.op)}, {"setting", what}, {"gpu_seconds", res.seconds},
                                     {"cpu_seconds", oursBySetting[label].seconds},
                                     {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"nonfinite", e.nonfinite}}}});
             }
-            if (vtkPeers) {
+            if (vtkPeers && !cropped) {  // (VTK's mappers have no cuts of this kind here)
                 for (auto m : {VtkRaycaster::Mapper::FixedPointCpu, VtkRaycaster::Mapper::Gpu}) {
                     nextSetting();  // VTK's mappers report no progress of their own
                     VtkRaycaster peer(m, 5);
@@ -205,7 +225,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             if (peer["renderer"] != "vtkFixedPointVolumeRayCastMapper") continue;
             const nlohmann::json* best = nullptr;
             for (const auto& j : rows)
-                if (j["renderer"] == ours->name() && j["operator"] == peer["operator"] &&
+                if (j["renderer"] == ours->name() && j["operator"] == peer["operator"] && !j["cropped"].get<bool>() &&
                     j["jnd_error"]["nonfinite"].get<size_t>() == 0 &&
                     j["jnd_error"]["p99"].get<double>() <= peer["jnd_error"]["p99"].get<double>() &&
                     j["jnd_error"]["mean"].get<double>() <= peer["jnd_error"]["mean"].get<double>() &&
@@ -228,12 +248,12 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         std::cout << "bench render: Stanford CT head " << in.volume->dims[0] << "x" << in.volume->dims[1] << "x"
                   << in.volume->dims[2] << " at " << o->size << "x" << o->size << ", " << workerCount()
                   << " threads; JND error against ours at step 1/8 voxel (" << profile.name() << ")\n";
-        std::cout << std::left << std::setw(11) << "operator" << std::setw(34) << "renderer" << std::setw(34) << "setting"
+        std::cout << std::left << std::setw(11) << "operator" << std::setw(34) << "renderer" << std::setw(42) << "setting"
                   << std::right << std::setw(9) << "ms" << std::setw(9) << "cpu ms" << std::setw(9) << "mean" << std::setw(9)
                   << "p99" << std::setw(9) << "max" << "\n";
         for (const auto& j : rows)
             std::cout << std::left << std::setw(11) << j["operator"].get<std::string>() << std::setw(34)
-                      << j["renderer"].get<std::string>() << std::setw(34) << j["setting"].get<std::string>() << std::right
+                      << j["renderer"].get<std::string>() << std::setw(42) << j["setting"].get<std::string>() << std::right
                       << std::fixed << std::setprecision(1) << std::setw(9) << j["seconds"].get<double>() * 1e3 << std::setw(9)
                       << j["cpu_seconds"].get<double>() * 1e3 << std::setprecision(3) << std::setw(9)
                       << j["jnd_error"]["mean"].get<double>() << std::setw(9) << j["jnd_error"]["p99"].get<double>()
