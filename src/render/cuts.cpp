@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/format_number.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -26,6 +27,22 @@ void checkNormal(const Vec3& n, const std::string& what) {
 }
 
 }  // namespace
+
+CropBox volumeBounds(const Volume& v) {
+    CropBox b{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+    for (int corner = 0; corner < 8; ++corner) {
+        Vec3 p = v.origin_mm;
+        for (int d = 0; d < 3; ++d) {
+            const double at = ((corner >> d) & 1 ? v.dims[d] - 0.5 : -0.5) * v.spacing_mm[d];
+            for (int e = 0; e < 3; ++e) p[e] += at * v.axis[d][e];
+        }
+        for (int e = 0; e < 3; ++e) {
+            b.lo[e] = std::min(b.lo[e], p[e]);
+            b.hi[e] = std::max(b.hi[e], p[e]);
+        }
+    }
+    return b;
+}
 
 void checkCuts(const Cuts& c) {
     if (c.crop) {

@@ -42,6 +42,9 @@ struct Cuts {
     bool empty() const { return !crop && clips.empty() && !slab; }
 };
 
+// The LPS axis-aligned box around a volume's voxel box (the crop box that keeps all of it).
+CropBox volumeBounds(const Volume& v);
+
 // InputError for cuts no renderer takes: a non-finite number, an empty crop box (lo > hi on an axis),
 // a zero normal, more than kMaxClipPlanes clip planes, a slab thickness ≤ 0.
 void checkCuts(const Cuts& c);

@@ -104,5 +104,18 @@ TEST(Cuts, RayIntervalIsNarrowedExactlyAtThePlanes) {
     EXPECT_FALSE(clipRayInterval({HalfSpace{{0, 1, 0}, 5}, HalfSpace{{0, -1, 0}, -4}}, {0, -10, 0}, {0, 1, 0}, t0, t1, a, b));
 }
 
+TEST(Cuts, VolumeBoundsEncloseTheVoxelBoxInPatientAxes) {
+    Volume v;
+    v.dims = {10, 20, 5};
+    v.spacing_mm = {1, 0.5, 2};
+    v.origin_mm = {100, -50, 7};
+    EXPECT_EQ(volumeBounds(v).lo, (Vec3{99.5, -50.25, 6}));
+    EXPECT_EQ(volumeBounds(v).hi, (Vec3{109.5, -40.25, 16}));
+    // Axes turned 90° about z: i runs along −y, j along +x.
+    v.axis = {{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};
+    EXPECT_EQ(volumeBounds(v).lo, (Vec3{99.75, -59.5, 6}));
+    EXPECT_EQ(volumeBounds(v).hi, (Vec3{109.75, -49.5, 16}));
+}
+
 }  // namespace
 }  // namespace hdrvr

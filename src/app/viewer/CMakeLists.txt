@@ -19,6 +19,7 @@ add_library(hdrvr_viewer_core STATIC
   calibration_window.cpp
   preset_io.cpp
   main_window.cpp
+  main_window_cuts.cpp
   main_window_files.cpp
   main_window_measurements.cpp
   main_window_output.cpp

@@ -103,6 +103,7 @@ void MainWindow::buildUi() {
     buildRenderingDock();     // operator, display, tone map, renderer, window/level (main_window_settings.cpp)
     buildMeasurementsDock();  // the slice views' measurements (main_window_measurements.cpp)
     buildTfDock();            // the transfer-function editor and its buttons (main_window_tf.cpp)
+    buildCutsDock();          // crop box, clip planes, slab (main_window_cuts.cpp)
     buildStatusBar();         // budget, progress, cancel and the output line
 }
 

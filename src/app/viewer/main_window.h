@@ -126,6 +126,13 @@ public:
     // planes' reference lines at; moving it moves the other views' planes.
     void setCrosshairPoint(const Vec3& p);
     Vec3 crosshairPoint() const { return cursor_; }
+    // Cuts (the Cuts dock, render/cuts.h): every render takes cuts(). clipAtSlicePlane adds a clip
+    // plane at view a's plane through the crosshair keeping the side its normal points to (or the
+    // other side); the oldest goes beyond kMaxClipPlanes. resetCuts: no cuts, the crop box at the
+    // volume's bounds.
+    const Cuts& cuts() const { return cuts_; }
+    void clipAtSlicePlane(SliceAxis a, bool otherSide = false);
+    void resetCuts();
     // The slice views' left-button tool (View toolbar and Measure menu).
     void setSliceTool(SliceTool t);
     // The measurements panel's lines, one per measurement, as saved with the preview PNG.
@@ -159,6 +166,8 @@ private:
     void buildRenderingDock();
     void buildMeasurementsDock();
     void buildTfDock();
+    void buildCutsDock();
+    void refreshCuts();  // cuts_ from the Cuts dock; re-renders
     void buildStatusBar();
     void buildMenus();
     void restoreSettings();
@@ -195,6 +204,8 @@ private:
     double exposure_ = 0;
     int renderSize_ = 384;
     bool shading_ = false;
+    Cuts cuts_;
+    std::vector<HalfSpace> clips_;  // placed by clipAtSlicePlane
     std::unique_ptr<RenderController> controller_;
     std::shared_ptr<const RenderOutput> last_, lastFull_;
     QImage displayed_;
@@ -235,6 +246,10 @@ private:
     QPushButton* cancelButton_ = nullptr;
     QSpinBox* sizeBox_ = nullptr;
     QDoubleSpinBox *windowBox_ = nullptr, *levelBox_ = nullptr;
+    QDoubleSpinBox* cropBoxes_[6] = {};  // x lo, x hi, y lo, …
+    QDoubleSpinBox* slabBox_ = nullptr;
+    QCheckBox* cropCheck_ = nullptr;
+    QLabel* cutsInfo_ = nullptr;
     QAction* phiAction_ = nullptr;
 };
 

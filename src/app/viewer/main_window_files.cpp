@@ -120,6 +120,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         s->setVolume(volume_);  // clears its measurements
     }
     setCrosshairPoint(volumeCentre(*volume_));
+    resetCuts();  // the previous study's cuts mean nothing here
     // The new study's 3D view starts empty: never the previous study's image beside its slices.
     view_->setImage(QImage(), tr("Rendering…"));
     const auto& v = *volume_;

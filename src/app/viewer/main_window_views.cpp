@@ -136,6 +136,7 @@ RenderSettings MainWindow::renderSettings(bool preview) const {
     RenderSettings s;
     s.step_voxels = preview ? 2.0 : 0.5;
     s.shading.enabled = shading_;
+    s.cuts = cuts_;
     return s;
 }
 

@@ -130,6 +130,11 @@ void SliceView::setCrosshair(const Vec3& p) {
     update();
 }
 
+void SliceView::setCropBox(const std::optional<CropBox>& box) {
+    cropBox_ = box;
+    update();
+}
+
 void SliceView::setZoom(double zoom) {
     zoom_ = std::clamp(zoom, 0.25, 32.0);
     if (zoom_ == 1) pan_ = {};
@@ -331,6 +336,29 @@ void SliceView::paintEvent(QPaintEvent*) {
             } else {
                 const double y = std::floor(at.y()) + 0.5;
                 p.drawLine(QPointF(lineArea.left(), y), QPointF(lineArea.right(), y));
+            }
+        }
+        if (cropBox_) {
+            // The crop box's extent where this plane crosses it: the box and the planes are both
+            // aligned with the patient axes, so it is the rectangle of its corners' projections.
+            const Vec3& n = geometry_.normal;
+            const double plane = n[0] * geometry_.centre_lps[0] + n[1] * geometry_.centre_lps[1] + n[2] * geometry_.centre_lps[2];
+            double lo = 1e300, hi = -1e300, x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+            for (int corner = 0; corner < 8; ++corner) {
+                const Vec3 c{(corner & 1 ? cropBox_->hi : cropBox_->lo)[0], (corner & 2 ? cropBox_->hi : cropBox_->lo)[1],
+                             (corner & 4 ? cropBox_->hi : cropBox_->lo)[2]};
+                const double along = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+                lo = std::min(lo, along);
+                hi = std::max(hi, along);
+                const QPointF w = widgetPoint(c);
+                x0 = std::min(x0, w.x());
+                x1 = std::max(x1, w.x());
+                y0 = std::min(y0, w.y());
+                y1 = std::max(y1, w.y());
+            }
+            if (plane >= lo && plane <= hi) {
+                p.setPen(QPen(QColor(230, 80, 230), 1, Qt::DashLine));  // magenta: no plane's nor the ROIs' colour
+                p.drawRect(QRectF(QPointF(x0, y0), QPointF(x1, y1)));
             }
         }
         p.setRenderHint(QPainter::Antialiasing, true);

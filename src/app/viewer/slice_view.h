@@ -17,6 +17,7 @@
 // its plane is shown, and cleared with a new study.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
+#include "render/cuts.h"
 #include "render/mpr.h"
 #include "render/slice_measure.h"
 #include "core/volume.h"
@@ -81,6 +82,8 @@ public:
 
     // Linked MPR: the shared patient point whose other two planes this view draws.
     void setCrosshair(const Vec3& p);
+    // The crop box (render/cuts.h) whose extent is drawn on this view's plane, where it crosses the box.
+    void setCropBox(const std::optional<CropBox>& box);
     Vec3 crosshair() const { return crosshair_; }
     // Widget position of a patient point projected onto this plane, and the patient point (on this
     // slice) under a widget position.
@@ -143,6 +146,7 @@ private:
     SliceGeometry geometry_;
     QPointF last_;
     Vec3 crosshair_{};
+    std::optional<CropBox> cropBox_;
     double zoom_ = 1;
     QPointF pan_;
     QString readout_;

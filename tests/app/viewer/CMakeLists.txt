@@ -12,6 +12,8 @@ endfunction()
 hdrvr_add_viewer_test(viewer_tests
   main_window_test.cpp render_controller_test.cpp import_dialog_test.cpp slice_view_test.cpp tf_editor_test.cpp
   display_image_test.cpp preset_io_test.cpp orientation_marker_test.cpp)
+# The Cuts dock (crop box, clip planes, slab): its own binary, beside the tests above.
+hdrvr_add_viewer_test(viewer_cuts_tests main_window_cuts_test.cpp)
 # The display calibration session (Tools → Calibrate display…): its own binary, so it builds
 # and runs without the render-heavy tests above.
 hdrvr_add_viewer_test(calibration_window_tests calibration_window_test.cpp)

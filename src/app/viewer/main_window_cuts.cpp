@@ -1,0 +1,133 @@
+// MainWindow's cuts: the Cuts dock (a crop box in patient mm with Reset, clip planes placed at the
+// slice views' planes through the crosshair, a thick slab perpendicular to the viewing direction)
+// and the cuts every render takes (render/cuts.h). The crop box's extent is drawn on the slice views.
+#include "app/viewer/main_window.h"
+
+#include <QCheckBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QGridLayout>
+#include <QGuiApplication>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include <algorithm>
+
+namespace hdrvr::viewer {
+
+void MainWindow::buildCutsDock() {
+    auto* panel = new QWidget;
+    auto* layout = new QVBoxLayout(panel);
+    cropCheck_ = new QCheckBox(tr("Crop box (mm, LPS)"));
+    cropCheck_->setObjectName("cropCheck");
+    layout->addWidget(cropCheck_);
+    auto* grid = new QGridLayout;
+    const char* axes[3] = {"x (R→L)", "y (A→P)", "z (I→S)"};
+    for (int d = 0; d < 3; ++d) {
+        grid->addWidget(new QLabel(tr(axes[d])), d, 0);
+        for (int side = 0; side < 2; ++side) {
+            auto* box = new QDoubleSpinBox;
+            box->setObjectName(QString("crop%1%2").arg(QChar("xyz"[d])).arg(side ? "Hi" : "Lo"));
+            box->setDecimals(1);
+            box->setSingleStep(5);
+            box->setRange(-1e4, 1e4);
+            box->setSuffix(" mm");
+            cropBoxes_[2 * d + side] = box;
+            grid->addWidget(box, d, 1 + side);
+            connect(box, &QDoubleSpinBox::valueChanged, this, [this, d, side](double v) {
+                // The other end follows, so the box is never empty.
+                QDoubleSpinBox* other = cropBoxes_[2 * d + 1 - side];
+                if (side == 0 ? other->value() < v : other->value() > v) other->setValue(v);
+                if (cropCheck_->isChecked()) refreshCuts();
+            });
+        }
+    }
+    layout->addLayout(grid);
+    connect(cropCheck_, &QCheckBox::toggled, this, [this] { refreshCuts(); });
+    auto* clipRow = new QHBoxLayout;
+    clipRow->addWidget(new QLabel(tr("Clip at")));
+    for (SliceAxis a : {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal}) {
+        auto* b = new QPushButton(tr(a == SliceAxis::Axial ? "Axial" : a == SliceAxis::Coronal ? "Coronal" : "Sagittal"));
+        b->setObjectName(QString("clipAt%1").arg(toString(a)));
+        b->setToolTip(tr("Keep the side of this slice view's plane through the crosshair its normal points to "
+                         "(axial: superior, coronal: posterior, sagittal: left); Shift+click keeps the other side"));
+        connect(b, &QPushButton::clicked, this, [this, a] {
+            clipAtSlicePlane(a, QGuiApplication::keyboardModifiers() & Qt::ShiftModifier);
+        });
+        clipRow->addWidget(b);
+    }
+    layout->addLayout(clipRow);
+    auto* slabRow = new QHBoxLayout;
+    slabRow->addWidget(new QLabel(tr("Slab")));
+    slabBox_ = new QDoubleSpinBox;
+    slabBox_->setObjectName("slabThickness");
+    slabBox_->setRange(0, 500);
+    slabBox_->setDecimals(1);
+    slabBox_->setSuffix(" mm");
+    slabBox_->setSpecialValueText(tr("off"));
+    slabBox_->setToolTip(tr("A thick slab perpendicular to the viewing direction, centred on the crosshair (0: off)"));
+    connect(slabBox_, &QDoubleSpinBox::valueChanged, this, [this] { refreshCuts(); });
+    slabRow->addWidget(slabBox_, 1);
+    layout->addLayout(slabRow);
+    cutsInfo_ = new QLabel;
+    cutsInfo_->setObjectName("cutsInfo");
+    cutsInfo_->setWordWrap(true);
+    layout->addWidget(cutsInfo_);
+    auto* reset = new QPushButton(tr("Reset cuts"));
+    reset->setObjectName("resetCuts");
+    connect(reset, &QPushButton::clicked, this, [this] { resetCuts(); });
+    layout->addWidget(reset);
+    layout->addStretch(1);
+    auto* dock = new QDockWidget(tr("Cuts"), this);
+    dock->setObjectName("cutsDock");
+    dock->setWidget(panel);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+}
+
+void MainWindow::resetCuts() {
+    const CropBox all = volume_ ? volumeBounds(*volume_) : CropBox{};
+    for (auto* b : cropBoxes_) b->blockSignals(true);
+    for (int d = 0; d < 3; ++d) {
+        cropBoxes_[2 * d]->setValue(all.lo[d]);
+        cropBoxes_[2 * d + 1]->setValue(all.hi[d]);
+    }
+    for (auto* b : cropBoxes_) b->blockSignals(false);
+    cropCheck_->blockSignals(true);
+    cropCheck_->setChecked(false);
+    cropCheck_->blockSignals(false);
+    slabBox_->blockSignals(true);
+    slabBox_->setValue(0);
+    slabBox_->blockSignals(false);
+    clips_.clear();
+    refreshCuts();
+}
+
+void MainWindow::clipAtSlicePlane(SliceAxis a, bool otherSide) {
+    if (!volume_) return;
+    if (clips_.size() >= size_t(kMaxClipPlanes)) clips_.erase(clips_.begin());  // the oldest goes
+    Vec3 n = planeFrame(a).normal;
+    if (otherSide) n = {-n[0], -n[1], -n[2]};
+    clips_.push_back({n, n[0] * cursor_[0] + n[1] * cursor_[1] + n[2] * cursor_[2]});
+    refreshCuts();
+}
+
+void MainWindow::refreshCuts() {
+    Cuts c;
+    if (cropCheck_->isChecked())
+        c.crop = CropBox{{cropBoxes_[0]->value(), cropBoxes_[2]->value(), cropBoxes_[4]->value()},
+                         {cropBoxes_[1]->value(), cropBoxes_[3]->value(), cropBoxes_[5]->value()}};
+    c.clips = clips_;
+    if (slabBox_->value() > 0) c.slab = Slab{cursor_, slabBox_->value(), std::nullopt};
+    cuts_ = c;
+    for (auto* s : slices_) s->setCropBox(c.crop);
+    QStringList parts;
+    if (c.crop) parts << tr("crop box");
+    if (!c.clips.empty()) parts << tr("%n clip plane(s)", "", int(c.clips.size()));
+    if (c.slab) parts << tr("slab %1 mm").arg(c.slab->thickness_mm, 0, 'f', 1);
+    cutsInfo_->setText(parts.isEmpty() ? tr("No cuts: the whole volume") : parts.join(", "));
+    if (volume_) requestRender(false);
+}
+
+}  // namespace hdrvr::viewer
