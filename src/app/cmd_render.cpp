@@ -131,7 +131,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--reference-mm", o->reference, "Reference length D_ref in mm (0: dvr 10 mm, sum the volume diagonal)")
         ->capture_default_str();
     sub->add_flag("--sum-normalize-max", o->sumMax, "sum: scale the brightest pixel to the TF's top level instead of D_ref");
-    sub->add_option("--shading", o->shading, "Phong shading limited to this many JNDs (0: off)")->capture_default_str();
+    sub->add_option("--shading", o->shading, "Phong shading limited to this many JNDs (0: off; default: the preset's, else off)")->capture_default_str();
     sub->add_option("--focus", o->focus, "focus-context: value range LO:HI of the focus (default: Otsu threshold … max)");
     sub->add_option("--context-budget", o->budget, "focus-context: JNDs reserved for context")->capture_default_str();
     sub->add_flag("--json", o->json, "Print report.json on stdout");
@@ -215,9 +215,11 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         rs.preintegrate = !o->plain;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
             throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");
-        if (o->shading > 0) {
+        // A preset's shading applies unless --shading says otherwise (--shading 0 turns it off).
+        const double shading = preset && sub->get_option("--shading")->count() == 0 ? preset->shadingLimitJnd(profile) : o->shading;
+        if (shading > 0) {
             rs.shading.enabled = true;
-            rs.shading.limit_jnd = o->shading;
+            rs.shading.limit_jnd = shading;
         }
         const auto renderer = app::renderers().make(o->renderer);
         RenderResult res = renderer->render(fields, tables, cam, rs);
@@ -276,6 +278,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 {"skipped_steps", res.skipped_samples},
                 {"preintegrated", rs.preintegrate && operatorInfo(op).preintegrable && !tables.context},
                 {"reference_mm", tables.reference_mm},
+                {"shading_jnd", rs.shading.enabled ? rs.shading.limit_jnd : 0.0},
                 {"clipped_pixels", res.clipped_pixels},
                 {"volume", {{"dims", in.volume->dims}, {"spacing_mm", in.volume->spacing_mm}}},
                 {"camera", {{"width", w}, {"height", h}, {"azimuth_deg", o->azimuth}, {"elevation_deg", o->elevation},

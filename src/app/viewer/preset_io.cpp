@@ -32,6 +32,7 @@ std::string presetToJson(const Preset& p) {
     if (p.tf.b_star) j["b_star"] = points(*p.tf.b_star);
     if (p.reference_mm > 0) j["reference_mm"] = p.reference_mm;
     if (p.context_budget_fraction) j["focus_context"] = {{"budget_fraction", *p.context_budget_fraction}};
+    if (p.shading_limit_fraction) j["shading"] = {{"limit_fraction", *p.shading_limit_fraction}};
     return j.dump(2) + "\n";
 }
 

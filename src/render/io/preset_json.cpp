@@ -43,6 +43,10 @@ TransferFunction Preset::forDisplay(const DisplayProfile& profile) const {
     return out;
 }
 
+double Preset::shadingLimitJnd(const DisplayProfile& profile) const {
+    return shading_limit_fraction ? *shading_limit_fraction * profile.jndSteps() : 0.0;
+}
+
 namespace {
 Preset presetFromJson(const std::string& text, const std::string& origin);
 }  // namespace
@@ -67,7 +71,7 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
     }
     if (!j.is_object()) throw InputError("preset '" + origin + "': expected a JSON object");
     static const std::set<std::string> known{"name", "description", "operator", "unit", "level",
-                                             "a_star", "b_star", "reference_mm", "focus_context"};
+                                             "a_star", "b_star", "reference_mm", "focus_context", "shading"};
     for (const auto& [key, value] : j.items())
         if (!known.count(key)) {
             std::string list;
@@ -108,6 +112,16 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
         if (!(f >= 0 && f < 1))
             throw InputError("preset '" + origin + "': focus_context.budget_fraction " + fc.dump() + "; expected 0 … 1");
         p.context_budget_fraction = f;
+    }
+    if (j.contains("shading")) {
+        const auto& sh = j["shading"];
+        const double f = sh.is_object() && sh.contains("limit_fraction") && sh["limit_fraction"].is_number()
+                             ? sh["limit_fraction"].get<double>()
+                             : -1.0;
+        if (!(f > 0 && f <= 1))
+            throw InputError("preset '" + origin + "': shading " + sh.dump() +
+                             "; expected {\"limit_fraction\": F} with 0 < F <= 1 (of the display's jnd_steps)");
+        p.shading_limit_fraction = f;
     }
     return p;
 }

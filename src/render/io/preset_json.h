@@ -6,7 +6,10 @@
 //   {"name": "...", "description": "...", "operator": "dvr", "unit": "fraction",
 //    "level": [[x, y], …], "a_star": [[x, a], …], "b_star": [[x, b], …],          (chroma optional)
 //    "reference_mm": 10,                                                          (optional)
-//    "focus_context": {"budget_fraction": 0.416}}                                 (optional)
+//    "focus_context": {"budget_fraction": 0.416},                                 (optional)
+//    "shading": {"limit_fraction": 0.1}}                                          (optional)
+// "shading" turns Phong shading on with its effect limited to that fraction of the display's JND
+// budget (volume_renderer.h Shading::limit_jnd), so a surface preset keeps its relief on every display.
 #include "hdr/display/display_profile.h"
 #include "render/auto_tf.h"
 #include "render/transfer_function.h"
@@ -25,8 +28,11 @@ struct Preset {
     TransferFunction tf;              // levels in the preset's unit
     double reference_mm = 0;          // 0 = default
     std::optional<double> context_budget_fraction;  // focus+context requested
+    std::optional<double> shading_limit_fraction;   // Phong shading requested, limit as a fraction of jnd_steps
     // The TF for a display: levels scaled by its jnd_steps when `fraction`.
     TransferFunction forDisplay(const DisplayProfile& profile) const;
+    // The shading limit in JND on a display, 0 when the preset asks for no shading.
+    double shadingLimitJnd(const DisplayProfile& profile) const;
 };
 
 // Throws InputError naming `origin` and the field; unknown fields are refused, listing the valid ones.
