@@ -25,4 +25,8 @@ std::filesystem::path userConfigFolder(const std::string& kind);
 // (userConfigFolder("presets"), source "user"), then resourceFolder()/presets ("built-in").
 std::vector<PresetFolder> presetFolders();
 
+// The preset the viewer opens a CT study (values in HU) with: a clinical first image, bone and skin
+// as shaded surfaces (resources/presets).
+inline constexpr const char* kClinicalCtPreset = "ct-skin-bone-shaded-dvr";
+
 }  // namespace hdrvr::app

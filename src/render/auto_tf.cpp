@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace hdrvr {
 
@@ -87,6 +88,147 @@ TransferFunction jndHistogramEqualizeProjected(const RenderResult& r, Operand op
     tf.operand = operand;
     tf.level = equalizeHistogram(projectedHistogram(r, bins), profile.jndSteps());
     return tf;
+}
+
+CurveDifference curveDifference(const PiecewiseLinear& a, const PiecewiseLinear& b, double lo, double hi) {
+    CurveDifference out;
+    std::vector<double> xs{lo, hi};
+    for (const auto* c : {&a, &b})
+        for (const ControlPoint& p : c->points)
+            if (p.x > lo && p.x < hi) xs.push_back(p.x);
+    std::sort(xs.begin(), xs.end());
+    // Between consecutive breakpoints of either curve the difference d is linear. At a step (equal x)
+    // the curves evaluate to their right-hand value, so the left-hand one is read just below it.
+    double integral = 0;
+    for (size_t i = 0; i + 1 < xs.size(); ++i) {
+        const double x0 = xs[i], x1 = xs[i + 1];
+        if (!(x1 > x0)) continue;
+        const double eps = 1e-9 * std::max(1.0, std::abs(x1 - x0));
+        const double d0 = a(x0) - b(x0);
+        const double d1 = a(std::max(x0, x1 - eps)) - b(std::max(x0, x1 - eps));
+        out.max = std::max({out.max, std::abs(d0), std::abs(d1)});
+        // ∫|d| of a linear d over [x0, x1]: split at its zero when it changes sign.
+        if ((d0 >= 0) == (d1 >= 0)) {
+            integral += 0.5 * (std::abs(d0) + std::abs(d1)) * (x1 - x0);
+        } else {
+            const double t = d0 / (d0 - d1);
+            integral += 0.5 * (std::abs(d0) * t + std::abs(d1) * (1 - t)) * (x1 - x0);
+        }
+    }
+    for (const auto* c : {&a, &b})
+        for (const ControlPoint& p : c->points)
+            if (p.x >= lo && p.x <= hi) out.max = std::max(out.max, std::abs(a(p.x) - b(p.x)));
+    out.mean = hi > lo ? integral / (hi - lo) : out.max;
+    return out;
+}
+
+SimplifiedCurve simplifyCurve(const PiecewiseLinear& exact, int maxPoints) {
+    if (maxPoints < 2) throw Error("simplifyCurve: " + std::to_string(maxPoints) + " points; expected at least 2");
+    const auto& p = exact.points;
+    const size_t n = p.size();
+    SimplifiedCurve out;
+    if (n <= static_cast<size_t>(maxPoints)) {
+        out.curve = exact;
+        return out;
+    }
+    // chord[i][j]: the largest distance in y of the points strictly between i and j from the chord
+    // i → j (infinite across a step, which a chord cannot follow).
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> chord(n * n, inf);
+    for (size_t i = 0; i < n; ++i) {
+        chord[i * n + i] = 0;
+        for (size_t j = i + 1; j < n; ++j) {
+            const double dx = p[j].x - p[i].x;
+            if (!(dx > 0)) {
+                chord[i * n + j] = j == i + 1 ? 0 : inf;
+                continue;
+            }
+            double e = 0;
+            for (size_t m = i + 1; m < j && e < inf; ++m) {
+                if (!(p[m].x > p[i].x) || !(p[m].x < p[j].x)) {
+                    e = inf;
+                    break;
+                }
+                const double y = p[i].y + (p[j].y - p[i].y) * (p[m].x - p[i].x) / dx;
+                e = std::max(e, std::abs(p[m].y - y));
+            }
+            chord[i * n + j] = e;
+        }
+    }
+    // best[k][j]: the smallest max error of a polyline from point 0 to point j with k + 1 points.
+    const size_t K = static_cast<size_t>(maxPoints);
+    std::vector<double> best(K * n, inf);
+    std::vector<size_t> from(K * n, 0);
+    best[0] = 0;
+    for (size_t k = 1; k < K; ++k)
+        for (size_t j = 1; j < n; ++j)
+            for (size_t i = k - 1; i < j; ++i) {
+                const double prev = best[(k - 1) * n + i];
+                if (prev == inf) continue;
+                const double e = std::max(prev, chord[i * n + j]);
+                if (e < best[k * n + j]) {
+                    best[k * n + j] = e;
+                    from[k * n + j] = i;
+                }
+            }
+    size_t k = 1;
+    for (size_t c = 1; c < K; ++c)
+        if (best[c * n + n - 1] < best[k * n + n - 1]) k = c;  // the fewest points reaching the least error
+    if (best[k * n + n - 1] == inf)
+        throw InputError("simplifyCurve: the curve has more steps than " + std::to_string(maxPoints) +
+                         " points can follow; expected a continuous curve");
+    std::vector<size_t> keep{n - 1};
+    for (size_t j = n - 1, c = k; c > 0; --c) {
+        j = from[c * n + j];
+        keep.push_back(j);
+    }
+    std::reverse(keep.begin(), keep.end());
+    for (size_t i : keep) out.curve.points.push_back(p[i]);
+    const CurveDifference d = curveDifference(out.curve, exact, p.front().x, p.back().x);
+    out.max_jnd = d.max;
+    out.mean_jnd = d.mean;
+    return out;
+}
+
+namespace {
+// The bins of `h` from `first` on, as a histogram of their own.
+Histogram tail(const Histogram& h, size_t first) {
+    Histogram t;
+    const double w = h.binWidth();
+    t.lo = h.lo + w * double(first);
+    t.hi = h.hi;
+    t.counts.assign(h.counts.begin() + static_cast<std::ptrdiff_t>(std::min(first, h.counts.size())), h.counts.end());
+    for (auto c : t.counts) t.total += c;
+    return t;
+}
+size_t binOf(const Histogram& h, double x) {
+    const double w = h.binWidth();
+    return w > 0 ? static_cast<size_t>(std::clamp(std::lround((x - h.lo) / w), 0L, long(h.counts.size()))) : 0;
+}
+}  // namespace
+
+DvrAutoTf dvrAutoTf(const DerivedFields& fields, const DisplayProfile& profile, double veil_fraction) {
+    const double top = profile.jndSteps();
+    const Histogram h = fields.histogram(Operand::Value, 256);
+    DvrAutoTf out;
+    out.tf.operand = Operand::Value;
+    const Histogram object = tail(h, binOf(h, contextGradientRange(h).lo));
+    out.t1 = object.lo;
+    const Histogram dense = tail(object, binOf(object, contextGradientRange(object).lo));
+    out.t2 = dense.lo;
+    if (dense.total == 0 || !(out.t2 > out.t1)) {  // too few values for two classes: a plain ramp
+        out.tf = linearRamp(Operand::Value, h.lo, h.hi, top);
+        return out;
+    }
+    const double veil = veil_fraction * top;
+    PiecewiseLinear level;
+    level.points = {{out.t1, 0.0}, {out.t1 + 0.25 * (out.t2 - out.t1), veil}};
+    const PiecewiseLinear eq = equalizeHistogram(dense, top - veil);
+    for (const ControlPoint& c : eq.points)
+        if (c.x >= out.t2) level.points.push_back({c.x, veil + c.y});
+    if (level.points.back().x < h.hi) level.points.push_back({h.hi, top});
+    out.tf.level = level;
+    return out;
 }
 
 ContextGradientRange contextGradientRange(const Histogram& h) {

@@ -32,6 +32,40 @@ TransferFunction jndHistogramEqualizeProjected(const RenderResult& maxRender, Op
                                                const DisplayProfile& profile, int bins = 256);
 Histogram projectedHistogram(const RenderResult& maxRender, int bins = 256);
 
+// A curve with few control points that a user can edit, close to an exact one (an equalization has a
+// point per histogram bin, ~250). The points kept are a subset of `exact`'s, ends included, chosen to
+// minimise the largest level difference: the optimal min-max polygonal approximation with vertices
+// restricted to the input's (Imai and Iri 1986, "Computational-geometric methods for polygonal
+// approximations of a curve"), solved by dynamic programming over the chord errors, O(n² · maxPoints).
+// Both curves are piecewise linear, so their difference is largest at one of `exact`'s points and
+// max_jnd is exact; mean_jnd is the exact mean of |difference| over exact's x range (uniform in x).
+// The errors are in the curve's y unit: JND for a level TF.
+struct SimplifiedCurve {
+    PiecewiseLinear curve;
+    double max_jnd = 0, mean_jnd = 0;
+};
+SimplifiedCurve simplifyCurve(const PiecewiseLinear& exact, int maxPoints);
+// The largest and the mean |a − b| over [lo, hi] (uniform in x), exact for piecewise-linear curves.
+struct CurveDifference {
+    double max = 0, mean = 0;
+};
+CurveDifference curveDifference(const PiecewiseLinear& a, const PiecewiseLinear& b, double lo, double hi);
+// The editable equalization the viewer offers: at most this many control points.
+inline constexpr int kEditableTfPoints = 16;
+
+// DVR (the paper equalizes only for the sum and max operators; for DVR it gives no automatic TF): two
+// Otsu thresholds of the value histogram — t1 over all voxels (background | object: air | tissue for
+// CT), t2 over the voxels above t1 (soft | dense: tissue | bone) — give a faint veil for [t1, t2)
+// (veil_fraction of the JND budget, reached a quarter of the way from t1 to t2, so boundaries
+// rather than the whole object show) and, above t2, levels from the veil to the top equalized over
+// the voxels above t2 (the visible dense structures share the JNDs by population). Like the
+// equalizations it has a point per histogram bin; simplifyCurve makes it editable.
+struct DvrAutoTf {
+    TransferFunction tf;
+    double t1 = 0, t2 = 0;  // the two thresholds (value units)
+};
+DvrAutoTf dvrAutoTf(const DerivedFields& fields, const DisplayProfile& profile, double veil_fraction = 0.12);
+
 struct FocusContextOptions {
     double budget_jnd = 400;  // JNDs reserved for context (paper §4: 400 of the projector's 962)
     // Gradient magnitude range mapped to 0 … budget (value units/mm). Unset: from the gradient histogram,

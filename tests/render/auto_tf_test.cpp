@@ -2,11 +2,15 @@
 // histograms), focus+context remapping (paper §4).
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
+#include "render/head_phantom_volume.h"
+#include "render/io/raw_volume.h"
 #include "support/render_scenes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 
 namespace hdrvr {
 namespace {
@@ -166,6 +170,104 @@ TEST(AutoTf, FocusContextRefusesAnEmptyFocusOrABadBudget) {
     EXPECT_THROW(focusContextRemap(user, f, p, o), InputError);
     user.operand = Operand::Gradient;
     EXPECT_THROW(focusContextRemap(user, f, p), InputError);
+}
+
+// The stated error of a simplified curve, recomputed by sampling both curves densely (and at the exact
+// curve's points, where the largest difference of two polylines lies).
+CurveDifference sampledDifference(const PiecewiseLinear& a, const PiecewiseLinear& b) {
+    const double lo = b.points.front().x, hi = b.points.back().x;
+    CurveDifference d;
+    const int n = 200000;
+    for (int i = 0; i <= n; ++i) {
+        const double e = std::abs(a(lo + (hi - lo) * i / n) - b(lo + (hi - lo) * i / n));
+        d.max = std::max(d.max, e);
+        d.mean += (i == 0 || i == n ? 0.5 : 1.0) * e / n;
+    }
+    for (const ControlPoint& p : b.points) d.max = std::max(d.max, std::abs(a(p.x) - b(p.x)));
+    return d;
+}
+
+void expectEditableEqualization(const DerivedFields& f, double boundMaxJnd, double boundMeanJnd, const char* what) {
+    const auto p = test::profile();
+    const TransferFunction exact = jndHistogramEqualize(f, Operand::Value, p);
+    ASSERT_GT(exact.level.points.size(), size_t(kEditableTfPoints)) << what;
+    const SimplifiedCurve s = simplifyCurve(exact.level, kEditableTfPoints);
+    EXPECT_LE(s.curve.points.size(), size_t(kEditableTfPoints)) << what;
+    EXPECT_EQ(s.curve.points.front().x, exact.level.points.front().x) << what;
+    EXPECT_EQ(s.curve.points.back().x, exact.level.points.back().x) << what;
+    const CurveDifference d = sampledDifference(s.curve, exact.level);
+    // The sampled maximum includes every vertex, so it is the exact one; the mean's trapezoid sum of
+    // |d| over 200000 steps is within 1e-3 JND of the exact integral for these curves.
+    EXPECT_NEAR(s.max_jnd, d.max, 1e-9) << what;
+    EXPECT_NEAR(s.mean_jnd, d.mean, 1e-3) << what;
+    EXPECT_LT(s.max_jnd, boundMaxJnd) << what << ": " << exact.level.points.size() << " points → " << s.curve.points.size();
+    EXPECT_LT(s.mean_jnd, boundMeanJnd) << what;
+    std::cout << what << ": " << exact.level.points.size() << " points → " << s.curve.points.size() << ", max " << s.max_jnd
+              << " JND, mean " << s.mean_jnd << " JND\n";
+}
+
+TEST(AutoTf, SimplifyingKeepsTheEndsAndStatesItsExactError) {
+    // A parabola sampled at 101 points: the optimal 4-point approximation's error is known to be
+    // below the 3-point one's, and the stated error is the true one.
+    PiecewiseLinear par;
+    for (int i = 0; i <= 100; ++i) par.points.push_back({double(i), 0.01 * i * i});
+    const SimplifiedCurve s3 = simplifyCurve(par, 3), s4 = simplifyCurve(par, 4);
+    EXPECT_EQ(s3.curve.points.size(), 3u);
+    EXPECT_EQ(s4.curve.points.size(), 4u);
+    EXPECT_LT(s4.max_jnd, s3.max_jnd);
+    // A chord of x² over a width w deviates by w²/4 · 0.01 at its middle: 3 points over [0, 100] split
+    // at 50 give 25²·0.01 = 6.25; the optimum is no worse.
+    EXPECT_LE(s3.max_jnd, 6.25 + 1e-9);
+    EXPECT_NEAR(s3.max_jnd, sampledDifference(s3.curve, par).max, 1e-9);
+    // A curve that already has few points comes back unchanged, with zero error.
+    const SimplifiedCurve same = simplifyCurve(s4.curve, 16);
+    EXPECT_EQ(same.curve.points.size(), 4u);
+    EXPECT_EQ(same.max_jnd, 0.0);
+    // Collinear points collapse to the two ends.
+    PiecewiseLinear line;
+    for (int i = 0; i <= 50; ++i) line.points.push_back({double(i), 3.0 * i});
+    EXPECT_EQ(simplifyCurve(line, 16).curve.points.size(), 2u);
+    EXPECT_THROW(simplifyCurve(line, 1), Error);
+}
+
+TEST(AutoTf, EditableEqualizationOfTheHeadPhantomIsCloseToTheExactOne) {
+    DerivedFields f(std::make_shared<Volume>(headPhantomVolume({96, 96, 64}, {2.4, 2.4, 3.0})));
+    expectEditableEqualization(f, 3.0, 1.5, "head phantom");
+}
+
+TEST(AutoTf, EditableEqualizationOfTheStanfordCtHeadIsCloseToTheExactOne) {
+    const std::filesystem::path head = std::filesystem::path(HDRVR_SHARED_DATA) / "vol_stanford_cthead";
+    if (!std::filesystem::exists(head)) GTEST_SKIP() << "shared data not found at " << head;
+    DerivedFields f(std::make_shared<Volume>(readStanfordCtHead(head)));
+    expectEditableEqualization(f, 10.0, 5.0, "Stanford CT head");
+}
+
+TEST(AutoTf, DvrAutoTfVeilsTheSoftClassAndEqualizesTheDenseOne) {
+    // Three classes, as air, soft tissue and bone in a CT head: 50 % at -1000, 35 % at 40 ± 20,
+    // 15 % spread over 900 … 1100. t1 falls between air and tissue, t2 between tissue and bone.
+    const auto p = test::profile();
+    auto v = test::constantVolume(20, 20, 20, -1000);
+    for (size_t i = 0; i < v->hu.size(); ++i) {
+        const size_t r = i % 100;
+        if (r >= 50 && r < 85) v->hu[i] = float(20 + (r - 50) * 40.0 / 35.0);
+        if (r >= 85) v->hu[i] = float(900 + (r - 85) * 200.0 / 15.0 + double(i % 7));
+    }
+    DerivedFields f(v);
+    const DvrAutoTf a = dvrAutoTf(f, p, 0.12);
+    EXPECT_GT(a.t1, -1000.0);
+    EXPECT_LT(a.t1, 20.0);
+    EXPECT_GT(a.t2, 60.0);
+    EXPECT_LE(a.t2, 900.0 + 1e-9);
+    const double top = p.jndSteps(), veil = 0.12 * top;
+    EXPECT_EQ(a.tf.level(-1000), 0.0);  // air transparent
+    EXPECT_NEAR(a.tf.level(40), veil, 1e-9);  // soft tissue: the veil
+    EXPECT_NEAR(a.tf.level(1110), top, 1e-9);
+    // Above t2 the levels follow the dense class's population: it is spread evenly over 900 … 1100,
+    // so the middle of it is about halfway between the veil and the top (one sixteenth's tolerance).
+    EXPECT_NEAR(a.tf.level(1000), veil + 0.5 * (top - veil), (top - veil) / 16);
+    for (size_t i = 1; i < a.tf.level.points.size(); ++i) EXPECT_GE(a.tf.level.points[i].y, a.tf.level.points[i - 1].y) << i;
+    // Editable as the equalizations are.
+    EXPECT_LE(simplifyCurve(a.tf.level, kEditableTfPoints).curve.points.size(), size_t(kEditableTfPoints));
 }
 
 }  // namespace

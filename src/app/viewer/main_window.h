@@ -9,6 +9,7 @@
 #include "app/viewer/slice_view.h"
 #include "app/viewer/volume_import.h"
 #include "hdr/io/profile_json.h"
+#include "render/io/preset_json.h"
 #include <map>
 #include <memory>
 #include <optional>
@@ -79,13 +80,27 @@ public:
     const TransferFunction& userTf() const;
     void setUserTf(const TransferFunction& tf);
     void applyLinearRamp();
-    void applyHistogramEqualization();  // data space for sum/DVR, image space for max
+    // Data space for sum, image space for max (both the paper's), the DVR automatic TF for DVR
+    // (auto_tf.h dvrAutoTf); simplified to at most kEditableTfPoints points, its error stated.
+    void applyHistogramEqualization();
     void setFocusContext(bool on);
     void setContextBudget(double jnd);
     bool focusContext() const { return focusContext_; }
     double contextBudget() const { return budget_; }
     void loadPreset(const QString& file);
     void savePresetTo(const QString& file);
+    // A preset's operator, TF, focus+context, reference length and shading, then a render.
+    void applyPreset(const Preset& preset);
+    // The preset the TF came from ("" once edited away from it or for the built-in default TF).
+    QString presetName() const { return presetName_; }
+    double referenceMm() const { return referenceMm_; }  // DVR/sum reference length, 0 = default
+    double shadingLimitJnd() const { return shadingLimit_; }
+    // The last "Equalize histogram": the exact curve's point count and the editable curve's error.
+    struct EqualizeSummary {
+        size_t exactPoints = 0, points = 0;
+        double maxJnd = 0, meanJnd = 0;
+    };
+    std::optional<EqualizeSummary> lastEqualize() const { return lastEqualize_; }
 
     // Output
     OutputWindow* openOutputWindow(int screenIndex = -1);
@@ -195,6 +210,14 @@ private:
     double exposure_ = 0;
     int renderSize_ = 384;
     bool shading_ = false;
+    double shadingLimit_ = Shading{}.limit_jnd;  // JND (Shading::limit_jnd); a preset may set it
+    double referenceMm_ = 0;    // BindOptions::reference_mm; a preset may set it
+    std::optional<Operator> lookOp_;  // the operator of the preset that set referenceMm_ and the shading
+    QString presetName_;
+    std::optional<EqualizeSummary> lastEqualize_;
+    // The TF a new study starts with: the clinical CT preset for HU data, else defaultTf().
+    void applyInitialTf();
+    void setShading(bool on, double limitJnd);  // the checkbox follows, without a render
     std::unique_ptr<RenderController> controller_;
     std::shared_ptr<const RenderOutput> last_, lastFull_;
     QImage displayed_;

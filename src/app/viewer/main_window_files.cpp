@@ -12,6 +12,7 @@
 #include "core/output_set.h"
 #include "hdr/display/present.h"
 #include "hdr/io/present_io.h"
+#include "app/resources.h"
 #include "render/io/preset_json.h"
 #ifdef HDRVR_VIEWER_VTK
 #include "app/viewer/vtk_gl_view.h"
@@ -139,9 +140,8 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     warningsBanner_->setVisible(!warnings_.isEmpty());
     setWrappedText(volumeInfo_, info);
     refreshTitle();
-    refreshEditor();
     emit volumeOpened();
-    requestRender(false);
+    applyInitialTf();
     // The gradient and product fields (the other operators' operands) are computed in the background,
     // so switching the operator later does not compute them on the GUI thread.
     fieldsWatcher_.waitForFinished();
@@ -154,35 +154,79 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
 void MainWindow::loadPreset(const QString& file) {
     try {
         const Preset p = hdrvr::loadPreset(file.toStdString());
-        op_ = p.op;
-        const int i = int(p.op);  // the combo lists kOperators, which is in the enum's order
-        operatorBox_->blockSignals(true);
-        operatorBox_->setCurrentIndex(i);
-        operatorBox_->blockSignals(false);
-        tfs_[op_] = p.forDisplay(*profile_);
-        if (p.context_budget_fraction) {
-            budget_ = *p.context_budget_fraction * profile_->jndSteps();
-            focusContext_ = true;
-        } else {
-            focusContext_ = false;
-        }
-        fcBox_->blockSignals(true);
-        fcBox_->setChecked(focusContext_);
-        fcBox_->blockSignals(false);
-        setContextBudget(budget_);
-        refreshEditor();
-        requestRender(false);
+        applyPreset(p);
         statusBar()->showMessage(tr("Preset '%1' loaded").arg(QString::fromStdString(p.name)), 5000);
     } catch (const std::exception& e) {
         showError(QString::fromStdString(e.what()));
     }
 }
 
+void MainWindow::applyPreset(const Preset& p) {
+    op_ = p.op;
+    const int i = int(p.op);  // the combo lists kOperators, which is in the enum's order
+    operatorBox_->blockSignals(true);
+    operatorBox_->setCurrentIndex(i);
+    operatorBox_->blockSignals(false);
+    tfs_[op_] = p.forDisplay(*profile_);
+    if (p.context_budget_fraction) {
+        budget_ = *p.context_budget_fraction * profile_->jndSteps();
+        focusContext_ = true;
+    } else {
+        focusContext_ = false;
+    }
+    fcBox_->blockSignals(true);
+    fcBox_->setChecked(focusContext_);
+    fcBox_->blockSignals(false);
+    // A preset is a whole look, as `hdrvr render --tf NAME` applies it: its reference length and its
+    // shading (none when it names none).
+    referenceMm_ = p.reference_mm;
+    lookOp_ = p.op;
+    setShading(p.shading_limit_fraction.has_value(), p.shading_limit_fraction ? p.shadingLimitJnd(*profile_) : shadingLimit_);
+    presetName_ = QString::fromStdString(p.name);
+    setContextBudget(budget_);  // refreshes the editor and renders
+}
+
+void MainWindow::setShading(bool on, double limitJnd) {
+    shading_ = on;
+    shadingLimit_ = limitJnd;
+    shadingBox_->blockSignals(true);
+    shadingBox_->setChecked(on);
+    shadingBox_->setText(tr("Shading limited to %1 JND").arg(limitJnd, 0, 'f', 0));
+    shadingBox_->blockSignals(false);
+}
+
+void MainWindow::applyInitialTf() {
+    // With DVR (where the viewer starts; an operator the user chose is kept): a CT study in HU opens
+    // with the clinical preset (bone and skin as shaded surfaces, resources/presets), CT in stored
+    // units (its HU offset is unknown) with the DVR automatic TF; other data with defaultTf().
+    if (volume_ && volume_->values_hu && op_ == Operator::Dvr) {
+        std::vector<std::string> problems;
+        const std::vector<PresetEntry> all = listPresets(app::presetFolders(), &problems);
+        if (const PresetEntry* e = findPreset(all, app::kClinicalCtPreset)) {
+            applyPreset(e->preset);
+            return;
+        }
+    }
+    // The first image of a study not opened with a preset: the defaults, whatever the last preset set.
+    lookOp_.reset();
+    referenceMm_ = 0;
+    setShading(false, Shading{}.limit_jnd);
+    presetName_.clear();
+    if (volume_ && volume_->modality == "CT" && op_ == Operator::Dvr) {
+        // CT in stored units (the Stanford head): the DVR automatic TF, made editable.
+        refreshEditor();
+        applyHistogramEqualization();
+        return;
+    }
+    refreshEditor();
+    requestRender(false);
+}
+
 void MainWindow::savePresetTo(const QString& file) {
     try {
         const bool fc = focusContext_ && fcBox_->isEnabled();
         const Preset p = makePreset(QFileInfo(file).completeBaseName().toStdString(), op_, userTf(), *profile_,
-                                    fc ? std::optional<double>(budget_) : std::nullopt);
+                                    fc ? std::optional<double>(budget_) : std::nullopt, referenceMm_);
         savePreset(p, file.toStdString());
         statusBar()->showMessage(tr("Preset saved to %1").arg(file), 5000);
     } catch (const std::exception& e) {

@@ -99,7 +99,7 @@ void MainWindow::buildRenderingDock() {
     sizeBox_->setSuffix(" px");
     sizeBox_->setValue(renderSize_);
     form->addRow(tr("Image size"), sizeBox_);
-    shadingBox_ = new QCheckBox(tr("Shading limited to 30 JND"));
+    shadingBox_ = new QCheckBox(tr("Shading limited to %1 JND").arg(shadingLimit_, 0, 'f', 0));
     form->addRow(QString(), shadingBox_);
     renderInfo_ = new QLabel;
     renderInfo_->setWordWrap(true);
@@ -184,6 +184,14 @@ void MainWindow::setOperator(Operator op) {
         operatorBox_->blockSignals(false);
     }
     op_ = op;
+    if (lookOp_ && *lookOp_ != op) {
+        // A preset's reference length and shading belong to its operator's TF: another operator
+        // starts from the defaults (a DVR preset's 3 mm would saturate a sum).
+        lookOp_.reset();
+        referenceMm_ = 0;
+        setShading(false, Shading{}.limit_jnd);
+        presetName_.clear();
+    }
     refreshEditor();
     requestRender(false);
 }

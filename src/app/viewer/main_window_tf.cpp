@@ -14,6 +14,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSlider>
+#include <QStatusBar>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -130,6 +131,7 @@ const TransferFunction& MainWindow::userTf() const {
 
 void MainWindow::setUserTf(const TransferFunction& tf) {
     tfs_[op_] = tf;
+    presetName_.clear();
     editor_->setTransferFunction(tf);
     requestRender(false);
 }
@@ -149,6 +151,7 @@ void MainWindow::refreshEditor() {
 
 void MainWindow::tfChanged(bool dragging) {
     tfs_[op_] = editor_->transferFunction();
+    presetName_.clear();
     requestRender(dragging);
 }
 
@@ -173,13 +176,27 @@ void MainWindow::applyHistogramEqualization() {
             return;
         }
         tf = jndHistogramEqualizeProjected(lastFull_->result, operandOf(op_), *profile_);
+    } else if (kindOf(op_) == OperatorKind::Dvr && operandOf(op_) == Operand::Value) {
+        // DVR: equalizing every voxel (air and soft tissue included) would make the head a white
+        // block; the DVR automatic TF veils the soft class and equalizes the dense one (auto_tf.h).
+        tf = dvrAutoTf(*fields_, *profile_).tf;
     } else {
         tf = jndHistogramEqualize(*fields_, operandOf(op_), *profile_);
     }
     pendingImageEqualize_ = false;
+    // The exact equalization has a point per histogram bin (~250), too many to edit: the editor gets
+    // the closest curve of at most kEditableTfPoints points (auto_tf.h), and its error is stated.
+    const SimplifiedCurve editable = simplifyCurve(tf.level, kEditableTfPoints);
+    lastEqualize_ = EqualizeSummary{tf.level.points.size(), editable.curve.points.size(), editable.max_jnd, editable.mean_jnd};
+    tf.level = editable.curve;
     tf.a_star = old.a_star;
     tf.b_star = old.b_star;
     setUserTf(tf);
+    statusBar()->showMessage(tr("Equalized: %1 control points, within %2 JND (mean %3 JND) of the exact equalization's %4")
+                                 .arg(lastEqualize_->points)
+                                 .arg(lastEqualize_->maxJnd, 0, 'f', 1)
+                                 .arg(lastEqualize_->meanJnd, 0, 'f', 1)
+                                 .arg(lastEqualize_->exactPoints));
 }
 
 void MainWindow::setFocusContext(bool on) {

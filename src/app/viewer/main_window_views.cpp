@@ -87,6 +87,7 @@ void MainWindow::requestRender(bool preview) {
     job.op = op_;
     job.tf = tfs_[op_];
     job.preview = preview;
+    job.bind.reference_mm = referenceMm_;
     if (focusContext_ && kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value) {
         FocusContextOptions fc;
         fc.budget_jnd = budget_;
@@ -136,6 +137,7 @@ RenderSettings MainWindow::renderSettings(bool preview) const {
     RenderSettings s;
     s.step_voxels = preview ? 2.0 : 0.5;
     s.shading.enabled = shading_;
+    s.shading.limit_jnd = shadingLimit_;
     return s;
 }
 

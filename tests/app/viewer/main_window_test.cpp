@@ -3,6 +3,7 @@
 // and privacy. Screenshots of the window go to build/artifacts/.
 #include "qt_test_env.h"
 
+#include "app/resources.h"
 #include "app/viewer/display_image.h"
 #include "app/viewer/main_window.h"
 #include "app/viewer/output_window.h"
@@ -16,6 +17,8 @@
 #include "hdr/display/present.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
+#include "render/head_phantom_volume.h"
+#include "render/io/preset_json.h"
 #include "support/jnd_expect.h"
 
 #include <QApplication>
@@ -27,6 +30,7 @@
 #include <QPushButton>
 #include <QMenu>
 #include <QSettings>
+#include <QStatusBar>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -131,6 +135,46 @@ TEST_F(MainWindowTest, ThePresetsMenuListsTheBuiltInPresetsAndLoadsOneInOneClick
     ASSERT_TRUE(waitForFullRender(*w));
     EXPECT_EQ(w->currentOperator(), Operator::MaxValue) << "the preset brings its operator";
     EXPECT_EQ(w->lastOutput()->op, Operator::MaxValue);
+}
+
+TEST_F(MainWindowTest, ACtStudyInHuOpensWithTheClinicalPreset) {
+    // HU data (the head phantom) opens with the clinical CT preset: its operator, TF (fractions of
+    // this display's JND budget), reference length and shading; data in stored units of no known
+    // modality with the built-in default TF instead.
+    auto series = std::make_shared<LoadedSeries>();
+    series->volume = std::make_shared<Volume>(headPhantomVolume({64, 64, 48}, {3.6, 3.6, 4.0}));
+    series->label = "head phantom";
+    w->openVolume(series);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->presetName(), QString(app::kClinicalCtPreset));
+    const Preset preset = loadPreset(std::filesystem::path(HDRVR_SOURCE_RESOURCES) / "presets" /
+                                     (std::string(app::kClinicalCtPreset) + ".json"));
+    EXPECT_EQ(w->currentOperator(), preset.op);
+    const TransferFunction want = preset.forDisplay(w->profile());
+    ASSERT_EQ(w->userTf().level.points.size(), want.level.points.size());
+    for (size_t i = 0; i < want.level.points.size(); ++i) {
+        EXPECT_EQ(w->userTf().level.points[i].x, want.level.points[i].x) << i;
+        EXPECT_NEAR(w->userTf().level.points[i].y, want.level.points[i].y, 1e-9) << i;
+    }
+    ASSERT_TRUE(preset.shading_limit_fraction.has_value()) << "the clinical preset shades its surfaces";
+    const RenderSettings rs = w->renderSettings(false);
+    EXPECT_TRUE(rs.shading.enabled);
+    EXPECT_NEAR(rs.shading.limit_jnd, preset.shadingLimitJnd(w->profile()), 1e-9);
+    EXPECT_EQ(w->lastOutput()->tables.reference_mm, preset.reference_mm);
+    screenshot("viewer_main_clinical_ct.png");
+    // Editing the TF leaves the preset; the next study in stored units gets the default TF.
+    w->applyLinearRamp();
+    EXPECT_TRUE(w->presetName().isEmpty());
+    auto stored = std::make_shared<LoadedSeries>(*smallHead());
+    auto v = std::make_shared<Volume>(*stored->volume);
+    v->values_hu = false;
+    v->modality.clear();
+    stored->volume = v;
+    w->openVolume(stored);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_TRUE(w->presetName().isEmpty());
+    EXPECT_EQ(w->lastOutput()->tables.reference_mm, 10.0) << "DVR's default reference length";
+    EXPECT_FALSE(w->renderSettings(false).shading.enabled);
 }
 
 TEST_F(MainWindowTest, EveryOperatorRenders) {
@@ -262,34 +306,48 @@ TEST_F(MainWindowTest, RotatingTheViewChangesTheCameraWithPreviews) {
 }
 
 TEST_F(MainWindowTest, HistogramEqualizationInDataAndImageSpace) {
-    // Sum: data space, exactly the library's equalization of the operand histogram.
+    // Sum: data space, the library's equalization of the operand histogram simplified to the editable
+    // curve (at most kEditableTfPoints points), whose error against the exact one is stated.
     w->setOperator(Operator::SumValue);
     ASSERT_TRUE(waitForFullRender(*w));
     w->applyHistogramEqualization();
     ASSERT_TRUE(waitForFullRender(*w));
     DerivedFields fields(std::make_shared<Volume>(*w->volume()));
-    const auto expected = jndHistogramEqualize(fields, Operand::Value, w->profile());
-    ASSERT_EQ(w->userTf().level.points.size(), expected.level.points.size());
-    for (size_t i = 0; i < expected.level.points.size(); ++i)
-        EXPECT_NEAR(w->userTf().level.points[i].y, expected.level.points[i].y, 1e-9) << i;
+    const auto exact = jndHistogramEqualize(fields, Operand::Value, w->profile());
+    const SimplifiedCurve expected = simplifyCurve(exact.level, kEditableTfPoints);
+    ASSERT_LE(w->userTf().level.points.size(), size_t(kEditableTfPoints));
+    ASSERT_EQ(w->userTf().level.points.size(), expected.curve.points.size());
+    for (size_t i = 0; i < expected.curve.points.size(); ++i)
+        EXPECT_NEAR(w->userTf().level.points[i].y, expected.curve.points[i].y, 1e-9) << i;
+    ASSERT_TRUE(w->lastEqualize().has_value());
+    const CurveDifference d = curveDifference(w->userTf().level, exact.level, exact.level.points.front().x, exact.level.points.back().x);
+    EXPECT_NEAR(w->lastEqualize()->maxJnd, d.max, 1e-9);
+    EXPECT_NEAR(w->lastEqualize()->meanJnd, d.mean, 1e-9);
+    EXPECT_EQ(w->lastEqualize()->exactPoints, exact.level.points.size());
+    // The phantom's exact equalization is within 3 JND of the editable one (auto_tf_test states 1.8).
+    EXPECT_LT(w->lastEqualize()->maxJnd, 3.0);
+    EXPECT_NE(w->statusBar()->currentMessage().indexOf(QString::number(w->lastEqualize()->maxJnd, 'f', 1) + " JND"), -1)
+        << w->statusBar()->currentMessage().toStdString();
 
-    // Max: image space, the equalization of the projected maxima of the view on screen; the image then
-    // shows each pixel at the equalized level of its projected maximum (within 0.25 JND).
+    // Max: image space, the equalization of the projected maxima of the view on screen, simplified
+    // the same way; the image then shows each pixel at the editable curve's level of its projected
+    // maximum (within 0.25 JND).
     w->setOperator(Operator::MaxValue);
     ASSERT_TRUE(waitForFullRender(*w));
     const auto view = w->lastOutput();
     w->applyHistogramEqualization();
     ASSERT_TRUE(waitForFullRender(*w));
-    const auto projected = jndHistogramEqualizeProjected(view->result, Operand::Value, w->profile());
-    ASSERT_EQ(w->userTf().level.points.size(), projected.level.points.size());
-    for (size_t i = 0; i < projected.level.points.size(); ++i)
-        EXPECT_NEAR(w->userTf().level.points[i].y, projected.level.points[i].y, 1e-9) << i;
+    const auto projected = simplifyCurve(jndHistogramEqualizeProjected(view->result, Operand::Value, w->profile()).level,
+                                         kEditableTfPoints).curve;
+    ASSERT_EQ(w->userTf().level.points.size(), projected.points.size());
+    for (size_t i = 0; i < projected.points.size(); ++i)
+        EXPECT_NEAR(w->userTf().level.points[i].y, projected.points[i].y, 1e-9) << i;
     auto out = w->lastOutput();
     size_t hits = 0;
     for (size_t i = 0; i < out->result.hit.size(); ++i) {
         if (!out->result.hit[i]) continue;
         ++hits;
-        const double want = projected.level(view->result.projected.data[i]);
+        const double want = projected(view->result.projected.data[i]);
         ASSERT_NEAR(out->tables.levelOf(out->result.luminance.data[i]), want, 0.25) << "pixel " << i;
     }
     EXPECT_GT(hits, 1000u);
