@@ -175,6 +175,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             if (kindOf(op) == OperatorKind::Max) {
                 tf = linearRamp(fields, operand, profile);  // replaced after projection (image space)
                 equalizeProjected = true;
+            } else if (kindOf(op) == OperatorKind::Dvr && operand == Operand::Value) {
+                // DVR: equalizing every voxel makes a white block; the DVR automatic TF (auto_tf.h).
+                tf = dvrAutoTf(fields, profile).tf;
             } else {
                 tf = jndHistogramEqualize(fields, operand, profile);
             }
@@ -290,6 +293,15 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                               {"distinct_levels", use.distinct_levels},
                               {"fraction_of_display", use.span_jnd / profile.jndSteps()}}},
             };
+            if (o->tf == "auto") {
+                // The render keeps the exact equalization (the paper's); the viewer offers the editable
+                // curve of at most kEditableTfPoints points. How far that one is from this one, in JND:
+                const SimplifiedCurve editable = simplifyCurve(tf.level, kEditableTfPoints);
+                report["render"]["equalization"] = {{"points", tf.level.points.size()},
+                                                    {"editable_points", editable.curve.points.size()},
+                                                    {"editable_max_jnd", editable.max_jnd},
+                                                    {"editable_mean_jnd", editable.mean_jnd}};
+            }
             text = jsonText(report) + "\n";
             writeFileAtomically(dir / "report.json", text);
         }

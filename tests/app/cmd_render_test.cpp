@@ -35,6 +35,32 @@ nlohmann::json readJson(const fs::path& file) {
 
 std::string toothSpec() { return kTooth.string() + ":103x94x161:uint8"; }
 
+TEST(RenderCli, AutoStatesTheEditableCurvesErrorAndAPresetBringsItsShading) {
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path out = fs::temp_directory_path() / "hdrvr_render_cli_auto";
+    // --tf auto keeps the exact equalization (tf.json) and states how far the viewer's editable
+    // curve of at most 16 points is from it.
+    ASSERT_EQ(run("render --raw " + toothSpec() + " --operator sum-value --tf auto --size 24x24 --step 1 --overwrite --out " +
+                  out.string()), 0);
+    const auto report = readJson(out / "report.json");
+    const auto tf = readJson(out / "tf.json");
+    const auto& eq = report.at("render").at("equalization");
+    EXPECT_EQ(eq.at("points").get<size_t>(), tf.at("level").size());
+    EXPECT_GT(eq.at("points").get<size_t>(), 16u);
+    EXPECT_LE(eq.at("editable_points").get<int>(), 16);
+    const double steps = report.at("render").at("jnd_steps").get<double>();
+    EXPECT_GE(eq.at("editable_max_jnd").get<double>(), eq.at("editable_mean_jnd").get<double>());
+    EXPECT_GE(eq.at("editable_mean_jnd").get<double>(), 0.0);
+    EXPECT_LT(eq.at("editable_max_jnd").get<double>(), 0.02 * steps) << "within 2 % of the JND budget";
+    // A preset's shading (ct-bone-dvr: 0.3 of the budget) applies unless --shading says otherwise.
+    const std::string preset = "render --raw " + toothSpec() + " --tf ct-bone-dvr --size 16x16 --step 1 --overwrite --out " + out.string();
+    ASSERT_EQ(run(preset), 0);
+    EXPECT_NEAR(readJson(out / "report.json").at("render").at("shading_jnd").get<double>(), 0.3 * steps, 1e-9);
+    ASSERT_EQ(run(preset + " --shading 0"), 0);
+    EXPECT_EQ(readJson(out / "report.json").at("render").at("shading_jnd").get<double>(), 0.0);
+    fs::remove_all(out);
+}
+
 TEST(RenderCli, EveryOperatorAndTfKindWritesTheDocumentedOutputs) {
     if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
     const fs::path base = fs::temp_directory_path() / "hdrvr_render_cli_test";
