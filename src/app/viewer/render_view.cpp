@@ -78,7 +78,12 @@ void RenderView::paintEvent(QPaintEvent*) {
     QFont f = font();
     f.setPointSizeF(f.pointSizeF() * 0.9);
     p.setFont(f);
-    p.drawText(rect().adjusted(8, 6, -8, -6), Qt::AlignLeft | Qt::AlignTop, caption_);
+    // A translucent black box behind the caption keeps it readable on any image (grey text on a
+    // bright sum or a white bone surface was lost).
+    const QRect text = rect().adjusted(8, 6, -8, -6);
+    if (!caption_.isEmpty())
+        p.fillRect(p.boundingRect(text, Qt::AlignLeft | Qt::AlignTop, caption_).adjusted(-4, -3, 4, 3), QColor(0, 0, 0, 170));
+    p.drawText(text, Qt::AlignLeft | Qt::AlignTop, caption_);
     if (progress_ >= 0) {
         const QRect bar(8, height() - 14, width() - 16, 6);
         p.fillRect(bar, QColor(60, 60, 60));

@@ -177,6 +177,18 @@ TEST_F(MainWindowTest, ACtStudyInHuOpensWithTheClinicalPreset) {
     EXPECT_FALSE(w->renderSettings(false).shading.enabled);
 }
 
+TEST_F(MainWindowTest, TheCaptionOfThe3DViewHasADarkBackingOnABrightImage) {
+    // A white image under the caption: the caption's box corner (inside its backing, outside the
+    // glyphs) is dark, the image beside it stays white.
+    RenderView* v = w->renderView();
+    QImage white(v->size(), QImage::Format_RGB32);
+    white.fill(Qt::white);
+    v->setImage(white, "DVR · hdr-projector-2700");
+    const QImage shot = v->grab().toImage();
+    EXPECT_LT(qGray(shot.pixel(5, 4)), 100) << "the backing box";
+    EXPECT_GT(qGray(shot.pixel(v->width() / 2, v->height() / 2)), 240) << "the image";
+}
+
 TEST_F(MainWindowTest, EveryOperatorRenders) {
     // Every row of the operator table, the first (DVR, where the window starts) last: each is a change.
     for (size_t k = 1; k <= kOperators.size(); ++k) {
