@@ -200,7 +200,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--reference-mm", o->reference, "Reference length D_ref in mm (0: dvr 10 mm, sum the volume diagonal)")
         ->capture_default_str();
     sub->add_flag("--sum-normalize-max", o->sumMax, "sum: scale the brightest pixel to the TF's top level instead of D_ref");
-    sub->add_option("--shading", o->shading, "Phong shading limited to this many JNDs (0: off)")->capture_default_str();
+    sub->add_option("--shading", o->shading, "Phong shading limited to this many JNDs (0: off; default: the preset's, else off)")->capture_default_str();
     sub->add_option("--focus", o->focus, "focus-context: value range LO:HI of the focus (default: Otsu threshold … max)");
     sub->add_option("--context-budget", o->budget, "focus-context: JNDs reserved for context")->capture_default_str();
     sub->add_option("--crop", o->crop, "Keep the box X0:X1,Y0:Y1,Z0:Z1 (mm, LPS patient coordinates)");
@@ -248,6 +248,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             if (kindOf(op) == OperatorKind::Max) {
                 tf = linearRamp(fields, operand, profile);  // replaced after projection (image space)
                 equalizeProjected = true;
+            } else if (kindOf(op) == OperatorKind::Dvr && operand == Operand::Value) {
+                // DVR: equalizing every voxel makes a white block; the DVR automatic TF (auto_tf.h).
+                tf = dvrAutoTf(fields, profile).tf;
             } else {
                 tf = jndHistogramEqualize(fields, operand, profile);
             }
@@ -289,9 +292,11 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         rs.cuts = cuts;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
             throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");
-        if (o->shading > 0) {
+        // A preset's shading applies unless --shading says otherwise (--shading 0 turns it off).
+        const double shading = preset && sub->get_option("--shading")->count() == 0 ? preset->shadingLimitJnd(profile) : o->shading;
+        if (shading > 0) {
             rs.shading.enabled = true;
-            rs.shading.limit_jnd = o->shading;
+            rs.shading.limit_jnd = shading;
         }
         const auto renderer = app::renderers().make(o->renderer);
         RenderResult res = renderer->render(fields, tables, cam, rs);
@@ -350,6 +355,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 {"skipped_steps", res.skipped_samples},
                 {"preintegrated", rs.preintegrate && operatorInfo(op).preintegrable && !tables.context},
                 {"reference_mm", tables.reference_mm},
+                {"shading_jnd", rs.shading.enabled ? rs.shading.limit_jnd : 0.0},
                 {"clipped_pixels", res.clipped_pixels},
                 {"volume", {{"dims", in.volume->dims}, {"spacing_mm", in.volume->spacing_mm}}},
                 {"camera", {{"width", w}, {"height", h}, {"azimuth_deg", o->azimuth}, {"elevation_deg", o->elevation},
@@ -362,6 +368,15 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                               {"distinct_levels", use.distinct_levels},
                               {"fraction_of_display", use.span_jnd / profile.jndSteps()}}},
             };
+            if (o->tf == "auto") {
+                // The render keeps the exact equalization (the paper's); the viewer offers the editable
+                // curve of at most kEditableTfPoints points. How far that one is from this one, in JND:
+                const SimplifiedCurve editable = simplifyCurve(tf.level, kEditableTfPoints);
+                report["render"]["equalization"] = {{"points", tf.level.points.size()},
+                                                    {"editable_points", editable.curve.points.size()},
+                                                    {"editable_max_jnd", editable.max_jnd},
+                                                    {"editable_mean_jnd", editable.mean_jnd}};
+            }
             text = jsonText(report) + "\n";
             writeFileAtomically(dir / "report.json", text);
         }

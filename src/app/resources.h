@@ -29,4 +29,8 @@ std::vector<PresetFolder> presetFolders();
 // build, the source tree's. The viewer's Help → Manual shows it; it may be absent (a stripped install).
 std::filesystem::path manualFile();
 
+// The preset the viewer opens a CT study (values in HU) with: a clinical first image, bone and skin
+// as shaded surfaces (resources/presets).
+inline constexpr const char* kClinicalCtPreset = "ct-skin-bone-shaded-dvr";
+
 }  // namespace hdrvr::app

@@ -108,7 +108,7 @@ void MainWindow::buildRenderingDock() {
     sizeLayout->addWidget(sizeBox_);
     sizeLayout->addWidget(fitSizeBox_, 1);
     form->addRow(tr("Image size"), sizeRow);
-    shadingBox_ = new QCheckBox(tr("Shading limited to 30 JND"));
+    shadingBox_ = new QCheckBox(tr("Shading limited to %1 JND").arg(shadingLimit_, 0, 'f', 0));
     form->addRow(QString(), shadingBox_);
     renderInfo_ = new QLabel;
     renderInfo_->setWordWrap(true);
@@ -196,6 +196,14 @@ void MainWindow::setOperator(Operator op) {
         operatorBox_->blockSignals(false);
     }
     op_ = op;
+    if (lookOp_ && *lookOp_ != op) {
+        // A preset's reference length and shading belong to its operator's TF: another operator
+        // starts from the defaults (a DVR preset's 3 mm would saturate a sum).
+        lookOp_.reset();
+        referenceMm_ = 0;
+        setShading(false, Shading{}.limit_jnd);
+        presetName_.clear();
+    }
     refreshEditor();
     requestRender(false);
 }
