@@ -83,7 +83,13 @@ void MainWindow::buildCutsDock() {
     auto* dock = new QDockWidget(tr("Cuts"), this);
     dock->setObjectName("cutsDock");
     dock->setWidget(panel);
-    addDockWidget(Qt::RightDockWidgetArea, dock);
+    // A tab beside the Measurements dock: the views keep their size.
+    auto* measurements = findChild<QDockWidget*>("measurementsDock");
+    addDockWidget(Qt::LeftDockWidgetArea, dock);
+    if (measurements) {
+        tabifyDockWidget(measurements, dock);
+        measurements->raise();
+    }
 }
 
 void MainWindow::resetCuts() {

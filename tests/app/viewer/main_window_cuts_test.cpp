@@ -8,6 +8,8 @@
 #include "app/viewer/synthetic_head.h"
 
 #include <QCheckBox>
+#include <QCoreApplication>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QImage>
 #include <QLabel>
@@ -81,6 +83,10 @@ TEST(MainWindowCuts, CropClipAndSlabFromTheCutsDock) {
     xHi->setValue(centreX);
     ASSERT_TRUE(waitForFullRender(w));
     EXPECT_GT(outlinePixels(w.sliceView(SliceAxis::Axial)), 50) << "the crop box's extent on the axial view";
+    auto* dock = w.findChild<QDockWidget*>("cutsDock");
+    ASSERT_TRUE(dock);
+    dock->raise();  // (a tab beside the Measurements dock)
+    QCoreApplication::processEvents();
     EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_cuts.png")));
 
     // A clip plane at the axial plane through the crosshair (keep superior), then the other side.
