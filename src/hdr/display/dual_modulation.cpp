@@ -7,8 +7,11 @@
 #include "core/quantize.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <mutex>
+#include <tuple>
+#include <utility>
 
 namespace hdrvr {
 namespace {
@@ -77,11 +80,12 @@ void BacklightModel::separable(const std::vector<float>& d, std::vector<float>& 
     // cells, so first along y (element rows → grid rows), then along x (element columns → grid
     // columns): O(grid · band) instead of a blur of the upsampled drives, O(grid · PSF width).
     std::vector<float>& t = scratch_;
-    t.assign(static_cast<size_t>(gh_) * cols_, 0.0f);
+    t.resize(static_cast<size_t>(gh_) * cols_);
     g.resize(static_cast<size_t>(gw_) * gh_);
     parallelFor(0, gh_, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
         for (std::ptrdiff_t gy = y0; gy < y1; ++gy) {
             float* row = &t[static_cast<size_t>(gy) * cols_];
+            std::fill(row, row + cols_, 0.0f);  // row by row, while it is in cache
             for (int k = 0; k < bandY_; ++k) {
                 const float w = weightY_[static_cast<size_t>(gy) * bandY_ + k];
                 const float* in = &d[static_cast<size_t>(firstY_[gy] + k) * cols_];
@@ -109,32 +113,53 @@ void BacklightModel::field(const std::vector<float>& drives, std::vector<float>&
 
 void BacklightModel::fieldAdjoint(const std::vector<float>& perCell, const std::vector<float>& gridField,
                                   std::vector<float>& perElement) const {
+    const std::vector<float>* in[] = {&perCell};
+    std::vector<float>* out[] = {&perElement};
+    adjoint<1>(in, gridField, out);
+}
+
+void BacklightModel::fieldAdjoint(const std::vector<float>& perCellA, const std::vector<float>& perCellB,
+                                  const std::vector<float>& gridField, std::vector<float>& perElementA,
+                                  std::vector<float>& perElementB) const {
+    const std::vector<float>* in[] = {&perCellA, &perCellB};
+    std::vector<float>* out[] = {&perElementA, &perElementB};
+    adjoint<2>(in, gridField, out);
+}
+
+template <int N>
+void BacklightModel::adjoint(const std::vector<float>* const* perCell, const std::vector<float>& gridField,
+                             std::vector<float>* const* perElement) const {
     // Transpose of separable() after the normalisation's derivative (1 − leak)/Σ PSF.
-    std::vector<float>& u = scratch_;
-    u.assign(static_cast<size_t>(gh_) * cols_, 0.0f);
+    std::vector<float>* u[2] = {&scratch_, &scratch2_};
+    for (int c = 0; c < N; ++c) u[c]->assign(static_cast<size_t>(gh_) * cols_, 0.0f);
     const float scale = static_cast<float>(1.0 - leak_);
     parallelFor(0, gh_, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
         for (std::ptrdiff_t gy = y0; gy < y1; ++gy) {
-            float* row = &u[static_cast<size_t>(gy) * cols_];
             for (int gx = 0; gx < gw_; ++gx) {
                 const size_t i = static_cast<size_t>(gy) * gw_ + gx;
-                if (perCell[i] == 0.0f || gridField[i] >= 1.0f) continue;
-                const float v = perCell[i] * scale / normField_[i];
+                if (gridField[i] >= 1.0f) continue;
                 const float* w = &weightX_[static_cast<size_t>(gx) * bandX_];
-                float* out = row + firstX_[gx];
-                for (int k = 0; k < bandX_; ++k) out[k] += w[k] * v;
+                for (int c = 0; c < N; ++c) {
+                    const float p = (*perCell[c])[i];
+                    if (p == 0.0f) continue;
+                    const float v = p * scale / normField_[i];
+                    float* out = &(*u[c])[static_cast<size_t>(gy) * cols_] + firstX_[gx];
+                    for (int k = 0; k < bandX_; ++k) out[k] += w[k] * v;
+                }
             }
         }
     }, 8);
-    perElement.assign(static_cast<size_t>(cols_) * rows_, 0.0f);
+    for (int c = 0; c < N; ++c) perElement[c]->assign(static_cast<size_t>(cols_) * rows_, 0.0f);
     // By element columns, so no two threads add into one element (and the order is fixed).
     parallelFor(0, cols_, [&](std::ptrdiff_t c0, std::ptrdiff_t c1) {
         for (int gy = 0; gy < gh_; ++gy)
             for (int k = 0; k < bandY_; ++k) {
                 const float w = weightY_[static_cast<size_t>(gy) * bandY_ + k];
-                float* out = &perElement[static_cast<size_t>(firstY_[gy] + k) * cols_];
-                const float* in = &u[static_cast<size_t>(gy) * cols_];
-                for (std::ptrdiff_t c = c0; c < c1; ++c) out[c] += w * in[c];
+                for (int c = 0; c < N; ++c) {
+                    float* out = &(*perElement[c])[static_cast<size_t>(firstY_[gy] + k) * cols_];
+                    const float* in = &(*u[c])[static_cast<size_t>(gy) * cols_];
+                    for (std::ptrdiff_t e = c0; e < c1; ++e) out[e] += w * in[e];
+                }
             }
     }, 8);
 }
@@ -313,8 +338,28 @@ struct PixelLoss {
 // largest drive change, so Σ_x h_x ∂B/∂d_e · (1 − leak) bounds row e), scaled by ω; a step that does
 // not lower the loss is taken back and ω halved (and kept below that from then on), one that does
 // lets ω double.
-void optimizeDrive(const Image& target, const DisplayProfile& profile, const BacklightModel& m, double floorL,
-                   double span, const std::vector<float>& panelLevels, std::vector<float>& drive) {
+// After step kFirstCheck and every kCheckEvery steps from there, `promising(drive)` estimates what the display
+// would show (an Estimate: its p99 and mean JND error against Seetzen's). Σ e⁴ is not what the
+// reader sees: on a frame whose p99 is clipping no backlight fixes, or where spreading a few pixels'
+// error over many raises the mean, the descent lowers it while the verdict stays "worse". Where the
+// estimate refuses the drive and a criterion that fails (p99 or mean above Seetzen's) would still
+// fail when its gap keeps shrinking at the pace since the last check for the remaining steps, the
+// descent gives up: false, and Seetzen's is kept. (Measured on the test frames and the bench's: the
+// drives it gives up on were all refused at the end of the full descent.)
+struct Estimate {
+    bool lower;  // p99 and mean no higher than Seetzen's
+    double p99Gap, meanGap;  // this drive's minus Seetzen's
+};
+
+// std::round for |v| < 2^23, inline (the library call is not, without SSE4.1): v − trunc(v) is exact there.
+inline float roundHalfAway(float v) {
+    const float t = static_cast<float>(static_cast<int>(v));
+    return v - t >= 0.5f ? t + 1 : t - v >= 0.5f ? t - 1 : t;
+}
+
+template <typename Check>
+bool optimizeDrive(const Image& target, const DisplayProfile& profile, const BacklightModel& m, double floorL,
+                   double span, const std::vector<float>& panelLevels, std::vector<float>& drive, Check&& promising) {
     const float tmin = panelLevels.front(), tmax = panelLevels.back();
     // Steps are taken on drive values the backlight can show (a projector's 8-bit steps are coarse
     // near black), so the loss that is compared is the one the display gets.
@@ -331,7 +376,7 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     // PSF's scale, which is wider than a grid cell, so the descent also needs no more than about
     // kMaxSamples pixels (a projector's raster has near one cell per two pixels; every pixel there
     // made each step a full-resolution pass for no better a drive).
-    constexpr double kMaxSamples = 1 << 17;
+    constexpr double kMaxSamples = 1 << 15;
     const double pixelsPerCell = double(W) * H / (double(m.gridWidth()) * m.gridHeight());
     const int stride = std::max({1, static_cast<int>(std::sqrt(pixelsPerCell / 6.0)),
                                  static_cast<int>(std::sqrt(double(W) * H / kMaxSamples))});
@@ -362,19 +407,19 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     std::vector<float>& trial = w.trial;
     std::vector<float> grad, curv;
     const float bound = static_cast<float>(1.0 - m.leak());
-    const auto gradients = [&](std::vector<float>& g, std::vector<float>& h) {
-        m.fieldAdjoint(w.cellGrad, field, g);
-        m.fieldAdjoint(w.cellCurv, field, h);
-    };
+    const auto gradients = [&](std::vector<float>& g, std::vector<float>& h) { m.fieldAdjoint(w.cellGrad, w.cellCurv, field, g, h); };
     m.field(drive, field);
     double current = loss(field, &w.cellGrad, &w.cellCurv);
-    if (current == 0) return;
+    if (current == 0) return true;
     gradients(grad, curv);
     double omega = 0.5, cap = 16;  // the first step from Seetzen's, at the halo's steep edge, overshoots at 1
+    constexpr int kFirstCheck = 5, kCheckEvery = 3;  // the first check sets the pace (the mean can rise at first)
+    bool checked = false;
+    Estimate last{};
     for (int step = 0; step < kSteps; ++step) {
         trial.resize(drive.size());
         for (size_t e = 0; e < drive.size(); ++e)
-            trial[e] = curv[e] > 0 ? std::clamp(std::round((drive[e] - static_cast<float>(omega) * grad[e] / (curv[e] * bound)) * maxB), 0.0f, maxB) / maxB
+            trial[e] = curv[e] > 0 ? std::clamp(roundHalfAway(std::clamp((drive[e] - static_cast<float>(omega) * grad[e] / (curv[e] * bound)) * maxB, -1.0f, maxB + 1)), 0.0f, maxB) / maxB
                                    : drive[e];
         m.field(trial, field);
         const double next = loss(field, &w.cellGrad, &w.cellCurv);
@@ -390,65 +435,62 @@ void optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
             omega = cap;
             if (omega < 1e-3) break;  // no step the backlight can show lowers the error further
         }
+        if (step < kFirstCheck || (step - kFirstCheck) % kCheckEvery) continue;
+        const Estimate now = promising(drive);
+        const double checksLeft = double(kSteps - 1 - step) / kCheckEvery;
+        const auto hopeless = [&](double gap, double before) { return gap > 0 && gap + (gap - before) * checksLeft > 0; };
+        if (checked && !now.lower && (hopeless(now.p99Gap, last.p99Gap) || hopeless(now.meanGap, last.meanGap))) return false;
+        checked = true;
+        last = now;
     }
+    return true;
 }
 
-// Whether what `mine` shows has a p99 and a mean JND error against `target` no higher than what
-// `theirs` shows: compareInJnd's figures of both simulations (the same per-pixel luminance as
-// simulateDualModulation, the same table and histogram), in one pass without the two images, and
-// the target's index taken once — where both show the same luminance, once for both. Sums go per
-// row and are added in row order, so the answer is the same for any thread count. With stride > 1,
-// the same on every stride-th pixel of every stride-th row: an estimate, for a quick refusal.
-bool shownErrorIsLower(const Factorization& mine, const Factorization& theirs, const Image& target,
-                       const DisplayProfile& profile, const BacklightModel& m, const std::vector<float>& panelLevels,
-                       int stride) {
-    const auto& s = profile.spec();
-    const double floorL = modelFloor(profile);
-    const float span = static_cast<float>(s.peak_cd_m2 - floorL);
-    const float base = static_cast<float>(floorL + s.ambient_cd_m2);
-    const int W = target.width, H = target.height;
-    const JndTable& table = jndTable();
-    std::vector<double> sumMine(H, 0.0), sumTheirs(H, 0.0), maxMine(H, 0.0), maxTheirs(H, 0.0);
-    std::vector<size_t> counted(H, 0);
-    JndErrorHistogram histMine, histTheirs;
-    std::mutex merge;
-    parallelFor(0, H, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
-        JndErrorHistogram hm, ht;
-        for (std::ptrdiff_t y = y0; y < y1; ++y) {
-            if (y % stride) continue;
-            for (int x = 0; x < W; x += stride) {
-                const size_t i = static_cast<size_t>(y) * W + x;
-                const float ref = target.data[i];
-                if (!std::isfinite(ref)) continue;  // compareInJnd scores it alike for both
-                const float a = base + span * m.sample(mine.field, x, static_cast<int>(y)) * panelLevels[mine.panel_drive[i]];
-                const float b = base + span * m.sample(theirs.field, x, static_cast<int>(y)) * panelLevels[theirs.panel_drive[i]];
-                const double j = table.index(ref);
-                const double ea = std::abs(table.index(a) - j);
-                const double eb = a == b ? ea : std::abs(table.index(b) - j);
-                hm.add(ea);
-                ht.add(eb);
-                sumMine[y] += ea;
-                sumTheirs[y] += eb;
-                maxMine[y] = std::max(maxMine[y], ea);
-                maxTheirs[y] = std::max(maxTheirs[y], eb);
-                ++counted[y];
+// The GSDF index of a float luminance, for scoring every pixel of a frame without a logarithm: the
+// float's exponent and top 11 mantissa bits pick a bin 2^-11 wide in ratio, across which j is linear
+// in L (the mantissa is linear in L within a binade), from JndTable::index at the bins' edges;
+// JndTable::index itself outside [lo, hi]. `error` bounds |ShownJnd − JndTable::index| on [lo, hi]:
+// the largest gap at a bin's midpoint (where linear interpolation of a smooth curve is furthest off),
+// doubled for margin. Built once per backlight model, in its workspace.
+class ShownJnd {
+public:
+    ShownJnd(BacklightModel::Workspace& w, float lo, float hi) : at_(w.jndAt), step_(w.jndStep) {
+        lo = std::max(lo, 1e-4f);  // below: the exact index (a table down to 0 would span every binade)
+        const std::uint32_t first = std::bit_cast<std::uint32_t>(lo) >> kShift, last = std::bit_cast<std::uint32_t>(hi) >> kShift;
+        const JndTable& table = jndTable();
+        const auto edge = [](std::uint32_t bin) { return static_cast<double>(std::bit_cast<float>(bin << kShift)); };
+        first_ = first;
+        bins_ = last - first + 1;
+        if (w.jndFirstBin != first || at_.size() != last - first + 2) {
+            at_.resize(last - first + 2);
+            step_.resize(last - first + 1);
+            for (std::uint32_t k = first; k <= last + 1; ++k) at_[k - first] = table.index(edge(k));
+            w.jndFirstBin = first;
+            double worst = 0;
+            for (std::uint32_t k = first; k <= last; ++k) {
+                step_[k - first] = static_cast<float>(at_[k - first + 1] - at_[k - first]);
+                const float mid = std::bit_cast<float>((k << kShift) | (1u << (kShift - 1)));
+                worst = std::max(worst, std::abs((*this)(mid) - table.index(mid)));
             }
+            // kept beside the table: the last entry of step_ is past the range and never read for it
+            step_.push_back(static_cast<float>(2 * worst + 1e-9));
         }
-        std::lock_guard lock(merge);
-        histMine.merge(hm);
-        histTheirs.merge(ht);
-    }, 16);
-    double sm = 0, st = 0, mm = 0, mt = 0;
-    size_t n = 0;
-    for (int y = 0; y < H; ++y) {
-        sm += sumMine[y];
-        st += sumTheirs[y];
-        mm = std::max(mm, maxMine[y]);
-        mt = std::max(mt, maxTheirs[y]);
-        n += counted[y];
+        error = step_.back();
     }
-    return histMine.p99(n, mm) <= histTheirs.p99(n, mt) && sm <= st;
-}
+    double operator()(float L) const {
+        const std::uint32_t bits = std::bit_cast<std::uint32_t>(L), k = (bits >> kShift) - first_;
+        if (k >= bins_) return jndTable().index(L);  // outside the table (a negative float's bits land here too)
+        return at_[k] + static_cast<float>(bits & kMask) * (1.0f / (kMask + 1)) * step_[k];
+    }
+    float error = 0;
+
+private:
+    static constexpr int kShift = 12;
+    static constexpr std::uint32_t kMask = (1u << kShift) - 1;
+    std::vector<double>& at_;
+    std::vector<float>& step_;
+    std::uint32_t first_ = 0, bins_ = 0;
+};
 
 }  // namespace
 
@@ -566,71 +608,152 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     const float tmin = panel.t.front(), tmax = panel.t.back();
     const int maxB = (1 << s.backlight->drive_bits) - 1;
     std::vector<size_t> hiCount(H, 0), loCount(H, 0);
-    const auto split = [&](const std::vector<float>& d, Factorization& out) {
-        // 3. Quantize the drives (rounding up keeps the field at or above what was solved), and
-        //    compute the field the display will really produce.
-        out.backlight_drive.resize(d.size());
+    bool lower = false;
+    double p99Mine = 0, p99Theirs = 0, meanMine = 0, meanTheirs = 0;  // the last comparison's figures
+    // jnd-optimal's choice, taken in the pass that splits its backlight: per row the JND error sums and
+    // maxima of what each backlight shows (added in row order: the same for any thread count), and
+    // their histograms (counts: the same in any merge order).
+    std::vector<double> sumMine(H, 0.0), sumTheirs(H, 0.0), maxMine(H, 0.0), maxTheirs(H, 0.0);
+    std::vector<size_t> counted(H, 0);
+    JndErrorHistogram histMine, histTheirs;
+    std::mutex merge;
+    const float spanF = static_cast<float>(span), baseF = static_cast<float>(base);
+    // 3. Quantize the drives (rounding up keeps the field at or above what was solved), and compute
+    //    the field the display will really produce.
+    const auto quantize = [&](const std::vector<float>& d, std::vector<std::uint16_t>& backlight, std::vector<float>& gridField) {
+        backlight.resize(d.size());
         std::vector<float>& quantized = w.quantized;
         quantized.resize(d.size());
         for (size_t e = 0; e < d.size(); ++e) {
             const auto q = static_cast<std::uint16_t>(std::clamp(std::ceil(d[e] * maxB - 1e-4f), 0.0f, float(maxB)));
-            out.backlight_drive[e] = q;
+            backlight[e] = q;
             quantized[e] = float(q) / maxB;
         }
-        m.field(quantized, out.field);
-
-        // 4. LCD compensation: t = r / B, clamped to the panel's range, to the nearest DDL.
-        out.panel_drive.resize(target.pixels());
+        m.field(quantized, gridField);
+    };
+    // 4. LCD compensation: t = r / B, clamped to the panel's range, to the nearest DDL, into
+    //    `panelDrive` with the clipped pixels counted. With a rival (Seetzen's split of the same
+    //    target) and a JND index, also score both against the target as compareInJnd would (the same
+    //    per-pixel luminance as simulateDualModulation) and set `lower`: whether this one's p99 and
+    //    mean are no higher. With stride > 1 only that, on every stride-th pixel of every stride-th
+    //    row: an estimate, for a quick refusal, that writes no panel drive.
+    const auto compensate = [&](const std::vector<float>& gridField, std::vector<std::uint16_t>& panelDrive,
+                                const Factorization* rival, const ShownJnd* jnd, int stride) {
+        if (stride == 1) panelDrive.resize(target.pixels());
+        // The tabulated index is off by at most jnd->error per luminance: scoring this split's errors
+        // 2·error higher and the rival's 2·error lower makes "no higher" hold for the exact figures too.
+        const double margin = jnd ? 2.0 * jnd->error : 0.0;
         parallelFor(0, H, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
+            JndErrorHistogram hm, ht;
             for (std::ptrdiff_t y = y0; y < y1; ++y) {
                 hiCount[y] = loCount[y] = 0;
-                for (int x = 0; x < W; ++x) {
+                counted[y] = 0;
+                if (y % stride) continue;
+                double sm = 0, st = 0, mm = 0, mt = 0;
+                size_t scored = 0;
+                for (int x = 0; x < W; x += stride) {
                     const size_t i = static_cast<size_t>(y) * W + x;
-                    const float B = m.sample(out.field, x, static_cast<int>(y));
+                    const float B = m.sample(gridField, x, static_cast<int>(y));
                     const float r = relativeLight(target.data[i]);
                     float t = r / std::max(B, 1e-9f);
-                    if (t > tmax * 1.0005f) ++hiCount[y];
-                    // Halo: even a closed panel lets more through than asked, by over 0.1% at the eye.
-                    else if ((B * tmin - r) * span > 1e-3 * (r * span + base)) ++loCount[y];
+                    if (stride == 1) {
+                        if (t > tmax * 1.0005f) ++hiCount[y];
+                        // Halo: even a closed panel lets more through than asked, by over 0.1% at the eye.
+                        else if ((B * tmin - r) * span > 1e-3 * (r * span + base)) ++loCount[y];
+                    }
                     t = std::clamp(t, tmin, tmax);
-                    out.panel_drive[i] = panel.nearest(t);
+                    const std::uint16_t ddl = panel.nearest(t);
+                    if (stride == 1) panelDrive[i] = ddl;
+                    if (!rival || !std::isfinite(target.data[i])) continue;  // compareInJnd does not score it
+                    ++scored;
+                    const float a = baseF + spanF * B * panel.t[ddl];
+                    const float b = baseF + spanF * m.sample(rival->field, x, static_cast<int>(y)) * panel.t[rival->panel_drive[i]];
+                    const double j = (*jnd)(target.data[i]);
+                    const double ea = std::abs((*jnd)(a) - j) + margin;
+                    const double eb = std::max(0.0, (a == b ? ea - margin : std::abs((*jnd)(b) - j)) - margin);
+                    hm.add(ea);
+                    ht.add(eb);
+                    sm += ea;
+                    st += eb;
+                    mm = std::max(mm, ea);
+                    mt = std::max(mt, eb);
                 }
+                sumMine[y] = sm;
+                sumTheirs[y] = st;
+                maxMine[y] = mm;
+                maxTheirs[y] = mt;
+                counted[y] = scored;
             }
+            if (!rival) return;
+            std::lock_guard lock(merge);
+            histMine.merge(hm);
+            histTheirs.merge(ht);
         }, 16);
-        out.clipped_high = out.clipped_low = 0;
+        size_t high = 0, low = 0;
         for (int y = 0; y < H; ++y) {
-            out.clipped_high += hiCount[y];
-            out.clipped_low += loCount[y];
+            high += hiCount[y];
+            low += loCount[y];
         }
+        if (rival) {
+            double sm = 0, st = 0, mm = 0, mt = 0;
+            size_t n = 0;
+            for (int y = 0; y < H; ++y) {
+                n += counted[y];
+                sm += sumMine[y];
+                st += sumTheirs[y];
+                mm = std::max(mm, maxMine[y]);
+                mt = std::max(mt, maxTheirs[y]);
+            }
+            lower = histMine.p99(n, mm) <= histTheirs.p99(n, mt) && sm <= st;
+            p99Mine = histMine.p99(n, mm);
+            p99Theirs = histTheirs.p99(n, mt);
+            meanMine = sm / double(std::max<size_t>(n, 1));
+            meanTheirs = st / double(std::max<size_t>(n, 1));
+            histMine = JndErrorHistogram();
+            histTheirs = JndErrorHistogram();
+        }
+        return std::pair{high, low};
     };
     f.kept_seetzen = false;
-    if (method == FactorizationMethod::Seetzen) return split(drive, f);
-
-    Factorization start;
-    split(drive, start);
-    start.method = FactorizationMethod::JndOptimal;
-    start.kept_seetzen = true;
+    quantize(drive, f.backlight_drive, f.field);
+    std::tie(f.clipped_high, f.clipped_low) = compensate(f.field, f.panel_drive, nullptr, nullptr, 1);
+    if (method == FactorizationMethod::Seetzen) return;
     // Compute only what a scene needs: where Seetzen's leaves at most kNegligibleClipped of the pixels
     // clipped, its p99 is set by pixels the panel compensates (rounding error only, under a JND on
     // the paper's displays) and there is no halo for the descent to trade against.
     constexpr double kNegligibleClipped = 0.005;
-    if (double(start.clipped_high + start.clipped_low) <= kNegligibleClipped * double(target.pixels())) {
-        f = std::move(start);
+    f.kept_seetzen = true;
+    if (double(f.clipped_high + f.clipped_low) <= kNegligibleClipped * double(target.pixels())) return;
+    const ShownJnd jnd(w, std::min(baseF, static_cast<float>(profile.minLuminance().cd_m2)),
+                       std::max(baseF + spanF, static_cast<float>(profile.maxLuminance().cd_m2)));
+    constexpr int kEstimateStride = 4;
+    const auto promising = [&](const std::vector<float>& d) {
+        quantize(d, w.optBacklight, w.optField);
+        compensate(w.optField, w.optPanel, &f, &jnd, kEstimateStride);
+        return Estimate{lower, p99Mine - p99Theirs, meanMine - meanTheirs};
+    };
+    if (!optimizeDrive(target, profile, m, floorL, span, panel.t, drive, promising)) return;
+    quantize(drive, w.optBacklight, w.optField);
+    // The descent's drives, as the backlight takes them, are Seetzen's: so is the split.
+    if (w.optBacklight == f.backlight_drive) {
+        f.kept_seetzen = false;
         return;
     }
-    optimizeDrive(target, profile, m, floorL, span, panel.t, drive);
-    split(drive, f);
     // Σ e⁴ is not the p99: where few pixels clip, spreading their error over more pixels lowers the
-    // sum and can raise the p99. What the display shows decides (compareInJnd, as the report measures).
-    if (start.backlight_drive == f.backlight_drive) return;
-    // A sample of every 4th pixel of every 4th row costs a sixteenth of the exact comparison and
-    // refuses most results that are not better; only a result it accepts is checked on every pixel,
-    // so a kept result is never worse than Seetzen's on what the display shows.
-    constexpr int kEstimateStride = 4;
-    if (shownErrorIsLower(f, start, target, profile, m, panel.t, kEstimateStride) &&
-        shownErrorIsLower(f, start, target, profile, m, panel.t, 1))
-        return;
-    f = std::move(start);
+    // sum and can raise the p99. What the display shows decides (compareInJnd's figures, as the
+    // report measures). A sample of every 4th pixel of every 4th row costs a sixteenth of the exact
+    // comparison and refuses most results that are not better; only a result it accepts is split
+    // and checked on every pixel, in one pass, so a kept result is never worse than Seetzen's.
+    compensate(w.optField, w.optPanel, &f, &jnd, kEstimateStride);
+    if (!lower) return;
+    const auto [high, low] = compensate(w.optField, w.optPanel, &f, &jnd, 1);
+    if (!lower) return;
+    f.backlight_drive.swap(w.optBacklight);
+    f.field.swap(w.optField);
+    f.panel_drive.swap(w.optPanel);
+    f.clipped_high = high;
+    f.clipped_low = low;
+    f.kept_seetzen = false;
 }
 
 Image simulateDualModulation(const Factorization& f, const DisplayProfile& profile, const BacklightModel& m, int W, int H) {

@@ -28,7 +28,9 @@ namespace hdrvr {
 //     little of the bone's error for much of its halo's. The panel then gets t = target / backlight
 //     as for Seetzen. The result is kept only where its p99 and mean JND error on what the display
 //     shows (compareInJnd's) are no higher than Seetzen's; else Seetzen's is (Factorization::kept_seetzen).
-//     Where Seetzen's clips at most 0.5 % of the pixels the descent is skipped and Seetzen's kept.
+//     Where Seetzen's clips at most 0.5 % of the pixels the descent is skipped and Seetzen's kept; from
+//     its 6th step, every 3rd, a 1-in-16 pixel estimate of that verdict stops it early (Seetzen's kept)
+//     where the gap to Seetzen's would not close at the pace it has been closing.
 //   Seetzen: local maxima of the need, raised until the field covers it, then panel = target / backlight.
 enum class FactorizationMethod { JndOptimal, Seetzen };
 const char* toString(FactorizationMethod m);  // "jnd-optimal", "seetzen"
@@ -52,6 +54,10 @@ public:
     // gradient ∂loss/∂drive per element (cells where the field saturates at 1 pass nothing back).
     void fieldAdjoint(const std::vector<float>& perCell, const std::vector<float>& gridField,
                       std::vector<float>& perElement) const;
+    // The same for two inputs at once (the descent's gradient and curvature): one pass over the grid.
+    void fieldAdjoint(const std::vector<float>& perCellA, const std::vector<float>& perCellB,
+                      const std::vector<float>& gridField, std::vector<float>& perElementA,
+                      std::vector<float>& perElementB) const;
     // Fractional grid coordinates of image pixel column x / row y (what sample() interpolates at).
     float gridCoordX(int x) const { return mapX_[x]; }
     float gridCoordY(int y) const { return mapY_[y]; }
@@ -84,7 +90,10 @@ private:
     std::vector<float> normField_;  // Σ_e PSF_e on the grid, for normalisation
     std::vector<float> mapX_, mapY_;  // image pixel → fractional grid coordinate
     std::vector<int> gridXOf_, gridYOf_;  // image pixel → nearest grid cell
-    mutable std::vector<float> scratch_;  // field's intermediate (a model serves one thread at a time)
+    mutable std::vector<float> scratch_, scratch2_;  // intermediates (a model serves one thread at a time)
+    template <int N>
+    void adjoint(const std::vector<float>* const* perCell, const std::vector<float>& gridField,
+                 std::vector<float>* const* perElement) const;
 
 public:
     // Work buffers reused from frame to frame (a display loop factorizes many frames of one size;
@@ -93,6 +102,14 @@ public:
         std::vector<float> need, dilated, drive, ratio, quantized, field;
         // jnd-optimal: relative light per pixel, gradient and curvature per cell and per element
         std::vector<float> relative, rms, asked, cellGrad, cellCurv, grad, curv, trial;
+        // jnd-optimal: the optimised split, beside the caller's Seetzen split until one is chosen
+        std::vector<std::uint16_t> optBacklight, optPanel;
+        std::vector<float> optField;
+        // the GSDF index tabulated on the float bit pattern over this display's luminance range
+        // (built on first use; see ShownJnd in the .cpp)
+        std::vector<double> jndAt;
+        std::vector<float> jndStep;
+        std::uint32_t jndFirstBin = 0;
     };
     Workspace& workspace() const { return work_; }
 
