@@ -9,8 +9,11 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <mutex>
+#include <optional>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 namespace hdrvr {
@@ -64,6 +67,15 @@ BacklightModel::BacklightModel(const DisplayProfile& profile, int imageWidth, in
     };
     bands(gw_, cols_, bandX_, firstX_, weightX_);
     bands(gh_, rows_, bandY_, firstY_, weightY_);
+    if (over_ == 1 && gw_ > 0) {
+        runOffset_ = firstX_[gw_ / 2] - gw_ / 2;
+        runBegin_ = runEnd_ = gw_ / 2;
+        while (runBegin_ > 0 && firstX_[runBegin_ - 1] == runBegin_ - 1 + runOffset_) --runBegin_;
+        while (runEnd_ < gw_ && firstX_[runEnd_] == runEnd_ + runOffset_) ++runEnd_;
+        weightXT_.resize(static_cast<size_t>(bandX_) * gw_);
+        for (int gx = 0; gx < gw_; ++gx)
+            for (int k = 0; k < bandX_; ++k) weightXT_[static_cast<size_t>(k) * gw_ + gx] = weightX_[static_cast<size_t>(gx) * bandX_ + k];
+    }
     separable(std::vector<float>(static_cast<size_t>(cols_) * rows_, 1.0f), normField_);
     mapX_.resize(iw_);
     mapY_.resize(ih_);
@@ -92,13 +104,23 @@ void BacklightModel::separable(const std::vector<float>& d, std::vector<float>& 
                 for (int c = 0; c < cols_; ++c) row[c] += w * in[c];
             }
             float* out = &g[static_cast<size_t>(gy) * gw_];
-            for (int gx = 0; gx < gw_; ++gx) {
-                const float* w = &weightX_[static_cast<size_t>(gx) * bandX_];
-                const float* in = row + firstX_[gx];
-                float s = 0;
-                for (int k = 0; k < bandX_; ++k) s += w[k] * in[k];
-                out[gx] = s;
+            const auto cellByCell = [&](int from, int to) {
+                for (int gx = from; gx < to; ++gx) {
+                    const float* w = &weightX_[static_cast<size_t>(gx) * bandX_];
+                    const float* in = row + firstX_[gx];
+                    float s = 0;
+                    for (int k = 0; k < bandX_; ++k) s += w[k] * in[k];
+                    out[gx] = s;
+                }
+            };
+            cellByCell(0, runBegin_);
+            std::fill(out + runBegin_, out + runEnd_, 0.0f);
+            for (int k = 0; k < bandX_ && runBegin_ < runEnd_; ++k) {
+                const float* w = &weightXT_[static_cast<size_t>(k) * gw_];
+                const float* in = row + runOffset_ + k;
+                for (int gx = runBegin_; gx < runEnd_; ++gx) out[gx] += w[gx] * in[gx];
             }
+            cellByCell(runEnd_, gw_);
         }
     }, 8);
 }
@@ -374,12 +396,15 @@ bool optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     // work; the result is judged on every pixel afterwards.
     // The error being reduced is where a halo or a too-dim backlight meets the target: smooth at the
     // PSF's scale, which is wider than a grid cell, so the descent also needs no more than about
-    // kMaxSamples pixels (a projector's raster has near one cell per two pixels; every pixel there
-    // made each step a full-resolution pass for no better a drive).
-    constexpr double kMaxSamples = 1 << 15;
-    const double pixelsPerCell = double(W) * H / (double(m.gridWidth()) * m.gridHeight());
+    // 2^15 pixels (a projector's raster has near one cell per two pixels; every pixel there
+    // made each step a full-resolution pass for no better a drive) — but one per 6 grid cells at
+    // least: with fewer, most of a fine raster's elements see no sample, and the descent, never
+    // stalling, takes all its steps over the whole grid (measured on the projector at 1920×1080).
+    const double cells = double(m.gridWidth()) * m.gridHeight();
+    const double maxSamples = std::max(double(1 << 15), cells / 6.0);
+    const double pixelsPerCell = double(W) * H / cells;
     const int stride = std::max({1, static_cast<int>(std::sqrt(pixelsPerCell / 6.0)),
-                                 static_cast<int>(std::sqrt(double(W) * H / kMaxSamples))});
+                                 static_cast<int>(std::sqrt(double(W) * H / maxSamples))});
     std::vector<float>& rel = w.relative;
     std::vector<float>& rms = w.rms;
     std::vector<float>& asked = w.asked;
@@ -405,7 +430,8 @@ bool optimizeDrive(const Image& target, const DisplayProfile& profile, const Bac
     const PixelLoss loss{m, rel, rms, asked, W, H, stride, tmin, tmax, jnd, steps};
     std::vector<float>& field = w.field;
     std::vector<float>& trial = w.trial;
-    std::vector<float> grad, curv;
+    std::vector<float>& grad = w.grad;
+    std::vector<float>& curv = w.curv;
     const float bound = static_cast<float>(1.0 - m.leak());
     const auto gradients = [&](std::vector<float>& g, std::vector<float>& h) { m.fieldAdjoint(w.cellGrad, w.cellCurv, field, g, h); };
     m.field(drive, field);
@@ -525,20 +551,22 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
         return std::clamp(static_cast<float>((L - amb - floorL) / span), 0.0f, 1.0f);
     };
     std::vector<float>& need = w.need;
-    need.assign(static_cast<size_t>(gw) * gh, 0.0f);
+    // relativeLight is monotone, so the pool takes the largest luminance and converts it once per
+    // cell: the same value as the largest of the converted pixels, without a conversion per pixel.
+    need.assign(static_cast<size_t>(gw) * gh, -std::numeric_limits<float>::infinity());
     std::vector<int> rowStart(gh + 1, H);
     for (int y = H - 1; y >= 0; --y) rowStart[m.gridY(y)] = y;
     for (int gy = gh - 1; gy >= 0; --gy) rowStart[gy] = std::min(rowStart[gy], rowStart[gy + 1]);
     parallelFor(0, gh, [&](std::ptrdiff_t g0, std::ptrdiff_t g1) {
         for (int y = rowStart[g0]; y < rowStart[g1]; ++y) {
-            const int gy = m.gridY(y);
+            float* row = &need[static_cast<size_t>(m.gridY(y)) * gw];
+            const float* in = &target.data[static_cast<size_t>(y) * W];
             for (int x = 0; x < W; ++x) {
-                const size_t i = static_cast<size_t>(y) * W + x;
-                const float r = relativeLight(target.data[i]);
-                float& n = need[static_cast<size_t>(gy) * gw + m.gridX(x)];
-                n = std::max(n, r);
+                float& n = row[m.gridX(x)];
+                n = std::max(n, in[x]);  // a NaN pixel is passed over, as a NaN relative light was
             }
         }
+        for (std::ptrdiff_t g = g0 * gw; g < g1 * gw; ++g) need[g] = relativeLight(need[g]);
     }, 1);
     // An image coarser than the grid leaves cells without a pixel centre: they take the pixel under
     // their own centre, so the whole backlight sees the image.
@@ -637,42 +665,49 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     //    per-pixel luminance as simulateDualModulation) and set `lower`: whether this one's p99 and
     //    mean are no higher. With stride > 1 only that, on every stride-th pixel of every stride-th
     //    row: an estimate, for a quick refusal, that writes no panel drive.
-    const auto compensate = [&](const std::vector<float>& gridField, std::vector<std::uint16_t>& panelDrive,
+    const auto compensate = [&](auto scoring, const std::vector<float>& gridField, std::vector<std::uint16_t>& panelDrive,
                                 const Factorization* rival, const ShownJnd* jnd, int stride) {
-        if (stride == 1) panelDrive.resize(target.pixels());
+        constexpr bool kScore = decltype(scoring)::value;  // a loop of its own for the plain split
+        const int pitch = kScore ? stride : 1;
+        if (pitch == 1) panelDrive.resize(target.pixels());
         // The tabulated index is off by at most jnd->error per luminance: scoring this split's errors
         // 2·error higher and the rival's 2·error lower makes "no higher" hold for the exact figures too.
         const double margin = jnd ? 2.0 * jnd->error : 0.0;
         parallelFor(0, H, [&](std::ptrdiff_t y0, std::ptrdiff_t y1) {
-            JndErrorHistogram hm, ht;
+            std::optional<JndErrorHistogram> hm, ht;
+            if constexpr (kScore) {
+                hm.emplace();
+                ht.emplace();
+            }
             for (std::ptrdiff_t y = y0; y < y1; ++y) {
                 hiCount[y] = loCount[y] = 0;
                 counted[y] = 0;
-                if (y % stride) continue;
+                if (y % pitch) continue;
                 double sm = 0, st = 0, mm = 0, mt = 0;
                 size_t scored = 0;
-                for (int x = 0; x < W; x += stride) {
+                for (int x = 0; x < W; x += pitch) {
                     const size_t i = static_cast<size_t>(y) * W + x;
                     const float B = m.sample(gridField, x, static_cast<int>(y));
                     const float r = relativeLight(target.data[i]);
                     float t = r / std::max(B, 1e-9f);
-                    if (stride == 1) {
+                    if (pitch == 1) {
                         if (t > tmax * 1.0005f) ++hiCount[y];
                         // Halo: even a closed panel lets more through than asked, by over 0.1% at the eye.
                         else if ((B * tmin - r) * span > 1e-3 * (r * span + base)) ++loCount[y];
                     }
                     t = std::clamp(t, tmin, tmax);
                     const std::uint16_t ddl = panel.nearest(t);
-                    if (stride == 1) panelDrive[i] = ddl;
-                    if (!rival || !std::isfinite(target.data[i])) continue;  // compareInJnd does not score it
+                    if (pitch == 1) panelDrive[i] = ddl;
+                    if constexpr (!kScore) continue;
+                    if (!std::isfinite(target.data[i])) continue;  // compareInJnd does not score it
                     ++scored;
                     const float a = baseF + spanF * B * panel.t[ddl];
                     const float b = baseF + spanF * m.sample(rival->field, x, static_cast<int>(y)) * panel.t[rival->panel_drive[i]];
                     const double j = (*jnd)(target.data[i]);
                     const double ea = std::abs((*jnd)(a) - j) + margin;
                     const double eb = std::max(0.0, (a == b ? ea - margin : std::abs((*jnd)(b) - j)) - margin);
-                    hm.add(ea);
-                    ht.add(eb);
+                    hm->add(ea);
+                    ht->add(eb);
                     sm += ea;
                     st += eb;
                     mm = std::max(mm, ea);
@@ -684,17 +719,18 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
                 maxTheirs[y] = mt;
                 counted[y] = scored;
             }
-            if (!rival) return;
-            std::lock_guard lock(merge);
-            histMine.merge(hm);
-            histTheirs.merge(ht);
+            if constexpr (kScore) {
+                std::lock_guard lock(merge);
+                histMine.merge(*hm);
+                histTheirs.merge(*ht);
+            }
         }, 16);
         size_t high = 0, low = 0;
         for (int y = 0; y < H; ++y) {
             high += hiCount[y];
             low += loCount[y];
         }
-        if (rival) {
+        if (kScore) {
             double sm = 0, st = 0, mm = 0, mt = 0;
             size_t n = 0;
             for (int y = 0; y < H; ++y) {
@@ -716,7 +752,7 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     };
     f.kept_seetzen = false;
     quantize(drive, f.backlight_drive, f.field);
-    std::tie(f.clipped_high, f.clipped_low) = compensate(f.field, f.panel_drive, nullptr, nullptr, 1);
+    std::tie(f.clipped_high, f.clipped_low) = compensate(std::false_type{}, f.field, f.panel_drive, nullptr, nullptr, 1);
     if (method == FactorizationMethod::Seetzen) return;
     // Compute only what a scene needs: where Seetzen's leaves at most kNegligibleClipped of the pixels
     // clipped, its p99 is set by pixels the panel compensates (rounding error only, under a JND on
@@ -729,7 +765,7 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     constexpr int kEstimateStride = 4;
     const auto promising = [&](const std::vector<float>& d) {
         quantize(d, w.optBacklight, w.optField);
-        compensate(w.optField, w.optPanel, &f, &jnd, kEstimateStride);
+        compensate(std::true_type{}, w.optField, w.optPanel, &f, &jnd, kEstimateStride);
         return Estimate{lower, p99Mine - p99Theirs, meanMine - meanTheirs};
     };
     if (!optimizeDrive(target, profile, m, floorL, span, panel.t, drive, promising)) return;
@@ -744,9 +780,9 @@ void factorizeDualModulation(const Image& target, const DisplayProfile& profile,
     // report measures). A sample of every 4th pixel of every 4th row costs a sixteenth of the exact
     // comparison and refuses most results that are not better; only a result it accepts is split
     // and checked on every pixel, in one pass, so a kept result is never worse than Seetzen's.
-    compensate(w.optField, w.optPanel, &f, &jnd, kEstimateStride);
+    compensate(std::true_type{}, w.optField, w.optPanel, &f, &jnd, kEstimateStride);
     if (!lower) return;
-    const auto [high, low] = compensate(w.optField, w.optPanel, &f, &jnd, 1);
+    const auto [high, low] = compensate(std::true_type{}, w.optField, w.optPanel, &f, &jnd, 1);
     if (!lower) return;
     f.backlight_drive.swap(w.optBacklight);
     f.field.swap(w.optField);

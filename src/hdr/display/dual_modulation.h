@@ -87,6 +87,11 @@ private:
     int bandX_ = 1, bandY_ = 1;
     std::vector<int> firstX_, firstY_;
     std::vector<float> weightX_, weightY_;
+    // Where one element per cell (projector rasters), grid x sees elements x + runOffset_ … on
+    // [runBegin_, runEnd_): there the x pass runs band-major over contiguous cells (weightXT_,
+    // band × grid width), which vectorizes; the sums are the same, in the same order.
+    int runBegin_ = 0, runEnd_ = 0, runOffset_ = 0;
+    std::vector<float> weightXT_;
     std::vector<float> normField_;  // Σ_e PSF_e on the grid, for normalisation
     std::vector<float> mapX_, mapY_;  // image pixel → fractional grid coordinate
     std::vector<int> gridXOf_, gridYOf_;  // image pixel → nearest grid cell
