@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 
@@ -116,37 +117,45 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
             std::cout << "median of " << o->repeat << " runs, " << workerCount() << " threads; JND error of the simulated "
                       << "display image against the target luminance\n"
                       << std::left << std::setw(20) << "profile" << std::setw(24) << "frame" << std::setw(14) << "stage"
-                      << std::right << std::setw(10) << "ms" << std::setw(10) << "/ 50 ms" << std::setw(10) << "mean"
+                      << std::right << std::setw(10) << "ms" << std::setw(10) << "/ 50 ms" << std::setw(10) << "cpu ms" << std::setw(10) << "mean"
                       << std::setw(10) << "p99" << std::setw(10) << "max" << std::setw(10) << "clipped" << "\n";
         const auto row = [&](const std::string& profile, const std::string& frame, const std::string& stage, double ms,
-                             const DisplayFrame& f, double totalMs) {
+                             double cpu, const DisplayFrame& f, double totalMs) {
             const auto& e = f.jnd_error_stats;
             const double clipped = double(f.clipped_pixels) / double(std::max<size_t>(1, size_t(f.width) * f.height));
             rows.push_back({{"profile", profile}, {"frame", frame}, {"width", f.width}, {"height", f.height}, {"stage", stage},
-                            {"ms", ms}, {"ratio_to_target", ms / kTargetMs}, {"total_ms_with_error_map", totalMs},
+                            {"ms", ms}, {"ratio_to_target", ms / kTargetMs}, {"cpu_ms", cpu < 0 ? nlohmann::json() : nlohmann::json(cpu)}, {"total_ms_with_error_map", totalMs},
                             {"jnd_error", {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"nonfinite", e.nonfinite}}},
                             {"clipped_fraction", clipped}});
             if (o->json) return;
             app::clearCliProgress();  // the row goes where the line was
             std::cout << std::left << std::setw(20) << profile << std::setw(24) << frame << std::setw(14) << stage << std::right
-                      << std::fixed << std::setprecision(2) << std::setw(10) << ms << std::setw(9) << ms / kTargetMs << "x"
-                      << std::setw(10) << e.mean << std::setw(10) << e.p99 << std::setw(10) << e.max << std::setw(9)
+                      << std::fixed << std::setprecision(2) << std::setw(10) << ms << std::setw(9) << ms / kTargetMs << "x";
+            if (cpu < 0) std::cout << std::setw(10) << "-";
+            else std::cout << std::setw(10) << cpu;
+            std::cout << std::setw(10) << e.mean << std::setw(10) << e.p99 << std::setw(10) << e.max << std::setw(9)
                       << std::setprecision(1) << 100 * clipped << "%\n";
         };
         // Steady state of a display loop: one backlight model and reused buffers, frame after frame
         // (the first frame also pays for the model and for fresh memory pages).
+        // Also the processor time (all threads) per run: on a shared machine the wall time grows with
+        // the load beside it, the work does not; with T threads the wall time is at least cpu / T.
+        double cpuMs = 0;
         const auto factorizationMs = [&](const DisplayProfile& p, const Image& target, FactorizationMethod m) {
             const BacklightModel model(p, target.width, target.height);
             Factorization fz;
             factorizeDualModulation(target, p, model, PresentOptions{}.dual_modulation_iterations, fz, m);  // warm-up
             frameDone();
-            std::vector<double> ms;
+            std::vector<double> ms, cpu;
             for (int i = 0; i < o->repeat; ++i) {
                 const auto t0 = std::chrono::steady_clock::now();
+                const std::clock_t c0 = std::clock();
                 factorizeDualModulation(target, p, model, PresentOptions{}.dual_modulation_iterations, fz, m);
+                cpu.push_back(1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC);
                 ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
                 frameDone();
             }
+            cpuMs = median(cpu);
             return median(ms);
         };
         const std::string synthetic = "synthetic " + std::to_string(o->width) + "x" + std::to_string(o->height);
@@ -163,7 +172,8 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                         total.push_back(f.seconds_total * 1e3);
                         frameDone();
                     }
-                    row(name, synthetic, toString(m), factorizationMs(p, f.target, m), f, median(total));
+                    const double wall = factorizationMs(p, f.target, m);
+                    row(name, synthetic, toString(m), wall, cpuMs, f, median(total));
                 }
                 continue;
             }
@@ -175,7 +185,7 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                 core.push_back(f.seconds_factorize * 1e3);
                 frameDone();
             }
-            row(name, synthetic, displayProcessor(p).benchStage(), median(core), f, median(total));
+            row(name, synthetic, displayProcessor(p).benchStage(), median(core), -1, f, median(total));  // no cpu figure: one stage of present
         }
         for (const auto& [name, list] : renders) {
             const auto p = lib.load(name);
@@ -186,7 +196,8 @@ void addBenchPresentCommand(CLI::App& bench, Registry& r) {
                     const DisplayFrame f = presentFrame(fr.luminance, p, po);
                     frameDone();
                     const std::string label = fr.name + " " + std::to_string(fr.luminance.width) + "²";
-                    row(name, label, toString(m), factorizationMs(p, f.target, m), f, f.seconds_total * 1e3);
+                    const double wall = factorizationMs(p, f.target, m);
+                    row(name, label, toString(m), wall, cpuMs, f, f.seconds_total * 1e3);
                 }
         }
         if (!o->json && !headNote.empty()) std::cout << headNote << "\n";
