@@ -58,36 +58,41 @@ DisplayFrame present(const Image& img, const DisplayProfile& p, FactorizationMet
 }
 }  // namespace
 
-// The field computed element by element (separable in elements) equals the PSF summed cell by cell.
+// The field computed element by element (separable in elements) equals the PSF summed cell by cell:
+// on the LED grid (8 cells per element) and on the projector's raster (one, where the x pass runs
+// over contiguous cells).
 TEST(BacklightModel, FieldMatchesDirectSumOfThePsf) {
-    const auto p = builtin("hdr-led-8500");
-    const BacklightModel m(p, 480, 270);
-    ASSERT_EQ(m.gridWidth() % m.cols(), 0);
-    const int over = m.gridWidth() / m.cols(), gw = m.gridWidth(), gh = m.gridHeight();
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> u(0, 1);
-    std::vector<float> d(size_t(m.cols()) * m.rows());
-    for (float& v : d) v = u(rng);
-    std::vector<float> field;
-    m.field(d, field);
-    // Reference: Gaussian of the profile's σ (in element spacings) over every cell, truncated at 3σ
-    // as the model's kernel is, normalised by the same sum over an all-on backlight.
-    const double sigma = p.spec().backlight->psf_sigma * over;
-    const int radius = int(std::ceil(3 * sigma));
-    const auto k = [&](int i) { return std::abs(i) > radius ? 0.0 : std::exp(-0.5 * i * i / (sigma * sigma)); };
-    double worst = 0;
-    for (int gy = 0; gy < gh; gy += 7)
-        for (int gx = 0; gx < gw; gx += 5) {
-            double s = 0, n = 0;
-            for (int cy = std::max(0, gy - radius); cy <= std::min(gh - 1, gy + radius); ++cy)
-                for (int cx = std::max(0, gx - radius); cx <= std::min(gw - 1, gx + radius); ++cx) {
-                    const double w = k(cx - gx) * k(cy - gy);
-                    s += w * d[size_t(cy / over) * m.cols() + cx / over];
-                    n += w;
-                }
-            worst = std::max(worst, std::abs(field[size_t(gy) * gw + gx] - std::min(1.0, s / n)));
-        }
-    EXPECT_LT(worst, 1e-5) << "field differs from the direct PSF sum (tolerance 1e-5 of peak)";
+    for (const char* name : {"hdr-led-8500", "hdr-projector-2700"}) {
+        const auto p = builtin(name);
+        const BacklightModel m(p, 480, 270);
+        ASSERT_EQ(m.gridWidth() % m.cols(), 0);
+        const int over = m.gridWidth() / m.cols(), gw = m.gridWidth(), gh = m.gridHeight();
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<float> u(0, 1);
+        std::vector<float> d(size_t(m.cols()) * m.rows());
+        for (float& v : d) v = u(rng);
+        std::vector<float> field;
+        m.field(d, field);
+        // Reference: Gaussian of the profile's σ (in element spacings) over every cell, truncated at 3σ
+        // as the model's kernel is, normalised by the same sum over an all-on backlight.
+        const double sigma = p.spec().backlight->psf_sigma * over;
+        const int radius = int(std::ceil(3 * sigma));
+        const auto k = [&](int i) { return std::abs(i) > radius ? 0.0 : std::exp(-0.5 * i * i / (sigma * sigma)); };
+        double worst = 0;
+        for (int gy = 0; gy < gh; gy += 7)
+            for (int gx = 0; gx < gw; gx += 5) {
+                double s = 0, n = 0;
+                for (int cy = std::max(0, gy - radius); cy <= std::min(gh - 1, gy + radius); ++cy)
+                    for (int cx = std::max(0, gx - radius); cx <= std::min(gw - 1, gx + radius); ++cx) {
+                        const double w = k(cx - gx) * k(cy - gy);
+                        s += w * d[size_t(cy / over) * m.cols() + cx / over];
+                        n += w;
+                    }
+                const double leak = m.leak();
+                worst = std::max(worst, std::abs(field[size_t(gy) * gw + gx] - (leak + (1 - leak) * std::min(1.0, s / n))));
+            }
+        EXPECT_LT(worst, 1e-5) << name << ": field differs from the direct PSF sum (tolerance 1e-5 of peak)";
+    }
 }
 
 // fieldAdjoint is the transpose of the field's linear part: <a, field(d) − leak> = <adjoint(a), d>.
@@ -112,6 +117,31 @@ TEST(BacklightModel, FieldAdjointIsTheTranspose) {
 
 // On every test frame, jnd-optimal shows no larger JND error than Seetzen's, at p99 and in the mean
 // (tolerance 0.01 JND: the p99 histogram's resolution above 10 JND is 0.1, so a tie counts as tie).
+// The two-input adjoint (the descent's gradient and curvature in one pass) gives exactly what two
+// calls give.
+TEST(BacklightModel, PairedAdjointEqualsTwoAdjoints) {
+    for (const char* name : {"hdr-led-8500", "hdr-projector-2700"}) {
+        const auto p = builtin(name);
+        const BacklightModel m(p, 320, 180);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> u(0, 1);
+        std::vector<float> d(size_t(m.cols()) * m.rows()), field;
+        for (float& v : d) v = u(rng);
+        m.field(d, field);
+        std::vector<float> a(field.size()), b(field.size());
+        for (size_t i = 0; i < a.size(); ++i) {
+            a[i] = i % 3 ? u(rng) - 0.5f : 0.0f;  // zeros too: cells the loss never touched
+            b[i] = i % 5 ? u(rng) : 0.0f;
+        }
+        std::vector<float> ga, gb, pa, pb;
+        m.fieldAdjoint(a, field, ga);
+        m.fieldAdjoint(b, field, gb);
+        m.fieldAdjoint(a, b, field, pa, pb);
+        EXPECT_EQ(pa, ga) << name;
+        EXPECT_EQ(pb, gb) << name;
+    }
+}
+
 TEST(Factorization, JndOptimalNeverWorseThanSeetzen) {
     for (const char* name : {"hdr-led-8500", "hdr-projector-2700"}) {
         const auto p = builtin(name);
