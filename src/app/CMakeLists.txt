@@ -45,6 +45,7 @@ add_executable(hdrvr
   cmd_presets.cpp
   cmd_bench_accuracy.cpp
   cmd_bench_render.cpp
+  cmd_pacs.cpp
 )
 # `hdrvr --version` states what it was built with; the versions come from the packages' CMake configs.
 find_package(OpenEXR CONFIG QUIET)
@@ -59,7 +60,7 @@ target_compile_definitions(hdrvr PRIVATE
   HDRVR_BUILT_WITH="${HDRVR_BUILT_WITH}"
   HDRVR_SOURCE_RESOURCES="${HDRVR_SOURCE_RESOURCES}"
   HDRVR_SHARED_DATA="${HDRVR_SHARED_DATA}")
-target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::app_renderers hdrvr::sources hdrvr::dicom hdrvr::render_io hdrvr::render
+target_link_libraries(hdrvr PRIVATE hdrvr::hdr hdrvr::hdr_io hdrvr::app_resources hdrvr::app_progress hdrvr::app_renderers hdrvr::sources hdrvr::dicom hdrvr::dicom_net hdrvr::render_io hdrvr::render
   hdrvr::render_io CLI11::CLI11 nlohmann_json::nlohmann_json hdrvr::warnings)
 if(TARGET hdrvr_render_vtk)
   target_link_libraries(hdrvr PRIVATE hdrvr::render_vtk)

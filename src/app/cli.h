@@ -28,6 +28,7 @@ enum ExitCode : int {
     kInput = 3,     // bad input file or value
     kOutput = 4,    // cannot write the output
     kCancelled = 5,
+    kNetwork = 6,   // a PACS node unreachable, too slow, or gone during the transfer
 };
 
 // The folders searched for NAME.json display profiles, highest priority first:
@@ -81,5 +82,6 @@ void addSlicesCommand(CLI::App& app, Registry& r);
 void addMeasureCommand(CLI::App& app, Registry& r);
 void addPresetsCommand(CLI::App& app, Registry& r);
 void addBenchImportCommand(CLI::App& bench, Registry& r);
+void addPacsCommand(CLI::App& app, Registry& r);
 
 }  // namespace hdrvr::cli

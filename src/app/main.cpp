@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     addSlicesCommand(app, registry);
     addMeasureCommand(app, registry);
     addPresetsCommand(app, registry);
+    addPacsCommand(app, registry);
 
     try {
         app.parse(argc, argv);
@@ -102,6 +103,8 @@ int main(int argc, char** argv) {
         return fail(e.what(), kInput);
     } catch (const hdrvr::OutputError& e) {
         return fail(e.what(), kOutput);
+    } catch (const hdrvr::NetworkError& e) {
+        return fail(e.what(), kNetwork);
     } catch (const std::exception& e) {
         return fail(e.what(), kInternal);
     }

@@ -32,6 +32,15 @@ public:
     using Error::Error;
 };
 
+// A peer on the network cannot be reached, does not answer in time or drops the connection while
+// work is under way (a PACS node); the CLI maps it to exit code 6. The message names the node and
+// what happened. A peer that answers but refuses (a wrong AE title) is an InputError: the node as
+// configured is wrong.
+class NetworkError : public Error {
+public:
+    using Error::Error;
+};
+
 // Long work was cancelled through a progress callback; the CLI maps it to exit code 5.
 class Cancelled : public Error {
 public:

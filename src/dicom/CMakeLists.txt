@@ -11,12 +11,23 @@ add_library(hdrvr_dicom STATIC
   series_scanner.cpp
   volume_loader.cpp
   head_phantom.cpp
+  dicom_file_writer.cpp
 )
 target_include_directories(hdrvr_dicom PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom
   PUBLIC hdrvr::core Threads::Threads
   PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::warnings)
 add_library(hdrvr::dicom ALIAS hdrvr_dicom)
+
+# hdrvr_dicom_net: the PACS side (site configuration, DIMSE through DCMTK's dcmnet), apart so that
+# what only reads files does not link the network.
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/dimse_client.cpp)
+target_include_directories(hdrvr_dicom_net PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(hdrvr_dicom_net
+  PUBLIC hdrvr::core hdrvr::dicom
+  PRIVATE DCMTK::dcmnet DCMTK::dcmdata DCMTK::oflog nlohmann_json::nlohmann_json Threads::Threads hdrvr::warnings)
+add_library(hdrvr::dicom_net ALIAS hdrvr_dicom_net)
 
 # Fuzzing build (tests/dicom/CMakeLists.txt): instrument the library for libFuzzer coverage.
 option(HDRVR_FUZZ "Build the libFuzzer target over DICOM parse-and-assemble (clang only)" OFF)

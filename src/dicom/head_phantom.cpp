@@ -1,17 +1,16 @@
 #include "dicom/head_phantom.h"
 
+#include "dicom/dicom_file_writer.h"
 #include "dicom/series_scanner.h"
 #include "dicom/uid.h"
 #include "dicom/volume_loader.h"
 #include "core/error.h"
 #include "core/format_number.h"
-#include "core/output_set.h"
 #include "core/parallel.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
-#include <dcmtk/dcmdata/dcostrmb.h>
 #include <dcmtk/dcmdata/dcuid.h>
 
 #include <algorithm>
@@ -26,32 +25,6 @@
 namespace hdrvr::dicom {
 
 namespace {
-
-// The whole DICOM file (preamble, meta header, data set) as saveFile would write it, encoded in
-// memory: the file is then written with checked writes (writeFileAtomically), so a full disk is
-// reported with the system's reason rather than DCMTK's stream states ("I/O suspension").
-std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std::string& name) {
-    std::string bytes;
-    std::vector<char> buffer(size_t(1) << 20);
-    DcmOutputBufferStream out(buffer.data(), static_cast<offile_off_t>(buffer.size()));
-    const auto drain = [&] {
-        void* part = nullptr;
-        offile_off_t length = 0;
-        out.flushBuffer(part, length);
-        bytes.append(static_cast<const char*>(part), static_cast<size_t>(length));
-    };
-    ff.transferInit();
-    OFCondition c;
-    // The stream asks for its buffer to be emptied (EC_StreamNotifyClient) each time it is full.
-    while ((c = ff.write(out, xfer, EET_UndefinedLength, nullptr, EGL_recalcGL)) == EC_StreamNotifyClient) drain();
-    if (c.good()) {
-        out.flush();
-        drain();
-    }
-    ff.transferEnd();
-    if (c.bad()) throw OutputError("head phantom: cannot encode " + name + ": " + c.text());
-    return bytes;
-}
 
 // A DS value (PS3.5 §6.2: at most 16 characters) with as many significant digits as fit.
 std::string dsText(double v) {
@@ -204,7 +177,7 @@ void writeHeadPhantom(const std::filesystem::path& dir, const HeadPhantomSpec& s
             std::snprintf(name, sizeof name, "CT%04d.dcm", kk + 1);
             const auto file = dir / name;
             try {
-                writeFileAtomically(file, encodeDicomFile(ff, EXS_LittleEndianExplicit, file.string()));
+                writeDicomFileAtomically(ff, EXS_LittleEndianExplicit, file);
             } catch (const Error& e) {
                 errors[static_cast<size_t>(k)] = e.what();
                 failed = true;  // the first error ends the writing: the others would follow it

@@ -1,0 +1,717 @@
+#include "dicom/net/dimse_client.h"
+
+#include "core/error.h"
+#include "dicom/dcmtk_io.h"
+#include "dicom/dicom_file_writer.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcuid.h>
+#include <dcmtk/dcmnet/diutil.h>
+#include <dcmtk/dcmnet/scp.h>
+#include <dcmtk/dcmnet/scu.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+namespace hdrvr::dicom::net {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Uncompressed first: what every archive can send without transcoding.
+const std::vector<std::string> kUncompressed = {UID_LittleEndianExplicitTransferSyntax, UID_LittleEndianImplicitTransferSyntax,
+                                                UID_BigEndianExplicitTransferSyntax};
+// The compressed syntaxes the importer decodes (dcmtk_io.cpp: DCMTK's JPEG, JPEG-LS and RLE
+// decoders, OpenJPEG for JPEG 2000, dcmdata's zlib for deflate), each proposed in a context of its
+// own so that the archive can send an instance as it holds it instead of transcoding it.
+const std::vector<std::string> kCompressed = {
+    UID_JPEGLSLosslessTransferSyntax,          UID_JPEG2000LosslessOnlyTransferSyntax, UID_RLELosslessTransferSyntax,
+    UID_JPEGProcess14SV1TransferSyntax,        UID_DeflatedExplicitVRLittleEndianTransferSyntax,
+    UID_JPEG2000TransferSyntax,                UID_JPEGLSLossyTransferSyntax,          UID_JPEGProcess1TransferSyntax,
+    UID_JPEGProcess2_4TransferSyntax};
+// The image storage classes a retrieve accepts: 12 classes × (1 + 9) contexts = 120 of the 128
+// presentation contexts an association may propose (PS3.8 §9.3.2.2: odd IDs 1..255).
+const std::vector<std::string> kImageStorage = {UID_CTImageStorage,
+                                                UID_EnhancedCTImageStorage,
+                                                UID_MRImageStorage,
+                                                UID_EnhancedMRImageStorage,
+                                                UID_SecondaryCaptureImageStorage,
+                                                UID_MultiframeGrayscaleWordSecondaryCaptureImageStorage,
+                                                UID_MultiframeGrayscaleByteSecondaryCaptureImageStorage,
+                                                UID_MultiframeTrueColorSecondaryCaptureImageStorage,
+                                                UID_PositronEmissionTomographyImageStorage,
+                                                UID_NuclearMedicineImageStorage,
+                                                UID_XRayAngiographicImageStorage,
+                                                UID_ComputedRadiographyImageStorage};
+
+OFList<OFString> ofList(const std::vector<std::string>& v) {
+    OFList<OFString> out;
+    for (const auto& s : v) out.push_back(OFString(s.c_str()));
+    return out;
+}
+
+std::string describe(const PacsNode& n) {
+    const std::string address = n.aeTitle + "@" + n.host + ":" + std::to_string(n.port);
+    return "node '" + n.name + "'" + (n.name == address ? "" : " (" + address + ")");
+}
+
+Sint32 seconds(double s) { return static_cast<Sint32>(std::max(1.0, std::ceil(s))); }
+
+std::string statusText(Uint16 status) {
+    char b[8];
+    std::snprintf(b, sizeof b, "%04X", status);
+    return std::string("0x") + b;
+}
+
+// A UID as a file name: digits and dots only, 1..64 characters (PS3.5 §9.1), so an archive cannot
+// name a file outside the folder ("../x") or a hidden one.
+bool isUid(const std::string& s) {
+    return !s.empty() && s.size() <= 64 && s.front() != '.' &&
+           std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || c == '.'; });
+}
+
+void checkUid(const std::string& uid, const std::string& what) {
+    if (!isUid(uid)) throw InputError(what + " '" + uid + "' is not a DICOM UID (digits and dots, at most 64)");
+}
+
+std::string text(DcmItem* ds, const DcmTagKey& tag) {
+    OFString v;
+    if (ds && ds->findAndGetOFStringArray(tag, v).good()) return std::string(v.c_str());
+    return {};
+}
+
+std::optional<int> number(DcmItem* ds, const DcmTagKey& tag) {
+    const std::string t = text(ds, tag);
+    if (t.empty()) return std::nullopt;
+    try {
+        size_t used = 0;
+        const long v = std::stol(t, &used);
+        if (v < 0 || v > 1'000'000'000) return std::nullopt;
+        return static_cast<int>(v);
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+
+// Pending statuses of C-FIND, C-GET and C-MOVE (PS3.4 C.4.1.1.4, C.4.2.1.5, C.4.3.1.4).
+bool isPending(Uint16 s) { return s == STATUS_Pending || s == 0xFF01; }
+
+class Scu : public DcmSCU {
+public:
+    Scu(const PacsNode& node, const DimseSettings& s) : node_(node), settings_(s) {
+        if (!node.isDimse())
+            throw InputError(describe(node) + " is a DICOMweb node (" + node.url + "); this command needs a DIMSE node (AET@HOST:PORT)");
+        registerDecoders();  // also keeps DCMTK's logger quiet: library code never prints
+        checkAeTitle(s.callingAeTitle, "calling AE title");
+        setAETitle(s.callingAeTitle.c_str());
+        setPeerAETitle(node.aeTitle.c_str());
+        setPeerHostName(node.host.c_str());
+        setPeerPort(static_cast<Uint16>(node.port));
+        setConnectionTimeout(seconds(s.timeouts.connect_s));
+        setACSETimeout(static_cast<Uint32>(seconds(s.timeouts.acse_s)));
+        setDIMSEBlockingMode(DIMSE_NONBLOCKING);
+        setDIMSETimeout(static_cast<Uint32>(seconds(s.timeouts.dimse_s)));
+    }
+    ~Scu() override {
+        if (isConnected()) abortAssociation();
+    }
+    Scu(const Scu&) = delete;
+    Scu& operator=(const Scu&) = delete;
+
+    void add(const std::string& abstractSyntax, const std::vector<std::string>& xfers, T_ASC_SC_ROLE role = ASC_SC_ROLE_DEFAULT) {
+        addPresentationContext(abstractSyntax.c_str(), ofList(xfers), role);
+    }
+
+    void connect() {
+        OFCondition c = initNetwork();
+        if (c.good()) c = negotiateAssociation();
+        if (c.good()) return;
+        if (c == DUL_ASSOCIATIONREJECTED)
+            throw InputError(describe(node_) + " rejected the association: check its AE title '" + node_.aeTitle +
+                             "' and that it knows hdrvr's AE title '" + settings_.callingAeTitle + "'");
+        if (c == NET_EC_NoAcceptablePresentationContexts)
+            throw InputError(describe(node_) + " accepted none of the SOP classes and transfer syntaxes hdrvr proposed");
+        throw NetworkError(describe(node_) + ": cannot open an association with " + node_.host + ":" + std::to_string(node_.port) +
+                           " within " + std::to_string(seconds(settings_.timeouts.connect_s)) + " s: " + c.text());
+    }
+
+    // A failed DIMSE exchange: the archive went silent or the connection was lost.
+    [[noreturn]] void failTransfer(const std::string& service, const OFCondition& c) {
+        if (isConnected()) abortAssociation();
+        if (c == DIMSE_NODATAAVAILABLE)
+            throw NetworkError(describe(node_) + ": no answer to the " + service + " within " +
+                               std::to_string(seconds(settings_.timeouts.dimse_s)) + " s (timeouts_s.dimse)");
+        throw NetworkError(describe(node_) + ": the " + service + " failed, the association was lost: " + c.text());
+    }
+
+    void release() {
+        if (isConnected()) releaseAssociation();
+    }
+
+    T_ASC_PresentationContextID context(const std::string& abstractSyntax, const std::string& service) {
+        const T_ASC_PresentationContextID id = findAnyPresentationContextID(abstractSyntax.c_str(), "");
+        if (id == 0) throw InputError(describe(node_) + " does not offer " + service + " (" + abstractSyntax + ")");
+        return id;
+    }
+
+    // C-FIND answers, one dataset at a time; `onMatch` returns false to have the query cancelled.
+    std::function<bool(DcmDataset&)> onMatch;
+    // C-STORE sub-operations of a C-GET: writes the instance, returns the C-STORE status.
+    std::function<Uint16(DcmDataset*)> onStore;
+    std::function<bool()> keepGoing;  // false: stop the C-GET (a cancel)
+    Uint16 lastStatus = 0;
+    Uint16 failedSubops = 0;
+
+protected:
+    OFCondition handleFINDResponse(const T_ASC_PresentationContextID presID, QRResponse* response,
+                                   OFBool& waitForNextResponse) override {
+        waitForNextResponse = OFFalse;
+        if (!response) return DIMSE_NULLKEY;
+        lastStatus = response->m_status;
+        if (isPending(response->m_status)) {
+            waitForNextResponse = OFTrue;
+            if (response->m_dataset && !cancelSent_ && onMatch && !onMatch(*response->m_dataset)) {
+                cancelSent_ = true;
+                sendCANCELRequest(presID);  // the archive ends the query with a final "cancelled" status
+            }
+        }
+        return EC_Normal;
+    }
+
+    OFCondition handleCGETResponse(const T_ASC_PresentationContextID presID, RetrieveResponse* response,
+                                   OFBool& continueCGETSession) override {
+        if (response) {
+            lastStatus = response->m_status;
+            failedSubops = response->m_numberOfFailedSubops;
+        }
+        return DcmSCU::handleCGETResponse(presID, response, continueCGETSession);
+    }
+
+    OFCondition handleSTORERequest(const T_ASC_PresentationContextID, DcmDataset* incoming, OFBool& continueCGETSession,
+                                   Uint16& status) override {
+        std::unique_ptr<DcmDataset> owned(incoming);
+        status = onStore ? onStore(owned.release()) : Uint16(STATUS_STORE_Refused_OutOfResources);
+        if (keepGoing && !keepGoing()) continueCGETSession = OFFalse;
+        return EC_Normal;
+    }
+
+private:
+    PacsNode node_;
+    DimseSettings settings_;
+    bool cancelSent_ = false;
+};
+
+// Writes one received instance as OUT/SOP_INSTANCE_UID.dcm, atomically; returns the C-STORE status.
+// Takes ownership of `ds`.
+struct InstanceWriter {
+    fs::path dir;
+    std::mutex mutex;
+    std::vector<fs::path> files;
+    std::string firstError;
+
+    Uint16 store(DcmDataset* incoming) {
+        if (!incoming) return STATUS_STORE_Error_CannotUnderstand;
+        const std::string uid = text(incoming, DCM_SOPInstanceUID);
+        if (!isUid(uid)) {
+            delete incoming;
+            remember("an instance with SOP Instance UID '" + uid + "' was refused: not a UID");
+            return STATUS_STORE_Error_DataSetDoesNotMatchSOPClass;
+        }
+        const E_TransferSyntax xfer = incoming->getOriginalXfer();
+        DcmFileFormat ff(incoming, OFFalse);  // takes ownership
+        const fs::path file = dir / (uid + ".dcm");
+        try {
+            writeDicomFileAtomically(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, file);
+        } catch (const std::exception& e) {
+            remember(e.what());
+            return STATUS_STORE_Refused_OutOfResources;
+        }
+        const std::lock_guard lock(mutex);
+        files.push_back(file);
+        return STATUS_Success;
+    }
+    void remember(const std::string& e) {
+        const std::lock_guard lock(mutex);
+        if (firstError.empty()) firstError = e;
+    }
+    size_t count() {
+        const std::lock_guard lock(mutex);
+        return files.size();
+    }
+};
+
+void addStorageContexts(Scu& scu, T_ASC_SC_ROLE role) {
+    for (const auto& sop : kImageStorage) {
+        scu.add(sop, kUncompressed, role);
+        for (const auto& ts : kCompressed) scu.add(sop, {ts}, role);
+    }
+}
+
+std::unique_ptr<DcmDataset> keys(const char* level) {
+    auto ds = std::make_unique<DcmDataset>();
+    ds->putAndInsertString(DCM_QueryRetrieveLevel, level);
+    ds->putAndInsertString(DCM_SpecificCharacterSet, "ISO_IR 192");
+    return ds;
+}
+
+void put(DcmDataset& ds, const DcmTagKey& tag, const std::string& value) { ds.putAndInsertString(tag, value.c_str()); }
+
+std::string dateKey(const StudyQuery& q) {
+    const auto check = [](const std::string& d, const char* what) {
+        if (!d.empty() && (d.size() != 8 || !std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; })))
+            throw InputError(std::string("study date ") + what + " '" + d + "' is not a date YYYYMMDD");
+    };
+    check(q.dateFrom, "from");
+    check(q.dateTo, "to");
+    if (q.dateFrom.empty() && q.dateTo.empty()) return {};
+    if (q.dateFrom == q.dateTo) return q.dateFrom;
+    return q.dateFrom + "-" + q.dateTo;  // PS3.4 C.2.2.2.5 range matching, either end open
+}
+
+// Runs one C-FIND on an open association, calling `each` for every match (false: cancel).
+void runFind(Scu& scu, DcmDataset& query, const std::function<bool(DcmDataset&)>& each) {
+    const T_ASC_PresentationContextID id = scu.context(UID_FINDStudyRootQueryRetrieveInformationModel, "C-FIND (Study Root)");
+    scu.onMatch = [&](DcmDataset& ds) {
+        ds.convertToUTF8();  // the answer's SpecificCharacterSet, decoded where DCMTK can; else kept as sent
+        return each(ds);
+    };
+    const OFCondition c = scu.sendFINDRequest(id, &query, nullptr);
+    scu.onMatch = nullptr;
+    if (c.bad()) scu.failTransfer("C-FIND", c);
+    if (scu.lastStatus != STATUS_Success && scu.lastStatus != STATUS_FIND_Cancel_MatchingTerminatedDueToCancelRequest)
+        throw InputError("the C-FIND failed with status " + statusText(scu.lastStatus) + " (" +
+                         DU_cfindStatusString(scu.lastStatus) + ")");
+}
+
+std::vector<SeriesMatch> findSeries(Scu& scu, const std::string& studyUid, const std::string& modality) {
+    auto q = keys("SERIES");
+    put(*q, DCM_StudyInstanceUID, studyUid);
+    put(*q, DCM_SeriesInstanceUID, "");
+    put(*q, DCM_Modality, modality);
+    put(*q, DCM_SeriesDescription, "");
+    put(*q, DCM_SeriesNumber, "");
+    put(*q, DCM_NumberOfSeriesRelatedInstances, "");
+    std::vector<SeriesMatch> out;
+    runFind(scu, *q, [&](DcmDataset& ds) {
+        SeriesMatch m;
+        m.seriesInstanceUid = text(&ds, DCM_SeriesInstanceUID);
+        m.modality = text(&ds, DCM_Modality);
+        m.seriesDescription = text(&ds, DCM_SeriesDescription);
+        m.seriesNumber = number(&ds, DCM_SeriesNumber);
+        m.instances = number(&ds, DCM_NumberOfSeriesRelatedInstances);
+        if (!m.seriesInstanceUid.empty()) out.push_back(std::move(m));
+        return true;
+    });
+    std::sort(out.begin(), out.end(), [](const SeriesMatch& a, const SeriesMatch& b) {
+        return std::pair(a.seriesNumber.value_or(0), a.seriesInstanceUid) < std::pair(b.seriesNumber.value_or(0), b.seriesInstanceUid);
+    });
+    return out;
+}
+
+std::vector<std::string> findInstances(Scu& scu, const std::string& studyUid, const std::string& seriesUid) {
+    auto q = keys("IMAGE");
+    put(*q, DCM_StudyInstanceUID, studyUid);
+    put(*q, DCM_SeriesInstanceUID, seriesUid);
+    put(*q, DCM_SOPInstanceUID, "");
+    std::vector<std::string> out;
+    runFind(scu, *q, [&](DcmDataset& ds) {
+        if (std::string uid = text(&ds, DCM_SOPInstanceUID); !uid.empty()) out.push_back(std::move(uid));
+        return true;
+    });
+    return out;
+}
+
+// The instances of a study (or of one series of it) the archive holds, by series.
+std::map<std::string, std::vector<std::string>> listInstances(Scu& scu, const std::string& studyUid, const std::string& seriesUid) {
+    std::map<std::string, std::vector<std::string>> out;
+    if (!seriesUid.empty())
+        out[seriesUid] = findInstances(scu, studyUid, seriesUid);
+    else
+        for (const SeriesMatch& s : findSeries(scu, studyUid, ""))
+            out[s.seriesInstanceUid] = findInstances(scu, studyUid, s.seriesInstanceUid);
+    return out;
+}
+
+struct RetrievePlan {
+    RetrieveResult result;
+    std::set<std::string> wanted;
+    // The identifiers to retrieve: one for the whole study or series when nothing is there yet,
+    // else IMAGE level with the missing instances' UIDs as a list (PS3.4 C.2.2.2.2), in chunks.
+    std::vector<std::unique_ptr<DcmDataset>> requests;
+};
+
+RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::string& seriesUid, const fs::path& outDir) {
+    RetrievePlan plan;
+    const auto bySeries = listInstances(scu, studyUid, seriesUid);
+    std::map<std::string, std::vector<std::string>> missing;
+    for (const auto& [series, uids] : bySeries)
+        for (const std::string& uid : uids) {
+            if (!isUid(uid)) throw InputError("the archive listed an instance whose SOP Instance UID '" + uid + "' is not a UID");
+            ++plan.result.expected;
+            std::error_code ec;
+            if (fs::is_regular_file(outDir / (uid + ".dcm"), ec))
+                ++plan.result.present;
+            else {
+                missing[series].push_back(uid);
+                plan.wanted.insert(uid);
+            }
+        }
+    if (plan.wanted.empty()) return plan;
+    if (plan.result.present == 0) {
+        auto q = keys(seriesUid.empty() ? "STUDY" : "SERIES");
+        put(*q, DCM_StudyInstanceUID, studyUid);
+        if (!seriesUid.empty()) put(*q, DCM_SeriesInstanceUID, seriesUid);
+        plan.requests.push_back(std::move(q));
+        return plan;
+    }
+    constexpr size_t kChunk = 256;  // a UID list of 256 × 65 bytes stays far below any PDU limit
+    for (const auto& [series, uids] : missing)
+        for (size_t i = 0; i < uids.size(); i += kChunk) {
+            std::string list;
+            for (size_t k = i; k < std::min(uids.size(), i + kChunk); ++k) list += (list.empty() ? "" : "\\") + uids[k];
+            auto q = keys("IMAGE");
+            put(*q, DCM_StudyInstanceUID, studyUid);
+            put(*q, DCM_SeriesInstanceUID, series);
+            put(*q, DCM_SOPInstanceUID, list);
+            plan.requests.push_back(std::move(q));
+        }
+    return plan;
+}
+
+void createFolder(const fs::path& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw OutputError("cannot create folder " + dir.string() + ": " + ec.message());
+}
+
+// What a retrieve must end with: every instance the archive listed is in the folder.
+void checkComplete(const PacsNode& node, const RetrievePlan& plan, const fs::path& outDir, const std::string& service,
+                   Uint16 status, const std::string& writeError) {
+    std::int64_t missing = 0;
+    for (const std::string& uid : plan.wanted) {
+        std::error_code ec;
+        if (!fs::is_regular_file(outDir / (uid + ".dcm"), ec)) ++missing;
+    }
+    if (missing == 0) return;
+    if (!writeError.empty()) throw OutputError(describe(node) + ": " + service + ": " + writeError);
+    throw InputError(describe(node) + ": the " + service + " ended with status " + statusText(status) + " and " +
+                     std::to_string(missing) + " of " + std::to_string(plan.result.expected) +
+                     " instances missing (what arrived is kept; run it again to fetch the rest)");
+}
+
+void checkRetrieveArguments(const std::string& studyUid, const std::string& seriesUid) {
+    checkUid(studyUid, "study instance UID");
+    if (!seriesUid.empty()) checkUid(seriesUid, "series instance UID");
+}
+
+// hdrvr's C-STORE SCP for a C-MOVE: listens from construction (so the archive finds the port open
+// as soon as the move is asked for) and accepts associations on a thread of its own until stopped.
+class StoreScp : public DcmSCP {
+public:
+    StoreScp(const DimseSettings& s, InstanceWriter& writer, std::function<bool()> keepGoing)
+        : writer_(writer), keepGoing_(std::move(keepGoing)) {
+        DcmSCPConfig& c = getConfig();
+        c.setAETitle(s.callingAeTitle.c_str());
+        c.setPort(static_cast<Uint16>(s.scpPort));
+        c.setConnectionBlockingMode(DUL_NOBLOCK);
+        c.setConnectionTimeout(1);  // how often the accept loop looks at the stop flag
+        c.setACSETimeout(static_cast<Uint32>(seconds(s.timeouts.acse_s)));
+        c.setDIMSEBlockingMode(DIMSE_NONBLOCKING);
+        c.setDIMSETimeout(static_cast<Uint32>(seconds(s.timeouts.dimse_s)));
+        c.setHostLookupEnabled(OFFalse);
+        // Uncompressed first here: hdrvr is the acceptor, and its preference decides.
+        std::vector<std::string> all = kUncompressed;
+        all.insert(all.end(), kCompressed.begin(), kCompressed.end());
+        for (const auto& sop : kImageStorage) c.addPresentationContext(sop.c_str(), ofList(all));
+        c.addPresentationContext(UID_VerificationSOPClass, ofList(kUncompressed));
+        const OFCondition o = openListenPort();
+        if (o.bad())
+            throw NetworkError("hdrvr's C-STORE SCP cannot listen on port " + std::to_string(s.scpPort) +
+                               " (scp_port, --scp-port): " + o.text());
+        thread_ = std::thread([this] { acceptAssociations(); });
+    }
+    ~StoreScp() override {
+        stop_ = true;
+        if (thread_.joinable()) thread_.join();
+    }
+    StoreScp(const StoreScp&) = delete;
+    StoreScp& operator=(const StoreScp&) = delete;
+
+protected:
+    OFCondition handleIncomingCommand(T_DIMSE_Message* msg, const DcmPresentationContextInfo& info) override {
+        if (msg->CommandField != DIMSE_C_STORE_RQ) return DcmSCP::handleIncomingCommand(msg, info);
+        T_DIMSE_C_StoreRQ& req = msg->msg.CStoreRQ;
+        DcmDataset* ds = nullptr;
+        const OFCondition c = receiveSTORERequest(req, info.presentationContextID, ds);
+        if (c.bad()) {
+            delete ds;
+            return c;
+        }
+        Uint16 status = STATUS_STORE_Refused_OutOfResources;
+        if (keepGoing_())
+            status = writer_.store(ds);
+        else
+            delete ds;
+        return sendSTOREResponse(info.presentationContextID, req, status);
+    }
+    OFBool stopAfterConnectionTimeout() override { return stop_.load(); }
+    OFBool stopAfterCurrentAssociation() override { return stop_.load(); }
+
+private:
+    InstanceWriter& writer_;
+    std::function<bool()> keepGoing_;
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+};
+
+class MoveScu : public Scu {
+public:
+    using Scu::Scu;
+    std::function<bool()> keepGoing;
+
+protected:
+    OFCondition handleMOVEResponse(const T_ASC_PresentationContextID presID, RetrieveResponse* response,
+                                   OFBool& waitForNextResponse) override {
+        if (response) {
+            lastStatus = response->m_status;
+            failedSubops = response->m_numberOfFailedSubops;
+        }
+        const OFCondition c = DcmSCU::handleMOVEResponse(presID, response, waitForNextResponse);
+        if (waitForNextResponse && !cancelSent_ && keepGoing && !keepGoing()) {
+            cancelSent_ = true;
+            sendCANCELRequest(presID);
+        }
+        return c;
+    }
+
+private:
+    bool cancelSent_ = false;
+};
+
+}  // namespace
+
+void echo(const PacsNode& node, const DimseSettings& settings) {
+    Scu scu(node, settings);
+    scu.add(UID_VerificationSOPClass, kUncompressed);
+    scu.connect();
+    const OFCondition c = scu.sendECHORequest(0);
+    if (c.bad()) scu.failTransfer("C-ECHO", c);
+    scu.release();
+}
+
+FindResult findStudies(const PacsNode& node, const DimseSettings& settings, const StudyQuery& query, bool withSeries,
+                       size_t maxStudies) {
+    if (!query.studyInstanceUid.empty()) checkUid(query.studyInstanceUid, "study instance UID");
+    const std::string date = dateKey(query);
+    Scu scu(node, settings);
+    scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
+    scu.connect();
+    auto q = keys("STUDY");
+    put(*q, DCM_StudyInstanceUID, query.studyInstanceUid);
+    put(*q, DCM_StudyDate, date);
+    put(*q, DCM_StudyTime, "");
+    put(*q, DCM_AccessionNumber, query.accessionNumber);
+    put(*q, DCM_PatientName, query.patientName);
+    put(*q, DCM_PatientID, query.patientId);
+    put(*q, DCM_StudyDescription, query.studyDescription);
+    put(*q, DCM_ModalitiesInStudy, query.modality);
+    put(*q, DCM_NumberOfStudyRelatedInstances, "");
+    FindResult out;
+    runFind(scu, *q, [&](DcmDataset& ds) {
+        if (out.studies.size() >= maxStudies) {
+            out.truncated = true;
+            return false;
+        }
+        StudyMatch m;
+        m.studyInstanceUid = text(&ds, DCM_StudyInstanceUID);
+        m.studyDate = text(&ds, DCM_StudyDate);
+        m.studyDescription = text(&ds, DCM_StudyDescription);
+        m.accessionNumber = text(&ds, DCM_AccessionNumber);
+        m.modalitiesInStudy = text(&ds, DCM_ModalitiesInStudy);
+        m.patientId = text(&ds, DCM_PatientID);
+        m.patientName = text(&ds, DCM_PatientName);
+        m.instances = number(&ds, DCM_NumberOfStudyRelatedInstances);
+        if (!m.studyInstanceUid.empty()) out.studies.push_back(std::move(m));
+        return true;
+    });
+    std::sort(out.studies.begin(), out.studies.end(), [](const StudyMatch& a, const StudyMatch& b) {
+        return std::pair(a.studyDate, a.studyInstanceUid) < std::pair(b.studyDate, b.studyInstanceUid);
+    });
+    if (withSeries)
+        for (StudyMatch& s : out.studies) s.series = findSeries(scu, s.studyInstanceUid, query.modality);
+    scu.release();
+    return out;
+}
+
+RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
+                        const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
+    checkRetrieveArguments(studyUid, seriesUid);
+    createFolder(outDir);
+    Scu scu(node, settings);
+    scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
+    scu.add(UID_GETStudyRootQueryRetrieveInformationModel, kUncompressed);
+    addStorageContexts(scu, ASC_SC_ROLE_SCP);  // C-GET: the archive's C-STORE sub-operations come to us
+    scu.connect();
+    RetrievePlan plan = planRetrieve(scu, studyUid, seriesUid, outDir);
+    RetrieveResult& result = plan.result;
+    InstanceWriter writer{outDir, {}, {}, {}};
+    bool cancelled = false;
+    const auto report = [&] {
+        return !progress || progress("retrieve", result.present + static_cast<std::int64_t>(writer.count()), result.expected, "instances");
+    };
+    scu.onStore = [&](DcmDataset* ds) { return writer.store(ds); };
+    scu.keepGoing = [&] { return (cancelled = cancelled || !report()) == false; };
+    if (!report()) throw Cancelled();
+    const T_ASC_PresentationContextID id = scu.context(UID_GETStudyRootQueryRetrieveInformationModel, "C-GET (Study Root)");
+    for (auto& request : plan.requests) {
+        const OFCondition c = scu.sendCGETRequest(id, request.get(), nullptr);
+        if (cancelled) throw Cancelled();  // the Scu's destructor aborts the association
+        if (c.bad()) scu.failTransfer("C-GET", c);
+        result.failed += scu.failedSubops;
+    }
+    scu.release();
+    result.files = writer.files;
+    result.received = static_cast<std::int64_t>(writer.files.size());
+    checkComplete(node, plan, outDir, "C-GET", scu.lastStatus, writer.firstError);
+    return result;
+}
+
+RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
+                         const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
+    checkRetrieveArguments(studyUid, seriesUid);
+    createFolder(outDir);
+    MoveScu scu(node, settings);
+    scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
+    scu.add(UID_MOVEStudyRootQueryRetrieveInformationModel, kUncompressed);
+    scu.connect();
+    RetrievePlan plan = planRetrieve(scu, studyUid, seriesUid, outDir);
+    RetrieveResult& result = plan.result;
+    InstanceWriter writer{outDir, {}, {}, {}};
+    std::atomic<bool> cancelled{false};
+    std::mutex progressMutex;
+    const auto keepGoing = [&] {
+        if (cancelled) return false;
+        const std::lock_guard lock(progressMutex);
+        if (progress && !progress("retrieve", result.present + static_cast<std::int64_t>(writer.count()), result.expected, "instances"))
+            cancelled = true;
+        return !cancelled.load();
+    };
+    if (!keepGoing()) throw Cancelled();
+    {
+        StoreScp scp(settings, writer, keepGoing);
+        scu.keepGoing = keepGoing;
+        const T_ASC_PresentationContextID id = scu.context(UID_MOVEStudyRootQueryRetrieveInformationModel, "C-MOVE (Study Root)");
+        for (auto& request : plan.requests) {
+            const OFCondition c = scu.sendMOVERequest(id, settings.callingAeTitle.c_str(), request.get(), nullptr);
+            if (cancelled) throw Cancelled();
+            if (c.bad()) scu.failTransfer("C-MOVE", c);
+            result.failed += scu.failedSubops;
+            if (scu.lastStatus == 0xA801)
+                throw InputError(describe(node) + " does not know the C-MOVE destination '" + settings.callingAeTitle +
+                                 "': add hdrvr (that AE title, this host, port " + std::to_string(settings.scpPort) +
+                                 ") to the archive's modalities");
+        }
+    }  // the SCP stops: every sub-operation was answered before the final C-MOVE response came
+    scu.release();
+    result.files = writer.files;
+    result.received = static_cast<std::int64_t>(writer.files.size());
+    checkComplete(node, plan, outDir, "C-MOVE", scu.lastStatus, writer.firstError);
+    return result;
+}
+
+SendResult sendFiles(const PacsNode& node, const DimseSettings& settings, const std::vector<fs::path>& inputs,
+                     const ProgressCallback& progress) {
+    registerDecoders();
+    std::vector<fs::path> files;
+    for (const fs::path& in : inputs) {
+        std::error_code ec;
+        if (fs::is_directory(in, ec)) {
+            std::vector<fs::path> found;
+            for (auto it = fs::recursive_directory_iterator(in, fs::directory_options::skip_permission_denied, ec);
+                 !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+                if (it->is_regular_file(ec)) found.push_back(it->path());
+            if (ec) throw InputError("cannot read folder " + in.string() + ": " + ec.message());
+            std::sort(found.begin(), found.end());
+            files.insert(files.end(), found.begin(), found.end());
+        } else if (fs::is_regular_file(in, ec)) {
+            files.push_back(in);
+        } else {
+            throw InputError("cannot send " + in.string() + ": no such file or folder");
+        }
+    }
+    struct Item {
+        fs::path file;
+        std::string sopClass, transferSyntax;
+    };
+    SendResult out;
+    std::vector<Item> items;
+    std::set<std::pair<std::string, std::string>> kinds;
+    for (const fs::path& f : files) {
+        DcmFileFormat ff;
+        // Headers only: pixel data (anything over 4 KiB) is read when the instance is sent.
+        if (ff.loadFile(f.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect).bad()) {
+            out.skipped.push_back(f.string() + ": not DICOM");
+            continue;
+        }
+        Item it{f, text(ff.getMetaInfo(), DCM_MediaStorageSOPClassUID), text(ff.getMetaInfo(), DCM_TransferSyntaxUID)};
+        if (it.sopClass.empty()) it.sopClass = text(ff.getDataset(), DCM_SOPClassUID);
+        if (it.transferSyntax.empty()) it.transferSyntax = DcmXfer(ff.getDataset()->getOriginalXfer()).getXferID();
+        if (it.sopClass == UID_MediaStorageDirectoryStorage || it.sopClass.empty() || text(ff.getDataset(), DCM_SOPInstanceUID).empty()) {
+            out.skipped.push_back(f.string() + ": not a DICOM instance (no SOP class or instance UID, or a DICOMDIR)");
+            continue;
+        }
+        kinds.insert({it.sopClass, it.transferSyntax});
+        items.push_back(std::move(it));
+    }
+    if (items.empty()) throw InputError("nothing to send: no DICOM instance among the " + std::to_string(files.size()) + " files given");
+    if (kinds.size() > 127)
+        throw InputError("the files hold " + std::to_string(kinds.size()) +
+                         " kinds of SOP class and transfer syntax; one association carries at most 127: send them in parts");
+    Scu scu(node, settings);
+    for (const auto& [sop, ts] : kinds) {
+        std::vector<std::string> xfers = {ts};
+        // An uncompressed instance may go in any uncompressed syntax (DCMTK converts it); a
+        // compressed one only as it is (no transcoding here).
+        if (std::find(kUncompressed.begin(), kUncompressed.end(), ts) != kUncompressed.end())
+            for (const auto& u : kUncompressed)
+                if (u != ts) xfers.push_back(u);
+        scu.add(sop, xfers);
+    }
+    scu.connect();
+    const auto total = static_cast<std::int64_t>(items.size());
+    for (size_t i = 0; i < items.size(); ++i) {
+        if (progress && !progress("send", static_cast<std::int64_t>(i), total, "instances")) throw Cancelled();
+        const Item& it = items[i];
+        T_ASC_PresentationContextID id = scu.findPresentationContextID(it.sopClass.c_str(), it.transferSyntax.c_str());
+        if (id == 0) id = scu.findAnyPresentationContextID(it.sopClass.c_str(), it.transferSyntax.c_str());
+        if (id == 0) {
+            ++out.failed;
+            out.failures.push_back(it.file.string() + ": the node accepts SOP class " + it.sopClass + " in no transfer syntax hdrvr can send it in (" +
+                                   it.transferSyntax + ")");
+            continue;
+        }
+        Uint16 status = 0;
+        const OFCondition c = scu.sendSTORERequest(id, OFFilename(it.file.c_str()), nullptr, status);
+        if (c.bad()) scu.failTransfer("C-STORE of " + it.file.string(), c);
+        // Success, or a warning (0xB000, 0xB007, 0xB006: stored with coercion or elements discarded).
+        if (status == STATUS_Success || (status & 0xF000) == 0xB000)
+            ++out.sent;
+        else {
+            ++out.failed;
+            out.failures.push_back(it.file.string() + ": refused with status " + statusText(status) + " (" + DU_cstoreStatusString(status) + ")");
+        }
+    }
+    if (progress && !progress("send", total, total, "instances")) throw Cancelled();
+    scu.release();
+    return out;
+}
+
+}  // namespace hdrvr::dicom::net
