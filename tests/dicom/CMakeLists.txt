@@ -14,6 +14,15 @@ find_program(HDRVR_DCIODVFY dciodvfy)
 find_program(HDRVR_DCENTVFY dcentvfy)
 target_compile_definitions(dicom_tests PRIVATE HDRVR_DCIODVFY="${HDRVR_DCIODVFY}" HDRVR_DCENTVFY="${HDRVR_DCENTVFY}")
 
+# The PACS side against a real archive: Debian's Orthanc (a build dependency), started by the tests
+# on free loopback ports. When it is missing the tests fail and say so; they do not skip.
+find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
+hdrvr_add_test(dicom_net_tests
+  SOURCES net/pacs_config_test.cpp net/dimse_client_test.cpp
+  LIBS hdrvr::dicom_net hdrvr::dicom DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
+  LABELS unit)
+target_compile_definitions(dicom_net_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")
+
 # Fuzzing (optional, clang only): configure a separate build with
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DHDRVR_FUZZ=ON && ninja -C build-fuzz dicom_fuzz
 #   ctest --test-dir build-fuzz -L fuzz

@@ -1,0 +1,228 @@
+// DIMSE against a real archive: an Orthanc started by the test (tests/support/orthanc_server.h),
+// filled by hdrvr's own C-STORE with shared CT series. Find returns the study and series; C-GET
+// and C-MOVE give folders whose volume is identical to loading the original files; a wrong AE
+// title, a closed port and a silent peer fail with their error types, naming the node; an archive
+// killed mid-retrieve leaves only complete instances, and the retrieve run again fetches the rest.
+#include "dicom/net/dimse_client.h"
+
+#include "core/error.h"
+#include "dicom/series_scanner.h"
+#include "dicom/volume_loader.h"
+#include "support/dicom_files.h"
+#include "support/orthanc_server.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcmetinf.h>
+#include <dcmtk/dcmdata/dcuid.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace hdrvr::dicom::net;
+using hdrvr::test::OrthancServer;
+using hdrvr::test::TempDir;
+
+const fs::path kGe = fs::path(hdrvr::test::sharedData()) / "ct_head_ge_tilt_varspacing" / "dicom";
+const fs::path kJpegLs = fs::path(hdrvr::test::sharedData()) / "ct_head_philips_compressed_derived" / "jpegls_lossless_1.2.840.10008.1.2.4.80";
+const fs::path kMixed = fs::path(hdrvr::test::sharedData()) / "ct_head_philips_mixed_series" / "dicom";
+
+std::string tag(const fs::path& file, const DcmTagKey& key, bool meta = false) {
+    DcmFileFormat ff;
+    EXPECT_TRUE(ff.loadFile(file.c_str()).good()) << file;
+    OFString v;
+    (meta ? static_cast<DcmItem*>(ff.getMetaInfo()) : ff.getDataset())->findAndGetOFString(key, v);
+    return v.c_str();
+}
+
+fs::path firstFile(const fs::path& dir) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    return files.at(0);
+}
+
+// The volume the importer makes of the first CT series in `dir`.
+std::vector<float> volumeOf(const fs::path& dir) {
+    const auto scan = hdrvr::dicom::scanSeries(dir);
+    for (const auto& s : scan.series)
+        if (s.modality == "CT" && s.slices > 1) return hdrvr::dicom::loadSeries(s).volume.hu;
+    ADD_FAILURE() << "no CT series in " << dir;
+    return {};
+}
+
+std::vector<std::string> entries(const fs::path& dir) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+class DimseClient : public ::testing::Test {
+protected:
+    TempDir dir{"dimse-client"};
+    int scpPort = hdrvr::test::freeLoopbackPort();
+    OrthancServer orthanc{dir.path / "orthanc", "HDRVR", scpPort};
+    PacsNode node = resolveNode(PacsConfig{}, orthanc.node());
+    DimseSettings settings = [this] {
+        DimseSettings s;
+        s.scpPort = scpPort;
+        s.timeouts = {5, 10, 20};
+        return s;
+    }();
+
+    std::string store(const fs::path& folder, std::int64_t expected) {
+        const SendResult sent = sendFiles(node, settings, {folder});
+        EXPECT_EQ(sent.sent, expected);
+        EXPECT_EQ(sent.failed, 0);
+        return tag(firstFile(folder), DCM_StudyInstanceUID);
+    }
+    int orthancInstances() const {
+        const auto [code, body] = orthanc.get("/statistics");
+        EXPECT_EQ(code, 200);
+        const auto j = nlohmann::json::parse(body);
+        return j.at("CountInstances").get<int>();
+    }
+};
+
+TEST_F(DimseClient, SendsFindsAndRetrievesByGetAndMoveTheSameVolume) {
+    const std::string study = store(kGe, 28);
+    EXPECT_EQ(orthancInstances(), 28) << "Orthanc holds what hdrvr sent";
+    echo(node, settings);
+
+    StudyQuery q;
+    q.modality = "CT";
+    const FindResult found = findStudies(node, settings, q, true);
+    ASSERT_EQ(found.studies.size(), 1u);
+    EXPECT_FALSE(found.truncated);
+    const StudyMatch& s = found.studies[0];
+    EXPECT_EQ(s.studyInstanceUid, study);
+    EXPECT_EQ(s.instances, 28);
+    ASSERT_EQ(s.series.size(), 1u);
+    EXPECT_EQ(s.series[0].seriesInstanceUid, tag(firstFile(kGe), DCM_SeriesInstanceUID));
+    EXPECT_EQ(s.series[0].modality, "CT");
+    EXPECT_EQ(s.series[0].instances, 28);
+    q.modality = "MR";
+    EXPECT_TRUE(findStudies(node, settings, q, true).studies.empty()) << "no MR study";
+    q = {};
+    q.dateFrom = "19000101";
+    q.dateTo = "19000102";
+    EXPECT_TRUE(findStudies(node, settings, q, false).studies.empty()) << "no study in 1900";
+
+    const std::vector<float> direct = volumeOf(kGe);
+    ASSERT_FALSE(direct.empty());
+    const fs::path got = dir.path / "get";
+    const RetrieveResult g = getStudy(node, settings, study, "", got);
+    EXPECT_EQ(g.expected, 28);
+    EXPECT_EQ(g.received, 28);
+    EXPECT_EQ(g.present, 0);
+    EXPECT_EQ(entries(got).size(), 28u);
+    EXPECT_TRUE(volumeOf(got) == direct) << "C-GET gives the voxels of the original files";
+
+    const fs::path moved = dir.path / "move";
+    const RetrieveResult m = moveStudy(node, settings, study, s.series[0].seriesInstanceUid, moved);
+    EXPECT_EQ(m.received, 28);
+    EXPECT_TRUE(volumeOf(moved) == direct) << "C-MOVE gives the voxels of the original files";
+
+    // A second retrieve into a complete folder asks for nothing.
+    const RetrieveResult again = getStudy(node, settings, study, "", got);
+    EXPECT_EQ(again.present, 28);
+    EXPECT_EQ(again.received, 0);
+}
+
+TEST_F(DimseClient, ACompressedSeriesComesInItsOwnTransferSyntax) {
+    const std::string study = store(kJpegLs, 28);
+    const fs::path got = dir.path / "get";
+    EXPECT_EQ(getStudy(node, settings, study, "", got).received, 28);
+    EXPECT_EQ(tag(firstFile(got), DCM_TransferSyntaxUID, true), UID_JPEGLSLosslessTransferSyntax)
+        << "JPEG-LS was proposed, so Orthanc sends what it holds without transcoding";
+    EXPECT_TRUE(volumeOf(got) == volumeOf(kJpegLs));
+}
+
+TEST_F(DimseClient, AnArchiveKilledMidRetrieveLeavesOnlyCompleteInstancesAndTheRerunFetchesTheRest) {
+    const std::string study = store(kGe, 28);
+    const fs::path got = dir.path / "get";
+    std::int64_t seen = 0;
+    const auto killAtFive = [&](const hdrvr::ProgressReport& r) {
+        seen = r.done;
+        if (r.done == 5) orthanc.kill();
+        return true;
+    };
+    try {
+        getStudy(node, settings, study, "", got, killAtFive);
+        FAIL() << "the retrieve went on without the archive";
+    } catch (const hdrvr::NetworkError& e) {
+        EXPECT_NE(std::string(e.what()).find(node.name), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("C-GET"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(seen, 5);
+    const auto left = entries(got);
+    EXPECT_EQ(left.size(), 5u) << "only the five complete instances, no temporary file";
+    for (const auto& name : left) {
+        EXPECT_EQ(name.front() != '.' && name.size() > 4 && name.substr(name.size() - 4) == ".dcm", true) << name;
+        EXPECT_EQ(tag(got / name, DCM_SOPInstanceUID) + ".dcm", name) << "a complete, readable instance";
+    }
+    orthanc.start();
+    const RetrieveResult rerun = getStudy(node, settings, study, "", got);
+    EXPECT_EQ(rerun.present, 5);
+    EXPECT_EQ(rerun.received, 23) << "the complete instances are not fetched again";
+    EXPECT_TRUE(volumeOf(got) == volumeOf(kGe));
+}
+
+TEST_F(DimseClient, AWrongAeTitleIsARejectedAssociationNamingTheNode) {
+    PacsNode wrong = node;
+    wrong.name = "wrong-title";
+    wrong.aeTitle = "NOT_ORTHANC";
+    try {
+        echo(wrong, settings);
+        FAIL() << "Orthanc accepted a wrong called AE title";
+    } catch (const hdrvr::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("'wrong-title'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("rejected"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(findStudies(wrong, settings, {}, true), hdrvr::InputError);
+}
+
+TEST_F(DimseClient, AFindBeyondItsBoundIsCancelledAndMarkedTruncated) {
+    store(kGe, 28);
+    store(kMixed, 35);
+    EXPECT_EQ(findStudies(node, settings, {}, false).studies.size(), 2u);
+    const FindResult one = findStudies(node, settings, {}, false, 1);
+    EXPECT_EQ(one.studies.size(), 1u);
+    EXPECT_TRUE(one.truncated);
+    echo(node, settings);  // the archive is still well after the cancel
+}
+
+TEST(DimseClientNetwork, AClosedPortAndASilentPeerFailAsNetworkErrors) {
+    DimseSettings settings;
+    settings.timeouts = {1, 1, 1};
+    const PacsNode closed = resolveNode(PacsConfig{}, "ANY@127.0.0.1:" + std::to_string(hdrvr::test::freeLoopbackPort()));
+    try {
+        echo(closed, settings);
+        FAIL() << "a closed port answered";
+    } catch (const hdrvr::NetworkError& e) {
+        EXPECT_NE(std::string(e.what()).find(closed.name), std::string::npos) << e.what();
+    }
+    // A peer that takes the connection (the kernel's listen backlog) and never answers: the ACSE
+    // timeout of 1 s ends the wait; the default (30 s) would far exceed the bound below.
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    ASSERT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ASSERT_EQ(::listen(s, 4), 0);
+    ASSERT_EQ(::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len), 0);
+    const PacsNode silent = resolveNode(PacsConfig{}, "ANY@127.0.0.1:" + std::to_string(ntohs(a.sin_port)));
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_THROW(echo(silent, settings), hdrvr::NetworkError);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(15));
+    ::close(s);
+}
+
+}  // namespace

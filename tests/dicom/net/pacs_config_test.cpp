@@ -1,0 +1,121 @@
+// The site configuration: the user's file shadows the site's, credentials files must be the user's
+// own and closed to others, bad fields are named, and NODE resolves by name or inline.
+#include "dicom/net/pacs_config.h"
+
+#include "core/error.h"
+#include "support/dicom_files.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sys/stat.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace hdrvr::dicom::net;
+using hdrvr::test::TempDir;
+
+void write(const fs::path& file, const std::string& text) {
+    fs::create_directories(file.parent_path());
+    std::ofstream(file) << text;
+}
+
+std::string errorOf(const std::vector<fs::path>& files) {
+    try {
+        loadPacsConfig(files);
+    } catch (const hdrvr::InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(PacsConfig, TheUsersFileShadowsTheSitesSettingsAndNodes) {
+    const TempDir dir("pacs-config");
+    const fs::path site = dir.path / "etc" / "pacs.json", user = dir.path / "home" / "pacs.json";
+    write(site, R"({"ae_title": "SITE", "scp_port": 11113, "timeouts_s": {"connect": 3},
+                   "nodes": [{"name": "archive", "ae_title": "MAIN", "host": "pacs.example.org", "port": 104},
+                             {"name": "web", "url": "https://pacs.example.org/dicom-web"}]})");
+    write(user, R"({"ae_title": "MINE", "nodes": [{"name": "archive", "ae_title": "TEST", "host": "127.0.0.1", "port": 4242}]})");
+    const PacsConfig c = loadPacsConfig({site, dir.path / "missing.json", user});
+    EXPECT_EQ(c.aeTitle, "MINE");
+    EXPECT_EQ(c.scpPort, 11113);
+    EXPECT_EQ(c.timeouts.connect_s, 3);
+    EXPECT_EQ(c.timeouts.dimse_s, PacsTimeouts{}.dimse_s);
+    ASSERT_EQ(c.nodes.size(), 2u);
+    EXPECT_EQ(c.nodes[0].name, "archive");
+    EXPECT_EQ(c.nodes[0].aeTitle, "TEST");
+    EXPECT_EQ(c.nodes[0].source, user);
+    EXPECT_FALSE(c.nodes[1].isDimse());
+    EXPECT_EQ(c.files.size(), 2u);  // the missing file is no error
+    EXPECT_EQ(resolveNode(c, "archive").port, 4242);
+}
+
+TEST(PacsConfig, ACredentialsFileOthersCanReadIsRefusedNamingItsMode) {
+    const TempDir dir("pacs-credentials");
+    const fs::path config = dir.path / "pacs.json", secret = dir.path / "web.credentials";
+    write(config, R"({"nodes": [{"name": "web", "url": "https://pacs.example.org/dicom-web", "credentials": "web.credentials"}]})");
+    write(secret, "user:password\n");
+    ::chmod(secret.c_str(), 0644);
+    const std::string e = errorOf({config});
+    EXPECT_NE(e.find(secret.string()), std::string::npos) << e;
+    EXPECT_NE(e.find("0644"), std::string::npos) << e;
+    ::chmod(secret.c_str(), 0640);
+    EXPECT_NE(errorOf({config}).find("0640"), std::string::npos);
+    ::chmod(secret.c_str(), 0600);
+    const PacsConfig c = loadPacsConfig({config});
+    ASSERT_EQ(c.nodes.size(), 1u);
+    EXPECT_EQ(c.nodes[0].credentials, secret);  // resolved against the configuration's folder
+    fs::remove(secret);
+    EXPECT_NE(errorOf({config}).find("cannot be read"), std::string::npos);
+}
+
+TEST(PacsConfig, BadFieldsAreNamedWithTheFile) {
+    const TempDir dir("pacs-bad");
+    const fs::path f = dir.path / "pacs.json";
+    const std::pair<const char*, const char*> rows[] = {
+        {R"({"nodes": [{"name": "a", "ae_title": "X", "host": "h", "port": 0}]})", "not a TCP port"},
+        {R"({"nodes": [{"name": "a", "ae_title": "X", "host": "h", "port": 70000}]})", "not a TCP port"},
+        {R"({"nodes": [{"name": "a", "ae_title": "SEVENTEEN_CHARS_X", "host": "h", "port": 1}]})", "not an AE title"},
+        {R"({"nodes": [{"name": "a", "ae_title": "X", "host": "h"}]})", "missing 'port'"},
+        {R"({"nodes": [{"name": "a", "ae_title": "X", "host": "h", "port": 1, "url": "http://x"}]})", "both"},
+        {R"({"nodes": [{"name": "a", "url": "ftp://x"}]})", "not an http"},
+        {R"({"nodes": [{"name": "a", "url": "http://x"}, {"name": "a", "url": "http://y"}]})", "defined twice"},
+        {R"({"nodes": [{"name": "a", "url": "http://x", "password": "secret"}]})", "unknown field 'password'"},
+        {R"({"timeouts_s": {"connect": -1}})", "not a timeout"},
+        {R"({"ae_title": ""})", "not an AE title"},
+        {R"({"nodes": )", "not JSON"},
+    };
+    for (const auto& [text, expected] : rows) {
+        write(f, text);
+        const std::string e = errorOf({f});
+        EXPECT_NE(e.find(expected), std::string::npos) << text << " → " << e;
+        EXPECT_NE(e.find(f.string()), std::string::npos) << text << " → " << e;
+    }
+}
+
+TEST(PacsConfig, ANodeIsAConfiguredNameOrInline) {
+    PacsConfig c;
+    c.nodes.push_back({"archive", "MAIN", "pacs", 104, "", {}, {}});
+    EXPECT_EQ(resolveNode(c, "archive").aeTitle, "MAIN");
+    const PacsNode inl = resolveNode(c, "ORTHANC@127.0.0.1:4242");
+    EXPECT_EQ(inl.aeTitle, "ORTHANC");
+    EXPECT_EQ(inl.host, "127.0.0.1");
+    EXPECT_EQ(inl.port, 4242);
+    EXPECT_EQ(resolveNode(c, "https://pacs/dicom-web").url, "https://pacs/dicom-web");
+    for (const char* bad : {"archiv", "A@h:0", "A@h:99999", "A@h:12x", "@h:104"}) {
+        try {
+            resolveNode(c, bad);
+            ADD_FAILURE() << bad << " resolved";
+        } catch (const hdrvr::InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+        }
+    }
+    try {
+        resolveNode(c, "archiv");
+    } catch (const hdrvr::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("archive"), std::string::npos) << "lists the configured names: " << e.what();
+    }
+}
+
+}  // namespace

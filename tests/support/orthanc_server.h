@@ -1,0 +1,158 @@
+#pragma once
+// A real archive for the PACS tests: Debian's Orthanc started by the test with a configuration of
+// its own in a temporary folder (storage and index there too), its DIMSE and HTTP ports chosen free
+// on 127.0.0.1, HTTP remote access off, and hdrvr known as a modality (C-MOVE needs that to reach
+// hdrvr's C-STORE SCP; Orthanc 1.10 answers C-FIND/C-GET/C-MOVE only for allowed callers). Killed
+// at destruction, also when a test fails. Loopback only: nothing here contacts another address.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#ifndef HDRVR_ORTHANC
+#define HDRVR_ORTHANC ""
+#endif
+
+namespace hdrvr::test {
+
+// A TCP port on 127.0.0.1 that was free a moment ago: the kernel's pick for a socket bound to port 0.
+inline int freeLoopbackPort() {
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = 0;
+    socklen_t len = sizeof a;
+    if (s < 0 || ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+        if (s >= 0) ::close(s);
+        throw std::runtime_error("cannot bind a loopback socket to find a free port");
+    }
+    ::close(s);
+    return ntohs(a.sin_port);
+}
+
+// A plain HTTP/1.0 GET to 127.0.0.1:port; returns the status code (0: no answer) and the body.
+inline std::pair<int, std::string> loopbackHttpGet(int port, const std::string& path) {
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (s < 0) return {0, {}};
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+        ::close(s);
+        return {0, {}};
+    }
+    const std::string req = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+    if (::send(s, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) {
+        ::close(s);
+        return {0, {}};
+    }
+    std::string resp;
+    char buf[4096];
+    ssize_t n;
+    while ((n = ::recv(s, buf, sizeof buf, 0)) > 0) resp.append(buf, static_cast<size_t>(n));
+    ::close(s);
+    if (resp.rfind("HTTP/", 0) != 0 || resp.size() < 12) return {0, {}};
+    const size_t body = resp.find("\r\n\r\n");
+    return {std::stoi(resp.substr(9, 3)), body == std::string::npos ? std::string() : resp.substr(body + 4)};
+}
+
+class OrthancServer {
+public:
+    static constexpr const char* kAeTitle = "ORTHANC";
+
+    // `hdrvrAet`@127.0.0.1:`hdrvrScpPort` is the modality C-MOVE sends to.
+    OrthancServer(std::filesystem::path dir, const std::string& hdrvrAet, int hdrvrScpPort)
+        : dir_(std::move(dir)), dicomPort_(freeLoopbackPort()), httpPort_(freeLoopbackPort()) {
+        namespace fs = std::filesystem;
+        fs::create_directories(dir_ / "storage");
+        fs::create_directories(dir_ / "index");
+        std::ofstream(dir_ / "orthanc.json") << R"({
+  "Name": "hdrvr-test",
+  "StorageDirectory": ")" << (dir_ / "storage").string() << R"(",
+  "IndexDirectory": ")" << (dir_ / "index").string() << R"(",
+  "DicomServerEnabled": true,
+  "DicomAet": ")" << kAeTitle << R"(",
+  "DicomPort": )" << dicomPort_ << R"(,
+  "DicomCheckCalledAet": true,
+  "DicomAlwaysAllowEcho": true,
+  "DicomAlwaysAllowStore": true,
+  "DicomAlwaysAllowFind": true,
+  "DicomAlwaysAllowGet": true,
+  "DicomAlwaysAllowMove": true,
+  "DicomModalities": {"hdrvr": [")" << hdrvrAet << R"(", "127.0.0.1", )" << hdrvrScpPort << R"(]},
+  "DicomAssociationCloseDelay": 0,
+  "HttpServerEnabled": true,
+  "HttpPort": )" << httpPort_ << R"(,
+  "RemoteAccessAllowed": false,
+  "AuthenticationEnabled": false,
+  "SslEnabled": false,
+  "Plugins": [],
+  "SaveJobs": false,
+  "StorageCompression": false,
+  "OverwriteInstances": false
+})";
+        start();
+    }
+    ~OrthancServer() { kill(); }
+    OrthancServer(const OrthancServer&) = delete;
+    OrthancServer& operator=(const OrthancServer&) = delete;
+
+    // Starts Orthanc on the same storage (again, after kill()) and waits until its HTTP API answers.
+    void start() {
+        namespace fs = std::filesystem;
+        if (std::string(HDRVR_ORTHANC).empty() || !fs::exists(HDRVR_ORTHANC))
+            throw std::runtime_error("Orthanc is not installed (Debian package 'orthanc', packaging/debian-build-deps.txt)");
+        const std::string log = (dir_ / "orthanc.log").string(), config = (dir_ / "orthanc.json").string();
+        pid_ = ::fork();
+        if (pid_ == 0) {
+            if (FILE* f = std::freopen(log.c_str(), "a", stdout)) (void)f;
+            ::dup2(STDOUT_FILENO, STDERR_FILENO);
+            ::execl(HDRVR_ORTHANC, "Orthanc", config.c_str(), static_cast<char*>(nullptr));
+            ::_exit(127);
+        }
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+        while (std::chrono::steady_clock::now() < deadline) {
+            int status = 0;
+            if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+                pid_ = -1;
+                throw std::runtime_error("Orthanc exited at start; see " + log);
+            }
+            if (loopbackHttpGet(httpPort_, "/system").first == 200) return;
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        kill();
+        throw std::runtime_error("Orthanc did not answer on 127.0.0.1:" + std::to_string(httpPort_) + " within 60 s; see " + log);
+    }
+
+    // SIGKILL, as a crash or a pulled cable would end it: no goodbye on open associations.
+    void kill() {
+        if (pid_ <= 0) return;
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+        pid_ = -1;
+    }
+
+    int dicomPort() const { return dicomPort_; }
+    int httpPort() const { return httpPort_; }
+    std::string node() const { return std::string(kAeTitle) + "@127.0.0.1:" + std::to_string(dicomPort_); }
+    std::pair<int, std::string> get(const std::string& path) const { return loopbackHttpGet(httpPort_, path); }
+
+private:
+    std::filesystem::path dir_;
+    int dicomPort_, httpPort_;
+    pid_t pid_ = -1;
+};
+
+}  // namespace hdrvr::test
