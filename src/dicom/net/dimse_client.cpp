@@ -614,10 +614,12 @@ RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, co
             if (cancelled) throw Cancelled();
             if (c.bad()) scu.failTransfer("C-MOVE", c);
             result.failed += scu.failedSubops;
-            if (scu.lastStatus == 0xA801)
-                throw InputError(describe(node) + " does not know the C-MOVE destination '" + settings.callingAeTitle +
-                                 "': add hdrvr (that AE title, this host, port " + std::to_string(settings.scpPort) +
-                                 ") to the archive's modalities");
+            // 0xA801: Move Destination unknown (PS3.4 C.4.2.1.5); Orthanc answers an unknown one with
+            // 0xC000 and sends nothing, which reads the same to the user.
+            if (scu.lastStatus == 0xA801 || (scu.lastStatus != STATUS_Success && writer.count() == 0))
+                throw InputError(describe(node) + " refused the C-MOVE to '" + settings.callingAeTitle + "' (status " +
+                                 statusText(scu.lastStatus) + "): the archive must know hdrvr as a modality, AE title '" +
+                                 settings.callingAeTitle + "' at this host, port " + std::to_string(settings.scpPort));
         }
     }  // the SCP stops: every sub-operation was answered before the final C-MOVE response came
     scu.release();

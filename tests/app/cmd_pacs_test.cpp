@@ -1,0 +1,177 @@
+// `hdrvr pacs` end to end against an Orthanc the test starts (tests/support/orthanc_server.h), with a
+// pacs.json of the test's own in $XDG_CONFIG_HOME: nodes listed, a credentials file others can read
+// refused, send/echo/find/get/move by a configured name, the retrieved folders importing to a NRRD
+// identical (sha256) to importing the original files, and the failures with their exit codes.
+#include "support/dicom_files.h"
+#include "support/orthanc_server.h"
+#include "support/run_cli.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sys/stat.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using hdrvr::test::runHdrvr;
+
+const std::string kGe = hdrvr::test::sharedData() + "/ct_head_ge_tilt_varspacing/dicom";
+
+// XDG_CONFIG_HOME for the hdrvr processes the test starts, with hdrvr/pacs.json written there.
+struct UserConfig {
+    fs::path dir;
+    explicit UserConfig(const std::string& name) : dir(hdrvr::test::freshTempDir(name)) {
+        fs::create_directories(dir / "hdrvr");
+        ::setenv("XDG_CONFIG_HOME", dir.c_str(), 1);
+    }
+    ~UserConfig() {
+        ::unsetenv("XDG_CONFIG_HOME");
+        fs::remove_all(dir);
+    }
+    void write(const std::string& text) const { std::ofstream(dir / "hdrvr" / "pacs.json") << text; }
+};
+
+std::string fileSha256(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    return hdrvr::test::hexDigest(EVP_sha256(), bytes.data(), bytes.size());
+}
+
+// The sha256 of `hdrvr import DIR --series 0 --out F.nrrd`.
+std::string importedSha256(const fs::path& dir, const fs::path& nrrd) {
+    const auto run = runHdrvr("import " + dir.string() + " --series 0 --out " + nrrd.string() + " --quiet");
+    EXPECT_EQ(run.code, 0) << run.err;
+    return fileSha256(nrrd);
+}
+
+TEST(PacsCli, NodesListsTheConfiguredNodesAndRefusesACredentialsFileOthersCanRead) {
+    const UserConfig config("pacs_nodes");
+    config.write(R"({"ae_title": "READER1", "nodes": [{"name": "archive", "ae_title": "MAIN", "host": "127.0.0.1", "port": 104},
+                    {"name": "web", "url": "https://127.0.0.1/dicom-web", "credentials": "web.credentials"}]})");
+    const fs::path secret = config.dir / "hdrvr" / "web.credentials";
+    std::ofstream(secret) << "user:password\n";
+    ::chmod(secret.c_str(), 0600);
+    const auto run = runHdrvr("pacs nodes --json");
+    ASSERT_EQ(run.code, 0) << run.err;
+    const auto j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j.at("ae_title"), "READER1");
+    ASSERT_EQ(j.at("nodes").size(), 2u);
+    EXPECT_EQ(j.at("nodes")[0].at("name"), "archive");
+    EXPECT_EQ(j.at("nodes")[0].at("port"), 104);
+    EXPECT_EQ(j.at("nodes")[1].at("url"), "https://127.0.0.1/dicom-web");
+    EXPECT_EQ(run.out.find("password"), std::string::npos) << "the secret itself is never shown";
+    const auto text = runHdrvr("pacs nodes");
+    EXPECT_NE(text.out.find("MAIN@127.0.0.1:104"), std::string::npos) << text.out;
+
+    ::chmod(secret.c_str(), 0644);
+    const auto open = runHdrvr("pacs nodes");
+    EXPECT_EQ(open.code, 3);
+    EXPECT_NE(open.err.find(secret.string()), std::string::npos) << open.err;
+    EXPECT_NE(open.err.find("0644"), std::string::npos) << open.err;
+}
+
+TEST(PacsCli, SendFindGetAndMoveByAConfiguredNameGiveTheVolumeOfTheOriginalFiles) {
+    const UserConfig config("pacs_e2e");
+    const hdrvr::test::TempDir work("pacs-cli");
+    const int scpPort = hdrvr::test::freeLoopbackPort();
+    hdrvr::test::OrthancServer orthanc(work.path / "orthanc", "READER1", scpPort);
+    config.write(R"({"ae_title": "READER1", "scp_port": )" + std::to_string(scpPort) +
+                 R"(, "timeouts_s": {"connect": 5, "acse": 10, "dimse": 20},
+                    "nodes": [{"name": "test-archive", "ae_title": "ORTHANC", "host": "127.0.0.1", "port": )" +
+                 std::to_string(orthanc.dicomPort()) + "}]}");
+
+    const auto sent = runHdrvr("pacs send test-archive " + kGe + " --json");
+    ASSERT_EQ(sent.code, 0) << sent.err;
+    EXPECT_EQ(nlohmann::json::parse(sent.out).at("sent"), 28);
+    const auto [code, body] = orthanc.get("/statistics");
+    ASSERT_EQ(code, 200);
+    EXPECT_EQ(nlohmann::json::parse(body).at("CountInstances"), 28) << "Orthanc holds what hdrvr sent";
+
+    const auto echo = runHdrvr("pacs echo test-archive");
+    EXPECT_EQ(echo.code, 0) << echo.err;
+
+    const auto find = runHdrvr("pacs find test-archive --modality CT --json");
+    ASSERT_EQ(find.code, 0) << find.err;
+    const auto studies = nlohmann::json::parse(find.out).at("studies");
+    ASSERT_EQ(studies.size(), 1u) << find.out;
+    const std::string study = studies[0].at("study_instance_uid");
+    ASSERT_EQ(studies[0].at("series").size(), 1u);
+    const auto& series = studies[0].at("series")[0];
+    EXPECT_EQ(series.at("modality"), "CT");
+    EXPECT_EQ(series.at("instances"), 28);
+    EXPECT_FALSE(series.at("series_instance_uid").get<std::string>().empty());
+    EXPECT_FALSE(studies[0].contains("patient_id")) << "PHI only with --show-phi";
+    const auto phi = runHdrvr("pacs find test-archive --show-phi --json");
+    ASSERT_EQ(phi.code, 0) << phi.err;
+    EXPECT_TRUE(nlohmann::json::parse(phi.out).at("studies")[0].contains("patient_id"));
+    const auto none = runHdrvr("pacs find test-archive --date 19000101-19001231 --json");
+    ASSERT_EQ(none.code, 0) << none.err;
+    EXPECT_TRUE(nlohmann::json::parse(none.out).at("studies").empty());
+
+    const std::string direct = importedSha256(kGe, work.path / "direct.nrrd");
+    const fs::path got = work.path / "get";
+    const auto get = runHdrvr("pacs get test-archive --study " + study + " --out " + got.string() + " --json");
+    ASSERT_EQ(get.code, 0) << get.err;
+    const auto counts = nlohmann::json::parse(get.out);
+    EXPECT_EQ(counts.at("expected"), 28);
+    EXPECT_EQ(counts.at("received"), 28);
+    EXPECT_EQ(counts.at("present"), 0);
+    EXPECT_EQ(importedSha256(got, work.path / "get.nrrd"), direct) << "C-GET: the same NRRD as the original files";
+
+    const fs::path moved = work.path / "move";
+    const auto move = runHdrvr("pacs move test-archive --study " + study + " --series " +
+                               series.at("series_instance_uid").get<std::string>() + " --out " + moved.string() + " --json");
+    ASSERT_EQ(move.code, 0) << move.err;
+    EXPECT_EQ(nlohmann::json::parse(move.out).at("received"), 28);
+    EXPECT_EQ(importedSha256(moved, work.path / "move.nrrd"), direct) << "C-MOVE: the same NRRD as the original files";
+
+    // Sent back, the same instances are stored again (Orthanc keeps one copy of each).
+    const auto resend = runHdrvr("pacs send test-archive " + got.string() + " --json");
+    EXPECT_EQ(resend.code, 0) << resend.err;
+
+    // Orthanc does not know this calling AE title as a C-MOVE destination.
+    const auto unknown = runHdrvr("pacs move test-archive --calling-aet STRANGER --study " + study + " --out " +
+                                  (work.path / "stranger").string());
+    EXPECT_EQ(unknown.code, 3);
+    EXPECT_NE(unknown.err.find("test-archive"), std::string::npos) << unknown.err;
+    EXPECT_NE(unknown.err.find("'STRANGER'"), std::string::npos) << unknown.err;
+}
+
+TEST(PacsCli, AWrongAeTitleAClosedPortAndBadArgumentsHaveTheirExitCodes) {
+    const UserConfig config("pacs_fail");
+    const hdrvr::test::TempDir work("pacs-cli-fail");
+    hdrvr::test::OrthancServer orthanc(work.path / "orthanc", "HDRVR", hdrvr::test::freeLoopbackPort());
+    const int closed = hdrvr::test::freeLoopbackPort();
+    config.write(R"({"nodes": [{"name": "wrong-title", "ae_title": "NOT_ORTHANC", "host": "127.0.0.1", "port": )" +
+                 std::to_string(orthanc.dicomPort()) + R"(},
+                    {"name": "gone", "ae_title": "ORTHANC", "host": "127.0.0.1", "port": )" + std::to_string(closed) + "}]}");
+
+    const auto wrong = runHdrvr("pacs echo wrong-title");
+    EXPECT_EQ(wrong.code, 3) << "a rejected association is a wrong node: exit 3";
+    EXPECT_NE(wrong.err.find("'wrong-title'"), std::string::npos) << wrong.err;
+    EXPECT_NE(wrong.err.find("rejected"), std::string::npos) << wrong.err;
+    EXPECT_EQ(runHdrvr("pacs find wrong-title").code, 3);
+
+    const auto gone = runHdrvr("pacs echo gone --timeout 2");
+    EXPECT_EQ(gone.code, 6) << "an unreachable node: exit 6";
+    EXPECT_NE(gone.err.find("'gone'"), std::string::npos) << gone.err;
+    EXPECT_NE(gone.err.find("127.0.0.1:" + std::to_string(closed)), std::string::npos) << gone.err;
+
+    const auto inlineOk = runHdrvr("pacs echo " + orthanc.node());
+    EXPECT_EQ(inlineOk.code, 0) << inlineOk.err;
+
+    const auto unknown = runHdrvr("pacs echo no-such-node");
+    EXPECT_EQ(unknown.code, 3);
+    EXPECT_NE(unknown.err.find("wrong-title"), std::string::npos) << "the configured names are listed: " << unknown.err;
+    EXPECT_EQ(runHdrvr("pacs find " + orthanc.node() + " --date 2024-01-01").code, 3);
+    EXPECT_EQ(runHdrvr("pacs get " + orthanc.node() + " --study ../../etc --out " + (work.path / "x").string()).code, 3);
+    EXPECT_EQ(runHdrvr("pacs get " + orthanc.node() + " --out " + (work.path / "x").string()).code, 2) << "--study is required";
+    EXPECT_EQ(runHdrvr("pacs send " + orthanc.node() + " " + (work.path / "missing").string()).code, 3);
+}
+
+}  // namespace
