@@ -145,8 +145,9 @@ TEST(PacsCli, SendFindGetAndMoveByAConfiguredNameGiveTheVolumeOfTheOriginalFiles
 TEST(PacsCli, AWrongAeTitleAClosedPortAndBadArgumentsHaveTheirExitCodes) {
     const UserConfig config("pacs_fail");
     const hdrvr::test::TempDir work("pacs-cli-fail");
-    hdrvr::test::OrthancServer orthanc(work.path / "orthanc", "HDRVR", hdrvr::test::freeLoopbackPort());
-    const int closed = hdrvr::test::freeLoopbackPort();
+    const hdrvr::test::ClosedLoopbackPort closedPort;
+    hdrvr::test::OrthancServer orthanc(work.path / "orthanc", "HDRVR", closedPort.port());
+    const int closed = closedPort.port();
     config.write(R"({"nodes": [{"name": "wrong-title", "ae_title": "NOT_ORTHANC", "host": "127.0.0.1", "port": )" +
                  std::to_string(orthanc.dicomPort()) + R"(},
                     {"name": "gone", "ae_title": "ORTHANC", "host": "127.0.0.1", "port": )" + std::to_string(closed) + "}]}");

@@ -11,7 +11,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <initializer_list>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -24,22 +26,49 @@
 
 namespace hdrvr::test {
 
-// A TCP port on 127.0.0.1 that was free a moment ago: the kernel's pick for a socket bound to port 0.
-inline int freeLoopbackPort() {
-    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = 0;
-    socklen_t len = sizeof a;
-    if (s < 0 || ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-        ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-        if (s >= 0) ::close(s);
-        throw std::runtime_error("cannot bind a loopback socket to find a free port");
+// A TCP port on 127.0.0.1 that was free a moment ago: the kernel's pick for a socket bound to port 0
+// (asked again while it is one of `avoid`, the ports this test has already handed out).
+inline int freeLoopbackPort(std::initializer_list<int> avoid = {}) {
+    for (;;) {
+        const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        a.sin_port = 0;
+        socklen_t len = sizeof a;
+        if (s < 0 || ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+            ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+            if (s >= 0) ::close(s);
+            throw std::runtime_error("cannot bind a loopback socket to find a free port");
+        }
+        ::close(s);
+        const int port = ntohs(a.sin_port);
+        if (std::find(avoid.begin(), avoid.end(), port) == avoid.end()) return port;
     }
-    ::close(s);
-    return ntohs(a.sin_port);
 }
+
+// A loopback port held bound but not listening while the object lives: a connection to it is
+// refused at once, and no other process (another test's Orthanc) can take the port meanwhile.
+class ClosedLoopbackPort {
+public:
+    ClosedLoopbackPort() : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        socklen_t len = sizeof a;
+        if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+            ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+            throw std::runtime_error("cannot bind a loopback socket to hold a closed port");
+        port_ = ntohs(a.sin_port);
+    }
+    ~ClosedLoopbackPort() { ::close(fd_); }
+    ClosedLoopbackPort(const ClosedLoopbackPort&) = delete;
+    ClosedLoopbackPort& operator=(const ClosedLoopbackPort&) = delete;
+    int port() const { return port_; }
+
+private:
+    int fd_, port_ = 0;
+};
 
 // A plain HTTP/1.0 GET to 127.0.0.1:port; returns the status code (0: no answer) and the body.
 inline std::pair<int, std::string> loopbackHttpGet(int port, const std::string& path) {
@@ -74,7 +103,9 @@ public:
 
     // `hdrvrAet`@127.0.0.1:`hdrvrScpPort` is the modality C-MOVE sends to.
     OrthancServer(std::filesystem::path dir, const std::string& hdrvrAet, int hdrvrScpPort)
-        : dir_(std::move(dir)), dicomPort_(freeLoopbackPort()), httpPort_(freeLoopbackPort()) {
+        : dir_(std::move(dir)),
+          dicomPort_(freeLoopbackPort({hdrvrScpPort})),
+          httpPort_(freeLoopbackPort({hdrvrScpPort, dicomPort_})) {
         namespace fs = std::filesystem;
         fs::create_directories(dir_ / "storage");
         fs::create_directories(dir_ / "index");

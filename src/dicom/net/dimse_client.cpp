@@ -140,7 +140,8 @@ public:
         if (c == NET_EC_NoAcceptablePresentationContexts)
             throw InputError(describe(node_) + " accepted none of the SOP classes and transfer syntaxes hdrvr proposed");
         throw NetworkError(describe(node_) + ": cannot open an association with " + node_.host + ":" + std::to_string(node_.port) +
-                           " within " + std::to_string(seconds(settings_.timeouts.connect_s)) + " s: " + c.text());
+                           " (timeouts_s: connect " + std::to_string(seconds(settings_.timeouts.connect_s)) + " s, acse " +
+                           std::to_string(seconds(settings_.timeouts.acse_s)) + " s): " + c.text());
     }
 
     // A failed DIMSE exchange: the archive went silent or the connection was lost.
@@ -407,9 +408,21 @@ void checkComplete(const PacsNode& node, const RetrievePlan& plan, const fs::pat
                      " instances missing (what arrived is kept; run it again to fetch the rest)");
 }
 
-void checkRetrieveArguments(const std::string& studyUid, const std::string& seriesUid) {
+// Checks the UIDs and makes the folder before anything goes over the network.
+void checkRetrieveArguments(const std::string& studyUid, const std::string& seriesUid, const fs::path& outDir) {
     checkUid(studyUid, "study instance UID");
     if (!seriesUid.empty()) checkUid(seriesUid, "series instance UID");
+    createFolder(outDir);
+}
+
+// Opens the association of a retrieve (C-FIND to list the instances, and the retrieve's own
+// information model) and plans what to ask for.
+RetrievePlan openRetrieve(Scu& scu, const std::string& retrieveModel, const std::string& studyUid, const std::string& seriesUid,
+                          const fs::path& outDir) {
+    scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
+    scu.add(retrieveModel, kUncompressed);
+    scu.connect();
+    return planRetrieve(scu, studyUid, seriesUid, outDir);
 }
 
 // hdrvr's C-STORE SCP for a C-MOVE: listens from construction (so the archive finds the port open
@@ -553,14 +566,10 @@ FindResult findStudies(const PacsNode& node, const DimseSettings& settings, cons
 
 RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
                         const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
-    checkRetrieveArguments(studyUid, seriesUid);
-    createFolder(outDir);
+    checkRetrieveArguments(studyUid, seriesUid, outDir);
     Scu scu(node, settings);
-    scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
-    scu.add(UID_GETStudyRootQueryRetrieveInformationModel, kUncompressed);
     addStorageContexts(scu, ASC_SC_ROLE_SCP);  // C-GET: the archive's C-STORE sub-operations come to us
-    scu.connect();
-    RetrievePlan plan = planRetrieve(scu, studyUid, seriesUid, outDir);
+    RetrievePlan plan = openRetrieve(scu, UID_GETStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);
     RetrieveResult& result = plan.result;
     InstanceWriter writer{outDir, {}, {}, {}};
     bool cancelled = false;
@@ -586,13 +595,9 @@ RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, con
 
 RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
                          const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
-    checkRetrieveArguments(studyUid, seriesUid);
-    createFolder(outDir);
+    checkRetrieveArguments(studyUid, seriesUid, outDir);
     MoveScu scu(node, settings);
-    scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
-    scu.add(UID_MOVEStudyRootQueryRetrieveInformationModel, kUncompressed);
-    scu.connect();
-    RetrievePlan plan = planRetrieve(scu, studyUid, seriesUid, outDir);
+    RetrievePlan plan = openRetrieve(scu, UID_MOVEStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);
     RetrieveResult& result = plan.result;
     InstanceWriter writer{outDir, {}, {}, {}};
     std::atomic<bool> cancelled{false};

@@ -174,6 +174,24 @@ TEST_F(DimseClient, AnArchiveKilledMidRetrieveLeavesOnlyCompleteInstancesAndTheR
     EXPECT_TRUE(volumeOf(got) == volumeOf(kGe));
 }
 
+TEST_F(DimseClient, ACancelledGetOrMoveThrowsCancelledAndLeavesOnlyCompleteInstances) {
+    const std::string study = store(kGe, 28);
+    const auto cancelAtThree = [](const hdrvr::ProgressReport& r) { return r.done < 3; };
+    for (const bool move : {false, true}) {
+        const fs::path out = dir.path / (move ? "move" : "get");
+        EXPECT_THROW(move ? moveStudy(node, settings, study, "", out, cancelAtThree) : getStudy(node, settings, study, "", out, cancelAtThree),
+                     hdrvr::Cancelled)
+            << (move ? "C-MOVE" : "C-GET");
+        const auto left = entries(out);
+        EXPECT_EQ(left.size(), 3u) << (move ? "C-MOVE" : "C-GET") << ": the three complete instances, no temporary file";
+        for (const auto& name : left) EXPECT_EQ(tag(out / name, DCM_SOPInstanceUID) + ".dcm", name);
+    }
+    echo(node, settings);  // the archive is well after the cancels
+    const RetrieveResult rest = moveStudy(node, settings, study, "", dir.path / "move");
+    EXPECT_EQ(rest.present, 3);
+    EXPECT_EQ(rest.received, 25);
+}
+
 TEST_F(DimseClient, AWrongAeTitleIsARejectedAssociationNamingTheNode) {
     PacsNode wrong = node;
     wrong.name = "wrong-title";
@@ -201,7 +219,8 @@ TEST_F(DimseClient, AFindBeyondItsBoundIsCancelledAndMarkedTruncated) {
 TEST(DimseClientNetwork, AClosedPortAndASilentPeerFailAsNetworkErrors) {
     DimseSettings settings;
     settings.timeouts = {1, 1, 1};
-    const PacsNode closed = resolveNode(PacsConfig{}, "ANY@127.0.0.1:" + std::to_string(hdrvr::test::freeLoopbackPort()));
+    const hdrvr::test::ClosedLoopbackPort closedPort;
+    const PacsNode closed = resolveNode(PacsConfig{}, "ANY@127.0.0.1:" + std::to_string(closedPort.port()));
     try {
         echo(closed, settings);
         FAIL() << "a closed port answered";
