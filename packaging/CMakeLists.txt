@@ -9,7 +9,7 @@ install(FILES hdrvr.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scala
 
 # Site configuration: /etc/hdrvr (conffiles; the displays/ folder belongs to the site's administrator,
 # so nothing in it is ever owned, replaced or removed by the package).
-install(FILES etc/hdrvr.conf etc/screens.json DESTINATION /etc/hdrvr)
+install(FILES etc/hdrvr.conf etc/screens.json etc/pacs.json DESTINATION /etc/hdrvr)
 install(DIRECTORY DESTINATION /etc/hdrvr/displays)
 
 # Man pages and docs, compressed as Debian policy asks (gzip -9n).
