@@ -95,6 +95,11 @@ public:
     QString presetName() const { return presetName_; }
     double referenceMm() const { return referenceMm_; }  // DVR/sum reference length, 0 = default
     double shadingLimitJnd() const { return shadingLimit_; }
+    // The sum operators' normalization: on (the default), the brightest pixel at the TF's top level
+    // (SumNormalization::ImageMax, `render --sum-normalize-max`), so a sum fills the display's JND
+    // budget; off, the reference length's (a ray through D_ref mm of a material shows its level).
+    void setSumFillsBudget(bool on);
+    bool sumFillsBudget() const { return sumFillsBudget_; }
     // The last "Equalize histogram": the exact curve's point count and the editable curve's error.
     struct EqualizeSummary {
         size_t exactPoints = 0, points = 0;
@@ -212,6 +217,7 @@ private:
     bool shading_ = false;
     double shadingLimit_ = Shading{}.limit_jnd;  // JND (Shading::limit_jnd); a preset may set it
     double referenceMm_ = 0;    // BindOptions::reference_mm; a preset may set it
+    bool sumFillsBudget_ = true;
     std::optional<Operator> lookOp_;  // the operator of the preset that set referenceMm_ and the shading
     QString presetName_;
     std::optional<EqualizeSummary> lastEqualize_;
@@ -253,7 +259,7 @@ private:
     QLabel *budgetLabel_ = nullptr, *budgetStatus_ = nullptr, *exposureLabel_ = nullptr, *budgetValue_ = nullptr,
            *renderInfo_ = nullptr, *volumeInfo_ = nullptr, *outputStatus_ = nullptr;
     QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;
-    QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr;
+    QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr, *sumMaxBox_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QPushButton* cancelButton_ = nullptr;
     QSpinBox* sizeBox_ = nullptr;

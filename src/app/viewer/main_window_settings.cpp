@@ -101,6 +101,10 @@ void MainWindow::buildRenderingDock() {
     form->addRow(tr("Image size"), sizeBox_);
     shadingBox_ = new QCheckBox(tr("Shading limited to %1 JND").arg(shadingLimit_, 0, 'f', 0));
     form->addRow(QString(), shadingBox_);
+    sumMaxBox_ = new QCheckBox(tr("Sums fill the JND budget (brightest pixel at the TF's top)"));
+    sumMaxBox_->setChecked(sumFillsBudget_);
+    sumMaxBox_->setToolTip(tr("Off: normalized by the reference length, so a ray through it of one material shows that material's level"));
+    form->addRow(QString(), sumMaxBox_);
     renderInfo_ = new QLabel;
     renderInfo_->setWordWrap(true);
     renderInfo_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
@@ -158,6 +162,7 @@ void MainWindow::buildRenderingDock() {
     });
     connect(rendererBox_, &QComboBox::currentTextChanged, this, [this](const QString& n) { setRenderer(n); });
     connect(sizeBox_, &QSpinBox::valueChanged, this, [this](int v) { setRenderSize(v); });
+    connect(sumMaxBox_, &QCheckBox::toggled, this, [this](bool on) { setSumFillsBudget(on); });
     connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
         shading_ = on;
         requestRender(false);
@@ -174,6 +179,16 @@ void MainWindow::buildRenderingDock() {
         wlPresetBox_->setCurrentIndex(0);
     });
     exposureLabel_->setText(tr("%1 stops").arg(exposure_, 0, 'f', 2));
+}
+
+void MainWindow::setSumFillsBudget(bool on) {
+    sumFillsBudget_ = on;
+    if (sumMaxBox_->isChecked() != on) {
+        sumMaxBox_->blockSignals(true);
+        sumMaxBox_->setChecked(on);
+        sumMaxBox_->blockSignals(false);
+    }
+    if (kindOf(op_) == OperatorKind::Sum) requestRender(false);
 }
 
 void MainWindow::setOperator(Operator op) {

@@ -88,6 +88,7 @@ void MainWindow::requestRender(bool preview) {
     job.tf = tfs_[op_];
     job.preview = preview;
     job.bind.reference_mm = referenceMm_;
+    if (sumFillsBudget_ && kindOf(op_) == OperatorKind::Sum) job.bind.sum_normalization = SumNormalization::ImageMax;
     if (focusContext_ && kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value) {
         FocusContextOptions fc;
         fc.budget_jnd = budget_;

@@ -252,7 +252,31 @@ TEST_F(MainWindowTest, RaisingAControlPointBrightensWhereTheTfWentUp) {
     screenshot("viewer_main_tf_raised.png");
 }
 
+TEST_F(MainWindowTest, SumsFillTheJndBudgetByDefault) {
+    // The brightest pixel of a sum at the TF's top level (within 0.5 JND), as render --sum-normalize-max;
+    // with the reference length's normalization instead the phantom's sum stays far below it.
+    w->setOperator(Operator::SumGradient);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_TRUE(w->sumFillsBudget());
+    auto brightest = [&] {
+        const auto out = w->lastOutput();
+        double L = 0;
+        for (float v : out->result.luminance.data) L = std::max(L, double(v));
+        return out->tables.levelOf(L);
+    };
+    const double top = w->userTf().level.points.back().y;
+    EXPECT_NEAR(brightest(), top, 0.5);
+    EXPECT_EQ(w->lastOutput()->tables.sum_normalization, SumNormalization::ImageMax);
+    w->setSumFillsBudget(false);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->lastOutput()->tables.sum_normalization, SumNormalization::ReferenceLength);
+    EXPECT_LT(brightest(), 0.5 * top);
+}
+
 TEST_F(MainWindowTest, RaisingAControlPointNeverDarkensASum) {
+    // Monotone only under the reference length's normalization (raising the TF where the brightest
+    // pixel is would dim the others under the image-max one).
+    w->setSumFillsBudget(false);
     w->setOperator(Operator::SumValue);
     ASSERT_TRUE(waitForFullRender(*w));
     const auto before = w->lastOutput();
