@@ -16,11 +16,13 @@ namespace hdrvr {
 struct HalfSpace {
     Vec3 normal{0, 0, 1};
     double offset = 0;  // mm times |normal|
+    bool operator==(const HalfSpace&) const = default;
 };
 
 // Keep lo ≤ x ≤ hi per LPS axis, mm.
 struct CropBox {
     Vec3 lo{}, hi{};
+    bool operator==(const CropBox&) const = default;
 };
 
 // Keep the points within thickness_mm / 2 of the plane through centre perpendicular to the normal (a
@@ -29,6 +31,7 @@ struct Slab {
     Vec3 centre{};
     double thickness_mm = 1;
     std::optional<Vec3> normal;
+    bool operator==(const Slab&) const = default;
 };
 
 constexpr int kMaxClipPlanes = 6;
@@ -40,6 +43,7 @@ struct Cuts {
     std::vector<HalfSpace> clips;  // at most kMaxClipPlanes
     std::optional<Slab> slab;
     bool empty() const { return !crop && clips.empty() && !slab; }
+    bool operator==(const Cuts&) const = default;
 };
 
 // The LPS axis-aligned box around a volume's voxel box (the crop box that keeps all of it).

@@ -211,7 +211,7 @@ void MainWindow::buildMenus() {
     redoAction_ = edit->addAction(tr("&Redo"), this, [this] { redoView(); });
     redoAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
     for (QAction* a : {undoAction_, redoAction_}) {
-        a->setToolTip(tr("The operator, transfer function, focus+context and camera"));
+        a->setToolTip(tr("The operator, transfer function, focus+context, cuts and camera"));
         a->setEnabled(false);
     }
 

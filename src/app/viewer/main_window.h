@@ -53,6 +53,7 @@ struct ViewState {
     bool focusContext = false;
     double budget = 0;
     Camera camera;
+    Cuts cuts;
     bool operator==(const ViewState&) const = default;
 };
 
@@ -219,6 +220,8 @@ private:
     void buildTfDock();
     void buildCutsDock();
     void refreshCuts();  // cuts_ from the Cuts dock; re-renders
+    void setCutControls(const Cuts& c);  // the Cuts dock and cuts_ from `c`, without a render
+    void showCuts(const Cuts& c);        // cuts_, the slice views' crop box and the summary line
     void buildStatusBar();
     void buildMenus();
     void restoreSettings();

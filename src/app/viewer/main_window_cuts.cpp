@@ -11,6 +11,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -93,21 +94,8 @@ void MainWindow::buildCutsDock() {
 }
 
 void MainWindow::resetCuts() {
-    const CropBox all = volume_ ? volumeBounds(*volume_) : CropBox{};
-    for (auto* b : cropBoxes_) b->blockSignals(true);
-    for (int d = 0; d < 3; ++d) {
-        cropBoxes_[2 * d]->setValue(all.lo[d]);
-        cropBoxes_[2 * d + 1]->setValue(all.hi[d]);
-    }
-    for (auto* b : cropBoxes_) b->blockSignals(false);
-    cropCheck_->blockSignals(true);
-    cropCheck_->setChecked(false);
-    cropCheck_->blockSignals(false);
-    slabBox_->blockSignals(true);
-    slabBox_->setValue(0);
-    slabBox_->blockSignals(false);
-    clips_.clear();
-    refreshCuts();
+    setCutControls(Cuts{});
+    if (volume_) requestRender(false);
 }
 
 void MainWindow::clipAtSlicePlane(SliceAxis a, bool otherSide) {
@@ -126,6 +114,26 @@ void MainWindow::refreshCuts() {
                          {cropBoxes_[1]->value(), cropBoxes_[3]->value(), cropBoxes_[5]->value()}};
     c.clips = clips_;
     if (slabBox_->value() > 0) c.slab = Slab{cursor_, slabBox_->value(), std::nullopt};
+    showCuts(c);
+    if (volume_) requestRender(false);
+}
+
+void MainWindow::setCutControls(const Cuts& c) {
+    const CropBox box = c.crop.value_or(volume_ ? volumeBounds(*volume_) : CropBox{});
+    for (auto* b : cropBoxes_) b->blockSignals(true);
+    for (int d = 0; d < 3; ++d) {
+        cropBoxes_[2 * d]->setValue(box.lo[d]);
+        cropBoxes_[2 * d + 1]->setValue(box.hi[d]);
+    }
+    for (auto* b : cropBoxes_) b->blockSignals(false);
+    const QSignalBlocker a(cropCheck_), b(slabBox_);
+    cropCheck_->setChecked(c.crop.has_value());
+    slabBox_->setValue(c.slab ? c.slab->thickness_mm : 0);
+    clips_ = c.clips;
+    showCuts(c);
+}
+
+void MainWindow::showCuts(const Cuts& c) {
     cuts_ = c;
     for (auto* s : slices_) s->setCropBox(c.crop);
     QStringList parts;
@@ -133,7 +141,6 @@ void MainWindow::refreshCuts() {
     if (!c.clips.empty()) parts << tr("%n clip plane(s)", "", int(c.clips.size()));
     if (c.slab) parts << tr("slab %1 mm").arg(c.slab->thickness_mm, 0, 'f', 1);
     cutsInfo_->setText(parts.isEmpty() ? tr("No cuts: the whole volume") : parts.join(", "));
-    if (volume_) requestRender(false);
 }
 
 }  // namespace hdrvr::viewer

@@ -94,7 +94,6 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         patientId_ = series->patientId;
         seriesLabel_ = series->label;
         tfs_.clear();
-        history_.clear();  // a new study: the old one's views do not apply
         last_.reset();
         lastFull_.reset();
         pendingImageEqualize_ = false;
@@ -145,6 +144,9 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     refreshTitle();
     emit volumeOpened();
     applyInitialTf();
+    // Undo starts at the study's first view, not at the states it passed through while opening.
+    history_.clear();
+    recordViewState();
     // The gradient and product fields (the other operators' operands) are computed in the background,
     // so switching the operator later does not compute them on the GUI thread.
     fieldsWatcher_.waitForFinished();

@@ -1,5 +1,5 @@
 // MainWindow: undo/redo of the reader's choices for the 3D view (view_history.h): the operator, its
-// TF, focus+context and its budget, and the camera.
+// TF, focus+context and its budget, the cuts and the camera.
 #include "app/viewer/main_window.h"
 
 #include "app/viewer/render_view.h"
@@ -24,6 +24,7 @@ ViewState MainWindow::currentViewState() const {
     if (const auto it = tfs_.find(op_); it != tfs_.end()) s.tf = it->second;
     s.focusContext = focusContext_;
     s.budget = budget_;
+    s.cuts = cuts_;
 #ifdef HDRVR_VIEWER_VTK
     s.camera = hostedViewActive() ? glView_->camera() : view_->camera();
 #else
@@ -68,6 +69,7 @@ void MainWindow::applyViewState(const ViewState& s) {
     }
     budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
     refreshEditor();
+    setCutControls(s.cuts);
     Camera c = s.camera;
 #ifdef HDRVR_VIEWER_VTK
     if (hostedViewActive()) {

@@ -64,6 +64,7 @@ void RenderController::run(std::uint64_t id, RenderJob job) {
     out->preview = job.preview;
     out->op = job.op;
     out->camera = job.camera;
+    out->cuts = job.settings.cuts;
     out->profile = job.profile;
     out->renderer = renderer_->name();
     auto lastEmit = std::chrono::steady_clock::now();
@@ -83,7 +84,7 @@ void RenderController::run(std::uint64_t id, RenderJob job) {
         if (kindOf(job.op) == OperatorKind::Max) {
             std::lock_guard lock(cacheMutex_);
             if (lastMax_ && lastMaxFields_ == job.fields && lastMax_->op == job.op &&
-                lastMax_->camera == job.camera && !job.preview)
+                lastMax_->camera == job.camera && lastMax_->cuts == job.settings.cuts && !job.preview)
                 previous = lastMax_;
         }
         if (job.lead && !previous && !job.preview) {

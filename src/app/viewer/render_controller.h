@@ -3,7 +3,7 @@
 // copied); the controller binds the TF and renders on its own worker thread, reports progress, and
 // delivers the result on the GUI thread. Submitting a job cancels the one in flight (its progress
 // callback returns false, so the renderer throws Cancelled); a stale result is never delivered.
-// Max operators: when only the TF changed since the last full render of the same view, the new TF is
+// Max operators: when only the TF changed since the last full render of the same view and cuts, the new TF is
 // applied to the projected maxima (applyMaxTf), exact and without rendering again.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
@@ -56,6 +56,7 @@ struct RenderOutput {
     std::string renderer;    // VolumeRenderer::name() of the renderer that made it
     Operator op = Operator::Dvr;
     Camera camera;
+    Cuts cuts;               // the cuts it was rendered with
     RenderResult result;
     RenderTables tables;
     TransferFunction tf;     // the TF bound (after focus+context)

@@ -22,7 +22,9 @@
 #include "support/jnd_expect.h"
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QFile>
 #include <QLabel>
@@ -468,6 +470,55 @@ TEST_F(MainWindowTest, UndoAndRedoRestoreTheTfTheOperatorAndTheCamera) {
     w->setOperator(Operator::SumValue);
     ASSERT_TRUE(waitForFullRender(*w));
     EXPECT_FALSE(w->canRedoView());
+}
+
+// A max render's projected maxima hold only for its cuts: a new crop is rendered, not the TF re-applied
+// to maxima of the uncut volume.
+TEST_F(MainWindowTest, ACropOfAMaxRenderIsRenderedAgain) {
+    w->setOperator(Operator::MaxValue);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto before = w->lastOutput();
+    auto* crop = w->findChild<QCheckBox*>("cropCheck");
+    auto* xHi = w->findChild<QDoubleSpinBox*>("cropxHi");
+    auto* xLo = w->findChild<QDoubleSpinBox*>("cropxLo");
+    ASSERT_TRUE(crop && xHi && xLo);
+    xHi->setValue((xLo->value() + xHi->value()) / 2);
+    crop->setChecked(true);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const auto after = w->lastOutput();
+    EXPECT_FALSE(after->reusedMaxima);
+    ASSERT_TRUE(after->cuts.crop.has_value());
+    size_t changed = 0;
+    for (size_t i = 0; i < after->result.hit.size(); ++i) changed += after->result.hit[i] != before->result.hit[i];
+    EXPECT_GT(changed, after->result.hit.size() / 20) << "half of the head is cut away: fewer rays hit it";
+}
+
+TEST_F(MainWindowTest, UndoRestoresTheCutsAndTheirControls) {
+    auto* crop = w->findChild<QCheckBox*>("cropCheck");
+    auto* xHi = w->findChild<QDoubleSpinBox*>("cropxHi");
+    auto* xLo = w->findChild<QDoubleSpinBox*>("cropxLo");
+    ASSERT_TRUE(crop && xHi && xLo);
+    const double full = xHi->value();
+    crop->setChecked(true);
+    ASSERT_TRUE(waitForFullRender(*w));
+    xHi->setValue((xLo->value() + full) / 2);
+    ASSERT_TRUE(waitForFullRender(*w));
+    const Cuts cropped = w->lastOutput()->cuts;
+    ASSERT_TRUE(cropped.crop.has_value());
+    w->undoView();  // the half box
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(xHi->value(), full);
+    EXPECT_TRUE(crop->isChecked());
+    w->undoView();  // the crop box turned on
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_FALSE(crop->isChecked());
+    EXPECT_TRUE(w->lastOutput()->cuts.empty()) << "the restored view is rendered without cuts";
+    w->redoView();
+    w->redoView();
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_TRUE(crop->isChecked());
+    EXPECT_EQ(xHi->value(), cropped.crop->hi[0]);
+    EXPECT_TRUE(w->lastOutput()->cuts == cropped);
 }
 
 TEST_F(MainWindowTest, TheCancelButtonStopsARender) {
