@@ -223,8 +223,10 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             throw InputError("--tf " + o->tf + ": preset '" + preset->name + "' is for operator " + toString(preset->op) +
                              ", not " + o->op + " (leave out --operator to use the preset's)");
         const auto [w, h] = parseImageSize(o->size);
-        const Cuts cuts = parseCuts(*o);
+        Cuts cuts = parseCuts(*o);
         const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
+        // A thick-slab preset's slab, centred on the volume, unless --slab places one.
+        if (preset && preset->slab_mm && !cuts.slab) cuts.slab = Slab{volumeCentre(*in.volume), *preset->slab_mm, std::nullopt};
         // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
         // fields, the tables): a cancel is looked for between them, so it is heard within a second.
         app::throwIfCancelled();

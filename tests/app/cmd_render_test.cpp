@@ -140,6 +140,32 @@ std::pair<int, std::string> runCaptured(const std::string& args) {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
 }
 
+// A thick-slab preset (ct-thick-slab-mip) brings its slab, centred on the volume, unless --slab
+// places one: the slab's maxima are those of a part of the volume — never above the whole MIP's, and
+// below it where the brightest voxel of a ray lies outside the slab.
+TEST(RenderCli, AThickSlabPresetBringsItsSlab) {
+    const fs::path base = fs::temp_directory_path() / "hdrvr_render_cli_slab_preset";
+    fs::remove_all(base);
+    const std::string common = "render --size 32x32 --step 1 --profile lcd-medical-800 --out ";
+    ASSERT_EQ(run(common + (base / "mip").string() + " --tf ct-mip"), 0);
+    ASSERT_EQ(run(common + (base / "slab").string() + " --tf ct-thick-slab-mip"), 0);
+    const auto cuts = readJson(base / "slab/report.json")["render"]["cuts"];
+    ASSERT_TRUE(cuts.contains("slab")) << cuts.dump();
+    EXPECT_EQ(cuts["slab"]["thickness_mm"], 20);
+    EXPECT_TRUE(readJson(base / "mip/report.json")["render"]["cuts"].empty());
+    const ExrImage mip = readExr(base / "mip/luminance.exr"), slab = readExr(base / "slab/luminance.exr");
+    ASSERT_EQ(mip.luminance.data.size(), slab.luminance.data.size());
+    int darker = 0;
+    for (size_t i = 0; i < mip.luminance.data.size(); ++i) {
+        EXPECT_LE(slab.luminance.data[i], mip.luminance.data[i] * (1 + 1e-6)) << i;
+        darker += slab.luminance.data[i] < mip.luminance.data[i] * 0.99f;
+    }
+    EXPECT_GT(darker, 10) << "the slab hides the head's brightest voxels outside its 20 mm";
+    ASSERT_EQ(run(common + (base / "own").string() + " --tf ct-thick-slab-mip --slab 0,0,0:5"), 0);
+    EXPECT_EQ(readJson(base / "own/report.json")["render"]["cuts"]["slab"]["thickness_mm"], 5) << "--slab wins";
+    fs::remove_all(base);
+}
+
 TEST(RenderCli, CropClipAndSlabCutTheVolumeAndAreRecorded) {
     // The tooth (103 × 94 × 161 voxels of 1 mm, x from 0 to 102 mm), seen along +y: 40 px columns of
     // 2R/40 = 5.33 mm about x = 51 mm. --crop keeps x >= 52.6 mm, between the rays of columns 19 and

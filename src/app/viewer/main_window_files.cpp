@@ -188,6 +188,11 @@ void MainWindow::applyPreset(const Preset& p) {
     lookOp_ = p.op;
     setShading(p.shading_limit_fraction.has_value(), p.shading_limit_fraction ? p.shadingLimitJnd(*profile_) : shadingLimit_);
     presetName_ = QString::fromStdString(p.name);
+    if (p.slab_mm) {  // thick-slab MIP: the slab centred on the crosshair, the reader's other cuts kept
+        Cuts c = cuts_;
+        c.slab = Slab{cursor_, *p.slab_mm, std::nullopt};
+        setCutControls(c);
+    }
     setContextBudget(budget_);  // refreshes the editor and renders
 }
 

@@ -33,6 +33,7 @@ std::string presetToJson(const Preset& p) {
     if (p.reference_mm > 0) j["reference_mm"] = p.reference_mm;
     if (p.context_budget_fraction) j["focus_context"] = {{"budget_fraction", *p.context_budget_fraction}};
     if (p.shading_limit_fraction) j["shading"] = {{"limit_fraction", *p.shading_limit_fraction}};
+    if (p.slab_mm) j["slab"] = {{"thickness_mm", *p.slab_mm}};
     return j.dump(2) + "\n";
 }
 

@@ -71,7 +71,7 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
     }
     if (!j.is_object()) throw InputError("preset '" + origin + "': expected a JSON object");
     static const std::set<std::string> known{"name", "description", "operator", "unit", "level",
-                                             "a_star", "b_star", "reference_mm", "focus_context", "shading"};
+                                             "a_star", "b_star", "reference_mm", "focus_context", "shading", "slab"};
     for (const auto& [key, value] : j.items())
         if (!known.count(key)) {
             std::string list;
@@ -122,6 +122,15 @@ Preset presetFromJson(const std::string& text, const std::string& origin) {
             throw InputError("preset '" + origin + "': shading " + sh.dump() +
                              "; expected {\"limit_fraction\": F} with 0 < F <= 1 (of the display's jnd_steps)");
         p.shading_limit_fraction = f;
+    }
+    if (j.contains("slab")) {
+        const auto& sl = j["slab"];
+        const double t = sl.is_object() && sl.contains("thickness_mm") && sl["thickness_mm"].is_number()
+                             ? sl["thickness_mm"].get<double>()
+                             : -1.0;
+        if (!(t > 0 && t <= 1000))
+            throw InputError("preset '" + origin + "': slab " + sl.dump() + "; expected {\"thickness_mm\": T} with 0 < T <= 1000 mm");
+        p.slab_mm = t;
     }
     return p;
 }

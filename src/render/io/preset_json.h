@@ -7,9 +7,13 @@
 //    "level": [[x, y], …], "a_star": [[x, a], …], "b_star": [[x, b], …],          (chroma optional)
 //    "reference_mm": 10,                                                          (optional)
 //    "focus_context": {"budget_fraction": 0.416},                                 (optional)
-//    "shading": {"limit_fraction": 0.1}}                                          (optional)
+//    "shading": {"limit_fraction": 0.1},                                          (optional)
+//    "slab": {"thickness_mm": 20}}                                                (optional)
 // "shading" turns Phong shading on with its effect limited to that fraction of the display's JND
 // budget (volume_renderer.h Shading::limit_jnd), so a surface preset keeps its relief on every display.
+// "slab" asks for a thick slab of that thickness (render/cuts.h Slab) perpendicular to the viewing
+// direction: thick-slab MIP. Where it is centred is the reader's (the viewer's crosshair, the
+// volume's centre for `hdrvr render` unless --slab says otherwise).
 #include "hdr/display/display_profile.h"
 #include "render/auto_tf.h"
 #include "render/transfer_function.h"
@@ -29,6 +33,7 @@ struct Preset {
     double reference_mm = 0;          // 0 = default
     std::optional<double> context_budget_fraction;  // focus+context requested
     std::optional<double> shading_limit_fraction;   // Phong shading requested, limit as a fraction of jnd_steps
+    std::optional<double> slab_mm;                  // a thick slab requested, its thickness
     // The TF for a display: levels scaled by its jnd_steps when `fraction`.
     TransferFunction forDisplay(const DisplayProfile& profile) const;
     // The shading limit in JND on a display, 0 when the preset asks for no shading.

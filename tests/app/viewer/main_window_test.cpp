@@ -246,6 +246,26 @@ TEST_F(MainWindowTest, TheCaptionOfThe3DViewHasADarkBackingOnABrightImage) {
     EXPECT_GT(qGray(shot.pixel(v->width() / 2, v->height() / 2)), 240) << "the image";
 }
 
+TEST_F(MainWindowTest, TheThickSlabMipPresetSetsASlabOnTheCrosshair) {
+    auto* menu = w->findChild<QMenu*>("presetsMenu");
+    ASSERT_TRUE(menu);
+    QMetaObject::invokeMethod(menu, "aboutToShow");
+    QAction* slabMip = nullptr;
+    for (QAction* a : menu->actions())
+        if (a->text().startsWith("ct-thick-slab-mip ")) slabMip = a;
+    ASSERT_TRUE(slabMip) << "ct-thick-slab-mip is not in the Presets menu";
+    slabMip->trigger();
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->currentOperator(), Operator::MaxValue);
+    auto* thickness = w->findChild<QDoubleSpinBox*>("slabThickness");
+    ASSERT_TRUE(thickness);
+    EXPECT_EQ(thickness->value(), 20.0) << "the Cuts dock shows the preset's slab";
+    const Cuts& cuts = w->lastOutput()->cuts;
+    ASSERT_TRUE(cuts.slab.has_value());
+    EXPECT_EQ(cuts.slab->thickness_mm, 20.0);
+    EXPECT_EQ(cuts.slab->centre, w->crosshairPoint()) << "centred on the crosshair";
+}
+
 TEST_F(MainWindowTest, EveryOperatorRenders) {
     // Every row of the operator table, the first (DVR, where the window starts) last: each is a change.
     for (size_t k = 1; k <= kOperators.size(); ++k) {

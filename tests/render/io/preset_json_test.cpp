@@ -64,8 +64,9 @@ TEST(Presets, EveryShippedPresetParsesAndRendersTheHeadPhantom) {
         ++n;
     }
     EXPECT_GE(n, 12);
-    // The clinical set: bone, soft tissue, skin + bone, lung, contrast vessels, MIP.
-    for (const char* name : {"ct-bone-dvr", "ct-soft-tissue-dvr", "ct-skin-bone-shaded-dvr", "ct-lung-dvr", "ct-angio-dvr", "ct-mip"})
+    // The clinical set: bone, soft tissue, skin + bone, lung, contrast vessels, MIP, thick-slab MIP.
+    for (const char* name : {"ct-bone-dvr", "ct-soft-tissue-dvr", "ct-skin-bone-shaded-dvr", "ct-lung-dvr", "ct-angio-dvr", "ct-mip",
+                             "ct-thick-slab-mip"})
         EXPECT_TRUE(names.count(name)) << name;
 }
 
@@ -77,6 +78,13 @@ TEST(Presets, ShadingIsAFractionOfTheJndBudget) {
         EXPECT_DOUBLE_EQ(preset.shadingLimitJnd(p), 0.25 * p.jndSteps()) << name;
     }
     EXPECT_EQ(parsePreset(R"({"operator": "dvr", "level": [[0, 0]]})", "inline").shadingLimitJnd(test::profile()), 0.0);
+}
+
+TEST(Presets, ASlabIsItsThickness) {
+    const Preset p = parsePreset(R"({"operator": "max-value", "level": [[0, 0], [100, 1]], "slab": {"thickness_mm": 12.5}})", "inline");
+    ASSERT_TRUE(p.slab_mm.has_value());
+    EXPECT_EQ(*p.slab_mm, 12.5);
+    EXPECT_FALSE(parsePreset(R"({"operator": "max-value", "level": [[0, 0]]})", "inline").slab_mm.has_value());
 }
 
 TEST(Presets, FractionsTransferBetweenDisplays) {
@@ -103,6 +111,8 @@ TEST(Presets, MalformedPresetsAreRefusedNamingTheField) {
         {R"(not json)", "not JSON"},
         {R"({"operator": "dvr", "level": [[0, 0]], "shading": {"limit_fraction": 0}})", "shading"},
         {R"({"operator": "dvr", "level": [[0, 0]], "shading": 0.2})", "limit_fraction"},
+        {R"({"operator": "max-value", "level": [[0, 0]], "slab": {"thickness_mm": 0}})", "slab"},
+        {R"({"operator": "max-value", "level": [[0, 0]], "slab": 20})", "thickness_mm"},
     };
     for (const auto& r : rows) {
         try {
