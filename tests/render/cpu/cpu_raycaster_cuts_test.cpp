@@ -109,10 +109,10 @@ TEST(CpuRaycasterCuts, CropAndClipAtNonIntegerVoxelPositionsGiveTheExactPartialC
             }
             return std::pair{a, b};
         };
-        const auto [cropLo, cropHi] = keptBox(crop);
-        const auto [voxLo, voxHi] = keptBox(voxelCrop);
-        const Image exact = expectedImage(s, t, [&](const Ray& r) { return boxChord(r, cropLo, cropHi); });
-        const Image voxel = expectedImage(s, t, [&](const Ray& r) { return boxChord(r, voxLo, voxHi); });
+        // Pairs, not structured bindings: clang 14 (the sanitizer build) cannot capture those.
+        const std::pair<Vec3, Vec3> kept = keptBox(crop), voxelKept = keptBox(voxelCrop);
+        const Image exact = expectedImage(s, t, [&](const Ray& r) { return boxChord(r, kept.first, kept.second); });
+        const Image voxel = expectedImage(s, t, [&](const Ray& r) { return boxChord(r, voxelKept.first, voxelKept.second); });
         if (op == Operator::SumValue) {
             EXPECT_GT(compareInJnd(voxel, exact).max, 1.0) << "the test must tell a voxel mask";
         }
