@@ -12,6 +12,8 @@
 #include <dcmtk/dcmnet/scp.h>
 #include <dcmtk/dcmnet/scu.h>
 
+#include <stdlib.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -100,6 +102,14 @@ std::optional<int> number(DcmItem* ds, const DcmTagKey& tag) {
         return std::nullopt;
     }
 }
+
+// DCMTK as Debian builds it (3.6.7) leaves Nagle's algorithm on for its associations unless the
+// environment says TCP_NODELAY=1, which dcmnet reads at each connection. With Nagle on, a PDU's
+// header and its body wait for the peer's delayed ACK: ~45 ms per message on loopback, measured with
+// strace against Orthanc (100 ms per instance of a C-GET, whatever its size). Set once, before the
+// first association: at static initialisation, while the process has one thread (setenv races with
+// getenv in others). A site that wants Nagle exports TCP_NODELAY=0 and keeps it.
+[[maybe_unused]] const bool kNagleOff = ::setenv("TCP_NODELAY", "1", /*overwrite=*/0) == 0;
 
 // Pending statuses of C-FIND, C-GET and C-MOVE (PS3.4 C.4.1.1.4, C.4.2.1.5, C.4.3.1.4).
 bool isPending(Uint16 s) { return s == STATUS_Pending || s == 0xFF01; }
