@@ -38,6 +38,7 @@ add_executable(hdrvr
   cmd_import.cpp
   cmd_phantom.cpp
   cmd_bench_import.cpp
+  cmd_bench_pacs.cpp
   cmd_calibrate.cpp
   cmd_render.cpp
   cmd_slices.cpp

@@ -82,6 +82,7 @@ void addSlicesCommand(CLI::App& app, Registry& r);
 void addMeasureCommand(CLI::App& app, Registry& r);
 void addPresetsCommand(CLI::App& app, Registry& r);
 void addBenchImportCommand(CLI::App& bench, Registry& r);
+void addBenchPacsCommand(CLI::App& bench, Registry& r);
 void addPacsCommand(CLI::App& app, Registry& r);
 
 }  // namespace hdrvr::cli

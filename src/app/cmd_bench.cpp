@@ -10,6 +10,7 @@ void addBenchCommand(CLI::App& app, Registry& r) {
     // One line per benchmark family:
     addBenchPresentCommand(*bench, r);
     addBenchImportCommand(*bench, r);
+    addBenchPacsCommand(*bench, r);
     addBenchAccuracyCommand(*bench, r);
     addBenchRenderCommand(*bench, r);
 }

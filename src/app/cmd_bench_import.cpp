@@ -1,5 +1,6 @@
 // hdrvr bench import [PATH]: scan + load of a DICOM series against dcm2niix converting the same
 // folder, in the same run. Without PATH: the largest series among the shared test data folders.
+#include "app/bench_util.h"
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "dicom/head_phantom.h"
@@ -20,25 +21,6 @@ namespace hdrvr::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// CPU seconds (user + system) used so far by this process or by its waited-for children: a figure
-// that, unlike wall time, does not grow when other jobs share the cores.
-double cpuSeconds(int who) {
-    rusage u{};
-    getrusage(who, &u);
-    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-
-std::string shellQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
 
 // The folder holding the most voxels among <shared data>/*/dicom and <shared data>/* folders.
 fs::path largestSharedSeries() {

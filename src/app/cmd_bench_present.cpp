@@ -1,6 +1,7 @@
 // hdrvr bench present: how long the display processors take for a frame, per profile, and for the
 // dual-modulation displays both factorizations (jnd-optimal, seetzen) on the same frames — the
 // synthetic frame, a DVR of the built-in phantom and of the Stanford CT head — with their JND error.
+#include "app/bench_util.h"
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
@@ -26,11 +27,6 @@ namespace hdrvr::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-double median(std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-}
 
 // What `hdrvr render INPUT --profile P --azimuth 30 --size N×N` renders (dvr, JND ramp, defaults).
 Image renderDvr(const std::shared_ptr<Volume>& volume, const DisplayProfile& p, int size) {

@@ -22,7 +22,7 @@ add_library(hdrvr::dicom ALIAS hdrvr_dicom)
 # hdrvr_dicom_net: the PACS side (site configuration, DIMSE through DCMTK's dcmnet), apart so that
 # what only reads files does not link the network.
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/dimse_client.cpp)
+add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/dimse_client.cpp net/private_archive.cpp)
 target_include_directories(hdrvr_dicom_net PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom_net
   PUBLIC hdrvr::core hdrvr::dicom

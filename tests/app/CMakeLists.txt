@@ -45,3 +45,6 @@ find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
 hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp LIBS hdrvr::core OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
 target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")
 add_dependencies(pacs_cli_tests hdrvr)
+# hdrvr bench pacs, small: its own private Orthanc, against DCMTK's getscu/movescu (package dcmtk).
+hdrvr_add_test(bench_pacs_cli_tests SOURCES cmd_bench_pacs_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
+add_dependencies(bench_pacs_cli_tests hdrvr)
