@@ -113,6 +113,45 @@ void AtomicFile::commit() {
     tmp_.clear();
 }
 
+AtomicFileBatch::~AtomicFileBatch() {
+    try {
+        (void)commit();
+    } catch (...) {
+        // Out of memory listing the results: the files not put in place go with their temporaries.
+    }
+}
+
+AtomicFileBatch::Committed AtomicFileBatch::add(const fs::path& file, std::string_view bytes) {
+    auto f = std::make_unique<AtomicFile>(file);
+    f->write(bytes);
+    files_.push_back(std::move(f));
+    names_.push_back(file);
+    return files_.size() >= maxFiles_ ? commit() : Committed{};
+}
+
+AtomicFileBatch::Committed AtomicFileBatch::commit() {
+    Committed done;
+    if (files_.empty()) return done;
+    // One flush of the file system for the batch; a failure here shows again in the files' fsync.
+    const int dir = ::open(names_.front().parent_path().empty() ? "." : names_.front().parent_path().c_str(),
+                           O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dir >= 0) {
+        (void)::syncfs(dir);
+        ::close(dir);
+    }
+    for (size_t i = 0; i < files_.size(); ++i) {
+        try {
+            files_[i]->commit();
+            done.files.push_back(names_[i]);
+        } catch (const std::exception& e) {
+            done.errors.emplace_back(e.what());
+        }
+    }
+    files_.clear();
+    names_.clear();
+    return done;
+}
+
 void writeFileAtomically(const fs::path& file, std::string_view bytes) {
     AtomicFile f(file);
     f.write(bytes);

@@ -17,8 +17,10 @@
 #include "core/error.h"  // OutputError
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace hdrvr {
 
@@ -43,6 +45,39 @@ private:
     [[noreturn]] void fail(int err);
     std::filesystem::path file_, tmp_;
     int fd_ = -1;
+};
+
+// Many files, each put in place as an AtomicFile, made durable together: add() writes a file's
+// temporary sibling at once, and commit() — called by add() every `maxFiles` files, and by the
+// destructor for what is left — flushes the file system once (syncfs) before each file's own fsync,
+// close and rename. On ext4 every fsync of a new file forces a journal commit of its own: ~17 ms a
+// file on the development machine, 1024 instances of a C-GET 23 s against getscu's 6.8 s (which
+// does not sync at all); after one syncfs the fsyncs find nothing left to write. A reader still
+// sees each file whole or not at all; a crash loses at most the files of the batch not yet
+// renamed, never leaves a part of one. Not thread-safe: callers serialise.
+class AtomicFileBatch {
+public:
+    explicit AtomicFileBatch(std::size_t maxFiles = 64) : maxFiles_(maxFiles) {}
+    // Commits what was added (failures dropped: their temporary files are removed).
+    ~AtomicFileBatch();
+    AtomicFileBatch(const AtomicFileBatch&) = delete;
+    AtomicFileBatch& operator=(const AtomicFileBatch&) = delete;
+
+    struct Committed {
+        std::vector<std::filesystem::path> files;  // put in place
+        std::vector<std::string> errors;           // OutputError texts of those that could not be
+    };
+    // Throws OutputError naming the file when its temporary sibling cannot be written. Returns what
+    // this call put in place (a full batch), else nothing.
+    Committed add(const std::filesystem::path& file, std::string_view bytes);
+    // Puts every added file in place.
+    Committed commit();
+    std::size_t pending() const { return files_.size(); }
+
+private:
+    std::size_t maxFiles_;
+    std::vector<std::unique_ptr<AtomicFile>> files_;
+    std::vector<std::filesystem::path> names_;
 };
 
 // The whole of `bytes` written to `file` as one AtomicFile.

@@ -283,3 +283,53 @@ TEST(OutputSet, AFolderLockedByAnotherWriterIsBusyNamingItAndKeepsItsSet) {
     EXPECT_EQ(namesIn(base), (std::set<std::string>{"out"}));
     fs::remove_all(base);
 }
+
+TEST(AtomicFileBatch, FilesAppearWholeWhenTheirBatchIsCommittedAndTheRestAtDestruction) {
+    const fs::path d = freshDir("batch");
+    const auto visible = [&] {
+        std::set<std::string> names;
+        for (const auto& e : fs::directory_iterator(d))
+            if (e.path().filename().string().front() != '.') names.insert(e.path().filename().string());
+        return names;
+    };
+    {
+        AtomicFileBatch batch(2);
+        EXPECT_TRUE(batch.add(d / "a.dcm", "first").files.empty());
+        EXPECT_TRUE(visible().empty());  // written, not yet in place
+        const auto full = batch.add(d / "b.dcm", "second");
+        EXPECT_EQ(full.files, (std::vector<fs::path>{d / "a.dcm", d / "b.dcm"}));
+        EXPECT_TRUE(full.errors.empty());
+        EXPECT_EQ(visible(), (std::set<std::string>{"a.dcm", "b.dcm"}));
+        EXPECT_TRUE(batch.add(d / "c.dcm", "third").files.empty());
+        EXPECT_EQ(batch.pending(), 1u);
+        EXPECT_EQ(visible().size(), 2u);
+    }  // the destructor puts the last one in place
+    EXPECT_EQ(visible(), (std::set<std::string>{"a.dcm", "b.dcm", "c.dcm"}));
+    std::ifstream in(d / "c.dcm");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "third");
+    // Nothing temporary is left behind.
+    EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator{}), 3);
+    fs::remove_all(d);
+}
+
+TEST(AtomicFileBatch, AFileThatCannotBePutInPlaceIsReportedAndTheOthersStillAre) {
+    const fs::path d = freshDir("batch_fail");
+    fs::create_directories(d / "taken.dcm" / "inside");  // a non-empty folder: rename over it fails
+    AtomicFileBatch batch(10);
+    batch.add(d / "ok1.dcm", "1");
+    batch.add(d / "taken.dcm", "2");
+    batch.add(d / "ok2.dcm", "3");
+    const auto done = batch.commit();
+    EXPECT_EQ(done.files, (std::vector<fs::path>{d / "ok1.dcm", d / "ok2.dcm"}));
+    ASSERT_EQ(done.errors.size(), 1u);
+    EXPECT_NE(done.errors.front().find("taken.dcm"), std::string::npos) << done.errors.front();
+    EXPECT_TRUE(fs::is_directory(d / "taken.dcm" / "inside"));  // what was there is untouched
+    // A folder that does not exist fails at add(), naming the file.
+    try {
+        batch.add(d / "missing" / "x.dcm", "4");
+        ADD_FAILURE() << "no error";
+    } catch (const OutputError& e) {
+        EXPECT_NE(std::string(e.what()).find("x.dcm"), std::string::npos) << e.what();
+    }
+    fs::remove_all(d);
+}

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "dicom/dcmtk_io.h"
+#include "core/output_set.h"
 #include "dicom/dicom_file_writer.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -129,6 +130,7 @@ public:
         setACSETimeout(static_cast<Uint32>(seconds(s.timeouts.acse_s)));
         setDIMSEBlockingMode(DIMSE_NONBLOCKING);
         setDIMSETimeout(static_cast<Uint32>(seconds(s.timeouts.dimse_s)));
+        setMaxReceivePDULength(ASC_MAXIMUMPDUSIZE);
     }
     ~Scu() override {
         if (isConnected()) abortAssociation();
@@ -220,14 +222,20 @@ private:
     bool cancelSent_ = false;
 };
 
-// Writes one received instance as OUT/SOP_INSTANCE_UID.dcm, atomically; returns the C-STORE status.
-// Takes ownership of `ds`.
+// Writes each received instance as OUT/SOP_INSTANCE_UID.dcm, atomically, made durable in batches
+// (core/output_set.h AtomicFileBatch: one file-system flush per 64 instances instead of a journal
+// commit each); returns the C-STORE status. finish() puts the last batch in place.
 struct InstanceWriter {
     fs::path dir;
     std::mutex mutex;
-    std::vector<fs::path> files;
+    std::vector<fs::path> files;  // in place
     std::string firstError;
+    size_t received = 0;          // written, in place or in the batch
+    AtomicFileBatch batch;
 
+    explicit InstanceWriter(fs::path d) : dir(std::move(d)) {}
+
+    // Takes ownership of `incoming`.
     Uint16 store(DcmDataset* incoming) {
         if (!incoming) return STATUS_STORE_Error_CannotUnderstand;
         const std::string uid = text(incoming, DCM_SOPInstanceUID);
@@ -240,14 +248,23 @@ struct InstanceWriter {
         DcmFileFormat ff(incoming, OFFalse);  // takes ownership
         const fs::path file = dir / (uid + ".dcm");
         try {
-            writeDicomFileAtomically(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, file);
+            const std::string bytes = encodeDicomFile(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, file.string());
+            const std::lock_guard lock(mutex);
+            take(batch.add(file, bytes));
+            ++received;
         } catch (const std::exception& e) {
             remember(e.what());
             return STATUS_STORE_Refused_OutOfResources;
         }
-        const std::lock_guard lock(mutex);
-        files.push_back(file);
         return STATUS_Success;
+    }
+    void finish() {
+        const std::lock_guard lock(mutex);
+        take(batch.commit());
+    }
+    void take(AtomicFileBatch::Committed&& c) {  // under the lock
+        files.insert(files.end(), c.files.begin(), c.files.end());
+        if (!c.errors.empty() && firstError.empty()) firstError = c.errors.front();
     }
     void remember(const std::string& e) {
         const std::lock_guard lock(mutex);
@@ -255,7 +272,7 @@ struct InstanceWriter {
     }
     size_t count() {
         const std::lock_guard lock(mutex);
-        return files.size();
+        return received;
     }
 };
 
@@ -450,6 +467,7 @@ public:
         c.setDIMSEBlockingMode(DIMSE_NONBLOCKING);
         c.setDIMSETimeout(static_cast<Uint32>(seconds(s.timeouts.dimse_s)));
         c.setHostLookupEnabled(OFFalse);
+        c.setMaxReceivePDULength(ASC_MAXIMUMPDUSIZE);
         // Uncompressed first here: hdrvr is the acceptor, and its preference decides.
         std::vector<std::string> all = kUncompressed;
         all.insert(all.end(), kCompressed.begin(), kCompressed.end());
@@ -581,7 +599,7 @@ RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, con
     addStorageContexts(scu, ASC_SC_ROLE_SCP);  // C-GET: the archive's C-STORE sub-operations come to us
     RetrievePlan plan = openRetrieve(scu, UID_GETStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);
     RetrieveResult& result = plan.result;
-    InstanceWriter writer{outDir, {}, {}, {}};
+    InstanceWriter writer(outDir);
     bool cancelled = false;
     const auto report = [&] {
         return !progress || progress("retrieve", result.present + static_cast<std::int64_t>(writer.count()), result.expected, "instances");
@@ -597,6 +615,7 @@ RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, con
         result.failed += scu.failedSubops;
     }
     scu.release();
+    writer.finish();
     result.files = writer.files;
     result.received = static_cast<std::int64_t>(writer.files.size());
     checkComplete(node, plan, outDir, "C-GET", scu.lastStatus, writer.firstError);
@@ -609,7 +628,7 @@ RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, co
     MoveScu scu(node, settings);
     RetrievePlan plan = openRetrieve(scu, UID_MOVEStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);
     RetrieveResult& result = plan.result;
-    InstanceWriter writer{outDir, {}, {}, {}};
+    InstanceWriter writer(outDir);
     std::atomic<bool> cancelled{false};
     std::mutex progressMutex;
     const auto keepGoing = [&] {
@@ -638,6 +657,7 @@ RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, co
         }
     }  // the SCP stops: every sub-operation was answered before the final C-MOVE response came
     scu.release();
+    writer.finish();
     result.files = writer.files;
     result.received = static_cast<std::int64_t>(writer.files.size());
     checkComplete(node, plan, outDir, "C-MOVE", scu.lastStatus, writer.firstError);
