@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -119,36 +121,66 @@ AtomicFileBatch::~AtomicFileBatch() {
     } catch (...) {
         // Out of memory listing the results: the files not put in place go with their temporaries.
     }
+    if (flusher_.joinable()) flusher_.join();
 }
+
+namespace {
+void append(AtomicFileBatch::Committed& to, AtomicFileBatch::Committed&& from) {
+    to.files.insert(to.files.end(), std::make_move_iterator(from.files.begin()), std::make_move_iterator(from.files.end()));
+    to.errors.insert(to.errors.end(), std::make_move_iterator(from.errors.begin()), std::make_move_iterator(from.errors.end()));
+}
+}  // namespace
 
 AtomicFileBatch::Committed AtomicFileBatch::add(const fs::path& file, std::string_view bytes) {
     auto f = std::make_unique<AtomicFile>(file);
     f->write(bytes);
-    files_.push_back(std::move(f));
-    names_.push_back(file);
-    return files_.size() >= maxFiles_ ? commit() : Committed{};
+    filling_.files.push_back(std::move(f));
+    filling_.names.push_back(file);
+    if (filling_.files.size() < maxFiles_) return {};
+    Committed done = collect();
+    flushing_ = std::move(filling_);
+    filling_ = Batch{};
+    try {
+        flusher_ = std::thread([this] { flushed_ = flush(flushing_); });
+    } catch (const std::system_error&) {
+        flushed_ = flush(flushing_);  // no thread to be had: flush here
+    }
+    return done;
 }
 
 AtomicFileBatch::Committed AtomicFileBatch::commit() {
+    Committed done = collect();
+    append(done, flush(filling_));
+    return done;
+}
+
+AtomicFileBatch::Committed AtomicFileBatch::collect() {
+    if (flusher_.joinable()) flusher_.join();
+    Committed done = std::move(flushed_);
+    flushed_ = Committed{};
+    flushing_ = Batch{};
+    return done;
+}
+
+AtomicFileBatch::Committed AtomicFileBatch::flush(Batch& batch) {
     Committed done;
-    if (files_.empty()) return done;
+    if (batch.files.empty()) return done;
     // One flush of the file system for the batch; a failure here shows again in the files' fsync.
-    const int dir = ::open(names_.front().parent_path().empty() ? "." : names_.front().parent_path().c_str(),
-                           O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    const fs::path dirName = batch.names.front().parent_path();
+    const int dir = ::open(dirName.empty() ? "." : dirName.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dir >= 0) {
         (void)::syncfs(dir);
         ::close(dir);
     }
-    for (size_t i = 0; i < files_.size(); ++i) {
+    for (size_t i = 0; i < batch.files.size(); ++i) {
         try {
-            files_[i]->commit();
-            done.files.push_back(names_[i]);
+            batch.files[i]->commit();
+            done.files.push_back(batch.names[i]);
         } catch (const std::exception& e) {
             done.errors.emplace_back(e.what());
         }
     }
-    files_.clear();
-    names_.clear();
+    batch = Batch{};
     return done;
 }
 

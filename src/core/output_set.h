@@ -20,6 +20,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 namespace hdrvr {
@@ -48,13 +49,14 @@ private:
 };
 
 // Many files, each put in place as an AtomicFile, made durable together: add() writes a file's
-// temporary sibling at once, and commit() — called by add() every `maxFiles` files, and by the
-// destructor for what is left — flushes the file system once (syncfs) before each file's own fsync,
-// close and rename. On ext4 every fsync of a new file forces a journal commit of its own: ~17 ms a
-// file on the development machine, 1024 instances of a C-GET 23 s against getscu's 6.8 s (which
-// does not sync at all); after one syncfs the fsyncs find nothing left to write. A reader still
-// sees each file whole or not at all; a crash loses at most the files of the batch not yet
-// renamed, never leaves a part of one. Not thread-safe: callers serialise.
+// temporary sibling at once; every `maxFiles` files the batch is flushed on a thread of its own
+// (one syncfs for the file system, then each file's fsync, close and rename) while the next batch
+// fills, and commit() — also run by the destructor — flushes what is left. On ext4 every fsync of a
+// new file forces a journal commit of its own: ~17 ms a file on the development machine, 1024
+// instances of a C-GET 23 s against getscu's 6.8 s (which does not sync at all); after one syncfs
+// the fsyncs find nothing left to write, and the flush overlaps the network. A reader still sees
+// each file whole or not at all; a crash loses at most the files of the batches not yet renamed,
+// never leaves a part of one. One caller at a time.
 class AtomicFileBatch {
 public:
     explicit AtomicFileBatch(std::size_t maxFiles = 64) : maxFiles_(maxFiles) {}
@@ -68,16 +70,23 @@ public:
         std::vector<std::string> errors;           // OutputError texts of those that could not be
     };
     // Throws OutputError naming the file when its temporary sibling cannot be written. Returns what
-    // this call put in place (a full batch), else nothing.
+    // earlier batches put in place since the last call that returned it.
     Committed add(const std::filesystem::path& file, std::string_view bytes);
-    // Puts every added file in place.
+    // Puts every added file in place; returns what was put in place since the last return.
     Committed commit();
-    std::size_t pending() const { return files_.size(); }
+    std::size_t pending() const { return filling_.files.size(); }  // added, not yet handed to a flush
 
 private:
+    struct Batch {
+        std::vector<std::unique_ptr<AtomicFile>> files;
+        std::vector<std::filesystem::path> names;
+    };
+    static Committed flush(Batch& batch);
+    Committed collect();  // waits for the flush in flight; its result
     std::size_t maxFiles_;
-    std::vector<std::unique_ptr<AtomicFile>> files_;
-    std::vector<std::filesystem::path> names_;
+    Batch filling_, flushing_;
+    std::thread flusher_;
+    Committed flushed_;
 };
 
 // The whole of `bytes` written to `file` as one AtomicFile.

@@ -296,19 +296,22 @@ TEST(AtomicFileBatch, FilesAppearWholeWhenTheirBatchIsCommittedAndTheRestAtDestr
         AtomicFileBatch batch(2);
         EXPECT_TRUE(batch.add(d / "a.dcm", "first").files.empty());
         EXPECT_TRUE(visible().empty());  // written, not yet in place
-        const auto full = batch.add(d / "b.dcm", "second");
-        EXPECT_EQ(full.files, (std::vector<fs::path>{d / "a.dcm", d / "b.dcm"}));
-        EXPECT_TRUE(full.errors.empty());
-        EXPECT_EQ(visible(), (std::set<std::string>{"a.dcm", "b.dcm"}));
+        EXPECT_TRUE(batch.add(d / "b.dcm", "second").files.empty());  // full: flushing on its own thread
+        EXPECT_EQ(batch.pending(), 0u);
         EXPECT_TRUE(batch.add(d / "c.dcm", "third").files.empty());
         EXPECT_EQ(batch.pending(), 1u);
-        EXPECT_EQ(visible().size(), 2u);
+        // The next full batch hands back the one flushed meanwhile.
+        EXPECT_EQ(batch.add(d / "d.dcm", "fourth").files, (std::vector<fs::path>{d / "a.dcm", d / "b.dcm"}));
+        EXPECT_EQ(batch.commit().files, (std::vector<fs::path>{d / "c.dcm", d / "d.dcm"}));
+        EXPECT_EQ(visible(), (std::set<std::string>{"a.dcm", "b.dcm", "c.dcm", "d.dcm"}));
+        EXPECT_TRUE(batch.add(d / "e.dcm", "fifth").files.empty());
+        EXPECT_EQ(visible().size(), 4u);
     }  // the destructor puts the last one in place
-    EXPECT_EQ(visible(), (std::set<std::string>{"a.dcm", "b.dcm", "c.dcm"}));
-    std::ifstream in(d / "c.dcm");
-    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "third");
+    EXPECT_EQ(visible(), (std::set<std::string>{"a.dcm", "b.dcm", "c.dcm", "d.dcm", "e.dcm"}));
+    EXPECT_EQ(slurp(d / "e.dcm"), "fifth");
+    EXPECT_EQ(slurp(d / "b.dcm"), "second");
     // Nothing temporary is left behind.
-    EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator{}), 3);
+    EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator{}), 5);
     fs::remove_all(d);
 }
 
