@@ -403,6 +403,7 @@ HeaderRead readFrameHeaders(const std::filesystem::path& file) {
     h.path = file.string();
     h.sopInstanceUid = str(ds, DCM_SOPInstanceUID);
     h.sopClassUid = str(ds, DCM_SOPClassUID);
+    h.studyUid = str(ds, DCM_StudyInstanceUID);
     h.seriesUid = str(ds, DCM_SeriesInstanceUID);
     h.modality = str(ds, DCM_Modality);
     h.description = str(ds, DCM_SeriesDescription);

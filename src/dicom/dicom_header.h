@@ -13,7 +13,7 @@ struct FrameHeader {
     std::string path;          // file the frame lives in
     int frame = 0;             // 0-based frame number inside that file
     int framesInFile = 1;      // NumberOfFrames of the file
-    std::string sopInstanceUid, sopClassUid, seriesUid, modality, description, imageType, transferSyntax;
+    std::string sopInstanceUid, sopClassUid, studyUid, seriesUid, modality, description, imageType, transferSyntax;
     std::string patientName, patientId;  // PHI: shown only on request (hdrvr import --show-phi)
     int seriesNumber = 0, instanceNumber = 0, acquisitionNumber = 0, temporalPosition = 0;
     int rows = 0, columns = 0;

@@ -86,6 +86,7 @@ std::vector<std::pair<std::string, std::vector<FrameHeader>>> splitByPositions(s
 
 void describe(SeriesInfo& s) {
     const FrameHeader& f = s.frames.front();
+    s.studyUid = f.studyUid;
     s.modality = f.modality;
     s.description = f.description;
     s.number = f.seriesNumber;

@@ -16,6 +16,7 @@ namespace hdrvr::dicom {
 // One loadable stack: a DICOM series, or one part of it where the series holds several stacks.
 struct SeriesInfo {
     std::string uid;            // SeriesInstanceUID
+    std::string studyUid;       // StudyInstanceUID (of its first frame)
     int stack = 0;              // 0 unless the series was split; then 1, 2, …
     std::string splitReason;    // why the series was split ("" when not): "ImageType LOCALIZER", …
     std::string kind;           // "volume", "localizer", "secondary_capture", "single_image"

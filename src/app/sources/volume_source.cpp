@@ -150,6 +150,7 @@ LoadedVolume loadCandidate(const SourceScan& scan, int index, const ProgressCall
     out.patientName = c.patientName;
     out.patientId = c.patientId;
     out.source = scan.path.string();
+    out.input = scan.path.string();
     switch (d.format) {
     case Format::Raw:
         if (progress && !progress(0.0, "load")) throw Cancelled();
@@ -169,6 +170,9 @@ LoadedVolume loadCandidate(const SourceScan& scan, int index, const ProgressCall
         dicom::LoadedVolume loaded = dicom::loadSeries(s, lo);
         out.volume = std::make_shared<Volume>(std::move(loaded.volume));
         out.source += " (series " + std::to_string(s.number) + ")";
+        out.seriesUid = s.uid;
+        out.studyUid = s.studyUid;
+        out.selector = s.uid + (s.stack ? "#" + std::to_string(s.stack) : std::string());
         // What the series browser listed (tilt, spacing, why it was split, the folder's own) travels
         // with the volume, before the loader's, so that it is seen even when nobody looked at the list.
         for (const auto& w : c.warnings) addOnce(out.warnings, w);
@@ -200,6 +204,30 @@ LoadedVolume resolveVolume(const std::string& input, const std::string& rawSpec,
         throw InputError("INPUT '" + input + "' holds no DICOM series, NRRD or Stanford CT head; expected one of them or --raw "
                          "FILE:WxHxD:TYPE[:SXxSYxSZ]");
     return loadCandidate(scan, chooseCandidate(scan, series), progress);
+}
+
+LoadedVolume loadStudy(const std::string& path, const std::string& selector, const std::string& seriesUid,
+                       const std::string& studyUid, const std::string& sceneFile, const ProgressCallback& progress) {
+    if (path.empty()) return loadBuiltInPhantom(progress);
+    std::string uids;
+    if (!seriesUid.empty()) uids += "Series Instance UID " + seriesUid;
+    if (!studyUid.empty()) uids += std::string(uids.empty() ? "" : ", ") + "Study Instance UID " + studyUid;
+    const std::string what = "scene '" + sceneFile + "': study '" + path + "'" + (uids.empty() ? "" : " (" + uids + ")");
+    std::error_code ec;
+    // A raw spec names a file that exists only without its ":WxHxD:TYPE" suffix.
+    const std::string file = path.find(':') != std::string::npos && !fs::exists(path, ec) ? path.substr(0, path.find(':')) : path;
+    if (!fs::exists(file, ec)) throw InputError(what + " does not exist (moved or deleted?); open the study and save the scene again");
+    LoadedVolume out;
+    try {
+        const SourceScan scan = scanSource(path, progress);
+        out = loadCandidate(scan, chooseCandidate(scan, selector), progress);
+    } catch (const InputError& e) {
+        throw InputError(what + ": " + e.what());
+    }
+    if ((!seriesUid.empty() && out.seriesUid != seriesUid) || (!studyUid.empty() && out.studyUid != studyUid))
+        throw InputError(what + " now holds Series Instance UID '" + out.seriesUid + "', Study Instance UID '" + out.studyUid +
+                         "': not the scene's study");
+    return out;
 }
 
 std::string reportSource(const LoadedVolume& loaded, bool showPhi) {

@@ -56,6 +56,10 @@ struct LoadedVolume {
     // What was read, as given: "built-in phantom", "raw:SPEC", PATH or "PATH (series N)". A path may
     // carry patient identity: store reportSource() instead.
     std::string source;
+    // How to read it again (a saved scene): the path or raw spec as scanned ("" for the built-in
+    // phantom) and, for DICOM, the chooseCandidate selector ("UID" or "UID#stack") with the Series
+    // and Study Instance UIDs. No patient identity.
+    std::string input, selector, seriesUid, studyUid;
 };
 
 // Scans `path`: a raw spec (a FILE:WxHxD:TYPE text naming no existing file), a NRRD file, a Stanford
@@ -80,6 +84,12 @@ LoadedVolume loadBuiltInPhantom(const ProgressCallback& progress = {});
 // (a source with no volume included), Cancelled.
 LoadedVolume resolveVolume(const std::string& input, const std::string& rawSpec, const std::string& series = {},
                            const ProgressCallback& progress = {});
+
+// A saved scene's study (render/io/scene_json.h): the built-in phantom for an empty path, else the
+// path with the scene's series selector. Throws InputError naming `sceneFile`, the path and the UIDs
+// when the path is gone, or when what it holds now is another series or study than the scene's.
+LoadedVolume loadStudy(const std::string& path, const std::string& selector, const std::string& seriesUid,
+                       const std::string& studyUid, const std::string& sceneFile, const ProgressCallback& progress = {});
 
 // `loaded.source` for a stored report: as given with `showPhi` (and for the built-in phantom);
 // otherwise the path is withheld (folder names often carry patient names) and replaced by its kind

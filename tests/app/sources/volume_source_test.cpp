@@ -91,6 +91,33 @@ TEST(VolumeSource, ADicomFolderListsEverySeriesAndLoadsTheLargestByDefault) {
     expectThrowWith<InputError>([&] { loadCandidate(scan, 2); }, "series index 2");
 }
 
+// A saved scene's study: read again by its path and series selector, its UIDs checked; a path that is
+// gone, or that now holds another study, is named with the UIDs.
+TEST(VolumeSource, AStudyIsReadAgainByPathAndUidsAndAMissingOneIsNamed) {
+    TempDir t("hdrvr-sources-test");
+    dicom::writeHeadPhantom(t.path / "small", smallPhantom(32, 8));
+    dicom::writeHeadPhantom(t.path / "large", smallPhantom(48, 12));
+    const SourceScan scan = scanSource(t.path);
+    const LoadedVolume first = loadCandidate(scan, chooseCandidate(scan, "1"));
+    EXPECT_EQ(first.input, t.path.string());
+    ASSERT_FALSE(first.seriesUid.empty());
+    ASSERT_FALSE(first.studyUid.empty());
+    EXPECT_EQ(first.selector, first.seriesUid);
+    EXPECT_NE(first.studyUid, first.seriesUid) << "the Study Instance UID, not the series' again";
+    const LoadedVolume again = loadStudy(first.input, first.selector, first.seriesUid, first.studyUid, "s.hdrvr.json");
+    EXPECT_EQ(again.volume->dims, first.volume->dims);
+    EXPECT_EQ(again.volume->hu, first.volume->hu);
+    EXPECT_EQ(loadStudy("", "", "", "", "s.hdrvr.json").source, "built-in phantom");
+    // Gone: the scene file, the path and both UIDs in the message.
+    const std::string gone = (t.path / "moved").string();
+    for (const std::string& part : {std::string("s.hdrvr.json"), gone, first.seriesUid, first.studyUid, std::string("does not exist")})
+        expectThrowWith<InputError>([&] { loadStudy(gone, first.selector, first.seriesUid, first.studyUid, "s.hdrvr.json"); }, part);
+    // Another study at the same path: refused, not shown as the scene's.
+    expectThrowWith<InputError>([&] { loadStudy(first.input, first.selector, first.seriesUid, "1.2.3.999", "s.hdrvr.json"); },
+                                "not the scene's study");
+    expectThrowWith<InputError>([&] { loadStudy(first.input, "1.2.3.4.5", "1.2.3.4.5", "", "s.hdrvr.json"); }, "1.2.3.4.5");
+}
+
 TEST(VolumeSource, TheReportSourceWithholdsAPathUnlessAsked) {
     TempDir t("hdrvr-sources-test");
     const fs::path dir = t.path / "DOE^JANE";
