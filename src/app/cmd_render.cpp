@@ -1,4 +1,5 @@
 // hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET|PRESET.json --profile P --out DIR
+// hdrvr render --scene FILE.hdrvr.json [options that override the scene's] --out DIR
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
@@ -17,6 +18,7 @@
 #include "render/chroma.h"
 #include "render/image_compare.h"
 #include "render/io/preset_json.h"
+#include "render/io/scene_json.h"
 #include "render/tf_plot.h"
 
 #include <algorithm>
@@ -56,6 +58,7 @@ struct Opts {
     bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
     std::string crop, slab;
     std::vector<std::string> clips;
+    std::string scene;  // a saved scene (render/io/scene_json.h); the options given beside it override it
 };
 
 // "A,B,…" as `count` finite numbers separated by `sep`, or nullopt.
@@ -206,6 +209,11 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--crop", o->crop, "Keep the box X0:X1,Y0:Y1,Z0:Z1 (mm, LPS patient coordinates)");
     sub->add_option("--clip", o->clips, "Keep the half-space NX·x + NY·y + NZ·z >= D, given as NX,NY,NZ,D (mm, LPS; repeatable, at most 6)");
     sub->add_option("--slab", o->slab, "Keep a slab X,Y,Z:THICKNESS perpendicular to the viewing direction, centred on the patient point X,Y,Z (mm)");
+    sub->add_option("--scene", o->scene,
+                    "Render a saved scene (FILE.hdrvr.json, as the viewer's File > Save scene writes it): its study, operator, TF, "
+                    "camera, size, cuts, display profile and quality, giving the viewer's image; every other option given beside "
+                    "--scene overrides the scene's value (the flags --perspective, --plain and --sum-normalize-max can only "
+                    "switch on; --crop, --clip and --slab each replace that kind of cut)");
     sub->add_flag("--json", o->json, "Print report.json on stdout");
     // An unknown name is a usage error (exit 2); a renderer this build lacks, an input error (exit 3).
     sub->add_option("--renderer", o->renderer, app::renderers().help())
@@ -213,18 +221,42 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         ->capture_default_str();
     addFactorizationOption(sub, o->factorization);
     r.add(sub, [o, sub]() -> int {
-        const auto profile = profileLibrary().load(o->profile);
-        const FactorizationMethod factorization = parseFactorizationMethod(o->factorization);
+        const auto given = [sub](const char* option) { return sub->get_option(option)->count() > 0; };
+        // --scene: the saved scene's values wherever the command line gives none.
+        const std::optional<Scene> scene = o->scene.empty() ? std::nullopt : std::optional<Scene>(loadScene(o->scene));
+        std::vector<std::string> overridden;
+        if (scene)
+            for (const char* option : {"input", "--series", "--raw", "--operator", "--tf", "--profile", "--size", "--azimuth",
+                                       "--elevation", "--zoom", "--perspective", "--step", "--plain", "--reference-mm",
+                                       "--sum-normalize-max", "--shading", "--focus", "--context-budget", "--crop", "--clip",
+                                       "--slab", "--renderer", "--factorization"})
+                if (given(option)) overridden.emplace_back(option);
+        const auto fromScene = [&](const char* option) { return scene && !given(option); };
+        const auto profile = profileLibrary().load(fromScene("--profile") ? scene->profile : o->profile);
+        const FactorizationMethod factorization = parseFactorizationMethod(fromScene("--factorization") ? scene->factorization : o->factorization);
         // --tf PRESET (a file or a preset's name) brings its operator, unless --operator names one.
-        const std::optional<Preset> preset = presetForTf(o->tf);
-        const bool operatorGiven = sub->get_option("--operator")->count() > 0;
-        const Operator op = preset && !operatorGiven ? preset->op : parseOperator(o->op);
+        const bool sceneTf = fromScene("--tf");
+        const std::optional<Preset> preset = sceneTf ? std::nullopt : presetForTf(o->tf);
+        const bool operatorGiven = given("--operator");
+        const Operator op = operatorGiven ? parseOperator(o->op) : preset ? preset->op : sceneTf ? scene->op : parseOperator(o->op);
         if (preset && preset->op != op)
             throw InputError("--tf " + o->tf + ": preset '" + preset->name + "' is for operator " + toString(preset->op) +
                              ", not " + o->op + " (leave out --operator to use the preset's)");
-        const auto [w, h] = parseImageSize(o->size);
+        if (sceneTf && scene->op != op)
+            throw InputError("--operator " + o->op + ": the TF of scene '" + o->scene + "' is for operator " + toString(scene->op) +
+                             " (leave out --operator, or give --tf too)");
+        const auto [w, h] = fromScene("--size") ? std::pair{scene->camera.width, scene->camera.height} : parseImageSize(o->size);
         Cuts cuts = parseCuts(*o);
-        const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
+        if (scene) {  // each kind of cut from the scene unless the command line gives that kind
+            if (!given("--crop")) cuts.crop = scene->settings.cuts.crop;
+            if (!given("--clip")) cuts.clips = scene->settings.cuts.clips;
+            if (!given("--slab")) cuts.slab = scene->settings.cuts.slab;
+        }
+        const bool sceneStudy = scene && !given("input") && !given("--raw") && !given("--series");
+        const sources::LoadedVolume in =
+            sceneStudy ? sources::loadStudy(scene->study.path, scene->study.series, scene->study.seriesUid, scene->study.studyUid,
+                                            o->scene, app::cliProgress())
+                       : sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
         // A thick-slab preset's slab, centred on the volume, unless --slab places one.
         if (preset && preset->slab_mm && !cuts.slab) cuts.slab = Slab{volumeCentre(*in.volume), *preset->slab_mm, std::nullopt};
         // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
@@ -238,13 +270,24 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         DerivedFields fields(in.volume);
         const Operand operand = operandOf(op);
 
-        BindOptions bo;
-        bo.reference_mm = o->reference;
+        BindOptions bo = scene ? scene->bind : BindOptions{};
+        if (!scene || given("--reference-mm")) bo.reference_mm = o->reference;
         if (o->sumMax) bo.sum_normalization = SumNormalization::ImageMax;
         TransferFunction tf;
         std::string tfName = o->tf;
         bool equalizeProjected = false;
-        if (o->tf == "ramp") {
+        if (sceneTf) {
+            // The viewer's user TF on this display (rescaled by its JND budget if --profile names
+            // another), with focus+context applied as the viewer's render worker applies it.
+            tf = scene->levelsFor(profile.jndSteps());
+            const std::optional<double> budget = given("--context-budget") ? std::optional<double>(o->budget) : scene->budgetFor(profile.jndSteps());
+            if (budget && kindOf(op) != OperatorKind::Max && operand == Operand::Value) {
+                FocusContextOptions fo;
+                fo.budget_jnd = *budget;
+                tf = focusContextRemap(tf, fields, profile, fo);
+            }
+            tfName = scene->preset.empty() ? "scene" : scene->preset;
+        } else if (o->tf == "ramp") {
             tf = linearRamp(fields, operand, profile);
         } else if (o->tf == "auto") {
             if (kindOf(op) == OperatorKind::Max) {
@@ -280,27 +323,27 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         RenderTables tables = bind(tf, profile, op, fields, bo);
         app::throwIfCancelled();
 
-        Camera cam;
+        Camera cam = scene ? scene->camera : Camera{};
         cam.width = w;
         cam.height = h;
-        cam.azimuth_deg = o->azimuth;
-        cam.elevation_deg = o->elevation;
-        cam.zoom = o->zoom;
+        if (!fromScene("--azimuth")) cam.azimuth_deg = o->azimuth;
+        if (!fromScene("--elevation")) cam.elevation_deg = o->elevation;
+        if (!fromScene("--zoom")) cam.zoom = o->zoom;
         if (o->perspective) cam.projection = Camera::Projection::Perspective;
-        RenderSettings rs;
+        RenderSettings rs = scene ? scene->settings : RenderSettings{};
         rs.progress = app::cliProgress();
-        rs.step_voxels = o->step;
-        rs.preintegrate = !o->plain;
+        if (!fromScene("--step")) rs.step_voxels = o->step;
+        if (o->plain) rs.preintegrate = false;
         rs.cuts = cuts;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
             throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");
         // A preset's shading applies unless --shading says otherwise (--shading 0 turns it off).
         const double shading = preset && sub->get_option("--shading")->count() == 0 ? preset->shadingLimitJnd(profile) : o->shading;
-        if (shading > 0) {
-            rs.shading.enabled = true;
-            rs.shading.limit_jnd = shading;
+        if (!fromScene("--shading")) {  // a scene's shading stays as saved unless --shading is given
+            rs.shading.enabled = shading > 0;
+            if (shading > 0) rs.shading.limit_jnd = shading;
         }
-        const auto renderer = app::renderers().make(o->renderer);
+        const auto renderer = app::renderers().make(fromScene("--renderer") ? scene->renderer : o->renderer);
         RenderResult res = renderer->render(fields, tables, cam, rs);
         if (equalizeProjected) {
             tf = jndHistogramEqualizeProjected(res, operand, profile);
@@ -360,8 +403,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 {"shading_jnd", rs.shading.enabled ? rs.shading.limit_jnd : 0.0},
                 {"clipped_pixels", res.clipped_pixels},
                 {"volume", {{"dims", in.volume->dims}, {"spacing_mm", in.volume->spacing_mm}}},
-                {"camera", {{"width", w}, {"height", h}, {"azimuth_deg", o->azimuth}, {"elevation_deg", o->elevation},
-                            {"zoom", o->zoom}, {"projection", o->perspective ? "perspective" : "orthographic"}}},
+                {"camera", {{"width", w}, {"height", h}, {"azimuth_deg", cam.azimuth_deg}, {"elevation_deg", cam.elevation_deg},
+                            {"zoom", cam.zoom}, {"fov_deg", cam.fov_deg},
+                            {"projection", cam.projection == Camera::Projection::Perspective ? "perspective" : "orthographic"}}},
                 {"cuts", cutsJson(cuts, CameraRig(cam, *in.volume).forward())},
                 {"jnd_min", profile.jndMin().value},
                 {"jnd_max", profile.jndMax().value},
@@ -370,7 +414,10 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                               {"distinct_levels", use.distinct_levels},
                               {"fraction_of_display", use.span_jnd / profile.jndSteps()}}},
             };
-            if (o->tf == "auto") {
+            if (scene)
+                report["render"]["scene"] = {{"file", o->scene}, {"overridden", overridden},
+                                             {"tone_map", scene->tone_map}, {"exposure_stops", scene->exposure_stops}};
+            if (o->tf == "auto" && !sceneTf) {
                 // The render keeps the exact equalization (the paper's); the viewer offers the editable
                 // curve of at most kEditableTfPoints points. How far that one is from this one, in JND:
                 const SimplifiedCurve editable = simplifyCurve(tf.level, kEditableTfPoints);

@@ -140,6 +140,61 @@ std::pair<int, std::string> runCaptured(const std::string& args) {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
 }
 
+// --scene: a saved scene renders exactly as the same choices given as options (the TF taken from the
+// first render's tf.json, in JND); options beside --scene override the scene's; bad scenes are input errors.
+TEST(RenderCli, ASceneRendersAsTheSameOptionsDoAndOptionsOverrideIt) {
+    if (!fs::exists(kTooth)) GTEST_SKIP() << "shared data not found at " << kTooth;
+    const fs::path dir = fs::temp_directory_path() / ("hdrvr_render_cli_scene_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    ASSERT_EQ(run("render --raw " + toothSpec() + " --operator max-value --profile lcd-medical-800 --size 24x20 --step 1 "
+                  "--perspective --azimuth 30 --elevation -10 --zoom 1.2 --crop -20:20,-50:50,-90:90 --clip 0,1,0,-5 --out " +
+                  (dir / "options").string()), 0);
+    const auto tf = readJson(dir / "options" / "tf.json");
+    nlohmann::json scene = {
+        {"format", "hdrvr-scene"}, {"version", 1},
+        {"study", {{"path", toothSpec()}}},
+        {"operator", "max-value"},
+        {"tf", {{"operand", "value"}, {"unit", "jnd"}, {"level", tf.at("level")}}},
+        {"camera", {{"projection", "perspective"}, {"azimuth_deg", 30}, {"elevation_deg", -10}, {"zoom", 1.2}, {"width", 24}, {"height", 20}}},
+        {"render", {{"step_voxels", 1}}},
+        {"cuts", {{"crop_mm", {{"lo", {-20, -50, -90}}, {"hi", {20, 50, 90}}}}, {"clips", {{{"normal", {0, 1, 0}}, {"offset", -5}}}}}},
+        {"display", {{"profile", "lcd-medical-800"}, {"jnd_steps", tf.at("jnd_steps")}}}};
+    const fs::path file = dir / "tooth.hdrvr.json";
+    std::ofstream(file) << scene.dump(2);
+    ASSERT_EQ(run("render --scene " + file.string() + " --out " + (dir / "scene").string()), 0);
+    const ExrImage a = readExr(dir / "options" / "luminance.exr"), b = readExr(dir / "scene" / "luminance.exr");
+    ASSERT_EQ(a.luminance.data.size(), b.luminance.data.size());
+    EXPECT_EQ(a.luminance.data, b.luminance.data) << "bit-identical";
+    const auto report = readJson(dir / "scene" / "report.json");
+    EXPECT_EQ(report.at("render").at("scene").at("file"), file.string());
+    EXPECT_EQ(report.at("render").at("scene").at("overridden").size(), 0u);
+    EXPECT_EQ(report.at("render").at("tf"), "scene");
+    EXPECT_EQ(report.at("render").at("camera").at("projection"), "perspective");
+
+    // Options beside --scene win: the size and the profile (the TF keeps its fraction of the budget).
+    ASSERT_EQ(run("render --scene " + file.string() + " --size 12x10 --profile hdr-projector-2700 --out " + (dir / "over").string()), 0);
+    const auto over = readJson(dir / "over" / "report.json");
+    EXPECT_EQ(over.at("render").at("camera").at("width"), 12);
+    EXPECT_EQ(over.at("render").at("jnd_steps"), readJson(dir / "over" / "tf.json").at("jnd_steps"));
+    EXPECT_EQ(over.at("render").at("scene").at("overridden"), nlohmann::json::array({"--profile", "--size"}));
+    const auto overTf = readJson(dir / "over" / "tf.json");
+    const double ratio = overTf.at("jnd_steps").get<double>() / tf.at("jnd_steps").get<double>();
+    EXPECT_NEAR(overTf.at("level").back()[1].get<double>(), tf.at("level").back()[1].get<double>() * ratio, 1e-9);
+
+    // Refusals: an operator the scene's TF is not for, an unknown key, a study that is gone.
+    const auto [opCode, opText] = runCaptured("render --scene " + file.string() + " --operator sum-gradient --out " + (dir / "x").string());
+    EXPECT_EQ(opCode, 3);
+    EXPECT_NE(opText.find("is for operator max-value"), std::string::npos) << opText;
+    scene["camera"]["roll"] = 1;
+    std::ofstream(dir / "bad.hdrvr.json") << scene.dump();
+    const auto [keyCode, keyText] = runCaptured("render --scene " + (dir / "bad.hdrvr.json").string() + " --out " + (dir / "x").string());
+    EXPECT_EQ(keyCode, 3);
+    EXPECT_NE(keyText.find("unknown key 'camera.roll'"), std::string::npos) << keyText;
+    EXPECT_FALSE(fs::exists(dir / "x"));
+    fs::remove_all(dir);
+}
+
 // A thick-slab preset (ct-thick-slab-mip) brings its slab, centred on the volume, unless --slab
 // places one: the slab's maxima are those of a part of the volume — never above the whole MIP's, and
 // below it where the brightest voxel of a ray lies outside the slab.
