@@ -24,6 +24,7 @@ add_library(hdrvr_viewer_core STATIC
   main_window_history.cpp
   main_window_measurements.cpp
   main_window_output.cpp
+  main_window_scene.cpp
   main_window_settings.cpp
   main_window_tf.cpp
   main_window_views.cpp

@@ -175,6 +175,20 @@ void MainWindow::buildMenus() {
     auto* open = file->addAction(tr("&Open folder or DICOMDIR…"), this, [this] { showImport(); });
     open->setShortcut(QKeySequence::Open);
     file->addAction(tr("Open built-in &phantom"), this, &MainWindow::openDefaultVolume);
+    auto* openSceneAction = file->addAction(tr("Open &scene…"), this, [this] {
+        const QString f = QFileDialog::getOpenFileName(this, tr("Open scene"), {}, tr("hdrvr scenes (*.hdrvr.json);;JSON (*.json)"));
+        if (!f.isEmpty() && !openScene(f)) QMessageBox::warning(this, tr("Scene not opened"), lastError_);
+    });
+    openSceneAction->setObjectName("openSceneAction");
+    openSceneAction->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
+    auto* saveSceneAction = file->addAction(tr("Save s&cene…"), this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), "scene.hdrvr.json", tr("hdrvr scenes (*.hdrvr.json)"));
+        if (f.isEmpty()) return;
+        if (!f.endsWith(".json")) f += ".hdrvr.json";
+        if (!saveSceneTo(f)) QMessageBox::warning(this, tr("Scene not saved"), lastError_);
+    });
+    saveSceneAction->setObjectName("saveSceneAction");
+    saveSceneAction->setShortcut(QKeySequence::Save);
     file->addSeparator();
     auto* exr = file->addAction(tr("Save luminance &EXR…"), this, [this] {
         const QString f = QFileDialog::getSaveFileName(this, tr("Save luminance"), "luminance.exr", "EXR (*.exr)");
@@ -185,7 +199,7 @@ void MainWindow::buildMenus() {
         const QString f = QFileDialog::getSaveFileName(this, tr("Save preview"), "preview.png", "PNG (*.png)");
         if (!f.isEmpty()) savePreviewPng(f);
     });
-    png->setShortcut(QKeySequence::Save);
+    png->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_P));
     auto* present = file->addAction(tr("Save display &outputs…"), this, [this] {
         const QString d = QFileDialog::getExistingDirectory(this, tr("Folder for the display outputs"));
         if (d.isEmpty()) return;

@@ -11,6 +11,7 @@
 #include "app/viewer/volume_import.h"
 #include "hdr/io/profile_json.h"
 #include "render/io/preset_json.h"
+#include "render/io/scene_json.h"
 #include <map>
 #include <memory>
 #include <optional>
@@ -136,6 +137,16 @@ public:
     };
     std::optional<EqualizeSummary> lastEqualize() const { return lastEqualize_; }
 
+    // Scenes (render/io/scene_json.h): File → Save scene… (Ctrl+S) writes what decides the 3D image —
+    // the study's path and UIDs, operator, TF, focus+context, camera, render size, cuts, display, tone
+    // map — so that `hdrvr render --scene` renders the same luminance image. File → Open scene…
+    // (Ctrl+Shift+O) loads the study unless it is open and applies the rest. Both report an error in a
+    // dialog naming the file (lastError()) and return false.
+    Scene currentScene() const;
+    bool saveSceneTo(const QString& file);
+    bool openScene(const QString& file);
+    const SceneStudy& study() const { return study_; }
+
     // Output
     OutputWindow* openOutputWindow(int screenIndex = -1);
     // Dual modulation: the backlight drive values full-screen on another screen (the projector).
@@ -163,6 +174,9 @@ public:
     std::shared_ptr<const RenderOutput> lastOutput() const { return last_; }
     std::shared_ptr<const DerivedFields> fields() const { return fields_; }
     RenderSettings renderSettings(bool preview) const;  // what a full (or preview) render uses
+    // The job a render request submits (without its lead pass); `hosted`: whether the hosted GPU view
+    // shows it.
+    RenderJob renderJob(bool preview, bool* hosted = nullptr) const;
     const QImage& displayedImage() const { return displayed_; }
     RenderView* renderView() const { return view_; }
     // The VTK GPU path hosted in a QOpenGLWidget: the 3D view while the vtk-gpu renderer is selected
@@ -228,6 +242,8 @@ private:
     ViewState currentViewState() const;
     void recordViewState();
     void applyViewState(const ViewState& s);
+    // The 3D view (and the hosted one) to `c`'s view of the volume at their own image sizes; renders.
+    void setViewCamera(Camera c);
     void refreshUndoActions();
     // The render size that fills `view` at one image pixel per device pixel: its shorter side (the
     // square image is fitted into it), rounded up to 16 px so a resize drag is not a render per pixel.
@@ -260,6 +276,7 @@ private:
     std::shared_ptr<const Volume> volume_;
     std::shared_ptr<const DerivedFields> fields_;
     std::string patientName_, patientId_, seriesLabel_;
+    SceneStudy study_;  // how to read the open study again (a saved scene's reference)
     bool showPhi_ = false;
     Operator op_ = Operator::Dvr;
     std::map<Operator, TransferFunction> tfs_;

@@ -93,6 +93,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         patientName_ = series->patientName;
         patientId_ = series->patientId;
         seriesLabel_ = series->label;
+        study_ = SceneStudy{series->input, series->selector, series->seriesUid, series->studyUid};
         tfs_.clear();
         last_.reset();
         lastFull_.reset();

@@ -70,7 +70,11 @@ void MainWindow::applyViewState(const ViewState& s) {
     budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
     refreshEditor();
     setCutControls(s.cuts);
-    Camera c = s.camera;
+    setViewCamera(s.camera);
+    restoringView_ = false;
+}
+
+void MainWindow::setViewCamera(Camera c) {
 #ifdef HDRVR_VIEWER_VTK
     if (hostedViewActive()) {
         c.width = glView_->camera().width;
@@ -81,7 +85,6 @@ void MainWindow::applyViewState(const ViewState& s) {
     c.width = view_->camera().width;
     c.height = view_->camera().height;
     view_->setCamera(c);  // emits cameraChanged: the one render request
-    restoringView_ = false;
 }
 
 }  // namespace hdrvr::viewer

@@ -101,11 +101,25 @@ void MainWindow::requestRender(bool preview) {
     if (!fields_) return;
     if (!tfs_.count(op_)) tfs_[op_] = defaultTf(op_);
     if (!preview) recordViewState();
+    bool hosted = false;
+    RenderJob job = renderJob(preview, &hosted);
+    const int quick = previewSize();
+    if (!preview && !hosted && quick < renderSize_) {
+        LeadPass lead{job.camera, renderSettings(true)};
+        lead.camera.width = lead.camera.height = quick;
+        job.lead = lead;
+    }
+    controller_->submit(std::move(job));
+    cancelButton_->setEnabled(true);
+}
+
+RenderJob MainWindow::renderJob(bool preview, bool* hostedOut) const {
     RenderJob job;
     job.fields = fields_;
     job.profile = profile_;
     job.op = op_;
-    job.tf = tfs_[op_];
+    const auto tf = tfs_.find(op_);
+    job.tf = tf != tfs_.end() ? tf->second : defaultTf(op_);
     job.preview = preview;
     job.bind.reference_mm = referenceMm_;
     if (sumFillsBudget_ && kindOf(op_) == OperatorKind::Sum) job.bind.sum_normalization = SumNormalization::ImageMax;
@@ -129,13 +143,8 @@ void MainWindow::requestRender(bool preview) {
     const int quick = previewSize();
     if (!hosted || preview) job.camera.width = job.camera.height = preview ? quick : renderSize_;
     job.settings = renderSettings(preview);
-    if (!preview && !hosted && quick < renderSize_) {
-        LeadPass lead{job.camera, renderSettings(true)};
-        lead.camera.width = lead.camera.height = quick;
-        job.lead = lead;
-    }
-    controller_->submit(std::move(job));
-    cancelButton_->setEnabled(true);
+    if (hostedOut) *hostedOut = hosted;
+    return job;
 }
 
 void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {

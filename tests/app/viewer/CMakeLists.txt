@@ -46,3 +46,7 @@ add_test(NAME XServer.TakesEveryConnectionBetweenTestProcesses COMMAND ${CMAKE_C
 set_tests_properties(XServer.TakesEveryConnectionBetweenTestProcesses PROPERTIES LABELS xserver)
 # Linked MPR (crosshairs, readout, zoom/pan) and the slice views' measurements.
 hdrvr_add_viewer_test(linked_mpr_tests main_window_linked_mpr_test.cpp)
+# Saved scenes: the viewer saves one, the built `hdrvr render --scene` renders it (so it needs the CLI).
+hdrvr_add_viewer_test(viewer_scene_tests main_window_scene_test.cpp)
+target_link_libraries(viewer_scene_tests PRIVATE hdrvr::hdr_io nlohmann_json::nlohmann_json)
+add_dependencies(viewer_scene_tests hdrvr)
