@@ -3,7 +3,7 @@
 // `hdrvr render --scene` (the built binary, as the CLI tests run it) renders the same luminance image,
 // bit for bit (the same CPU renderer on the same rays and tables); a fresh window that opens the scene
 // loads the study and shows the same state and image. A scene whose study is gone is refused, naming
-// the path and the UIDs. Screenshots: build/artifacts/viewer_scene_opened.png.
+// the path and the UIDs. A sum with focus+context and a slab agrees the same way. Screenshots: build/artifacts/viewer_scene_opened.png.
 #include "qt_test_env.h"
 
 #include "app/viewer/main_window.h"
@@ -160,6 +160,44 @@ TEST(MainWindowScene, SavedSceneGivesTheViewersImageInTheCliAndOpensAgain) {
     EXPECT_EQ(w2.renderSize(), 80);
     EXPECT_EQ(differingPixels(viewer, w2.lastOutput()->result.luminance), 0u);
     EXPECT_TRUE(w2.grab().save(viewer_test::artifactPath("viewer_scene_opened.png")));
+}
+
+// The other paths a render takes: a sum (its image-maximum normalization), focus+context (remapped on
+// the render worker in the viewer, in the command line before binding) and a thick slab.
+TEST(MainWindowScene, ASumWithFocusContextAndASlabRendersTheSameInTheCli) {
+    QSettings().clear();
+    const fs::path dir = viewer_test::tempDir().toStdString();
+    writeSmallPhantom(dir / "study");
+    MainWindow w;
+    w.resize(1400, 900);
+    w.show();
+    w.openVolume(viewer_test::loadFirstVolume(dir / "study"));
+    ASSERT_TRUE(waitForFullRender(w));
+    w.setRenderSize(64);
+    w.setOperator(Operator::SumValue);
+    w.setFocusContext(true);
+    w.setContextBudget(250);
+    auto* slab = w.findChild<QDoubleSpinBox*>("slabThickness");
+    ASSERT_TRUE(slab);
+    slab->setValue(40);
+    Camera c = w.renderView()->camera();
+    c.elevation_deg = -25;
+    w.renderView()->setCamera(c);
+    ASSERT_TRUE(waitForFullRender(w));
+    ASSERT_TRUE(w.cuts().slab);
+    ASSERT_TRUE(w.lastOutput()->tf.context) << "focus+context applied";
+    const QString file = QString::fromStdString((dir / "sum.hdrvr.json").string());
+    ASSERT_TRUE(w.saveSceneTo(file)) << w.lastError().toStdString();
+    const Scene saved = loadScene(file.toStdString());
+    EXPECT_EQ(saved.op, Operator::SumValue);
+    EXPECT_EQ(saved.context_budget_jnd, 250.0);
+    EXPECT_EQ(saved.bind.sum_normalization, SumNormalization::ImageMax);
+    ASSERT_EQ(runCli("render --scene '" + file.toStdString() + "' --out '" + (dir / "cli").string() + "'", dir / "cli.log"), 0)
+        << readText(dir / "cli.log");
+    const ExrImage cli = readExr(dir / "cli" / "luminance.exr");
+    const Image& viewer = w.lastOutput()->result.luminance;
+    EXPECT_EQ(maxJndDifference(viewer, cli.luminance), 0.0);
+    EXPECT_EQ(differingPixels(viewer, cli.luminance), 0u) << "of " << viewer.data.size();
 }
 
 TEST(MainWindowScene, SceneWhoseStudyIsGoneIsRefusedNamingPathAndUids) {
