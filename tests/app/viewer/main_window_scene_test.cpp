@@ -74,16 +74,21 @@ void writeSmallPhantom(const fs::path& dir) {
     dicom::writeHeadPhantom(dir, spec);
 }
 
+// The small phantom written into `folder` and opened in `w` from there (as the import dialog does).
+void openSmallPhantom(MainWindow& w, const fs::path& folder) {
+    writeSmallPhantom(folder);
+    w.resize(1400, 900);
+    w.show();
+    w.openVolume(viewer_test::loadFirstVolume(folder));
+}
+
 }  // namespace
 
 TEST(MainWindowScene, SavedSceneGivesTheViewersImageInTheCliAndOpensAgain) {
     QSettings().clear();
     const fs::path dir = viewer_test::tempDir().toStdString();
-    writeSmallPhantom(dir / "study");
     MainWindow w;
-    w.resize(1400, 900);
-    w.show();
-    w.openVolume(viewer_test::loadFirstVolume(dir / "study"));
+    openSmallPhantom(w, dir / "study");
     ASSERT_TRUE(waitForFullRender(w));
     EXPECT_EQ(w.study().path, (dir / "study").string());
     EXPECT_FALSE(w.study().seriesUid.empty());
@@ -167,11 +172,8 @@ TEST(MainWindowScene, SavedSceneGivesTheViewersImageInTheCliAndOpensAgain) {
 TEST(MainWindowScene, ASumWithFocusContextAndASlabRendersTheSameInTheCli) {
     QSettings().clear();
     const fs::path dir = viewer_test::tempDir().toStdString();
-    writeSmallPhantom(dir / "study");
     MainWindow w;
-    w.resize(1400, 900);
-    w.show();
-    w.openVolume(viewer_test::loadFirstVolume(dir / "study"));
+    openSmallPhantom(w, dir / "study");
     ASSERT_TRUE(waitForFullRender(w));
     w.setRenderSize(64);
     w.setOperator(Operator::SumValue);
