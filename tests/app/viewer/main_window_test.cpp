@@ -378,7 +378,10 @@ TEST_F(MainWindowTest, DraggingGivesAPreviewThenFullQuality) {
     mouse(ed, QEvent::MouseButtonPress, p, Qt::LeftButton, Qt::LeftButton);
     mouse(ed, QEvent::MouseMove, p + QPointF(0, -30), Qt::NoButton, Qt::LeftButton);
     ASSERT_TRUE(waitFor([&] { return previews > 0; }));
-    EXPECT_EQ(w->lastOutput()->result.luminance.width, 128 / 3);
+    // A third of the full size at most; smaller where the last preview took longer than its budget
+    // (previewSize: a loaded machine), never under 32.
+    EXPECT_LE(w->lastOutput()->result.luminance.width, 128 / 3);
+    EXPECT_GE(w->lastOutput()->result.luminance.width, 32);
     mouse(ed, QEvent::MouseButtonRelease, p + QPointF(0, -30), Qt::LeftButton, Qt::NoButton);
     ASSERT_TRUE(waitForFullRender(*w));
     EXPECT_GE(fulls, 1);
