@@ -1,10 +1,11 @@
 // hdrvr pacs nodes [--json]                       the archive nodes of the site configuration
-// hdrvr pacs echo NODE                             C-ECHO
-// hdrvr pacs find NODE [keys…] [--json]            C-FIND, study and series level (Study Root)
-// hdrvr pacs get NODE --study UID [--series UID] --out DIR      C-GET into DIR
+// hdrvr pacs echo NODE                             C-ECHO; DICOMweb: a QIDO-RS search (limit=1)
+// hdrvr pacs find NODE [keys…] [--json]            C-FIND, study and series level (Study Root); QIDO-RS
+// hdrvr pacs get NODE --study UID [--series UID] --out DIR      C-GET into DIR; WADO-RS
 // hdrvr pacs move NODE --study UID [--series UID] --out DIR     C-MOVE to hdrvr's own C-STORE SCP
-// hdrvr pacs send NODE FILES|DIR…                  C-STORE
-// NODE is a configured node's name or inline AET@HOST:PORT. The work is in src/dicom/net.
+// hdrvr pacs send NODE FILES|DIR…                  C-STORE; STOW-RS
+// NODE is a configured node's name, inline AET@HOST:PORT, or an http(s):// DICOMweb base URL; both
+// kinds give the same output. The work is in src/dicom/net.
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/resources.h"
@@ -34,7 +35,7 @@ struct NodeOptions {
 };
 
 void addNodeOptions(CLI::App* sub, NodeOptions& o) {
-    sub->add_option("node", o.node, "A configured node's name (hdrvr pacs nodes) or AET@HOST:PORT")->required();
+    sub->add_option("node", o.node, "A configured node's name (hdrvr pacs nodes), AET@HOST:PORT, or a DICOMweb base URL http(s)://…")->required();
     sub->add_option("--calling-aet", o.callingAet, "hdrvr's own AE title for this call (default: ae_title of pacs.json, else HDRVR)");
     sub->add_option("--timeout", o.timeout_s, "Seconds to wait to connect and for each answer (default: timeouts_s of pacs.json)")
         ->check(CLI::Range(0.001, 86400.0));
@@ -111,7 +112,7 @@ void addRetrieveCommand(CLI::App* pacs, Registry& r, const char* name, const cha
 }  // namespace
 
 void addPacsCommand(CLI::App& app, Registry& r) {
-    auto* pacs = app.add_subcommand("pacs", "Query, retrieve from and send to a PACS (DIMSE)");
+    auto* pacs = app.add_subcommand("pacs", "Query, retrieve from and send to a PACS (DIMSE or DICOMweb)");
     pacs->require_subcommand(1);
 
     {
@@ -132,6 +133,13 @@ void addPacsCommand(CLI::App& app, Registry& r) {
                         j["url"] = n.url;
                     }
                     if (!n.credentials.empty()) j["credentials"] = n.credentials.string();
+                    if (n.tls) {
+                        nlohmann::json tls = nlohmann::json::object();
+                        if (!n.tls->caFile.empty()) tls["ca_file"] = n.tls->caFile.string();
+                        if (!n.tls->certificate.empty()) tls["certificate"] = n.tls->certificate.string();
+                        if (!n.tls->privateKey.empty()) tls["private_key"] = n.tls->privateKey.string();
+                        j["tls"] = tls;
+                    }
                     nodes.push_back(std::move(j));
                 }
                 nlohmann::json files = nlohmann::json::array();
@@ -151,24 +159,25 @@ void addPacsCommand(CLI::App& app, Registry& r) {
                     std::cout << n.aeTitle << "@" << n.host << ":" << n.port;
                 else
                     std::cout << n.url;
+                if (n.isDimse() && n.tls) std::cout << " (TLS)";
                 std::cout << "  (" << n.source.string() << ")\n";
             }
             return kOk;
         });
     }
     {
-        auto* sub = pacs->add_subcommand("echo", "Check a node answers (C-ECHO)");
+        auto* sub = pacs->add_subcommand("echo", "Check a node answers (C-ECHO; DICOMweb: a QIDO-RS search for one study)");
         auto o = std::make_shared<NodeOptions>();
         addNodeOptions(sub, *o);
         r.add(sub, [o]() -> int {
             const Target t = target(*o);
             echo(t.node, t.settings);
-            std::cout << "node '" << t.node.name << "' answered the C-ECHO\n";
+            std::cout << "node '" << t.node.name << "' answered " << (t.node.isDimse() ? "the C-ECHO" : "a QIDO-RS search") << "\n";
             return kOk;
         });
     }
     {
-        auto* sub = pacs->add_subcommand("find", "Search a node for studies and their series (C-FIND, Study Root)");
+        auto* sub = pacs->add_subcommand("find", "Search a node for studies and their series (C-FIND, Study Root; DICOMweb: QIDO-RS)");
         struct Opts {
             NodeOptions node;
             StudyQuery q;
@@ -233,10 +242,10 @@ void addPacsCommand(CLI::App& app, Registry& r) {
             return kOk;
         });
     }
-    addRetrieveCommand(pacs, r, "get", "Retrieve a study or series by C-GET (over the same association; no inbound port)", false);
+    addRetrieveCommand(pacs, r, "get", "Retrieve a study or series by C-GET (over the same association; no inbound port); DICOMweb: WADO-RS", false);
     addRetrieveCommand(pacs, r, "move", "Retrieve a study or series by C-MOVE to hdrvr's own C-STORE SCP", true);
     {
-        auto* sub = pacs->add_subcommand("send", "Send DICOM files to a node (C-STORE)");
+        auto* sub = pacs->add_subcommand("send", "Send DICOM files to a node (C-STORE; DICOMweb: STOW-RS)");
         struct Opts {
             NodeOptions node;
             std::vector<std::string> files;

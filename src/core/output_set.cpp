@@ -102,8 +102,11 @@ void AtomicFile::write(std::string_view bytes) {
     }
 }
 
-void AtomicFile::commit() {
+void AtomicFile::commit() { commitAs(file_); }
+
+void AtomicFile::commitAs(const fs::path& file) {
     if (fd_ < 0) throw Error("AtomicFile::commit twice or after a failure: " + file_.string());
+    file_ = file;
     // Space a file system only reserves at write-back (delayed allocation) fails here, not at write().
     if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
     const int fd = fd_;

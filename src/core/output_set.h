@@ -38,6 +38,11 @@ public:
 
     void write(std::string_view bytes);
     void commit();
+    // commit() under another name in the same folder: for a file whose name is known only once it
+    // is written (a retrieved DICOM instance, named by the SOP Instance UID inside it).
+    void commitAs(const std::filesystem::path& file);
+    // Where the bytes are until committed (to read them back before choosing the name).
+    const std::filesystem::path& temporaryPath() const { return tmp_; }
 
 private:
     [[noreturn]] void fail(int err);

@@ -19,14 +19,16 @@ target_link_libraries(hdrvr_dicom
   PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog openjp2 hdrvr::warnings)
 add_library(hdrvr::dicom ALIAS hdrvr_dicom)
 
-# hdrvr_dicom_net: the PACS side (site configuration, DIMSE through DCMTK's dcmnet), apart so that
-# what only reads files does not link the network.
+# hdrvr_dicom_net: the PACS side (site configuration, DIMSE through DCMTK's dcmnet, DICOMweb through
+# libcurl), apart so that what only reads files does not link the network. The .deb's runtime
+# dependency on libcurl4 follows from the binary (CPACK_DEBIAN_PACKAGE_SHLIBDEPS).
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/dimse_client.cpp)
+find_package(CURL REQUIRED)
+add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/instance_folder.cpp net/dimse_client.cpp net/dicomweb_client.cpp)
 target_include_directories(hdrvr_dicom_net PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom_net
   PUBLIC hdrvr::core hdrvr::dicom
-  PRIVATE DCMTK::dcmnet DCMTK::dcmdata DCMTK::oflog nlohmann_json::nlohmann_json Threads::Threads hdrvr::warnings)
+  PRIVATE DCMTK::dcmnet DCMTK::dcmdata DCMTK::oflog CURL::libcurl nlohmann_json::nlohmann_json Threads::Threads hdrvr::warnings)
 add_library(hdrvr::dicom_net ALIAS hdrvr_dicom_net)
 
 # Fuzzing build (tests/dicom/CMakeLists.txt): instrument the library for libFuzzer coverage.

@@ -43,5 +43,6 @@ add_dependencies(presets_cli_tests hdrvr)
 # dependency; without it the tests fail and say so).
 find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
 hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp LIBS hdrvr::core OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
-target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")
+find_file(HDRVR_ORTHANC_DICOMWEB libOrthancDicomWeb.so PATHS /usr/share/orthanc/plugins /usr/lib/orthanc NO_DEFAULT_PATH)
+target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_ORTHANC_DICOMWEB="${HDRVR_ORTHANC_DICOMWEB}")
 add_dependencies(pacs_cli_tests hdrvr)

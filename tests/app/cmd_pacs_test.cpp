@@ -142,6 +142,62 @@ TEST(PacsCli, SendFindGetAndMoveByAConfiguredNameGiveTheVolumeOfTheOriginalFiles
     EXPECT_NE(unknown.err.find("'STRANGER'"), std::string::npos) << unknown.err;
 }
 
+TEST(PacsCli, ADicomwebNodeSendsFindsAndGetsAsADimseOneDoes) {
+    const UserConfig config("pacs_web");
+    const hdrvr::test::TempDir work("pacs-cli-web");
+    hdrvr::test::OrthancOptions options;
+    options.dicomweb = true;
+    options.user = "reader";
+    options.password = "pw-of-the-reader";
+    hdrvr::test::OrthancServer orthanc(work.path / "orthanc", "HDRVR", hdrvr::test::freeLoopbackPort(), options);
+    const auto secret = [&](const char* name, const char* text) {
+        const fs::path f = config.dir / "hdrvr" / name;
+        std::ofstream(f) << text << "\n";
+        ::chmod(f.c_str(), 0600);
+    };
+    secret("web.credentials", "reader:pw-of-the-reader");
+    secret("wrong.credentials", "reader:not-the-password");
+    config.write(R"({"timeouts_s": {"connect": 5, "acse": 10, "dimse": 20}, "nodes": [
+                    {"name": "web", "url": ")" + orthanc.dicomwebUrl() + R"(", "credentials": "web.credentials"},
+                    {"name": "wrong", "url": ")" + orthanc.dicomwebUrl() + R"(", "credentials": "wrong.credentials"}]})");
+
+    const auto sent = runHdrvr("pacs send web " + kGe + " --json");
+    ASSERT_EQ(sent.code, 0) << sent.err;
+    EXPECT_EQ(nlohmann::json::parse(sent.out).at("sent"), 28);
+    const auto echo = runHdrvr("pacs echo web");
+    EXPECT_EQ(echo.code, 0) << echo.err;
+    EXPECT_NE(echo.out.find("QIDO-RS"), std::string::npos) << echo.out;
+
+    const auto find = runHdrvr("pacs find web --modality CT --json");
+    ASSERT_EQ(find.code, 0) << find.err;
+    const auto studies = nlohmann::json::parse(find.out).at("studies");
+    ASSERT_EQ(studies.size(), 1u) << find.out;
+    ASSERT_EQ(studies[0].at("series").size(), 1u);
+    EXPECT_EQ(studies[0].at("series")[0].at("instances"), 28);
+    EXPECT_EQ(studies[0].at("series")[0].at("modality"), "CT");
+    EXPECT_FALSE(studies[0].contains("patient_id")) << "PHI only with --show-phi";
+    const std::string study = studies[0].at("study_instance_uid");
+
+    const fs::path got = work.path / "get";
+    const auto get = runHdrvr("pacs get web --study " + study + " --out " + got.string() + " --json");
+    ASSERT_EQ(get.code, 0) << get.err;
+    EXPECT_EQ(nlohmann::json::parse(get.out).at("received"), 28);
+    EXPECT_EQ(importedSha256(got, work.path / "get.nrrd"), importedSha256(kGe, work.path / "direct.nrrd"))
+        << "WADO-RS: the same NRRD as the original files";
+
+    const auto wrong = runHdrvr("pacs find wrong");
+    EXPECT_EQ(wrong.code, 3) << "bad credentials: the node as configured is wrong, exit 3";
+    EXPECT_NE(wrong.err.find("'wrong'"), std::string::npos) << wrong.err;
+    EXPECT_NE(wrong.err.find("authentication failed"), std::string::npos) << wrong.err;
+    EXPECT_EQ(wrong.err.find("not-the-password"), std::string::npos) << wrong.err;
+    const auto unknown = runHdrvr("pacs get web --study 1.2.3.4 --out " + (work.path / "unknown").string());
+    EXPECT_EQ(unknown.code, 3) << unknown.err;
+    EXPECT_NE(unknown.err.find("1.2.3.4"), std::string::npos) << unknown.err;
+    const auto move = runHdrvr("pacs move web --study " + study + " --out " + (work.path / "move").string());
+    EXPECT_EQ(move.code, 3);
+    EXPECT_NE(move.err.find("DIMSE only"), std::string::npos) << move.err;
+}
+
 TEST(PacsCli, AWrongAeTitleAClosedPortAndBadArgumentsHaveTheirExitCodes) {
     const UserConfig config("pacs_fail");
     const hdrvr::test::TempDir work("pacs-cli-fail");

@@ -17,11 +17,12 @@ target_compile_definitions(dicom_tests PRIVATE HDRVR_DCIODVFY="${HDRVR_DCIODVFY}
 # The PACS side against a real archive: Debian's Orthanc (a build dependency), started by the tests
 # on free loopback ports. When it is missing the tests fail and say so; they do not skip.
 find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
+find_file(HDRVR_ORTHANC_DICOMWEB libOrthancDicomWeb.so PATHS /usr/share/orthanc/plugins /usr/lib/orthanc NO_DEFAULT_PATH)
 hdrvr_add_test(dicom_net_tests
-  SOURCES net/pacs_config_test.cpp net/dimse_client_test.cpp
-  LIBS hdrvr::dicom_net hdrvr::dicom DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
+  SOURCES net/pacs_config_test.cpp net/dimse_client_test.cpp net/dicomweb_client_test.cpp
+  LIBS hdrvr::dicom_net hdrvr::dicom DCMTK::dcmdata OpenSSL::SSL OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
-target_compile_definitions(dicom_net_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")
+target_compile_definitions(dicom_net_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_ORTHANC_DICOMWEB="${HDRVR_ORTHANC_DICOMWEB}")
 
 # Fuzzing (optional, clang only): configure a separate build with
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DHDRVR_FUZZ=ON && ninja -C build-fuzz dicom_fuzz

@@ -23,6 +23,9 @@
 #ifndef HDRVR_ORTHANC
 #define HDRVR_ORTHANC ""
 #endif
+#ifndef HDRVR_ORTHANC_DICOMWEB
+#define HDRVR_ORTHANC_DICOMWEB ""
+#endif
 
 namespace hdrvr::test {
 
@@ -97,19 +100,42 @@ inline std::pair<int, std::string> loopbackHttpGet(int port, const std::string& 
     return {std::stoi(resp.substr(9, 3)), body == std::string::npos ? std::string() : resp.substr(body + 4)};
 }
 
+// What an Orthanc is started with beyond the plain DIMSE and HTTP archive.
+struct OrthancOptions {
+    bool dicomweb = false;          // Debian's orthanc-dicomweb plugin at /dicom-web/
+    std::string user, password;     // HTTP basic authentication with this one registered user
+    std::string httpsBundle;        // HTTPS with this PEM (certificate, then its key)
+    // DIMSE over TLS: Orthanc's certificate and key, and the CA its callers' certificates must verify against.
+    std::string dicomTlsCertificate, dicomTlsKey, dicomTlsTrusted;
+};
+
 class OrthancServer {
 public:
     static constexpr const char* kAeTitle = "ORTHANC";
 
     // `hdrvrAet`@127.0.0.1:`hdrvrScpPort` is the modality C-MOVE sends to.
-    OrthancServer(std::filesystem::path dir, const std::string& hdrvrAet, int hdrvrScpPort)
+    OrthancServer(std::filesystem::path dir, const std::string& hdrvrAet, int hdrvrScpPort, const OrthancOptions& options = {})
         : dir_(std::move(dir)),
+          https_(!options.httpsBundle.empty()),
           dicomPort_(freeLoopbackPort({hdrvrScpPort})),
           httpPort_(freeLoopbackPort({hdrvrScpPort, dicomPort_})) {
         namespace fs = std::filesystem;
         fs::create_directories(dir_ / "storage");
         fs::create_directories(dir_ / "index");
-        std::ofstream(dir_ / "orthanc.json") << R"({
+        if (options.dicomweb && (std::string(HDRVR_ORTHANC_DICOMWEB).empty() || !fs::exists(HDRVR_ORTHANC_DICOMWEB)))
+            throw std::runtime_error("Orthanc's DICOMweb plugin is not installed (Debian package 'orthanc-dicomweb')");
+        const auto quoted = [](const std::string& v) { return "\"" + v + "\""; };
+        std::string extra;
+        if (options.dicomweb)
+            extra += "  \"DicomWeb\": {\"Enable\": true, \"Root\": \"/dicom-web/\", \"EnableWado\": false},\n";
+        if (!options.user.empty())
+            extra += "  \"RegisteredUsers\": {" + quoted(options.user) + ": " + quoted(options.password) + "},\n";
+        if (https_) extra += "  \"SslCertificate\": " + quoted(options.httpsBundle) + ",\n";
+        if (!options.dicomTlsCertificate.empty())
+            extra += "  \"DicomTlsEnabled\": true,\n  \"DicomTlsCertificate\": " + quoted(options.dicomTlsCertificate) +
+                     ",\n  \"DicomTlsPrivateKey\": " + quoted(options.dicomTlsKey) + ",\n  \"DicomTlsTrustedCertificates\": " +
+                     quoted(options.dicomTlsTrusted) + ",\n  \"DicomTlsRemoteCertificateRequired\": true,\n";
+        std::ofstream(dir_ / "orthanc.json") << "{\n" << extra << R"(
   "Name": "hdrvr-test",
   "StorageDirectory": ")" << (dir_ / "storage").string() << R"(",
   "IndexDirectory": ")" << (dir_ / "index").string() << R"(",
@@ -127,9 +153,9 @@ public:
   "HttpServerEnabled": true,
   "HttpPort": )" << httpPort_ << R"(,
   "RemoteAccessAllowed": false,
-  "AuthenticationEnabled": false,
-  "SslEnabled": false,
-  "Plugins": [],
+  "AuthenticationEnabled": )" << (options.user.empty() ? "false" : "true") << R"(,
+  "SslEnabled": )" << (https_ ? "true" : "false") << R"(,
+  "Plugins": [)" << (options.dicomweb ? quoted(HDRVR_ORTHANC_DICOMWEB) : "") << R"(],
   "SaveJobs": false,
   "StorageCompression": false,
   "OverwriteInstances": false
@@ -160,7 +186,9 @@ public:
                 pid_ = -1;
                 throw std::runtime_error("Orthanc exited at start; see " + log);
             }
-            if (loopbackHttpGet(httpPort_, "/system").first == 200) return;
+            // Over HTTPS (or with authentication) the plain GET gets no 200; a listening port is enough.
+            const int code = loopbackHttpGet(httpPort_, "/system").first;
+            if (code == 200 || code == 401 || (https_ && portListening(httpPort_))) return;
             std::this_thread::sleep_for(std::chrono::milliseconds(100));
         }
         kill();
@@ -179,9 +207,23 @@ public:
     int httpPort() const { return httpPort_; }
     std::string node() const { return std::string(kAeTitle) + "@127.0.0.1:" + std::to_string(dicomPort_); }
     std::pair<int, std::string> get(const std::string& path) const { return loopbackHttpGet(httpPort_, path); }
+    // The DICOMweb base URL (with the plugin enabled).
+    std::string dicomwebUrl() const { return std::string(https_ ? "https" : "http") + "://127.0.0.1:" + std::to_string(httpPort_) + "/dicom-web"; }
 
 private:
+    static bool portListening(int port) {
+        const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        a.sin_port = htons(static_cast<uint16_t>(port));
+        const bool ok = s >= 0 && ::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+        if (s >= 0) ::close(s);
+        return ok;
+    }
+
     std::filesystem::path dir_;
+    bool https_;
     int dicomPort_, httpPort_;
     pid_t pid_ = -1;
 };

@@ -3,6 +3,8 @@
 #include "core/error.h"
 #include "dicom/dcmtk_io.h"
 #include "dicom/dicom_file_writer.h"
+#include "dicom/net/dicomweb_client.h"
+#include "dicom/net/instance_folder.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -69,17 +71,6 @@ std::string statusText(Uint16 status) {
     char b[8];
     std::snprintf(b, sizeof b, "%04X", status);
     return std::string("0x") + b;
-}
-
-// A UID as a file name: digits and dots only, 1..64 characters (PS3.5 §9.1), so an archive cannot
-// name a file outside the folder ("../x") or a hidden one.
-bool isUid(const std::string& s) {
-    return !s.empty() && s.size() <= 64 && s.front() != '.' &&
-           std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || c == '.'; });
-}
-
-void checkUid(const std::string& uid, const std::string& what) {
-    if (!isUid(uid)) throw InputError(what + " '" + uid + "' is not a DICOM UID (digits and dots, at most 64)");
 }
 
 std::string text(DcmItem* ds, const DcmTagKey& tag) {
@@ -228,7 +219,7 @@ struct InstanceWriter {
         }
         const E_TransferSyntax xfer = incoming->getOriginalXfer();
         DcmFileFormat ff(incoming, OFFalse);  // takes ownership
-        const fs::path file = dir / (uid + ".dcm");
+        const fs::path file = instancePath(dir, uid);
         try {
             writeDicomFileAtomically(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, file);
         } catch (const std::exception& e) {
@@ -265,18 +256,6 @@ std::unique_ptr<DcmDataset> keys(const char* level) {
 
 void put(DcmDataset& ds, const DcmTagKey& tag, const std::string& value) { ds.putAndInsertString(tag, value.c_str()); }
 
-std::string dateKey(const StudyQuery& q) {
-    const auto check = [](const std::string& d, const char* what) {
-        if (!d.empty() && (d.size() != 8 || !std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; })))
-            throw InputError(std::string("study date ") + what + " '" + d + "' is not a date YYYYMMDD");
-    };
-    check(q.dateFrom, "from");
-    check(q.dateTo, "to");
-    if (q.dateFrom.empty() && q.dateTo.empty()) return {};
-    if (q.dateFrom == q.dateTo) return q.dateFrom;
-    return q.dateFrom + "-" + q.dateTo;  // PS3.4 C.2.2.2.5 range matching, either end open
-}
-
 // Runs one C-FIND on an open association, calling `each` for every match (false: cancel).
 void runFind(Scu& scu, DcmDataset& query, const std::function<bool(DcmDataset&)>& each) {
     const T_ASC_PresentationContextID id = scu.context(UID_FINDStudyRootQueryRetrieveInformationModel, "C-FIND (Study Root)");
@@ -311,9 +290,7 @@ std::vector<SeriesMatch> findSeries(Scu& scu, const std::string& studyUid, const
         if (!m.seriesInstanceUid.empty()) out.push_back(std::move(m));
         return true;
     });
-    std::sort(out.begin(), out.end(), [](const SeriesMatch& a, const SeriesMatch& b) {
-        return std::pair(a.seriesNumber.value_or(0), a.seriesInstanceUid) < std::pair(b.seriesNumber.value_or(0), b.seriesInstanceUid);
-    });
+    sortSeries(out);
     return out;
 }
 
@@ -358,7 +335,7 @@ RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::stri
             if (!isUid(uid)) throw InputError("the archive listed an instance whose SOP Instance UID '" + uid + "' is not a UID");
             ++plan.result.expected;
             std::error_code ec;
-            if (fs::is_regular_file(outDir / (uid + ".dcm"), ec))
+            if (fs::is_regular_file(instancePath(outDir, uid), ec))
                 ++plan.result.present;
             else {
                 missing[series].push_back(uid);
@@ -387,19 +364,13 @@ RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::stri
     return plan;
 }
 
-void createFolder(const fs::path& dir) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir)) throw OutputError("cannot create folder " + dir.string() + ": " + ec.message());
-}
-
 // What a retrieve must end with: every instance the archive listed is in the folder.
 void checkComplete(const PacsNode& node, const RetrievePlan& plan, const fs::path& outDir, const std::string& service,
                    Uint16 status, const std::string& writeError) {
     std::int64_t missing = 0;
     for (const std::string& uid : plan.wanted) {
         std::error_code ec;
-        if (!fs::is_regular_file(outDir / (uid + ".dcm"), ec)) ++missing;
+        if (!fs::is_regular_file(instancePath(outDir, uid), ec)) ++missing;
     }
     if (missing == 0) return;
     if (!writeError.empty()) throw OutputError(describe(node) + ": " + service + ": " + writeError);
@@ -412,7 +383,7 @@ void checkComplete(const PacsNode& node, const RetrievePlan& plan, const fs::pat
 void checkRetrieveArguments(const std::string& studyUid, const std::string& seriesUid, const fs::path& outDir) {
     checkUid(studyUid, "study instance UID");
     if (!seriesUid.empty()) checkUid(seriesUid, "series instance UID");
-    createFolder(outDir);
+    createInstanceFolder(outDir);
 }
 
 // Opens the association of a retrieve (C-FIND to list the instances, and the retrieve's own
@@ -512,6 +483,7 @@ private:
 }  // namespace
 
 void echo(const PacsNode& node, const DimseSettings& settings) {
+    if (!node.isDimse()) return dicomweb::echo(node, settings.timeouts);
     Scu scu(node, settings);
     scu.add(UID_VerificationSOPClass, kUncompressed);
     scu.connect();
@@ -522,8 +494,9 @@ void echo(const PacsNode& node, const DimseSettings& settings) {
 
 FindResult findStudies(const PacsNode& node, const DimseSettings& settings, const StudyQuery& query, bool withSeries,
                        size_t maxStudies) {
+    if (!node.isDimse()) return dicomweb::findStudies(node, settings.timeouts, query, withSeries, maxStudies);
     if (!query.studyInstanceUid.empty()) checkUid(query.studyInstanceUid, "study instance UID");
-    const std::string date = dateKey(query);
+    const std::string date = studyDateKey(query);
     Scu scu(node, settings);
     scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
     scu.connect();
@@ -555,9 +528,7 @@ FindResult findStudies(const PacsNode& node, const DimseSettings& settings, cons
         if (!m.studyInstanceUid.empty()) out.studies.push_back(std::move(m));
         return true;
     });
-    std::sort(out.studies.begin(), out.studies.end(), [](const StudyMatch& a, const StudyMatch& b) {
-        return std::pair(a.studyDate, a.studyInstanceUid) < std::pair(b.studyDate, b.studyInstanceUid);
-    });
+    sortStudies(out.studies);
     if (withSeries)
         for (StudyMatch& s : out.studies) s.series = findSeries(scu, s.studyInstanceUid, query.modality);
     scu.release();
@@ -566,6 +537,7 @@ FindResult findStudies(const PacsNode& node, const DimseSettings& settings, cons
 
 RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
                         const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
+    if (!node.isDimse()) return dicomweb::retrieve(node, settings.timeouts, studyUid, seriesUid, outDir, progress);
     checkRetrieveArguments(studyUid, seriesUid, outDir);
     Scu scu(node, settings);
     addStorageContexts(scu, ASC_SC_ROLE_SCP);  // C-GET: the archive's C-STORE sub-operations come to us
@@ -595,6 +567,8 @@ RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, con
 
 RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
                          const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
+    if (!node.isDimse())
+        throw InputError(describe(node) + " is a DICOMweb node (" + node.url + "): C-MOVE is DIMSE only; retrieve it with get (WADO-RS)");
     checkRetrieveArguments(studyUid, seriesUid, outDir);
     MoveScu scu(node, settings);
     RetrievePlan plan = openRetrieve(scu, UID_MOVEStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);
@@ -636,49 +610,11 @@ RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, co
 
 SendResult sendFiles(const PacsNode& node, const DimseSettings& settings, const std::vector<fs::path>& inputs,
                      const ProgressCallback& progress) {
-    registerDecoders();
-    std::vector<fs::path> files;
-    for (const fs::path& in : inputs) {
-        std::error_code ec;
-        if (fs::is_directory(in, ec)) {
-            std::vector<fs::path> found;
-            for (auto it = fs::recursive_directory_iterator(in, fs::directory_options::skip_permission_denied, ec);
-                 !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-                if (it->is_regular_file(ec)) found.push_back(it->path());
-            if (ec) throw InputError("cannot read folder " + in.string() + ": " + ec.message());
-            std::sort(found.begin(), found.end());
-            files.insert(files.end(), found.begin(), found.end());
-        } else if (fs::is_regular_file(in, ec)) {
-            files.push_back(in);
-        } else {
-            throw InputError("cannot send " + in.string() + ": no such file or folder");
-        }
-    }
-    struct Item {
-        fs::path file;
-        std::string sopClass, transferSyntax;
-    };
+    if (!node.isDimse()) return dicomweb::sendFiles(node, settings.timeouts, inputs, progress);
     SendResult out;
-    std::vector<Item> items;
+    const std::vector<SendItem> items = collectSendItems(inputs, out);
     std::set<std::pair<std::string, std::string>> kinds;
-    for (const fs::path& f : files) {
-        DcmFileFormat ff;
-        // Headers only: pixel data (anything over 4 KiB) is read when the instance is sent.
-        if (ff.loadFile(f.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect).bad()) {
-            out.skipped.push_back(f.string() + ": not DICOM");
-            continue;
-        }
-        Item it{f, text(ff.getMetaInfo(), DCM_MediaStorageSOPClassUID), text(ff.getMetaInfo(), DCM_TransferSyntaxUID)};
-        if (it.sopClass.empty()) it.sopClass = text(ff.getDataset(), DCM_SOPClassUID);
-        if (it.transferSyntax.empty()) it.transferSyntax = DcmXfer(ff.getDataset()->getOriginalXfer()).getXferID();
-        if (it.sopClass == UID_MediaStorageDirectoryStorage || it.sopClass.empty() || text(ff.getDataset(), DCM_SOPInstanceUID).empty()) {
-            out.skipped.push_back(f.string() + ": not a DICOM instance (no SOP class or instance UID, or a DICOMDIR)");
-            continue;
-        }
-        kinds.insert({it.sopClass, it.transferSyntax});
-        items.push_back(std::move(it));
-    }
-    if (items.empty()) throw InputError("nothing to send: no DICOM instance among the " + std::to_string(files.size()) + " files given");
+    for (const SendItem& it : items) kinds.insert({it.sopClass, it.transferSyntax});
     if (kinds.size() > 127)
         throw InputError("the files hold " + std::to_string(kinds.size()) +
                          " kinds of SOP class and transfer syntax; one association carries at most 127: send them in parts");
@@ -696,7 +632,7 @@ SendResult sendFiles(const PacsNode& node, const DimseSettings& settings, const 
     const auto total = static_cast<std::int64_t>(items.size());
     for (size_t i = 0; i < items.size(); ++i) {
         if (progress && !progress("send", static_cast<std::int64_t>(i), total, "instances")) throw Cancelled();
-        const Item& it = items[i];
+        const SendItem& it = items[i];
         T_ASC_PresentationContextID id = scu.findPresentationContextID(it.sopClass.c_str(), it.transferSyntax.c_str());
         if (id == 0) id = scu.findAnyPresentationContextID(it.sopClass.c_str(), it.transferSyntax.c_str());
         if (id == 0) {

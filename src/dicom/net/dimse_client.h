@@ -13,6 +13,10 @@
 // (a temporary sibling renamed into place once written and synced): a retrieve that fails or is
 // cancelled leaves only complete instances, and the next retrieve of the same study or series into
 // the same folder asks the archive only for the instances not there yet.
+//
+// A DICOMweb node (an http(s):// URL) is served by the same calls through dicomweb_client.h:
+// echo by a QIDO-RS search, findStudies by QIDO-RS, getStudy by WADO-RS, sendFiles by STOW-RS;
+// moveStudy throws InputError (C-MOVE is DIMSE only).
 #include "core/progress.h"
 #include "dicom/net/pacs_config.h"
 

@@ -31,20 +31,20 @@ std::string octalMode(unsigned mode) {
 
 // The credentials file must be the user's own and closed to group and others: a password that any
 // local account can read is no secret (the same rule ssh applies to its keys).
-fs::path checkedCredentials(const fs::path& file, const std::string& node, const fs::path& config) {
+fs::path checkedPrivateFile(const fs::path& file, const std::string& node, const fs::path& config, const char* kind) {
     struct stat st {};
     if (::stat(file.c_str(), &st) != 0)
-        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': credentials file " + file.string() +
+        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': " + kind + " file " + file.string() +
                          " cannot be read: " + std::strerror(errno));
     if (!S_ISREG(st.st_mode))
-        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': credentials file " + file.string() +
+        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': " + kind + " file " + file.string() +
                          " is not a regular file");
     if (st.st_uid != ::geteuid())
-        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': credentials file " + file.string() +
+        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': " + kind + " file " + file.string() +
                          " belongs to uid " + std::to_string(st.st_uid) + ", not to this user (uid " +
                          std::to_string(::geteuid()) + ")");
     if ((st.st_mode & 077u) != 0)
-        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': credentials file " + file.string() +
+        throw InputError("PACS configuration " + config.string() + ": node '" + node + "': " + kind + " file " + file.string() +
                          " has mode " + octalMode(st.st_mode) +
                          ": it must be readable by its owner only (chmod 600)");
     return file;
@@ -65,8 +65,13 @@ void checkHost(const std::string& host, const std::string& what) {
 }
 
 void checkUrl(const std::string& url, const std::string& what) {
-    if (url.rfind("http://", 0) != 0 && url.rfind("https://", 0) != 0)
-        throw InputError(what + " '" + url + "' is not an http:// or https:// URL");
+    const size_t scheme = url.rfind("http://", 0) == 0 ? 7 : url.rfind("https://", 0) == 0 ? 8 : 0;
+    if (scheme == 0) throw InputError(what + " '" + url + "' is not an http:// or https:// URL");
+    // A password in the URL would be shown wherever the URL is (hdrvr pacs nodes, error messages).
+    const std::string authority = url.substr(scheme, url.find('/', scheme) - scheme);
+    if (authority.find('@') != std::string::npos)
+        throw InputError(what + ": a URL with a user name or password in it is refused: put them in a credentials file");
+    if (authority.empty()) throw InputError(what + " '" + url + "' has no host");
 }
 
 std::string stringField(const json& o, const char* key, const std::string& what) {
@@ -100,7 +105,7 @@ PacsNode parseNode(const json& o, const fs::path& file) {
     const std::string what = where + ": node '" + n.name + "'";
     if (n.name.empty() || n.name.find_first_of("@:/ ") != std::string::npos)
         throw InputError(what + ": a node's name is not empty and has no '@', ':', '/' or space");
-    rejectUnknown(o, {"name", "ae_title", "host", "port", "url", "credentials", "description"}, what);
+    rejectUnknown(o, {"name", "ae_title", "host", "port", "url", "credentials", "tls", "description"}, what);
     const bool dimse = o.contains("ae_title") || o.contains("host") || o.contains("port");
     if (dimse && o.contains("url")) throw InputError(what + ": has both a DICOMweb 'url' and DIMSE 'ae_title'/'host'/'port'");
     if (o.contains("url")) {
@@ -118,7 +123,32 @@ PacsNode parseNode(const json& o, const fs::path& file) {
     if (o.contains("credentials")) {
         fs::path c = stringField(o, "credentials", what);
         if (c.is_relative()) c = file.parent_path() / c;
-        n.credentials = checkedCredentials(c, n.name, file);
+        n.credentials = checkedPrivateFile(c, n.name, file, "credentials");
+    }
+    if (o.contains("tls")) {
+        const json& t = o.at("tls");
+        const std::string tw = what + ": tls";
+        if (!t.is_object()) throw InputError(tw + " is " + t.dump() + ", expected an object");
+        rejectUnknown(t, {"ca_file", "certificate", "private_key"}, tw);
+        const auto path = [&](const char* key) {
+            if (!t.contains(key)) return fs::path();
+            fs::path p = stringField(t, key, tw);
+            if (p.is_relative()) p = file.parent_path() / p;
+            std::error_code ec;
+            if (!fs::is_regular_file(p, ec)) throw InputError(tw + "." + key + ": " + p.string() + " is not a file");
+            return p;
+        };
+        PacsTls tls{path("ca_file"), path("certificate"), path("private_key")};
+        if (tls.certificate.empty() != tls.privateKey.empty())
+            throw InputError(tw + ": 'certificate' and 'private_key' go together (hdrvr's own certificate and its key)");
+        if (!n.isDimse() && !tls.certificate.empty())
+            throw InputError(tw + ": a DICOMweb node takes only 'ca_file' (https verifies the server)");
+        if (!n.isDimse() && n.url.rfind("https://", 0) != 0)
+            throw InputError(tw + ": the url '" + n.url + "' is http://, not https://");
+        if (n.isDimse() && tls.caFile.empty())
+            throw InputError(tw + ": a DIMSE node over TLS needs 'ca_file', the certificates its archive's is verified against");
+        if (!tls.privateKey.empty()) checkedPrivateFile(tls.privateKey, n.name, file, "private key");
+        n.tls = std::move(tls);
     }
     return n;
 }
@@ -181,6 +211,7 @@ PacsNode resolveNode(const PacsConfig& config, const std::string& spec) {
     PacsNode n;
     n.name = spec;
     if (spec.rfind("http://", 0) == 0 || spec.rfind("https://", 0) == 0) {
+        checkUrl(spec, "node");
         n.url = spec;
         return n;
     }

@@ -11,19 +11,37 @@
 //     "timeouts_s": {"connect": 10, "acse": 30, "dimse": 60},
 //     "nodes": [
 //       {"name": "archive", "ae_title": "ORTHANC", "host": "pacs.example.org", "port": 4242},
-//       {"name": "web", "url": "https://pacs.example.org/dicom-web", "credentials": "web.credentials"}
+//       {"name": "web", "url": "https://pacs.example.org/dicom-web", "credentials": "web.credentials",
+//        "tls": {"ca_file": "site-ca.pem"}},
+//       {"name": "secure", "ae_title": "ORTHANC", "host": "pacs.example.org", "port": 2762,
+//        "tls": {"ca_file": "site-ca.pem", "certificate": "hdrvr.pem", "private_key": "hdrvr.key"}}
 //     ]
 //   }
 //
 // Credentials are never inline: "credentials" names a file (relative to the configuration file's
 // folder) that must belong to the user and be readable by nobody else (mode 0600 or stricter);
-// anything else is refused, naming the file and its mode.
+// anything else is refused, naming the file and its mode. For a DICOMweb node the file holds one
+// line, either "USER:PASSWORD" (HTTP basic authentication, RFC 7617) or "Bearer TOKEN" (RFC 6750).
+//
+// "tls": on a DIMSE node, the association runs over TLS (DICOM PS3.15 Annex B), the archive's
+// certificate verified against "ca_file"; "certificate" and "private_key" (PEM) are hdrvr's own,
+// for an archive that asks for one. On a DICOMweb node only "ca_file" applies: https always
+// verifies the server's certificate and host name, against the system's CA store or, when given,
+// "ca_file" (a site CA). Paths are relative to the configuration file's folder; the private key
+// must be the user's own and closed to others, as a credentials file. There is no way to turn
+// verification off.
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace hdrvr::dicom::net {
+
+struct PacsTls {
+    std::filesystem::path caFile;       // PEM certificates to verify the peer with; empty: the system's store
+    std::filesystem::path certificate;  // hdrvr's own certificate (PEM); empty: none offered
+    std::filesystem::path privateKey;   // its key (PEM), mode 0600 or stricter
+};
 
 struct PacsNode {
     std::string name;     // how the user names it ("archive"); for an inline node, the text given
@@ -33,6 +51,7 @@ struct PacsNode {
     std::string url;      // DICOMweb base URL (http:// or https://); empty for a DIMSE node
     std::filesystem::path credentials;  // absolute; empty when the node needs none
     std::filesystem::path source;       // the configuration file it came from; empty when inline
+    std::optional<PacsTls> tls;         // DIMSE: the association runs over TLS; DICOMweb: a site CA for https
 
     bool isDimse() const { return url.empty(); }
 };

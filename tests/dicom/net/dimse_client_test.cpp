@@ -6,10 +6,9 @@
 #include "dicom/net/dimse_client.h"
 
 #include "core/error.h"
-#include "dicom/series_scanner.h"
-#include "dicom/volume_loader.h"
 #include "support/dicom_files.h"
 #include "support/orthanc_server.h"
+#include "support/retrieved_folder.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -27,34 +26,14 @@ namespace fs = std::filesystem;
 using namespace hdrvr::dicom::net;
 using hdrvr::test::OrthancServer;
 using hdrvr::test::TempDir;
+using hdrvr::test::tagOf;
+using hdrvr::test::ctVolumeOf;
 
 const fs::path kGe = fs::path(hdrvr::test::sharedData()) / "ct_head_ge_tilt_varspacing" / "dicom";
 const fs::path kJpegLs = fs::path(hdrvr::test::sharedData()) / "ct_head_philips_compressed_derived" / "jpegls_lossless_1.2.840.10008.1.2.4.80";
 const fs::path kMixed = fs::path(hdrvr::test::sharedData()) / "ct_head_philips_mixed_series" / "dicom";
 
-std::string tag(const fs::path& file, const DcmTagKey& key, bool meta = false) {
-    DcmFileFormat ff;
-    EXPECT_TRUE(ff.loadFile(file.c_str()).good()) << file;
-    OFString v;
-    (meta ? static_cast<DcmItem*>(ff.getMetaInfo()) : ff.getDataset())->findAndGetOFString(key, v);
-    return v.c_str();
-}
-
-fs::path firstFile(const fs::path& dir) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    return files.at(0);
-}
-
-// The volume the importer makes of the first CT series in `dir`.
-std::vector<float> volumeOf(const fs::path& dir) {
-    const auto scan = hdrvr::dicom::scanSeries(dir);
-    for (const auto& s : scan.series)
-        if (s.modality == "CT" && s.slices > 1) return hdrvr::dicom::loadSeries(s).volume.hu;
-    ADD_FAILURE() << "no CT series in " << dir;
-    return {};
-}
+fs::path firstFile(const fs::path& dir) { return hdrvr::test::filesIn(dir).at(0); }
 
 std::vector<std::string> entries(const fs::path& dir) {
     std::vector<std::string> out;
@@ -80,7 +59,7 @@ protected:
         const SendResult sent = sendFiles(node, settings, {folder});
         EXPECT_EQ(sent.sent, expected);
         EXPECT_EQ(sent.failed, 0);
-        return tag(firstFile(folder), DCM_StudyInstanceUID);
+        return tagOf(firstFile(folder), DCM_StudyInstanceUID);
     }
     int orthancInstances() const {
         const auto [code, body] = orthanc.get("/statistics");
@@ -104,7 +83,7 @@ TEST_F(DimseClient, SendsFindsAndRetrievesByGetAndMoveTheSameVolume) {
     EXPECT_EQ(s.studyInstanceUid, study);
     EXPECT_EQ(s.instances, 28);
     ASSERT_EQ(s.series.size(), 1u);
-    EXPECT_EQ(s.series[0].seriesInstanceUid, tag(firstFile(kGe), DCM_SeriesInstanceUID));
+    EXPECT_EQ(s.series[0].seriesInstanceUid, tagOf(firstFile(kGe), DCM_SeriesInstanceUID));
     EXPECT_EQ(s.series[0].modality, "CT");
     EXPECT_EQ(s.series[0].instances, 28);
     q.modality = "MR";
@@ -114,7 +93,7 @@ TEST_F(DimseClient, SendsFindsAndRetrievesByGetAndMoveTheSameVolume) {
     q.dateTo = "19000102";
     EXPECT_TRUE(findStudies(node, settings, q, false).studies.empty()) << "no study in 1900";
 
-    const std::vector<float> direct = volumeOf(kGe);
+    const std::vector<float> direct = ctVolumeOf(kGe);
     ASSERT_FALSE(direct.empty());
     const fs::path got = dir.path / "get";
     const RetrieveResult g = getStudy(node, settings, study, "", got);
@@ -122,12 +101,12 @@ TEST_F(DimseClient, SendsFindsAndRetrievesByGetAndMoveTheSameVolume) {
     EXPECT_EQ(g.received, 28);
     EXPECT_EQ(g.present, 0);
     EXPECT_EQ(entries(got).size(), 28u);
-    EXPECT_TRUE(volumeOf(got) == direct) << "C-GET gives the voxels of the original files";
+    EXPECT_TRUE(ctVolumeOf(got) == direct) << "C-GET gives the voxels of the original files";
 
     const fs::path moved = dir.path / "move";
     const RetrieveResult m = moveStudy(node, settings, study, s.series[0].seriesInstanceUid, moved);
     EXPECT_EQ(m.received, 28);
-    EXPECT_TRUE(volumeOf(moved) == direct) << "C-MOVE gives the voxels of the original files";
+    EXPECT_TRUE(ctVolumeOf(moved) == direct) << "C-MOVE gives the voxels of the original files";
 
     // A second retrieve into a complete folder asks for nothing.
     const RetrieveResult again = getStudy(node, settings, study, "", got);
@@ -139,9 +118,9 @@ TEST_F(DimseClient, ACompressedSeriesComesInItsOwnTransferSyntax) {
     const std::string study = store(kJpegLs, 28);
     const fs::path got = dir.path / "get";
     EXPECT_EQ(getStudy(node, settings, study, "", got).received, 28);
-    EXPECT_EQ(tag(firstFile(got), DCM_TransferSyntaxUID, true), UID_JPEGLSLosslessTransferSyntax)
+    EXPECT_EQ(tagOf(firstFile(got), DCM_TransferSyntaxUID, true), UID_JPEGLSLosslessTransferSyntax)
         << "JPEG-LS was proposed, so Orthanc sends what it holds without transcoding";
-    EXPECT_TRUE(volumeOf(got) == volumeOf(kJpegLs));
+    EXPECT_TRUE(ctVolumeOf(got) == ctVolumeOf(kJpegLs));
 }
 
 TEST_F(DimseClient, AnArchiveKilledMidRetrieveLeavesOnlyCompleteInstancesAndTheRerunFetchesTheRest) {
@@ -165,13 +144,13 @@ TEST_F(DimseClient, AnArchiveKilledMidRetrieveLeavesOnlyCompleteInstancesAndTheR
     EXPECT_EQ(left.size(), 5u) << "only the five complete instances, no temporary file";
     for (const auto& name : left) {
         EXPECT_EQ(name.front() != '.' && name.size() > 4 && name.substr(name.size() - 4) == ".dcm", true) << name;
-        EXPECT_EQ(tag(got / name, DCM_SOPInstanceUID) + ".dcm", name) << "a complete, readable instance";
+        EXPECT_EQ(tagOf(got / name, DCM_SOPInstanceUID) + ".dcm", name) << "a complete, readable instance";
     }
     orthanc.start();
     const RetrieveResult rerun = getStudy(node, settings, study, "", got);
     EXPECT_EQ(rerun.present, 5);
     EXPECT_EQ(rerun.received, 23) << "the complete instances are not fetched again";
-    EXPECT_TRUE(volumeOf(got) == volumeOf(kGe));
+    EXPECT_TRUE(ctVolumeOf(got) == ctVolumeOf(kGe));
 }
 
 TEST_F(DimseClient, ACancelledGetOrMoveThrowsCancelledAndLeavesOnlyCompleteInstances) {
@@ -184,7 +163,7 @@ TEST_F(DimseClient, ACancelledGetOrMoveThrowsCancelledAndLeavesOnlyCompleteInsta
             << (move ? "C-MOVE" : "C-GET");
         const auto left = entries(out);
         EXPECT_EQ(left.size(), 3u) << (move ? "C-MOVE" : "C-GET") << ": the three complete instances, no temporary file";
-        for (const auto& name : left) EXPECT_EQ(tag(out / name, DCM_SOPInstanceUID) + ".dcm", name);
+        for (const auto& name : left) EXPECT_EQ(tagOf(out / name, DCM_SOPInstanceUID) + ".dcm", name);
     }
     echo(node, settings);  // the archive is well after the cancels
     const RetrieveResult rest = moveStudy(node, settings, study, "", dir.path / "move");

@@ -70,6 +70,28 @@ TEST(PacsConfig, ACredentialsFileOthersCanReadIsRefusedNamingItsMode) {
     EXPECT_NE(errorOf({config}).find("cannot be read"), std::string::npos);
 }
 
+TEST(PacsConfig, TlsFilesAreResolvedAgainstTheConfigurationAndTheKeyMustBePrivate) {
+    const TempDir dir("pacs-tls");
+    const fs::path config = dir.path / "pacs.json";
+    write(config, R"({"nodes": [{"name": "secure", "ae_title": "ORTHANC", "host": "127.0.0.1", "port": 2762,
+                     "tls": {"ca_file": "ca.pem", "certificate": "me.pem", "private_key": "me.key"}},
+                    {"name": "web", "url": "https://pacs.example.org/dicom-web", "tls": {"ca_file": "ca.pem"}}]})");
+    for (const char* f : {"ca.pem", "me.pem", "me.key"}) write(dir.path / f, "PEM\n");
+    ::chmod((dir.path / "me.key").c_str(), 0644);
+    const std::string e = errorOf({config});
+    EXPECT_NE(e.find("private key file"), std::string::npos) << e;
+    EXPECT_NE(e.find("0644"), std::string::npos) << e;
+    ::chmod((dir.path / "me.key").c_str(), 0600);
+    const PacsConfig c = loadPacsConfig({config});
+    ASSERT_EQ(c.nodes.size(), 2u);
+    ASSERT_TRUE(c.nodes[0].tls.has_value());
+    EXPECT_EQ(c.nodes[0].tls->caFile, dir.path / "ca.pem");
+    EXPECT_EQ(c.nodes[0].tls->privateKey, dir.path / "me.key");
+    ASSERT_TRUE(c.nodes[1].tls.has_value());
+    EXPECT_TRUE(c.nodes[1].tls->certificate.empty());
+    EXPECT_THROW(resolveNode(c, "https://user:secret@pacs/dicom-web"), hdrvr::InputError) << "no password in a URL";
+}
+
 TEST(PacsConfig, BadFieldsAreNamedWithTheFile) {
     const TempDir dir("pacs-bad");
     const fs::path f = dir.path / "pacs.json";
@@ -82,6 +104,13 @@ TEST(PacsConfig, BadFieldsAreNamedWithTheFile) {
         {R"({"nodes": [{"name": "a", "url": "ftp://x"}]})", "not an http"},
         {R"({"nodes": [{"name": "a", "url": "http://x"}, {"name": "a", "url": "http://y"}]})", "defined twice"},
         {R"({"nodes": [{"name": "a", "url": "http://x", "password": "secret"}]})", "unknown field 'password'"},
+        {R"({"nodes": [{"name": "a", "url": "https://user:pw@x/dicom-web"}]})", "credentials file"},
+        {R"({"nodes": [{"name": "a", "url": "http://x", "tls": {"ca_file": "pacs.json"}}]})", "is http://, not https://"},
+        {R"({"nodes": [{"name": "a", "url": "https://x", "tls": {"ca_file": "missing.pem"}}]})", "is not a file"},
+        {R"({"nodes": [{"name": "a", "url": "https://x", "tls": {"verify": false}}]})", "unknown field 'verify'"},
+        {R"({"nodes": [{"name": "a", "ae_title": "X", "host": "h", "port": 1, "tls": {}}]})", "needs 'ca_file'"},
+        {R"({"nodes": [{"name": "a", "ae_title": "X", "host": "h", "port": 1, "tls": {"ca_file": "pacs.json", "certificate": "pacs.json"}}]})",
+         "go together"},
         {R"({"timeouts_s": {"connect": -1}})", "not a timeout"},
         {R"({"ae_title": ""})", "not an AE title"},
         {R"({"nodes": )", "not JSON"},
@@ -96,7 +125,7 @@ TEST(PacsConfig, BadFieldsAreNamedWithTheFile) {
 
 TEST(PacsConfig, ANodeIsAConfiguredNameOrInline) {
     PacsConfig c;
-    c.nodes.push_back({"archive", "MAIN", "pacs", 104, "", {}, {}});
+    c.nodes.push_back({"archive", "MAIN", "pacs", 104, "", {}, {}, {}});
     EXPECT_EQ(resolveNode(c, "archive").aeTitle, "MAIN");
     const PacsNode inl = resolveNode(c, "ORTHANC@127.0.0.1:4242");
     EXPECT_EQ(inl.aeTitle, "ORTHANC");
