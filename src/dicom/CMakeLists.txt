@@ -28,7 +28,7 @@ add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/instance_folder.cpp n
 target_include_directories(hdrvr_dicom_net PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom_net
   PUBLIC hdrvr::core hdrvr::dicom
-  PRIVATE DCMTK::dcmnet DCMTK::dcmdata DCMTK::oflog CURL::libcurl nlohmann_json::nlohmann_json Threads::Threads hdrvr::warnings)
+  PRIVATE DCMTK::dcmnet DCMTK::dcmtls DCMTK::dcmdata DCMTK::oflog CURL::libcurl nlohmann_json::nlohmann_json Threads::Threads hdrvr::warnings)
 add_library(hdrvr::dicom_net ALIAS hdrvr_dicom_net)
 
 # Fuzzing build (tests/dicom/CMakeLists.txt): instrument the library for libFuzzer coverage.

@@ -13,6 +13,7 @@
 #include <dcmtk/dcmnet/diutil.h>
 #include <dcmtk/dcmnet/scp.h>
 #include <dcmtk/dcmnet/scu.h>
+#include <dcmtk/dcmtls/tlslayer.h>
 
 #include <algorithm>
 #include <atomic>
@@ -95,9 +96,41 @@ std::optional<int> number(DcmItem* ds, const DcmTagKey& tag) {
 // Pending statuses of C-FIND, C-GET and C-MOVE (PS3.4 C.4.1.1.4, C.4.2.1.5, C.4.3.1.4).
 bool isPending(Uint16 s) { return s == STATUS_Pending || s == 0xFF01; }
 
-class Scu : public DcmSCU {
+// DIMSE over TLS (PS3.15 Annex B.1, the BCP 195 profile): the archive's certificate verified
+// against the node's tls.ca_file; hdrvr's own certificate offered when configured. A base of the
+// Scu, declared before DcmSCU, so that the layer outlives the association and network DcmSCU
+// drops in its destructor.
+class TlsLayer {
+protected:
+    explicit TlsLayer(const PacsNode& node) {
+        if (!node.tls) return;
+        const auto fail = [&](const std::string& what, const OFCondition& c) {
+            throw InputError("node '" + node.name + "': TLS: " + what + ": " + c.text());
+        };
+        layer_ = std::make_unique<DcmTLSTransportLayer>(NET_REQUESTOR, nullptr, OFTrue);
+        if (!*layer_) throw Error("node '" + node.name + "': TLS: DCMTK cannot set up OpenSSL");
+        OFCondition c = layer_->setTLSProfile(TSP_Profile_BCP195);
+        if (c.good()) c = layer_->activateCipherSuites();
+        if (c.bad()) fail("cannot activate the BCP 195 cipher suites", c);
+        c = layer_->addTrustedCertificateFile(node.tls->caFile.c_str(), DCF_Filetype_PEM);
+        if (c.bad()) fail("tls.ca_file " + node.tls->caFile.string() + " holds no PEM certificate", c);
+        if (!node.tls->certificate.empty()) {
+            c = layer_->setPrivateKeyFile(node.tls->privateKey.c_str(), DCF_Filetype_PEM);
+            if (c.bad()) fail("tls.private_key " + node.tls->privateKey.string() + " is not a PEM private key", c);
+            c = layer_->setCertificateFile(node.tls->certificate.c_str(), DCF_Filetype_PEM);
+            if (c.bad()) fail("tls.certificate " + node.tls->certificate.string() + " is not a PEM certificate", c);
+            if (!layer_->checkPrivateKeyMatchesCertificate())
+                throw InputError("node '" + node.name + "': TLS: tls.private_key does not belong to tls.certificate " +
+                                 node.tls->certificate.string());
+        }
+        layer_->setCertificateVerification(DCV_requireCertificate);
+    }
+    std::unique_ptr<DcmTLSTransportLayer> layer_;
+};
+
+class Scu : private TlsLayer, public DcmSCU {
 public:
-    Scu(const PacsNode& node, const DimseSettings& s) : node_(node), settings_(s) {
+    Scu(const PacsNode& node, const DimseSettings& s) : TlsLayer(node), node_(node), settings_(s) {
         if (!node.isDimse())
             throw InputError(describe(node) + " is a DICOMweb node (" + node.url + "); this command needs a DIMSE node (AET@HOST:PORT)");
         registerDecoders();  // also keeps DCMTK's logger quiet: library code never prints
@@ -123,6 +156,8 @@ public:
 
     void connect() {
         OFCondition c = initNetwork();
+        // The network and association parameters the layer attaches to exist once initNetwork ran.
+        if (c.good() && layer_) c = useSecureConnection(layer_.get());
         if (c.good()) c = negotiateAssociation();
         if (c.good()) return;
         if (c == DUL_ASSOCIATIONREJECTED)
@@ -130,6 +165,10 @@ public:
                              "' and that it knows hdrvr's AE title '" + settings_.callingAeTitle + "'");
         if (c == NET_EC_NoAcceptablePresentationContexts)
             throw InputError(describe(node_) + " accepted none of the SOP classes and transfer syntaxes hdrvr proposed");
+        // A TLS handshake that fails on a certificate: the node as configured (its CA) is wrong.
+        if (node_.tls && std::string(c.text()).find("certificate") != std::string::npos)
+            throw InputError(describe(node_) + ": TLS: the archive's certificate does not verify against tls.ca_file " +
+                             node_.tls->caFile.string() + " (or it refused ours): " + c.text());
         throw NetworkError(describe(node_) + ": cannot open an association with " + node_.host + ":" + std::to_string(node_.port) +
                            " (timeouts_s: connect " + std::to_string(seconds(settings_.timeouts.connect_s)) + " s, acse " +
                            std::to_string(seconds(settings_.timeouts.acse_s)) + " s): " + c.text());
@@ -569,6 +608,10 @@ RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, co
                          const std::string& seriesUid, const fs::path& outDir, const ProgressCallback& progress) {
     if (!node.isDimse())
         throw InputError(describe(node) + " is a DICOMweb node (" + node.url + "): C-MOVE is DIMSE only; retrieve it with get (WADO-RS)");
+    // The archive's C-STORE sub-operations would come to hdrvr's SCP, which takes no TLS: the
+    // instances would cross the network in clear.
+    if (node.tls)
+        throw InputError(describe(node) + " is reached over TLS, and hdrvr's C-STORE SCP for C-MOVE takes none: retrieve it with get (C-GET, over the same TLS association)");
     checkRetrieveArguments(studyUid, seriesUid, outDir);
     MoveScu scu(node, settings);
     RetrievePlan plan = openRetrieve(scu, UID_MOVEStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);

@@ -9,6 +9,7 @@
 #include "support/dicom_files.h"
 #include "support/orthanc_server.h"
 #include "support/retrieved_folder.h"
+#include "support/test_certificates.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -193,6 +194,45 @@ TEST_F(DimseClient, AFindBeyondItsBoundIsCancelledAndMarkedTruncated) {
     EXPECT_EQ(one.studies.size(), 1u);
     EXPECT_TRUE(one.truncated);
     echo(node, settings);  // the archive is still well after the cancel
+}
+
+TEST(DimseClientTls, EchoSendAndGetOverTlsVerifyTheArchiveAgainstTheCa) {
+    const TempDir dir{"dimse-tls"};
+    const hdrvr::test::TestCertificates certs(dir.path / "certs");
+    hdrvr::test::OrthancOptions o;
+    o.dicomTlsCertificate = certs.serverCertificate.string();
+    o.dicomTlsKey = certs.serverKey.string();
+    o.dicomTlsTrusted = certs.caFile.string();  // Orthanc asks for our certificate and verifies it
+    OrthancServer orthanc{dir.path / "orthanc", "HDRVR", hdrvr::test::freeLoopbackPort(), o};
+    PacsNode node = resolveNode(PacsConfig{}, orthanc.node());
+    node.name = "secure";
+    DimseSettings settings;
+    settings.timeouts = {5, 10, 20};
+    node.tls = PacsTls{certs.caFile, certs.clientCertificate, certs.clientKey};
+    echo(node, settings);
+    EXPECT_EQ(sendFiles(node, settings, {kGe}).sent, 28);
+    const std::string study = tagOf(firstFile(kGe), DCM_StudyInstanceUID);
+    const fs::path got = dir.path / "get";
+    EXPECT_EQ(getStudy(node, settings, study, "", got).received, 28);
+    EXPECT_TRUE(ctVolumeOf(got) == ctVolumeOf(kGe)) << "C-GET over TLS gives the voxels of the original files";
+    EXPECT_THROW(moveStudy(node, settings, study, "", dir.path / "move"), hdrvr::InputError) << "C-MOVE would come back in clear";
+
+    PacsNode wrongCa = node;
+    wrongCa.tls->caFile = certs.otherCaFile;
+    for (const bool get : {false, true}) {
+        try {
+            get ? (void)getStudy(wrongCa, settings, study, "", dir.path / "wrong") : echo(wrongCa, settings);
+            FAIL() << "an archive certificate from another CA was accepted";
+        } catch (const hdrvr::InputError& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find("'secure'"), std::string::npos) << msg;
+            EXPECT_NE(msg.find("certificate"), std::string::npos) << msg;
+            EXPECT_NE(msg.find(certs.otherCaFile.string()), std::string::npos) << msg;
+        }
+    }
+    PacsNode plain = node;
+    plain.tls.reset();
+    EXPECT_THROW(echo(plain, settings), hdrvr::Error) << "the archive speaks TLS only";
 }
 
 TEST(DimseClientNetwork, AClosedPortAndASilentPeerFailAsNetworkErrors) {
