@@ -1,5 +1,6 @@
 // hdrvr bench pacs: retrieving a series from an archive, hdrvr's C-GET and C-MOVE against DCMTK's
-// own getscu and movescu on the same series in the same run. The archive is a private Orthanc on
+// own getscu and movescu on the same series in the same run, and its WADO-RS retrieve against curl
+// downloading the same multipart answer to one file (the floor for HTTP: no parsing, no files). The archive is a private Orthanc on
 // loopback (dicom/net/private_archive.h) filled with the head phantom, so no site archive is touched
 // and the figures measure the client and the archive, not a network.
 #include "app/bench_util.h"
@@ -7,6 +8,7 @@
 #include "app/progress_line.h"
 #include "core/error.h"
 #include "dicom/head_phantom.h"
+#include "dicom/net/dicomweb_client.h"
 #include "dicom/net/dimse_client.h"
 #include "dicom/net/private_archive.h"
 
@@ -42,9 +44,10 @@ FolderFigures countFiles(const fs::path& dir) {
 }
 
 struct Method {
-    std::string name;                                   // "C-GET", "C-MOVE"
-    std::string peerName;                               // "getscu", "movescu"
+    std::string name;                                   // "C-GET", "C-MOVE", "WADO-RS"
+    std::string peerName;                               // "getscu", "movescu", "curl"
     std::function<void(const fs::path&)> ours, peer;    // retrieve the series into an empty folder
+    bool peerKeepsTheMultipart = false;                 // curl writes the answer as one file
     std::vector<double> oursS, peerS, oursCpu, peerCpu;
 };
 
@@ -52,7 +55,8 @@ struct Method {
 
 void addBenchPacsCommand(CLI::App& bench, Registry& r) {
     auto* sub = bench.add_subcommand(
-        "pacs", "Retrieve a series from a private Orthanc on loopback by C-GET and C-MOVE, against DCMTK's getscu/movescu (same run)");
+        "pacs",
+        "Retrieve a series from a private Orthanc on loopback by C-GET, C-MOVE and WADO-RS, against getscu, movescu and curl (same run)");
     auto size = std::make_shared<int>(512);
     auto slices = std::make_shared<int>(1024);
     auto repeats = std::make_shared<int>(3);
@@ -93,6 +97,7 @@ void addBenchPacsCommand(CLI::App& bench, Registry& r) {
         const int peerPort = net::freeLoopbackPort({oursPort});
         net::PrivateArchiveOptions ao;
         ao.moveDestinations = {{"hdrvr", "HDRVR", oursPort}, {"movescu", "MOVESCU", peerPort}};
+        ao.dicomWeb = true;
         net::PrivateArchive archive(dir / "archive", ao);
         const net::PacsNode node = archive.dimseNode();
         net::DimseSettings settings;
@@ -126,7 +131,7 @@ void addBenchPacsCommand(CLI::App& bench, Registry& r) {
                            [&](const fs::path& out) {
                                runPeer("getscu -aet HDRVR -aec " + node.aeTitle + keys + " -od " + shellQuote(out.string()) + where, "getscu");
                            },
-                           {}, {}, {}, {}});
+                           false, {}, {}, {}, {}});
         methods.push_back({"C-MOVE", "movescu",
                            [&](const fs::path& out) { net::moveStudy(node, settings, studyUid, seriesUid, out); },
                            [&](const fs::path& out) {
@@ -134,15 +139,27 @@ void addBenchPacsCommand(CLI::App& bench, Registry& r) {
                                            " -od " + shellQuote(out.string()) + where,
                                        "movescu");
                            },
-                           {}, {}, {}, {}});
+                           false, {}, {}, {}, {}});
+        net::PacsNode web;
+        web.name = web.url = archive.dicomWebUrl();
+        const std::string wadoUrl = web.url + "/studies/" + studyUid + "/series/" + seriesUid;
+        methods.push_back({"WADO-RS", "curl",
+                           [&](const fs::path& out) { net::dicomweb::retrieve(web, settings.timeouts, studyUid, seriesUid, out); },
+                           [&](const fs::path& out) {
+                               runPeer("curl -sf -H " + shellQuote("Accept: multipart/related; type=\"application/dicom\"; transfer-syntax=*") +
+                                           " -o " + shellQuote((out / "series.multipart").string()) + " " + shellQuote(wadoUrl) +
+                                           " > /dev/null 2>&1",
+                                       "curl");
+                           },
+                           true, {}, {}, {}, {}});
 
         // Each retrieve goes into a new empty folder (a folder holding the series would be skipped as
         // complete); ours and the peer alternate which goes first, so neither always finds the
         // archive's cache warmer.
         const int total = static_cast<int>(methods.size()) * 2 * (*repeats + 1);
         int done = 0;
-        const auto timed = [&](const std::function<void(const fs::path&)>& fn, const fs::path& out, int who, std::vector<double>* wall,
-                               std::vector<double>* cpu) {
+        const auto timed = [&](const std::function<void(const fs::path&)>& fn, const fs::path& out, int who, bool oneFile,
+                               std::vector<double>* wall, std::vector<double>* cpu) {
             if (progress && !progress("bench pacs", done, total, "retrieves")) throw Cancelled();
             std::error_code ec;
             fs::remove_all(out, ec);
@@ -152,7 +169,7 @@ void addBenchPacsCommand(CLI::App& bench, Registry& r) {
             fn(out);
             const double s = std::chrono::duration<double>(Clock::now() - s0).count();
             const FolderFigures got = countFiles(out);
-            if (got.files != source.files)
+            if (oneFile ? got.bytes < source.bytes : got.files != source.files)
                 throw Error("bench pacs: a retrieve into '" + out.string() + "' wrote " + std::to_string(got.files) + " of " +
                             std::to_string(source.files) + " instances");
             if (wall) wall->push_back(s);
@@ -164,8 +181,10 @@ void addBenchPacsCommand(CLI::App& bench, Registry& r) {
             for (int i = 0; i <= *repeats; ++i) {
                 const bool warm = i == 0;
                 const auto one = [&](bool oursTurn) {
-                    if (oursTurn) timed(m.ours, dir / "ours", RUSAGE_SELF, warm ? nullptr : &m.oursS, warm ? nullptr : &m.oursCpu);
-                    else timed(m.peer, dir / "peer", RUSAGE_CHILDREN, warm ? nullptr : &m.peerS, warm ? nullptr : &m.peerCpu);
+                    if (oursTurn) timed(m.ours, dir / "ours", RUSAGE_SELF, false, warm ? nullptr : &m.oursS, warm ? nullptr : &m.oursCpu);
+                    else
+                        timed(m.peer, dir / "peer", RUSAGE_CHILDREN, m.peerKeepsTheMultipart, warm ? nullptr : &m.peerS,
+                              warm ? nullptr : &m.peerCpu);
                 };
                 one(i % 2 == 0);
                 one(i % 2 != 0);

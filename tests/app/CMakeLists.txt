@@ -46,6 +46,6 @@ hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp LIBS hdrvr::core OpenSSL
 find_file(HDRVR_ORTHANC_DICOMWEB libOrthancDicomWeb.so PATHS /usr/share/orthanc/plugins /usr/lib/orthanc NO_DEFAULT_PATH)
 target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_ORTHANC_DICOMWEB="${HDRVR_ORTHANC_DICOMWEB}")
 add_dependencies(pacs_cli_tests hdrvr)
-# hdrvr bench pacs, small: its own private Orthanc, against DCMTK's getscu/movescu (package dcmtk).
+# hdrvr bench pacs, small: its own private Orthanc, against getscu/movescu (package dcmtk) and curl.
 hdrvr_add_test(bench_pacs_cli_tests SOURCES cmd_bench_pacs_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(bench_pacs_cli_tests hdrvr)

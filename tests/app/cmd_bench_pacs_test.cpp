@@ -1,5 +1,6 @@
 // `hdrvr bench pacs` end to end, small: a private Orthanc filled with a phantom series, hdrvr's
-// C-GET and C-MOVE against getscu and movescu, each retrieve checked complete by the benchmark.
+// C-GET, C-MOVE and WADO-RS against getscu, movescu and curl, each retrieve checked complete by the
+// benchmark.
 #include "support/run_cli.h"
 
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ TEST(BenchPacsCli, RetrievesTheSeriesByEveryMethodAndReportsRatiosAgainstDcmtk) 
     EXPECT_GT(j.at("bytes").get<double>(), 6 * 32 * 32 * 2);
     // hdrvr turns Nagle's algorithm off for its associations, and the archive and peers inherit it.
     EXPECT_EQ(j.at("tcp_nodelay").get<std::string>(), "1");
-    for (const auto& [method, peer] : {std::pair{"C-GET", "getscu"}, std::pair{"C-MOVE", "movescu"}}) {
+    for (const auto& [method, peer] : {std::pair{"C-GET", "getscu"}, std::pair{"C-MOVE", "movescu"}, std::pair{"WADO-RS", "curl"}}) {
         const auto& m = j.at(method);
         const double ours = m.at("hdrvr_seconds").get<double>(), theirs = m.at(std::string(peer) + "_seconds").get<double>();
         EXPECT_GT(ours, 0) << method;
