@@ -22,11 +22,7 @@ using namespace hdrvr::dicom::net;
 namespace {
 
 // The site's file, then the user's: the user's nodes and settings shadow the site's.
-PacsConfig siteConfig() {
-    std::vector<fs::path> files = {"/etc/hdrvr/pacs.json"};
-    if (fs::path user = app::userConfigFolder(""); !user.empty()) files.push_back(user / "pacs.json");
-    return loadPacsConfig(files);
-}
+PacsConfig siteConfig() { return loadPacsConfig(app::pacsConfigFiles()); }
 
 struct NodeOptions {
     std::string node, callingAet;

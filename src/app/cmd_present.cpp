@@ -1,5 +1,6 @@
 // hdrvr present [IN.exr] --profile P --out DIR   and   hdrvr tonemap IN.exr --profile P --exposure S… --out OUT.png
 #include "app/cli.h"
+#include "app/exposure_preview.h"
 #include "app/progress_line.h"
 #include "core/error.h"
 #include "hdr/io/image_io.h"
@@ -28,14 +29,17 @@ std::string stopsLabel(double s) {
 
 }  // namespace
 
+DriveImage exposurePreview(const Image& luminance, double stops) {
+    return toneMapLogLinear(luminance, profileLibrary().load("lcd-desktop-300"), stops);
+}
+
 void writeExposurePreviews(const Image& luminance, const fs::path& dir, const std::string& stem, nlohmann::json& files,
                            const ProgressCallback& progress) {
     // Photograph-like previews on an ordinary display, 2 f-stops apart (paper Fig. 1).
-    const auto sdr = profileLibrary().load("lcd-desktop-300");
     int written = 0;
     for (double stops : {0.0, 2.0, 4.0}) {
         if (progress && !progress("previews", written++, 3, "files")) throw Cancelled();
-        const DriveImage d = toneMapLogLinear(luminance, sdr, stops);
+        const DriveImage d = exposurePreview(luminance, stops);
         const std::string name = stem + "_" + stopsLabel(stops) + "stops.png";
         writePng8(dir / name, d.width, d.height, 1, to8bit(d));
         files.push_back(name);

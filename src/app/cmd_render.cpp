@@ -1,10 +1,12 @@
 // hdrvr render [INPUT] --operator … --tf ramp|auto|focus-context|PRESET|PRESET.json --profile P --out DIR
 #include "app/cli.h"
+#include "app/exposure_preview.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
 #include "app/renderers.h"
 #include "app/resources.h"
 #include "dicom/head_phantom.h"
+#include "dicom/secondary_capture.h"
 #include "dicom/series_scanner.h"
 #include "dicom/volume_loader.h"
 #include "core/error.h"
@@ -56,6 +58,7 @@ struct Opts {
     bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
     std::string crop, slab;
     std::vector<std::string> clips;
+    std::string dicomSc;  // --dicom-sc OUT.dcm
 };
 
 // "A,B,…" as `count` finite numbers separated by `sep`, or nullopt.
@@ -206,6 +209,9 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_option("--crop", o->crop, "Keep the box X0:X1,Y0:Y1,Z0:Z1 (mm, LPS patient coordinates)");
     sub->add_option("--clip", o->clips, "Keep the half-space NX·x + NY·y + NZ·z >= D, given as NX,NY,NZ,D (mm, LPS; repeatable, at most 6)");
     sub->add_option("--slab", o->slab, "Keep a slab X,Y,Z:THICKNESS perpendicular to the viewing direction, centred on the patient point X,Y,Z (mm)");
+    sub->add_option("--dicom-sc", o->dicomSc,
+                    "Also write the rendering as a DICOM Secondary Capture (the 0-stop preview as 8-bit RGB) in the source "
+                    "series' study, a new series; the input must be a DICOM series");
     sub->add_flag("--json", o->json, "Print report.json on stdout");
     // An unknown name is a usage error (exit 2); a renderer this build lacks, an input error (exit 3).
     sub->add_option("--renderer", o->renderer, app::renderers().help())
@@ -225,6 +231,13 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         const auto [w, h] = parseImageSize(o->size);
         Cuts cuts = parseCuts(*o);
         const sources::LoadedVolume in = sources::resolveVolume(o->input, o->raw, o->series, app::cliProgress());
+        // A capture belongs to a study: without a DICOM source there is no patient or study to file it
+        // under, and a made-up one would put a patient into the archive who does not exist.
+        if (!o->dicomSc.empty() && in.dicomInstance.empty())
+            throw InputError("--dicom-sc " + o->dicomSc + ": the input is not a DICOM series (" +
+                             (o->input.empty() && o->raw.empty() ? std::string("the built-in phantom; write it with hdrvr phantom --out DIR and render DIR")
+                                                                 : std::string("NRRD, raw or Stanford volumes have no study")) +
+                             "); a Secondary Capture is filed in the study of the series it was rendered from");
         // A thick-slab preset's slab, centred on the volume, unless --slab places one.
         if (preset && preset->slab_mm && !cuts.slab) cuts.slab = Slab{volumeCentre(*in.volume), *preset->slab_mm, std::nullopt};
         // The steps below report no progress of their own (a Stanford head or NRRD read, the derived
@@ -381,6 +394,19 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             }
             text = jsonText(report) + "\n";
             writeFileAtomically(dir / "report.json", text);
+        }
+        if (!o->dicomSc.empty()) {
+            const DriveImage preview = exposurePreview(res.luminance, 0.0);
+            const std::vector<std::uint8_t> grey = to8bit(preview);
+            dicom::SecondaryCaptureInput sc;
+            sc.sourceInstance = in.dicomInstance;
+            sc.parameters = {toString(op), tfName, profile.name(), profile.jndSteps(), 0.0};
+            sc.softwareVersion = "hdrvr " HDRVR_VERSION;
+            sc.width = preview.width;
+            sc.height = preview.height;
+            sc.rgb.resize(grey.size() * 3);
+            for (size_t i = 0; i < grey.size(); ++i) sc.rgb[3 * i] = sc.rgb[3 * i + 1] = sc.rgb[3 * i + 2] = grey[i];
+            dicom::writeSecondaryCapture(sc, o->dicomSc);
         }
         output.commit(app::cliProgress());
         if (o->json) {

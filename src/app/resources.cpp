@@ -64,4 +64,10 @@ fs::path manualFile() {
     return fs::path(HDRVR_SOURCE_RESOURCES).parent_path() / "README.md";
 }
 
+std::vector<fs::path> pacsConfigFiles() {
+    std::vector<fs::path> files = {"/etc/hdrvr/pacs.json"};
+    if (fs::path user = userConfigFolder(""); !user.empty()) files.push_back(user / "pacs.json");
+    return files;
+}
+
 }  // namespace hdrvr::app

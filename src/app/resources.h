@@ -21,6 +21,10 @@ std::vector<std::filesystem::path> displayFolders();
 // or ~/.config/hdrvr/KIND; empty when neither variable is set.
 std::filesystem::path userConfigFolder(const std::string& kind);
 
+// The PACS configuration files, lowest priority first: the site's /etc/hdrvr/pacs.json, then the
+// user's (userConfigFolder("")/pacs.json), as dicom/net/pacs_config.h's loadPacsConfig takes them.
+std::vector<std::filesystem::path> pacsConfigFiles();
+
 // The folders searched for TF presets (listPresets), highest priority first: the user's own
 // (userConfigFolder("presets"), source "user"), then resourceFolder()/presets ("built-in").
 std::vector<PresetFolder> presetFolders();

@@ -12,6 +12,7 @@ add_library(hdrvr_dicom STATIC
   volume_loader.cpp
   head_phantom.cpp
   dicom_file_writer.cpp
+  secondary_capture.cpp
 )
 target_include_directories(hdrvr_dicom PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom
@@ -22,7 +23,7 @@ add_library(hdrvr::dicom ALIAS hdrvr_dicom)
 # hdrvr_dicom_net: the PACS side (site configuration, DIMSE through DCMTK's dcmnet), apart so that
 # what only reads files does not link the network.
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/dimse_client.cpp)
+add_library(hdrvr_dicom_net STATIC net/pacs_config.cpp net/dimse_client.cpp net/study_cache.cpp net/archive_client.cpp)
 target_include_directories(hdrvr_dicom_net PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_dicom_net
   PUBLIC hdrvr::core hdrvr::dicom

@@ -5,6 +5,8 @@
 
 #include <dcmtk/dcmdata/dcostrmb.h>
 
+#include <chrono>
+#include <cstdio>
 #include <vector>
 
 namespace hdrvr::dicom {
@@ -34,6 +36,20 @@ std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std:
 
 void writeDicomFileAtomically(DcmFileFormat& ff, E_TransferSyntax xfer, const std::filesystem::path& file) {
     writeFileAtomically(file, encodeDicomFile(ff, xfer, file.string()));
+}
+
+WriteTime writeTimeUtc() {
+    using namespace std::chrono;
+    const auto now = floor<seconds>(system_clock::now());
+    const auto day = floor<days>(now);
+    const year_month_day ymd{day};
+    const hh_mm_ss hms{now - day};
+    char d[16], t[16];
+    std::snprintf(d, sizeof d, "%04d%02u%02u", static_cast<int>(ymd.year()), static_cast<unsigned>(ymd.month()),
+                  static_cast<unsigned>(ymd.day()));
+    std::snprintf(t, sizeof t, "%02d%02d%02d", static_cast<int>(hms.hours().count()), static_cast<int>(hms.minutes().count()),
+                  static_cast<int>(hms.seconds().count()));
+    return {d, t};
 }
 
 }  // namespace hdrvr::dicom

@@ -18,4 +18,11 @@ std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std:
 // encodeDicomFile, then writeFileAtomically to `file`. Throws OutputError naming the file.
 void writeDicomFileAtomically(DcmFileFormat& ff, E_TransferSyntax xfer, const std::filesystem::path& file);
 
+// UTC date and time of the write as DA and TM (PS3.5 §6.2); the writer adds the offset
+// (TimezoneOffsetFromUTC "+0000") that says they are UTC.
+struct WriteTime {
+    std::string date, time;
+};
+WriteTime writeTimeUtc();
+
 }  // namespace hdrvr::dicom

@@ -36,24 +36,6 @@ std::string dsText(double v) {
     return b;
 }
 
-// UTC date and time of the write as DA and TM (PS3.5 §6.2), with the offset that says they are UTC.
-struct WriteTime {
-    std::string date, time;
-};
-WriteTime writeTimeUtc() {
-    using namespace std::chrono;
-    const auto now = floor<seconds>(system_clock::now());
-    const auto day = floor<days>(now);
-    const year_month_day ymd{day};
-    const hh_mm_ss hms{now - day};
-    char d[16], t[16];
-    std::snprintf(d, sizeof d, "%04d%02u%02u", static_cast<int>(ymd.year()), static_cast<unsigned>(ymd.month()),
-                  static_cast<unsigned>(ymd.day()));
-    std::snprintf(t, sizeof t, "%02d%02d%02d", static_cast<int>(hms.hours().count()), static_cast<int>(hms.minutes().count()),
-                  static_cast<int>(hms.seconds().count()));
-    return {d, t};
-}
-
 // PatientPosition defined terms, PS3.3 C.7.3.1.1.2.
 constexpr std::array<const char*, 16> kPatientPositions{"HFP",  "HFS",  "HFDR", "HFDL", "FFDR", "FFDL", "FFP",  "FFS",
                                                         "LFP",  "LFS",  "RFP",  "RFS",  "AFDR", "AFDL", "PFDR", "PFDL"};

@@ -42,6 +42,9 @@ add_dependencies(presets_cli_tests hdrvr)
 # hdrvr pacs against an Orthanc the test starts on free loopback ports (Debian's orthanc, a build
 # dependency; without it the tests fail and say so).
 find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
-hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp LIBS hdrvr::core OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
-target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")
+find_program(HDRVR_DCIODVFY dciodvfy)
+find_package(DCMTK REQUIRED CONFIG)
+hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp
+  LIBS hdrvr::core hdrvr::hdr_io DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
+target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_DCIODVFY="${HDRVR_DCIODVFY}")
 add_dependencies(pacs_cli_tests hdrvr)

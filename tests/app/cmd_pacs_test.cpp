@@ -2,14 +2,20 @@
 // pacs.json of the test's own in $XDG_CONFIG_HOME: nodes listed, a credentials file others can read
 // refused, send/echo/find/get/move by a configured name, the retrieved folders importing to a NRRD
 // identical (sha256) to importing the original files, and the failures with their exit codes.
+#include "hdr/io/image_io.h"
+#include "support/dciodvfy.h"
 #include "support/dicom_files.h"
 #include "support/orthanc_server.h"
 #include "support/run_cli.h"
 
 #include <gtest/gtest.h>
 
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -173,6 +179,93 @@ TEST(PacsCli, AWrongAeTitleAClosedPortAndBadArgumentsHaveTheirExitCodes) {
     EXPECT_EQ(runHdrvr("pacs get " + orthanc.node() + " --study ../../etc --out " + (work.path / "x").string()).code, 3);
     EXPECT_EQ(runHdrvr("pacs get " + orthanc.node() + " --out " + (work.path / "x").string()).code, 2) << "--study is required";
     EXPECT_EQ(runHdrvr("pacs send " + orthanc.node() + " " + (work.path / "missing").string()).code, 3);
+}
+
+std::string attribute(DcmDataset* ds, const DcmTagKey& tag) {
+    OFString v;
+    ds->findAndGetOFStringArray(tag, v);
+    return v.c_str();
+}
+
+// `hdrvr render SOURCE --dicom-sc`: a valid SC in the source's study, a new series, its pixels the
+// 0-stop preview PNG's grey in R, G and B; sent to the archive, it is found there as a new series
+// of one instance in the same study.
+TEST(PacsCli, ARenderAsSecondaryCaptureIsInTheSourceStudyAndReadsBackFromTheArchive) {
+    ASSERT_TRUE(fs::exists(HDRVR_DCIODVFY)) << "'" << HDRVR_DCIODVFY << "' not found: install dicom3tools";
+    const UserConfig config("pacs_sc");
+    const hdrvr::test::TempDir work("pacs-cli-sc");
+    hdrvr::test::OrthancServer orthanc(work.path / "orthanc", "HDRVR", hdrvr::test::freeLoopbackPort());
+    const fs::path phantom = work.path / "phantom";
+    ASSERT_EQ(runHdrvr("phantom --out " + phantom.string() + " --size 32 --slices 8").code, 0);
+    const struct {
+        std::string name, source;
+    } sources[] = {{"CT head", kGe}, {"phantom", phantom.string()}};
+    for (const auto& src : sources) {
+        SCOPED_TRACE(src.name);
+        const fs::path out = work.path / (src.name + "-render"), sc = work.path / (src.name + ".dcm");
+        const auto r = runHdrvr("render '" + src.source + "' --operator max-value --tf ramp --profile lcd-desktop-300 --size 48x40 --out '" +
+                                out.string() + "' --dicom-sc '" + sc.string() + "'");
+        ASSERT_EQ(r.code, 0) << r.err;
+        DcmFileFormat ff, original;
+        ASSERT_TRUE(ff.loadFile(sc.c_str()).good());
+        fs::path originalFile;
+        for (const auto& e : fs::recursive_directory_iterator(src.source))
+            if (e.is_regular_file() && original.loadFile(e.path().c_str()).good()) {
+                originalFile = e.path();
+                break;
+            }
+        // dciodvfy finds nothing of the capture's own making: what it reports, it reports of the
+        // source's copied patient and study attributes too (the de-identified CT head's empty
+        // DeidentificationMethod, its "<REMOVED>" name); the phantom's capture has no finding at all.
+        const auto sourceFindings = hdrvr::test::dciodvfyFindings(originalFile, "CTImage");
+        for (const std::string& f : hdrvr::test::dciodvfyFindings(sc, "SCImage"))
+            EXPECT_NE(std::find(sourceFindings.begin(), sourceFindings.end(), f), sourceFindings.end())
+                << "dciodvfy on " << sc << ": " << f;
+        if (src.name == "phantom") {
+            EXPECT_EQ(hdrvr::test::dciodvfyFindings(sc, "SCImage"), std::vector<std::string>{});
+        }
+        DcmDataset* ds = ff.getDataset();
+        DcmDataset* o = original.getDataset();
+        EXPECT_EQ(attribute(ds, DCM_StudyInstanceUID), attribute(o, DCM_StudyInstanceUID));
+        EXPECT_NE(attribute(ds, DCM_SeriesInstanceUID), attribute(o, DCM_SeriesInstanceUID));
+        EXPECT_EQ(attribute(ds, DCM_SeriesDescription), "hdrvr max-value ramp lcd-desktop-300 " +
+                                                             std::to_string(nlohmann::json::parse(std::ifstream(out / "report.json"))
+                                                                                .at("render").at("jnd_steps").get<int>()) +
+                                                             "JND +0EV");
+        const hdrvr::PngImage png = hdrvr::readPng(out / "preview_+0stops.png");
+        ASSERT_EQ(png.channels, 1);
+        EXPECT_EQ(attribute(ds, DCM_Columns), std::to_string(png.width));
+        EXPECT_EQ(attribute(ds, DCM_Rows), std::to_string(png.height));
+        const Uint8* px = nullptr;
+        unsigned long n = 0;
+        ASSERT_TRUE(ds->findAndGetUint8Array(DCM_PixelData, px, &n).good());
+        ASSERT_GE(n, png.samples.size() * 3);
+        size_t differ = 0;
+        for (size_t i = 0; i < png.samples.size(); ++i)
+            for (int c = 0; c < 3; ++c) differ += px[3 * i + c] != png.samples[i];
+        EXPECT_EQ(differ, 0u) << "the capture's pixels are the preview PNG's";
+
+        const auto sent = runHdrvr("pacs send " + orthanc.node() + " '" + sc.string() + "' --json");
+        ASSERT_EQ(sent.code, 0) << sent.err;
+        EXPECT_EQ(nlohmann::json::parse(sent.out).at("sent"), 1);
+        const auto found = runHdrvr("pacs find " + orthanc.node() + " --study " + attribute(ds, DCM_StudyInstanceUID) + " --json");
+        ASSERT_EQ(found.code, 0) << found.err;
+        const auto studies = nlohmann::json::parse(found.out).at("studies");
+        ASSERT_EQ(studies.size(), 1u) << found.out;
+        bool seen = false;
+        for (const auto& series : studies[0].at("series"))
+            if (series.at("series_instance_uid") == attribute(ds, DCM_SeriesInstanceUID)) {
+                seen = true;
+                EXPECT_EQ(series.at("modality"), "OT");
+                EXPECT_EQ(series.at("instances"), 1);
+            }
+        EXPECT_TRUE(seen) << "the new series is in the source's study: " << found.out;
+    }
+    // A source without a study is refused before any work, naming the option.
+    const auto raw = runHdrvr("render --size 16x16 --out " + (work.path / "x").string() + " --dicom-sc " + (work.path / "x.dcm").string());
+    EXPECT_EQ(raw.code, 3);
+    EXPECT_NE(raw.err.find("--dicom-sc"), std::string::npos) << raw.err;
+    EXPECT_FALSE(fs::exists(work.path / "x.dcm"));
 }
 
 }  // namespace

@@ -5,7 +5,7 @@ find_package(DCMTK REQUIRED CONFIG)
 # The tests write their own broken files with DCMTK (volume_loader_malformed_test.cpp), so they link it too.
 hdrvr_add_test(dicom_tests
   SOURCES series_scanner_test.cpp volume_loader_test.cpp dcmtk_io_test.cpp volume_loader_malformed_test.cpp head_phantom_test.cpp
-          stack_geometry_test.cpp uid_test.cpp
+          stack_geometry_test.cpp uid_test.cpp secondary_capture_test.cpp
   LIBS hdrvr::dicom hdrvr::render DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
 # What hdrvr writes is checked by an independent validator, dicom3tools (a build dependency): when it
@@ -18,7 +18,7 @@ target_compile_definitions(dicom_tests PRIVATE HDRVR_DCIODVFY="${HDRVR_DCIODVFY}
 # on free loopback ports. When it is missing the tests fail and say so; they do not skip.
 find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
 hdrvr_add_test(dicom_net_tests
-  SOURCES net/pacs_config_test.cpp net/dimse_client_test.cpp
+  SOURCES net/pacs_config_test.cpp net/dimse_client_test.cpp net/study_cache_test.cpp
   LIBS hdrvr::dicom_net hdrvr::dicom DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json
   LABELS unit)
 target_compile_definitions(dicom_net_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")

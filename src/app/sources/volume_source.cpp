@@ -169,6 +169,7 @@ LoadedVolume loadCandidate(const SourceScan& scan, int index, const ProgressCall
         dicom::LoadedVolume loaded = dicom::loadSeries(s, lo);
         out.volume = std::make_shared<Volume>(std::move(loaded.volume));
         out.source += " (series " + std::to_string(s.number) + ")";
+        if (!s.frames.empty()) out.dicomInstance = s.frames.front().path;
         // What the series browser listed (tilt, spacing, why it was split, the folder's own) travels
         // with the volume, before the loader's, so that it is seen even when nobody looked at the list.
         for (const auto& w : c.warnings) addOnce(out.warnings, w);

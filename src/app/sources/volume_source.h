@@ -53,6 +53,10 @@ struct LoadedVolume {
     std::vector<std::string> warnings;
     std::string patientName, patientId;  // PHI
     std::string label;                   // the candidate's label
+    // DICOM: a file of the loaded series (its first frame's), whose patient and study a derived
+    // image (a Secondary Capture of a rendering) copies; empty for other formats and the built-in
+    // phantom, whose files are gone once it is loaded.
+    std::filesystem::path dicomInstance;
     // What was read, as given: "built-in phantom", "raw:SPEC", PATH or "PATH (series N)". A path may
     // carry patient identity: store reportSource() instead.
     std::string source;

@@ -145,7 +145,7 @@ PacsConfig loadPacsConfig(const std::vector<fs::path>& files) {
             throw InputError(where + ": not JSON: " + e.what());
         }
         if (!j.is_object()) throw InputError(where + ": expected a JSON object");
-        rejectUnknown(j, {"ae_title", "scp_port", "timeouts_s", "nodes"}, where);
+        rejectUnknown(j, {"ae_title", "scp_port", "timeouts_s", "nodes", "cache"}, where);
         if (j.contains("ae_title")) {
             config.aeTitle = stringField(j, "ae_title", where);
             checkAeTitle(config.aeTitle, where + ": ae_title");
@@ -158,6 +158,22 @@ PacsConfig loadPacsConfig(const std::vector<fs::path>& files) {
             if (t.contains("connect")) config.timeouts.connect_s = timeoutField(t.at("connect"), where + ": timeouts_s.connect");
             if (t.contains("acse")) config.timeouts.acse_s = timeoutField(t.at("acse"), where + ": timeouts_s.acse");
             if (t.contains("dimse")) config.timeouts.dimse_s = timeoutField(t.at("dimse"), where + ": timeouts_s.dimse");
+        }
+        if (j.contains("cache")) {
+            const json& c = j.at("cache");
+            if (!c.is_object()) throw InputError(where + ": 'cache' is " + c.dump() + ", expected an object");
+            rejectUnknown(c, {"folder", "max_gib"}, where + ": cache");
+            if (c.contains("folder")) {
+                fs::path f = stringField(c, "folder", where + ": cache");
+                if (f.empty()) throw InputError(where + ": cache.folder is empty; expected a folder");
+                config.cache.folder = f.is_relative() ? file.parent_path() / f : f;
+            }
+            if (c.contains("max_gib")) {
+                const json& v = c.at("max_gib");
+                if (!v.is_number() || !(v.get<double>() > 0) || v.get<double>() > 1e6)
+                    throw InputError(where + ": cache.max_gib " + v.dump() + " is not a size in GiB in (0, 1e6]");
+                config.cache.maxGib = v.get<double>();
+            }
         }
         if (j.contains("nodes")) {
             const json& list = j.at("nodes");

@@ -9,6 +9,7 @@
 //     "ae_title": "HDRVR",            hdrvr's own AE title (calling AE, C-MOVE destination)
 //     "scp_port": 11112,              where its C-STORE SCP listens during a C-MOVE
 //     "timeouts_s": {"connect": 10, "acse": 30, "dimse": 60},
+//     "cache": {"folder": "/data/hdrvr-studies", "max_gib": 20},   the viewer's study cache
 //     "nodes": [
 //       {"name": "archive", "ae_title": "ORTHANC", "host": "pacs.example.org", "port": 4242},
 //       {"name": "web", "url": "https://pacs.example.org/dicom-web", "credentials": "web.credentials"}
@@ -43,10 +44,17 @@ struct PacsTimeouts {
     double dimse_s = 60;    // each DIMSE message (a slow archive fails after this long without a word)
 };
 
+// Where the viewer keeps retrieved studies (dicom/net/study_cache.h) and how large it may grow.
+struct StudyCacheSettings {
+    std::filesystem::path folder;  // empty: defaultStudyCacheFolder(); relative: to the configuration file's folder
+    double maxGib = 10;            // GiB (2^30 bytes), > 0
+};
+
 struct PacsConfig {
     std::string aeTitle = "HDRVR";
     int scpPort = 11112;
     PacsTimeouts timeouts;
+    StudyCacheSettings cache;
     std::vector<PacsNode> nodes;                 // sorted by name, each name once
     std::vector<std::filesystem::path> files;   // the configuration files that were read
 };

@@ -119,3 +119,21 @@ TEST(PacsConfig, ANodeIsAConfiguredNameOrInline) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PacsConfig, TheStudyCacheFolderAndLimitAreReadAndCheckedAndARelativeFolderIsTheFilesSibling) {
+    const TempDir dir("pacs-cache");
+    const fs::path file = dir.path / "pacs.json";
+    EXPECT_TRUE(loadPacsConfig({}).cache.folder.empty()) << "empty: the default folder";
+    write(file, R"({"cache": {"folder": "studies", "max_gib": 2.5}})");
+    const PacsConfig c = loadPacsConfig({file});
+    EXPECT_EQ(c.cache.folder, dir.path / "studies");
+    EXPECT_EQ(c.cache.maxGib, 2.5);
+    write(file, R"({"cache": {"max_gib": 0}})");
+    EXPECT_NE(errorOf({file}).find("cache.max_gib 0"), std::string::npos) << errorOf({file});
+    write(file, R"({"cache": {"size": 3}})");
+    EXPECT_NE(errorOf({file}).find("unknown field 'size'"), std::string::npos) << errorOf({file});
+}
+
+}  // namespace
