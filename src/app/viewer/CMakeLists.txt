@@ -12,6 +12,8 @@ add_library(hdrvr_viewer_core STATIC
   slice_view.cpp
   orientation_marker.cpp
   import_dialog.cpp
+  query_retrieve_dialog.cpp
+  send_dialog.cpp
   synthetic_head.cpp
   output_window.cpp
   show_image.cpp
@@ -37,7 +39,7 @@ target_link_libraries(hdrvr_viewer_core
   PRIVATE nlohmann_json::nlohmann_json hdrvr::warnings)
 
 # Volumes come through the resolver the CLI uses (src/app/sources), which always has the DICOM importer.
-target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::sources)
+target_link_libraries(hdrvr_viewer_core PUBLIC hdrvr::sources hdrvr::dicom_net)
 target_compile_definitions(hdrvr_viewer_core PUBLIC HDRVR_VIEWER_DICOM=1)
 # The VTK GPU path as a second renderer when it is part of the build.
 if(TARGET hdrvr::render_vtk)

@@ -203,6 +203,9 @@ void MainWindow::buildMenus() {
     });
     present->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
     file->addSeparator();
+    file->addAction(tr("&Query/Retrieve…"), this, [this] { showQueryRetrieve(); })->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    file->addAction(tr("Send to PA&CS…"), this, [this] { showSendToPacs(); });
+    file->addSeparator();
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
     auto* edit = menuBar()->addMenu(tr("&Edit"));

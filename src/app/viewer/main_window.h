@@ -42,6 +42,8 @@ class RenderView;
 class VtkGlView;
 class TfEditor;
 class ImportDialog;
+class QueryRetrieveDialog;
+class SendDialog;
 class OutputWindow;
 class CalibrationWindow;
 
@@ -67,6 +69,11 @@ public:
     void openVolume(std::shared_ptr<const LoadedSeries> series);
     void openDefaultVolume();
     ImportDialog* showImport(const QString& path = {});
+    // File → Query/Retrieve…: a retrieved series opens in the series browser.
+    QueryRetrieveDialog* showQueryRetrieve();
+    // File → Send to PACS…: the rendering as shown, as a Secondary Capture of the open DICOM study;
+    // nullptr (with the reason in the status bar) when nothing is rendered or the volume has no study.
+    SendDialog* showSendToPacs();
     // A new study started loading: the slices and the 3D view are marked stale at once.
     void markLoading(const QString& what);
     // The slice views' convention (default radiological; render/mpr.h).
@@ -314,6 +321,9 @@ private:
     QListWidget* measurementsList_ = nullptr;
     QActionGroup* toolGroup_ = nullptr;
     ImportDialog* import_ = nullptr;
+    QueryRetrieveDialog* queryRetrieve_ = nullptr;
+    SendDialog* send_ = nullptr;
+    std::filesystem::path dicomInstance_;  // an instance of the open DICOM series; empty for other sources
     OutputWindow* output_ = nullptr;
     OutputWindow* backlight_ = nullptr;
     ScreenDither outputDither_ = ScreenDither::Ordered;

@@ -3,6 +3,8 @@
 #include "app/viewer/main_window.h"
 
 #include "app/viewer/import_dialog.h"
+#include "app/viewer/query_retrieve_dialog.h"
+#include "app/viewer/send_dialog.h"
 #include "app/viewer/main_window_operators.h"
 #include "app/viewer/output_window.h"
 #include "app/viewer/preset_io.h"
@@ -52,6 +54,45 @@ ImportDialog* MainWindow::showImport(const QString& path) {
     return import_;
 }
 
+QueryRetrieveDialog* MainWindow::showQueryRetrieve() {
+    if (!queryRetrieve_) {
+        queryRetrieve_ = new QueryRetrieveDialog(this);
+        queryRetrieve_->showPatientDetails()->setChecked(showPhi_);
+        connect(queryRetrieve_, &QueryRetrieveDialog::retrieved, this, [this](const QString& folder) { showImport(folder); });
+    }
+    queryRetrieve_->show();
+    queryRetrieve_->raise();
+    return queryRetrieve_;
+}
+
+SendDialog* MainWindow::showSendToPacs() {
+    if (displayed_.isNull()) {
+        showError(tr("Send to PACS: nothing rendered yet"));
+        return nullptr;
+    }
+    if (dicomInstance_.empty()) {
+        showError(tr("Send to PACS: the open volume has no DICOM study on disk (the built-in phantom, NRRD, raw): nothing to file the capture in"));
+        return nullptr;
+    }
+    dicom::SecondaryCaptureInput c;
+    c.sourceInstance = dicomInstance_;
+    c.parameters = {toString(op_), presetName_.isEmpty() ? std::string("custom") : presetName_.toStdString(), profile_->name(),
+                    profile_->jndSteps(), exposure_};
+    c.softwareVersion = "hdrvr " HDRVR_VERSION;
+    // What the 3D view shows, as a standard display shows it.
+    const QImage rgb = displayed_.convertToFormat(QImage::Format_RGB888);
+    c.width = rgb.width();
+    c.height = rgb.height();
+    c.rgb.resize(static_cast<size_t>(c.width) * c.height * 3);
+    for (int y = 0; y < c.height; ++y)
+        std::copy_n(rgb.constScanLine(y), static_cast<size_t>(c.width) * 3, c.rgb.begin() + static_cast<std::ptrdiff_t>(y) * c.width * 3);
+    if (!send_) send_ = new SendDialog(this);
+    send_->setCapture(std::move(c));
+    send_->show();
+    send_->raise();
+    return send_;
+}
+
 void MainWindow::markLoading(const QString& what) {
     // From the moment a new study starts loading, nothing of the open one may pass for it.
     controller_->cancel();
@@ -93,6 +134,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         patientName_ = series->patientName;
         patientId_ = series->patientId;
         seriesLabel_ = series->label;
+        dicomInstance_ = series->dicomInstance;
         tfs_.clear();
         last_.reset();
         lastFull_.reset();

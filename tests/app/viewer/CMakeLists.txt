@@ -46,3 +46,10 @@ add_test(NAME XServer.TakesEveryConnectionBetweenTestProcesses COMMAND ${CMAKE_C
 set_tests_properties(XServer.TakesEveryConnectionBetweenTestProcesses PROPERTIES LABELS xserver)
 # Linked MPR (crosshairs, readout, zoom/pan) and the slice views' measurements.
 hdrvr_add_viewer_test(linked_mpr_tests main_window_linked_mpr_test.cpp)
+# Query/Retrieve and Send to PACS against an Orthanc the tests start (Debian's 'orthanc', a build
+# dependency; without it the tests fail and say so).
+find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
+hdrvr_add_viewer_test(pacs_viewer_tests query_retrieve_dialog_test.cpp)
+target_link_libraries(pacs_viewer_tests PRIVATE hdrvr::dicom_net)
+target_compile_definitions(pacs_viewer_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}")
+add_dependencies(pacs_viewer_tests hdrvr)
