@@ -54,14 +54,11 @@ struct Archive {
                             {"name": "wrong-title", "ae_title": "NOT_ORTHANC", "host": "127.0.0.1", "port": )"
             << orthanc.dicomPort() << "}]}";
         ::setenv("XDG_CONFIG_HOME", (dir / "config").c_str(), 1);
-        dicom::net::PacsNode node;
-        node.name = "test-archive";
-        node.aeTitle = "ORTHANC";
-        node.host = "127.0.0.1";
-        node.port = orthanc.dicomPort();
-        sent = dicom::net::sendFiles(node, {}, {kGe}).sent;
+        sent = dicom::net::sendFiles(node(), {}, {kGe}).sent;
     }
     ~Archive() { ::unsetenv("XDG_CONFIG_HOME"); }
+    // The archive inline (AET@HOST:PORT), for the test's own sends and finds.
+    dicom::net::PacsNode node() const { return dicom::net::resolveNode({}, orthanc.node()); }
     std::int64_t sent = 0;
 };
 
@@ -184,12 +181,7 @@ TEST(QueryRetrieveDialog, ALargeAnswerIsBoundedAndPaged) {
     // A second study: the phantom, written and sent like any other.
     const fs::path phantom = archive.dir / "phantom";
     ASSERT_EQ(std::system(("'" HDRVR_BIN_DIR "/hdrvr' phantom --size 16 --slices 2 --out '" + phantom.string() + "' > /dev/null").c_str()), 0);
-    dicom::net::PacsNode node;
-    node.name = "test-archive";
-    node.aeTitle = "ORTHANC";
-    node.host = "127.0.0.1";
-    node.port = archive.orthanc.dicomPort();
-    ASSERT_EQ(dicom::net::sendFiles(node, {}, {phantom}).sent, 2);
+    ASSERT_EQ(dicom::net::sendFiles(archive.node(), {}, {phantom}).sent, 2);
     QueryRetrieveDialog d;
     d.setPageSize(1);
     ASSERT_TRUE(search(&d, "test-archive"));
@@ -237,12 +229,7 @@ TEST(SendDialog, TheCurrentRenderingGoesToTheArchiveAsANewSeriesOfTheOpenStudy) 
         << failure.toStdString();
     ASSERT_FALSE(sentSeries.isEmpty()) << failure.toStdString();
 
-    dicom::net::PacsNode node;
-    node.name = "test-archive";
-    node.aeTitle = "ORTHANC";
-    node.host = "127.0.0.1";
-    node.port = archive.orthanc.dicomPort();
-    const auto found = dicom::net::findStudies(node, {}, {}, true);
+    const auto found = dicom::net::findStudies(archive.node(), {}, {}, true);
     ASSERT_EQ(found.studies.size(), 1u) << "the capture is in the CT's study";
     bool seen = false;
     for (const auto& s : found.studies[0].series)
