@@ -42,9 +42,13 @@ add_dependencies(presets_cli_tests hdrvr)
 # hdrvr pacs against an Orthanc the test starts on free loopback ports (Debian's orthanc, a build
 # dependency; without it the tests fail and say so).
 find_program(HDRVR_ORTHANC Orthanc PATHS /usr/sbin /usr/bin)
-hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp LIBS hdrvr::core OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
 find_file(HDRVR_ORTHANC_DICOMWEB libOrthancDicomWeb.so PATHS /usr/share/orthanc/plugins /usr/lib/orthanc NO_DEFAULT_PATH)
-target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_ORTHANC_DICOMWEB="${HDRVR_ORTHANC_DICOMWEB}")
+find_program(HDRVR_DCIODVFY dciodvfy)
+find_package(DCMTK REQUIRED CONFIG)
+hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp
+  LIBS hdrvr::core hdrvr::hdr_io DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
+target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_ORTHANC_DICOMWEB="${HDRVR_ORTHANC_DICOMWEB}"
+  HDRVR_DCIODVFY="${HDRVR_DCIODVFY}")
 add_dependencies(pacs_cli_tests hdrvr)
 # hdrvr bench pacs, small: its own private Orthanc, against getscu/movescu (package dcmtk) and curl.
 hdrvr_add_test(bench_pacs_cli_tests SOURCES cmd_bench_pacs_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)

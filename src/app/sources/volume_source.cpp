@@ -173,6 +173,7 @@ LoadedVolume loadCandidate(const SourceScan& scan, int index, const ProgressCall
         out.seriesUid = s.uid;
         out.studyUid = s.studyUid;
         out.selector = s.uid + (s.stack ? "#" + std::to_string(s.stack) : std::string());
+        if (!s.frames.empty()) out.dicomInstance = s.frames.front().path;
         // What the series browser listed (tilt, spacing, why it was split, the folder's own) travels
         // with the volume, before the loader's, so that it is seen even when nobody looked at the list.
         for (const auto& w : c.warnings) addOnce(out.warnings, w);
