@@ -1,13 +1,12 @@
 #include "dicom/net/archive_client.h"
 
-#include "core/error.h"
-
 namespace hdrvr::dicom::net {
 namespace {
 
-class DimseArchiveClient : public ArchiveClient {
+// The DIMSE calls of dimse_client.h, which hand a DICOMweb node to dicomweb_client.h themselves.
+class NodeClient : public ArchiveClient {
 public:
-    DimseArchiveClient(PacsNode node, DimseSettings settings) : node_(std::move(node)), settings_(std::move(settings)) {}
+    NodeClient(PacsNode node, DimseSettings settings) : node_(std::move(node)), settings_(std::move(settings)) {}
     const PacsNode& node() const override { return node_; }
     void echo() override { net::echo(node_, settings_); }
     FindResult find(const StudyQuery& query, std::size_t maxStudies) override {
@@ -29,13 +28,11 @@ private:
 }  // namespace
 
 std::unique_ptr<ArchiveClient> makeArchiveClient(const PacsNode& node, const PacsConfig& config) {
-    if (!node.isDimse())
-        throw InputError("node '" + node.name + "' (" + node.url + ") is a DICOMweb node; this build queries and retrieves by DIMSE only");
     DimseSettings s;
     s.callingAeTitle = config.aeTitle;
     s.timeouts = config.timeouts;
     s.scpPort = config.scpPort;
-    return std::make_unique<DimseArchiveClient>(node, s);
+    return std::make_unique<NodeClient>(node, s);
 }
 
 }  // namespace hdrvr::dicom::net

@@ -1,7 +1,7 @@
 #pragma once
 // One archive node behind one small interface, whatever protocol reaches it: the viewer's
-// Query/Retrieve and Send to PACS call this and nothing protocol-specific, so a DICOMweb node is
-// another implementation of the same four calls. Today: DIMSE (dimse_client.h). Errors and
+// Query/Retrieve and Send to PACS call this and nothing protocol-specific: DIMSE (dimse_client.h)
+// or DICOMweb (dicomweb_client.h: QIDO-RS, WADO-RS, STOW-RS), as the node says. Errors and
 // cancellation as there: NetworkError (unreachable, timed out, dropped), InputError (rejected,
 // refused), Cancelled (through the progress callback); each message names the node.
 #include "dicom/net/dimse_client.h"
@@ -26,7 +26,7 @@ public:
 };
 
 // The client for `node` with our AE title, SCP port and timeouts from `config`. Retrieval is by
-// C-GET (no inbound port needed). Throws InputError for a node this build cannot speak to.
+// C-GET for a DIMSE node (no inbound port needed), WADO-RS for a DICOMweb one.
 std::unique_ptr<ArchiveClient> makeArchiveClient(const PacsNode& node, const PacsConfig& config);
 
 }  // namespace hdrvr::dicom::net
