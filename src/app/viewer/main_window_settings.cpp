@@ -109,6 +109,7 @@ void MainWindow::buildRenderingDock() {
     sizeLayout->addWidget(fitSizeBox_, 1);
     form->addRow(tr("Image size"), sizeRow);
     shadingBox_ = new QCheckBox(tr("Shading limited to %1 JND").arg(shadingLimit_, 0, 'f', 0));
+    shadingBox_->setObjectName("shadingBox");
     form->addRow(QString(), shadingBox_);
     sumMaxBox_ = new QCheckBox(tr("Sums fill the JND budget (brightest pixel at the TF's top)"));
     sumMaxBox_->setChecked(sumFillsBudget_);
@@ -235,6 +236,9 @@ void MainWindow::setProfile(const QString& name) {
     const double s = double(p->jndSteps()) / std::max(1, profile_->jndSteps());
     for (auto& [op, tf] : tfs_) tf.level = scaleLevels(tf.level, s);
     budget_ = std::min(budget_ * s, double(p->jndSteps() - 1));
+    // The shading limit too: a preset states it as a fraction of the display's JND steps, and the
+    // default keeps the share of the budget it had (the label follows).
+    setShading(shading_, shadingLimit_ * s);
     history_.transform([&](ViewState& v) {
         v.tf.level = scaleLevels(v.tf.level, s);
         v.budget = std::min(v.budget * s, double(p->jndSteps() - 1));

@@ -839,6 +839,27 @@ TEST_F(MainWindowTest, ChangingTheDisplayKeepsTheTfsFractionOfTheBudget) {
     EXPECT_LE(w->lastOutput()->tables.peak_cd_m2, w->profile().maxLuminance().cd_m2 + 1e-9);
 }
 
+TEST_F(MainWindowTest, ChangingTheDisplayKeepsThePresetShadingLimitsFractionOfTheBudget) {
+    // A preset's shading limit is a fraction of the display's JND steps: on another display it is the
+    // same fraction of that display's steps (a limit kept in JND would shade a 300 cd/m² desktop's
+    // image with the 2700 cd/m² projector's count). The checkbox label says the new count.
+    Preset p = parsePreset(R"({"operator": "dvr", "level": [[0, 0], [1000, 0.8]], "shading": {"limit_fraction": 0.2}})",
+                           "inline");
+    w->applyPreset(p);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_NEAR(w->shadingLimitJnd(), 0.2 * w->profile().jndSteps(), 1e-9);
+    for (const char* name : {"lcd-desktop-300", "hdr-led-8500", "hdr-projector-2700"}) {
+        w->setProfile(name);
+        ASSERT_TRUE(waitForFullRender(*w)) << name;
+        EXPECT_NEAR(w->shadingLimitJnd(), p.shadingLimitJnd(w->profile()), 1e-9) << name;
+        EXPECT_NEAR(w->renderSettings(false).shading.limit_jnd, 0.2 * w->profile().jndSteps(), 1e-9) << name;
+        EXPECT_TRUE(w->renderSettings(false).shading.enabled) << name;
+        auto* box = w->findChild<QCheckBox*>("shadingBox");
+        ASSERT_TRUE(box);
+        EXPECT_TRUE(box->text().contains(QString::number(0.2 * w->profile().jndSteps(), 'f', 0))) << box->text().toStdString();
+    }
+}
+
 }  // namespace
 
 #ifdef HDRVR_VIEWER_VTK
