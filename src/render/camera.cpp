@@ -80,6 +80,25 @@ Ray CameraRig::ray(double x, double y) const {
     return r;
 }
 
+CameraRig::ImagePoint CameraRig::project(const Vec3& p) const {
+    const Vec3 d = add(p, eye_, -1);
+    auto dot = [](Vec3 a, Vec3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    ImagePoint q;
+    q.depth = dot(d, forward_);
+    // ray() maps x to u = (2x/w − 1)·aspect and y to v = 1 − 2y/h, then u, v to the offset from the
+    // eye (orthographic) or to the direction's slope (perspective); undone here.
+    double u = dot(d, right_), v = dot(d, up_);
+    const double scale = camera_.projection == Camera::Projection::Orthographic ? halfHeight_ : q.depth * tanHalf_;
+    if (scale != 0) {
+        u /= scale;
+        v /= scale;
+    }
+    const double aspect = double(camera_.width) / camera_.height;
+    q.x = (u / aspect + 1.0) * 0.5 * camera_.width;
+    q.y = (1.0 - v) * 0.5 * camera_.height;
+    return q;
+}
+
 void orbitByDrag(Camera& c, double dx, double dy) {
     c.azimuth_deg = std::remainder(c.azimuth_deg - 0.5 * dx, 360.0);
     c.elevation_deg = std::clamp(c.elevation_deg + 0.5 * dy, -89.0, 89.0);

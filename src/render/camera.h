@@ -38,6 +38,14 @@ public:
     // Unit LPS directions of the image's +x (right) and of up (−y); with forward() a right-handed frame.
     Vec3 right() const { return right_; }
     Vec3 up() const { return up_; }
+    Vec3 eye() const { return eye_; }  // LPS mm; orthographic: the plane the rays start on passes through it
+    // Where patient point p (LPS mm) appears: the image position (pixels, as ray() takes them; the
+    // inverse of ray()) and its depth along forward() from the eye (mm). Perspective: x and y are only
+    // meaningful for depth > 0 (in front of the eye).
+    struct ImagePoint {
+        double x = 0, y = 0, depth = 0;
+    };
+    ImagePoint project(const Vec3& p) const;
 
 private:
     Camera camera_;

@@ -11,6 +11,7 @@ add_library(hdrvr_viewer_core STATIC
   tf_editor.cpp
   slice_view.cpp
   orientation_marker.cpp
+  crop_box_handles.cpp
   import_dialog.cpp
   synthetic_head.cpp
   output_window.cpp

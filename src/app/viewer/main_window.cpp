@@ -249,6 +249,10 @@ void MainWindow::buildMenus() {
     view->addAction(tr("Toggle tone map"), this, [this] {
         setToneMap(toneMap_ == ToneMap::LogLinear ? ToneMap::JndRange : ToneMap::LogLinear);
     })->setShortcut(QKeySequence(Qt::Key_T));
+    showCropAction_ = view->addAction(tr("Show &crop box"), this, [this](bool on) { setCropBoxShown(on); });
+    showCropAction_->setCheckable(true);
+    showCropAction_->setShortcut(QKeySequence(Qt::Key_B));
+    showCropAction_->setToolTip(tr("The crop box in the 3D view, a handle on each face: drag one to move that face"));
     view->addSeparator();
     neuroAction_ = view->addAction(tr("Neurological slice convention (patient's right on the right)"));
     neuroAction_->setCheckable(true);

@@ -41,6 +41,7 @@ namespace hdrvr::viewer {
 class RenderView;
 class VtkGlView;
 class TfEditor;
+class CropBoxHandles;
 class ImportDialog;
 class OutputWindow;
 class CalibrationWindow;
@@ -185,6 +186,18 @@ public:
     const Cuts& cuts() const { return cuts_; }
     void clipAtSlicePlane(SliceAxis a, bool otherSide = false);
     void resetCuts();
+    // The crop box drawn in the 3D view with a handle on each face (View → Show crop box, B; the Cuts
+    // dock's checkbox): dragging a handle moves that face (and turns the crop on), the spin boxes
+    // follow. Every crop change (a handle dragged, a spin box stepped) renders a preview; the full
+    // frame follows once the value has been still for RenderView::settleMs or the handle is released.
+    void setCropBoxShown(bool on);
+    bool cropBoxShown() const;
+    CropBoxHandles* cropHandles() const { return cropHandles_; }
+    // The slab's orientation: perpendicular to the viewing direction (nullopt, it follows the camera)
+    // or parallel to a slice view's plane (its normal, render/cuts.h Slab::normal); centred on the
+    // crosshair either way, so moving the crosshair moves the slab.
+    void setSlabPlane(std::optional<SliceAxis> plane);
+    std::optional<SliceAxis> slabPlane() const;
     // The slice views' left-button tool (View toolbar and Measure menu).
     void setSliceTool(SliceTool t);
     // The measurements panel's lines, one per measurement, as saved with the preview PNG.
@@ -219,7 +232,10 @@ private:
     void buildMeasurementsDock();
     void buildTfDock();
     void buildCutsDock();
-    void refreshCuts();  // cuts_ from the Cuts dock; re-renders
+    // cuts_ from the Cuts dock; re-renders (preview: a preview now, the full frame once the cuts have
+    // been still for RenderView::settleMs).
+    void refreshCuts(bool preview = false);
+    void crosshairMoved();  // the slab follows the crosshair
     void setCutControls(const Cuts& c);  // the Cuts dock and cuts_ from `c`, without a render
     void showCuts(const Cuts& c);        // cuts_, the slice views' crop box and the summary line
     void buildStatusBar();
@@ -335,7 +351,12 @@ private:
     QDoubleSpinBox *windowBox_ = nullptr, *levelBox_ = nullptr;
     QDoubleSpinBox* cropBoxes_[6] = {};  // x lo, x hi, y lo, …
     QDoubleSpinBox* slabBox_ = nullptr;
-    QCheckBox* cropCheck_ = nullptr;
+    QComboBox* slabPlaneBox_ = nullptr;
+    std::optional<Vec3> slabNormal_;  // the slab's normal (nullopt: the viewing direction)
+    QCheckBox *cropCheck_ = nullptr, *showCropCheck_ = nullptr;
+    QAction* showCropAction_ = nullptr;
+    CropBoxHandles* cropHandles_ = nullptr;
+    QTimer* cutsSettle_ = nullptr;  // the full frame after a crop or slab change settles
     QLabel* cutsInfo_ = nullptr;
     QAction* phiAction_ = nullptr;
 };

@@ -2,6 +2,8 @@
 // saving the luminance EXR, the preview PNG and the display outputs.
 #include "app/viewer/main_window.h"
 
+#include "app/viewer/crop_box_handles.h"
+
 #include "app/viewer/import_dialog.h"
 #include "app/viewer/main_window_operators.h"
 #include "app/viewer/output_window.h"
@@ -121,8 +123,9 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         s->setWindowLevel({windowBox_->value(), levelBox_->value()});
         s->setVolume(volume_);  // clears its measurements
     }
+    cropHandles_->setVolume(volume_);
+    resetCuts();  // the previous study's cuts mean nothing here (before the crosshair: no slab follows it)
     setCrosshairPoint(volumeCentre(*volume_));
-    resetCuts();  // the previous study's cuts mean nothing here
     // The new study's 3D view starts empty: never the previous study's image beside its slices.
     view_->setImage(QImage(), tr("Rendering…"));
     const auto& v = *volume_;

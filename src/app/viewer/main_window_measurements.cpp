@@ -42,6 +42,7 @@ void MainWindow::setCrosshairPoint(const Vec3& p) {
         cursor_ = slicePoint(*volume_, s->axis(), s->slice(), cursor_);
     }
     for (auto* s : slices_) s->setCrosshair(cursor_);
+    crosshairMoved();
 }
 
 void MainWindow::setSliceTool(SliceTool t) {

@@ -4,6 +4,7 @@
 
 #include "app/renderers.h"
 
+#include "app/viewer/crop_box_handles.h"
 #include "app/viewer/main_window_operators.h"
 #include "app/viewer/render_view.h"
 #ifdef HDRVR_VIEWER_VTK
@@ -28,6 +29,9 @@ void MainWindow::buildViews() {
     // Central: the 3D view beside the three slice views.
     auto* central = new QSplitter(Qt::Horizontal);
     view_ = new RenderView;
+    cropHandles_ = new CropBoxHandles;
+    cropHandles_->setParent(this);
+    view_->setCropHandles(cropHandles_);
     view3d_ = new QStackedWidget;  // RenderView, or the hosted VTK view for the vtk-gpu renderer
     view3d_->addWidget(view_);
     central->addWidget(view3d_);
@@ -47,6 +51,7 @@ void MainWindow::buildViews() {
             if (!volume_) return;
             cursor_ = slicePoint(*volume_, slices_[i]->axis(), index, cursor_);
             for (auto* s : slices_) s->setCrosshair(cursor_);
+            crosshairMoved();
         });
         connect(slices_[i], &SliceView::measurementsChanged, this, &MainWindow::refreshMeasurements);
     }
@@ -185,6 +190,7 @@ void MainWindow::useHostedView(bool on) {
     if (on && !glView_) {
         glView_ = new VtkGlView;
         glView_->setDeferFullQuality(true);  // full quality comes from the render worker (off the GUI thread)
+        glView_->setCropHandles(cropHandles_);
         view3d_->addWidget(glView_);
         connect(glView_, &VtkGlView::cameraChanged, this, [this](bool preview) {
             if (preview) return;  // the hosted view draws its own level-of-detail frames

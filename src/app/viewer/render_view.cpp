@@ -1,5 +1,6 @@
 #include "app/viewer/render_view.h"
 
+#include "app/viewer/crop_box_handles.h"
 #include "app/viewer/orientation_marker.h"
 
 #include <QKeyEvent>
@@ -55,6 +56,21 @@ void RenderView::resetCamera() {
     emit cameraChanged(false);
 }
 
+void RenderView::setCropHandles(CropBoxHandles* handles) {
+    handles_ = handles;
+    setMouseTracking(true);  // the handles' hover
+    auto* overlay = new CropBoxOverlay(this, handles, [this] { return viewFrame(); });
+    overlay->stackUnder(marker_);
+    connect(this, &RenderView::cameraChanged, overlay, qOverload<>(&QWidget::update));
+}
+
+ViewFrame RenderView::viewFrame() const {
+    ViewFrame f{camera_, imageRect()};
+    f.camera.width = std::max(1, image_.width());
+    f.camera.height = std::max(1, image_.height());
+    return f;
+}
+
 void RenderView::setProgress(double f) {
     progress_ = f;
     update();
@@ -94,11 +110,17 @@ void RenderView::paintEvent(QPaintEvent*) {
 
 void RenderView::mousePressEvent(QMouseEvent* e) {
     last_ = e->position();
+    if (handles_ && e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
+        handles_->press(e->position(), viewFrame())) {
+        drag_ = Drag::None;
+        return;
+    }
     drag_ = viewDragFor(*e);
     dragging_ = drag_ != Drag::None;
 }
 
 void RenderView::mouseMoveEvent(QMouseEvent* e) {
+    if (handles_ && drag_ == Drag::None && handles_->move(e->position(), viewFrame(), this)) return;
     if (drag_ == Drag::None) return;
     const QPointF d = e->position() - last_;
     last_ = e->position();
@@ -121,6 +143,7 @@ void RenderView::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void RenderView::mouseReleaseEvent(QMouseEvent*) {
+    if (handles_ && handles_->release(this)) return;
     const bool was = drag_ != Drag::None && drag_ != Drag::Pan;
     drag_ = Drag::None;
     dragging_ = false;
@@ -134,6 +157,11 @@ void RenderView::wheelEvent(QWheelEvent* e) {
     zoomByWheel(camera_, e->angleDelta().y() / 120.0);
     emit cameraChanged(true);
     settle_.start();
+}
+
+void RenderView::leaveEvent(QEvent* e) {
+    if (handles_) handles_->leave(this);
+    QWidget::leaveEvent(e);
 }
 
 void RenderView::resizeEvent(QResizeEvent* e) {

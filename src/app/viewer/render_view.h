@@ -19,6 +19,9 @@ class QMouseEvent;
 
 namespace hdrvr::viewer {
 
+class CropBoxHandles;
+struct ViewFrame;
+
 // The 3D views' mouse conventions (RenderView and the hosted VTK view): what a press starts, and
 // the tooltip that says so.
 enum class ViewDrag { None, Rotate, Pan, Zoom };
@@ -38,6 +41,10 @@ public:
     QPointF pan() const { return pan_; }
     bool interacting() const { return dragging_; }
     void setProgress(double fraction);  // < 0 hides the progress bar
+    // The crop box's handles (crop_box_handles.h): drawn over the image; a press on one drags its face.
+    void setCropHandles(CropBoxHandles* handles);
+    // The camera at the shown image's raster and the widget rectangle the image fills.
+    ViewFrame viewFrame() const;
     static constexpr int settleMs = 180;
 
 signals:
@@ -54,6 +61,7 @@ protected:
     void wheelEvent(QWheelEvent*) override;
     void keyPressEvent(QKeyEvent*) override;
     void resizeEvent(QResizeEvent*) override;
+    void leaveEvent(QEvent*) override;
 
 private:
     using Drag = ViewDrag;
@@ -68,6 +76,7 @@ private:
     double progress_ = -1;
     QTimer settle_;
     QWidget* marker_ = nullptr;  // the orientation marker (orientation_marker.h)
+    CropBoxHandles* handles_ = nullptr;
 };
 
 }  // namespace hdrvr::viewer

@@ -9,6 +9,8 @@
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace hdrvr::viewer {
@@ -116,6 +118,25 @@ void VtkGlView::resetCamera() {
     update();
 }
 
+void VtkGlView::setCropHandles(CropBoxHandles* handles) {
+    handles_ = handles;
+    setMouseTracking(true);  // the handles' hover
+    auto* overlay = new CropBoxOverlay(this, handles, [this] { return viewFrame(); });
+    overlay->stackUnder(marker_);
+    connect(this, &VtkGlView::framePainted, overlay, qOverload<>(&QWidget::update));
+}
+
+ViewFrame VtkGlView::viewFrame() const {
+    // EmbeddedView::paint draws the image over the whole framebuffer, moved by the pan in whole pixels.
+    const qreal dpr = devicePixelRatioF();
+    ViewFrame f{view_->camera(), {}};
+    f.camera.width = std::max(1, int(width() * dpr + 0.5));
+    f.camera.height = std::max(1, int(height() * dpr + 0.5));
+    const auto pan = view_->panOffset();
+    f.imageRect = QRectF(std::lround(pan[0]) / dpr, std::lround(pan[1]) / dpr, width(), height());
+    return f;
+}
+
 void VtkGlView::initializeGL() {
     try {
         view_->initialize();
@@ -168,10 +189,16 @@ void VtkGlView::settle() {
 
 void VtkGlView::mousePressEvent(QMouseEvent* e) {
     last_ = e->position();
+    if (handles_ && e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
+        handles_->press(e->position(), viewFrame())) {
+        drag_ = Drag::None;
+        return;
+    }
     drag_ = viewDragFor(*e);
 }
 
 void VtkGlView::mouseMoveEvent(QMouseEvent* e) {
+    if (handles_ && drag_ == Drag::None && handles_->move(e->position(), viewFrame(), this)) return;
     if (drag_ == Drag::None) return;
     const QPointF d = e->position() - last_;
     last_ = e->position();
@@ -193,6 +220,7 @@ void VtkGlView::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void VtkGlView::mouseReleaseEvent(QMouseEvent*) {
+    if (handles_ && handles_->release(this)) return;
     const bool was = drag_ != Drag::None && drag_ != Drag::Pan;
     drag_ = Drag::None;
     if (was) settle();
@@ -203,6 +231,11 @@ void VtkGlView::mouseDoubleClickEvent(QMouseEvent*) { resetCamera(); }
 void VtkGlView::wheelEvent(QWheelEvent* e) {
     view_->zoomWheel(e->angleDelta().y() / 120.0);
     interact();
+}
+
+void VtkGlView::leaveEvent(QEvent* e) {
+    if (handles_) handles_->leave(this);
+    QOpenGLWidget::leaveEvent(e);
 }
 
 void VtkGlView::keyPressEvent(QKeyEvent* e) {

@@ -16,6 +16,7 @@
 #include <memory>
 #endif
 
+#include "app/viewer/crop_box_handles.h"
 #include "app/viewer/render_view.h"
 
 #include <QOpenGLWidget>
@@ -56,6 +57,10 @@ public:
 
     void setCamera(const Camera& c);
     void resetCamera();
+    // The crop box's handles (crop_box_handles.h), as RenderView has them.
+    void setCropHandles(CropBoxHandles* handles);
+    // The camera at the widget's device-pixel raster and the widget rectangle the image fills (panned).
+    ViewFrame viewFrame() const;
     QPointF pan() const { return {view_->panOffset()[0], view_->panOffset()[1]}; }
     bool interacting() const { return view_->interacting(); }
     static constexpr int lodFactor = 4;
@@ -84,6 +89,7 @@ protected:
     void mouseDoubleClickEvent(QMouseEvent*) override;
     void wheelEvent(QWheelEvent*) override;
     void keyPressEvent(QKeyEvent*) override;
+    void leaveEvent(QEvent*) override;
 
 private:
     using Drag = ViewDrag;
@@ -99,6 +105,7 @@ private:
     QString initError_;
     QLabel* caption_ = nullptr;
     QWidget* marker_ = nullptr;  // the orientation marker (orientation_marker.h)
+    CropBoxHandles* handles_ = nullptr;
     QMetaObject::Connection contextGone_;
     int paintedW_ = 0, paintedH_ = 0;  // the size of the last paint (deferred full quality)
     bool settledPending_ = false;  // cameraChanged(false) after the next full-quality paint
