@@ -1,5 +1,6 @@
 #include "app/viewer/bench_tf_edit.h"
 
+#include "app/viewer/crop_box_handles.h"
 #include "app/viewer/main_window.h"
 #include "app/viewer/render_view.h"
 #include "app/viewer/tf_editor.h"
@@ -154,6 +155,20 @@ int runInteractionBenchmark(MainWindow& w, int repeats) {
         {"operator-change", [&](int i) { w.setOperator(i % 2 ? Operator::Dvr : Operator::MaxValue); }},
         {"display-change", [&](int i) { w.setProfile(i % 2 ? profile : otherProfile); }},
         {"image-size-change", [&](int i) { w.setRenderSize(i % 2 ? size : std::max(64, size - 64)); }},
+        // The crop box's superior face dragged by its handle 20 px down (and back up): press, move,
+        // the first image, release (the full frame).
+        {"crop-drag", [&](int i) {
+             w.setCropBoxShown(true);
+             const auto h = w.cropHandles()->handlePosition(5, view->viewFrame());
+             if (!h) return;  // no full frame follows: the benchmark fails
+             const QPointF to = *h + QPointF(0, i % 2 ? -20 : 20);
+             QElapsedTimer t;
+             t.start();
+             send(view, QEvent::MouseButtonPress, *h, Qt::LeftButton);
+             send(view, QEvent::MouseMove, to, Qt::LeftButton);
+             waitForImage(w, true, t);
+             send(view, QEvent::MouseButtonRelease, to, Qt::NoButton);
+         }},
     };
     std::string json = "{\"benchmark\": \"interactions\", \"renderer\": \"" + w.rendererName().toStdString() +
                        "\", \"size\": " + std::to_string(size) + ", \"operator\": \"" + toString(w.currentOperator()) +

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     QCommandLineOption benchHosted("bench-hosted-view",
                                    "Benchmark: frame time of the hosted VTK view (level of detail while dragging, full quality after), then exit.");
     QCommandLineOption benchInteractions("bench-interactions",
-                                         "Benchmark: time from each view change (wheel zoom, rotate, operator, display, image size) "
+                                         "Benchmark: time from each view change (wheel zoom, rotate, operator, display, image size, crop-box handle drag) "
                                          "to the first image and to the full frame, then exit.");
     QCommandLineOption repeats("repeats", "Benchmark repetitions per operator (default 5).", "n", "5");
     QCommandLineOption benchOps("bench-operators", "Benchmark operators, comma-separated (default dvr,sum-value,max-value).",

@@ -267,6 +267,35 @@ TEST(MainWindowCuts, CropBoxHandlesInTheCpuViewMoveExactlyTheDraggedFace) {
     QCoreApplication::processEvents();
     EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_cuts_handles_cpu.png")));
     checkHandleDrags(w, v, [v] { return v->viewFrame(); }, "viewer_cuts_handles_cpu");
+    // Turned: all six handles show, the edges behind the volume dashed.
+    Camera turned = v->camera();
+    turned.azimuth_deg = 35;
+    turned.elevation_deg = 25;
+    v->setCamera(turned);
+    Cuts c = w.cuts();
+    const CropBox bounds = volumeBounds(w.fields()->volume());
+    c.crop = CropBox{{bounds.lo[0] + 20, bounds.lo[1] + 10, bounds.lo[2]}, {bounds.hi[0], bounds.hi[1] - 30, bounds.hi[2] - 25}};
+    for (int d = 0; d < 3; ++d) {
+        w.findChild<QDoubleSpinBox*>(QString("crop%1Lo").arg(QChar("xyz"[d])))->setValue(c.crop->lo[d]);
+        w.findChild<QDoubleSpinBox*>(QString("crop%1Hi").arg(QChar("xyz"[d])))->setValue(c.crop->hi[d]);
+    }
+    ASSERT_TRUE(waitForFullRender(w));
+    for (int face = 0; face < 6; ++face) EXPECT_TRUE(w.cropHandles()->handlePosition(face, v->viewFrame())) << face;
+    mouse(v, QEvent::MouseMove, *w.cropHandles()->handlePosition(1, v->viewFrame()), Qt::NoButton, Qt::NoButton);
+    QCoreApplication::processEvents();
+    EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_cuts_handles_cpu_turned.png")));
+    // A spin-box step: a preview of the new crop at once, the full frame once the value rests; the
+    // box in the 3D view follows.
+    int previews = 0;
+    auto conn = QObject::connect(&w, &MainWindow::imageUpdated, [&](bool preview) { previews += preview; });
+    auto* zHi = w.findChild<QDoubleSpinBox*>("cropzHi");
+    const double zBefore = zHi->value();
+    zHi->stepDown();
+    ASSERT_TRUE(waitForFullRender(w));
+    QObject::disconnect(conn);
+    EXPECT_GT(previews, 0);
+    EXPECT_NEAR(w.lastOutput()->cuts.crop->hi[2], zBefore - zHi->singleStep(), 1e-9);
+    EXPECT_NEAR(w.cropHandles()->box().hi[2], zHi->value(), 1e-9);
     // Hidden: no handle takes a press.
     w.setCropBoxShown(false);
     EXPECT_EQ(w.cropHandles()->handleAt(v->rect().center(), v->viewFrame()), -1);
@@ -349,7 +378,17 @@ TEST(MainWindowCuts, TheSlabLiesParallelToTheChosenSlicePlaneAndFollowsTheCrossh
     const int band = litColumns();
     EXPECT_NEAR(band, 20 * pxPerMm, 2.0);
     QCoreApplication::processEvents();
+    EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_cuts_slab_coronal_side.png")));
+    side.azimuth_deg = 30;
+    side.elevation_deg = 15;
+    w.renderView()->setCamera(side);
+    ASSERT_TRUE(waitForFullRender(w));
+    w.findChild<QDockWidget*>("cutsDock")->raise();
+    QCoreApplication::processEvents();
     EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_cuts_slab_coronal.png")));
+    side.azimuth_deg = 90;
+    side.elevation_deg = 0;
+    w.renderView()->setCamera(side);
 
     // Moving the crosshair moves the slab (its centre is the crosshair), still coronal.
     Vec3 p = w.crosshairPoint();
