@@ -194,7 +194,7 @@ bool CropBoxHandles::release(QWidget* host) {
     dragged_ = -1;
     if (host && hovered_ < 0) host->unsetCursor();
     emit changed();
-    emit boxDragged(box_, false);
+    if (box_ != dragStart_) emit boxDragged(box_, false);  // a click without a move changes nothing
     return true;
 }
 

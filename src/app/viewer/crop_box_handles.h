@@ -66,7 +66,7 @@ public:
     void leave(QWidget* host);  // the mouse left the host: no hover
 
 signals:
-    // A handle moved the box (dragging = true), or its drag ended (false, the final box).
+    // A handle moved the box (dragging = true), or a drag that moved it ended (false, the final box).
     void boxDragged(hdrvr::CropBox box, bool dragging);
     void changed();  // repaint the overlays
 
