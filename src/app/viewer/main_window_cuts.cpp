@@ -110,6 +110,9 @@ void MainWindow::buildCutsDock() {
     cutsSettle_->setSingleShot(true);
     cutsSettle_->setInterval(RenderView::settleMs);
     connect(cutsSettle_, &QTimer::timeout, this, [this] {
+        // A render in flight (the preview of the last change, slow on a loaded machine) is shown
+        // first: a full request now would cancel it and leave the old image up until the full frame.
+        if (controller_->busy()) return cutsSettle_->start();
         if (volume_) requestRender(false);
     });
     connect(cropHandles_, &CropBoxHandles::boxDragged, this, [this](CropBox b, bool dragging) {

@@ -173,7 +173,10 @@ CropBox dockBox(const MainWindow& w) {
 // diameter (render/camera.h), so a drag of n pixels along an axis that lies in the image plane moves
 // a face by n · 2R / H mm (H: the image's height in the widget). The spin boxes hold 0.1 mm, so a face
 // is where the drag puts it within 0.05 mm.
-void checkHandleDrags(MainWindow& w, QWidget* view, const std::function<ViewFrame()>& frame, const QString& shot) {
+// `all`: also the second face and the clamps (the hosted view, whose full frames llvmpipe ray casts at
+// the view's size, checks the first drag and the rotation only: the handles are the same code).
+void checkHandleDrags(MainWindow& w, QWidget* view, const std::function<ViewFrame()>& frame, const QString& shot,
+                      bool all = true, int waitMs = 60000) {
     constexpr double kTolMm = 0.05;
     const Volume& vol = w.fields()->volume();
     const CropBox bounds = volumeBounds(vol);
@@ -203,11 +206,11 @@ void checkHandleDrags(MainWindow& w, QWidget* view, const std::function<ViewFram
     drag(view, top, {0, 30}, [&] {
         EXPECT_EQ(handles->dragged(), 5);
         EXPECT_GT(w.latestRenderId(), before) << "a crop drag renders while it moves";
-        waitFor([&] { return previews > 0; }, 20000);
+        waitFor([&] { return previews > 0; }, waitMs);
         QCoreApplication::processEvents();
         EXPECT_TRUE(w.grab().save(viewer_test::artifactPath(shot + "_drag.png")));
     });
-    ASSERT_TRUE(waitForFullRender(w));
+    ASSERT_TRUE(waitForFullRender(w, waitMs));
     QObject::disconnect(conn);
     EXPECT_GT(previews, 0) << "a preview before the full frame";
     ASSERT_TRUE(w.cuts().crop);
@@ -223,31 +226,33 @@ void checkHandleDrags(MainWindow& w, QWidget* view, const std::function<ViewFram
     }
 
     // The patient's left face (x high, on the image's right in the frontal view) dragged 25 px left.
-    f = frame();
-    drag(view, *handles->handlePosition(1, f), {-25, 3});  // the 3 px across the axis do nothing
-    ASSERT_TRUE(waitForFullRender(w));
-    EXPECT_NEAR(w.cuts().crop->hi[0], bounds.hi[0] - 25 * mmPerPx, kTolMm);
-    EXPECT_NEAR(w.cuts().crop->hi[2], bounds.hi[2] - 30 * mmPerPx, kTolMm) << "the other faces stay";
+    if (all) {
+        f = frame();
+        drag(view, *handles->handlePosition(1, f), {-25, 3});  // the 3 px across the axis do nothing
+        ASSERT_TRUE(waitForFullRender(w));
+        EXPECT_NEAR(w.cuts().crop->hi[0], bounds.hi[0] - 25 * mmPerPx, kTolMm);
+        EXPECT_NEAR(w.cuts().crop->hi[2], bounds.hi[2] - 30 * mmPerPx, kTolMm) << "the other faces stay";
 
-    // Clamped: the superior face dragged far up stops at the volume's bound; the inferior face
-    // dragged far up stops at the superior one (never an empty box).
-    f = frame();
-    drag(view, *handles->handlePosition(5, f), {0, -2000});
-    EXPECT_NEAR(w.cuts().crop->hi[2], bounds.hi[2], kTolMm);
-    f = frame();
-    drag(view, *handles->handlePosition(4, f), {0, -2000});
-    EXPECT_NEAR(w.cuts().crop->lo[2], w.cuts().crop->hi[2], kTolMm);
-    f = frame();
-    drag(view, *handles->handlePosition(4, f), {0, 4000});
-    EXPECT_NEAR(w.cuts().crop->lo[2], bounds.lo[2], kTolMm);
-    ASSERT_TRUE(waitForFullRender(w));
+        // Clamped: the superior face dragged far up stops at the volume's bound; the inferior face
+        // dragged far up stops at the superior one (never an empty box).
+        f = frame();
+        drag(view, *handles->handlePosition(5, f), {0, -2000});
+        EXPECT_NEAR(w.cuts().crop->hi[2], bounds.hi[2], kTolMm);
+        f = frame();
+        drag(view, *handles->handlePosition(4, f), {0, -2000});
+        EXPECT_NEAR(w.cuts().crop->lo[2], w.cuts().crop->hi[2], kTolMm);
+        f = frame();
+        drag(view, *handles->handlePosition(4, f), {0, 4000});
+        EXPECT_NEAR(w.cuts().crop->lo[2], bounds.lo[2], kTolMm);
+        ASSERT_TRUE(waitForFullRender(w));
+    }
 
     // A press away from every handle rotates as before and leaves the box alone.
     const Cuts kept = w.cuts();
     const QPointF corner(12, view->height() / 2.0);
     ASSERT_EQ(handles->handleAt(corner, frame()), -1);
     drag(view, corner, {40, 0});
-    ASSERT_TRUE(waitForFullRender(w));
+    ASSERT_TRUE(waitForFullRender(w, waitMs));
     EXPECT_NE(frame().camera.azimuth_deg, 0);
     EXPECT_EQ(w.cuts(), kept);
 }
@@ -307,7 +312,7 @@ TEST(MainWindowCuts, CropBoxHandlesInTheCpuViewMoveExactlyTheDraggedFace) {
 TEST(MainWindowCuts, CropBoxHandlesInTheHostedGpuViewMoveExactlyTheDraggedFace) {
     QSettings().clear();
     MainWindow w;
-    w.resize(1500, 950);
+    w.resize(1100, 700);  // a smaller 3D view: llvmpipe ray casts the hosted view's full frames at its size
     w.setRenderSize(128);
     w.show();
     w.openVolume(smallHead());
@@ -317,10 +322,14 @@ TEST(MainWindowCuts, CropBoxHandlesInTheHostedGpuViewMoveExactlyTheDraggedFace) 
     ASSERT_TRUE(w.hostedViewActive());
     VtkGlView* v = w.hostedView();
     ASSERT_TRUE(waitFor([&] { return v->embedded().lastResult().luminance.pixels() > 0; }, 60000));
+    // The hosted view's first full-quality paint asks the worker for the float frame: the drags start
+    // once it is done (a GPU frame in flight cannot be cancelled, a preview would wait behind it).
+    QCoreApplication::processEvents();
+    ASSERT_TRUE(waitForFullRender(w, 240000));
     w.setCropBoxShown(true);
     QCoreApplication::processEvents();
     EXPECT_TRUE(w.grab().save(viewer_test::artifactPath("viewer_cuts_handles_gpu.png")));
-    checkHandleDrags(w, v, [v] { return v->viewFrame(); }, "viewer_cuts_handles_gpu");
+    checkHandleDrags(w, v, [v] { return v->viewFrame(); }, "viewer_cuts_handles_gpu", false, 240000);
     w.close();
 }
 #endif
