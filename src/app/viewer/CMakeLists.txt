@@ -18,9 +18,11 @@ add_library(hdrvr_viewer_core STATIC
   pattern_window.cpp
   calibration_window.cpp
   preset_io.cpp
+  preset_gallery.cpp
   main_window.cpp
   main_window_cuts.cpp
   main_window_files.cpp
+  main_window_gallery.cpp
   main_window_history.cpp
   main_window_measurements.cpp
   main_window_output.cpp

@@ -277,8 +277,16 @@ void MainWindow::buildMenus() {
     // anew each time the menu opens so that a preset saved meanwhile is there (`hdrvr presets list`).
     auto* presets = menuBar()->addMenu(tr("&Presets"));
     presets->setObjectName("presetsMenu");
-    connect(presets, &QMenu::aboutToShow, this, [this, presets] {
+    // Owned by the window, so the menu's clear() keeps it for the toolbar.
+    auto* gallery = new QAction(tr("&Gallery…"), this);
+    gallery->setObjectName("presetGalleryAction");
+    gallery->setShortcut(QKeySequence(Qt::Key_G));
+    gallery->setToolTip(tr("Every preset as a thumbnail rendered on the open study; a click applies it"));
+    connect(gallery, &QAction::triggered, this, [this] { openPresetGallery(); });
+    connect(presets, &QMenu::aboutToShow, this, [this, presets, gallery] {
         presets->clear();
+        presets->addAction(gallery);
+        presets->addSeparator();
         std::vector<std::string> problems;
         std::string source;
         for (const PresetEntry& e : listPresets(app::presetFolders(), &problems)) {
@@ -361,6 +369,7 @@ void MainWindow::buildMenus() {
     tb->addAction(png);
     tb->addAction(present);
     tb->addAction(out);
+    tb->addAction(gallery);
     tb->addSeparator();
     tb->addActions(toolActions);
     tb->addSeparator();

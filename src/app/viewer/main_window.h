@@ -35,6 +35,7 @@ class QStackedWidget;
 class QListWidget;
 class QSplitter;
 class QActionGroup;
+class QDockWidget;
 
 namespace hdrvr::viewer {
 
@@ -44,6 +45,7 @@ class TfEditor;
 class ImportDialog;
 class OutputWindow;
 class CalibrationWindow;
+class PresetGallery;
 
 // What undo/redo restores: the reader's choices for the 3D view (not the display, which is the
 // room's, nor the image size). The camera's width and height are 0.
@@ -120,6 +122,14 @@ public:
     void savePresetTo(const QString& file);
     // A preset's operator, TF, focus+context, reference length and shading, then a render.
     void applyPreset(const Preset& preset);
+    // Presets → Gallery… (and the toolbar): the gallery dock, its thumbnails rendered on the open
+    // study (preset_gallery.h); a click applies the preset as the menu does. Null until first opened.
+    PresetGallery* openPresetGallery();
+    PresetGallery* presetGallery() const { return gallery_; }
+    // The render of `preset`'s look on the open study, as applyPreset would render it (its operator,
+    // TF on this display, focus+context, reference length, shading, slab on the crosshair; the
+    // reader's camera and cuts), at `pixels` square, at a 1-voxel step.
+    RenderJob presetJob(const Preset& preset, int pixels) const;
     // The preset the TF came from ("" once edited away from it or for the built-in default TF).
     QString presetName() const { return presetName_; }
     double referenceMm() const { return referenceMm_; }  // DVR/sum reference length, 0 = default
@@ -239,6 +249,10 @@ private:
     void useHostedView(bool on);
     void refreshEditor();
     void refreshTitle();
+    // The gallery: restarted for a new study or display when it is shown (else when it next is).
+    void refreshGallery();
+    void refreshGalleryTone();  // a new preview screen, tone map or exposure
+    Camera viewCamera() const;  // the 3D view's camera (the hosted view's while it is active)
     void refreshBudget();
     // Processes the last full frame for the display (off the GUI thread) when it, the factorization or
     // (force) the output windows changed; a preview changes none of them. The GUI never waits for a
@@ -318,6 +332,9 @@ private:
     OutputWindow* backlight_ = nullptr;
     ScreenDither outputDither_ = ScreenDither::Ordered;
     CalibrationWindow* calibration_ = nullptr;
+    PresetGallery* gallery_ = nullptr;
+    QDockWidget* galleryDock_ = nullptr;
+    bool galleryStale_ = true;  // its thumbnails are not of the open study and display
     QComboBox* factorizationBox_ = nullptr;
     QLabel* displayCheck_ = nullptr;
     FactorizationMethod factorization_ = FactorizationMethod::JndOptimal;

@@ -147,6 +147,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     // Undo starts at the study's first view, not at the states it passed through while opening.
     history_.clear();
     recordViewState();
+    refreshGallery();
     // The gradient and product fields (the other operators' operands) are computed in the background,
     // so switching the operator later does not compute them on the GUI thread.
     fieldsWatcher_.waitForFinished();

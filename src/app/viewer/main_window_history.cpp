@@ -25,11 +25,7 @@ ViewState MainWindow::currentViewState() const {
     s.focusContext = focusContext_;
     s.budget = budget_;
     s.cuts = cuts_;
-#ifdef HDRVR_VIEWER_VTK
-    s.camera = hostedViewActive() ? glView_->camera() : view_->camera();
-#else
-    s.camera = view_->camera();
-#endif
+    s.camera = viewCamera();
     s.camera.width = s.camera.height = 0;  // the image size is not the reader's view of the volume
     return s;
 }

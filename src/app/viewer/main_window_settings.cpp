@@ -165,6 +165,7 @@ void MainWindow::buildRenderingDock() {
         try {
             screenProfile_ = std::make_shared<const DisplayProfile>(library_.load(n.toStdString()));
             refreshDisplayed();
+            refreshGalleryTone();
         } catch (const std::exception& e) {
             showError(QString::fromStdString(e.what()));
         }
@@ -253,6 +254,7 @@ void MainWindow::setProfile(const QString& name) {
     lastFull_.reset();
     refreshBudget();
     refreshEditor();
+    refreshGallery();
     if (outputStatus_) refreshOutputStatus();
     requestRender(false);
 }
@@ -263,6 +265,7 @@ void MainWindow::setToneMap(ToneMap t) {
         toneMapBox_->setCurrentIndex(t == ToneMap::LogLinear ? 0 : 1);
     exposureSlider_->setEnabled(t == ToneMap::LogLinear);
     refreshDisplayed();
+    refreshGalleryTone();
 }
 
 void MainWindow::setExposure(double stops) {
@@ -271,6 +274,7 @@ void MainWindow::setExposure(double stops) {
     if (exposureSlider_->value() != v) exposureSlider_->setValue(v);
     exposureLabel_->setText(tr("%1%2 stops").arg(exposure_ > 0 ? "+" : "").arg(exposure_, 0, 'f', 2));
     refreshDisplayed();
+    refreshGalleryTone();
 }
 
 QStringList MainWindow::rendererNames() {

@@ -5,6 +5,7 @@
 #include "app/renderers.h"
 
 #include "app/viewer/main_window_operators.h"
+#include "app/viewer/preset_gallery.h"
 #include "app/viewer/render_view.h"
 #ifdef HDRVR_VIEWER_VTK
 #include "app/viewer/vtk_gl_view.h"
@@ -114,13 +115,8 @@ void MainWindow::requestRender(bool preview) {
         fc.budget_jnd = budget_;
         job.focusContext = fc;
     }
-    bool hosted = false;
-#ifdef HDRVR_VIEWER_VTK
-    hosted = hostedViewActive();
-    job.camera = hosted ? glView_->camera() : view_->camera();
-#else
-    job.camera = view_->camera();
-#endif
+    const bool hosted = hostedViewActive();
+    job.camera = viewCamera();
     // Level of detail: a smaller image (previewSize) and a 4× coarser step while interacting, and
     // before every full frame the CPU renders (a change of operator, display, zoom or size shows
     // something at once). The hosted view draws its own level-of-detail frames and shows the
@@ -136,6 +132,7 @@ void MainWindow::requestRender(bool preview) {
     }
     controller_->submit(std::move(job));
     cancelButton_->setEnabled(true);
+    if (gallery_) gallery_->setCurrentPreset(presetName_);  // the gallery highlights the look shown
 }
 
 void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {

@@ -14,6 +14,8 @@ hdrvr_add_viewer_test(viewer_tests
   display_image_test.cpp preset_io_test.cpp orientation_marker_test.cpp view_history_test.cpp)
 # The Cuts dock (crop box, clip planes, slab): its own binary, beside the tests above.
 hdrvr_add_viewer_test(viewer_cuts_tests main_window_cuts_test.cpp)
+# Presets → Gallery… (thumbnails rendered in the background): its own binary.
+hdrvr_add_viewer_test(viewer_gallery_tests preset_gallery_test.cpp)
 # The display calibration session (Tools → Calibrate display…): its own binary, so it builds
 # and runs without the render-heavy tests above.
 hdrvr_add_viewer_test(calibration_window_tests calibration_window_test.cpp)
