@@ -205,18 +205,37 @@ size_t binOf(const Histogram& h, double x) {
     const double w = h.binWidth();
     return w > 0 ? static_cast<size_t>(std::clamp(std::lround((x - h.lo) / w), 0L, long(h.counts.size()))) : 0;
 }
+
+// dvrAutoTf's two Otsu classes of the value histogram: the object above t1 and the dense part of it
+// above t2.
+struct OtsuClasses {
+    Histogram object, dense;
+    bool twoClasses() const { return dense.total > 0 && dense.lo > object.lo; }
+};
+OtsuClasses otsuClasses(const Histogram& h) {
+    OtsuClasses c;
+    c.object = tail(h, binOf(h, contextGradientRange(h).lo));
+    c.dense = tail(c.object, binOf(c.object, contextGradientRange(c.object).lo));
+    return c;
+}
 }  // namespace
+
+std::optional<ValueRange> otsuFocusRange(const DerivedFields& fields) {
+    const OtsuClasses c = otsuClasses(fields.histogram(Operand::Value, 256));
+    if (!c.twoClasses() || !(c.dense.hi > c.dense.lo)) return std::nullopt;
+    return ValueRange{c.dense.lo, c.dense.hi};
+}
 
 DvrAutoTf dvrAutoTf(const DerivedFields& fields, const DisplayProfile& profile, double veil_fraction) {
     const double top = profile.jndSteps();
     const Histogram h = fields.histogram(Operand::Value, 256);
     DvrAutoTf out;
     out.tf.operand = Operand::Value;
-    const Histogram object = tail(h, binOf(h, contextGradientRange(h).lo));
-    out.t1 = object.lo;
-    const Histogram dense = tail(object, binOf(object, contextGradientRange(object).lo));
+    const OtsuClasses classes = otsuClasses(h);
+    const Histogram& dense = classes.dense;
+    out.t1 = classes.object.lo;
     out.t2 = dense.lo;
-    if (dense.total == 0 || !(out.t2 > out.t1)) {  // too few values for two classes: a plain ramp
+    if (!classes.twoClasses()) {  // too few values for two classes: a plain ramp
         out.tf = linearRamp(Operand::Value, h.lo, h.hi, top);
         return out;
     }
@@ -280,9 +299,13 @@ TransferFunction focusContextRemap(const TransferFunction& user, const DerivedFi
         throw InputError(std::string("focus+context: the user transfer function is over '") + toString(user.operand) +
                          "'; expected one over the value");
     user.level.validate("focus+context user transfer function");
+    if (o.focus_range && !(std::isfinite(o.focus_range->lo) && std::isfinite(o.focus_range->hi) &&
+                           o.focus_range->lo < o.focus_range->hi))
+        throw InputError("focus+context: focus range " + std::to_string(o.focus_range->lo) + " … " +
+                         std::to_string(o.focus_range->hi) + "; expected finite values with lo < hi");
     const bool anyNonzero = std::any_of(user.level.points.begin(), user.level.points.end(),
                                         [](const ControlPoint& p) { return p.y > 0; });
-    if (!anyNonzero)
+    if (!anyNonzero && !o.focus_range)
         throw InputError("focus+context: the user transfer function is zero everywhere; expected a non-zero focus");
     const double steps = profile.jndSteps();
     const Histogram gh = fields.histogram(Operand::Gradient, 256);
@@ -299,10 +322,21 @@ TransferFunction focusContextRemap(const TransferFunction& user, const DerivedFi
     tf.operand = Operand::Value;
     tf.a_star = user.a_star;
     tf.b_star = user.b_star;
-    // Focus: non-zero levels 0 … steps → budget … steps; zero stays zero (steps at the edges).
     const auto& pts = user.level.points;
     const double k = (steps - budget) / steps;
-    for (size_t i = 0; i < pts.size(); ++i) {
+    if (o.focus_range) {
+        // Focus by value: [lo, hi] at budget + k · user(x), 0 (context) outside, steps at the ends.
+        const double lo = o.focus_range->lo, hi = o.focus_range->hi;
+        auto focusLevel = [&](double x) { return budget + k * std::clamp(user.level(x), 0.0, steps); };
+        tf.level.points.push_back({lo, 0.0});
+        tf.level.points.push_back({lo, focusLevel(lo)});
+        for (const ControlPoint& q : pts)
+            if (q.x > lo && q.x < hi) tf.level.points.push_back({q.x, focusLevel(q.x)});
+        tf.level.points.push_back({hi, focusLevel(hi)});
+        tf.level.points.push_back({hi, 0.0});
+    }
+    // Focus: non-zero levels 0 … steps → budget … steps; zero stays zero (steps at the edges).
+    for (size_t i = 0; i < pts.size() && !o.focus_range; ++i) {
         const double y = std::clamp(pts[i].y, 0.0, steps);
         if (y > 0) {
             tf.level.points.push_back({pts[i].x, budget + k * y});

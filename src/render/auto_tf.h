@@ -66,8 +66,23 @@ struct DvrAutoTf {
 };
 DvrAutoTf dvrAutoTf(const DerivedFields& fields, const DisplayProfile& profile, double veil_fraction = 0.12);
 
+// A closed range of the value (value units: HU for CT in HU).
+struct ValueRange {
+    double lo = 0, hi = 0;
+    bool operator==(const ValueRange&) const = default;
+};
+
+// The focus dvrAutoTf's thresholds suggest: the dense class, [t2, the value histogram's top] (bone
+// and contrast for CT in HU). Nullopt when the histogram has no two classes above the background.
+std::optional<ValueRange> otsuFocusRange(const DerivedFields& fields);
+
 struct FocusContextOptions {
     double budget_jnd = 400;  // JNDs reserved for context (paper §4: 400 of the projector's 962)
+    // The focus chosen by value: voxels in [lo, hi] are the focus, at the user TF's levels mapped into
+    // budget … jnd_steps (where the user TF is 0 the focus is at the budget, still above all context),
+    // every other value is context. Unset: the paper's choice, the focus is where the user TF is
+    // non-zero. A focus at level 0 (budget 0 and the user TF 0 there) shows as context.
+    std::optional<ValueRange> focus_range;
     // Gradient magnitude range mapped to 0 … budget (value units/mm). Unset: from the gradient histogram,
     // lo = Otsu's threshold (separates homogeneous voxels from boundaries), hi = its 99.5th percentile.
     std::optional<double> gradient_lo, gradient_hi;
@@ -88,8 +103,9 @@ ContextGradientRange contextGradientRange(const Histogram& gradient);
 
 // Paper §4: the non-zero part of `user` (a TF over the value) is mapped linearly from 0 … jnd_steps into
 // budget … jnd_steps (focus); where it is zero the context TF over the gradient magnitude applies,
-// 0 … budget. Throws InputError when `user` is not over the value, is zero everywhere, or the budget is
-// not in [0, jnd_steps).
+// 0 … budget. With options.focus_range the focus is that range instead (see there). Throws InputError
+// when `user` is not over the value, is zero everywhere (without a focus range), the focus range is not
+// finite with lo < hi, or the budget is not in [0, jnd_steps).
 TransferFunction focusContextRemap(const TransferFunction& user, const DerivedFields& fields,
                                    const DisplayProfile& profile, const FocusContextOptions& options = {});
 

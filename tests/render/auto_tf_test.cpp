@@ -172,6 +172,71 @@ TEST(AutoTf, FocusContextRefusesAnEmptyFocusOrABadBudget) {
     EXPECT_THROW(focusContextRemap(user, f, p), InputError);
 }
 
+// Three classes, as air, soft tissue and bone in a CT head: 50 % at -1000, 35 % at 40 ± 20, 15 %
+// spread over 900 … 1100.
+std::shared_ptr<Volume> threeClassVolume() {
+    auto v = test::constantVolume(20, 20, 20, -1000);
+    for (size_t i = 0; i < v->hu.size(); ++i) {
+        const size_t r = i % 100;
+        if (r >= 50 && r < 85) v->hu[i] = float(20 + (r - 50) * 40.0 / 35.0);
+        if (r >= 85) v->hu[i] = float(900 + (r - 85) * 200.0 / 15.0 + double(i % 7));
+    }
+    return v;
+}
+
+TEST(AutoTf, AFocusRangeMakesThoseValuesTheFocusWhateverTheUserTf) {
+    const auto p = test::profile();
+    auto v = test::constantVolume(32, 8, 8, 0);
+    for (size_t i = 0; i < v->hu.size(); ++i) v->hu[i] = float((i % 32) * 40);
+    DerivedFields f(v);
+    const double steps = p.jndSteps(), budget = 300, k = (steps - budget) / steps;
+    TransferFunction user;
+    user.level.points = {{400, 0}, {800, 600}, {1200, 600}};
+    FocusContextOptions o;
+    o.budget_jnd = budget;
+    o.focus_range = ValueRange{200, 1000};
+    const TransferFunction fc = focusContextRemap(user, f, p, o);
+    ASSERT_TRUE(fc.context.has_value());
+    // Rows: value, expected level. Outside the range context (0) though the user TF is 600 at 1100;
+    // inside at the budget where the user TF is 0 (300 HU), above it where the user TF rises. The ends
+    // are steps (a sample exactly at one takes either side): the rows are a thousandth inside or out.
+    const std::pair<double, double> rows[] = {{100, 0},          {199.999, 0},      {200.001, budget},
+                                              {300, budget},     {400, budget},     {600, budget + k * 300},
+                                              {800, budget + k * 600}, {999.999, budget + k * 600}, {1000.001, 0},
+                                              {1100, 0},         {-5000, 0},        {1e9, 0}};
+    for (const auto& [x, want] : rows) EXPECT_NEAR(fc.level(x), want, 1e-6) << "value " << x;
+    // The user TF may be zero everywhere: the range alone is the focus, at the budget.
+    user.level.points = {{0, 0}, {10, 0}};
+    const TransferFunction flat = focusContextRemap(user, f, p, o);
+    EXPECT_NEAR(flat.level(500), budget, 1e-9);
+    EXPECT_EQ(flat.level(1100), 0.0);
+    // A range that is not one is refused, naming it.
+    for (const ValueRange bad : {ValueRange{500, 500}, ValueRange{600, 500}, ValueRange{std::nan(""), 500},
+                                 ValueRange{0, INFINITY}}) {
+        o.focus_range = bad;
+        try {
+            focusContextRemap(user, f, p, o);
+            ADD_FAILURE() << "accepted " << bad.lo << " … " << bad.hi;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("focus range"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(AutoTf, TheOtsuFocusIsTheDenseClassOfDvrAutoTf) {
+    // threeClassVolume: the suggestion starts at t2 and ends at the top of the histogram.
+    const auto p = test::profile();
+    DerivedFields f(threeClassVolume());
+    const auto range = otsuFocusRange(f);
+    ASSERT_TRUE(range);
+    EXPECT_DOUBLE_EQ(range->lo, dvrAutoTf(f, p).t2);
+    EXPECT_DOUBLE_EQ(range->hi, f.histogram(Operand::Value, 256).hi);
+    EXPECT_GT(range->lo, 60.0);
+    EXPECT_LE(range->lo, 900.0 + 1e-9);
+    // A constant volume has no classes: no suggestion.
+    EXPECT_FALSE(otsuFocusRange(DerivedFields(test::constantVolume(4, 4, 4, 100))));
+}
+
 // The stated error of a simplified curve, recomputed by sampling both curves densely (and at the exact
 // curve's points, where the largest difference of two polylines lies).
 CurveDifference sampledDifference(const PiecewiseLinear& a, const PiecewiseLinear& b) {
@@ -243,16 +308,9 @@ TEST(AutoTf, EditableEqualizationOfTheStanfordCtHeadIsCloseToTheExactOne) {
 }
 
 TEST(AutoTf, DvrAutoTfVeilsTheSoftClassAndEqualizesTheDenseOne) {
-    // Three classes, as air, soft tissue and bone in a CT head: 50 % at -1000, 35 % at 40 ± 20,
-    // 15 % spread over 900 … 1100. t1 falls between air and tissue, t2 between tissue and bone.
+    // threeClassVolume: t1 falls between air and tissue, t2 between tissue and bone.
     const auto p = test::profile();
-    auto v = test::constantVolume(20, 20, 20, -1000);
-    for (size_t i = 0; i < v->hu.size(); ++i) {
-        const size_t r = i % 100;
-        if (r >= 50 && r < 85) v->hu[i] = float(20 + (r - 50) * 40.0 / 35.0);
-        if (r >= 85) v->hu[i] = float(900 + (r - 85) * 200.0 / 15.0 + double(i % 7));
-    }
-    DerivedFields f(v);
+    DerivedFields f(threeClassVolume());
     const DvrAutoTf a = dvrAutoTf(f, p, 0.12);
     EXPECT_GT(a.t1, -1000.0);
     EXPECT_LT(a.t1, 20.0);

@@ -54,6 +54,7 @@ struct ViewState {
     TransferFunction tf;
     bool focusContext = false;
     double budget = 0;
+    std::optional<ValueRange> focusRange;
     Camera camera;
     Cuts cuts;
     bool operator==(const ViewState&) const = default;
@@ -117,6 +118,13 @@ public:
     void setFocusContext(bool on);
     void setContextBudget(double jnd);
     bool focusContext() const { return focusContext_; }
+    // The focus chosen by value (auto_tf.h FocusContextOptions::focus_range; HU for CT in HU), dragged
+    // on the TF editor's histogram or taken from the Otsu suggestion; nullopt: the paper's choice (the
+    // focus is where the TF is non-zero). A new study or a preset starts without one.
+    void setFocusRange(std::optional<ValueRange> range);
+    std::optional<ValueRange> focusRange() const { return focusRange_; }
+    void useOtsuFocus();  // the focus range from otsuFocusRange (none when the study has no classes)
+    std::optional<ValueRange> otsuFocus() const;
     double contextBudget() const { return budget_; }
     void loadPreset(const QString& file);
     void savePresetTo(const QString& file);
@@ -253,6 +261,7 @@ private:
     void refreshGallery();
     void refreshGalleryTone();  // a new preview screen, tone map or exposure
     Camera viewCamera() const;  // the 3D view's camera (the hosted view's while it is active)
+    void refreshFocusRangeLabel();  // the focus range's line under the TF editor
     void refreshBudget();
     // Processes the last full frame for the display (off the GUI thread) when it, the factorization or
     // (force) the output windows changed; a preview changes none of them. The GUI never waits for a
@@ -279,6 +288,8 @@ private:
     std::map<Operator, TransferFunction> tfs_;
     bool focusContext_ = false;
     double budget_ = 400;
+    std::optional<ValueRange> focusRange_;
+    mutable std::optional<std::optional<ValueRange>> otsuFocus_;  // computed on first use for the open study
     bool pendingImageEqualize_ = false;
     ToneMap toneMap_ = ToneMap::LogLinear;
     double exposure_ = 0;
@@ -344,6 +355,8 @@ private:
            *renderInfo_ = nullptr, *volumeInfo_ = nullptr, *outputStatus_ = nullptr;
     QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;
     QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr, *sumMaxBox_ = nullptr;
+    QPushButton *otsuButton_ = nullptr, *wholeTfButton_ = nullptr;
+    QLabel* focusRangeLabel_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QPushButton* cancelButton_ = nullptr;
     QSpinBox* sizeBox_ = nullptr;

@@ -94,6 +94,8 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         patientId_ = series->patientId;
         seriesLabel_ = series->label;
         tfs_.clear();
+        focusRange_.reset();  // the previous study's values
+        otsuFocus_.reset();
         last_.reset();
         lastFull_.reset();
         pendingImageEqualize_ = false;
@@ -174,6 +176,8 @@ void MainWindow::applyPreset(const Preset& p) {
     operatorBox_->setCurrentIndex(i);
     operatorBox_->blockSignals(false);
     tfs_[op_] = p.forDisplay(*profile_);
+    focusRange_.reset();  // a preset's focus is its TF's non-zero part
+    refreshFocusRangeLabel();
     if (p.context_budget_fraction) {
         budget_ = *p.context_budget_fraction * profile_->jndSteps();
         focusContext_ = true;

@@ -24,6 +24,7 @@ ViewState MainWindow::currentViewState() const {
     if (const auto it = tfs_.find(op_); it != tfs_.end()) s.tf = it->second;
     s.focusContext = focusContext_;
     s.budget = budget_;
+    s.focusRange = focusRange_;
     s.cuts = cuts_;
     s.camera = viewCamera();
     s.camera.width = s.camera.height = 0;  // the image size is not the reader's view of the volume
@@ -57,6 +58,8 @@ void MainWindow::applyViewState(const ViewState& s) {
     tfs_[s.op] = s.tf;
     focusContext_ = s.focusContext;
     budget_ = s.budget;
+    focusRange_ = s.focusRange;
+    refreshFocusRangeLabel();
     {
         const QSignalBlocker a(operatorBox_), b(fcBox_), c(budgetSlider_);
         operatorBox_->setCurrentIndex(int(s.op));  // the combo lists kOperators in the enum's order

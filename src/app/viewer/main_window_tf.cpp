@@ -73,6 +73,22 @@ void MainWindow::buildTfDock() {
     buttons->addWidget(loadP);
     buttons->addWidget(saveP);
     tfLayout->addLayout(buttons);
+    // The focus by value: dragged on the histogram; the Otsu suggestion in one click.
+    auto* focusRow = new QHBoxLayout;
+    focusRangeLabel_ = new QLabel;
+    focusRangeLabel_->setObjectName("focusRangeLabel");
+    otsuButton_ = new QPushButton(tr("Use Otsu"));
+    otsuButton_->setObjectName("useOtsuButton");
+    otsuButton_->setToolTip(tr("Focus on the dense class above the second Otsu threshold of the value histogram "
+                               "(the marker on the histogram): bone and contrast for CT"));
+    wholeTfButton_ = new QPushButton(tr("Focus where the TF is non-zero"));
+    wholeTfButton_->setObjectName("wholeTfFocusButton");
+    wholeTfButton_->setToolTip(tr("No focus range: the focus is wherever the transfer function is above zero (the paper's choice)"));
+    focusRow->addWidget(focusRangeLabel_);
+    focusRow->addWidget(otsuButton_);
+    focusRow->addWidget(wholeTfButton_);
+    focusRow->addStretch(1);
+    tfLayout->addLayout(focusRow);
     auto* tfDock = new QDockWidget(tr("Transfer function"), this);
     tfDock->setObjectName("tfDock");
     tfDock->setWidget(tfPanel);
@@ -90,6 +106,13 @@ void MainWindow::buildTfDock() {
         setUserTf(tf);
     });
     connect(editor_, &TfEditor::edited, this, [this](bool dragging) { tfChanged(dragging); });
+    connect(editor_, &TfEditor::focusRangeEdited, this, [this](bool dragging) {
+        focusRange_ = editor_->focusRange();
+        refreshFocusRangeLabel();
+        requestRender(dragging);
+    });
+    connect(otsuButton_, &QPushButton::clicked, this, &MainWindow::useOtsuFocus);
+    connect(wholeTfButton_, &QPushButton::clicked, this, [this] { setFocusRange(std::nullopt); });
     connect(ramp, &QPushButton::clicked, this, &MainWindow::applyLinearRamp);
     connect(equalize, &QPushButton::clicked, this, &MainWindow::applyHistogramEqualization);
     connect(fcBox_, &QCheckBox::toggled, this, &MainWindow::setFocusContext);
@@ -107,6 +130,32 @@ void MainWindow::buildTfDock() {
         if (!f.isEmpty()) savePresetTo(f);
     });
     budgetLabel_->setText(tr("%1 JND").arg(budget_, 0, 'f', 0));
+    refreshFocusRangeLabel();
+}
+
+std::optional<ValueRange> MainWindow::otsuFocus() const {
+    if (!fields_) return std::nullopt;
+    if (!otsuFocus_) otsuFocus_ = otsuFocusRange(*fields_);
+    return *otsuFocus_;
+}
+
+void MainWindow::setFocusRange(std::optional<ValueRange> range) {
+    focusRange_ = range;
+    refreshFocusRangeLabel();
+    refreshEditor();
+    requestRender(false);
+}
+
+void MainWindow::useOtsuFocus() {
+    if (const auto r = otsuFocus()) setFocusRange(r);
+    else statusBar()->showMessage(tr("No Otsu suggestion: the value histogram has no two classes above the background"), 5000);
+}
+
+void MainWindow::refreshFocusRangeLabel() {
+    if (!focusRangeLabel_) return;
+    const QString unit = volume_ && volume_->values_hu ? QStringLiteral(" HU") : QString();
+    focusRangeLabel_->setText(focusRange_ ? tr("Focus %1 … %2%3").arg(focusRange_->lo, 0, 'f', 0).arg(focusRange_->hi, 0, 'f', 0).arg(unit)
+                                          : tr("Focus: where the TF is non-zero (drag on the histogram for a range)"));
 }
 
 TransferFunction MainWindow::defaultTf(Operator op) const {
@@ -144,9 +193,22 @@ void MainWindow::refreshEditor() {
     editor_->setTransferFunction(tfs_[op_]);
     editor_->setChannel(static_cast<TfEditor::Channel>(channelBox_->currentIndex()));
     const bool fcAllowed = kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value;
+    const bool fcOn = fcAllowed && focusContext_;
     fcBox_->setEnabled(fcAllowed);
-    budgetSlider_->setEnabled(fcAllowed && focusContext_);
-    editor_->setContextBudget(fcAllowed && focusContext_ ? std::optional<double>(budget_) : std::nullopt);
+    budgetSlider_->setEnabled(fcOn);
+    editor_->setContextBudget(fcOn ? std::optional<double>(budget_) : std::nullopt);
+    editor_->setFocusRange(focusRange_);
+    editor_->setOtsuFocus(fcOn ? otsuFocus() : std::nullopt);
+    for (QWidget* w : {static_cast<QWidget*>(otsuButton_), static_cast<QWidget*>(wholeTfButton_),
+                       static_cast<QWidget*>(focusRangeLabel_)})
+        w->setEnabled(fcOn);
+    // The horizontal axis in the operand's unit: HU (HU/mm for the gradient) where the study is in HU.
+    const bool hu = volume_ && volume_->values_hu;
+    switch (operandOf(op_)) {
+    case Operand::Value: editor_->setOperandUnit(tr("value"), hu ? "HU" : ""); break;
+    case Operand::Gradient: editor_->setOperandUnit(tr("gradient"), hu ? "HU/mm" : ""); break;
+    case Operand::Product: editor_->setOperandUnit(tr("value × gradient"), hu ? QString::fromUtf8("HU²/mm") : ""); break;
+    }
 }
 
 void MainWindow::tfChanged(bool dragging) {

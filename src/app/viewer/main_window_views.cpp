@@ -113,6 +113,7 @@ void MainWindow::requestRender(bool preview) {
     if (focusContext_ && kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value) {
         FocusContextOptions fc;
         fc.budget_jnd = budget_;
+        fc.focus_range = focusRange_;
         job.focusContext = fc;
     }
     const bool hosted = hostedViewActive();

@@ -5,15 +5,21 @@
 // right-hand axis. Points are dragged with the left button; a double-click adds a point, a right-click
 // removes one (at least two stay). The a* and b* chroma TFs (paper §3.1.1, −100 … 100) are edited on
 // the same canvas when selected as the channel.
+// Focus+context: the focus is chosen by value on the histogram (auto_tf.h FocusContextOptions::
+// focus_range): with the context budget shown, a left drag where there is no control point spans the
+// focus range, and a drag at one of its edges moves that edge. The Otsu suggestion (auto_tf.h
+// otsuFocusRange) is drawn as a marker. The budget's label is put where the curve is not.
 // moc (Qt 6.4) cannot parse the C++20 standard headers: it sees only the Qt includes.
 #ifndef Q_MOC_RUN
 #include "hdr/display/display_profile.h"
+#include "render/auto_tf.h"
 #include "render/derived_fields.h"
 #include "render/transfer_function.h"
 #include <memory>
 #include <optional>
 #endif
 
+#include <QPainterPath>
 #include <QWidget>
 
 
@@ -36,6 +42,19 @@ public:
     Channel channel() const { return channel_; }
     // Focus+context: draws the context budget (JND) as a band at the bottom of the level axis.
     void setContextBudget(std::optional<double> budgetJnd);
+    // The focus range (operand units; drawn and dragged while the budget is shown) and the Otsu
+    // suggestion's marker; nullopt: none.
+    void setFocusRange(std::optional<ValueRange> range);
+    std::optional<ValueRange> focusRange() const { return focusRange_; }
+    void setOtsuFocus(std::optional<ValueRange> range);
+    // The operand's name and unit for the horizontal axis ("value", "HU": "value (HU)", the ends
+    // "−1024 HU"); an empty unit writes the numbers alone.
+    void setOperandUnit(const QString& name, const QString& unit);
+    // Where the context budget's label is drawn (widget coordinates; empty without a budget): the
+    // first of the places beside the budget line, then the plot's corners, that keeps clear of the
+    // curve, else above the plot. And the edited curve as drawn (with the runs to the plot's edges).
+    QRectF budgetLabelRect() const;
+    QPainterPath curvePath() const;
 
     // Widget coordinates of a point of the current channel (for tests and tooltips).
     QPointF pointPosition(int index) const;
@@ -48,6 +67,8 @@ public:
 signals:
     // The TF changed; dragging = true while a point is being dragged (previews), false when done.
     void edited(bool dragging);
+    // The focus range changed by a drag; dragging = true until the button is released.
+    void focusRangeEdited(bool dragging);
 
 protected:
     void paintEvent(QPaintEvent*) override;
@@ -62,6 +83,11 @@ private:
     double yMin() const;
     double yMax() const;
     int hit(QPointF pos) const;
+    QPainterPath curvePath(const PiecewiseLinear& c, double lo, double hi) const;
+    QString budgetLabelText() const;
+    QRectF otsuLabelRect() const;
+    QString axisNumber(double x) const;
+    enum class RangeDrag { None, Span, Lo, Hi };
 
     Histogram histogram_;
     std::shared_ptr<const DisplayProfile> profile_;
@@ -69,6 +95,11 @@ private:
     Channel channel_ = Channel::Level;
     std::optional<double> budget_;
     int dragIndex_ = -1;
+    std::optional<ValueRange> focusRange_, otsuFocus_;
+    RangeDrag rangeDrag_ = RangeDrag::None;
+    double rangeAnchor_ = 0;  // the operand value a span drag started at
+    bool rangeMoved_ = false;  // the drag changed the range
+    QString operandName_ = "operand", operandUnit_;
 };
 
 }  // namespace hdrvr::viewer

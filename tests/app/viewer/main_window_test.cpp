@@ -640,6 +640,63 @@ TEST_F(MainWindowTest, FocusPlusContextUsesTheBudgetSlider) {
     EXPECT_FALSE(w->lastOutput()->tf.context.has_value());
 }
 
+TEST_F(MainWindowTest, TheFocusIsPickedByHuRangeOnTheHistogramOrFromOtsu) {
+    ASSERT_TRUE(w->volume()->values_hu) << "the synthetic head is in HU";
+    w->setFocusContext(true);
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_FALSE(w->focusRange()) << "the paper's choice until a range is picked";
+    // The Otsu suggestion is the dense class above dvrAutoTf's second threshold, up to the top.
+    const auto otsu = w->otsuFocus();
+    ASSERT_TRUE(otsu);
+    EXPECT_DOUBLE_EQ(otsu->lo, dvrAutoTf(*w->fields(), w->profile()).t2);
+    auto* useOtsu = w->findChild<QPushButton*>("useOtsuButton");
+    ASSERT_TRUE(useOtsu && useOtsu->isEnabled());
+    useOtsu->click();
+    ASSERT_TRUE(waitForFullRender(*w));
+    ASSERT_EQ(w->focusRange(), otsu);
+    EXPECT_EQ(w->tfEditor()->focusRange(), otsu) << "drawn on the histogram";
+    // The render's TF: context (0) below the range, the focus (at least the budget) inside it.
+    const TransferFunction& bound = w->lastOutput()->tf;
+    ASSERT_TRUE(bound.context);
+    EXPECT_EQ(bound.level(otsu->lo - 1), 0.0);
+    EXPECT_GE(bound.level(0.5 * (otsu->lo + otsu->hi)), w->contextBudget());
+    EXPECT_TRUE(w->findChild<QLabel*>("focusRangeLabel")->text().contains("HU"));
+    // A drag across the editor's histogram: its pixels to HU through the plot's geometry.
+    TfEditor* ed = w->tfEditor();
+    const QRectF r = ed->plotRect();
+    const double x0 = r.left() + 0.2 * r.width(), x1 = r.left() + 0.35 * r.width();
+    for (double edge : {otsu->lo, otsu->hi}) ASSERT_GT(std::abs(ed->toWidget(edge, 0).x() - x0), 10) << "a new span, not an edge";
+    // A height where no control point is within reach of the press (a point would be dragged instead).
+    double y = -1;
+    for (double c = r.top() + 2; c < r.bottom() && y < 0; c += 3) {
+        bool clear = true;
+        for (int i = 0; i < ed->pointCount(); ++i)
+            clear = clear && QLineF(ed->pointPosition(i), QPointF(x0, c)).length() > 12;
+        if (clear) y = c;
+    }
+    ASSERT_GE(y, 0);
+    const Histogram& h = ed->histogram();
+    auto huAt = [&](double px) { return h.lo + (px - r.left()) / r.width() * (h.hi - h.lo); };
+    QTest::mousePress(ed, Qt::LeftButton, {}, QPointF(x0, y).toPoint());
+    QMouseEvent move(QEvent::MouseMove, QPointF(x1, y).toPoint(), ed->mapToGlobal(QPointF(x1, y).toPoint()), Qt::NoButton,
+                     Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(ed, &move);
+    QTest::mouseRelease(ed, Qt::LeftButton, {}, QPointF(x1, y).toPoint());
+    ASSERT_TRUE(waitForFullRender(*w));
+    ASSERT_TRUE(w->focusRange());
+    EXPECT_NEAR(w->focusRange()->lo, huAt(std::round(x0)), 1e-6);
+    EXPECT_NEAR(w->focusRange()->hi, huAt(std::round(x1)), 1e-6);
+    EXPECT_GE(w->lastOutput()->tf.level(0.5 * (w->focusRange()->lo + w->focusRange()->hi)), w->contextBudget());
+    screenshot("viewer_main_focus_range.png");
+    // Undo steps back to the Otsu range; the paper's choice in one click.
+    w->undoView();
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_EQ(w->focusRange(), otsu);
+    w->findChild<QPushButton*>("wholeTfFocusButton")->click();
+    ASSERT_TRUE(waitForFullRender(*w));
+    EXPECT_FALSE(w->focusRange());
+}
+
 TEST_F(MainWindowTest, ExposureAndToneMapChangeOnlyThePreview) {
     const auto id = w->lastOutput()->id;
     w->setToneMap(ToneMap::LogLinear);
