@@ -51,7 +51,7 @@ PresetGallery* MainWindow::openPresetGallery() {
         galleryDock_ = new QDockWidget(tr("Preset gallery"), this);
         galleryDock_->setObjectName("presetGalleryDock");
         galleryDock_->setWidget(gallery_);
-        galleryDock_->setMinimumWidth(2 * (PresetGallery::kThumbnailPixels + 24) + 40);
+        galleryDock_->setMinimumWidth(2 * (PresetGallery::kThumbnailPixels + 64) + 40);  // two columns
         addDockWidget(Qt::RightDockWidgetArea, galleryDock_);
         connect(gallery_, &PresetGallery::presetChosen, this, [this](const QString& file) { loadPreset(file); });
         connect(galleryDock_, &QDockWidget::visibilityChanged, this, [this](bool visible) {

@@ -29,12 +29,13 @@ PresetGallery::PresetGallery(QWidget* parent)
     list_->setObjectName("presetGalleryList");
     list_->setViewMode(QListView::IconMode);
     list_->setIconSize(QSize(kThumbnailPixels, kThumbnailPixels));
-    // Room under each thumbnail for two lines: the name, then operator · source.
-    list_->setGridSize(QSize(kThumbnailPixels + 24, kThumbnailPixels + 48));
+    // Room under each thumbnail for two lines, the name, then operator · source, each as wide as the
+    // grid (word wrap would wrap them at the thumbnail's width).
+    list_->setGridSize(QSize(kThumbnailPixels + 64, kThumbnailPixels + 44));
+    list_->setWordWrap(false);
+    list_->setTextElideMode(Qt::ElideMiddle);
     list_->setResizeMode(QListView::Adjust);
     list_->setMovement(QListView::Static);
-    list_->setWordWrap(true);
-    list_->setUniformItemSizes(true);
     list_->setSelectionMode(QAbstractItemView::SingleSelection);
     list_->setSpacing(2);
     status_ = new QLabel;

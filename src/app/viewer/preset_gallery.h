@@ -35,8 +35,8 @@ class PresetGallery : public QWidget {
     Q_OBJECT
 public:
     // The side of a thumbnail (square), px: large enough to tell bone from skin, small enough that the
-    // whole gallery renders in a few seconds on two cores.
-    static constexpr int kThumbnailPixels = 144;
+    // whole gallery renders in a few seconds on two cores and two columns fit beside the views.
+    static constexpr int kThumbnailPixels = 128;
     // The render of one preset's thumbnail on the open study at kThumbnailPixels.
     using JobForPreset = std::function<RenderJob(const Preset&)>;
 

@@ -116,7 +116,7 @@ TEST(PresetGallery, ThumbnailsOfEveryPresetRenderInTheBackgroundAndAClickApplies
                 closestPair.c_str(), closest);
     EXPECT_GT(closest, 0.5) << closestPair;
     // A thumbnail rendered on the GUI thread would stall the loop for at least that thumbnail's render;
-    // here the GUI thread only tone maps each one (144² px). Measured: 77 ms longest gap while other
+    // here the GUI thread only tone maps each one (128² px). Measured: 77 ms longest gap while other
     // builds loaded both cores (thumbnails 100–400 ms each); 250 ms leaves room for such load.
     EXPECT_LT(longestGapMs, 250);
     EXPECT_LT(longestGapMs, longestThumbMs) << "no longer than one thumbnail's render";
