@@ -36,6 +36,7 @@ class QStackedWidget;
 class QListWidget;
 class QSplitter;
 class QActionGroup;
+class QDockWidget;
 
 namespace hdrvr::viewer {
 
@@ -48,6 +49,7 @@ class QueryRetrieveDialog;
 class SendDialog;
 class OutputWindow;
 class CalibrationWindow;
+class PresetGallery;
 
 // What undo/redo restores: the reader's choices for the 3D view (not the display, which is the
 // room's, nor the image size). The camera's width and height are 0.
@@ -56,6 +58,7 @@ struct ViewState {
     TransferFunction tf;
     bool focusContext = false;
     double budget = 0;
+    std::optional<ValueRange> focusRange;
     Camera camera;
     Cuts cuts;
     bool operator==(const ViewState&) const = default;
@@ -124,11 +127,26 @@ public:
     void setFocusContext(bool on);
     void setContextBudget(double jnd);
     bool focusContext() const { return focusContext_; }
+    // The focus chosen by value (auto_tf.h FocusContextOptions::focus_range; HU for CT in HU), dragged
+    // on the TF editor's histogram or taken from the Otsu suggestion; nullopt: the paper's choice (the
+    // focus is where the TF is non-zero). A new study or a preset starts without one.
+    void setFocusRange(std::optional<ValueRange> range);
+    std::optional<ValueRange> focusRange() const { return focusRange_; }
+    void useOtsuFocus();  // the focus range from otsuFocusRange (none when the study has no classes)
+    std::optional<ValueRange> otsuFocus() const;
     double contextBudget() const { return budget_; }
     void loadPreset(const QString& file);
     void savePresetTo(const QString& file);
     // A preset's operator, TF, focus+context, reference length and shading, then a render.
     void applyPreset(const Preset& preset);
+    // Presets → Gallery… (and the toolbar): the gallery dock, its thumbnails rendered on the open
+    // study (preset_gallery.h); a click applies the preset as the menu does. Null until first opened.
+    PresetGallery* openPresetGallery();
+    PresetGallery* presetGallery() const { return gallery_; }
+    // The render of `preset`'s look on the open study, as applyPreset would render it (its operator,
+    // TF on this display, focus+context, reference length, shading, slab on the crosshair; the
+    // reader's camera and cuts), at `pixels` square, at a 1-voxel step.
+    RenderJob presetJob(const Preset& preset, int pixels) const;
     // The preset the TF came from ("" once edited away from it or for the built-in default TF).
     QString presetName() const { return presetName_; }
     double referenceMm() const { return referenceMm_; }  // DVR/sum reference length, 0 = default
@@ -278,6 +296,11 @@ private:
     void useHostedView(bool on);
     void refreshEditor();
     void refreshTitle();
+    // The gallery: restarted for a new study or display when it is shown (else when it next is).
+    void refreshGallery();
+    void refreshGalleryTone();  // a new preview screen, tone map or exposure
+    Camera viewCamera() const;  // the 3D view's camera (the hosted view's while it is active)
+    void refreshFocusRangeLabel();  // the focus range's line under the TF editor
     void refreshBudget();
     // Processes the last full frame for the display (off the GUI thread) when it, the factorization or
     // (force) the output windows changed; a preview changes none of them. The GUI never waits for a
@@ -305,6 +328,8 @@ private:
     std::map<Operator, TransferFunction> tfs_;
     bool focusContext_ = false;
     double budget_ = 400;
+    std::optional<ValueRange> focusRange_;
+    mutable std::optional<std::optional<ValueRange>> otsuFocus_;  // computed on first use for the open study
     bool pendingImageEqualize_ = false;
     ToneMap toneMap_ = ToneMap::LogLinear;
     double exposure_ = 0;
@@ -361,6 +386,9 @@ private:
     OutputWindow* backlight_ = nullptr;
     ScreenDither outputDither_ = ScreenDither::Ordered;
     CalibrationWindow* calibration_ = nullptr;
+    PresetGallery* gallery_ = nullptr;
+    QDockWidget* galleryDock_ = nullptr;
+    bool galleryStale_ = true;  // its thumbnails are not of the open study and display
     QComboBox* factorizationBox_ = nullptr;
     QLabel* displayCheck_ = nullptr;
     FactorizationMethod factorization_ = FactorizationMethod::JndOptimal;
@@ -370,6 +398,8 @@ private:
            *renderInfo_ = nullptr, *volumeInfo_ = nullptr, *outputStatus_ = nullptr;
     QSlider *exposureSlider_ = nullptr, *budgetSlider_ = nullptr;
     QCheckBox *fcBox_ = nullptr, *shadingBox_ = nullptr, *sumMaxBox_ = nullptr;
+    QPushButton *otsuButton_ = nullptr, *wholeTfButton_ = nullptr;
+    QLabel* focusRangeLabel_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QPushButton* cancelButton_ = nullptr;
     QSpinBox* sizeBox_ = nullptr;

@@ -139,6 +139,8 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
         study_ = SceneStudy{series->input, series->selector, series->seriesUid, series->studyUid};
         dicomInstance_ = series->dicomInstance;
         tfs_.clear();
+        focusRange_.reset();  // the previous study's values
+        otsuFocus_.reset();
         last_.reset();
         lastFull_.reset();
         pendingImageEqualize_ = false;
@@ -193,6 +195,7 @@ void MainWindow::openVolume(std::shared_ptr<const LoadedSeries> series) {
     // Undo starts at the study's first view, not at the states it passed through while opening.
     history_.clear();
     recordViewState();
+    refreshGallery();
     // The gradient and product fields (the other operators' operands) are computed in the background,
     // so switching the operator later does not compute them on the GUI thread.
     fieldsWatcher_.waitForFinished();
@@ -219,6 +222,8 @@ void MainWindow::applyPreset(const Preset& p) {
     operatorBox_->setCurrentIndex(i);
     operatorBox_->blockSignals(false);
     tfs_[op_] = p.forDisplay(*profile_);
+    focusRange_.reset();  // a preset's focus is its TF's non-zero part
+    refreshFocusRangeLabel();
     if (p.context_budget_fraction) {
         budget_ = *p.context_budget_fraction * profile_->jndSteps();
         focusContext_ = true;

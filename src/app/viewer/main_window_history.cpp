@@ -24,12 +24,9 @@ ViewState MainWindow::currentViewState() const {
     if (const auto it = tfs_.find(op_); it != tfs_.end()) s.tf = it->second;
     s.focusContext = focusContext_;
     s.budget = budget_;
+    s.focusRange = focusRange_;
     s.cuts = cuts_;
-#ifdef HDRVR_VIEWER_VTK
-    s.camera = hostedViewActive() ? glView_->camera() : view_->camera();
-#else
-    s.camera = view_->camera();
-#endif
+    s.camera = viewCamera();
     s.camera.width = s.camera.height = 0;  // the image size is not the reader's view of the volume
     return s;
 }
@@ -61,6 +58,8 @@ void MainWindow::applyViewState(const ViewState& s) {
     tfs_[s.op] = s.tf;
     focusContext_ = s.focusContext;
     budget_ = s.budget;
+    focusRange_ = s.focusRange;
+    refreshFocusRangeLabel();
     {
         const QSignalBlocker a(operatorBox_), b(fcBox_), c(budgetSlider_);
         operatorBox_->setCurrentIndex(int(s.op));  // the combo lists kOperators in the enum's order

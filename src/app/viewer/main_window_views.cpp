@@ -6,6 +6,7 @@
 
 #include "app/viewer/crop_box_handles.h"
 #include "app/viewer/main_window_operators.h"
+#include "app/viewer/preset_gallery.h"
 #include "app/viewer/render_view.h"
 #ifdef HDRVR_VIEWER_VTK
 #include "app/viewer/vtk_gl_view.h"
@@ -116,6 +117,7 @@ void MainWindow::requestRender(bool preview) {
     }
     controller_->submit(std::move(job));
     cancelButton_->setEnabled(true);
+    if (gallery_) gallery_->setCurrentPreset(presetName_);  // the gallery highlights the look shown
 }
 
 RenderJob MainWindow::renderJob(bool preview, bool* hostedOut) const {
@@ -131,15 +133,11 @@ RenderJob MainWindow::renderJob(bool preview, bool* hostedOut) const {
     if (focusContext_ && kindOf(op_) != OperatorKind::Max && operandOf(op_) == Operand::Value) {
         FocusContextOptions fc;
         fc.budget_jnd = budget_;
+        fc.focus_range = focusRange_;
         job.focusContext = fc;
     }
-    bool hosted = false;
-#ifdef HDRVR_VIEWER_VTK
-    hosted = hostedViewActive();
-    job.camera = hosted ? glView_->camera() : view_->camera();
-#else
-    job.camera = view_->camera();
-#endif
+    const bool hosted = hostedViewActive();
+    job.camera = viewCamera();
     // Level of detail: a smaller image (previewSize) and a 4× coarser step while interacting, and
     // before every full frame the CPU renders (a change of operator, display, zoom or size shows
     // something at once). The hosted view draws its own level-of-detail frames and shows the
