@@ -297,6 +297,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
             if (budget && kindOf(op) != OperatorKind::Max && operand == Operand::Value) {
                 FocusContextOptions fo;
                 fo.budget_jnd = *budget;
+                fo.focus_range = scene->focus_range;
                 tf = focusContextRemap(tf, fields, profile, fo);
             }
             tfName = scene->preset.empty() ? "scene" : scene->preset;

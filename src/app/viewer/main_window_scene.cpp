@@ -28,7 +28,10 @@ Scene MainWindow::currentScene() const {
     s.op = job.op;
     s.tf = job.tf;
     s.preset = presetName_.toStdString();
-    if (job.focusContext) s.context_budget_jnd = job.focusContext->budget_jnd;
+    if (job.focusContext) {
+        s.context_budget_jnd = job.focusContext->budget_jnd;
+        s.focus_range = job.focusContext->focus_range;
+    }
     s.bind = job.bind;
     s.camera = job.camera;
     s.renderer = rendererName().toStdString();
@@ -102,6 +105,7 @@ bool MainWindow::openScene(const QString& file) {
     const std::optional<double> budget = s.budgetFor(profile_->jndSteps());
     focusContext_ = budget.has_value();
     if (budget) budget_ = *budget;
+    focusRange_ = s.focus_range;
     referenceMm_ = s.bind.reference_mm;
     lookOp_ = s.op;  // the reference length and shading belong to this operator's TF, as a preset's do
     if (kindOf(op_) == OperatorKind::Sum) {
@@ -123,6 +127,7 @@ bool MainWindow::openScene(const QString& file) {
     setCutControls(s.settings.cuts);
     refreshEditor();
     refreshBudget();
+    refreshFocusRangeLabel();
     // The image size: the scene's, fixed (the viewer renders square images; a scene the CLI wrote may
     // not be, then its width is taken).
     fitSize_ = false;

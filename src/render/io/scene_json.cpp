@@ -160,8 +160,15 @@ Scene sceneFromJson(const json& root, const Reader& r) {
     if (tf.contains("b_star")) s.tf.b_star = r.points(tf, "tf", "b_star");
 
     if (root.contains("focus_context")) {
-        const json& fc = r.object(root["focus_context"], "focus_context", {"budget_jnd"});
+        const json& fc = r.object(root["focus_context"], "focus_context", {"budget_jnd", "focus_range"});
         s.context_budget_jnd = r.number(fc, "focus_context", "budget_jnd", std::nullopt, nonNegative, "a budget >= 0 JND");
+        if (fc.contains("focus_range")) {
+            const json& v = fc["focus_range"];
+            if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+                !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()) || !(v[0].get<double>() < v[1].get<double>()))
+                r.fail("focus_context.focus_range", v, "[lo, hi], finite value units with lo < hi");
+            s.focus_range = ValueRange{v[0].get<double>(), v[1].get<double>()};
+        }
     }
 
     if (root.contains("bind")) {
@@ -290,7 +297,10 @@ std::string sceneToJson(const Scene& s) {
     if (s.tf.a_star) tf["a_star"] = pointsJson(*s.tf.a_star);
     if (s.tf.b_star) tf["b_star"] = pointsJson(*s.tf.b_star);
     j["tf"] = tf;
-    if (s.context_budget_jnd) j["focus_context"] = {{"budget_jnd", *s.context_budget_jnd}};
+    if (s.context_budget_jnd) {
+        j["focus_context"] = {{"budget_jnd", *s.context_budget_jnd}};
+        if (s.focus_range) j["focus_context"]["focus_range"] = json::array({s.focus_range->lo, s.focus_range->hi});
+    }
     j["bind"] = {{"reference_mm", s.bind.reference_mm},
                  {"sum_normalization", toString(s.bind.sum_normalization)},
                  {"table_size", s.bind.table_size},

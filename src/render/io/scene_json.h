@@ -25,6 +25,7 @@
 // The study is referred to by the path it was opened from and its DICOM UIDs; no patient name, ID or
 // birth date is stored. Numbers are written with round-trip precision (a scene read back renders the
 // same rays).
+#include "render/auto_tf.h"
 #include "render/camera.h"
 #include "render/cuts.h"
 #include "render/operators.h"
@@ -53,6 +54,7 @@ struct Scene {
     TransferFunction tf;   // the user's TF (before focus+context), levels in JND of the display (jnd_steps)
     std::string preset;    // the preset the TF came from, "" when none
     std::optional<double> context_budget_jnd;  // focus+context on, with this budget (JND of the display)
+    std::optional<ValueRange> focus_range;     // its focus by value (auto_tf.h), else where the TF is non-zero
     BindOptions bind;
     Camera camera;         // width × height: the render size
     std::string renderer = "cpu-raycaster";

@@ -167,8 +167,9 @@ TEST(MainWindowScene, SavedSceneGivesTheViewersImageInTheCliAndOpensAgain) {
     EXPECT_TRUE(w2.grab().save(viewer_test::artifactPath("viewer_scene_opened.png")));
 }
 
-// The other paths a render takes: a sum (its image-maximum normalization), focus+context (remapped on
-// the render worker in the viewer, in the command line before binding) and a thick slab.
+// The other paths a render takes: a sum (its image-maximum normalization), focus+context with a focus
+// range (remapped on the render worker in the viewer, in the command line before binding) and a
+// thick slab.
 TEST(MainWindowScene, ASumWithFocusContextAndASlabRendersTheSameInTheCli) {
     QSettings().clear();
     const fs::path dir = viewer_test::tempDir().toStdString();
@@ -179,6 +180,7 @@ TEST(MainWindowScene, ASumWithFocusContextAndASlabRendersTheSameInTheCli) {
     w.setOperator(Operator::SumValue);
     w.setFocusContext(true);
     w.setContextBudget(250);
+    w.setFocusRange(ValueRange{200, 1500});  // the focus picked by value on the histogram
     auto* slab = w.findChild<QDoubleSpinBox*>("slabThickness");
     ASSERT_TRUE(slab);
     slab->setValue(40);
@@ -193,6 +195,7 @@ TEST(MainWindowScene, ASumWithFocusContextAndASlabRendersTheSameInTheCli) {
     const Scene saved = loadScene(file.toStdString());
     EXPECT_EQ(saved.op, Operator::SumValue);
     EXPECT_EQ(saved.context_budget_jnd, 250.0);
+    EXPECT_EQ(saved.focus_range, (ValueRange{200, 1500}));
     EXPECT_EQ(saved.bind.sum_normalization, SumNormalization::ImageMax);
     ASSERT_EQ(runCli("render --scene '" + file.toStdString() + "' --out '" + (dir / "cli").string() + "'", dir / "cli.log"), 0)
         << readText(dir / "cli.log");

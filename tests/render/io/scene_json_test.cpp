@@ -28,6 +28,7 @@ Scene everyField() {
     s.tf.b_star = PiecewiseLinear{{{0.0, 5.0}, {400.0, -7.25}}};
     s.preset = "my sum";
     s.context_budget_jnd = 321.5;
+    s.focus_range = ValueRange{458.5, 2111};
     s.bind.reference_mm = 7.5;
     s.bind.sum_normalization = SumNormalization::ImageMax;
     s.bind.table_size = 2048;
@@ -64,6 +65,7 @@ void expectSame(const Scene& a, const Scene& b) {
     EXPECT_EQ(a.tf, b.tf);
     EXPECT_EQ(a.preset, b.preset);
     EXPECT_EQ(a.context_budget_jnd, b.context_budget_jnd);
+    EXPECT_EQ(a.focus_range, b.focus_range);
     EXPECT_EQ(a.bind.reference_mm, b.bind.reference_mm);
     EXPECT_EQ(a.bind.sum_normalization, b.bind.sum_normalization);
     EXPECT_EQ(a.bind.table_size, b.bind.table_size);
@@ -123,6 +125,7 @@ TEST(SceneJson, EveryFieldSurvivesWriteAndRead) {
     const Scene plainBack = parseScene(sceneToJson(plain), "plain");
     expectSame(plain, plainBack);
     EXPECT_FALSE(plainBack.context_budget_jnd);
+    EXPECT_FALSE(plainBack.focus_range);
     EXPECT_FALSE(plainBack.tf.a_star);
     EXPECT_FALSE(plainBack.settings.cuts.slab->normal);
 }
@@ -190,6 +193,7 @@ TEST(SceneJson, RefusesMalformedScenesNamingKeyValueAndExpectation) {
         {"no study", [](auto& j) { j.erase("study"); }, {"'study' is missing"}},
         {"study path not text", [](auto& j) { j["study"]["path"] = 5; }, {"study.path 5", "a string"}},
         {"focus+context budget negative", [](auto& j) { j["focus_context"]["budget_jnd"] = -1; }, {"focus_context.budget_jnd -1", ">= 0 JND"}},
+        {"focus range reversed", [](auto& j) { j["focus_context"]["focus_range"] = {900, 300}; }, {"focus_context.focus_range", "lo < hi"}},
     };
     for (const Row& r : rows) {
         const std::string msg = refusal(edited(r.edit));
