@@ -10,6 +10,8 @@
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcmetinf.h>
+#include <dcmtk/dcmdata/dcxfer.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -537,6 +539,7 @@ private:
 
     void finishPart() {
         registerDecoders();
+        refuseUndecodable();
         DcmFileFormat ff;
         std::string uid;
         OFString v;
@@ -548,6 +551,27 @@ private:
         part_->commitAs(file);
         part_.reset();
         onInstance_(file);
+    }
+
+    // transfer-syntax=* lets the archive send an instance as it holds it, also in a syntax the
+    // importer cannot decode (HTJ2K, JPEG XL, video): such an instance would be kept and fail only
+    // when read. Read from the file meta information, before the data set (which DCMTK may not even
+    // parse in an unknown syntax).
+    void refuseUndecodable() {
+        DcmFileFormat meta;
+        OFString ts, sop;
+        if (meta.loadFile(part_->temporaryPath().c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_metaOnly).bad() ||
+            meta.getMetaInfo()->findAndGetOFString(DCM_TransferSyntaxUID, ts).bad())
+            return;  // no file meta: the data set's own checks below say what is wrong
+        if (isDecodableTransferSyntax(ts.c_str())) return;
+        meta.getMetaInfo()->findAndGetOFString(DCM_MediaStorageSOPInstanceUID, sop);
+        const DcmXfer xfer(ts.c_str());
+        part_.reset();  // removes the temporary file
+        throw InputError(describe(node_) + ": WADO-RS sent instance " + std::string(sop.c_str()) + " in transfer syntax " +
+                         std::string(ts.c_str()) +
+                         (xfer.getXfer() == EXS_Unknown ? std::string(" (unknown to DCMTK)") : " (" + std::string(xfer.getXferName()) + ")") +
+                         ", which hdrvr cannot decode; it was not kept. The archive can send it transcoded: ask its "
+                         "administrator, or retrieve it by C-GET, where only decodable syntaxes are proposed");
     }
 
     const PacsNode& node_;

@@ -32,17 +32,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Uncompressed first: what every archive can send without transcoding.
-const std::vector<std::string> kUncompressed = {UID_LittleEndianExplicitTransferSyntax, UID_LittleEndianImplicitTransferSyntax,
-                                                UID_BigEndianExplicitTransferSyntax};
-// The compressed syntaxes the importer decodes (dcmtk_io.cpp: DCMTK's JPEG, JPEG-LS and RLE
-// decoders, OpenJPEG for JPEG 2000, dcmdata's zlib for deflate), each proposed in a context of its
-// own so that the archive can send an instance as it holds it instead of transcoding it.
-const std::vector<std::string> kCompressed = {
-    UID_JPEGLSLosslessTransferSyntax,          UID_JPEG2000LosslessOnlyTransferSyntax, UID_RLELosslessTransferSyntax,
-    UID_JPEGProcess14SV1TransferSyntax,        UID_DeflatedExplicitVRLittleEndianTransferSyntax,
-    UID_JPEG2000TransferSyntax,                UID_JPEGLSLossyTransferSyntax,          UID_JPEGProcess1TransferSyntax,
-    UID_JPEGProcess2_4TransferSyntax};
+// Uncompressed first (what every archive can send without transcoding), then each compressed one in
+// a context of its own so that the archive can send an instance as it holds it.
+const std::vector<std::string>& kUncompressed = uncompressedTransferSyntaxes();
+const std::vector<std::string>& kCompressed = compressedTransferSyntaxes();
 // The image storage classes a retrieve accepts: 12 classes × (1 + 9) contexts = 120 of the 128
 // presentation contexts an association may propose (PS3.8 §9.3.2.2: odd IDs 1..255).
 const std::vector<std::string> kImageStorage = {UID_CTImageStorage,

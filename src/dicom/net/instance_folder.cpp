@@ -33,6 +33,27 @@ void checkUid(const std::string& uid, const std::string& what) {
     if (!isUid(uid)) throw InputError(what + " '" + uid + "' is not a DICOM UID (digits and dots, at most 64)");
 }
 
+const std::vector<std::string>& uncompressedTransferSyntaxes() {
+    static const std::vector<std::string> v = {UID_LittleEndianExplicitTransferSyntax, UID_LittleEndianImplicitTransferSyntax,
+                                               UID_BigEndianExplicitTransferSyntax};
+    return v;
+}
+
+const std::vector<std::string>& compressedTransferSyntaxes() {
+    static const std::vector<std::string> v = {
+        UID_JPEGLSLosslessTransferSyntax,          UID_JPEG2000LosslessOnlyTransferSyntax, UID_RLELosslessTransferSyntax,
+        UID_JPEGProcess14SV1TransferSyntax,        UID_DeflatedExplicitVRLittleEndianTransferSyntax,
+        UID_JPEG2000TransferSyntax,                UID_JPEGLSLossyTransferSyntax,          UID_JPEGProcess1TransferSyntax,
+        UID_JPEGProcess2_4TransferSyntax};
+    return v;
+}
+
+bool isDecodableTransferSyntax(const std::string& uid) {
+    const auto& a = uncompressedTransferSyntaxes();
+    const auto& b = compressedTransferSyntaxes();
+    return std::find(a.begin(), a.end(), uid) != a.end() || std::find(b.begin(), b.end(), uid) != b.end();
+}
+
 fs::path instancePath(const fs::path& outDir, const std::string& sopInstanceUid) { return outDir / (sopInstanceUid + ".dcm"); }
 
 void createInstanceFolder(const fs::path& dir) {

@@ -17,6 +17,13 @@ bool isUid(const std::string& s);
 // Throws InputError naming `what` and the value unless isUid(uid).
 void checkUid(const std::string& uid, const std::string& what);
 
+// The transfer syntaxes a retrieve accepts: the uncompressed ones (what every archive can send
+// without transcoding), then the compressed ones the importer decodes (dcmtk_io.cpp: DCMTK's JPEG,
+// JPEG-LS and RLE decoders, OpenJPEG for JPEG 2000, dcmdata's zlib for deflate).
+const std::vector<std::string>& uncompressedTransferSyntaxes();
+const std::vector<std::string>& compressedTransferSyntaxes();
+bool isDecodableTransferSyntax(const std::string& uid);
+
 // Where the retrieved instance `sopInstanceUid` goes in `outDir`.
 std::filesystem::path instancePath(const std::filesystem::path& outDir, const std::string& sopInstanceUid);
 

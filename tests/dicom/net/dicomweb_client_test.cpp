@@ -14,6 +14,8 @@
 #include "support/retrieved_folder.h"
 #include "support/test_certificates.h"
 
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcmetinf.h>
 #include <dcmtk/dcmdata/dcuid.h>
 
 #include <gtest/gtest.h>
@@ -309,6 +311,40 @@ TEST(DicomwebFailures, ATruncatedMultipartAnswerLeavesNoPartialInstance) {
     ASSERT_EQ(filesIn(out).size(), 1u);
     EXPECT_EQ(filesIn(out)[0].filename().string(), tagOf(filesIn(kGe).at(0), DCM_SOPInstanceUID) + ".dcm");
     EXPECT_NE(msg.find("did not come"), std::string::npos) << "the instance listed (1.2.3.4) was not the one sent: " << msg;
+}
+
+// An archive may send an instance as it holds it (transfer-syntax=*), also in a syntax the importer
+// cannot decode: refused at once, naming the node, the instance and the syntax, and not kept.
+TEST(DicomwebFailures, AnInstanceInASyntaxHdrvrCannotDecodeIsRefusedAndNotKept) {
+    TempDir dir{"dicomweb-undecodable"};
+    const fs::path source = filesIn(kGe).at(0), relabelled = dir.path / "mpeg2.dcm";
+    {
+        // The same instance with its file meta saying MPEG-2 (PS3.5 A.4.5): what an archive holding
+        // a video would send. The data set stays as it was: the refusal must come from the meta.
+        DcmFileFormat ff;
+        ASSERT_TRUE(ff.loadFile(source.c_str()).good());
+        ASSERT_TRUE(ff.getMetaInfo()->putAndInsertString(DCM_TransferSyntaxUID, UID_MPEG2MainProfileAtMainLevelTransferSyntax).good());
+        ASSERT_TRUE(ff.saveFile(relabelled.c_str(), EXS_LittleEndianExplicit, EET_ExplicitLength, EGL_recalcGL, EPD_noChange, 0, 0,
+                                EWM_dontUpdateMeta)
+                        .good());
+        // (DCMTK itself no longer reads the data set: explicit-length pixel data in an encapsulated syntax.)
+    }
+    std::ifstream in(relabelled, std::ios::binary);
+    const std::string instance((std::istreambuf_iterator<char>(in)), {});
+    auto server = fakeArchive("HTTP/1.1 200 OK\r\nContent-Type: multipart/related; type=\"application/dicom\"; boundary=B\r\n\r\n"
+                              "--B\r\nContent-Type: application/dicom\r\n\r\n" + instance + "\r\n--B--\r\n");
+    const fs::path out = dir.path / "out";
+    try {
+        dicomweb::retrieve(webNode(server.url(), "video-archive"), kTimeouts, "1.2", "1.2.3", out);
+        FAIL() << "an undecodable instance was kept";
+    } catch (const hdrvr::InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("node 'video-archive'"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(tagOf(source, DCM_SOPInstanceUID)), std::string::npos) << msg;
+        EXPECT_NE(msg.find(UID_MPEG2MainProfileAtMainLevelTransferSyntax), std::string::npos) << msg;
+        EXPECT_NE(msg.find("cannot decode"), std::string::npos) << msg;
+    }
+    EXPECT_TRUE(filesIn(out).empty()) << "nothing kept, no temporary file";
 }
 
 TEST(DicomwebFailures, AServerThatNeverAnswersTimesOutWithinTheConfiguredTime) {
