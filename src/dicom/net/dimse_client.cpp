@@ -205,6 +205,7 @@ public:
     std::function<bool()> keepGoing;  // false: stop the C-GET (a cancel)
     Uint16 lastStatus = 0;
     Uint16 failedSubops = 0;
+    std::int64_t subops = 0;  // sub-operations of the C-GETs, the most any response counted
 
 protected:
     OFCondition handleFINDResponse(const T_ASC_PresentationContextID presID, QRResponse* response,
@@ -227,6 +228,8 @@ protected:
         if (response) {
             lastStatus = response->m_status;
             failedSubops = response->m_numberOfFailedSubops;
+            subops = std::max<std::int64_t>(subops, std::int64_t(response->m_numberOfRemainingSubops) + response->m_numberOfCompletedSubops +
+                     response->m_numberOfFailedSubops + response->m_numberOfWarningSubops);
         }
         return DcmSCU::handleCGETResponse(presID, response, continueCGETSession);
     }
@@ -385,6 +388,24 @@ struct RetrievePlan {
     std::vector<std::unique_ptr<DcmDataset>> requests;
 };
 
+// The identifier of a whole study or series.
+std::unique_ptr<DcmDataset> wholeRequest(const std::string& studyUid, const std::string& seriesUid) {
+    auto q = keys(seriesUid.empty() ? "STUDY" : "SERIES");
+    put(*q, DCM_StudyInstanceUID, studyUid);
+    if (!seriesUid.empty()) put(*q, DCM_SeriesInstanceUID, seriesUid);
+    return q;
+}
+
+// Whether `dir` holds a retrieved instance already (a SOP_INSTANCE_UID.dcm, not a temporary file).
+bool holdsInstances(const fs::path& dir) {
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.front() != '.' && it->path().extension() == ".dcm") return true;
+    }
+    return false;
+}
+
 RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::string& seriesUid, const fs::path& outDir) {
     RetrievePlan plan;
     const auto bySeries = listInstances(scu, studyUid, seriesUid);
@@ -403,10 +424,7 @@ RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::stri
         }
     if (plan.wanted.empty()) return plan;
     if (plan.result.present == 0) {
-        auto q = keys(seriesUid.empty() ? "STUDY" : "SERIES");
-        put(*q, DCM_StudyInstanceUID, studyUid);
-        if (!seriesUid.empty()) put(*q, DCM_SeriesInstanceUID, seriesUid);
-        plan.requests.push_back(std::move(q));
+        plan.requests.push_back(wholeRequest(studyUid, seriesUid));
         return plan;
     }
     constexpr size_t kChunk = 256;  // a UID list of 256 × 65 bytes stays far below any PDU limit
@@ -447,12 +465,18 @@ void checkRetrieveArguments(const std::string& studyUid, const std::string& seri
 
 // Opens the association of a retrieve (C-FIND to list the instances, and the retrieve's own
 // information model) and plans what to ask for.
+// information model) and plans what to ask for. With `listFirst` false (a C-GET into a folder that
+// holds no instance yet) the whole study or series is asked for at once, and its own responses
+// count what was expected: listing a 1024-instance series first cost 0.35-0.45 s of a 1.15 s C-GET.
 RetrievePlan openRetrieve(Scu& scu, const std::string& retrieveModel, const std::string& studyUid, const std::string& seriesUid,
-                          const fs::path& outDir) {
+                          const fs::path& outDir, bool listFirst = true) {
     scu.add(UID_FINDStudyRootQueryRetrieveInformationModel, kUncompressed);
     scu.add(retrieveModel, kUncompressed);
     scu.connect();
-    return planRetrieve(scu, studyUid, seriesUid, outDir);
+    if (listFirst) return planRetrieve(scu, studyUid, seriesUid, outDir);
+    RetrievePlan plan;
+    plan.requests.push_back(wholeRequest(studyUid, seriesUid));
+    return plan;
 }
 
 // hdrvr's C-STORE SCP for a C-MOVE: listens from construction (so the archive finds the port open
@@ -601,11 +625,13 @@ RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, con
     checkRetrieveArguments(studyUid, seriesUid, outDir);
     Scu scu(node, settings);
     addStorageContexts(scu, ASC_SC_ROLE_SCP);  // C-GET: the archive's C-STORE sub-operations come to us
-    RetrievePlan plan = openRetrieve(scu, UID_GETStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir);
+    const bool listFirst = holdsInstances(outDir);
+    RetrievePlan plan = openRetrieve(scu, UID_GETStudyRootQueryRetrieveInformationModel, studyUid, seriesUid, outDir, listFirst);
     RetrieveResult& result = plan.result;
     InstanceWriter writer(outDir);
     bool cancelled = false;
     const auto report = [&] {
+        if (!listFirst) result.expected = std::max(result.expected, scu.subops);
         return !progress || progress("retrieve", result.present + static_cast<std::int64_t>(writer.count()), result.expected, "instances");
     };
     scu.onStore = [&](DcmDataset* ds) { return writer.store(ds); };
@@ -622,8 +648,18 @@ RetrieveResult getStudy(const PacsNode& node, const DimseSettings& settings, con
     writer.finish();
     result.files = writer.files;
     result.received = static_cast<std::int64_t>(writer.files.size());
-    checkComplete(node, plan, outDir, "C-GET", scu.lastStatus, writer.firstError);
-    return result;
+    if (listFirst) {
+        checkComplete(node, plan, outDir, "C-GET", scu.lastStatus, writer.firstError);
+        return result;
+    }
+    // Unlisted: complete when the archive reports every sub-operation completed and each came.
+    result.expected = std::max(scu.subops, result.received);
+    const std::int64_t missing = result.expected - result.received;
+    if (missing == 0 && scu.lastStatus == STATUS_Success) return result;
+    if (!writer.firstError.empty()) throw OutputError(describe(node) + ": C-GET: " + writer.firstError);
+    throw InputError(describe(node) + ": the C-GET ended with status " + statusText(scu.lastStatus) + " and " + std::to_string(missing) +
+                     " of " + std::to_string(result.expected) +
+                     " instances missing (what arrived is kept; run it again to fetch the rest)");
 }
 
 RetrieveResult moveStudy(const PacsNode& node, const DimseSettings& settings, const std::string& studyUid,
