@@ -57,7 +57,7 @@ struct Opts {
     double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
     std::string renderer = kCpuRaycasterName, factorization = "jnd-optimal";
-    bool perspective = false, plain = false, json = false, sumMax = false, overwrite = false, showPhi = false;
+    bool perspective = false, plain = false, noSplit = false, cubic = false, json = false, sumMax = false, overwrite = false, showPhi = false;
     std::string crop, slab;
     std::vector<std::string> clips;
     std::string scene;  // a saved scene (render/io/scene_json.h); the options given beside it override it
@@ -203,6 +203,11 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_flag("--perspective", o->perspective, "Perspective instead of orthographic projection");
     sub->add_option("--step", o->step, "Ray step in units of the smallest voxel spacing")->capture_default_str();
     sub->add_flag("--plain", o->plain, "Plain sampling instead of pre-integrated transfer functions");
+    sub->add_flag("--no-split", o->noSplit, "Do not cut steps at the planes through voxel centres (faster, less accurate on sharp data)");
+    sub->add_flag("--cubic", o->cubic,
+                  "Take each voxel cell whole from the cubic trilinear interpolation is along the ray (exact maxima; DVR/sum "
+                  "pre-integrated in sub-pieces); the viewer's full quality is --cubic --step 0.5. CPU renderer, scenes "
+                  "without shading, chroma or focus+context");
     sub->add_option("--reference-mm", o->reference, "Reference length D_ref in mm (0: dvr 10 mm, sum the volume diagonal)")
         ->capture_default_str();
     sub->add_flag("--sum-normalize-max", o->sumMax, "sum: scale the brightest pixel to the TF's top level instead of D_ref");
@@ -348,6 +353,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         rs.progress = app::cliProgress();
         if (!fromScene("--step")) rs.step_voxels = o->step;
         if (o->plain) rs.preintegrate = false;
+        if (o->noSplit) rs.split_at_cells = false;
+        if (o->cubic) rs.cubic_cells = true;
         rs.cuts = cuts;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
             throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");

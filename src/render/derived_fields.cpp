@@ -209,6 +209,37 @@ const MacroCells& DerivedFields::macroCells(Operand o) const {
     return *slot;
 }
 
+const CellMaxBytes& DerivedFields::cellMaxBytes(Operand o) const {
+    const Field& f = field(o);
+    std::lock_guard lock(mutex_);
+    auto& slot = cellMax_[static_cast<int>(o)];
+    if (slot) return *slot;
+    const auto& v = *volume_;
+    auto cm = std::make_unique<CellMaxBytes>();
+    const auto [lo, hi] = std::minmax_element(f.data.begin(), f.data.end());
+    cm->lo = lo == f.data.end() ? 0.0f : *lo;
+    // Rounding up by one extra step keeps the bound above the float maximum whatever the rounding of
+    // the quotient.
+    cm->step = lo == f.data.end() || !(*hi > *lo) ? 1.0f : float((double(*hi) - *lo) / 254.0);
+    cm->q.assign(f.data.size(), 0);
+    const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+    parallelFor(0, nz, [&](std::ptrdiff_t k0, std::ptrdiff_t k1) {
+        for (int k = int(k0); k < int(k1); ++k)
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) {
+                    float m = -std::numeric_limits<float>::infinity();
+                    for (int dk = 0; dk < 2; ++dk)
+                        for (int dj = 0; dj < 2; ++dj)
+                            for (int di = 0; di < 2; ++di)
+                                m = std::max(m, f.data[v.index(std::min(i + di, nx - 1), std::min(j + dj, ny - 1), std::min(k + dk, nz - 1))]);
+                    const double u = std::ceil((double(m) - cm->lo) / cm->step) + 1;
+                    cm->q[v.index(i, j, k)] = std::uint8_t(std::clamp(u, 0.0, 255.0));
+                }
+    });
+    slot = std::move(cm);
+    return *slot;
+}
+
 bool DerivedFields::isPaddingAt(double x, double y, double z) const {
     if (paddingMask_.empty()) return false;
     const auto& v = *volume_;

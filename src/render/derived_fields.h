@@ -11,6 +11,7 @@
 #include "core/volume.h"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -51,6 +52,22 @@ struct MacroCells {
     size_t index(int a, int b, int c) const { return (static_cast<size_t>(c) * cells[1] + b) * cells[0] + a; }
 };
 
+// Per voxel cell (the cube between eight neighbouring voxel centres, indexed by its lower corner as
+// the volume's voxels are; along an axis of one voxel, or at the last voxel, the cell is the
+// clamped one trilinear sampling reads), an upper bound of its corners' maximum in one byte:
+// value ≤ lo + q·step. A quarter of the float field's memory and bandwidth, for marches that test
+// cells one by one (the cubic march's max).
+struct CellMaxBytes {
+    float lo = 0, step = 1;
+    std::vector<std::uint8_t> q;
+    // The largest byte whose bound is ≤ `bound` (−1: none): a cell with q ≤ it cannot exceed `bound`.
+    int below(float bound) const {
+        if (!(bound >= lo)) return -1;
+        const double u = std::floor((double(bound) - lo) / step);
+        return u >= 255 ? 255 : int(u);
+    }
+};
+
 // Central differences in mm (one-sided at the volume border and next to padding; 0 along an axis of
 // one voxel). Direction cosines are orthonormal, so the magnitude depends on the spacing only.
 Field gradientMagnitude(const Volume& v);
@@ -69,6 +86,7 @@ public:
     // range becomes [min, min + 1]).
     Histogram histogram(Operand o, int bins = 256) const;
     const MacroCells& macroCells(Operand o) const;
+    const CellMaxBytes& cellMaxBytes(Operand o) const;  // computed on the first call, then cached
 
     bool hasPadding() const { return !paddingMask_.empty(); }
     // Whether the voxel nearest to voxel coordinates (x, y, z) is padding. Coordinates are clamped.
@@ -83,6 +101,7 @@ private:
     mutable std::mutex mutex_;
     mutable std::array<std::unique_ptr<Field>, 3> fields_;
     mutable std::array<std::unique_ptr<MacroCells>, 3> cells_;
+    mutable std::array<std::unique_ptr<CellMaxBytes>, 3> cellMax_;
     const Field& fieldLocked(Operand o) const;
 };
 

@@ -9,6 +9,13 @@
 
 namespace hdrvr {
 
+RenderSettings fullQualitySettings() {
+    RenderSettings s;
+    s.step_voxels = 0.5;
+    s.cubic_cells = true;
+    return s;
+}
+
 void checkRenderSettings(const RenderSettings& s) {
     if (!(s.step_voxels >= kMinStepVoxels) || !std::isfinite(s.step_voxels) || s.step_voxels > 64)
         throw InputError("render: step " + formatNumber(s.step_voxels) + " voxels; expected " + formatNumber(kMinStepVoxels) +

@@ -35,6 +35,11 @@ struct RenderSettings {
     // Cut steps where the ray crosses a plane through voxel centres (where trilinear interpolation has
     // its kinks): more samples, but O(h²) instead of O(h) convergence on sharp data (see bench accuracy).
     bool split_at_cells = true;
+    // Take every voxel cell a ray crosses whole, from the cubic trilinear interpolation is along the
+    // ray inside it: max its exact maximum, DVR and sum pre-integrated over as many sub-pieces as the
+    // cubic's distance from its chord needs (render/cpu/march_cubic.h). CPU renderer, operand-only
+    // scenes (no shading, chroma, context or padding); elsewhere the step settings above apply.
+    bool cubic_cells = false;
     Shading shading;
     // Crop box, clip planes, thick slab (render/cuts.h); none by default.
     Cuts cuts;
@@ -55,6 +60,12 @@ struct RenderResult {
     std::uint64_t skipped_samples = 0;  // samples skipped by empty-space skipping / max bounds
     size_t clipped_pixels = 0;          // sum: pixels above the display's peak (clamped)
 };
+
+// The viewer's full-quality frame: the fastest setting `hdrvr bench render` measured perceptually
+// lossless (p99 ≤ 1 JND against the converged render) for every operator on the CT head, the
+// built-in phantom and a 512×512×400 series — the cubic march; where it does not apply (the GPU
+// path, shading, chroma, context, padding) steps of half a voxel, pre-integrated, split at cells.
+RenderSettings fullQualitySettings();
 
 // The finest step a render takes, in voxels: bench accuracy's 1/32 voxel, the render that checks the
 // 1/8-voxel converged reference every other error figure is measured against (a quarter of its step).

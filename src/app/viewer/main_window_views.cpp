@@ -176,8 +176,11 @@ void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
 }
 
 RenderSettings MainWindow::renderSettings(bool preview) const {
-    RenderSettings s;
-    s.step_voxels = preview ? 2.0 : 0.5;
+    RenderSettings s = fullQualitySettings();
+    if (preview) {
+        s.step_voxels = 2.0;
+        s.cubic_cells = false;
+    }
     s.shading.enabled = shading_;
     s.cuts = cuts_;
     s.shading.limit_jnd = shadingLimit_;

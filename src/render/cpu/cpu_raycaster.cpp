@@ -64,6 +64,32 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     // (Measured on the CT head at 512²: at 2 voxels 15–30 % faster, at 1.5 even, at 1 voxel slower.)
     S.stepMarch = S.mc && std::has_single_bit(unsigned(S.mc->block)) && s.step_voxels >= 0.25 * S.mc->block;
 
+    S.cubic = s.cubic_cells && S.mc;
+    // Two TF nodes: a sub-piece whose cubic stays that close to its chord crosses the TF's table
+    // within a node or two of where the linear assumption puts it (measured on the CT head: 0.37
+    // JND p99 against the converged render, where one piece per cell gives 3.8).
+    S.cubicDeviation = 2 * t.quantity.dx;
+    std::optional<cpu::Scene> prepass;
+    if (S.cubic && isMax) {
+        S.cellMax = &fields.cellMaxBytes(t.operand);
+        // The quick march before the cubic one, at 2 voxels whatever the step (it only raises the
+        // bound; measured on the CT head: 1, 2 and 4 voxels within 10 %, 2 the fastest to 4 %).
+        prepass.emplace(S);
+        prepass->h = cpu::kCubicPrepassVoxels * minSpacing;
+        prepass->stepMarch = std::has_single_bit(unsigned(S.mc->block)) && cpu::kCubicPrepassVoxels >= 0.25 * S.mc->block;
+        S.prepass = &*prepass;
+    }
+    {
+        const Table1D& q = t.quantity;
+        size_t a = 0, b = q.y.size();
+        while (a < q.y.size() && !(q.y[a] > 0)) ++a;
+        while (b > a && !(q.y[b - 1] > 0)) --b;
+        // One node either side: the table interpolates linearly between nodes.
+        S.nonzeroLo = a >= q.y.size() ? std::numeric_limits<float>::infinity() : float(q.x0 + q.dx * (double(a) - 1));
+        S.nonzeroHi = b == 0 ? -std::numeric_limits<float>::infinity() : float(q.x0 + q.dx * double(b));
+        if (a == 0) S.nonzeroLo = -std::numeric_limits<float>::infinity();
+        if (b == q.y.size()) S.nonzeroHi = std::numeric_limits<float>::infinity();
+    }
     const int W = camera.width, H = camera.height;
     RenderResult out = blankResult(W, H, t, S.h);
     std::vector<double> sumAcc(isSum ? size_t(W) * H : 0, 0.0);

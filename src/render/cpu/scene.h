@@ -35,6 +35,11 @@ struct Scene {
     std::vector<float> cellCoarseMax;  // max: per macro cell, the maximum of its coarse block of kCoarse³ cells
     bool pad = false, chroma = false, shading = false, context = false;
     bool stepMarch = false;  // DVR/sum, plain: step by samples (marchSteps) rather than cells
+    bool cubic = false;      // whole voxel cells from their cubics (marchCubic)
+    double cubicDeviation = 0;
+    const CellMaxBytes* cellMax = nullptr;  // max, cubic: per voxel cell
+    const Scene* prepass = nullptr;         // max, cubic: the scene of the quick march before it
+    float nonzeroLo = 0, nonzeroHi = 0;  // DVR/sum: the operand values between the TF's first and last non-zero node  // DVR/sum, cubic: a sub-piece's largest distance from its chord (operand units)
     Shading sh;
     std::vector<HalfSpace> cuts;  // RenderSettings::cuts as half-spaces (none: the whole voxel box)
     RenderResult* out = nullptr;
@@ -49,5 +54,6 @@ struct Counters {
 
 constexpr int kTile = 64;   // tile side in pixels (one work item)
 constexpr int kCoarse = 4;  // max: macro cells per coarse block side
+constexpr double kCubicPrepassVoxels = 2;  // max, cubic: the quick march's step
 
 }  // namespace hdrvr::cpu

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "render/cpu/march_cells.h"
+#include "render/cpu/march_cubic.h"
 #include "render/cpu/march_exact.h"
 #include "render/cpu/march_steps.h"
 
@@ -68,8 +69,23 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
         // The common cases take a march of their own (marchFast, or marchSteps for coarse steps).
         const bool fast = !Split && !Rich && !Preint && S.mc && !S.pad;
         ExactMarch<Kind, Preint, Split, Rich> r(S, g, ray, n, o, dv, t0, t1, nSeg);
+        const bool cubic = S.cubic && !Rich && S.mc && !S.pad;
         auto run = [&](float guess) {
-            if (fast && S.stepMarch) n.samples += marchSteps<Kind>(S, g, o, dv, t0, t1, nSeg, guess, r.acc, r.maxX, r.hit, n.skipped);
+            if (cubic && isMax) {
+                // A quick march first: its maximum (a sample's, so at most the ray's) raises the
+                // bound, and the cubic march then only looks into the cells that may beat it.
+                const Scene& P = *S.prepass;
+                const std::int64_t nP = std::max<std::int64_t>(1, static_cast<std::int64_t>(ceilFast((t1 - t0) / P.h - 1e-9)));
+                std::uint64_t skippedP = 0;
+                if (P.stepMarch) n.samples += marchSteps<Kind>(P, g, o, dv, t0, t1, nP, guess, r.acc, r.maxX, r.hit, skippedP);
+                else n.samples += marchFast<Kind>(P, g, o, dv, t0, t1, nP, guess, r.acc, r.maxX, r.hit, skippedP);
+                const bool hit1 = r.hit;
+                const float m1 = r.maxX;
+                n.samples += marchCubic<Kind>(S, g, o, dv, t0, t1, hit1 ? std::max(guess, m1) : guess, r.acc, r.maxX, r.hit);
+                if (hit1 && (!r.hit || m1 > r.maxX)) r.maxX = m1;
+                r.hit = r.hit || hit1;
+            } else if (cubic) n.samples += marchCubic<Kind>(S, g, o, dv, t0, t1, guess, r.acc, r.maxX, r.hit);
+            else if (fast && S.stepMarch) n.samples += marchSteps<Kind>(S, g, o, dv, t0, t1, nSeg, guess, r.acc, r.maxX, r.hit, n.skipped);
             else if (fast) n.samples += marchFast<Kind>(S, g, o, dv, t0, t1, nSeg, guess, r.acc, r.maxX, r.hit, n.skipped);
             else r.march(guess);
         };

@@ -12,7 +12,7 @@
 //    "camera":  {"projection": "orthographic"|"perspective", "azimuth_deg", "elevation_deg", "zoom", "fov_deg",
 //                "width", "height"},                                              (render/camera.h)
 //    "render":  {"renderer": "cpu-raycaster", "step_voxels", "preintegrate", "early_termination",
-//                "empty_space_skipping", "split_at_cells",
+//                "empty_space_skipping", "split_at_cells", "cubic_cells" (optional, false),
 //                "shading": {"enabled", "limit_jnd", "ambient", "diffuse", "specular", "shininess"}},
 //    "cuts":    {"crop_mm": {"lo": [x, y, z], "hi": [x, y, z]}, "clips": [{"normal": [..], "offset": d}, …],
 //                "slab": {"centre_mm": [..], "thickness_mm": t, "normal": [..]}},  (render/cuts.h; each optional)

@@ -146,21 +146,7 @@ TEST(CpuRaycasterPaths, MaxSkippingGivesThePlainMarchAtTheFacesAndAlongTheAxes) 
     // cells, midpoints classified per cell, neighbour guesses with two fall-backs). A noise volume
     // whose size is no multiple of the macro cells, with bright voxels on its faces and anisotropic
     // spacing, seen along the axes (direction components of 0), obliquely and in perspective.
-    auto v = std::make_shared<Volume>();
-    v->dims = {37, 29, 23};
-    v->spacing_mm = {0.7, 1.0, 2.5};
-    v->hu.resize(v->voxelCount());
-    std::uint32_t r = 12345;
-    for (int k = 0; k < v->dims[2]; ++k)
-        for (int j = 0; j < v->dims[1]; ++j)
-            for (int i = 0; i < v->dims[0]; ++i) {
-                r = r * 1664525u + 1013904223u;
-                const float noise = float(r >> 22) * 0.25f;  // 0 … 256 in steps of 1/4
-                const double dx = i - 20.0, dy = j - 12.0, dz = (k - 9.0) * 2.5 / 0.7;
-                float x = std::sqrt(dx * dx + dy * dy + dz * dz) < 9 ? 1000 + 4 * noise : 0.1f * noise;
-                if ((i == 0 || j == v->dims[1] - 1 || k == 0) && (i + j + k) % 7 == 0) x = 2000;
-                v->hu[v->index(i, j, k)] = x;
-            }
+    const auto v = test::noiseVolume();
     const auto p = test::profile();
     DerivedFields fields(v);
     const RenderTables t = bind(linearRamp(fields, Operand::Value, p), p, Operator::MaxValue, fields);

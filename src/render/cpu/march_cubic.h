@@ -1,0 +1,303 @@
+#pragma once
+// The cubic march: each voxel cell a ray crosses is taken whole, from the cubic that trilinear
+// interpolation is along a straight line inside one cell. Max takes the cubic's exact maximum over
+// the piece (its ends and the roots of its derivative); DVR and sum pre-integrate the TF over
+// sub-pieces of the cubic, as many as its distance from its chord asks for. Empty-space skipping as
+// in the cell march, then per voxel cell from the range of its eight corners. Header-only,
+// instantiated with the tile caster.
+#include "render/cpu/cell_skip.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace hdrvr::cpu {
+
+// f(s) = k0 + k1·s + k2·s² + k3·s³: trilinear interpolation in one cell along a line whose cell
+// fractions are u0 + su·s, v0 + sv·s, w0 + sw·s.
+struct CellCubic {
+    double k0 = 0, k1 = 0, k2 = 0, k3 = 0;
+    HDRVR_HOT_INLINE double at(double s) const { return k0 + s * (k1 + s * (k2 + s * k3)); }
+    // The largest value over [0, L]: the ends and the interior roots of f′ = k1 + 2k2·s + 3k3·s².
+    HDRVR_HOT_INLINE double maxOn(double L) const {
+        double m = std::max(k0, at(L));
+        const double a = 3 * k3, b = 2 * k2, c = k1;
+        auto test = [&](double s) {
+            if (s > 0 && s < L) m = std::max(m, at(s));
+        };
+        if (std::abs(a) < 1e-12 * (std::abs(b) + std::abs(c)) || a == 0) {
+            if (b != 0) test(-c / b);
+        } else {
+            const double disc = b * b - 4 * a * c;
+            if (disc >= 0) {
+                // The root without cancellation, then the other from the product c/a (Press et al.,
+                // Numerical Recipes §5.6).
+                const double qq = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+                if (qq != 0) {
+                    test(qq / a);
+                    test(c / qq);
+                } else {
+                    test(0.0);
+                }
+            }
+        }
+        return m;
+    }
+    // How far f can be from its chord over [0, L]: f(s) − chord(s) = s(s − L)(k2 + k3(s + L)).
+    HDRVR_HOT_INLINE double chordDeviation(double L) const { return 0.25 * L * L * (std::abs(k2) + 2 * std::abs(k3) * L); }
+};
+
+// The cell's eight corners (p: the lower one; ox, oy, oz: offsets to the upper ones) as the
+// coefficients of f = c000 + A·u + B·v + C·w + D·uv + E·uw + F·vw + G·uvw, and the cubic along a line.
+struct CellCorners {
+    float c000, A, B, C, D, E, F, G, lo, hi;
+    HDRVR_HOT_INLINE CellCorners(const float* p, size_t ox, size_t oy, size_t oz) {
+        const float a0 = p[0], a1 = p[ox], a2 = p[oy], a3 = p[oy + ox], a4 = p[oz], a5 = p[oz + ox], a6 = p[oz + oy], a7 = p[oz + oy + ox];
+        lo = std::min(std::min(std::min(a0, a1), std::min(a2, a3)), std::min(std::min(a4, a5), std::min(a6, a7)));
+        hi = std::max(std::max(std::max(a0, a1), std::max(a2, a3)), std::max(std::max(a4, a5), std::max(a6, a7)));
+        c000 = a0;
+        A = a1 - a0;
+        B = a2 - a0;
+        C = a4 - a0;
+        D = a3 - a2 - a1 + a0;
+        E = a5 - a4 - a1 + a0;
+        F = a6 - a4 - a2 + a0;
+        G = a7 - a6 - a5 - a3 + a4 + a2 + a1 - a0;
+    }
+    HDRVR_HOT_INLINE CellCubic along(double u0, double su, double v0, double sv, double w0, double sw) const {
+        CellCubic k;
+        k.k0 = c000 + A * u0 + B * v0 + C * w0 + D * u0 * v0 + E * u0 * w0 + F * v0 * w0 + G * u0 * v0 * w0;
+        k.k1 = A * su + B * sv + C * sw + D * (u0 * sv + v0 * su) + E * (u0 * sw + w0 * su) + F * (v0 * sw + w0 * sv) +
+               G * (u0 * v0 * sw + u0 * w0 * sv + v0 * w0 * su);
+        k.k2 = D * su * sv + E * su * sw + F * sv * sw + G * (u0 * sv * sw + v0 * su * sw + w0 * su * sv);
+        k.k3 = G * su * sv * sw;
+        return k;
+    }
+};
+
+// The most sub-pieces one cell piece is pre-integrated in (beyond them the piece's error is taken
+// as it is). The CT head never needs 8; noise of ±1000 between neighbouring voxels needs up to 32 to
+// stay within 0.5 JND p99 of the fine march.
+constexpr int kMaxSubPieces = 32;
+
+// The voxel cells a ray crosses over [ta, tb), in order. Along each axis the cells are those between
+// the planes through voxel centres, plus the half-voxel margins at the volume's faces (where
+// clamp-to-edge holds the coordinate at the first or last centre: the fraction is then constant).
+// `visit(p, t, L, fractions)` gets the cell's lower corner p, the piece's start t and length L, and
+// a callable `fractions(f0, fs)` that gives the cell fractions at t and their change per mm (asked
+// only for the cells the visitor evaluates); returning true stops the walk.
+template <class Visit>
+HDRVR_HOT_INLINE bool walkVoxelCells(const Grid& g, const Vec3& o, const Vec3& dv, double ta, double tb, Visit&& visit) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const int nTop[3] = {int(g.xmax), int(g.ymax), int(g.zmax)};  // n − 1: the last cell index (a margin)
+    const int base[3] = {g.imax, g.jmax, g.kmax};
+    const std::ptrdiff_t axisStride[3] = {1, std::ptrdiff_t(g.sy), std::ptrdiff_t(g.sz)};
+    // Per axis: the cell index, the next plane's ray parameter and the distance between planes, the
+    // direction. Beyond the last plane inside the voxel box the next one lies outside it, past tb:
+    // no sentinel is needed. Scalars, not arrays indexed by the axis: the walk's critical path
+    // then stays in registers.
+    int ic[3], dir[3];
+    double tn[3], ts[3];
+    const double tm = ta + 1e-9 * (tb - ta);  // (the cell the piece starts in, not the one it ends at)
+    size_t off = 0;
+    for (int d = 0; d < 3; ++d) {
+        const double x = o[d] + tm * dv[d];
+        ic[d] = std::clamp(static_cast<int>(floorFast(x)), -1, nTop[d]);
+        off += size_t(std::clamp(ic[d], 0, base[d])) * size_t(axisStride[d]);
+        if (nTop[d] == 0 || std::abs(dv[d]) < 1e-300) {
+            dir[d] = 0;
+            tn[d] = ts[d] = inf;
+            continue;
+        }
+        dir[d] = dv[d] > 0 ? 1 : -1;
+        ts[d] = 1.0 / std::abs(dv[d]);
+        tn[d] = ((dir[d] > 0 ? ic[d] + 1 : ic[d]) - o[d]) / dv[d];
+    }
+    const float* p = g.d + off;
+    int icx = ic[0], icy = ic[1], icz = ic[2];
+    double tx = tn[0], ty = tn[1], tz = tn[2];
+    const double sx = ts[0], sy = ts[1], sz = ts[2];
+    const int dx = dir[0], dy = dir[1], dz = dir[2];
+    const std::ptrdiff_t px = dx * axisStride[0], py = dy * axisStride[1], pz = dz * axisStride[2];
+    const unsigned bx = unsigned(base[0]), by = unsigned(base[1]), bz = unsigned(base[2]);
+    double t = ta;
+    for (;;) {
+        const double txy = std::min(tx, ty), tPlane = std::min(txy, tz);
+        const double te = std::min(tPlane, tb);
+        if (te > t) {
+            auto fractions = [&, icx, icy, icz](double f0[3], double fs[3]) {
+                const int c[3] = {icx, icy, icz};
+                for (int d = 0; d < 3; ++d) {
+                    const int i0 = std::clamp(c[d], 0, base[d]);  // the corner base p points at
+                    if (nTop[d] == 0 || c[d] < 0) {
+                        f0[d] = 0;  // a one-voxel axis, or the low margin: held at the first centre
+                        fs[d] = 0;
+                    } else if (c[d] >= nTop[d]) {
+                        f0[d] = 1;  // the high margin: held at the last centre
+                        fs[d] = 0;
+                    } else {
+                        f0[d] = o[d] + t * dv[d] - i0;
+                        fs[d] = dv[d];
+                    }
+                }
+            };
+            if (visit(p, t, te - t, fractions)) return true;
+        }
+        if (!(tPlane < tb)) return false;
+        t = std::max(t, tPlane);
+        // Cross the nearest plane, without branches (the axis is as good as random): the corner base
+        // moves with the cell except into or out of a margin.
+        const bool cz = tz < txy, cy = !cz && ty < tx, cx = !cz && !cy;
+        const int nz = icz + dz, ny = icy + dy, nx = icx + dx;
+        const std::ptrdiff_t mz = (unsigned(icz) <= bz && unsigned(nz) <= bz) ? pz : 0;
+        const std::ptrdiff_t my = (unsigned(icy) <= by && unsigned(ny) <= by) ? py : 0;
+        const std::ptrdiff_t mx = (unsigned(icx) <= bx && unsigned(nx) <= bx) ? px : 0;
+        p += cz ? mz : (cy ? my : mx);
+        icz = cz ? nz : icz;
+        icy = cy ? ny : icy;
+        icx = cx ? nx : icx;
+        tz = cz ? tz + sz : tz;
+        ty = cy ? ty + sy : ty;
+        tx = cx ? tx + sx : tx;
+    }
+}
+
+// The cubic march over [t0, t1]; returns the pieces evaluated, leaves what marchFast does.
+template <OperatorKind Kind>
+std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec3& dv, double t0, double t1, float guess,
+                         double& accOut, float& maxOut, bool& hitOut) {
+    constexpr bool isMax = Kind == OperatorKind::Max, isDvr = Kind == OperatorKind::Dvr;
+    const MacroCells& M = *S.mc;
+    const CellSkip<Kind> skip{S};
+    const IntegralTable& Q = S.t->quantity_integral;
+    const double tauStop = S.tauStop, devTol = S.cubicDeviation;
+    const float nzLo = S.nonzeroLo, nzHi = S.nonzeroHi;
+    const double B = M.block, invB = 1.0 / B, inf = std::numeric_limits<double>::infinity();
+    double acc = 0;
+    double maxX = -inf;
+    float bound = guess;
+    bool hit = false, done = false;
+    std::uint64_t pieces = 0;
+    const size_t ox = g.ox, oy = g.oy, oz = g.oz;
+    const CellMaxBytes* cmb = S.cellMax;
+    int qBelow = isMax ? cmb->below(bound) : 0;
+    // IntegralTable::at with the reciprocal of the node spacing (its division sat on the critical
+    // path of every piece).
+    const double x0 = Q.x0, invDx = 1.0 / Q.dx, lastNode = double(Q.F.size() - 1);
+    const auto antiderivative = [&](double x) {
+        const double u = (x - x0) * invDx;
+        if (!(u > 0) || u >= lastNode) return Q.at(x);
+        const size_t i = static_cast<size_t>(u);
+        const double f = u - double(i);
+        return Q.F[i] + Q.dx * (Q.q[i] * f + (double(Q.q[i + 1]) - Q.q[i]) * f * f * 0.5);
+    };
+    double tLast = -inf, FLast = 0;
+    auto visit = [&](const float* p, double tStart, double L, auto&& fractions) {
+        if constexpr (isMax) {
+            // (A cell's values lie between its corners'.)
+            if (int(cmb->q[size_t(p - g.d)]) <= qBelow) return false;
+            const float hi = std::max(std::max(std::max(p[0], p[ox]), std::max(p[oy], p[oy + ox])),
+                                      std::max(std::max(p[oz], p[oz + ox]), std::max(p[oz + oy], p[oz + oy + ox])));
+            if (!(hi > bound)) return false;
+            ++pieces;
+            double f0[3], fs[3];
+            fractions(f0, fs);
+            const double m = CellCorners(p, ox, oy, oz).along(f0[0], fs[0], f0[1], fs[1], f0[2], fs[2]).maxOn(L);
+            maxX = std::max(maxX, m);
+            hit = true;
+            if (float(maxX) > bound) {
+                bound = float(maxX);
+                qBelow = cmb->below(bound);
+            }
+            return false;
+        } else {
+            const CellCorners cc(p, ox, oy, oz);
+            // σ is zero outside [nzLo, nzHi]: a cell entirely outside adds nothing (exactly).
+            if (!(cc.hi >= nzLo && cc.lo <= nzHi)) return false;
+            ++pieces;
+            hit = true;
+            double f0[3], fs[3];
+            fractions(f0, fs);
+            const CellCubic k = cc.along(f0[0], fs[0], f0[1], fs[1], f0[2], fs[2]);
+            // Sub-pieces: the chord's distance falls with their length squared. Behind an optical
+            // depth τ an error in τ reaches the eye damped by e^−τ: DVR's tolerance grows with it
+            // (1 + τ + τ²/2 ≤ e^τ keeps it conservative). A sum's error is never damped.
+            const double dev = k.chordDeviation(L), tol = isDvr ? devTol * (1 + acc * (1 + 0.5 * acc)) : devTol;
+            const int nSub = dev > tol ? std::min(kMaxSubPieces, static_cast<int>(std::ceil(std::sqrt(dev / tol)))) : 1;
+            const double ds = L / nSub;
+            // A piece that starts where the last one ended starts at its value (trilinear
+            // interpolation is continuous across the planes): its antiderivative is known.
+            double xa = k.k0, Fa = tStart == tLast ? FLast : antiderivative(xa);
+            for (int i = 1; i <= nSub; ++i) {
+                const double xb = i == nSub ? k.at(L) : k.at(ds * i);
+                const double Fb = antiderivative(xb);
+                acc += Q.mean(xa, Fa, xb, Fb) * ds;
+                xa = xb;
+                Fa = Fb;
+            }
+            tLast = tStart + L;
+            FLast = Fa;
+            return isDvr && acc > tauStop;
+        }
+    };
+    // The macro-cell walk of marchFast, without its sample bookkeeping.
+    double invDv[3], tDelta[3];
+    int dir[3], c[3];
+    const std::ptrdiff_t axisStride[3] = {1, M.cells[0], std::ptrdiff_t(M.cells[0]) * M.cells[1]};
+    std::ptrdiff_t stride[3];
+    for (int d = 0; d < 3; ++d) {
+        invDv[d] = 1.0 / dv[d];
+        if (std::abs(dv[d]) < 1e-300) {
+            dir[d] = 0;
+            tDelta[d] = inf;
+        } else {
+            dir[d] = dv[d] > 0 ? 1 : -1;
+            tDelta[d] = B * std::abs(invDv[d]);
+        }
+        stride[d] = dir[d] * axisStride[d];
+    }
+    double tMax[3];
+    std::ptrdiff_t ci = 0;
+    auto enter = [&](double tt) {
+        for (int d = 0; d < 3; ++d) {
+            const double pe = o[d] + tt * dv[d];
+            c[d] = std::clamp(static_cast<int>((pe + 0.5) * invB), 0, M.cells[d] - 1);
+            tMax[d] = dir[d] == 0 ? inf : tt + ((dir[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5 - pe) * invDv[d];
+        }
+        ci = std::ptrdiff_t(M.index(c[0], c[1], c[2]));
+    };
+    double tEnter = t0;
+    enter(t0);
+    for (;;) {
+        const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
+        const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
+        if (skip.contributes(size_t(ci), bound)) {
+            done = walkVoxelCells(g, o, dv, tEnter, std::min(tPlane, t1), visit);
+            if (done) break;
+        } else {
+            int lo[3];
+            if (const int size = skip.box(size_t(ci), c, lo, bound); size > 0) {
+                const double tJump = boxExit(lo, size, B, o, invDv, dir);
+                if (!(tJump < t1)) break;
+                if (tJump > tPlane) {
+                    tEnter = tJump;
+                    enter(tJump);
+                    continue;
+                }
+            }
+        }
+        if (!(tPlane < t1)) break;
+        tEnter = tPlane;
+        c[axis] += dir[axis];
+        if (unsigned(c[axis]) >= unsigned(M.cells[axis])) break;
+        ci += stride[axis];
+        tMax[axis] = tPlane + tDelta[axis];
+    }
+    accOut = acc;
+    maxOut = float(maxX);
+    hitOut = hit;
+    return pieces;
+}
+
+}  // namespace hdrvr::cpu

@@ -1,0 +1,240 @@
+// The cubic march (render/cpu/march_cubic.h): trilinear interpolation along a line in one cell is the
+// cubic it builds, its maximum is the dense maximum, the per-cell byte bounds hold, max renders give
+// the exact maximum along each ray (dense sampling, faces and margins included) and never less than
+// the sampled march; DVR and sum converge to the fine plain march; scenes it does not take render as
+// without it.
+#include "hdr/perception/jnd_error.h"
+#include "render/auto_tf.h"
+#include "render/cpu/cpu_raycaster.h"
+#include "render/cpu/march_cubic.h"
+#include "render/image_compare.h"
+#include "render/io/raw_volume.h"
+#include "support/jnd_expect.h"
+#include "support/render_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+namespace hdrvr {
+namespace {
+
+const std::filesystem::path kHead = std::filesystem::path(HDRVR_SHARED_DATA) / "vol_stanford_cthead";
+
+std::shared_ptr<Volume> head() {
+    static std::shared_ptr<Volume> v = std::make_shared<Volume>(readStanfordCtHead(kHead));
+    return v;
+}
+
+TransferFunction boneTf(double steps) {
+    TransferFunction tf;
+    tf.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
+    return tf;
+}
+
+TEST(CellCubic, IsTrilinearInterpolationAlongTheLineAndItsMaximumTheDenseOne) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> value(-1000, 3000);
+    std::uniform_real_distribution<double> unit(0, 1), slope(-1.5, 1.5);
+    for (int trial = 0; trial < 2000; ++trial) {
+        float c[8];
+        for (float& x : c) x = value(rng);
+        // Corners in the layout Grid reads: x fastest, then y, then z (offsets 1, 2, 4).
+        const cpu::CellCorners cc(c, 1, 2, 4);
+        double f0[3], fs[3];
+        for (int d = 0; d < 3; ++d) {
+            f0[d] = unit(rng);
+            fs[d] = trial % 5 == 0 && d == 1 ? 0.0 : slope(rng);  // some lines parallel to a face
+        }
+        double L = 2.0;  // the longest stretch of the line that stays in the cell
+        for (int d = 0; d < 3; ++d) {
+            if (fs[d] > 0) L = std::min(L, (1 - f0[d]) / fs[d]);
+            if (fs[d] < 0) L = std::min(L, -f0[d] / fs[d]);
+        }
+        const cpu::CellCubic k = cc.along(f0[0], fs[0], f0[1], fs[1], f0[2], fs[2]);
+        double dense = -1e300;
+        for (int i = 0; i <= 20000; ++i) {
+            const double s = L * i / 20000.0;
+            const float tri = cpu::trilinear(c, 1, 2, 4, float(f0[0] + s * fs[0]), float(f0[1] + s * fs[1]), float(f0[2] + s * fs[2]));
+            if (i % 500 == 0) {
+                ASSERT_NEAR(k.at(s), tri, 5e-3) << "trial " << trial << " s " << s;  // float trilinear
+            }
+            dense = std::max(dense, k.at(s));
+        }
+        const double m = k.maxOn(L);
+        EXPECT_GE(m, dense - 1e-9) << "trial " << trial;
+        // The dense grid misses the true maximum by at most |f′|·Δs/2 (a few 1e-4 here).
+        EXPECT_LE(m, dense + 1e-2) << "trial " << trial;
+        EXPECT_LE(m, std::max({c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]}) + 1e-3) << "between its corners";
+    }
+}
+
+TEST(CellMaxBytes, BoundEveryCellsCorners) {
+    const auto v = test::noiseVolume();
+    DerivedFields fields(v);
+    const CellMaxBytes& b = fields.cellMaxBytes(Operand::Value);
+    const auto& f = fields.field(Operand::Value).data;
+    const auto n = v->dims;
+    size_t tight = 0;
+    for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+            for (int i = 0; i < n[0]; ++i) {
+                float m = -1e30f;
+                for (int c = 0; c < 8; ++c)
+                    m = std::max(m, f[v->index(std::min(i + (c & 1), n[0] - 1), std::min(j + (c >> 1 & 1), n[1] - 1),
+                                               std::min(k + (c >> 2), n[2] - 1))]);
+                const int q = b.q[v->index(i, j, k)];
+                ASSERT_GE(b.lo + double(q) * b.step, m) << i << "," << j << "," << k;
+                EXPECT_GT(b.below(m), q - 4) << "the bound is within a few steps";
+                tight += b.below(m) < q;
+            }
+    EXPECT_EQ(tight, f.size()) << "no cell whose maximum can pass is ever below the bound";
+}
+
+// The maximum along one pixel's ray over the voxel box, sampled every 1/1024 mm, both ends included.
+double denseMaxAlongRay(const DerivedFields& fields, const Camera& cam, int px, int py, bool& hit) {
+    const Volume& vol = fields.volume();
+    const CameraRig rig(cam, vol);
+    const Ray ray = rig.ray(px + 0.5, py + 0.5);
+    const cpu::Grid g(fields.field(Operand::Value), vol);
+    Vec3 o, dv;
+    const Vec3 rel{ray.origin[0] - vol.origin_mm[0], ray.origin[1] - vol.origin_mm[1], ray.origin[2] - vol.origin_mm[2]};
+    for (int d = 0; d < 3; ++d) {
+        o[d] = cpu::dot(rel, vol.axis[d]) / vol.spacing_mm[d];
+        dv[d] = cpu::dot(ray.dir, vol.axis[d]) / vol.spacing_mm[d];
+    }
+    double t0 = 0, t1 = 1e30;
+    for (int d = 0; d < 3; ++d) {
+        if (std::abs(dv[d]) < 1e-300) {
+            if (o[d] < -0.5 || o[d] > vol.dims[d] - 0.5) t1 = -1;
+            continue;
+        }
+        double a = (-0.5 - o[d]) / dv[d], b = (vol.dims[d] - 0.5 - o[d]) / dv[d];
+        if (a > b) std::swap(a, b);
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, b);
+    }
+    hit = t1 > t0;
+    double m = -1e300;
+    const int n = hit ? int((t1 - t0) * 1024) + 1 : 0;
+    for (int i = 0; i <= n; ++i) {
+        const double t = t0 + (t1 - t0) * i / std::max(1, n);
+        m = std::max(m, double(g.sample(o[0] + t * dv[0], o[1] + t * dv[1], o[2] + t * dv[2])));
+    }
+    return m;
+}
+
+TEST(CpuRaycasterCubic, MaxIsTheExactMaximumAlongEachRay) {
+    // Noise (scattered bright face voxels, anisotropic spacing) and the CT head, seen along the axes,
+    // obliquely and in perspective: per pixel the dense maximum along the ray within what the dense
+    // grid can miss, never below the 1/8-voxel sampled march (its samples are values on the ray).
+    struct Case { std::shared_ptr<Volume> v; double az, el; Camera::Projection proj; };
+    std::vector<Case> cases = {{test::noiseVolume(), 0, 0, Camera::Projection::Orthographic},
+                               {test::noiseVolume(), 33, -21, Camera::Projection::Orthographic},
+                               {test::noiseVolume(), 200, 47, Camera::Projection::Perspective}};
+    if (std::filesystem::exists(kHead)) cases.push_back({head(), 30, 10, Camera::Projection::Orthographic});
+    else ADD_FAILURE() << "shared data not found at " << kHead;
+    const auto p = test::profile();
+    CpuRaycaster rc;
+    for (const Case& c : cases) {
+        DerivedFields fields(c.v);
+        const RenderTables t = bind(linearRamp(fields, Operand::Value, p), p, Operator::MaxValue, fields);
+        Camera cam;
+        cam.width = 96;
+        cam.height = 80;
+        cam.azimuth_deg = c.az;
+        cam.elevation_deg = c.el;
+        cam.projection = c.proj;
+        RenderSettings cubic;
+        cubic.cubic_cells = true;
+        RenderSettings sampled;
+        sampled.step_voxels = 1.0 / 8;
+        const auto a = rc.render(fields, t, cam, cubic);
+        const auto s = rc.render(fields, t, cam, sampled);
+        const std::string what = std::to_string(c.v->dims[0]) + " az " + std::to_string(c.az) + " el " + std::to_string(c.el);
+        EXPECT_EQ(a.hit, s.hit) << what;
+        float below = 0;
+        for (size_t i = 0; i < a.projected.data.size(); ++i)
+            if (a.hit[i]) below = std::max(below, s.projected.data[i] - a.projected.data[i]);
+        EXPECT_LT(below, 0.01f) << what << ": a sample above the exact maximum (HU)";
+        double worst = 0;
+        for (int y = 0; y < cam.height; y += 3)
+            for (int x = 0; x < cam.width; x += 3) {
+                bool hit = false;
+                const double dense = denseMaxAlongRay(fields, cam, x, y, hit);
+                const size_t i = size_t(y) * cam.width + x;
+                ASSERT_EQ(bool(a.hit[i]), hit) << what << " pixel " << x << "," << y;
+                if (!hit) continue;
+                EXPECT_GT(double(a.projected.data[i]), dense - 0.01) << what << " pixel " << x << "," << y << ": a value on the ray above it";
+                worst = std::max(worst, double(a.projected.data[i]) - dense);
+            }
+        // What sampling every 1/1024 mm can miss: half a sample's distance at the steepest slope a
+        // trilinear field of this range and spacing has.
+        const auto [lo, hi] = std::minmax_element(c.v->hu.begin(), c.v->hu.end());
+        const double tol = double(*hi - *lo) / *std::min_element(c.v->spacing_mm.begin(), c.v->spacing_mm.end()) * std::sqrt(3.0) / 2048;
+        EXPECT_LT(worst, tol) << what << " (HU, against the maximum sampled every 1/1024 mm)";
+        EXPECT_EQ(nonFiniteCount(a.luminance), 0u) << what;
+    }
+}
+
+TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
+    // Against the plain march at 1/16 voxel, pre-integrated, split, no early termination (what the
+    // bench's converged reference is, at twice its step): under 0.5 JND p99 and 3 JND max, from
+    // fewer pieces than the fine march takes samples.
+    std::vector<std::pair<std::string, std::shared_ptr<Volume>>> volumes = {{"noise", test::noiseVolume()}};
+    if (std::filesystem::exists(kHead)) volumes.push_back({"CT head", head()});
+    else ADD_FAILURE() << "shared data not found at " << kHead;
+    const auto p = test::profile();
+    CpuRaycaster rc;
+    for (const auto& [name, v] : volumes) {
+        DerivedFields fields(v);
+        for (Operator op : {Operator::Dvr, Operator::SumValue}) {
+            const RenderTables t = bind(boneTf(p.jndSteps()), p, op, fields);
+            for (double az : {30.0, 200.0}) {
+                Camera cam;
+                cam.width = cam.height = 96;
+                cam.azimuth_deg = az;
+                cam.elevation_deg = 10;
+                RenderSettings fine;
+                fine.step_voxels = 1.0 / 16;
+                fine.early_termination = 0;
+                RenderSettings cubic;
+                cubic.cubic_cells = true;
+                const auto a = rc.render(fields, t, cam, fine);
+                const auto b = rc.render(fields, t, cam, cubic);
+                const std::string what = name + " " + std::string(toString(op)) + " az " + std::to_string(az);
+                const JndErrorStats e = compareInJnd(b.luminance, a.luminance);
+                EXPECT_LT(e.p99, 0.5) << what;
+                EXPECT_LT(e.max, 3.0) << what;
+                EXPECT_EQ(e.nonfinite, 0u) << what;
+                EXPECT_LT(b.samples, a.samples) << what;
+                EXPECT_GT(compareInJnd(a.luminance, Image(96, 96, 1, float(t.black_cd_m2))).max, 50) << what << ": the image shows something";
+            }
+        }
+    }
+}
+
+TEST(CpuRaycasterCubic, ScenesItDoesNotTakeRenderAsWithoutIt) {
+    // Shading (and likewise chroma, context, padding) needs per-sample work the cubic march does not
+    // do: those scenes take the step settings, bit for bit.
+    const auto v = test::noiseVolume();
+    DerivedFields fields(v);
+    const auto p = test::profile();
+    const RenderTables t = bind(boneTf(p.jndSteps()), p, Operator::Dvr, fields);
+    Camera cam;
+    cam.width = cam.height = 64;
+    cam.azimuth_deg = 40;
+    RenderSettings s;
+    s.step_voxels = 0.5;
+    s.shading.enabled = true;
+    RenderSettings c = s;
+    c.cubic_cells = true;
+    CpuRaycaster rc;
+    const auto a = rc.render(fields, t, cam, s);
+    const auto b = rc.render(fields, t, cam, c);
+    EXPECT_EQ(a.luminance.data, b.luminance.data);
+}
+
+}  // namespace
+}  // namespace hdrvr
