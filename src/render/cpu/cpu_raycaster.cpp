@@ -72,8 +72,9 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     std::optional<cpu::Scene> prepass;
     if (S.cubic && isMax) {
         S.cellMax = &fields.cellMaxBytes(t.operand);
-        // The quick march before the cubic one, at 2 voxels whatever the step (it only raises the
-        // bound; measured on the CT head: 1, 2 and 4 voxels within 10 %, 2 the fastest to 4 %).
+        // The quick march before the cubic one, at 4 voxels whatever the step (it only raises the
+        // bound; measured on the CT head: 1, 2 and 4 voxels within 15 %, 4 a little the fastest; at 8 its
+        // maxima are too low a bound).
         prepass.emplace(S);
         prepass->h = cpu::kCubicPrepassVoxels * minSpacing;
         prepass->stepMarch = std::has_single_bit(unsigned(S.mc->block)) && cpu::kCubicPrepassVoxels >= 0.25 * S.mc->block;

@@ -267,15 +267,22 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         }
         ci = std::ptrdiff_t(M.index(c[0], c[1], c[2]));
     };
-    double tEnter = t0;
+    // Runs of neighbouring macro cells that can contribute are walked in one go: a voxel cell across
+    // their boundary stays one piece, and the walk is set up once per run.
+    double tEnter = t0, runStart = -inf;
+    const auto flush = [&](double tEnd) {
+        const bool stop = runStart > -inf && walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+        runStart = -inf;
+        return stop;
+    };
     enter(t0);
     for (;;) {
         const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
         const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
         if (skip.contributes(size_t(ci), bound)) {
-            done = walkVoxelCells(g, o, dv, tEnter, std::min(tPlane, t1), visit);
-            if (done) break;
+            if (runStart == -inf) runStart = tEnter;
         } else {
+            if ((done = flush(std::min(tEnter, t1)))) break;
             int lo[3];
             if (const int size = skip.box(size_t(ci), c, lo, bound); size > 0) {
                 const double tJump = boxExit(lo, size, B, o, invDv, dir);
@@ -294,6 +301,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         ci += stride[axis];
         tMax[axis] = tPlane + tDelta[axis];
     }
+    if (!done) flush(t1);
     accOut = acc;
     maxOut = float(maxX);
     hitOut = hit;

@@ -54,6 +54,6 @@ struct Counters {
 
 constexpr int kTile = 64;   // tile side in pixels (one work item)
 constexpr int kCoarse = 4;  // max: macro cells per coarse block side
-constexpr double kCubicPrepassVoxels = 2;  // max, cubic: the quick march's step
+constexpr double kCubicPrepassVoxels = 8;  // max, cubic: the quick march's step
 
 }  // namespace hdrvr::cpu
