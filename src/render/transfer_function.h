@@ -85,8 +85,10 @@ struct BindOptions {
 // fifth of a pre-integrated DVR frame went to the calls).
 #if defined(__GNUC__)
 #define HDRVR_HOT_INLINE [[gnu::always_inline]] inline
+#define HDRVR_HOT_LAMBDA __attribute__((always_inline))  // after a lambda's parameter list
 #else
 #define HDRVR_HOT_INLINE inline
+#define HDRVR_HOT_LAMBDA
 #endif
 
 // Tabulated piecewise-linear function on nodes x0 + i·dx, i = 0 … n−1, clamped beyond the ends.

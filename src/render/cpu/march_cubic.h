@@ -126,7 +126,7 @@ HDRVR_HOT_INLINE bool walkVoxelCells(const Grid& g, const Vec3& o, const Vec3& d
         const double txy = std::min(tx, ty), tPlane = std::min(txy, tz);
         const double te = std::min(tPlane, tb);
         if (te > t) {
-            auto fractions = [&, icx, icy, icz](double f0[3], double fs[3]) {
+            auto fractions = [&, icx, icy, icz](double f0[3], double fs[3]) HDRVR_HOT_LAMBDA {
                 const int c[3] = {icx, icy, icz};
                 for (int d = 0; d < 3; ++d) {
                     const int i0 = std::clamp(c[d], 0, base[d]);  // the corner base p points at
@@ -185,7 +185,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     // IntegralTable::at with the reciprocal of the node spacing (its division sat on the critical
     // path of every piece).
     const double x0 = Q.x0, invDx = 1.0 / Q.dx, lastNode = double(Q.F.size() - 1);
-    const auto antiderivative = [&](double x) {
+    const auto antiderivative = [&](double x) HDRVR_HOT_LAMBDA {
         const double u = (x - x0) * invDx;
         if (!(u > 0) || u >= lastNode) return Q.at(x);
         const size_t i = static_cast<size_t>(u);
@@ -193,7 +193,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         return Q.F[i] + Q.dx * (Q.q[i] * f + (double(Q.q[i + 1]) - Q.q[i]) * f * f * 0.5);
     };
     double tLast = -inf, FLast = 0;
-    auto visit = [&](const float* p, double tStart, double L, auto&& fractions) {
+    auto visit = [&](const float* p, double tStart, double L, auto&& fractions) HDRVR_HOT_LAMBDA {
         if constexpr (isMax) {
             // (A cell's values lie between its corners'.)
             if (int(cmb->q[size_t(p - g.d)]) <= qBelow) return false;
