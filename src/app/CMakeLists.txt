@@ -46,6 +46,7 @@ add_executable(hdrvr
   cmd_presets.cpp
   cmd_bench_accuracy.cpp
   cmd_bench_render.cpp
+  cmd_bench_lossless.cpp
   cmd_pacs.cpp
 )
 # `hdrvr --version` states what it was built with; the versions come from the packages' CMake configs.

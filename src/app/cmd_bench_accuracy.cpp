@@ -2,6 +2,7 @@
 // cube) and against a converged reference (the Stanford CT head, step 1/32 voxel), for a range of step
 // sizes, plain versus pre-integrated sampling (Engel et al. 2001), with render times. Prints a table,
 // writes accuracy.csv and accuracy.png (p99 JND error against seconds, log-log) into --out.
+#include "app/bench_scene.h"
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
@@ -132,10 +133,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
         if (!o->noHead) {
             const sources::LoadedVolume in = sources::resolveVolume(o->head, "", {}, progress);
             auto fields = std::make_shared<DerivedFields>(in.volume);
-            // Stanford CT head values ≈ HU + 1024: faint soft tissue, bright bone (levels in JND).
-            const double steps = profile.jndSteps();
-            TransferFunction dvr;
-            dvr.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
+            const TransferFunction dvr = stanfordHeadDvrTf(profile);
             Camera cam;
             cam.width = cam.height = o->headSize;
             cam.elevation_deg = 10;
@@ -145,7 +143,7 @@ void addBenchAccuracyCommand(CLI::App& bench, Registry& r) {
                 c.scene = "ct-head";
                 c.op = h->name;
                 c.fields = fields;
-                c.tables = bind(h->kind == OperatorKind::Dvr ? dvr : linearRamp(*fields, Operand::Value, profile), profile, h->op, *fields);
+                c.tables = bind(benchTransferFunction(h->op, *fields, profile, dvr), profile, h->op, *fields);
                 c.camera = cam;
                 c.analytic = false;
                 RenderSettings ref;

@@ -2,8 +2,13 @@
 // (256×256×113) at 512×512, DVR and max-value, same camera and step, in one run: times, ratios, and each
 // one's JND error against a converged reference (ours at step 1/8 voxel, pre-integrated, no early
 // termination; within 0.05 JND p99 of step 1/32 in bench accuracy), and a cropped DVR row (ours and
-// the GPU path against the reference cropped the same way). VTK peers need an X server
-// (run under `xvfb-run -a`); without one, or without VTK, only our figures are printed.
+// the GPU path against the reference cropped the same way). Then the lossless search
+// (app/bench_lossless.h): per operator, our fastest setting within 1 JND p99 and 5 JND max of the
+// reference over a grid of views, against VTK's fixed-point mapper over the same views. Any volume
+// `hdrvr render` takes can stand in for the head (--volume). VTK peers need an X server (run under
+// `xvfb-run -a`); without one, or without VTK, only our figures are printed.
+#include "app/bench_lossless.h"
+#include "app/bench_scene.h"
 #include "app/cli.h"
 #include "app/progress_line.h"
 #include "app/render_input.h"
@@ -17,6 +22,7 @@
 #include "app/sources/volume_source.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
+#include "render/io/raw_volume.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_raycaster.h"
 #include "render/vtk/vtk_renderer.h"
@@ -28,22 +34,28 @@
 
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace hdrvr::cli {
 
 void addBenchRenderCommand(CLI::App& bench, Registry& r) {
     struct Opts {
-        std::string profile = "hdr-projector-2700", head;
+        std::string profile = "hdr-projector-2700", volume, views = "8x2", errorViews, only;
+        std::vector<std::string> operators{"dvr", "max-value", "sum-value", "sum-gradient", "sum-product"};
         int size = 512, reps = 3;
         double step = 1.0;  // VTK's default SampleDistance is 1 (mm; the head's smallest spacing is 1 mm)
         bool json = false, noVtk = false, overwrite = false;
         std::string dump;
     };
     auto o = std::make_shared<Opts>();
-    o->head = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
+    o->volume = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
     auto* sub = bench.add_subcommand("render", "CPU reference vs VTK's CPU and GPU ray casters: time and JND error (CT head)");
     sub->add_option("--profile,-p", o->profile, "Display profile the errors are measured on")->capture_default_str();
-    sub->add_option("--head", o->head, "Stanford CT head folder")->capture_default_str();
+    sub->add_option("--volume,--head", o->volume,
+                    "What to render: anything hdrvr render takes (DICOM folder, NRRD, Stanford CT head folder) or 'builtin' "
+                    "(the built-in phantom through the importer). The Stanford head gets its hand-made DVR TF in raw "
+                    "levels, any other volume the viewer's automatic DVR TF")
+        ->capture_default_str();
     sub->add_option("--size", o->size, "Image size (square)")->capture_default_str();
     sub->add_option("--step", o->step, "Shared step in voxels (of the smallest spacing)")->capture_default_str();
     sub->add_option("--reps", o->reps, "Timing repetitions for our renderer (median)")->capture_default_str();
@@ -52,17 +64,54 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                     "Write every image (EXR + 8-bit preview) into this folder, as one set: a new or empty folder, or an "
                     "earlier bench render dump (replaced whole)");
     sub->add_flag("--overwrite", o->overwrite, "Write --dump into a folder that holds other files (same-named files are replaced)");
+    sub->add_option("--views", o->views,
+                    "lossless: views AZxEL, AZ azimuths from 0 degrees evenly spaced, at elevations 10, 40, 70 degrees (the first EL); "
+                    "each setting's time is the median over them")
+        ->capture_default_str();
+    sub->add_option("--error-views", o->errorViews,
+                    "lossless: how many of the views the error is measured on ('all' or N: spread over the azimuths, "
+                    "alternating elevations; default 4, or all when there are fewer; the references at 1/8 voxel are the "
+                    "slow part). Error: mean over all their pixels, p99 of the worst view, max of the worst pixel");
+    sub->add_option("--operators", o->operators, "lossless: the operators searched")->capture_default_str()->delimiter(',');
+    sub->add_option("--only", o->only, "Run only the lossless search or only the single-view rows")
+        ->check(CLI::IsMember({"lossless", "rows"}));
     sub->add_flag("--json", o->json, "Print one JSON object");
     r.add(sub, [o]() -> int {
+        const ViewGrid viewGrid = parseViewGrid(o->views, "--views");
+        const int viewCount = viewGrid.azimuths * viewGrid.elevations;
+        int errorViewCount = o->errorViews.empty() ? std::min(4, viewCount) : viewCount;
+        if (!o->errorViews.empty() && o->errorViews != "all") {
+            std::size_t used = 0;
+            try {
+                errorViewCount = std::stoi(o->errorViews, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used == 0 || used != o->errorViews.size())
+                throw UsageError("--error-views '" + o->errorViews + "': expected 'all' or a number of views");
+        }
+        const std::vector<std::size_t> errorViews = spreadViews(viewGrid, errorViewCount, "--error-views");
+        const bool runRows = o->only != "lossless", runLossless = o->only != "rows";
         const auto profile = profileLibrary().load(o->profile);
         const ProgressCallback progress = app::cliProgress();
-        const sources::LoadedVolume in = sources::resolveVolume(o->head, "", {}, progress);
+        const sources::LoadedVolume in = sources::resolveVolume(o->volume == "builtin" ? "" : o->volume, "", {}, progress);
+        const bool stanfordHead = o->volume != "builtin" && isStanfordCtHeadFolder(o->volume);
         std::optional<OutputSet> dump;
         if (!o->dump.empty()) dump.emplace(o->dump, "bench-render", o->overwrite);
         DerivedFields fields(in.volume);
-        const double steps = profile.jndSteps();
+        // The hand-made TF fits the Stanford head's raw levels only; other data (HU) get the TF the
+        // viewer's first image uses.
+        std::string dvrTfLabel = "Stanford head, raw levels 900..1600";
         TransferFunction dvr;
-        dvr.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
+        if (stanfordHead) {
+            dvr = stanfordHeadDvrTf(profile);
+        } else {
+            const DvrAutoTf a = dvrAutoTf(fields, profile);
+            dvr = a.tf;
+            std::ostringstream l;
+            l << "automatic DVR TF (Otsu thresholds " << a.t1 << ", " << a.t2 << ")";
+            dvrTfLabel = l.str();
+        }
         Camera cam;
         cam.width = cam.height = o->size;
         cam.azimuth_deg = 30;
@@ -74,7 +123,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         // Our GPU path: one renderer (one context, shaders compiled once per operator).
         const bool vtkPeers = !o->noVtk && vtkDisplayAvailable();
         std::unique_ptr<VtkGpuRenderer> gpuPath;
-        if (vtkPeers) gpuPath = std::make_unique<VtkGpuRenderer>();
+        if (vtkPeers && runRows) gpuPath = std::make_unique<VtkGpuRenderer>();
 #endif
         // The progress line counts settings, per operator: the reference, our ten, the GPU path's
         // three and VTK's two mappers (those skipped count as done at once). Each render moves the
@@ -82,12 +131,12 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         // The cropped DVR case: the reference and our default quality, and the GPU path's.
         int settings = 1 + 10, croppedSettings = 1 + 1;
 #ifdef HDRVR_HAVE_VTK
-        if (vtkPeers) {
+        if (gpuPath) {
             settings += 3 + 2;
             croppedSettings += 1;
         }
 #endif
-        const int total = 2 * settings + croppedSettings;
+        const int total = runRows ? 2 * settings + croppedSettings : 0;
         int started = 0;
         const auto nextSetting = [&]() {
             if (progress && !progress("bench render", started, total, "settings")) throw Cancelled();
@@ -105,13 +154,14 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         Cuts crop;
         crop.crop = CropBox{{-1e4, -1e4, centre[2] - 20.3}, {centre[0] + 0.37, 1e4, 1e4}};
         struct OpCase { Operator op; TransferFunction tf; Cuts cuts; };
-        for (const OpCase& c : {OpCase{Operator::Dvr, dvr, {}}, OpCase{Operator::MaxValue, linearRamp(fields, Operand::Value, profile), {}},
-                                OpCase{Operator::Dvr, dvr, crop}}) {
+        std::vector<OpCase> rowCases;
+        if (runRows)
+            rowCases = {OpCase{Operator::Dvr, dvr, {}}, OpCase{Operator::MaxValue, benchTransferFunction(Operator::MaxValue, fields, profile, dvr), {}},
+                        OpCase{Operator::Dvr, dvr, crop}};
+        for (const OpCase& c : rowCases) {
             const RenderTables t = bind(c.tf, profile, c.op, fields);
             const bool cropped = !c.cuts.empty();
-            RenderSettings refS;
-            refS.step_voxels = 1.0 / 8;
-            refS.early_termination = 0;
+            RenderSettings refS = convergedReferenceSettings();
             refS.cuts = c.cuts;
             refS.progress = renderPart(nextSetting(), 0, 1);
             const RenderResult ref = ours->render(fields, t, cam, refS);
@@ -206,7 +256,24 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             }
 #endif
         }
-        if (progress && !progress("bench render", total, total, "settings")) throw Cancelled();
+        if (runRows && progress && !progress("bench render", total, total, "settings")) throw Cancelled();
+        nlohmann::json lossless;
+        if (runLossless) {
+            std::vector<LosslessOperator> ops;
+            for (const std::string& name : o->operators) {
+                const Operator op = parseOperator(name);
+                ops.push_back({op, benchTransferFunction(op, fields, profile, dvr),
+                               kindOf(op) == OperatorKind::Dvr ? dvrTfLabel : std::string("JND-linear ramp over the ") + toString(operandOf(op))});
+            }
+            LosslessOptions lo;
+            lo.views = gridViews(viewGrid, o->size);
+            lo.error_views = errorViews;
+#ifdef HDRVR_HAVE_VTK
+            lo.vtk = vtkPeers;
+#endif
+            lo.no_vtk_reason = o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)";
+            lossless = benchLossless(fields, profile, ops, lo, progress);
+        }
         // Memory of our own structures beyond the volume: derived fields computed + macro cells.
         size_t own = 0;
         for (Operand op : {Operand::Value, Operand::Gradient, Operand::Product})
@@ -214,9 +281,11 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             // block's maximum (max), and the coarse maxima: at most 1 + 4 + 4/64 bytes a cell.
             if (fields.computed(op))
                 own += fields.field(op).ownedBytes() + fields.macroCells(op).min.size() * (2 * sizeof(float) + 1 + sizeof(float) + 1);
-        const bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
+        bool vtkRan = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& j) {
             return j["renderer"].get<std::string>().rfind("vtk", 0) == 0;
         });
+        if (runLossless)
+            for (const auto& [op, e] : lossless.items()) vtkRan = vtkRan || !e["vtk_ms"].is_null();
         // The goal, per operator: our fastest setting whose JND error (mean and p99) is no higher
         // than VTK's CPU mapper's, and the time ratio against it (wall clock and CPU time). A setting
         // with a NaN/Inf pixel matches nothing (its figures cover only the finite pixels).
@@ -239,18 +308,30 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                                {"p99", (*best)["jnd_error"]["p99"]}, {"vtk_p99", peer["jnd_error"]["p99"]}});
         }
         if (dump) dump->commit(progress);
+        const std::string what = stanfordHead ? std::string("Stanford CT head") : sources::reportSource(in, false);
+        nlohmann::json views = nlohmann::json::array(), errorViewsJson = nlohmann::json::array();
+        const std::vector<Camera> cams = gridViews(viewGrid, o->size);
+        for (const Camera& c : cams) views.push_back({{"azimuth", c.azimuth_deg}, {"elevation", c.elevation_deg}});
+        for (std::size_t v : errorViews) errorViewsJson.push_back(views[v]);
         if (o->json) {
-            printJson({{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
-                       {"gpu_vs_cpu", gpuVsCpu}, {"equal_or_lower_error_vs_vtk_cpu", matched},
-                       {"volume_bytes", volumeBytes}, {"renderer_bytes", own}, {"vtk", vtkRan}});
+            nlohmann::json j = {{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
+                                {"gpu_vs_cpu", gpuVsCpu}, {"equal_or_lower_error_vs_vtk_cpu", matched},
+                                {"volume_bytes", volumeBytes}, {"renderer_bytes", own}, {"vtk", vtkRan},
+                                {"volume", {{"source", what}, {"dims", in.volume->dims}, {"dvr_tf", dvrTfLabel}}}};
+            if (runLossless) {
+                j["lossless"] = lossless;
+                j["lossless_views"] = {{"views", views}, {"error_views", errorViewsJson}};
+            }
+            printJson(j);
             return kOk;
         }
-        std::cout << "bench render: Stanford CT head " << in.volume->dims[0] << "x" << in.volume->dims[1] << "x"
+        std::cout << "bench render: " << what << " " << in.volume->dims[0] << "x" << in.volume->dims[1] << "x"
                   << in.volume->dims[2] << " at " << o->size << "x" << o->size << ", " << workerCount()
-                  << " threads; JND error against ours at step 1/8 voxel (" << profile.name() << ")\n";
-        std::cout << std::left << std::setw(11) << "operator" << std::setw(34) << "renderer" << std::setw(42) << "setting"
-                  << std::right << std::setw(9) << "ms" << std::setw(9) << "cpu ms" << std::setw(9) << "mean" << std::setw(9)
-                  << "p99" << std::setw(9) << "max" << "\n";
+                  << " threads; JND error against ours at step 1/8 voxel (" << profile.name() << "); DVR TF: " << dvrTfLabel << "\n";
+        if (runRows)
+            std::cout << std::left << std::setw(11) << "operator" << std::setw(34) << "renderer" << std::setw(42) << "setting"
+                      << std::right << std::setw(9) << "ms" << std::setw(9) << "cpu ms" << std::setw(9) << "mean" << std::setw(9)
+                      << "p99" << std::setw(9) << "max" << "\n";
         for (const auto& j : rows)
             std::cout << std::left << std::setw(11) << j["operator"].get<std::string>() << std::setw(34)
                       << j["renderer"].get<std::string>() << std::setw(42) << j["setting"].get<std::string>() << std::right
@@ -272,8 +353,16 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
                       << j["vtk_seconds"].get<double>() * 1e3 << " ms (p99 " << j["vtk_p99"].get<double>() << " JND): "
                       << std::setprecision(2) << j["speedup"].get<double>() << "x wall, " << j["cpu_speedup"].get<double>()
                       << "x CPU time\n";
-        if (!vtkRan)
+        if (!vtkRan && runRows)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
+        if (runLossless) {
+            std::cout << "lossless views: " << viewGrid.azimuths << " azimuths x " << viewGrid.elevations
+                      << " elevations (azimuth 0.." << cams.back().azimuth_deg << ", elevation 10.." << cams.back().elevation_deg
+                      << "); errors on " << errorViews.size() << " of them (azimuth/elevation";
+            for (std::size_t v : errorViews) std::cout << " " << cams[v].azimuth_deg << "/" << cams[v].elevation_deg;
+            std::cout << "; mean over all their pixels, p99 of the worst view, max of the worst pixel)\n";
+            printLossless(lossless, std::cout);
+        }
         std::cout << "renderer structures " << own / 1048576.0 << " MiB (derived fields it owns, macro cells, per-render skip tables) for a "
                   << volumeBytes / 1048576.0 << " MiB volume\n";
         return kOk;

@@ -36,6 +36,9 @@ add_dependencies(import_cli_tests hdrvr)
 # hdrvr bench accuracy, small: the analytic scenes and the CT head against its checked reference.
 hdrvr_add_test(bench_accuracy_cli_tests SOURCES cmd_bench_accuracy_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(bench_accuracy_cli_tests hdrvr)
+# hdrvr bench render's lossless search, small; its VTK peer needs an X server.
+hdrvr_add_test(bench_render_cli_tests SOURCES cmd_bench_render_test.cpp LIBS nlohmann_json::nlohmann_json LABELS xserver)
+add_dependencies(bench_render_cli_tests hdrvr)
 # hdrvr presets list and render --tf NAME, with a user preset folder of the test's own.
 hdrvr_add_test(presets_cli_tests SOURCES cmd_presets_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(presets_cli_tests hdrvr)
