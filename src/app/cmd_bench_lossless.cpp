@@ -282,7 +282,7 @@ void printLossless(const nlohmann::json& lossless, std::ostream& os) {
         s << std::fixed << std::setprecision(precision) << j.get<double>();
         return s.str();
     };
-    os << "lossless (fastest setting with p99 <= " << kLosslessP99Jnd << " and max <= " << kLosslessMaxJnd
+    os << std::defaultfloat << std::setprecision(6) << "lossless (fastest setting with p99 <= " << kLosslessP99Jnd << " and max <= " << kLosslessMaxJnd
        << " JND on every error view; ms = median over the views; ratio = vtk ms / ms):\n";
     // In the order of kOperators (a JSON object keeps its keys sorted).
     std::vector<std::pair<std::string, const nlohmann::json*>> entries;

@@ -356,7 +356,7 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         if (!vtkRan && runRows)
             std::cout << "VTK peers not run: " << (o->noVtk ? "--no-vtk" : "no X display or built without VTK (run under xvfb-run -a)") << "\n";
         if (runLossless) {
-            std::cout << "lossless views: " << viewGrid.azimuths << " azimuths x " << viewGrid.elevations
+            std::cout << std::defaultfloat << std::setprecision(6) << "lossless views: " << viewGrid.azimuths << " azimuths x " << viewGrid.elevations
                       << " elevations (azimuth 0.." << cams.back().azimuth_deg << ", elevation 10.." << cams.back().elevation_deg
                       << "); errors on " << errorViews.size() << " of them (azimuth/elevation";
             for (std::size_t v : errorViews) std::cout << " " << cams[v].azimuth_deg << "/" << cams[v].elevation_deg;
