@@ -46,8 +46,8 @@ struct ViewGrid {
     int azimuths = 8, elevations = 2;
 };
 inline constexpr int kMaxViewElevations = 3;
-// "AZxEL" (e.g. "8x2"); UsageError naming `option` and the text when it does not parse, AZ < 1, or EL
-// is not in 1..kMaxViewElevations.
+// "AZxEL" (e.g. "8x2"); UsageError naming `option` and the text when it does not parse, AZ is not in
+// 1..360, or EL is not in 1..kMaxViewElevations.
 ViewGrid parseViewGrid(const std::string& text, const std::string& option);
 std::vector<Camera> gridViews(const ViewGrid& grid, int size);
 // The indices into gridViews(grid, …) of `count` views spread over it: the k-th at azimuth index

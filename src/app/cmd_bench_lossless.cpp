@@ -51,9 +51,9 @@ ViewGrid parseViewGrid(const std::string& text, const std::string& option) {
     ViewGrid g;
     char x = 0;
     std::istringstream is(text);
-    if (!(is >> g.azimuths >> x >> g.elevations) || x != 'x' || !is.eof() || g.azimuths < 1 || g.elevations < 1 ||
-        g.elevations > kMaxViewElevations)
-        throw UsageError(option + " '" + text + "': expected AZxEL with AZ ≥ 1 azimuths and EL in 1.." +
+    if (!(is >> g.azimuths >> x >> g.elevations) || x != 'x' || !is.eof() || g.azimuths < 1 || g.azimuths > 360 ||
+        g.elevations < 1 || g.elevations > kMaxViewElevations)
+        throw UsageError(option + " '" + text + "': expected AZxEL with AZ in 1..360 azimuths and EL in 1.." +
                          std::to_string(kMaxViewElevations) + " elevations (e.g. 8x2)");
     return g;
 }

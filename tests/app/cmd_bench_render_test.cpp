@@ -125,6 +125,9 @@ TEST(BenchRenderCli, RefusesAViewGridOrErrorViewCountThatDoesNotFit) {
     const auto bad = hdrvr::test::runHdrvr("-q bench render --views 8y2 --no-vtk");
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.err.find("--views '8y2'"), std::string::npos) << bad.err;
+    const auto wide = hdrvr::test::runHdrvr("-q bench render --views 361x1 --no-vtk");
+    EXPECT_EQ(wide.code, 2);
+    EXPECT_NE(wide.err.find("AZ in 1..360"), std::string::npos) << wide.err;
     const auto tall = hdrvr::test::runHdrvr("-q bench render --views 8x4 --no-vtk");
     EXPECT_EQ(tall.code, 2);
     EXPECT_NE(tall.err.find("EL in 1..3"), std::string::npos) << tall.err;
