@@ -49,7 +49,8 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
     };
     auto o = std::make_shared<Opts>();
     o->volume = std::string(HDRVR_SHARED_DATA) + "/vol_stanford_cthead";
-    auto* sub = bench.add_subcommand("render", "CPU reference vs VTK's CPU and GPU ray casters: time and JND error (CT head)");
+    auto* sub = bench.add_subcommand(
+        "render", "CPU reference vs VTK's CPU and GPU ray casters: time and JND error (CT head), and the lossless search over views");
     sub->add_option("--profile,-p", o->profile, "Display profile the errors are measured on")->capture_default_str();
     sub->add_option("--volume,--head", o->volume,
                     "What to render: anything hdrvr render takes (DICOM folder, NRRD, Stanford CT head folder) or 'builtin' "
