@@ -33,17 +33,20 @@ std::vector<LosslessFamily> losslessCandidates(OperatorKind kind) {
         }
         return f;
     };
+    // The cubic march takes whole cells whatever the step: one setting, the viewer's full quality.
+    const LosslessFamily cubic{"cubic cells", {fullQualitySettings()}};
     if (kind == OperatorKind::Max)  // (max ignores pre-integration)
-        return {family("split", false, true, {1.0, 0.5, 0.25, 0.125}), family("no split", false, false, {1.0, 0.5, 0.25, 0.125})};
+        return {cubic, family("split", false, true, {1.0, 0.5, 0.25, 0.125}), family("no split", false, false, {1.0, 0.5, 0.25, 0.125})};
     // Step 1/8 split is the reference's sampling (with early termination for DVR): the bound's last resort.
-    return {family("pre-int., split", true, true, {1.0, 0.7, 0.5, 0.35, 0.25, 0.125}),
+    return {cubic, family("pre-int., split", true, true, {1.0, 0.7, 0.5, 0.35, 0.25, 0.125}),
             family("pre-int., no split", true, false, {1.0, 0.7, 0.5, 0.35, 0.25}),
             family("plain, split", false, true, {0.5, 0.25})};
 }
 
 std::string losslessLabel(const LosslessFamily& family, const RenderSettings& s) {
     std::ostringstream os;
-    os << family.name << ", step " << s.step_voxels;
+    os << family.name;
+    if (!s.cubic_cells) os << ", step " << s.step_voxels;
     return os.str();
 }
 
@@ -114,12 +117,12 @@ struct ViewsError {
 
 nlohmann::json settingJson(const LosslessFamily& f, const RenderSettings& s) {
     std::ostringstream args;
-    args << "--step " << s.step_voxels << (s.preintegrate ? "" : " --plain");
+    args << "--step " << s.step_voxels << (s.preintegrate ? "" : " --plain") << (s.split_at_cells ? "" : " --no-split")
+         << (s.cubic_cells ? " --cubic" : "");
     return {{"label", losslessLabel(f, s)}, {"family", f.name}, {"step_voxels", s.step_voxels},
-            {"preintegrate", s.preintegrate}, {"split_at_cells", s.split_at_cells},
+            {"preintegrate", s.preintegrate}, {"split_at_cells", s.split_at_cells}, {"cubic_cells", s.cubic_cells},
             {"early_termination", s.early_termination},
-            // How `hdrvr render` takes it; splitting has no flag there, only a scene's render.split_at_cells.
-            {"render_args", args.str() + (s.split_at_cells ? "" : " (scene render.split_at_cells false)")}};
+            {"render_args", args.str()}};  // how `hdrvr render` takes it
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ find_package(ZLIB REQUIRED)
 hdrvr_add_test(sources_tests SOURCES sources/volume_source_test.cpp LIBS hdrvr::sources hdrvr::dicom hdrvr::render_io
   OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS unit)
 # hdrvr render and bench accuracy end to end on the real tooth volume, small images.
-hdrvr_add_test(render_cli_tests SOURCES cmd_render_test.cpp LIBS hdrvr::hdr_io nlohmann_json::nlohmann_json LABELS cli)
+hdrvr_add_test(render_cli_tests SOURCES cmd_render_test.cpp LIBS hdrvr::hdr_io hdrvr::perception nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(render_cli_tests hdrvr)
 # hdrvr import: series listing, PHI only on request, NRRD and DICOM out, against dcm2niix's voxels.
 hdrvr_add_test(import_cli_tests SOURCES cmd_import_test.cpp LIBS hdrvr::dicom hdrvr::render_io

@@ -1,11 +1,13 @@
 // `hdrvr render` end to end: every operator and TF kind writes the documented files and report
 // fields; bad input and unwritable output give the documented exit codes (cli.h).
 #include "hdr/io/image_io.h"
+#include "hdr/perception/jnd_error.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -192,6 +194,22 @@ TEST(RenderCli, ASceneRendersAsTheSameOptionsDoAndOptionsOverrideIt) {
     EXPECT_EQ(keyCode, 3);
     EXPECT_NE(keyText.find("unknown key 'camera.roll'"), std::string::npos) << keyText;
     EXPECT_FALSE(fs::exists(dir / "x"));
+    fs::remove_all(dir);
+}
+
+// --cubic on the built-in phantom (512², the view where a short piece once turned a sum negative):
+// within 0.5 JND p99 and 3 JND max of the 1/8-voxel march, and never below black.
+TEST(RenderCli, TheCubicMarchGivesTheConvergedSum) {
+    const fs::path dir = fs::temp_directory_path() / ("hdrvr_render_cli_cubic_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    const std::string common = "render --operator sum-gradient --size 512x512 --azimuth 270 --elevation 40 --out ";
+    ASSERT_EQ(run(common + (dir / "cubic").string() + " --cubic"), 0);
+    ASSERT_EQ(run(common + (dir / "fine").string() + " --step 0.125"), 0);
+    const ExrImage a = readExr(dir / "cubic" / "luminance.exr"), b = readExr(dir / "fine" / "luminance.exr");
+    const hdrvr::JndErrorStats e = hdrvr::compareInJnd(a.luminance, b.luminance);
+    EXPECT_LT(e.p99, 0.5);
+    EXPECT_LT(e.max, 3.0) << "at " << e.worst_x << "," << e.worst_y << ": " << e.worst_got_cd_m2 << " vs " << e.worst_expected_cd_m2;
+    EXPECT_GE(*std::min_element(a.luminance.data.begin(), a.luminance.data.end()), 0.0f);
     fs::remove_all(dir);
 }
 

@@ -192,7 +192,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         const double f = u - double(i);
         return Q.F[i] + Q.dx * (Q.q[i] * f + (double(Q.q[i + 1]) - Q.q[i]) * f * f * 0.5);
     };
-    double tLast = -inf, FLast = 0;
+    double tLast = -inf, xLast = 0, FLast = 0;
     auto visit = [&](const float* p, double tStart, double L, auto&& fractions) HDRVR_HOT_LAMBDA {
         if constexpr (isMax) {
             // (A cell's values lie between its corners'.)
@@ -228,7 +228,10 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             const double ds = L / nSub;
             // A piece that starts where the last one ended starts at its value (trilinear
             // interpolation is continuous across the planes): its antiderivative is known.
-            double xa = k.k0, Fa = tStart == tLast ? FLast : antiderivative(xa);
+            // (Its value as the last piece left it, not the new cubic's k0: the pair (x, F(x)) must
+            // match, or a short piece divides their rounding by its tiny change in x.)
+            const bool continues = tStart == tLast;
+            double xa = continues ? xLast : k.k0, Fa = continues ? FLast : antiderivative(xa);
             for (int i = 1; i <= nSub; ++i) {
                 const double xb = i == nSub ? k.at(L) : k.at(ds * i);
                 const double Fb = antiderivative(xb);
@@ -237,6 +240,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
                 Fa = Fb;
             }
             tLast = tStart + L;
+            xLast = xa;
             FLast = Fa;
             return isDvr && acc > tauStop;
         }

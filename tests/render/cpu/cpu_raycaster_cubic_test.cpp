@@ -181,7 +181,7 @@ TEST(CpuRaycasterCubic, MaxIsTheExactMaximumAlongEachRay) {
 TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
     // Against the plain march at 1/16 voxel, pre-integrated, split, no early termination (what the
     // bench's converged reference is, at twice its step): under 0.5 JND p99 and 3 JND max, from
-    // fewer pieces than the fine march takes samples.
+    // fewer pieces than the fine march takes samples; the sums over value, gradient and product.
     std::vector<std::pair<std::string, std::shared_ptr<Volume>>> volumes = {{"noise", test::noiseVolume()}};
     if (std::filesystem::exists(kHead)) volumes.push_back({"CT head", head()});
     else ADD_FAILURE() << "shared data not found at " << kHead;
@@ -189,13 +189,15 @@ TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
     CpuRaycaster rc;
     for (const auto& [name, v] : volumes) {
         DerivedFields fields(v);
-        for (Operator op : {Operator::Dvr, Operator::SumValue}) {
-            const RenderTables t = bind(boneTf(p.jndSteps()), p, op, fields);
-            for (double az : {30.0, 200.0}) {
+        for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::SumGradient, Operator::SumProduct}) {
+            const TransferFunction tf = operandOf(op) == Operand::Value ? boneTf(p.jndSteps()) : linearRamp(fields, operandOf(op), p);
+            const RenderTables t = bind(tf, p, op, fields);
+            // (The near-axial view crosses two planes a hair apart: pieces of almost no length.)
+            for (const auto& [az, el] : {std::pair{30.0, 10.0}, std::pair{200.0, 10.0}, std::pair{0.01, 0.02}}) {
                 Camera cam;
                 cam.width = cam.height = 96;
                 cam.azimuth_deg = az;
-                cam.elevation_deg = 10;
+                cam.elevation_deg = el;
                 RenderSettings fine;
                 fine.step_voxels = 1.0 / 16;
                 fine.early_termination = 0;
@@ -209,6 +211,8 @@ TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
                 EXPECT_LT(e.max, 3.0) << what;
                 EXPECT_EQ(e.nonfinite, 0u) << what;
                 EXPECT_LT(b.samples, a.samples) << what;
+                // (A short piece must never turn the integral negative: below black is no luminance.)
+                EXPECT_GE(*std::min_element(b.luminance.data.begin(), b.luminance.data.end()), float(t.black_cd_m2) * (1 - 1e-6f)) << what;
                 EXPECT_GT(compareInJnd(a.luminance, Image(96, 96, 1, float(t.black_cd_m2))).max, 50) << what << ": the image shows something";
             }
         }
