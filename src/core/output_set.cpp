@@ -15,6 +15,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/utsname.h>
 #include <unistd.h>
 
 namespace hdrvr {
@@ -23,6 +24,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::atomic<unsigned> gTemporaryCounter{0};
+std::atomic<std::uint64_t> gOpenCounter{0};
 
 std::string systemReason(int err) { return std::strerror(err); }
 
@@ -79,6 +81,9 @@ fs::path uniqueTemporarySibling(const fs::path& file) {
 AtomicFile::AtomicFile(fs::path file) : file_(std::move(file)), tmp_(uniqueTemporarySibling(file_)) {
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_ < 0) throw OutputError("cannot write " + shownName(file_) + ": " + systemReason(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0) dev_ = st.st_dev;
+    openOrder_ = gOpenCounter.fetch_add(1);
 }
 
 AtomicFile::~AtomicFile() {
@@ -106,11 +111,35 @@ void AtomicFile::write(std::string_view bytes) {
 
 void AtomicFile::commit() { commitAs(file_); }
 
-void AtomicFile::commitAs(const fs::path& file) {
+void AtomicFile::commitAs(const fs::path& file) { putInPlace(file, true); }
+
+void AtomicFile::commitSyncedAs(const fs::path& file) { putInPlace(file, false); }
+
+namespace {
+// Whether syncfs(2) returns the write-back errors of the file system since the descriptor was opened:
+// since Linux 5.8 (commit 735e4ae5ba28, "vfs: track per-sb writeback errors and report them to
+// syncfs"); before, it returned 0 whatever write-back met.
+bool syncfsReportsErrors() {
+    static const bool reports = [] {
+        utsname u{};
+        int major = 0, minor = 0;
+        if (::uname(&u) != 0 || std::sscanf(u.release, "%d.%d", &major, &minor) != 2) return false;
+        return major > 5 || (major == 5 && minor >= 8);
+    }();
+    return reports;
+}
+}  // namespace
+
+bool AtomicFile::syncFileSystem() {
+    if (fd_ < 0) return false;
+    return ::syncfs(fd_) == 0 && syncfsReportsErrors();
+}
+
+void AtomicFile::putInPlace(const fs::path& file, bool fsyncFirst) {
     if (fd_ < 0) throw Error("AtomicFile::commit twice or after a failure: " + file_.string());
     file_ = file;
     // Space a file system only reserves at write-back (delayed allocation) fails here, not at write().
-    if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
+    if (fsyncFirst && ::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
     const int fd = fd_;
     fd_ = -1;
     if (::close(fd) != 0) fail(errno);
@@ -137,7 +166,11 @@ void append(AtomicFileBatch::Committed& to, AtomicFileBatch::Committed&& from) {
 AtomicFileBatch::Committed AtomicFileBatch::add(const fs::path& file, std::string_view bytes) {
     auto f = std::make_unique<AtomicFile>(file);
     f->write(bytes);
-    filling_.files.push_back(std::move(f));
+    return add(std::move(f), file);
+}
+
+AtomicFileBatch::Committed AtomicFileBatch::add(std::unique_ptr<AtomicFile> written, const fs::path& file) {
+    filling_.files.push_back(std::move(written));
     filling_.names.push_back(file);
     if (filling_.files.size() < maxFiles_) return {};
     Committed done = collect();
@@ -168,20 +201,30 @@ AtomicFileBatch::Committed AtomicFileBatch::collect() {
 AtomicFileBatch::Committed AtomicFileBatch::flush(Batch& batch) {
     Committed done;
     if (batch.files.empty()) return done;
-    // One flush of the file system for the batch; a failure here shows again in the files' fsync.
-    const fs::path dirName = batch.names.front().parent_path();
-    const int dir = ::open(dirName.empty() ? "." : dirName.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dir >= 0) {
-        (void)::syncfs(dir);
-        ::close(dir);
-    }
+    // One flush of the file system for the batch, through the file opened first: opened before any
+    // other file of the batch was written, it hears of any write-back error since (see above).
+    AtomicFile& first = **std::min_element(batch.files.begin(), batch.files.end(),
+                                           [](const auto& a, const auto& b) { return a->openOrder() < b->openOrder(); });
+    const bool synced = first.syncFileSystem();
+    std::vector<fs::path> folders;
     for (size_t i = 0; i < batch.files.size(); ++i) {
         try {
-            batch.files[i]->commit();
+            AtomicFile& f = *batch.files[i];
+            if (synced && f.fileSystem() == first.fileSystem()) f.commitSyncedAs(batch.names[i]);
+            else f.commitAs(batch.names[i]);  // each fsync names the file that met the error
             done.files.push_back(batch.names[i]);
+            fs::path folder = batch.names[i].parent_path();
+            if (folder.empty()) folder = ".";
+            if (std::find(folders.begin(), folders.end(), folder) == folders.end()) folders.push_back(std::move(folder));
         } catch (const std::exception& e) {
             done.errors.emplace_back(e.what());
         }
+    }
+    // The renames made durable: one fsync of each folder (one, for a retrieve) for the batch.
+    for (const auto& folder : folders) {
+        DirFd dir(folder);
+        if (dir.fd < 0 || (::fsync(dir.fd) != 0 && errno != EINVAL && errno != EROFS))
+            done.errors.push_back("cannot make the new files in " + shownName(folder) + " durable: " + systemReason(errno));
     }
     batch = Batch{};
     return done;

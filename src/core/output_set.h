@@ -12,10 +12,12 @@
 // The overwrite rule: a target that does not exist or is empty is used; one that holds an earlier
 // result of the same command (its marker file names the command) is replaced as a whole (no stale
 // files of the earlier set stay); anything else is refused with OutputError unless `overwrite`.
-#include "core/error.h"
-#include "core/progress.h"
 #include "core/error.h"  // OutputError
+#include "core/progress.h"
 
+#include <sys/types.h>
+
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -47,21 +49,41 @@ public:
     // Where the bytes are until committed (to read them back before choosing the name).
     const std::filesystem::path& temporaryPath() const { return tmp_; }
 
+    // syncfs(2) of the file system the file is on. True when it reported no write-back error that
+    // happened since this file was opened: every byte written to that file system since then (this
+    // file's and any opened after it) is on disk. Linux reports such errors from syncfs since 5.8;
+    // on older kernels this is always false (syncfs still runs).
+    bool syncFileSystem();
+    // The file system the file is on (st_dev).
+    dev_t fileSystem() const { return dev_; }
+    // Increases with each AtomicFile opened in this process, in the order of the opens.
+    std::uint64_t openOrder() const { return openOrder_; }
+    // commitAs() without the fsync: for bytes a syncFileSystem() that returned true has made
+    // durable (that of this file, or of one on the same file system opened before it).
+    void commitSyncedAs(const std::filesystem::path& file);
+
 private:
     [[noreturn]] void fail(int err);
+    void putInPlace(const std::filesystem::path& file, bool fsyncFirst);
     std::filesystem::path file_, tmp_;
     int fd_ = -1;
+    dev_t dev_ = 0;
+    std::uint64_t openOrder_ = 0;
 };
 
 // Many files, each put in place as an AtomicFile, made durable together: add() writes a file's
-// temporary sibling at once; every `maxFiles` files the batch is flushed on a thread of its own
-// (one syncfs for the file system, then each file's fsync, close and rename) while the next batch
-// fills, and commit() — also run by the destructor — flushes what is left. On ext4 every fsync of a
-// new file forces a journal commit of its own: ~17 ms a file on the development machine, 1024
-// instances of a C-GET 23 s against getscu's 6.8 s (which does not sync at all); after one syncfs
-// the fsyncs find nothing left to write, and the flush overlaps the network. A reader still sees
-// each file whole or not at all; a crash loses at most the files of the batches not yet renamed,
-// never leaves a part of one. One caller at a time.
+// temporary sibling at once (or takes one written already); every `maxFiles` files the batch is
+// flushed on a thread of its own (one syncfs for the file system, then each file's close and
+// rename, then one fsync of the folder for the renames) while the next batch fills, and commit() —
+// also run by the destructor — flushes what is left. On ext4 every fsync of a new file forces a
+// journal commit of its own (~17 ms a file on the development machine, 1024 instances of a C-GET
+// 23 s against getscu's 6.8 s, which does not sync at all), and even after a syncfs each file's
+// fsync still asks the disk to flush its cache (~0.3 ms a file); one syncfs through the batch's
+// file opened first (Linux ≥ 5.8 reports any write-back error since that file was opened) makes all
+// of the batch durable, so no file is fsynced on its own unless the syncfs reported an error or the kernel
+// cannot say (then each file's fsync finds which). A reader sees each file whole or not at all;
+// what add() and commit() hand back as in place is durable, name included; a crash loses at most
+// the files of the batches not yet handed back, never leaves a part of one. One caller at a time.
 class AtomicFileBatch {
 public:
     explicit AtomicFileBatch(std::size_t maxFiles = 64) : maxFiles_(maxFiles) {}
@@ -77,6 +99,8 @@ public:
     // Throws OutputError naming the file when its temporary sibling cannot be written. Returns what
     // earlier batches put in place since the last call that returned it.
     Committed add(const std::filesystem::path& file, std::string_view bytes);
+    // The same for a file written already (streamed in parts): `written` is put in place as `file`.
+    Committed add(std::unique_ptr<AtomicFile> written, const std::filesystem::path& file);
     // Puts every added file in place; returns what was put in place since the last return.
     Committed commit();
     std::size_t pending() const { return filling_.files.size(); }  // added, not yet handed to a flush

@@ -7,35 +7,54 @@
 
 #include <chrono>
 #include <cstdio>
-#include <vector>
+#include <memory>
 
 namespace hdrvr::dicom {
 
-std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std::string& name) {
-    std::string bytes;
-    std::vector<char> buffer(size_t(1) << 20);
-    DcmOutputBufferStream out(buffer.data(), static_cast<offile_off_t>(buffer.size()));
+void encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std::string& name,
+                     const std::function<void(std::string_view)>& sink) {
+    // Not zeroed: the stream only hands out what it wrote. Small enough to stay in cache between
+    // DCMTK's copy in and the sink's copy out.
+    constexpr size_t kBuffer = size_t(256) << 10;
+    const auto buffer = std::make_unique_for_overwrite<char[]>(kBuffer);
+    DcmOutputBufferStream out(buffer.get(), static_cast<offile_off_t>(kBuffer));
     const auto drain = [&] {
         void* part = nullptr;
         offile_off_t length = 0;
         out.flushBuffer(part, length);
-        bytes.append(static_cast<const char*>(part), static_cast<size_t>(length));
+        if (length > 0) sink(std::string_view(static_cast<const char*>(part), static_cast<size_t>(length)));
     };
     ff.transferInit();
     OFCondition c;
-    // The stream asks for its buffer to be emptied (EC_StreamNotifyClient) each time it is full.
-    while ((c = ff.write(out, xfer, EET_UndefinedLength, nullptr, EGL_recalcGL)) == EC_StreamNotifyClient) drain();
-    if (c.good()) {
-        out.flush();
-        drain();
+    try {
+        // The stream asks for its buffer to be emptied (EC_StreamNotifyClient) each time it is full.
+        while ((c = ff.write(out, xfer, EET_UndefinedLength, nullptr, EGL_recalcGL)) == EC_StreamNotifyClient) drain();
+        if (c.good()) {
+            out.flush();
+            drain();
+        }
+    } catch (...) {
+        ff.transferEnd();
+        throw;
     }
     ff.transferEnd();
     if (c.bad()) throw OutputError("cannot encode " + name + " as DICOM: " + c.text());
+}
+
+std::string encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, const std::string& name) {
+    std::string bytes;
+    encodeDicomFile(ff, xfer, name, [&](std::string_view part) { bytes.append(part); });
     return bytes;
 }
 
+void encodeDicomFile(DcmFileFormat& ff, E_TransferSyntax xfer, AtomicFile& file, const std::string& name) {
+    encodeDicomFile(ff, xfer, name, [&](std::string_view part) { file.write(part); });
+}
+
 void writeDicomFileAtomically(DcmFileFormat& ff, E_TransferSyntax xfer, const std::filesystem::path& file) {
-    writeFileAtomically(file, encodeDicomFile(ff, xfer, file.string()));
+    AtomicFile f(file);
+    encodeDicomFile(ff, xfer, f, file.string());
+    f.commit();
 }
 
 WriteTime writeTimeUtc() {

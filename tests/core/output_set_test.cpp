@@ -16,6 +16,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 using namespace hdrvr;
@@ -334,5 +335,42 @@ TEST(AtomicFileBatch, AFileThatCannotBePutInPlaceIsReportedAndTheOthersStillAre)
     } catch (const OutputError& e) {
         EXPECT_NE(std::string(e.what()).find("x.dcm"), std::string::npos) << e.what();
     }
+    fs::remove_all(d);
+}
+
+TEST(AtomicFileBatch, AFileWrittenInPartsIsPutInPlaceUnderTheNameGivenWithItsBatch) {
+    const fs::path d = freshDir("batch_parts");
+    {
+        AtomicFileBatch batch(2);
+        auto part = std::make_unique<AtomicFile>(d / "part0");
+        part->write("stre");
+        part->write("amed");
+        const fs::path temporary = part->temporaryPath();
+        EXPECT_TRUE(batch.add(std::move(part), d / "named.dcm").files.empty());
+        EXPECT_TRUE(fs::exists(temporary));  // still under its temporary name
+        EXPECT_FALSE(fs::exists(d / "named.dcm"));
+        EXPECT_FALSE(fs::exists(d / "part0"));
+        batch.add(d / "other.dcm", "whole");  // full: the batch flushes
+        EXPECT_EQ(batch.commit().files, (std::vector<fs::path>{d / "named.dcm", d / "other.dcm"}));
+        EXPECT_FALSE(fs::exists(temporary));
+        // A part added but never committed goes with the batch's destruction as a whole file.
+        auto last = std::make_unique<AtomicFile>(d / "part1");
+        last->write("last");
+        batch.add(std::move(last), d / "last.dcm");
+    }
+    EXPECT_EQ(slurp(d / "named.dcm"), "streamed");
+    EXPECT_EQ(slurp(d / "other.dcm"), "whole");
+    EXPECT_EQ(slurp(d / "last.dcm"), "last");
+    EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator{}), 3);  // no temporary left
+    fs::remove_all(d);
+}
+
+TEST(AtomicFile, OpenOrderFollowsTheOpensAndTheFileSystemIsTheFolders) {
+    const fs::path d = freshDir("open_order");
+    AtomicFile a(d / "a"), b(d / "b");
+    EXPECT_LT(a.openOrder(), b.openOrder());
+    struct stat st {};
+    ASSERT_EQ(::stat(d.c_str(), &st), 0);
+    EXPECT_EQ(a.fileSystem(), st.st_dev);
     fs::remove_all(d);
 }

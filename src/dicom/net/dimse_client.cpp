@@ -274,9 +274,10 @@ struct InstanceWriter {
         DcmFileFormat ff(incoming, OFFalse);  // takes ownership
         const fs::path file = instancePath(dir, uid);
         try {
-            const std::string bytes = encodeDicomFile(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, file.string());
+            auto part = std::make_unique<AtomicFile>(file);
+            encodeDicomFile(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, *part, file.string());
             const std::lock_guard lock(mutex);
-            take(batch.add(file, bytes));
+            take(batch.add(std::move(part), file));
             ++received;
         } catch (const std::exception& e) {
             remember(e.what());
