@@ -440,12 +440,15 @@ std::string contentTypeParameter(const std::string& contentType, const std::stri
     return {};
 }
 
+// A written instance, still under its temporary name, and the name it is to have.
+using OnInstance = std::function<void(std::unique_ptr<AtomicFile>, const fs::path&)>;
+
 // A multipart/related body (RFC 2046 §5.1) parsed as it streams in: each part's content goes to a
-// temporary file in the folder, renamed to SOP_INSTANCE_UID.dcm when the part's closing delimiter
-// arrives. At most one part's headers and a delimiter's length are held in memory.
+// temporary file in the folder, handed on with its name SOP_INSTANCE_UID.dcm when the part's closing
+// delimiter arrives. At most one part's headers and a delimiter's length are held in memory.
 class MultipartInstances {
 public:
-    MultipartInstances(const PacsNode& node, fs::path dir, const std::string& contentType, std::function<void(const fs::path&)> onInstance)
+    MultipartInstances(const PacsNode& node, fs::path dir, const std::string& contentType, OnInstance onInstance)
         : node_(node), dir_(std::move(dir)), onInstance_(std::move(onInstance)) {
         std::string lower = contentType;
         std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -547,10 +550,7 @@ private:
             ff.getDataset()->findAndGetOFString(DCM_SOPInstanceUID, v).good())
             uid = v.c_str();
         if (!isUid(uid)) malformed("a part is not a DICOM file with a SOP Instance UID ('" + uid + "')");
-        const fs::path file = instancePath(dir_, uid);
-        part_->commitAs(file);
-        part_.reset();
-        onInstance_(file);
+        onInstance_(std::move(part_), instancePath(dir_, uid));
     }
 
     // transfer-syntax=* lets the archive send an instance as it holds it, also in a syntax the
@@ -576,15 +576,15 @@ private:
 
     const PacsNode& node_;
     fs::path dir_;
-    std::function<void(const fs::path&)> onInstance_;
+    OnInstance onInstance_;
     std::string delimiter_, buffer_;
     State state_ = State::Preamble;
     std::unique_ptr<AtomicFile> part_;
     int parts_ = 0;
 };
 
-// One WADO-RS GET of `path` into `dir`; `onInstance` for each instance as it is in place.
-void wado(Http& http, const std::string& path, const fs::path& dir, const std::function<void(const fs::path&)>& onInstance) {
+// One WADO-RS GET of `path` into `dir`; `onInstance` for each instance as it is written.
+void wado(Http& http, const std::string& path, const fs::path& dir, const OnInstance& onInstance) {
     Request r;
     r.url = baseUrl(http.node()) + path;
     // transfer-syntax=*: each instance as the archive holds it (PS3.18 §8.7.3.5.2); the importer
@@ -694,8 +694,15 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
     const auto report = [&] {
         if (progress && !progress("retrieve", result.present + result.received, result.expected, "instances")) throw Cancelled();
     };
-    const auto onInstance = [&](const fs::path& file) {
-        result.files.push_back(file);
+    // Made durable in batches as a C-GET's instances are (core/output_set.h AtomicFileBatch); on an
+    // error or a cancel its destruction still puts in place every instance that came whole.
+    AtomicFileBatch batch;
+    const auto take = [&](AtomicFileBatch::Committed&& c) {
+        result.files.insert(result.files.end(), c.files.begin(), c.files.end());
+        if (!c.errors.empty()) throw OutputError(describe(node) + ": WADO-RS retrieve: " + c.errors.front());
+    };
+    const OnInstance onInstance = [&](std::unique_ptr<AtomicFile> part, const fs::path& file) {
+        take(batch.add(std::move(part), file));
         ++result.received;
         report();
     };
@@ -707,6 +714,7 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
         else
             for (const std::string& uid : p.missing) wado(http, series + "/instances/" + uid, outDir, onInstance);
     }
+    take(batch.commit());
     std::int64_t missing = 0;
     for (const std::string& uid : wanted) {
         std::error_code ec;

@@ -17,7 +17,7 @@
 //
 // Retrieved instances are written as by C-GET: OUT/SOP_INSTANCE_UID.dcm, each exactly the bytes the
 // archive sent, streamed to a temporary sibling and renamed into place once its multipart part is
-// complete and synced (a whole study is never held in memory). A retrieve that fails leaves only
+// complete, made durable in batches as C-GET's instances are (a whole study is never held in memory). A retrieve that fails leaves only
 // complete instances; run again into the same folder it asks QIDO-RS for the instance list and
 // fetches only the missing instances, one WADO-RS request each (the whole series when none of it
 // is there yet).
