@@ -656,12 +656,6 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
     if (!seriesUid.empty()) checkUid(seriesUid, "series instance UID");
     createInstanceFolder(outDir);
     Http http(node, timeouts);
-    // What the archive holds, by series, and what of it is in the folder already.
-    std::vector<std::string> seriesUids;
-    if (!seriesUid.empty())
-        seriesUids.push_back(seriesUid);
-    else
-        for (const SeriesMatch& s : findSeries(http, studyUid, "")) seriesUids.push_back(s.seriesInstanceUid);
     RetrieveResult result;
     struct Plan {
         std::string series;
@@ -669,10 +663,29 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
         bool whole = false;
     };
     std::vector<Plan> plans;
-    std::set<std::string> wanted;
-    for (const std::string& series : seriesUids) {
-        Plan p{series, {}, false};
-        const std::vector<std::string> uids = findInstances(http, studyUid, series);
+    std::set<std::string> wanted;  // listed and not in the folder
+    std::int64_t unlisted = 0;     // instances of the series asked for whole without a list, by the archive's count
+    // Into a folder that holds no instance, each series is asked for whole with the count the
+    // series search gives (listing a series' instances costs an archive like Orthanc about 1 ms an
+    // instance, as long as the transfer itself); a series without a count, or a folder that holds
+    // instances already, is listed first, so only the missing ones are fetched.
+    const bool listFirst = holdsInstances(outDir);
+    std::vector<SeriesMatch> toFetch;
+    if (!listFirst || seriesUid.empty()) {
+        for (SeriesMatch& s : findSeries(http, studyUid, ""))
+            if (seriesUid.empty() || s.seriesInstanceUid == seriesUid) toFetch.push_back(std::move(s));
+    } else {
+        toFetch.push_back(SeriesMatch{seriesUid, {}, {}, {}, {}});
+    }
+    for (const SeriesMatch& s : toFetch) {
+        if (!listFirst && s.instances && *s.instances > 0) {
+            result.expected += *s.instances;
+            unlisted += *s.instances;
+            plans.push_back(Plan{s.seriesInstanceUid, {}, true});
+            continue;
+        }
+        Plan p{s.seriesInstanceUid, {}, false};
+        const std::vector<std::string> uids = findInstances(http, studyUid, s.seriesInstanceUid);
         std::int64_t here = 0;
         for (const std::string& uid : uids) {
             ++result.expected;
@@ -720,9 +733,12 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
         std::error_code ec;
         if (!fs::is_regular_file(instancePath(outDir, uid), ec)) ++missing;
     }
+    // What came beyond the listed ones counts against the series asked for by their count.
+    const std::int64_t listedCame = static_cast<std::int64_t>(wanted.size()) - missing;
+    missing += std::max<std::int64_t>(0, unlisted - (result.received - listedCame));
     if (missing > 0)
         throw InputError(describe(node) + ": WADO-RS retrieve: " + std::to_string(missing) + " of " + std::to_string(result.expected) +
-                         " instances the archive listed did not come (what arrived is kept; run it again to fetch the rest)");
+                         " instances the archive holds did not come (what arrived is kept; run it again to fetch the rest)");
     return result;
 }
 

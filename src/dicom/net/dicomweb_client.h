@@ -20,7 +20,8 @@
 // complete, made durable in batches as C-GET's instances are (a whole study is never held in memory). A retrieve that fails leaves only
 // complete instances; run again into the same folder it asks QIDO-RS for the instance list and
 // fetches only the missing instances, one WADO-RS request each (the whole series when none of it
-// is there yet).
+// is there yet). Into a folder that holds no instance, each series is asked for whole without a
+// list, and complete when as many instances came as the series search counted.
 #include "core/progress.h"
 #include "dicom/net/dimse_client.h"
 #include "dicom/net/pacs_config.h"

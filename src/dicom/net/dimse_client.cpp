@@ -397,16 +397,6 @@ std::unique_ptr<DcmDataset> wholeRequest(const std::string& studyUid, const std:
     return q;
 }
 
-// Whether `dir` holds a retrieved instance already (a SOP_INSTANCE_UID.dcm, not a temporary file).
-bool holdsInstances(const fs::path& dir) {
-    std::error_code ec;
-    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-        const std::string name = it->path().filename().string();
-        if (name.front() != '.' && it->path().extension() == ".dcm") return true;
-    }
-    return false;
-}
-
 RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::string& seriesUid, const fs::path& outDir) {
     RetrievePlan plan;
     const auto bySeries = listInstances(scu, studyUid, seriesUid);

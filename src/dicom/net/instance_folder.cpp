@@ -56,6 +56,15 @@ bool isDecodableTransferSyntax(const std::string& uid) {
 
 fs::path instancePath(const fs::path& outDir, const std::string& sopInstanceUid) { return outDir / (sopInstanceUid + ".dcm"); }
 
+bool holdsInstances(const fs::path& dir) {
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.front() != '.' && it->path().extension() == ".dcm") return true;
+    }
+    return false;
+}
+
 void createInstanceFolder(const fs::path& dir) {
     std::error_code ec;
     fs::create_directories(dir, ec);

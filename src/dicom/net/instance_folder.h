@@ -27,6 +27,10 @@ bool isDecodableTransferSyntax(const std::string& uid);
 // Where the retrieved instance `sopInstanceUid` goes in `outDir`.
 std::filesystem::path instancePath(const std::filesystem::path& outDir, const std::string& sopInstanceUid);
 
+// Whether `dir` holds a retrieved instance already (a SOP_INSTANCE_UID.dcm, not a temporary file):
+// a retrieve into a folder that holds none asks for everything at once, without listing first.
+bool holdsInstances(const std::filesystem::path& dir);
+
 // Creates `dir` (and its parents); throws OutputError naming it.
 void createInstanceFolder(const std::filesystem::path& dir);
 

@@ -213,6 +213,11 @@ TEST(DicomwebAuthentication, ABearerTokenGoesInTheAuthorizationHeader) {
 hdrvr::test::LoopbackHttpServer fakeArchive(const std::string& wado, const std::string& certificate = {}, const std::string& key = {}) {
     return hdrvr::test::LoopbackHttpServer(
         [wado](const std::string& head) {
+            if (head.find("/series?") != std::string::npos) {  // one series of one instance
+                const std::string body = R"([{"0020000E": {"vr": "UI", "Value": ["1.2.3"]}, "00201209": {"vr": "IS", "Value": [1]}}])";
+                return hdrvr::test::LoopbackHttpServer::Answer{"HTTP/1.1 200 OK\r\nContent-Type: application/dicom+json\r\nContent-Length: " +
+                                                               std::to_string(body.size()) + "\r\n\r\n" + body};
+            }
             if (head.find("/instances?") != std::string::npos || head.find("/studies?") != std::string::npos) {
                 const std::string body = R"([{"00080018": {"vr": "UI", "Value": ["1.2.3.4"]}}])";
                 return hdrvr::test::LoopbackHttpServer::Answer{"HTTP/1.1 200 OK\r\nContent-Type: application/dicom+json\r\nContent-Length: " +
@@ -238,7 +243,7 @@ TEST(DicomwebTls, HttpsVerifiesTheServerAgainstTheSiteCaAndNamesTheCertificatePr
     node.tls = PacsTls{certs.caFile, {}, {}};
     dicomweb::echo(node, kTimeouts);
     const fs::path out = dir.path / "out";
-    EXPECT_THROW(dicomweb::retrieve(node, kTimeouts, "1.2", "1.2.3", out), hdrvr::InputError) << "1.2.3.4 listed, another sent";
+    EXPECT_EQ(dicomweb::retrieve(node, kTimeouts, "1.2", "1.2.3", out).received, 1);
     ASSERT_EQ(filesIn(out).size(), 1u) << "the instance came over https, whole";
 
     node.tls = PacsTls{certs.otherCaFile, {}, {}};
@@ -304,13 +309,19 @@ TEST(DicomwebFailures, ATruncatedMultipartAnswerLeavesNoPartialInstance) {
         }
         EXPECT_TRUE(filesIn(out).empty()) << "no partial instance, no temporary file";
     }
-    // The same answer whole is taken (the parser is not simply refusing everything).
+    // The same answer whole is taken (the parser is not simply refusing everything): into an empty
+    // folder, the one instance the series search counted.
     auto whole = fakeArchive(head + part + instance + "\r\n--XyZ--\r\n");
     const fs::path out = dir.path / "whole";
-    const std::string msg = messageOf([&] { dicomweb::retrieve(webNode(whole.url(), "whole"), kTimeouts, "1.2", "1.2.3", out); });
+    const RetrieveResult r = dicomweb::retrieve(webNode(whole.url(), "whole"), kTimeouts, "1.2", "1.2.3", out);
+    EXPECT_EQ(r.expected, 1);
+    EXPECT_EQ(r.received, 1);
     ASSERT_EQ(filesIn(out).size(), 1u);
     EXPECT_EQ(filesIn(out)[0].filename().string(), tagOf(filesIn(kGe).at(0), DCM_SOPInstanceUID) + ".dcm");
-    EXPECT_NE(msg.find("did not come"), std::string::npos) << "the instance listed (1.2.3.4) was not the one sent: " << msg;
+    // Into a folder that holds an instance the series is listed first: the instance listed
+    // (1.2.3.4) is asked for, another comes, and the retrieve says one did not come.
+    const std::string msg = messageOf([&] { dicomweb::retrieve(webNode(whole.url(), "whole"), kTimeouts, "1.2", "1.2.3", out); });
+    EXPECT_NE(msg.find("1 of 1 instances the archive holds did not come"), std::string::npos) << msg;
 }
 
 // An archive may send an instance as it holds it (transfer-syntax=*), also in a syntax the importer
