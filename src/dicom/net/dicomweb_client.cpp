@@ -197,6 +197,9 @@ public:
         // A stall: less than one byte a second for timeouts.dimse_s seconds, the DIMSE timeout's meaning.
         curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_LIMIT, 1L);
         curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_TIME, seconds(timeouts_.dimse_s));
+        // libcurl's 16 KiB receive buffer made a retrieve of 512 MiB some 33 000 reads, each handed
+        // on as one write to its instance's file; 512 KiB lets a read take what the socket holds.
+        curl_easy_setopt(curl_, CURLOPT_BUFFERSIZE, 512L * 1024);
         curl_slist* headers = nullptr;
         if (!r.accept.empty()) headers = curl_slist_append(headers, ("Accept: " + r.accept).c_str());
         for (const auto& h : r.headers) headers = curl_slist_append(headers, h.c_str());
@@ -445,7 +448,7 @@ using OnInstance = std::function<void(std::unique_ptr<AtomicFile>, const fs::pat
 
 // A multipart/related body (RFC 2046 §5.1) parsed as it streams in: each part's content goes to a
 // temporary file in the folder, handed on with its name SOP_INSTANCE_UID.dcm when the part's closing
-// delimiter arrives. At most one part's headers and a delimiter's length are held in memory.
+// delimiter arrives. At most one part's headers, a delimiter's length and 256 KiB of a part are held in memory.
 class MultipartInstances {
 public:
     MultipartInstances(const PacsNode& node, fs::path dir, const std::string& contentType, OnInstance onInstance)
@@ -470,11 +473,19 @@ public:
                 const size_t safe = at != std::string::npos ? at
                                     : buffer_.size() >= delimiter_.size() ? buffer_.size() - delimiter_.size() + 1
                                                                           : 0;
-                if (state_ == State::Body && safe > 0) part_->write(std::string_view(buffer_).substr(0, safe));
+                if (state_ == State::Body && safe > 0) {
+                    // libcurl hands the body on in 16 KiB pieces: gathered, a 512 KiB instance is
+                    // two writes, not 32.
+                    unwritten_.append(buffer_, 0, safe);
+                    if (unwritten_.size() >= kWriteSize) writePart();
+                }
                 buffer_.erase(0, safe);
                 if (at == std::string::npos) return;
                 buffer_.erase(0, delimiter_.size());
-                if (state_ == State::Body) finishPart();
+                if (state_ == State::Body) {
+                    writePart();
+                    finishPart();
+                }
                 state_ = State::AfterDelimiter;
             }
             if (state_ == State::AfterDelimiter) {
@@ -523,6 +534,12 @@ public:
 
 private:
     enum class State { Preamble, AfterDelimiter, Headers, Body, End };
+    static constexpr size_t kWriteSize = size_t(256) << 10;
+
+    void writePart() {
+        part_->write(unwritten_);
+        unwritten_.clear();
+    }
 
     [[noreturn]] void malformed(const std::string& why) {
         part_.reset();
@@ -577,7 +594,7 @@ private:
     const PacsNode& node_;
     fs::path dir_;
     OnInstance onInstance_;
-    std::string delimiter_, buffer_;
+    std::string delimiter_, buffer_, unwritten_;
     State state_ = State::Preamble;
     std::unique_ptr<AtomicFile> part_;
     int parts_ = 0;
