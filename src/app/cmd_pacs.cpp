@@ -45,6 +45,7 @@ struct Target {
 Target target(const NodeOptions& o) {
     const PacsConfig config = siteConfig();
     Target t{resolveNode(config, o.node), {}};
+    if (const std::string w = plainHttpCredentialsWarning(t.node); !w.empty()) std::cerr << "hdrvr: warning: " << w << "\n";
     t.settings.callingAeTitle = o.callingAet.empty() ? config.aeTitle : o.callingAet;
     t.settings.timeouts = config.timeouts;
     t.settings.scpPort = config.scpPort;

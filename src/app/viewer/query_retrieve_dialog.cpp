@@ -40,7 +40,23 @@ QString dicomDate(const std::string& d) {
 
 QString count(const std::optional<int>& n) { return n ? QString::number(*n) : QString("?"); }
 
+constexpr int kNodeWarningRole = Qt::UserRole + 1;  // a node's plainHttpCredentialsWarning
+
 }  // namespace
+
+void showNodeWarnings(QComboBox* box, QLabel* label) {
+    label->setWordWrap(true);
+    label->setStyleSheet("color: #e0a040;");
+    label->setVisible(false);
+    const auto update = [box, label] {
+        const QString w = box->currentData(kNodeWarningRole).toString();
+        label->setText(w.isEmpty() ? QString() : QObject::tr("Warning: %1").arg(w));
+        label->setVisible(!w.isEmpty());
+    };
+    QObject::connect(box, &QComboBox::currentIndexChanged, label, update);
+    // The first item added becomes current before its warning is set on it.
+    QObject::connect(box->model(), &QAbstractItemModel::dataChanged, label, update);
+}
 
 net::PacsConfig loadNodesInto(QComboBox* box, QString& error) {
     box->clear();
@@ -57,6 +73,7 @@ net::PacsConfig loadNodesInto(QComboBox* box, QString& error) {
         box->setItemData(box->count() - 1,
                          QString::fromStdString(n.isDimse() ? n.aeTitle + "@" + n.host + ":" + std::to_string(n.port) : n.url),
                          Qt::ToolTipRole);
+        box->setItemData(box->count() - 1, QString::fromStdString(net::plainHttpCredentialsWarning(n)), kNodeWarningRole);
     }
     if (config.nodes.empty())
         error = QObject::tr("No archive nodes configured: add them to ~/.config/hdrvr/pacs.json or /etc/hdrvr/pacs.json "
@@ -79,6 +96,9 @@ QueryRetrieveDialog::QueryRetrieveDialog(QWidget* parent) : QDialog(parent) {
     showPhi_->setToolTip(tr("Patient name and ID are hidden unless you ask for them"));
     top->addWidget(showPhi_);
     v->addLayout(top);
+    nodeWarning_ = new QLabel;
+    showNodeWarnings(nodeBox_, nodeWarning_);
+    v->addWidget(nodeWarning_);
 
     auto* form = new QGroupBox(tr("Search"));
     auto* g = new QGridLayout(form);

@@ -33,6 +33,9 @@ namespace hdrvr::viewer {
 // The configured nodes into `box` (name, AE@HOST:PORT or URL as tooltip). Returns the configuration,
 // or the error text in `error` (empty on success) when pacs.json cannot be read.
 dicom::net::PacsConfig loadNodesInto(QComboBox* box, QString& error);
+// `label` shows the warning of the node chosen in `box` (dicom::net::plainHttpCredentialsWarning),
+// hidden when it has none; follows the box's choice and reloads.
+void showNodeWarnings(QComboBox* box, QLabel* label);
 
 // The columns of the study table.
 enum class StudyColumn { Date, Description, Modalities, Accession, Instances, PatientName, PatientId, Uid, Count };
@@ -66,6 +69,7 @@ public:
 
     QTreeWidget* tree() const { return tree_; }
     QComboBox* nodeBox() const { return nodeBox_; }
+    QLabel* nodeWarning() const { return nodeWarning_; }
     QCheckBox* showPatientDetails() const { return showPhi_; }
     QLineEdit* field(const char* name) const;  // "patient_id", "patient_name", "date_from", "date_to", "accession", "description"
     QComboBox* modalityBox() const { return modality_; }
@@ -93,7 +97,7 @@ private:
     QComboBox* modality_;
     QCheckBox* showPhi_;
     QTreeWidget* tree_;
-    QLabel *pageLabel_, *status_;
+    QLabel *pageLabel_, *status_, *nodeWarning_;
     QPushButton *searchButton_, *prevButton_, *nextButton_, *retrieveButton_, *cancelButton_;
     QProgressBar* progress_;
 

@@ -28,6 +28,9 @@ SendDialog::SendDialog(QWidget* parent) : QDialog(parent) {
     auto* form = new QFormLayout;
     nodeBox_ = new QComboBox;
     form->addRow(tr("Archive:"), nodeBox_);
+    nodeWarning_ = new QLabel;
+    showNodeWarnings(nodeBox_, nodeWarning_);
+    form->addRow(QString(), nodeWarning_);
     what_ = new QLabel;
     what_->setWordWrap(true);
     form->addRow(tr("Sends:"), what_);

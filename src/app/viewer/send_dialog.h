@@ -33,6 +33,7 @@ public:
     bool busy() const;
 
     QComboBox* nodeBox() const { return nodeBox_; }
+    QLabel* nodeWarning() const { return nodeWarning_; }
     QString statusText() const;
     QString lastError() const { return lastError_; }
 
@@ -44,7 +45,7 @@ private:
     void showStatus(const QString& text, bool error = false);
 
     QComboBox* nodeBox_;
-    QLabel *what_, *thumbnail_, *status_;
+    QLabel *what_, *thumbnail_, *status_, *nodeWarning_;
     QProgressBar* progress_;
     QPushButton* sendButton_;
     dicom::net::PacsConfig config_;

@@ -74,6 +74,37 @@ void checkUrl(const std::string& url, const std::string& what) {
     if (authority.empty()) throw InputError(what + " '" + url + "' has no host");
 }
 
+// The host of an http(s) URL checkUrl accepted, without port or IPv6 brackets, lower-cased.
+std::string urlHost(const std::string& url) {
+    const size_t scheme = url.find("://");
+    if (scheme == std::string::npos) return {};
+    std::string authority = url.substr(scheme + 3, url.find('/', scheme + 3) - scheme - 3);
+    std::string host;
+    if (!authority.empty() && authority.front() == '[')
+        host = authority.substr(1, authority.find(']') - 1);
+    else
+        host = authority.substr(0, authority.find(':'));
+    std::transform(host.begin(), host.end(), host.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return host;
+}
+
+bool isLoopbackHost(const std::string& host) {
+    if (host == "localhost" || host == "::1") return true;
+    // 127.0.0.0/8 (RFC 1122 §3.2.1.3), written as a dotted IPv4 address.
+    if (host.rfind("127.", 0) != 0) return false;
+    int parts = 0;
+    for (size_t i = 0; i <= host.size();) {
+        const size_t dot = std::min(host.find('.', i), host.size());
+        const std::string part = host.substr(i, dot - i);
+        if (part.empty() || part.size() > 3 || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+            std::stoi(part) > 255)
+            return false;
+        ++parts;
+        i = dot + 1;
+    }
+    return parts == 4;
+}
+
 std::string stringField(const json& o, const char* key, const std::string& what) {
     const json& v = o.at(key);
     if (!v.is_string()) throw InputError(what + ": '" + key + "' is " + v.dump() + ", expected a string");
@@ -154,6 +185,14 @@ PacsNode parseNode(const json& o, const fs::path& file) {
 }
 
 }  // namespace
+
+std::string plainHttpCredentialsWarning(const PacsNode& node) {
+    if (node.isDimse() || node.credentials.empty() || node.url.rfind("http://", 0) != 0) return {};
+    const std::string host = urlHost(node.url);
+    if (isLoopbackHost(host)) return {};
+    return "node '" + node.name + "' sends its credentials (" + node.credentials.string() + ") to " + host +
+           " over plain http: anyone on the network between can read them and the studies; use an https:// URL";
+}
 
 void checkAeTitle(const std::string& ae, const std::string& what) {
     const bool printable = std::all_of(ae.begin(), ae.end(), [](char c) { return c >= 0x20 && c < 0x7f && c != '\\'; });

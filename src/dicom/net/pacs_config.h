@@ -88,6 +88,12 @@ PacsConfig loadPacsConfig(const std::vector<std::filesystem::path>& files);
 // URL. Throws InputError for anything else, listing the configured names.
 PacsNode resolveNode(const PacsConfig& config, const std::string& spec);
 
+// A warning for a node whose credentials would cross the network readable by anyone on the way:
+// a DICOMweb node with a credentials file and an http:// URL whose host is not the loopback
+// (localhost, 127.0.0.0/8, ::1). hdrvr still uses it, as the site configured it; the CLI and the
+// viewer show the warning. Empty when there is nothing to warn of.
+std::string plainHttpCredentialsWarning(const PacsNode& node);
+
 // Checks an AE title (1..16 characters, no backslash or control character, not only spaces; PS3.5
 // §6.2, VR AE); throws InputError naming `what` and the value.
 void checkAeTitle(const std::string& aeTitle, const std::string& what);

@@ -15,6 +15,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QLabel>
 #include <QProgressBar>
 #include <QTreeWidget>
 
@@ -197,6 +198,39 @@ TEST(QueryRetrieveDialog, ALargeAnswerIsBoundedAndPaged) {
     ASSERT_TRUE(search(&d, "test-archive"));
     EXPECT_EQ(d.studyCount(), 1u);
     EXPECT_NE(d.statusText().indexOf("More than 1 studies match"), -1) << d.statusText().toStdString();
+}
+
+// Credentials over plain http to a host beyond the loopback: both dialogs warn while that node is
+// chosen (and still let it be used); loopback http and https say nothing.
+TEST(QueryRetrieveDialog, CredentialsOverPlainHttpAreWarnedOfWhileThatNodeIsChosen) {
+    const fs::path dir = fs::path(viewer_test::tempDir().toStdString());
+    fs::create_directories(dir / "config" / "hdrvr");
+    const fs::path secret = dir / "config" / "hdrvr" / "web.credentials";
+    std::ofstream(secret) << "reader:secret\n";
+    fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write);
+    std::ofstream(dir / "config" / "hdrvr" / "pacs.json")
+        << R"({"nodes": [{"name": "a-plain", "url": "http://pacs.example.org/dicom-web", "credentials": "web.credentials"},
+                         {"name": "b-local", "url": "http://127.0.0.1:8042/dicom-web", "credentials": "web.credentials"},
+                         {"name": "c-secure", "url": "https://pacs.example.org/dicom-web", "credentials": "web.credentials"}]})";
+    ::setenv("XDG_CONFIG_HOME", (dir / "config").c_str(), 1);
+    QueryRetrieveDialog qr;
+    SendDialog send;
+    ::unsetenv("XDG_CONFIG_HOME");
+    for (const auto& [box, label] : {std::pair{qr.nodeBox(), qr.nodeWarning()}, std::pair{send.nodeBox(), send.nodeWarning()}}) {
+        ASSERT_EQ(box->count(), 3);
+        EXPECT_EQ(box->currentText(), "a-plain");
+        EXPECT_FALSE(label->isHidden()) << "the first node, chosen as the box fills, is warned of";
+        EXPECT_NE(label->text().indexOf("plain http"), -1) << label->text().toStdString();
+        EXPECT_NE(label->text().indexOf("pacs.example.org"), -1) << label->text().toStdString();
+        EXPECT_EQ(label->text().indexOf("reader:secret"), -1) << "never what the file holds";
+        box->setCurrentIndex(1);
+        EXPECT_TRUE(label->isHidden()) << "http to the loopback is fine";
+        box->setCurrentIndex(2);
+        EXPECT_TRUE(label->isHidden()) << "https is fine";
+        box->setCurrentIndex(0);
+        EXPECT_FALSE(label->isHidden());
+    }
+    EXPECT_TRUE(qr.grab().save(viewer_test::artifactPath("viewer_query_retrieve_plain_http.png")));
 }
 
 TEST(SendDialog, TheCurrentRenderingGoesToTheArchiveAsANewSeriesOfTheOpenStudy) {

@@ -166,3 +166,50 @@ TEST(PacsConfig, TheStudyCacheFolderAndLimitAreReadAndCheckedAndARelativeFolderI
 }
 
 }  // namespace
+
+namespace {
+PacsNode webNodeWith(const std::string& url, const std::string& credentials) {
+    PacsNode n;
+    n.name = "web";
+    n.url = url;
+    n.credentials = credentials;
+    return n;
+}
+}  // namespace
+
+TEST(PacsConfig, CredentialsOverPlainHttpBeyondTheLoopbackAreWarnedOf) {
+    struct Row {
+        std::string url, credentials;
+        bool warned;
+    };
+    const std::vector<Row> rows = {
+        {"http://pacs.example.org/dicom-web", "/home/me/web.credentials", true},
+        {"http://PACS.example.org:8042/dicom-web", "/home/me/web.credentials", true},
+        {"http://10.0.0.7/dicom-web", "/home/me/web.credentials", true},
+        {"http://127.0.0.1.example.org/dicom-web", "/home/me/web.credentials", true},  // a name, not the loopback
+        {"http://localhost.example.org/dicom-web", "/home/me/web.credentials", true},
+        {"http://127.0.0.256/dicom-web", "/home/me/web.credentials", true},            // not an IPv4 address
+        {"http://[2001:db8::1]:8042/dicom-web", "/home/me/web.credentials", true},
+        {"https://pacs.example.org/dicom-web", "/home/me/web.credentials", false},      // encrypted
+        {"http://pacs.example.org/dicom-web", "", false},                               // nothing secret sent
+        {"http://127.0.0.1:8042/dicom-web", "/home/me/web.credentials", false},         // loopback
+        {"http://127.3.2.1/dicom-web", "/home/me/web.credentials", false},
+        {"http://LocalHost:8042/dicom-web", "/home/me/web.credentials", false},
+        {"http://[::1]:8042/dicom-web", "/home/me/web.credentials", false},
+    };
+    for (const Row& r : rows) {
+        const std::string w = plainHttpCredentialsWarning(webNodeWith(r.url, r.credentials));
+        EXPECT_EQ(!w.empty(), r.warned) << r.url << ": '" << w << "'";
+        if (!w.empty()) {
+            EXPECT_NE(w.find("node 'web'"), std::string::npos) << w;
+            EXPECT_NE(w.find("plain http"), std::string::npos) << w;
+            EXPECT_NE(w.find(r.credentials), std::string::npos) << "names the file, never what is in it: " << w;
+        }
+    }
+    PacsNode dimse;
+    dimse.name = "archive";
+    dimse.aeTitle = "MAIN";
+    dimse.host = "pacs.example.org";
+    dimse.port = 104;
+    EXPECT_TRUE(plainHttpCredentialsWarning(dimse).empty()) << "DIMSE carries no credentials";
+}
