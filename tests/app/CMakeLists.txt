@@ -46,7 +46,7 @@ find_file(HDRVR_ORTHANC_DICOMWEB libOrthancDicomWeb.so PATHS /usr/share/orthanc/
 find_program(HDRVR_DCIODVFY dciodvfy)
 find_package(DCMTK REQUIRED CONFIG)
 hdrvr_add_test(pacs_cli_tests SOURCES cmd_pacs_test.cpp
-  LIBS hdrvr::core hdrvr::hdr_io DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
+  LIBS hdrvr::core hdrvr::hdr_io hdrvr::dicom_net DCMTK::dcmdata OpenSSL::Crypto ZLIB::ZLIB nlohmann_json::nlohmann_json LABELS cli)
 target_compile_definitions(pacs_cli_tests PRIVATE HDRVR_ORTHANC="${HDRVR_ORTHANC}" HDRVR_ORTHANC_DICOMWEB="${HDRVR_ORTHANC_DICOMWEB}"
   HDRVR_DCIODVFY="${HDRVR_DCIODVFY}")
 add_dependencies(pacs_cli_tests hdrvr)

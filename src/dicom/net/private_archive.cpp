@@ -29,8 +29,8 @@ sockaddr_in loopback(int port) {
     return a;
 }
 
-// Whether 127.0.0.1:port answers an HTTP GET of `path` with 200: Orthanc is up once /system does.
-bool httpAnswers(int port, const char* path) {
+// Whether 127.0.0.1:port answers an HTTP GET of `path` with `code`: Orthanc is up once /system does.
+bool httpAnswers(int port, const char* path, int code) {
     const int s = ::socket(AF_INET, SOCK_STREAM, 0);
     if (s < 0) return false;
     sockaddr_in a = loopback(port);
@@ -42,9 +42,18 @@ bool httpAnswers(int port, const char* path) {
             size_t got = 0;
             ssize_t n;
             while (got < sizeof head && (n = ::recv(s, head + got, sizeof head - got, 0)) > 0) got += static_cast<size_t>(n);
-            ok = got == sizeof head && std::string(head, 5) == "HTTP/" && std::string(head + 9, 3) == "200";
+            ok = got == sizeof head && std::string(head, 5) == "HTTP/" && std::string(head + 9, 3) == std::to_string(code);
         }
     }
+    ::close(s);
+    return ok;
+}
+
+bool portListening(int port) {
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (s < 0) return false;
+    sockaddr_in a = loopback(port);
+    const bool ok = ::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
     ::close(s);
     return ok;
 }
@@ -96,12 +105,25 @@ PrivateArchive::PrivateArchive(fs::path dir, PrivateArchiveOptions options)
     fs::create_directories(dir_ / "index");
     log_ = dir_ / "orthanc.log";
     config_ = dir_ / "orthanc.json";
+    const fs::path plugin = options_.dicomWebPlugin.empty() ? fs::path("/usr/share/orthanc/plugins/libOrthancDicomWeb.so") : options_.dicomWebPlugin;
+    if (options_.dicomWeb && ::access(plugin.c_str(), R_OK) != 0)
+        throw InputError("Orthanc's DICOMweb plugin '" + plugin.string() + "' not found: install Debian's 'orthanc-dicomweb' package");
+    std::string extra;
+    if (!options_.user.empty())
+        extra += "  \"RegisteredUsers\": {" + jsonString(options_.user) + ": " + jsonString(options_.password) + "},\n";
+    if (!options_.httpsBundle.empty()) extra += "  \"SslCertificate\": " + jsonString(options_.httpsBundle.string()) + ",\n";
+    if (options_.dicomTls)
+        extra += "  \"DicomTlsEnabled\": true, \"DicomTlsCertificate\": " + jsonString(options_.dicomTls->certificate.string()) +
+                 ", \"DicomTlsPrivateKey\": " + jsonString(options_.dicomTls->key.string()) +
+                 ",\n  \"DicomTlsTrustedCertificates\": " + jsonString(options_.dicomTls->trusted.string()) +
+                 ", \"DicomTlsRemoteCertificateRequired\": true,\n";
     std::string modalities;
     for (const auto& m : options_.moveDestinations)
         modalities += (modalities.empty() ? "" : ", ") + jsonString(m.name) + ": [" + jsonString(m.aeTitle) + ", \"127.0.0.1\", " +
                       std::to_string(m.port) + "]";
     std::ofstream out(config_);
     out << "{\n"
+        << extra
         << "  \"Name\": \"hdrvr-private\",\n"
         << "  \"StorageDirectory\": " << jsonString((dir_ / "storage").string()) << ",\n"
         << "  \"IndexDirectory\": " << jsonString((dir_ / "index").string()) << ",\n"
@@ -115,9 +137,10 @@ PrivateArchive::PrivateArchive(fs::path dir, PrivateArchiveOptions options)
         << "  \"DicomAssociationCloseDelay\": 0,\n"
         << "  \"HttpServerEnabled\": true,\n"
         << "  \"HttpPort\": " << httpPort_ << ",\n"
-        << "  \"RemoteAccessAllowed\": false, \"AuthenticationEnabled\": false, \"SslEnabled\": false,\n"
-        << "  \"Plugins\": [" << (options_.dicomWeb ? "\"/usr/share/orthanc/plugins/libOrthancDicomWeb.so\"" : "") << "],\n"
-        << "  \"DicomWeb\": {\"Enable\": " << (options_.dicomWeb ? "true" : "false") << ", \"Root\": \"/dicom-web/\"},\n"
+        << "  \"RemoteAccessAllowed\": false, \"AuthenticationEnabled\": " << (options_.user.empty() ? "false" : "true")
+        << ", \"SslEnabled\": " << (options_.httpsBundle.empty() ? "false" : "true") << ",\n"
+        << "  \"Plugins\": [" << (options_.dicomWeb ? jsonString(plugin.string()) : "") << "],\n"
+        << "  \"DicomWeb\": {\"Enable\": " << (options_.dicomWeb ? "true" : "false") << ", \"Root\": \"/dicom-web/\", \"EnableWado\": false},\n"
         << "  \"SaveJobs\": false, \"StorageCompression\": false, \"OverwriteInstances\": false\n"
         << "}\n";
     out.close();
@@ -144,7 +167,9 @@ void PrivateArchive::start() {
             pid_ = -1;
             throw Error("Orthanc exited at start; see '" + log_.string() + "'");
         }
-        if (httpAnswers(httpPort_, "/system")) return;
+        // With authentication the GET is answered 401; over HTTPS a listening port is all it shows.
+        if (httpAnswers(httpPort_, "/system", options_.user.empty() ? 200 : 401) || (!options_.httpsBundle.empty() && portListening(httpPort_)))
+            return;
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     kill();
@@ -167,6 +192,8 @@ PacsNode PrivateArchive::dimseNode() const {
     return n;
 }
 
-std::string PrivateArchive::dicomWebUrl() const { return "http://127.0.0.1:" + std::to_string(httpPort_) + "/dicom-web"; }
+std::string PrivateArchive::dicomWebUrl() const {
+    return std::string(options_.httpsBundle.empty() ? "http" : "https") + "://127.0.0.1:" + std::to_string(httpPort_) + "/dicom-web";
+}
 
 }  // namespace hdrvr::dicom::net
