@@ -201,6 +201,7 @@ QueryRetrieveDialog::QueryRetrieveDialog(QWidget* parent) : QDialog(parent) {
 QueryRetrieveDialog::~QueryRetrieveDialog() {
     cancel();
     watcher_.waitForFinished();
+    seriesWatcher_.waitForFinished();
 }
 
 void QueryRetrieveDialog::reloadNodes() {
@@ -314,14 +315,15 @@ void QueryRetrieveDialog::search() {
     const std::size_t max = maxStudies_;
     QPointer<QueryRetrieveDialog> self(this);
     watcher_.setFuture(QtConcurrent::run([self, c, query = *q, max, node] {
-        std::shared_ptr<const net::FindResult> result;
+        std::shared_ptr<net::FindResult> result;
         QString error;
         try {
-            result = std::make_shared<net::FindResult>(c->find(query, max));
+            // The studies only: a series search per study of thousands would hold page 1 back.
+            result = std::make_shared<net::FindResult>(c->find(query, max, false));
         } catch (const std::exception& e) {
             error = QString::fromStdString(e.what());
         }
-        QMetaObject::invokeMethod(self, [self, result, error, node] {
+        QMetaObject::invokeMethod(self, [self, c, result, error, node] {
             if (!self) return;
             self->progress_->setRange(0, 1000);
             self->setBusy(false, {});
@@ -331,6 +333,8 @@ void QueryRetrieveDialog::search() {
                 return;
             }
             self->found_ = result;
+            self->seriesLoaded_.assign(result->studies.size(), 0);
+            self->foundClient_ = c;
             self->foundNode_ = node.toStdString();
             self->showPage(0);
             const auto n = result->studies.size();
@@ -354,7 +358,47 @@ int QueryRetrieveDialog::pageCount() const {
     return n == 0 ? 0 : (n + pageSize_ - 1) / pageSize_;
 }
 
+void QueryRetrieveDialog::fetchSeriesOfPage() {
+    if (!found_ || !foundClient_) return;
+    if (seriesFetching_) return;  // the page is looked at again when the fetch under way is in
+    const int first = page_ * pageSize_, last = std::min(int(found_->studies.size()), first + pageSize_);
+    std::vector<std::pair<int, std::string>> wanted;
+    for (int i = first; i < last; ++i)
+        if (!seriesLoaded_[static_cast<size_t>(i)]) wanted.emplace_back(i, found_->studies[static_cast<size_t>(i)].studyInstanceUid);
+    if (wanted.empty()) return;
+    seriesFetching_ = true;
+    QPointer<QueryRetrieveDialog> self(this);
+    seriesWatcher_.setFuture(QtConcurrent::run([self, c = foundClient_, found = found_, wanted] {
+        std::vector<std::pair<int, std::vector<net::SeriesMatch>>> got;
+        QString error;
+        for (const auto& [i, uid] : wanted) {
+            try {
+                got.emplace_back(i, c->findSeries(uid));
+            } catch (const std::exception& e) {
+                error = QString::fromStdString(e.what());
+                break;
+            }
+        }
+        QMetaObject::invokeMethod(self, [self, found, wanted, got = std::move(got), error] {
+            if (!self) return;
+            self->seriesFetching_ = false;
+            if (self->found_ != found) return self->fetchSeriesOfPage();  // a new search came meanwhile
+            for (const auto& [i, series] : got) self->found_->studies[static_cast<size_t>(i)].series = series;
+            // Those that failed too: shown without series (the status says why), not asked again and again.
+            for (const auto& w : wanted) self->seriesLoaded_[static_cast<size_t>(w.first)] = 1;
+            if (!error.isEmpty()) self->showStatus(self->tr("Listing the series failed: %1").arg(error), true);
+            self->showPage(self->page_);
+        });
+    }));
+}
+
 void QueryRetrieveDialog::showPage(int page) {
+    // The row chosen stays chosen when the page is drawn again (its series came).
+    int chosenStudy = -1, chosenSeries = -1;
+    if (QTreeWidgetItem* cur = tree_->currentItem()) {
+        chosenStudy = cur->data(0, kStudyRole).toInt();
+        chosenSeries = cur->data(0, kSeriesRole).toInt();
+    }
     tree_->clear();
     const int pages = pageCount();
     page_ = std::clamp(page, 0, std::max(0, pages - 1));
@@ -381,6 +425,14 @@ void QueryRetrieveDialog::showPage(int page) {
         item->setText(col(StudyColumn::Uid), QString::fromStdString(s.studyInstanceUid));
         item->setData(0, kStudyRole, i);
         item->setData(0, kSeriesRole, -1);
+        if (i == chosenStudy && chosenSeries < 0) tree_->setCurrentItem(item);
+        if (!seriesLoaded_[static_cast<size_t>(i)]) {
+            auto* placeholder = new QTreeWidgetItem(item);
+            placeholder->setText(col(StudyColumn::Description), tr("listing the series…"));
+            placeholder->setFlags(Qt::NoItemFlags);
+            placeholder->setData(0, kStudyRole, i);
+            placeholder->setData(0, kSeriesRole, -2);
+        }
         for (size_t k = 0; k < s.series.size(); ++k) {
             const net::SeriesMatch& m = s.series[k];
             auto* child = new QTreeWidgetItem(item);
@@ -391,6 +443,7 @@ void QueryRetrieveDialog::showPage(int page) {
             child->setText(col(StudyColumn::Uid), QString::fromStdString(m.seriesInstanceUid));
             child->setData(0, kStudyRole, i);
             child->setData(0, kSeriesRole, int(k));
+            if (i == chosenStudy && int(k) == chosenSeries) tree_->setCurrentItem(child);
         }
         item->setExpanded(true);
     }
@@ -404,6 +457,7 @@ void QueryRetrieveDialog::showPage(int page) {
                             .arg(first + 1)
                             .arg(last));
     updateButtons();
+    fetchSeriesOfPage();
 }
 
 void QueryRetrieveDialog::retrieveSelected() {
@@ -416,7 +470,7 @@ void QueryRetrieveDialog::retrieveSelected() {
     if (ki >= 0) series.push_back(study.series.at(static_cast<size_t>(ki)).seriesInstanceUid);
     else
         for (const auto& m : study.series) series.push_back(m.seriesInstanceUid);
-    if (series.empty()) return showStatus(tr("The archive lists no series for this study"), true);
+    if (series.empty() && seriesLoaded_[static_cast<size_t>(si)]) return showStatus(tr("The archive lists no series for this study"), true);
     QString clientError;
     std::shared_ptr<net::ArchiveClient> c = client(clientError);
     if (!c) {
@@ -440,10 +494,14 @@ void QueryRetrieveDialog::retrieveSelected() {
     const std::string openStudy = openStudy_;
     const ProgressCallback observer = observer_;
     QPointer<QueryRetrieveDialog> self(this);
-    watcher_.setFuture(QtConcurrent::run([self, c, cache, study, series, folder, node, cancelFlag, openStudy, observer] {
+    watcher_.setFuture(QtConcurrent::run([self, c, cache, study, series, folder, node, cancelFlag, openStudy, observer]() mutable {
         QString error, summary;
         std::int64_t received = 0, present = 0, failedCount = 0;
         try {
+            // A study whose series were not listed yet (its page is still being filled in).
+            if (series.empty())
+                for (const auto& m : c->findSeries(study.studyInstanceUid)) series.push_back(m.seriesInstanceUid);
+            if (series.empty()) throw InputError("the archive lists no series for this study");
             for (size_t k = 0; k < series.size(); ++k) {
                 const QString part = series.size() > 1 ? QObject::tr("series %1 of %2 · ").arg(k + 1).arg(series.size()) : QString();
                 const net::RetrieveResult r = c->retrieve(

@@ -2,7 +2,8 @@
 // File → Query/Retrieve…: pick an archive node (pacs.json, as `hdrvr pacs nodes` lists them),
 // search it (patient ID and name, study date range, modality, accession, description), browse the
 // studies found with their series beneath (patient columns only when "Show patient details" is
-// ticked), page through a large answer, and retrieve a series or a whole study into the local study
+// ticked; the search lists studies only, and each shown page's series are listed in the background,
+// so page 1 of a large answer comes without a series search per study), page through a large answer, and retrieve a series or a whole study into the local study
 // cache (dicom/net/study_cache.h) with progress and Cancel. A retrieve that is cancelled or fails
 // keeps the instances already complete and the next one fetches only the rest. The search and the
 // retrieve run off the GUI thread; the dialog talks to the node through dicom/net/archive_client.h
@@ -78,6 +79,9 @@ public:
     QString lastError() const { return lastError_; }
     const dicom::net::StudyCache* cache() const { return cache_.get(); }
     std::size_t studyCount() const { return found_ ? found_->studies.size() : 0; }
+    // Whether the series of the shown page's studies are still being fetched (in the background:
+    // a search lists the studies only, each page's series come once it is shown).
+    bool seriesPending() const { return seriesFetching_; }
 
 signals:
     void searched(int studies);
@@ -103,7 +107,13 @@ private:
 
     dicom::net::PacsConfig config_;
     std::unique_ptr<dicom::net::StudyCache> cache_;
-    std::shared_ptr<const dicom::net::FindResult> found_;
+    void fetchSeriesOfPage();
+
+    std::shared_ptr<dicom::net::FindResult> found_;  // changed on the GUI thread only
+    std::vector<char> seriesLoaded_;                  // by study of found_
+    std::shared_ptr<dicom::net::ArchiveClient> foundClient_;
+    QFutureWatcher<void> seriesWatcher_;
+    bool seriesFetching_ = false;  // until its result is in, on the GUI thread
     std::string foundNode_;
     std::size_t maxStudies_ = 500;
     int pageSize_ = 25, page_ = 0;

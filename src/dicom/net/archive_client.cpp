@@ -9,8 +9,14 @@ public:
     NodeClient(PacsNode node, DimseSettings settings) : node_(std::move(node)), settings_(std::move(settings)) {}
     const PacsNode& node() const override { return node_; }
     void echo() override { net::echo(node_, settings_); }
-    FindResult find(const StudyQuery& query, std::size_t maxStudies) override {
-        return findStudies(node_, settings_, query, true, maxStudies);
+    FindResult find(const StudyQuery& query, std::size_t maxStudies, bool withSeries) override {
+        return findStudies(node_, settings_, query, withSeries, maxStudies);
+    }
+    std::vector<SeriesMatch> findSeries(const std::string& studyUid) override {
+        StudyQuery q;
+        q.studyInstanceUid = studyUid;
+        FindResult r = findStudies(node_, settings_, q, true, 1);
+        return r.studies.empty() ? std::vector<SeriesMatch>{} : std::move(r.studies.front().series);
     }
     RetrieveResult retrieve(const std::string& studyUid, const std::string& seriesUid, const std::filesystem::path& outDir,
                             const ProgressCallback& progress) override {

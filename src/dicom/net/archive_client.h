@@ -16,8 +16,11 @@ public:
     virtual ~ArchiveClient() = default;
     virtual const PacsNode& node() const = 0;
     virtual void echo() = 0;
-    // Studies with their series, at most `maxStudies` (the rest cut off: FindResult::truncated).
-    virtual FindResult find(const StudyQuery& query, std::size_t maxStudies) = 0;
+    // Studies, with `withSeries` also their series, at most `maxStudies` (the rest cut off:
+    // FindResult::truncated).
+    virtual FindResult find(const StudyQuery& query, std::size_t maxStudies, bool withSeries) = 0;
+    // The series of one study (an unknown study: none).
+    virtual std::vector<SeriesMatch> findSeries(const std::string& studyUid) = 0;
     // One series (or with seriesUid "" the whole study) into `outDir`, one file per instance written
     // atomically; what is complete there already is not fetched again.
     virtual RetrieveResult retrieve(const std::string& studyUid, const std::string& seriesUid, const std::filesystem::path& outDir,

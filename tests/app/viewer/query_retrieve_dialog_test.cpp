@@ -99,6 +99,7 @@ TEST(QueryRetrieveDialog, SearchRetrieveCancelAndResumeIntoTheCacheThenTheSeries
 
     ASSERT_TRUE(search(d, "test-archive")) << d->lastError().toStdString();
     ASSERT_EQ(d->studyCount(), 1u);
+    ASSERT_TRUE(waitFor([&] { return !d->seriesPending(); })) << "the shown page's series come in the background";
     QTreeWidget* tree = d->tree();
     ASSERT_EQ(tree->topLevelItemCount(), 1);
     QTreeWidgetItem* study = tree->topLevelItem(0);
@@ -189,10 +190,20 @@ TEST(QueryRetrieveDialog, ALargeAnswerIsBoundedAndPaged) {
     EXPECT_EQ(d.studyCount(), 2u);
     EXPECT_EQ(d.pageCount(), 2);
     EXPECT_EQ(d.tree()->topLevelItemCount(), 1) << "one study a page";
+    ASSERT_TRUE(waitFor([&] { return !d.seriesPending(); }));
+    ASSERT_EQ(d.tree()->topLevelItem(0)->childCount(), 1);
+    EXPECT_FALSE(d.tree()->topLevelItem(0)->child(0)->text(int(StudyColumn::Uid)).isEmpty()) << "page 1's series listed";
     const QString first = d.tree()->topLevelItem(0)->text(int(StudyColumn::Uid));
+    // The other study's series are asked for only once its page is shown, without blocking it.
     d.showPage(1);
     EXPECT_EQ(d.page(), 1);
     EXPECT_NE(d.tree()->topLevelItem(0)->text(int(StudyColumn::Uid)), first);
+    EXPECT_TRUE(d.seriesPending());
+    ASSERT_EQ(d.tree()->topLevelItem(0)->childCount(), 1);
+    EXPECT_NE(d.tree()->topLevelItem(0)->child(0)->text(int(StudyColumn::Description)).indexOf("listing the series"), -1);
+    ASSERT_TRUE(waitFor([&] { return !d.seriesPending(); }));
+    ASSERT_EQ(d.tree()->topLevelItem(0)->childCount(), 1);
+    EXPECT_EQ(d.tree()->topLevelItem(0)->child(0)->text(int(StudyColumn::Modalities)), "CT") << "the phantom's series, listed";
     // Bounded: asked for at most one study, the archive's answer is cut off and says so.
     d.setMaxStudies(1);
     ASSERT_TRUE(search(&d, "test-archive"));
