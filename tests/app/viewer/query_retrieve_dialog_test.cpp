@@ -3,7 +3,8 @@
 // test's own: the search lists the study with its series and no patient identity until asked, a
 // retrieve fills the study cache and opens the series browser, a cancelled retrieve keeps only
 // complete instances and the next one fetches only the rest, a wrong AE title is a message naming
-// the node, and the current rendering sent as a Secondary Capture is found in the archive.
+// the node, the event loop keeps turning while a retrieve runs, credentials over plain http are
+// warned of, and the current rendering sent as a Secondary Capture is found in the archive.
 #include "qt_test_env.h"
 
 #include "app/viewer/import_dialog.h"
@@ -15,14 +16,17 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QLabel>
 #include <QProgressBar>
+#include <QTimer>
 #include <QTreeWidget>
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -209,6 +213,59 @@ TEST(QueryRetrieveDialog, ALargeAnswerIsBoundedAndPaged) {
     ASSERT_TRUE(search(&d, "test-archive"));
     EXPECT_EQ(d.studyCount(), 1u);
     EXPECT_NE(d.statusText().indexOf("More than 1 studies match"), -1) << d.statusText().toStdString();
+}
+
+// The GUI thread stays responsive while a retrieve runs in the dialog's worker: a timer asking for
+// a tick every 5 ms measures the event loop's longest pause while 256 instances (128 MiB) come by
+// C-GET from the test's Orthanc, each reporting its progress to the bar. A retrieve on the GUI
+// thread would stall the loop for the whole retrieve.
+TEST(QueryRetrieveDialog, TheEventLoopKeepsTurningWhileARetrieveRuns) {
+    Archive archive;
+    const fs::path phantom = archive.dir / "phantom";
+    ASSERT_EQ(std::system(("'" HDRVR_BIN_DIR "/hdrvr' phantom --size 512 --slices 256 --out '" + phantom.string() + "' > /dev/null").c_str()), 0);
+    ASSERT_EQ(dicom::net::sendFiles(archive.node(), {}, {phantom}).sent, 256);
+    QueryRetrieveDialog d;
+    d.show();
+    ASSERT_TRUE(search(&d, "test-archive")) << d.lastError().toStdString();
+    ASSERT_TRUE(waitFor([&] { return !d.seriesPending(); }));
+    QTreeWidgetItem* series = nullptr;
+    for (int i = 0; i < d.tree()->topLevelItemCount(); ++i)
+        if (d.tree()->topLevelItem(i)->text(int(StudyColumn::Instances)) == "256" && d.tree()->topLevelItem(i)->childCount() == 1)
+            series = d.tree()->topLevelItem(i)->child(0);
+    ASSERT_TRUE(series) << "the phantom's study and its one series";
+    d.tree()->setCurrentItem(series);
+
+    QElapsedTimer clock;
+    double longestGapMs = 0, last = -1;
+    int ticks = 0;
+    QTimer timer;
+    timer.setInterval(5);
+    QObject::connect(&timer, &QTimer::timeout, [&] {
+        const double now = double(clock.nsecsElapsed()) * 1e-6;
+        if (last >= 0) longestGapMs = std::max(longestGapMs, now - last);
+        last = now;
+        ++ticks;
+    });
+    QString folder, failure;
+    QObject::connect(&d, &QueryRetrieveDialog::retrieved, [&](const QString& f) { folder = f; });
+    QObject::connect(&d, &QueryRetrieveDialog::failed, [&](const QString& m) { failure = m; });
+    clock.start();
+    timer.start();
+    d.retrieveSelected();
+    ASSERT_TRUE(waitFor([&] { return !folder.isEmpty() || !failure.isEmpty(); }, 120000));
+    const double wallMs = double(clock.nsecsElapsed()) * 1e-6;
+    timer.stop();
+    ASSERT_TRUE(failure.isEmpty()) << failure.toStdString();
+    EXPECT_EQ(dcmFiles(folder.toStdString()), 256);
+    std::printf("query/retrieve: 256 instances (128 MiB) by C-GET in %.0f ms; event loop %d ticks, longest gap %.0f ms\n", wallMs,
+                ticks, longestGapMs);
+    // The GUI thread only moves the progress bar (one queued call an instance). 250 ms, as for the
+    // preset gallery, leaves room for other builds loading both cores, and is shorter than the
+    // retrieve itself (0.36-0.58 s measured, 16-18 ms longest gap), which a retrieve on the GUI thread
+    // would stall it for.
+    EXPECT_LT(longestGapMs, 250);
+    EXPECT_LT(longestGapMs, wallMs) << "the loop turned during the retrieve, not only before and after it";
+    EXPECT_GT(ticks, 2);
 }
 
 // Credentials over plain http to a host beyond the loopback: both dialogs warn while that node is
