@@ -11,11 +11,9 @@
 
 #include <QAction>
 #include <QDockWidget>
-#include <QElapsedTimer>
 #include <QListWidget>
 #include <QSettings>
 #include <QTest>
-#include <QTimer>
 
 #include <gtest/gtest.h>
 
@@ -54,19 +52,8 @@ TEST(PresetGallery, ThumbnailsOfEveryPresetRenderInTheBackgroundAndAClickApplies
 
     // The event loop's longest pause while the thumbnails render: a timer asking for a tick every
     // 5 ms. Rendering on the GUI thread would stall it for a whole thumbnail at least.
-    QElapsedTimer clock;
-    double longestGapMs = 0, last = -1;
-    int ticks = 0;
-    QTimer timer;
-    timer.setInterval(5);
-    QObject::connect(&timer, &QTimer::timeout, [&] {
-        const double now = double(clock.nsecsElapsed()) * 1e-6;
-        if (last >= 0) longestGapMs = std::max(longestGapMs, now - last);
-        last = now;
-        ++ticks;
-    });
-    clock.start();
-    timer.start();
+    viewer_test::EventLoopGaps gaps;
+    gaps.start();
 
     auto* action = w.findChild<QAction*>("presetGalleryAction");
     ASSERT_TRUE(action) << "Presets → Gallery…";
@@ -77,8 +64,9 @@ TEST(PresetGallery, ThumbnailsOfEveryPresetRenderInTheBackgroundAndAClickApplies
     EXPECT_EQ(gallery->renderedCount(), 0) << "opening the gallery renders nothing on the GUI thread";
     EXPECT_TRUE(gallery->rendering());
     ASSERT_TRUE(waitFor([&] { return !gallery->rendering(); }, 180000));
-    timer.stop();
-    const double wallMs = double(clock.nsecsElapsed()) * 1e-6;
+    gaps.stop();
+    const double wallMs = gaps.elapsedMs(), longestGapMs = gaps.longestGapMs();
+    const int ticks = gaps.ticks();
 
     for (int i = 0; i < gallery->count(); ++i) {
         SCOPED_TRACE(gallery->entry(i).preset.name);

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <vector>
@@ -71,6 +72,23 @@ class ClearSettings : public ::testing::EmptyTestEventListener {
     return true;
 }();
 }  // namespace
+
+EventLoopGaps::EventLoopGaps(int intervalMs) {
+    timer_.setInterval(intervalMs);
+    QObject::connect(&timer_, &QTimer::timeout, [this] {
+        const double now = elapsedMs();
+        if (last_ >= 0) longest_ = std::max(longest_, now - last_);
+        last_ = now;
+        ++ticks_;
+    });
+}
+
+void EventLoopGaps::start() {
+    clock_.start();
+    timer_.start();
+}
+
+void EventLoopGaps::stop() { timer_.stop(); }
 
 bool waitFor(const std::function<bool()>& done, int ms) {
     QElapsedTimer t;

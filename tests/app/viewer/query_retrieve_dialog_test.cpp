@@ -16,10 +16,8 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QElapsedTimer>
 #include <QLabel>
 #include <QProgressBar>
-#include <QTimer>
 #include <QTreeWidget>
 
 #include <gtest/gtest.h>
@@ -235,37 +233,27 @@ TEST(QueryRetrieveDialog, TheEventLoopKeepsTurningWhileARetrieveRuns) {
     ASSERT_TRUE(series) << "the phantom's study and its one series";
     d.tree()->setCurrentItem(series);
 
-    QElapsedTimer clock;
-    double longestGapMs = 0, last = -1;
-    int ticks = 0;
-    QTimer timer;
-    timer.setInterval(5);
-    QObject::connect(&timer, &QTimer::timeout, [&] {
-        const double now = double(clock.nsecsElapsed()) * 1e-6;
-        if (last >= 0) longestGapMs = std::max(longestGapMs, now - last);
-        last = now;
-        ++ticks;
-    });
+    viewer_test::EventLoopGaps gaps;
     QString folder, failure;
     QObject::connect(&d, &QueryRetrieveDialog::retrieved, [&](const QString& f) { folder = f; });
     QObject::connect(&d, &QueryRetrieveDialog::failed, [&](const QString& m) { failure = m; });
-    clock.start();
-    timer.start();
+    gaps.start();
     d.retrieveSelected();
     ASSERT_TRUE(waitFor([&] { return !folder.isEmpty() || !failure.isEmpty(); }, 120000));
-    const double wallMs = double(clock.nsecsElapsed()) * 1e-6;
-    timer.stop();
+    const double wallMs = gaps.elapsedMs();
+    gaps.stop();
+    const double longestGapMs = gaps.longestGapMs();
     ASSERT_TRUE(failure.isEmpty()) << failure.toStdString();
     EXPECT_EQ(dcmFiles(folder.toStdString()), 256);
     std::printf("query/retrieve: 256 instances (128 MiB) by C-GET in %.0f ms; event loop %d ticks, longest gap %.0f ms\n", wallMs,
-                ticks, longestGapMs);
+                gaps.ticks(), longestGapMs);
     // The GUI thread only moves the progress bar (one queued call an instance). 250 ms, as for the
     // preset gallery, leaves room for other builds loading both cores, and is shorter than the
     // retrieve itself (0.36-0.58 s measured, 16-18 ms longest gap), which a retrieve on the GUI thread
     // would stall it for.
     EXPECT_LT(longestGapMs, 250);
     EXPECT_LT(longestGapMs, wallMs) << "the loop turned during the retrieve, not only before and after it";
-    EXPECT_GT(ticks, 2);
+    EXPECT_GT(gaps.ticks(), 2);
 }
 
 // Credentials over plain http to a host beyond the loopback: both dialogs warn while that node is
