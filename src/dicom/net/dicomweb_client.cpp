@@ -197,6 +197,9 @@ public:
         // A stall: less than one byte a second for timeouts.dimse_s seconds, the DIMSE timeout's meaning.
         curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_LIMIT, 1L);
         curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_TIME, seconds(timeouts_.dimse_s));
+        // libcurl's 16 KiB receive buffer made a retrieve of 512 MiB some 33 000 reads, each handed
+        // on as one write to its instance's file; 512 KiB lets a read take what the socket holds.
+        curl_easy_setopt(curl_, CURLOPT_BUFFERSIZE, 512L * 1024);
         curl_slist* headers = nullptr;
         if (!r.accept.empty()) headers = curl_slist_append(headers, ("Accept: " + r.accept).c_str());
         for (const auto& h : r.headers) headers = curl_slist_append(headers, h.c_str());
@@ -440,12 +443,15 @@ std::string contentTypeParameter(const std::string& contentType, const std::stri
     return {};
 }
 
+// A written instance, still under its temporary name, and the name it is to have.
+using OnInstance = std::function<void(std::unique_ptr<AtomicFile>, const fs::path&)>;
+
 // A multipart/related body (RFC 2046 §5.1) parsed as it streams in: each part's content goes to a
-// temporary file in the folder, renamed to SOP_INSTANCE_UID.dcm when the part's closing delimiter
-// arrives. At most one part's headers and a delimiter's length are held in memory.
+// temporary file in the folder, handed on with its name SOP_INSTANCE_UID.dcm when the part's closing
+// delimiter arrives. At most one part's headers, a delimiter's length and 256 KiB of a part are held in memory.
 class MultipartInstances {
 public:
-    MultipartInstances(const PacsNode& node, fs::path dir, const std::string& contentType, std::function<void(const fs::path&)> onInstance)
+    MultipartInstances(const PacsNode& node, fs::path dir, const std::string& contentType, OnInstance onInstance)
         : node_(node), dir_(std::move(dir)), onInstance_(std::move(onInstance)) {
         std::string lower = contentType;
         std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -467,11 +473,19 @@ public:
                 const size_t safe = at != std::string::npos ? at
                                     : buffer_.size() >= delimiter_.size() ? buffer_.size() - delimiter_.size() + 1
                                                                           : 0;
-                if (state_ == State::Body && safe > 0) part_->write(std::string_view(buffer_).substr(0, safe));
+                if (state_ == State::Body && safe > 0) {
+                    // libcurl hands the body on in 16 KiB pieces: gathered, a 512 KiB instance is
+                    // two writes, not 32.
+                    unwritten_.append(buffer_, 0, safe);
+                    if (unwritten_.size() >= kWriteSize) writePart();
+                }
                 buffer_.erase(0, safe);
                 if (at == std::string::npos) return;
                 buffer_.erase(0, delimiter_.size());
-                if (state_ == State::Body) finishPart();
+                if (state_ == State::Body) {
+                    writePart();
+                    finishPart();
+                }
                 state_ = State::AfterDelimiter;
             }
             if (state_ == State::AfterDelimiter) {
@@ -520,6 +534,12 @@ public:
 
 private:
     enum class State { Preamble, AfterDelimiter, Headers, Body, End };
+    static constexpr size_t kWriteSize = size_t(256) << 10;
+
+    void writePart() {
+        part_->write(unwritten_);
+        unwritten_.clear();
+    }
 
     [[noreturn]] void malformed(const std::string& why) {
         part_.reset();
@@ -547,10 +567,7 @@ private:
             ff.getDataset()->findAndGetOFString(DCM_SOPInstanceUID, v).good())
             uid = v.c_str();
         if (!isUid(uid)) malformed("a part is not a DICOM file with a SOP Instance UID ('" + uid + "')");
-        const fs::path file = instancePath(dir_, uid);
-        part_->commitAs(file);
-        part_.reset();
-        onInstance_(file);
+        onInstance_(std::move(part_), instancePath(dir_, uid));
     }
 
     // transfer-syntax=* lets the archive send an instance as it holds it, also in a syntax the
@@ -576,15 +593,15 @@ private:
 
     const PacsNode& node_;
     fs::path dir_;
-    std::function<void(const fs::path&)> onInstance_;
-    std::string delimiter_, buffer_;
+    OnInstance onInstance_;
+    std::string delimiter_, buffer_, unwritten_;
     State state_ = State::Preamble;
     std::unique_ptr<AtomicFile> part_;
     int parts_ = 0;
 };
 
-// One WADO-RS GET of `path` into `dir`; `onInstance` for each instance as it is in place.
-void wado(Http& http, const std::string& path, const fs::path& dir, const std::function<void(const fs::path&)>& onInstance) {
+// One WADO-RS GET of `path` into `dir`; `onInstance` for each instance as it is written.
+void wado(Http& http, const std::string& path, const fs::path& dir, const OnInstance& onInstance) {
     Request r;
     r.url = baseUrl(http.node()) + path;
     // transfer-syntax=*: each instance as the archive holds it (PS3.18 §8.7.3.5.2); the importer
@@ -656,12 +673,6 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
     if (!seriesUid.empty()) checkUid(seriesUid, "series instance UID");
     createInstanceFolder(outDir);
     Http http(node, timeouts);
-    // What the archive holds, by series, and what of it is in the folder already.
-    std::vector<std::string> seriesUids;
-    if (!seriesUid.empty())
-        seriesUids.push_back(seriesUid);
-    else
-        for (const SeriesMatch& s : findSeries(http, studyUid, "")) seriesUids.push_back(s.seriesInstanceUid);
     RetrieveResult result;
     struct Plan {
         std::string series;
@@ -669,10 +680,29 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
         bool whole = false;
     };
     std::vector<Plan> plans;
-    std::set<std::string> wanted;
-    for (const std::string& series : seriesUids) {
-        Plan p{series, {}, false};
-        const std::vector<std::string> uids = findInstances(http, studyUid, series);
+    std::set<std::string> wanted;  // listed and not in the folder
+    std::int64_t unlisted = 0;     // instances of the series asked for whole without a list, by the archive's count
+    // Into a folder that holds no instance, each series is asked for whole with the count the
+    // series search gives (listing a series' instances costs an archive like Orthanc about 1 ms an
+    // instance, as long as the transfer itself); a series without a count, or a folder that holds
+    // instances already, is listed first, so only the missing ones are fetched.
+    const bool listFirst = holdsInstances(outDir);
+    std::vector<SeriesMatch> toFetch;
+    if (!listFirst || seriesUid.empty()) {
+        for (SeriesMatch& s : findSeries(http, studyUid, ""))
+            if (seriesUid.empty() || s.seriesInstanceUid == seriesUid) toFetch.push_back(std::move(s));
+    } else {
+        toFetch.push_back(SeriesMatch{seriesUid, {}, {}, {}, {}});
+    }
+    for (const SeriesMatch& s : toFetch) {
+        if (!listFirst && s.instances && *s.instances > 0) {
+            result.expected += *s.instances;
+            unlisted += *s.instances;
+            plans.push_back(Plan{s.seriesInstanceUid, {}, true});
+            continue;
+        }
+        Plan p{s.seriesInstanceUid, {}, false};
+        const std::vector<std::string> uids = findInstances(http, studyUid, s.seriesInstanceUid);
         std::int64_t here = 0;
         for (const std::string& uid : uids) {
             ++result.expected;
@@ -694,8 +724,15 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
     const auto report = [&] {
         if (progress && !progress("retrieve", result.present + result.received, result.expected, "instances")) throw Cancelled();
     };
-    const auto onInstance = [&](const fs::path& file) {
-        result.files.push_back(file);
+    // Made durable in batches as a C-GET's instances are (core/output_set.h AtomicFileBatch); on an
+    // error or a cancel its destruction still puts in place every instance that came whole.
+    AtomicFileBatch batch;
+    const auto take = [&](AtomicFileBatch::Committed&& c) {
+        result.files.insert(result.files.end(), c.files.begin(), c.files.end());
+        if (!c.errors.empty()) throw OutputError(describe(node) + ": WADO-RS retrieve: " + c.errors.front());
+    };
+    const OnInstance onInstance = [&](std::unique_ptr<AtomicFile> part, const fs::path& file) {
+        take(batch.add(std::move(part), file));
         ++result.received;
         report();
     };
@@ -707,14 +744,18 @@ RetrieveResult retrieve(const PacsNode& node, const PacsTimeouts& timeouts, cons
         else
             for (const std::string& uid : p.missing) wado(http, series + "/instances/" + uid, outDir, onInstance);
     }
+    take(batch.commit());
     std::int64_t missing = 0;
     for (const std::string& uid : wanted) {
         std::error_code ec;
         if (!fs::is_regular_file(instancePath(outDir, uid), ec)) ++missing;
     }
+    // What came beyond the listed ones counts against the series asked for by their count.
+    const std::int64_t listedCame = static_cast<std::int64_t>(wanted.size()) - missing;
+    missing += std::max<std::int64_t>(0, unlisted - (result.received - listedCame));
     if (missing > 0)
         throw InputError(describe(node) + ": WADO-RS retrieve: " + std::to_string(missing) + " of " + std::to_string(result.expected) +
-                         " instances the archive listed did not come (what arrived is kept; run it again to fetch the rest)");
+                         " instances the archive holds did not come (what arrived is kept; run it again to fetch the rest)");
     return result;
 }
 

@@ -274,9 +274,10 @@ struct InstanceWriter {
         DcmFileFormat ff(incoming, OFFalse);  // takes ownership
         const fs::path file = instancePath(dir, uid);
         try {
-            const std::string bytes = encodeDicomFile(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, file.string());
+            auto part = std::make_unique<AtomicFile>(file);
+            encodeDicomFile(ff, xfer == EXS_Unknown ? EXS_LittleEndianExplicit : xfer, *part, file.string());
             const std::lock_guard lock(mutex);
-            take(batch.add(file, bytes));
+            take(batch.add(std::move(part), file));
             ++received;
         } catch (const std::exception& e) {
             remember(e.what());
@@ -394,16 +395,6 @@ std::unique_ptr<DcmDataset> wholeRequest(const std::string& studyUid, const std:
     put(*q, DCM_StudyInstanceUID, studyUid);
     if (!seriesUid.empty()) put(*q, DCM_SeriesInstanceUID, seriesUid);
     return q;
-}
-
-// Whether `dir` holds a retrieved instance already (a SOP_INSTANCE_UID.dcm, not a temporary file).
-bool holdsInstances(const fs::path& dir) {
-    std::error_code ec;
-    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-        const std::string name = it->path().filename().string();
-        if (name.front() != '.' && it->path().extension() == ".dcm") return true;
-    }
-    return false;
 }
 
 RetrievePlan planRetrieve(Scu& scu, const std::string& studyUid, const std::string& seriesUid, const fs::path& outDir) {

@@ -3,7 +3,8 @@
 // test's own: the search lists the study with its series and no patient identity until asked, a
 // retrieve fills the study cache and opens the series browser, a cancelled retrieve keeps only
 // complete instances and the next one fetches only the rest, a wrong AE title is a message naming
-// the node, and the current rendering sent as a Secondary Capture is found in the archive.
+// the node, the event loop keeps turning while a retrieve runs, credentials over plain http are
+// warned of, and the current rendering sent as a Secondary Capture is found in the archive.
 #include "qt_test_env.h"
 
 #include "app/viewer/import_dialog.h"
@@ -15,6 +16,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QLabel>
 #include <QProgressBar>
 #include <QTreeWidget>
 
@@ -22,6 +24,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +101,7 @@ TEST(QueryRetrieveDialog, SearchRetrieveCancelAndResumeIntoTheCacheThenTheSeries
 
     ASSERT_TRUE(search(d, "test-archive")) << d->lastError().toStdString();
     ASSERT_EQ(d->studyCount(), 1u);
+    ASSERT_TRUE(waitFor([&] { return !d->seriesPending(); })) << "the shown page's series come in the background";
     QTreeWidget* tree = d->tree();
     ASSERT_EQ(tree->topLevelItemCount(), 1);
     QTreeWidgetItem* study = tree->topLevelItem(0);
@@ -188,15 +192,101 @@ TEST(QueryRetrieveDialog, ALargeAnswerIsBoundedAndPaged) {
     EXPECT_EQ(d.studyCount(), 2u);
     EXPECT_EQ(d.pageCount(), 2);
     EXPECT_EQ(d.tree()->topLevelItemCount(), 1) << "one study a page";
+    ASSERT_TRUE(waitFor([&] { return !d.seriesPending(); }));
+    ASSERT_EQ(d.tree()->topLevelItem(0)->childCount(), 1);
+    EXPECT_FALSE(d.tree()->topLevelItem(0)->child(0)->text(int(StudyColumn::Uid)).isEmpty()) << "page 1's series listed";
     const QString first = d.tree()->topLevelItem(0)->text(int(StudyColumn::Uid));
+    // The other study's series are asked for only once its page is shown, without blocking it.
     d.showPage(1);
     EXPECT_EQ(d.page(), 1);
     EXPECT_NE(d.tree()->topLevelItem(0)->text(int(StudyColumn::Uid)), first);
+    EXPECT_TRUE(d.seriesPending());
+    ASSERT_EQ(d.tree()->topLevelItem(0)->childCount(), 1);
+    EXPECT_NE(d.tree()->topLevelItem(0)->child(0)->text(int(StudyColumn::Description)).indexOf("listing the series"), -1);
+    ASSERT_TRUE(waitFor([&] { return !d.seriesPending(); }));
+    ASSERT_EQ(d.tree()->topLevelItem(0)->childCount(), 1);
+    EXPECT_EQ(d.tree()->topLevelItem(0)->child(0)->text(int(StudyColumn::Modalities)), "CT") << "the phantom's series, listed";
     // Bounded: asked for at most one study, the archive's answer is cut off and says so.
     d.setMaxStudies(1);
     ASSERT_TRUE(search(&d, "test-archive"));
     EXPECT_EQ(d.studyCount(), 1u);
     EXPECT_NE(d.statusText().indexOf("More than 1 studies match"), -1) << d.statusText().toStdString();
+}
+
+// The GUI thread stays responsive while a retrieve runs in the dialog's worker: a timer asking for
+// a tick every 5 ms measures the event loop's longest pause while 256 instances (128 MiB) come by
+// C-GET from the test's Orthanc, each reporting its progress to the bar. A retrieve on the GUI
+// thread would stall the loop for the whole retrieve.
+TEST(QueryRetrieveDialog, TheEventLoopKeepsTurningWhileARetrieveRuns) {
+    Archive archive;
+    const fs::path phantom = archive.dir / "phantom";
+    ASSERT_EQ(std::system(("'" HDRVR_BIN_DIR "/hdrvr' phantom --size 512 --slices 256 --out '" + phantom.string() + "' > /dev/null").c_str()), 0);
+    ASSERT_EQ(dicom::net::sendFiles(archive.node(), {}, {phantom}).sent, 256);
+    QueryRetrieveDialog d;
+    d.show();
+    ASSERT_TRUE(search(&d, "test-archive")) << d.lastError().toStdString();
+    ASSERT_TRUE(waitFor([&] { return !d.seriesPending(); }));
+    QTreeWidgetItem* series = nullptr;
+    for (int i = 0; i < d.tree()->topLevelItemCount(); ++i)
+        if (d.tree()->topLevelItem(i)->text(int(StudyColumn::Instances)) == "256" && d.tree()->topLevelItem(i)->childCount() == 1)
+            series = d.tree()->topLevelItem(i)->child(0);
+    ASSERT_TRUE(series) << "the phantom's study and its one series";
+    d.tree()->setCurrentItem(series);
+
+    viewer_test::EventLoopGaps gaps;
+    QString folder, failure;
+    QObject::connect(&d, &QueryRetrieveDialog::retrieved, [&](const QString& f) { folder = f; });
+    QObject::connect(&d, &QueryRetrieveDialog::failed, [&](const QString& m) { failure = m; });
+    gaps.start();
+    d.retrieveSelected();
+    ASSERT_TRUE(waitFor([&] { return !folder.isEmpty() || !failure.isEmpty(); }, 120000));
+    const double wallMs = gaps.elapsedMs();
+    gaps.stop();
+    const double longestGapMs = gaps.longestGapMs();
+    ASSERT_TRUE(failure.isEmpty()) << failure.toStdString();
+    EXPECT_EQ(dcmFiles(folder.toStdString()), 256);
+    std::printf("query/retrieve: 256 instances (128 MiB) by C-GET in %.0f ms; event loop %d ticks, longest gap %.0f ms\n", wallMs,
+                gaps.ticks(), longestGapMs);
+    // The GUI thread only moves the progress bar (one queued call an instance). 250 ms, as for the
+    // preset gallery, leaves room for other builds loading both cores, and is shorter than the
+    // retrieve itself (0.36-0.58 s measured, 16-18 ms longest gap), which a retrieve on the GUI thread
+    // would stall it for.
+    EXPECT_LT(longestGapMs, 250);
+    EXPECT_LT(longestGapMs, wallMs) << "the loop turned during the retrieve, not only before and after it";
+    EXPECT_GT(gaps.ticks(), 2);
+}
+
+// Credentials over plain http to a host beyond the loopback: both dialogs warn while that node is
+// chosen (and still let it be used); loopback http and https say nothing.
+TEST(QueryRetrieveDialog, CredentialsOverPlainHttpAreWarnedOfWhileThatNodeIsChosen) {
+    const fs::path dir = fs::path(viewer_test::tempDir().toStdString());
+    fs::create_directories(dir / "config" / "hdrvr");
+    const fs::path secret = dir / "config" / "hdrvr" / "web.credentials";
+    std::ofstream(secret) << "reader:secret\n";
+    fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write);
+    std::ofstream(dir / "config" / "hdrvr" / "pacs.json")
+        << R"({"nodes": [{"name": "a-plain", "url": "http://pacs.example.org/dicom-web", "credentials": "web.credentials"},
+                         {"name": "b-local", "url": "http://127.0.0.1:8042/dicom-web", "credentials": "web.credentials"},
+                         {"name": "c-secure", "url": "https://pacs.example.org/dicom-web", "credentials": "web.credentials"}]})";
+    ::setenv("XDG_CONFIG_HOME", (dir / "config").c_str(), 1);
+    QueryRetrieveDialog qr;
+    SendDialog send;
+    ::unsetenv("XDG_CONFIG_HOME");
+    for (const auto& [box, label] : {std::pair{qr.nodeBox(), qr.nodeWarning()}, std::pair{send.nodeBox(), send.nodeWarning()}}) {
+        ASSERT_EQ(box->count(), 3);
+        EXPECT_EQ(box->currentText(), "a-plain");
+        EXPECT_FALSE(label->isHidden()) << "the first node, chosen as the box fills, is warned of";
+        EXPECT_NE(label->text().indexOf("plain http"), -1) << label->text().toStdString();
+        EXPECT_NE(label->text().indexOf("pacs.example.org"), -1) << label->text().toStdString();
+        EXPECT_EQ(label->text().indexOf("reader:secret"), -1) << "never what the file holds";
+        box->setCurrentIndex(1);
+        EXPECT_TRUE(label->isHidden()) << "http to the loopback is fine";
+        box->setCurrentIndex(2);
+        EXPECT_TRUE(label->isHidden()) << "https is fine";
+        box->setCurrentIndex(0);
+        EXPECT_FALSE(label->isHidden());
+    }
+    EXPECT_TRUE(qr.grab().save(viewer_test::artifactPath("viewer_query_retrieve_plain_http.png")));
 }
 
 TEST(SendDialog, TheCurrentRenderingGoesToTheArchiveAsANewSeriesOfTheOpenStudy) {
