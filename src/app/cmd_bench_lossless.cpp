@@ -174,6 +174,14 @@ nlohmann::json benchLossless(const DerivedFields& fields, const DisplayProfile& 
                     continue;
                 }
                 Tried tr{&f, cs, {}, {}, {}, {}};
+                {
+                    // One untimed 16² frame first: a setting's skip structures (built on its first
+                    // render, then kept with the derived fields as the viewer keeps them for a loaded
+                    // study) are not a frame's cost.
+                    Camera warm = errorCams.front();
+                    warm.width = warm.height = 16;
+                    ours->render(fields, t, warm, cs);
+                }
                 for (std::size_t i = 0; i < errorCams.size(); ++i) {
                     RenderSettings s = cs;
                     s.progress = part(0.3 / (8.0 * static_cast<double>(errorCams.size())));

@@ -65,10 +65,12 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     S.stepMarch = S.mc && std::has_single_bit(unsigned(S.mc->block)) && s.step_voxels >= 0.25 * S.mc->block;
 
     S.cubic = s.cubic_cells && S.mc;
-    // Two TF nodes: a sub-piece whose cubic stays that close to its chord crosses the TF's table
-    // within a node or two of where the linear assumption puts it (measured on the CT head: 0.37
-    // JND p99 against the converged render, where one piece per cell gives 3.8).
-    S.cubicDeviation = 2 * t.quantity.dx;
+    // A quarter of a TF node: a sub-piece whose cubic stays that close to its chord crosses the TF's
+    // table within a fraction of a node of where the linear assumption puts it. Measured against
+    // the converged render (worst p99 / CPU time): CT head 0.30 JND at 2 nodes, 0.035 at ¼ (+16 %
+    // time); the 512×512×400 phantom with the automatic DVR TF 3.6 at 2 nodes, 1.09 at ½, 0.55 at ¼
+    // (+10 %); one piece per cell gives 3.8 on the head.
+    S.cubicDeviation = 0.25 * t.quantity.dx;
     std::optional<cpu::Scene> prepass;
     if (S.cubic && isMax) {
         S.cellMax = &fields.cellMaxBytes(t.operand);
