@@ -11,6 +11,7 @@
 #include "render/io/raw_volume.h"
 #include "support/jnd_expect.h"
 #include "support/render_scenes.h"
+#include "support/stanford_head.h"
 
 #include <gtest/gtest.h>
 
@@ -20,18 +21,10 @@
 namespace hdrvr {
 namespace {
 
-const std::filesystem::path kHead = std::filesystem::path(HDRVR_SHARED_DATA) / "vol_stanford_cthead";
+const std::filesystem::path& kHead = test::kStanfordHead;
+std::shared_ptr<Volume> head() { return test::stanfordHead(); }
 
-std::shared_ptr<Volume> head() {
-    static std::shared_ptr<Volume> v = std::make_shared<Volume>(readStanfordCtHead(kHead));
-    return v;
-}
-
-TransferFunction boneTf(double steps) {
-    TransferFunction tf;
-    tf.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
-    return tf;
-}
+using test::boneTf;
 
 TEST(CellCubic, IsTrilinearInterpolationAlongTheLineAndItsMaximumTheDenseOne) {
     std::mt19937 rng(7);

@@ -9,6 +9,7 @@
 #include "render/io/raw_volume.h"
 #include "support/jnd_expect.h"
 #include "support/render_scenes.h"
+#include "support/stanford_head.h"
 
 #include <gtest/gtest.h>
 
@@ -17,12 +18,8 @@
 namespace hdrvr {
 namespace {
 
-const std::filesystem::path kHead = std::filesystem::path(HDRVR_SHARED_DATA) / "vol_stanford_cthead";
-
-std::shared_ptr<Volume> head() {
-    static std::shared_ptr<Volume> v = std::make_shared<Volume>(readStanfordCtHead(kHead));
-    return v;
-}
+const std::filesystem::path& kHead = test::kStanfordHead;
+std::shared_ptr<Volume> head() { return test::stanfordHead(); }
 
 Camera camera() {
     Camera c;
@@ -32,12 +29,7 @@ Camera camera() {
     return c;
 }
 
-// The bench's DVR TF (bench render): air and soft tissue transparent, bone bright.
-TransferFunction boneTf(double steps) {
-    TransferFunction tf;
-    tf.level.points = {{900, 0}, {1000, 0.15 * steps}, {1150, 0.2 * steps}, {1300, 0.2 * steps}, {1600, 0.95 * steps}};
-    return tf;
-}
+using test::boneTf;
 
 // The plain march: no empty-space skipping, no early termination.
 RenderSettings plainMarch(double step, bool split, bool preint) {
