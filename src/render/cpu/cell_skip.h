@@ -4,7 +4,9 @@
 // cell march (march_cells.h), the step march (march_steps.h) and the exact march (march_exact.h).
 #include "render/cpu/scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace hdrvr::cpu {
@@ -32,6 +34,55 @@ struct CellSkip {
             for (int d = 0; d < 3; ++d) lo[d] = c[d] - r;
             return 2 * r + 1;
         }
+    }
+};
+
+// A ray's walk through the macro cells (a 3D DDA, Amanatides & Woo 1987), shared by the cell and
+// cubic marches: the cell it is in (c, ci), where it leaves it along each axis (tMax), and one cell
+// further along the axis whose plane comes first.
+struct MacroWalk {
+    const MacroCells& M;
+    const Vec3& o;
+    const Vec3& dv;
+    double B, invB;
+    double invDv[3], tDelta[3], tMax[3];
+    int dir[3], c[3];
+    std::ptrdiff_t stride[3], ci = 0;
+
+    HDRVR_HOT_INLINE MacroWalk(const MacroCells& cells, const Vec3& origin, const Vec3& direction)
+        : M(cells), o(origin), dv(direction), B(cells.block), invB(1.0 / cells.block) {
+        const double inf = std::numeric_limits<double>::infinity();
+        const std::ptrdiff_t axisStride[3] = {1, M.cells[0], std::ptrdiff_t(M.cells[0]) * M.cells[1]};
+        for (int d = 0; d < 3; ++d) {
+            invDv[d] = 1.0 / dv[d];
+            if (std::abs(dv[d]) < 1e-300) {
+                dir[d] = 0;
+                tDelta[d] = inf;
+            } else {
+                dir[d] = dv[d] > 0 ? 1 : -1;
+                tDelta[d] = B * std::abs(invDv[d]);
+            }
+            stride[d] = dir[d] * axisStride[d];
+        }
+    }
+    // The cell holding the ray at tt, and where the ray leaves it along each axis.
+    HDRVR_HOT_INLINE void enter(double tt) {
+        const double inf = std::numeric_limits<double>::infinity();
+        for (int d = 0; d < 3; ++d) {
+            const double pe = o[d] + tt * dv[d];
+            c[d] = std::clamp(static_cast<int>((pe + 0.5) * invB), 0, M.cells[d] - 1);
+            tMax[d] = dir[d] == 0 ? inf : tt + ((dir[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5 - pe) * invDv[d];
+        }
+        ci = std::ptrdiff_t(M.index(c[0], c[1], c[2]));
+    }
+    // Into the next cell along `axis`, whose plane the ray crosses at tPlane; false once it leaves
+    // the grid.
+    HDRVR_HOT_INLINE bool advance(int axis, double tPlane) {
+        c[axis] += dir[axis];
+        if (unsigned(c[axis]) >= unsigned(M.cells[axis])) return false;
+        ci += stride[axis];
+        tMax[axis] = tPlane + tDelta[axis];
+        return true;
     }
 };
 

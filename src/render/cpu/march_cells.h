@@ -30,7 +30,7 @@ std::uint64_t marchFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3
     const double tauStop = S.tauStop;
     double acc = 0;
     bool done = false;
-    const double B = M.block, invB = 1.0 / B, h = S.h, invH = 1.0 / S.h, inf = std::numeric_limits<double>::infinity();
+    const double B = M.block, h = S.h, invH = 1.0 / S.h;
     float maxX = -std::numeric_limits<float>::infinity(), bound = guess;
     bool hit = false;
     const std::int64_t nFull = nSeg - 1;  // steps 0 … nSeg − 2 are h long; the last one ends at t1
@@ -38,49 +38,26 @@ std::uint64_t marchFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3
     bool lastTaken = false;
     std::int64_t k = 0;  // the first full step not yet considered
     std::uint64_t taken = 0;
-    // Per-ray constants of the cell walk.
-    double invDv[3], tDelta[3];
-    int dir[3], cIn[3];
-    std::ptrdiff_t stride[3];
-    const std::ptrdiff_t axisStride[3] = {1, M.cells[0], std::ptrdiff_t(M.cells[0]) * M.cells[1]};
+    // The cell walk, and the cells 1 … cIn per axis whose positions [cB − 0.5, (c+1)B − 0.5), widened
+    // by the rounding, lie in [0, n − 1): their samples need no clamp.
+    MacroWalk W(M, o, dv);
+    int cIn[3];
     const int nDim[3] = {int(g.xmax) + 1, int(g.ymax) + 1, int(g.zmax) + 1};
-    for (int d = 0; d < 3; ++d) {
-        invDv[d] = 1.0 / dv[d];
-        if (std::abs(dv[d]) < 1e-300) {
-            dir[d] = 0;
-            tDelta[d] = inf;
-        } else {
-            dir[d] = dv[d] > 0 ? 1 : -1;
-            tDelta[d] = B * std::abs(invDv[d]);
-        }
-        stride[d] = dir[d] * axisStride[d];
-        // Cells 1 … cIn whose positions [cB − 0.5, (c+1)B − 0.5), widened by the rounding, lie in
-        // [0, n − 1): their samples need no clamp.
-        cIn[d] = std::max(0, (nDim[d] - 1) / M.block - 1);
-    }
+    for (int d = 0; d < 3; ++d) cIn[d] = std::max(0, (nDim[d] - 1) / M.block - 1);
     // Sample positions of the full steps in 32.32 fixed point: step k is at X0 + k·dX (the error
     // grows by < 2⁻³³ voxel a step).
     const double tm0 = t0 + 0.5 * h;
     const std::int64_t X0 = toFixed(o[0] + tm0 * dv[0]), Y0 = toFixed(o[1] + tm0 * dv[1]), Z0 = toFixed(o[2] + tm0 * dv[2]);
     const std::int64_t dX = toFixed(h * dv[0]), dY = toFixed(h * dv[1]), dZ = toFixed(h * dv[2]);
     const FixedSampler fs(g);
-    int c[3];
-    double tMax[3];
-    std::ptrdiff_t ci = 0;
-    auto enter = [&](double tt) {
-        for (int d = 0; d < 3; ++d) {
-            const double pe = o[d] + tt * dv[d];
-            c[d] = std::clamp(static_cast<int>((pe + 0.5) * invB), 0, M.cells[d] - 1);
-            tMax[d] = dir[d] == 0 ? inf : tt + ((dir[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5 - pe) * invDv[d];
-        }
-        ci = std::ptrdiff_t(M.index(c[0], c[1], c[2]));
-    };
+    const int* c = W.c;
+    const double* tMax = W.tMax;
     double tEnter = t0;
-    enter(t0);
+    W.enter(t0);
     for (;;) {
         const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
         const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
-        if (skip.contributes(size_t(ci), bound)) {
+        if (skip.contributes(size_t(W.ci), bound)) {
             const double tExit = std::min(tPlane, t1);
             // The full steps whose midpoint t0 + (k + ½)·h lies in [tEnter, tExit).
             const std::int64_t kA = std::max(k, static_cast<std::int64_t>(ceilFast((tEnter - t0) * invH - 0.5)));
@@ -126,23 +103,20 @@ std::uint64_t marchFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3
             if (isMax && hit) bound = std::max(bound, maxX);
         } else {
             int lo[3];
-            const int size = skip.box(size_t(ci), c, lo, bound);
+            const int size = skip.box(size_t(W.ci), c, lo, bound);
             if (size > 0) {
-                const double tJump = boxExit(lo, size, B, o, invDv, dir);
+                const double tJump = boxExit(lo, size, B, o, W.invDv, W.dir);
                 if (!(tJump < t1)) break;
                 if (tJump > tPlane) {
                     tEnter = tJump;
-                    enter(tJump);
+                    W.enter(tJump);
                     continue;
                 }
             }
         }
         if (!(tPlane < t1)) break;
         tEnter = tPlane;
-        c[axis] += dir[axis];
-        if (unsigned(c[axis]) >= unsigned(M.cells[axis])) break;
-        ci += stride[axis];
-        tMax[axis] = tPlane + tDelta[axis];
+        if (!W.advance(axis, tPlane)) break;
     }
     maxOut = maxX;
     hitOut = hit;

@@ -173,7 +173,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     const IntegralTable& Q = S.t->quantity_integral;
     const double tauStop = S.tauStop, devTol = S.cubicDeviation;
     const float nzLo = S.nonzeroLo, nzHi = S.nonzeroHi;
-    const double B = M.block, invB = 1.0 / B, inf = std::numeric_limits<double>::infinity();
+    const double B = M.block, inf = std::numeric_limits<double>::infinity();
     double acc = 0;
     double maxX = -inf;
     float bound = guess;
@@ -245,32 +245,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             return isDvr && acc > tauStop;
         }
     };
-    // The macro-cell walk of marchFast, without its sample bookkeeping.
-    double invDv[3], tDelta[3];
-    int dir[3], c[3];
-    const std::ptrdiff_t axisStride[3] = {1, M.cells[0], std::ptrdiff_t(M.cells[0]) * M.cells[1]};
-    std::ptrdiff_t stride[3];
-    for (int d = 0; d < 3; ++d) {
-        invDv[d] = 1.0 / dv[d];
-        if (std::abs(dv[d]) < 1e-300) {
-            dir[d] = 0;
-            tDelta[d] = inf;
-        } else {
-            dir[d] = dv[d] > 0 ? 1 : -1;
-            tDelta[d] = B * std::abs(invDv[d]);
-        }
-        stride[d] = dir[d] * axisStride[d];
-    }
-    double tMax[3];
-    std::ptrdiff_t ci = 0;
-    auto enter = [&](double tt) {
-        for (int d = 0; d < 3; ++d) {
-            const double pe = o[d] + tt * dv[d];
-            c[d] = std::clamp(static_cast<int>((pe + 0.5) * invB), 0, M.cells[d] - 1);
-            tMax[d] = dir[d] == 0 ? inf : tt + ((dir[d] > 0 ? c[d] + 1 : c[d]) * B - 0.5 - pe) * invDv[d];
-        }
-        ci = std::ptrdiff_t(M.index(c[0], c[1], c[2]));
-    };
+    MacroWalk W(M, o, dv);
     // Runs of neighbouring macro cells that can contribute are walked in one go: a voxel cell across
     // their boundary stays one piece, and the walk is set up once per run.
     double tEnter = t0, runStart = -inf;
@@ -279,31 +254,30 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         runStart = -inf;
         return stop;
     };
-    enter(t0);
+    W.enter(t0);
+    const int* c = W.c;
+    const double* tMax = W.tMax;
     for (;;) {
         const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
         const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
-        if (skip.contributes(size_t(ci), bound)) {
+        if (skip.contributes(size_t(W.ci), bound)) {
             if (runStart == -inf) runStart = tEnter;
         } else {
             if ((done = flush(std::min(tEnter, t1)))) break;
             int lo[3];
-            if (const int size = skip.box(size_t(ci), c, lo, bound); size > 0) {
-                const double tJump = boxExit(lo, size, B, o, invDv, dir);
+            if (const int size = skip.box(size_t(W.ci), c, lo, bound); size > 0) {
+                const double tJump = boxExit(lo, size, B, o, W.invDv, W.dir);
                 if (!(tJump < t1)) break;
                 if (tJump > tPlane) {
                     tEnter = tJump;
-                    enter(tJump);
+                    W.enter(tJump);
                     continue;
                 }
             }
         }
         if (!(tPlane < t1)) break;
         tEnter = tPlane;
-        c[axis] += dir[axis];
-        if (unsigned(c[axis]) >= unsigned(M.cells[axis])) break;
-        ci += stride[axis];
-        tMax[axis] = tPlane + tDelta[axis];
+        if (!W.advance(axis, tPlane)) break;
     }
     if (!done) flush(t1);
     accOut = acc;
