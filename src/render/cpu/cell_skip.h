@@ -104,4 +104,21 @@ HDRVR_HOT_INLINE double boxExit(const int lo[3], int size, double B, const Vec3&
     return tJump + 1e-6 * std::abs(invDv[dJ]);
 }
 
+// Where the walk goes from a cell that cannot contribute: out of the box of empty cells around it in
+// one jump (Jumped: the walk is in the cell there, tEnter at the jump), past the segment's end t1
+// (Leave), or on to the next cell as usual (Step: no box, or it ends within this cell).
+enum class Jump { Step, Jumped, Leave };
+template <OperatorKind Kind>
+HDRVR_HOT_INLINE Jump jumpOut(const CellSkip<Kind>& skip, MacroWalk& W, float bound, double tPlane, double t1, double& tEnter) {
+    int lo[3];
+    const int size = skip.box(size_t(W.ci), W.c, lo, bound);
+    if (size == 0) return Jump::Step;
+    const double tJump = boxExit(lo, size, W.B, W.o, W.invDv, W.dir);
+    if (!(tJump < t1)) return Jump::Leave;
+    if (!(tJump > tPlane)) return Jump::Step;
+    tEnter = tJump;
+    W.enter(tJump);
+    return Jump::Jumped;
+}
+
 }  // namespace hdrvr::cpu

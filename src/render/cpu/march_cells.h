@@ -30,7 +30,7 @@ std::uint64_t marchFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3
     const double tauStop = S.tauStop;
     double acc = 0;
     bool done = false;
-    const double B = M.block, h = S.h, invH = 1.0 / S.h;
+    const double h = S.h, invH = 1.0 / S.h;
     float maxX = -std::numeric_limits<float>::infinity(), bound = guess;
     bool hit = false;
     const std::int64_t nFull = nSeg - 1;  // steps 0 … nSeg − 2 are h long; the last one ends at t1
@@ -101,18 +101,9 @@ std::uint64_t marchFast(const Scene& S, const Grid& g, const Vec3& o, const Vec3
                 lastTaken = true;
             }
             if (isMax && hit) bound = std::max(bound, maxX);
-        } else {
-            int lo[3];
-            const int size = skip.box(size_t(W.ci), c, lo, bound);
-            if (size > 0) {
-                const double tJump = boxExit(lo, size, B, o, W.invDv, W.dir);
-                if (!(tJump < t1)) break;
-                if (tJump > tPlane) {
-                    tEnter = tJump;
-                    W.enter(tJump);
-                    continue;
-                }
-            }
+        } else if (const Jump j = jumpOut(skip, W, bound, tPlane, t1, tEnter); j != Jump::Step) {
+            if (j == Jump::Leave) break;
+            continue;
         }
         if (!(tPlane < t1)) break;
         tEnter = tPlane;

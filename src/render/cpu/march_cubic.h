@@ -173,7 +173,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     const IntegralTable& Q = S.t->quantity_integral;
     const double tauStop = S.tauStop, devTol = S.cubicDeviation;
     const float nzLo = S.nonzeroLo, nzHi = S.nonzeroHi;
-    const double B = M.block, inf = std::numeric_limits<double>::infinity();
+    const double inf = std::numeric_limits<double>::infinity();
     double acc = 0;
     double maxX = -inf;
     float bound = guess;
@@ -255,7 +255,6 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         return stop;
     };
     W.enter(t0);
-    const int* c = W.c;
     const double* tMax = W.tMax;
     for (;;) {
         const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
@@ -264,15 +263,9 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             if (runStart == -inf) runStart = tEnter;
         } else {
             if ((done = flush(std::min(tEnter, t1)))) break;
-            int lo[3];
-            if (const int size = skip.box(size_t(W.ci), c, lo, bound); size > 0) {
-                const double tJump = boxExit(lo, size, B, o, W.invDv, W.dir);
-                if (!(tJump < t1)) break;
-                if (tJump > tPlane) {
-                    tEnter = tJump;
-                    W.enter(tJump);
-                    continue;
-                }
+            if (const Jump j = jumpOut(skip, W, bound, tPlane, t1, tEnter); j != Jump::Step) {
+                if (j == Jump::Leave) break;
+                continue;
             }
         }
         if (!(tPlane < t1)) break;
