@@ -8,7 +8,9 @@
 // Sampling: a ray is cut at the volume's voxel box ([−0.5, n − 0.5] per axis, voxel coordinates) into
 // steps of Δs mm, the last one shorter. Plain sampling evaluates each step at its midpoint;
 // pre-integrated sampling takes the operand at both ends and integrates the tabulated TF exactly under
-// the assumption that the operand varies linearly between them.
+// the assumption that the operand varies linearly between them. With cubic_cells the operand-only
+// scenes take no steps at all: every voxel cell a ray crosses is taken whole from the cubic the
+// operand is along the ray there (march_cubic.h).
 #include "render/renderer_registry.h"
 #include "render/volume_renderer.h"
 

@@ -102,7 +102,7 @@ protected:
         fields = std::make_shared<const DerivedFields>(std::make_shared<Volume>(syntheticHead(64)));
         profile = builtIn("hdr-projector-2700");
         screen = builtIn("lcd-desktop-300");
-        settings = fullQualitySettings();  // the viewer's full quality (the GPU path takes its step settings)
+        settings.step_voxels = 0.5;  // the viewer's full quality on the GPU path (the cubic march is the CPU renderer's)
         view = std::make_unique<VtkGlView>();
         view->resize(kSize, kSize);
         view->setDisplay(screen, ToneMap::LogLinear, 0.0);
