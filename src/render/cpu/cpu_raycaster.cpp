@@ -62,7 +62,10 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
 
     // Steps of a quarter cell or more: finding each midpoint's cell is cheaper than walking the cells.
     // (Measured on the CT head at 512²: at 2 voxels 15–30 % faster, at 1.5 even, at 1 voxel slower.)
-    S.stepMarch = S.mc && std::has_single_bit(unsigned(S.mc->block)) && s.step_voxels >= 0.25 * S.mc->block;
+    const auto stepMarchAt = [&](double stepVoxels) {
+        return S.mc && std::has_single_bit(unsigned(S.mc->block)) && stepVoxels >= 0.25 * S.mc->block;
+    };
+    S.stepMarch = stepMarchAt(s.step_voxels);
 
     S.cubic = s.cubic_cells && S.mc;
     // A quarter of a TF node: a sub-piece whose cubic stays that close to its chord crosses the TF's
@@ -79,7 +82,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         // maxima are too low a bound).
         prepass.emplace(S);
         prepass->h = cpu::kCubicPrepassVoxels * minSpacing;
-        prepass->stepMarch = std::has_single_bit(unsigned(S.mc->block)) && cpu::kCubicPrepassVoxels >= 0.25 * S.mc->block;
+        prepass->stepMarch = stepMarchAt(cpu::kCubicPrepassVoxels);
         S.prepass = &*prepass;
     }
     {
