@@ -5,7 +5,16 @@ add_library(hdrvr_render_cpu STATIC
   cpu_raycaster.cpp
   tile_caster.cpp
   skip_tables.cpp
+  cubic_batch.cpp
+  cubic_batch_avx2.cpp
+  cubic_batch_avx512.cpp
 )
+# The batched cubic march's SIMD variants: only their own files are built for AVX2 and AVX-512 (the
+# rest stays at the distribution's baseline); cubic_batch.cpp runs one only where the CPU has it.
+# (GCC 12 warns of the `undefined` vectors its own gather and extract intrinsics start from, GCC
+# bug 105593: not warnings about this code.)
+set_source_files_properties(cubic_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
+set_source_files_properties(cubic_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
 target_include_directories(hdrvr_render_cpu PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_render_cpu PUBLIC hdrvr::render PRIVATE hdrvr::warnings)
 add_library(hdrvr::render_cpu ALIAS hdrvr_render_cpu)

@@ -74,6 +74,32 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     // time); the 512×512×400 phantom with the automatic DVR TF 3.6 at 2 nodes, 1.09 at ½, 0.55 at ¼
     // (+10 %); one piece per cell gives 3.8 on the head.
     S.cubicDeviation = 0.25 * t.quantity.dx;
+    // DVR and sums: the batched SIMD march where the CPU has it and the operand's offsets fit its
+    // 32-bit indices.
+    if (S.cubic && !isMax && t.quantity_integral.F.size() >= 2 && fields.volume().voxelCount() + g.oz + g.oy + g.ox < (size_t(1) << 31)) {
+        S.cubicKernel = cpu::cubicBatchKernel(cpu::activeSimdLevel());
+        const IntegralTable& Q = t.quantity_integral;
+        cpu::CubicBatchTables& b = S.cubicTables;
+        b.d = g.d;
+        b.ox = std::int32_t(g.ox);
+        b.oy = std::int32_t(g.oy);
+        b.oz = std::int32_t(g.oz);
+        for (int d = 0; d < 3; ++d) {
+            b.nTop[d] = vol.dims[d] - 1;
+            b.base[d] = std::max(0, vol.dims[d] - 2);
+        }
+        b.F = Q.F.data();
+        b.q = Q.q.data();
+        b.x0 = Q.x0;
+        b.dx = Q.dx;
+        b.invDx = 1.0 / Q.dx;
+        b.lastNode = double(Q.F.size() - 1);
+        b.xLast = Q.x0 + Q.dx * b.lastNode;
+        b.F0 = Q.F.front();
+        b.q0 = Q.q.front();
+        b.FLast = Q.F.back();
+        b.qLast = Q.q.back();
+    }
     std::optional<cpu::Scene> prepass;
     if (S.cubic && isMax) {
         S.cellMax = &fields.cellMaxBytes(t.operand);
@@ -95,6 +121,8 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         S.nonzeroHi = b == 0 ? -std::numeric_limits<float>::infinity() : float(q.x0 + q.dx * double(b));
         if (a == 0) S.nonzeroLo = -std::numeric_limits<float>::infinity();
         if (b == q.y.size()) S.nonzeroHi = std::numeric_limits<float>::infinity();
+        S.cubicTables.nzLo = S.nonzeroLo;
+        S.cubicTables.nzHi = S.nonzeroHi;
     }
     const int W = camera.width, H = camera.height;
     RenderResult out = blankResult(W, H, t, S.h);

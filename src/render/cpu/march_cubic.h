@@ -6,6 +6,7 @@
 // in the cell march, then per voxel cell from the range of its eight corners. Header-only,
 // instantiated with the tile caster.
 #include "render/cpu/cell_skip.h"
+#include "render/cpu/cubic_batch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -76,11 +77,6 @@ struct CellCorners {
     }
 };
 
-// The most sub-pieces one cell piece is pre-integrated in (beyond them the piece's error is taken
-// as it is). The CT head never needs 8; noise of ±1000 between neighbouring voxels needs up to 32 to
-// stay within 0.5 JND p99 of the fine march.
-constexpr int kMaxSubPieces = 32;
-
 // The voxel cells a ray crosses over [ta, tb), in order. Along each axis the cells are those between
 // the planes through voxel centres, plus the half-voxel margins at the volume's faces (where
 // clamp-to-edge holds the coordinate at the first or last centre: the fraction is then constant).
@@ -142,7 +138,12 @@ HDRVR_HOT_INLINE bool walkVoxelCells(const Grid& g, const Vec3& o, const Vec3& d
                     }
                 }
             };
-            if (visit(p, t, te - t, fractions)) return true;
+            auto cellIndex = [icx, icy, icz](std::int32_t& ix, std::int32_t& iy, std::int32_t& iz) HDRVR_HOT_LAMBDA {
+                ix = icx;
+                iy = icy;
+                iz = icz;
+            };
+            if (visit(p, t, te - t, fractions, cellIndex)) return true;
         }
         if (!(tPlane < tb)) return false;
         t = std::max(t, tPlane);
@@ -193,7 +194,28 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         return Q.F[i] + Q.dx * (Q.q[i] * f + (double(Q.q[i + 1]) - Q.q[i]) * f * f * 0.5);
     };
     double tLast = -inf, xLast = 0, FLast = 0;
-    auto visit = [&](const float* p, double tStart, double L, auto&& fractions) HDRVR_HOT_LAMBDA {
+    // The batched march: cells gathered in order, integrated kCubicBatch at a time by the kernel
+    // (each with the DVR tolerance of the optical depth before its batch: never looser than the
+    // scalar march's). Early termination is then looked at once a batch.
+    const CubicBatchKernel kernel = isMax ? nullptr : S.cubicKernel;
+    CubicBatch batch;
+    batch.n = 0;
+    const CubicRay ray{{o[0], o[1], o[2]}, {dv[0], dv[1], dv[2]}};
+    const auto integrateBatch = [&]() {
+        // (Lanes past n in the kernel's last lane group read these: a cell of no length.)
+        for (int i = batch.n; i < (batch.n + 7) / 8 * 8; ++i) {
+            batch.off[i] = batch.ix[i] = batch.iy[i] = batch.iz[i] = 0;
+            batch.t[i] = batch.L[i] = 0;
+        }
+        const double tol = isDvr ? devTol * (1 + acc * (1 + 0.5 * acc)) : devTol;
+        const CubicBatchResult r = kernel(S.cubicTables, ray, batch, tol);
+        batch.n = 0;
+        acc += r.integral;
+        pieces += r.cells;
+        hit = hit || r.cells > 0;
+        return isDvr && acc > tauStop;
+    };
+    auto visit = [&](const float* p, double tStart, double L, auto&& fractions, auto&& cellIndex) HDRVR_HOT_LAMBDA {
         if constexpr (isMax) {
             // (A cell's values lie between its corners'.)
             if (int(cmb->q[size_t(p - g.d)]) <= qBelow) return false;
@@ -212,6 +234,14 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             }
             return false;
         } else {
+            if (kernel) {
+                const int i = batch.n++;
+                batch.off[i] = static_cast<std::int32_t>(p - g.d);
+                batch.t[i] = tStart;
+                batch.L[i] = L;
+                cellIndex(batch.ix[i], batch.iy[i], batch.iz[i]);
+                return batch.n == kCubicBatch && integrateBatch();
+            }
             const CellCorners cc(p, ox, oy, oz);
             // σ is zero outside [nzLo, nzHi]: a cell entirely outside adds nothing (exactly).
             if (!(cc.hi >= nzLo && cc.lo <= nzHi)) return false;
@@ -272,7 +302,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         tEnter = tPlane;
         if (!W.advance(axis, tPlane)) break;
     }
-    if (!done) flush(t1);
+    if (!done && !flush(t1) && kernel && batch.n > 0) integrateBatch();
     accOut = acc;
     maxOut = float(maxX);
     hitOut = hit;

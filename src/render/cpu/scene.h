@@ -1,6 +1,7 @@
 #pragma once
 // What the CPU ray caster's marches share: the scene bound once per render (fields, tables, skip
 // tables, settings, outputs) and the per-worker counters.
+#include "render/cpu/cubic_batch.h"
 #include "render/cpu/sampling.h"
 #include "render/camera.h"
 #include "render/shade_table.h"
@@ -39,6 +40,10 @@ struct Scene {
     double cubicDeviation = 0;
     const CellMaxBytes* cellMax = nullptr;  // max, cubic: per voxel cell
     const Scene* prepass = nullptr;         // max, cubic: the scene of the quick march before it
+    // DVR/sum, cubic: the SIMD kernel that integrates the cells in batches (null: the scalar march),
+    // and what it reads.
+    CubicBatchKernel cubicKernel = nullptr;
+    CubicBatchTables cubicTables{};
     float nonzeroLo = 0, nonzeroHi = 0;  // DVR/sum: the operand values between the TF's first and last non-zero node  // DVR/sum, cubic: a sub-piece's largest distance from its chord (operand units)
     Shading sh;
     std::vector<HalfSpace> cuts;  // RenderSettings::cuts as half-spaces (none: the whole voxel box)

@@ -6,6 +6,7 @@
 #include "hdr/perception/jnd_error.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
+#include "render/cpu/cubic_batch.h"
 #include "render/cpu/march_cubic.h"
 #include "render/image_compare.h"
 #include "render/io/raw_volume.h"
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <random>
 
 namespace hdrvr {
@@ -210,6 +212,67 @@ TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
             }
         }
     }
+}
+
+// Restores the SIMD level renders use when a test ends, whatever it forced.
+struct SimdLevelGuard {
+    cpu::SimdLevel saved = cpu::activeSimdLevel();
+    ~SimdLevelGuard() { cpu::forceSimdLevel(saved); }
+};
+
+TEST(CpuRaycasterCubic, EverySimdVariantTheCpuRunsMatchesTheScalarMarch) {
+    // The batched kernels (AVX2, AVX-512) against the scalar cubic march, on the noise volume and the
+    // CT head, for DVR and the three sums, from three views: within 0.05 JND p99 and 0.5 JND max (the
+    // kernels sum in another order and take a batch's DVR tolerance at its first cell), never NaN.
+    // A variant this CPU lacks is reported as not run, with the reason.
+    const SimdLevelGuard guard;
+    std::vector<std::pair<std::string, std::shared_ptr<Volume>>> volumes = {{"noise", test::noiseVolume()}};
+    if (std::filesystem::exists(kHead)) volumes.push_back({"CT head", head()});
+    else ADD_FAILURE() << "shared data not found at " << kHead;
+    const auto p = test::profile();
+    CpuRaycaster rc;
+    RenderSettings cubic;
+    cubic.cubic_cells = true;
+    int ran = 0;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        const std::string name = cpu::simdLevelName(level);
+        if (!cpu::simdLevelSupported(level)) {
+            std::cout << "[ NOT RUN  ] the " << name << " kernel: this CPU does not report " << name << "\n";
+            RecordProperty(name, "not run: the CPU lacks it");
+            continue;
+        }
+        EXPECT_NE(cpu::cubicBatchKernel(level), nullptr) << name;
+        ++ran;
+        int differing = 0;
+        for (const auto& [vname, v] : volumes) {
+            DerivedFields fields(v);
+            for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::SumGradient, Operator::SumProduct}) {
+                const TransferFunction tf = operandOf(op) == Operand::Value ? boneTf(p.jndSteps()) : linearRamp(fields, operandOf(op), p);
+                const RenderTables t = bind(tf, p, op, fields);
+                for (const auto& [az, el] : {std::pair{30.0, 10.0}, std::pair{200.0, 10.0}, std::pair{0.01, 0.02}}) {
+                    Camera cam;
+                    cam.width = cam.height = 96;
+                    cam.azimuth_deg = az;
+                    cam.elevation_deg = el;
+                    cpu::forceSimdLevel(cpu::SimdLevel::Scalar);
+                    const auto a = rc.render(fields, t, cam, cubic);
+                    cpu::forceSimdLevel(level);
+                    ASSERT_EQ(cpu::activeSimdLevel(), level);
+                    const auto b = rc.render(fields, t, cam, cubic);
+                    const std::string what = name + " " + vname + " " + std::string(toString(op)) + " az " + std::to_string(az);
+                    EXPECT_PRED_FORMAT2(test::jndP99Below, compareInJnd(b.luminance, a.luminance), 0.05) << what;
+                    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 0.5) << what;
+                    differing += a.luminance.data != b.luminance.data;
+                }
+            }
+        }
+        // The kernel ran: its sums, in another order, are not the scalar march's bit for bit (in
+        // most images; a float image can round both alike).
+        EXPECT_GT(differing, 0) << name << ": every image is the scalar march's, bit for bit";
+    }
+    std::cout << "SIMD variants run: " << ran << " of 2\n";
+    cpu::forceSimdLevel(cpu::SimdLevel::Scalar);
+    EXPECT_EQ(cpu::activeSimdLevel(), cpu::SimdLevel::Scalar);
 }
 
 TEST(CpuRaycasterCubic, ScenesItDoesNotTakeRenderAsWithoutIt) {

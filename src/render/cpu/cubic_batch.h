@@ -1,0 +1,79 @@
+#pragma once
+// The cubic march's DVR and sums in batches: the walk (march_cubic.h) gathers the voxel cells of one
+// ray, a kernel integrates them side by side in SIMD lanes, one cell per lane — corners gathered,
+// cubic built, sub-pieces pre-integrated as the scalar march does (the lanes of a cell with fewer
+// sub-pieces than its neighbours idle). Variants built for AVX2 and AVX-512 in translation units of
+// their own (cubic_batch_avx2.cpp, cubic_batch_avx512.cpp) and picked at start-up by what the CPU
+// supports; the scalar march stays the reference each is tested against. This header declares
+// plain data only (no default member initializers either: they make constructors): it is read by
+// code built for three instruction sets, and an inline function here could be emitted for one and
+// linked into the others.
+#include <cstdint>
+
+namespace hdrvr::cpu {
+
+constexpr int kCubicBatch = 16;  // cells per batch (two AVX-512 chunks of eight, four AVX2 chunks)
+
+// The most sub-pieces one cell piece is pre-integrated in (beyond them the piece's error is taken
+// as it is). The CT head never needs 8; noise of ±1000 between neighbouring voxels needs up to 32 to
+// stay within 0.5 JND p99 of the fine march.
+constexpr int kMaxSubPieces = 32;
+
+// What the kernel reads, bound once per render: the operand, the σ (DVR) or emission (sum)
+// antiderivative table (IntegralTable), the operand range outside which the TF is zero.
+struct CubicBatchTables {
+    const float* d;
+    std::int32_t ox, oy, oz;  // offsets to the upper corners
+    std::int32_t nTop[3];     // per axis n − 1: the last cell index (the high margin)
+    std::int32_t base[3];     // per axis the last valid lower corner, max(0, n − 2)
+    float nzLo, nzHi;
+    const double* F;  // the antiderivative at the nodes
+    const float* q;   // the integrand at the nodes
+    double x0, dx, invDx, lastNode;  // lastNode = nodes − 1
+    double xLast;                    // x0 + dx · lastNode
+    double F0, q0, FLast, qLast;     // the first and last nodes' F and q
+};
+
+// The ray in voxel coordinates: o + t·dv, t in mm.
+struct CubicRay {
+    double o[3], dv[3];
+};
+
+// One batch: per cell its lower corner (from d), where the piece starts and its length (mm of ray
+// parameter), and the cell's index per axis (−1 and n − 1: the margins; march_cubic.h,
+// walkVoxelCells).
+struct CubicBatch {
+    int n;
+    std::int32_t off[kCubicBatch];
+    double t[kCubicBatch], L[kCubicBatch];
+    std::int32_t ix[kCubicBatch], iy[kCubicBatch], iz[kCubicBatch];
+};
+
+struct CubicBatchResult {
+    double integral;      // Σ over the cells of ∫ q ds (DVR: optical depth; sum: line integral)
+    std::uint32_t cells;  // cells with something to integrate (the scalar march's pieces)
+};
+
+// `tol`: the largest distance of a sub-piece's cubic from its chord (operand units), as the scalar
+// march's (its DVR tolerance at the batch's first cell).
+using CubicBatchKernel = CubicBatchResult (*)(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol);
+
+enum class SimdLevel { Scalar = 0, Avx2 = 1, Avx512 = 2 };
+
+// Whether this CPU (and build) can run `level`'s kernel.
+bool simdLevelSupported(SimdLevel level);
+// The level renders use: the best supported, or lower where HDRVR_SIMD (scalar, avx2, avx512) says
+// so at start-up, or what forceSimdLevel set.
+SimdLevel activeSimdLevel();
+// For tests and benchmarks: renders from now on use `level` (throws hdrvr::Error where it is not
+// supported). Not for use while a render runs.
+void forceSimdLevel(SimdLevel level);
+const char* simdLevelName(SimdLevel level);
+// The kernel of `level`; null for Scalar (the scalar march is not batched).
+CubicBatchKernel cubicBatchKernel(SimdLevel level);
+
+// Defined in the variants' translation units.
+CubicBatchResult cubicBatchAvx2(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol);
+CubicBatchResult cubicBatchAvx512(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol);
+
+}  // namespace hdrvr::cpu

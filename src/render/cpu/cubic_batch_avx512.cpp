@@ -1,0 +1,55 @@
+// The batched cubic march's kernel for AVX-512 (eight doubles a lane group). Built with -mavx512f
+// (this file only) and run only where the CPU reports AVX-512F (cubic_batch.cpp).
+#include "render/cpu/cubic_batch_kernel.h"
+
+#include <immintrin.h>
+
+namespace hdrvr::cpu {
+
+namespace {
+
+struct Avx512 {
+    using D = __m512d;
+    using I = __m256i;
+    using M = __mmask8;
+    static constexpr int N = 8;
+    static D set1(double x) { return _mm512_set1_pd(x); }
+    static D load(const double* p) { return _mm512_loadu_pd(p); }
+    static I loadIndex(const std::int32_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+    static I addIndex(I a, std::int32_t k) { return _mm256_add_epi32(a, _mm256_set1_epi32(k)); }
+    static I toIndex(D x) { return _mm512_cvttpd_epi32(x); }
+    static D toDouble(I i) { return _mm512_cvtepi32_pd(i); }
+    static D gatherF(const double* base, I i) { return _mm512_i32gather_pd(i, base, 8); }
+    static D gatherQ(const float* base, I i) { return _mm512_cvtps_pd(_mm256_i32gather_ps(base, i, 4)); }
+    static D add(D a, D b) { return _mm512_add_pd(a, b); }
+    static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
+    static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
+    static D div(D a, D b) { return _mm512_div_pd(a, b); }
+    static D min(D a, D b) { return _mm512_min_pd(a, b); }
+    static D max(D a, D b) { return _mm512_max_pd(a, b); }
+    static D abs(D a) { return _mm512_abs_pd(a); }
+    static D sqrt(D a) { return _mm512_sqrt_pd(a); }
+    static D ceil(D a) { return _mm512_roundscale_pd(a, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC); }
+    static M lt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+    static M le(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+    static M gt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+    static M ge(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GE_OQ); }
+    static M eq(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_EQ_OQ); }
+    static M notGt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGT_UQ); }  // !(a > b), NaN included
+    static M andMask(M a, M b) { return M(a & b); }
+    static M orMask(M a, M b) { return M(a | b); }
+    static D blend(M m, D a, D b) { return _mm512_mask_blend_pd(m, a, b); }  // b where m, else a
+    static bool any(M m) { return m != 0; }
+    static int count(M m) { return __builtin_popcount(unsigned(m)); }
+    static M firstLanes(int k) { return k >= N ? M(0xFF) : M((1u << k) - 1); }
+    static double hsum(D x) { return _mm512_reduce_add_pd(x); }
+    static double hmax(D x) { return _mm512_reduce_max_pd(x); }
+};
+
+}  // namespace
+
+CubicBatchResult cubicBatchAvx512(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol) {
+    return simd::CubicBatchKernelOf<Avx512>::run(t, r, b, tol);
+}
+
+}  // namespace hdrvr::cpu
