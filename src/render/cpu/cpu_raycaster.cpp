@@ -74,6 +74,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     // time); the 512×512×400 phantom with the automatic DVR TF 3.6 at 2 nodes, 1.09 at ½, 0.55 at ¼
     // (+10 %); one piece per cell gives 3.8 on the head.
     S.cubicDeviation = 0.25 * t.quantity.dx;
+    std::vector<float> qPairs;
     // DVR and sums: the batched SIMD march where the CPU has it and the operand's offsets fit its
     // 32-bit indices.
     if (S.cubic && !isMax && t.quantity_integral.F.size() >= 2 && fields.volume().voxelCount() + g.oz + g.oy + g.ox < (size_t(1) << 31)) {
@@ -90,6 +91,12 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         }
         b.F = Q.F.data();
         b.q = Q.q.data();
+        qPairs.resize(2 * (Q.q.size() - 1));
+        for (size_t i = 0; i + 1 < Q.q.size(); ++i) {
+            qPairs[2 * i] = Q.q[i];
+            qPairs[2 * i + 1] = Q.q[i + 1];
+        }
+        b.qPairs = qPairs.data();
         b.x0 = Q.x0;
         b.dx = Q.dx;
         b.invDx = 1.0 / Q.dx;

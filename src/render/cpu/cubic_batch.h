@@ -12,7 +12,7 @@
 
 namespace hdrvr::cpu {
 
-constexpr int kCubicBatch = 16;  // cells per batch (two AVX-512 chunks of eight, four AVX2 chunks)
+constexpr int kCubicBatch = 64;  // cells per batch (AVX-512 lanes refill from them: fewer idle at its end)
 
 // The most sub-pieces one cell piece is pre-integrated in (beyond them the piece's error is taken
 // as it is). The CT head never needs 8; noise of ±1000 between neighbouring voxels needs up to 32 to
@@ -29,6 +29,7 @@ struct CubicBatchTables {
     float nzLo, nzHi;
     const double* F;  // the antiderivative at the nodes
     const float* q;   // the integrand at the nodes
+    const float* qPairs;  // (q[i], q[i + 1]) side by side: one 8-byte gather reads both
     double x0, dx, invDx, lastNode;  // lastNode = nodes − 1
     double xLast;                    // x0 + dx · lastNode
     double F0, q0, FLast, qLast;     // the first and last nodes' F and q

@@ -13,14 +13,23 @@ struct Avx2 {
     using I = __m128i;
     using M = __m256d;  // all ones or all zeros per lane
     static constexpr int N = 4;
+    static constexpr bool kCompress = false;  // lanes in lockstep (AVX2 has no compress or expand)
     static D set1(double x) { return _mm256_set1_pd(x); }
     static D load(const double* p) { return _mm256_loadu_pd(p); }
     static I loadIndex(const std::int32_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
     static I addIndex(I a, std::int32_t k) { return _mm_add_epi32(a, _mm_set1_epi32(k)); }
+    static I twice(I a) { return _mm_slli_epi32(a, 1); }
     static I toIndex(D x) { return _mm256_cvttpd_epi32(x); }
     static D toDouble(I i) { return _mm256_cvtepi32_pd(i); }
     static D gatherF(const double* base, I i) { return _mm256_i32gather_pd(base, i, 8); }
     static D gatherQ(const float* base, I i) { return _mm256_cvtps_pd(_mm_i32gather_ps(base, i, 4)); }
+    // Four pairs of floats, 8 bytes from base + 4·i each, as their first and second floats.
+    static void gatherPairs(const float* base, I i, D& first, D& second) {
+        const __m256 x = _mm256_castpd_ps(_mm256_i32gather_pd(reinterpret_cast<const double*>(base), i, 4));
+        const __m256 split = _mm256_permutevar8x32_ps(x, _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
+        first = _mm256_cvtps_pd(_mm256_castps256_ps128(split));
+        second = _mm256_cvtps_pd(_mm256_extractf128_ps(split, 1));
+    }
     static D add(D a, D b) { return _mm256_add_pd(a, b); }
     static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
     static D mul(D a, D b) { return _mm256_mul_pd(a, b); }

@@ -13,14 +13,26 @@ struct Avx512 {
     using I = __m256i;
     using M = __mmask8;
     static constexpr int N = 8;
+    static constexpr bool kCompress = true;  // lanes refill from a queue (compress, expand)
+    // The lanes of m, side by side, to p[0 … count(m)) (and what follows, to p + 8: scratch).
+    static void compressStore(double* p, M m, D x) { _mm512_storeu_pd(p, _mm512_maskz_compress_pd(m, x)); }
+    // Lanes of m take p[0], p[1], … in order; the others keep x's.
+    static D expand(D x, M m, const double* p) { return _mm512_mask_expand_pd(x, m, _mm512_loadu_pd(p)); }
     static D set1(double x) { return _mm512_set1_pd(x); }
     static D load(const double* p) { return _mm512_loadu_pd(p); }
     static I loadIndex(const std::int32_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
     static I addIndex(I a, std::int32_t k) { return _mm256_add_epi32(a, _mm256_set1_epi32(k)); }
+    static I twice(I a) { return _mm256_slli_epi32(a, 1); }
     static I toIndex(D x) { return _mm512_cvttpd_epi32(x); }
     static D toDouble(I i) { return _mm512_cvtepi32_pd(i); }
     static D gatherF(const double* base, I i) { return _mm512_i32gather_pd(i, base, 8); }
     static D gatherQ(const float* base, I i) { return _mm512_cvtps_pd(_mm256_i32gather_ps(base, i, 4)); }
+    // Eight pairs of floats, 8 bytes from base + 4·i each, as their first and second floats.
+    static void gatherPairs(const float* base, I i, D& first, D& second) {
+        const __m512i x = _mm512_castpd_si512(_mm512_i32gather_pd(i, base, 4));
+        first = _mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(x)));
+        second = _mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(_mm512_srli_epi64(x, 32))));
+    }
     static D add(D a, D b) { return _mm512_add_pd(a, b); }
     static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
     static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
