@@ -22,6 +22,7 @@
 #include "app/sources/volume_source.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
+#include "render/cpu/cubic_batch.h"
 #include "render/io/raw_volume.h"
 #ifdef HDRVR_HAVE_VTK
 #include "render/vtk/vtk_raycaster.h"
@@ -315,7 +316,8 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
         for (const Camera& c : cams) views.push_back({{"azimuth", c.azimuth_deg}, {"elevation", c.elevation_deg}});
         for (std::size_t v : errorViews) errorViewsJson.push_back(views[v]);
         if (o->json) {
-            nlohmann::json j = {{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()}, {"rows", rows},
+            nlohmann::json j = {{"profile", profile.name()}, {"size", o->size}, {"threads", workerCount()},
+                                {"simd", cpu::simdLevelName(cpu::activeSimdLevel())}, {"rows", rows},
                                 {"gpu_vs_cpu", gpuVsCpu}, {"equal_or_lower_error_vs_vtk_cpu", matched},
                                 {"volume_bytes", volumeBytes}, {"renderer_bytes", own}, {"vtk", vtkRan},
                                 {"volume", {{"source", what}, {"dims", in.volume->dims}, {"dvr_tf", dvrTfLabel}}}};
@@ -327,8 +329,8 @@ void addBenchRenderCommand(CLI::App& bench, Registry& r) {
             return kOk;
         }
         std::cout << "bench render: " << what << " " << in.volume->dims[0] << "x" << in.volume->dims[1] << "x"
-                  << in.volume->dims[2] << " at " << o->size << "x" << o->size << ", " << workerCount()
-                  << " threads; JND error against ours at step 1/8 voxel (" << profile.name() << "); DVR TF: " << dvrTfLabel << "\n";
+                  << in.volume->dims[2] << " at " << o->size << "x" << o->size << ", " << workerCount() << " threads, SIMD "
+                  << cpu::simdLevelName(cpu::activeSimdLevel()) << "; JND error against ours at step 1/8 voxel (" << profile.name() << "); DVR TF: " << dvrTfLabel << "\n";
         if (runRows)
             std::cout << std::left << std::setw(11) << "operator" << std::setw(34) << "renderer" << std::setw(42) << "setting"
                       << std::right << std::setw(9) << "ms" << std::setw(9) << "cpu ms" << std::setw(9) << "mean" << std::setw(9)

@@ -13,8 +13,9 @@ add_library(hdrvr_render_cpu STATIC
 # rest stays at the distribution's baseline); cubic_batch.cpp runs one only where the CPU has it.
 # (GCC 12 warns of the `undefined` vectors its own gather and extract intrinsics start from, GCC
 # bug 105593: not warnings about this code.)
-set_source_files_properties(cubic_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
-set_source_files_properties(cubic_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
+set(gcc_intrinsics_quiet "$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+set_source_files_properties(cubic_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;${gcc_intrinsics_quiet}")
+set_source_files_properties(cubic_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;${gcc_intrinsics_quiet}")
 target_include_directories(hdrvr_render_cpu PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hdrvr_render_cpu PUBLIC hdrvr::render PRIVATE hdrvr::warnings)
 add_library(hdrvr::render_cpu ALIAS hdrvr_render_cpu)
