@@ -77,12 +77,20 @@ struct MacroWalk {
     }
     // Into the next cell along `axis`, whose plane the ray crosses at tPlane; false once it leaves
     // the grid.
+    // (Every axis by a constant index and a select, none by `axis`: the walk's state then stays in
+    // registers instead of going through memory, whose store-to-load latency sat on its critical path.)
     HDRVR_HOT_INLINE bool advance(int axis, double tPlane) {
-        c[axis] += dir[axis];
-        if (unsigned(c[axis]) >= unsigned(M.cells[axis])) return false;
-        ci += stride[axis];
-        tMax[axis] = tPlane + tDelta[axis];
-        return true;
+        bool inside = true;
+        std::ptrdiff_t step = 0;
+        for (int d = 0; d < 3; ++d) {
+            const bool on = d == axis;
+            c[d] += on ? dir[d] : 0;
+            inside = inside && (!on || unsigned(c[d]) < unsigned(M.cells[d]));
+            step = on ? stride[d] : step;
+            tMax[d] = on ? tPlane + tDelta[d] : tMax[d];
+        }
+        ci += step;
+        return inside;
     }
 };
 

@@ -14,8 +14,13 @@ namespace {
 bool cpuHas(SimdLevel level) {
     switch (level) {
         case SimdLevel::Scalar: return true;
+#if HDRVR_X86_SIMD
         case SimdLevel::Avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
         case SimdLevel::Avx512: return __builtin_cpu_supports("avx512f");
+#else
+        case SimdLevel::Avx2:
+        case SimdLevel::Avx512: return false;  // (not an x86-64 build: the variants are not built)
+#endif
     }
     return false;
 }
@@ -59,11 +64,14 @@ const char* simdLevelName(SimdLevel level) {
 }
 
 CubicBatchKernel cubicBatchKernel(SimdLevel level) {
+#if HDRVR_X86_SIMD
     switch (level) {
         case SimdLevel::Scalar: return nullptr;
         case SimdLevel::Avx2: return &cubicBatchAvx2;
         case SimdLevel::Avx512: return &cubicBatchAvx512;
     }
+#endif
+    (void)level;
     return nullptr;
 }
 
