@@ -173,42 +173,30 @@ TEST(CpuRaycasterCubic, MaxIsTheExactMaximumAlongEachRay) {
     }
 }
 
-TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
-    // Against the plain march at 1/16 voxel, pre-integrated, split, no early termination (what the
-    // bench's converged reference is, at twice its step): under 0.5 JND p99 and 3 JND max, from
-    // fewer pieces than the fine march takes samples; the sums over value, gradient and product.
+// The DVR and sum scenes the cubic march is checked on: the noise volume and the CT head, DVR and
+// the three sums (the bone TF over the value, the JND-linear ramp over the others), three views (the
+// near-axial one crosses two planes a hair apart: pieces of almost no length), 96².
+std::vector<std::pair<std::string, std::shared_ptr<Volume>>> noiseAndHead() {
     std::vector<std::pair<std::string, std::shared_ptr<Volume>>> volumes = {{"noise", test::noiseVolume()}};
     if (std::filesystem::exists(kHead)) volumes.push_back({"CT head", head()});
     else ADD_FAILURE() << "shared data not found at " << kHead;
+    return volumes;
+}
+
+template <class Check>
+void forEachDvrAndSumScene(Check&& check) {
     const auto p = test::profile();
-    CpuRaycaster rc;
-    for (const auto& [name, v] : volumes) {
+    for (const auto& [name, v] : noiseAndHead()) {
         DerivedFields fields(v);
         for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::SumGradient, Operator::SumProduct}) {
             const TransferFunction tf = operandOf(op) == Operand::Value ? boneTf(p.jndSteps()) : linearRamp(fields, operandOf(op), p);
             const RenderTables t = bind(tf, p, op, fields);
-            // (The near-axial view crosses two planes a hair apart: pieces of almost no length.)
             for (const auto& [az, el] : {std::pair{30.0, 10.0}, std::pair{200.0, 10.0}, std::pair{0.01, 0.02}}) {
                 Camera cam;
                 cam.width = cam.height = 96;
                 cam.azimuth_deg = az;
                 cam.elevation_deg = el;
-                RenderSettings fine;
-                fine.step_voxels = 1.0 / 16;
-                fine.early_termination = 0;
-                RenderSettings cubic;
-                cubic.cubic_cells = true;
-                const auto a = rc.render(fields, t, cam, fine);
-                const auto b = rc.render(fields, t, cam, cubic);
-                const std::string what = name + " " + std::string(toString(op)) + " az " + std::to_string(az);
-                const JndErrorStats e = compareInJnd(b.luminance, a.luminance);
-                EXPECT_LT(e.p99, 0.5) << what;
-                EXPECT_LT(e.max, 3.0) << what;
-                EXPECT_EQ(e.nonfinite, 0u) << what;
-                EXPECT_LT(b.samples, a.samples) << what;
-                // (A short piece must never turn the integral negative: below black is no luminance.)
-                EXPECT_GE(*std::min_element(b.luminance.data.begin(), b.luminance.data.end()), float(t.black_cd_m2) * (1 - 1e-6f)) << what;
-                EXPECT_GT(compareInJnd(a.luminance, Image(96, 96, 1, float(t.black_cd_m2))).max, 50) << what << ": the image shows something";
+                check(fields, t, cam, name + " " + std::string(toString(op)) + " az " + std::to_string(az));
             }
         }
     }
@@ -220,52 +208,74 @@ struct SimdLevelGuard {
     ~SimdLevelGuard() { cpu::forceSimdLevel(saved); }
 };
 
+// The SIMD levels this CPU runs (the scalar march first); the others printed as not run, with why.
+std::vector<cpu::SimdLevel> simdLevelsToTest() {
+    std::vector<cpu::SimdLevel> levels;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Scalar, cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        if (cpu::simdLevelSupported(level)) levels.push_back(level);
+        else std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " kernel: this CPU does not report it\n";
+    }
+    return levels;
+}
+
+TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
+    // Against the plain march at 1/16 voxel, pre-integrated, split, no early termination (what the
+    // bench's converged reference is, at twice its step): under 0.5 JND p99 and 3 JND max, from
+    // fewer pieces than the fine march takes samples; the sums over value, gradient and product;
+    // the scalar march and every SIMD kernel the CPU runs.
+    const SimdLevelGuard guard;
+    const std::vector<cpu::SimdLevel> levels = simdLevelsToTest();
+    CpuRaycaster rc;
+    forEachDvrAndSumScene([&](const DerivedFields& fields, const RenderTables& t, const Camera& cam, const std::string& scene) {
+        RenderSettings fine;
+        fine.step_voxels = 1.0 / 16;
+        fine.early_termination = 0;
+        RenderSettings cubic;
+        cubic.cubic_cells = true;
+        const auto a = rc.render(fields, t, cam, fine);
+        EXPECT_GT(compareInJnd(a.luminance, Image(96, 96, 1, float(t.black_cd_m2))).max, 50) << scene << ": the image shows something";
+        for (cpu::SimdLevel level : levels) {
+            cpu::forceSimdLevel(level);
+            const auto b = rc.render(fields, t, cam, cubic);
+            const std::string what = std::string(cpu::simdLevelName(level)) + " " + scene;
+            const JndErrorStats e = compareInJnd(b.luminance, a.luminance);
+            EXPECT_LT(e.p99, 0.5) << what;
+            EXPECT_LT(e.max, 3.0) << what;
+            EXPECT_EQ(e.nonfinite, 0u) << what;
+            EXPECT_LT(b.samples, a.samples) << what;
+            // (A short piece must never turn the integral negative: below black is no luminance.)
+            EXPECT_GE(*std::min_element(b.luminance.data.begin(), b.luminance.data.end()), float(t.black_cd_m2) * (1 - 1e-6f)) << what;
+        }
+    });
+}
+
 TEST(CpuRaycasterCubic, EverySimdVariantTheCpuRunsMatchesTheScalarMarch) {
     // The batched kernels (AVX2, AVX-512) against the scalar cubic march, on the noise volume and the
     // CT head, for DVR and the three sums, from three views: within 0.05 JND p99 and 0.5 JND max (the
     // kernels sum in another order and take a batch's DVR tolerance at its first cell), never NaN.
     // A variant this CPU lacks is reported as not run, with the reason.
     const SimdLevelGuard guard;
-    std::vector<std::pair<std::string, std::shared_ptr<Volume>>> volumes = {{"noise", test::noiseVolume()}};
-    if (std::filesystem::exists(kHead)) volumes.push_back({"CT head", head()});
-    else ADD_FAILURE() << "shared data not found at " << kHead;
-    const auto p = test::profile();
     CpuRaycaster rc;
     RenderSettings cubic;
     cubic.cubic_cells = true;
     int ran = 0;
-    for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+    for (cpu::SimdLevel level : simdLevelsToTest()) {
+        if (level == cpu::SimdLevel::Scalar) continue;
         const std::string name = cpu::simdLevelName(level);
-        if (!cpu::simdLevelSupported(level)) {
-            std::cout << "[ NOT RUN  ] the " << name << " kernel: this CPU does not report " << name << "\n";
-            RecordProperty(name, "not run: the CPU lacks it");
-            continue;
-        }
         EXPECT_NE(cpu::cubicBatchKernel(level), nullptr) << name;
         ++ran;
         int differing = 0;
-        for (const auto& [vname, v] : volumes) {
-            DerivedFields fields(v);
-            for (Operator op : {Operator::Dvr, Operator::SumValue, Operator::SumGradient, Operator::SumProduct}) {
-                const TransferFunction tf = operandOf(op) == Operand::Value ? boneTf(p.jndSteps()) : linearRamp(fields, operandOf(op), p);
-                const RenderTables t = bind(tf, p, op, fields);
-                for (const auto& [az, el] : {std::pair{30.0, 10.0}, std::pair{200.0, 10.0}, std::pair{0.01, 0.02}}) {
-                    Camera cam;
-                    cam.width = cam.height = 96;
-                    cam.azimuth_deg = az;
-                    cam.elevation_deg = el;
-                    cpu::forceSimdLevel(cpu::SimdLevel::Scalar);
-                    const auto a = rc.render(fields, t, cam, cubic);
-                    cpu::forceSimdLevel(level);
-                    ASSERT_EQ(cpu::activeSimdLevel(), level);
-                    const auto b = rc.render(fields, t, cam, cubic);
-                    const std::string what = name + " " + vname + " " + std::string(toString(op)) + " az " + std::to_string(az);
-                    EXPECT_PRED_FORMAT2(test::jndP99Below, compareInJnd(b.luminance, a.luminance), 0.05) << what;
-                    EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 0.5) << what;
-                    differing += a.luminance.data != b.luminance.data;
-                }
-            }
-        }
+        forEachDvrAndSumScene([&](const DerivedFields& fields, const RenderTables& t, const Camera& cam, const std::string& scene) {
+            cpu::forceSimdLevel(cpu::SimdLevel::Scalar);
+            const auto a = rc.render(fields, t, cam, cubic);
+            cpu::forceSimdLevel(level);
+            ASSERT_EQ(cpu::activeSimdLevel(), level);
+            const auto b = rc.render(fields, t, cam, cubic);
+            const std::string what = name + " " + scene;
+            EXPECT_PRED_FORMAT2(test::jndP99Below, compareInJnd(b.luminance, a.luminance), 0.05) << what;
+            EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 0.5) << what;
+            differing += a.luminance.data != b.luminance.data;
+        });
         // The kernel ran: its sums, in another order, are not the scalar march's bit for bit (in
         // most images; a float image can round both alike).
         EXPECT_GT(differing, 0) << name << ": every image is the scalar march's, bit for bit";
