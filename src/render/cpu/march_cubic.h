@@ -215,7 +215,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         hit = hit || r.cells > 0;
         return isDvr && acc > tauStop;
     };
-    auto visit = [&](const float* p, double tStart, double L, auto&& fractions, auto&& cellIndex) HDRVR_HOT_LAMBDA {
+    auto visit = [&](const float* p, double tStart, double L, auto&& fractions, auto&&) HDRVR_HOT_LAMBDA {
         if constexpr (isMax) {
             // (A cell's values lie between its corners'.)
             if (int(cmb->q[size_t(p - g.d)]) <= qBelow) return false;
@@ -234,14 +234,6 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             }
             return false;
         } else {
-            if (kernel) {
-                const int i = batch.n++;
-                batch.off[i] = static_cast<std::int32_t>(p - g.d);
-                batch.t[i] = tStart;
-                batch.L[i] = L;
-                cellIndex(batch.ix[i], batch.iy[i], batch.iz[i]);
-                return batch.n == kCubicBatch && integrateBatch();
-            }
             const CellCorners cc(p, ox, oy, oz);
             // σ is zero outside [nzLo, nzHi]: a cell entirely outside adds nothing (exactly).
             if (!(cc.hi >= nzLo && cc.lo <= nzHi)) return false;
@@ -275,12 +267,26 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             return isDvr && acc > tauStop;
         }
     };
+    // (A walk of its own: without the scalar march's per-cell code beside it, the loop keeps its
+    // state in registers.)
+    auto queue = [&](const float* p, double tStart, double L, auto&&, auto&& cellIndex) HDRVR_HOT_LAMBDA {
+        const int i = batch.n++;
+        batch.off[i] = static_cast<std::int32_t>(p - g.d);
+        batch.t[i] = tStart;
+        batch.L[i] = L;
+        cellIndex(batch.ix[i], batch.iy[i], batch.iz[i]);
+        return batch.n == kCubicBatch && integrateBatch();
+    };
     MacroWalk W(M, o, dv);
     // Runs of neighbouring macro cells that can contribute are walked in one go: a voxel cell across
     // their boundary stays one piece, and the walk is set up once per run.
     double tEnter = t0, runStart = -inf;
     const auto flush = [&](double tEnd) {
-        const bool stop = runStart > -inf && walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+        bool stop = false;
+        if (runStart > -inf) {
+            if constexpr (!isMax) stop = kernel ? walkVoxelCells(g, o, dv, runStart, tEnd, queue) : walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+            else stop = walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+        }
         runStart = -inf;
         return stop;
     };
