@@ -85,40 +85,47 @@ struct CubicBatchKernelOf {
         return sum;
     }
 
-    // The batch's cells with something to integrate, queued (V::kCompress), with a lane group of
-    // dead entries (n = 0) after the last.
+    // The batch's cells of two or more sub-pieces, queued (V::kCompress): the cubic, the sub-piece
+    // length and count, the cell's first point (its start) and its last (its end) with their
+    // antiderivatives; with a lane group of dead entries (n = 0) after the last.
     struct Queue {
         double k0[kCubicBatch + 8], k1[kCubicBatch + 8], k2[kCubicBatch + 8], k3[kCubicBatch + 8];
-        double L[kCubicBatch + 8], ds[kCubicBatch + 8], n[kCubicBatch + 8];
+        double ds[kCubicBatch + 8], n[kCubicBatch + 8];
+        double xs[kCubicBatch + 8], Fs[kCubicBatch + 8], xe[kCubicBatch + 8], Fe[kCubicBatch + 8];
     };
-    // The queued cells' sub-pieces with no lane idle but at the end: a lane takes the next cell as
-    // soon as its own is done. Each round a lane evaluates one point of its cell (the start, then
-    // each sub-piece's end) and integrates the sub-piece it closes.
+    // The queued cells' inner points with no lane idle but at the end: a lane takes the next cell as
+    // soon as its own is done. Each round a lane evaluates its cell's next inner point and integrates
+    // the sub-piece it closes, and at the last inner point the final sub-piece to the cell's end too.
     static inline D subPiecesRefilled(const CubicBatchTables& t, Queue& Q, int queued) {
-        for (int i = queued; i < queued + V::N; ++i) Q.k0[i] = Q.k1[i] = Q.k2[i] = Q.k3[i] = Q.L[i] = Q.ds[i] = Q.n[i] = 0;
+        for (int i = queued; i < queued + V::N; ++i)
+            Q.k0[i] = Q.k1[i] = Q.k2[i] = Q.k3[i] = Q.ds[i] = Q.n[i] = Q.xs[i] = Q.Fs[i] = Q.xe[i] = Q.Fe[i] = 0;
         D k0 = V::load(Q.k0), k1 = V::load(Q.k1), k2 = V::load(Q.k2), k3 = V::load(Q.k3);
-        D L = V::load(Q.L), ds = V::load(Q.ds), n = V::load(Q.n);
+        D ds = V::load(Q.ds), n = V::load(Q.n), xa = V::load(Q.xs), Fa = V::load(Q.Fs), xe = V::load(Q.xe), Fe = V::load(Q.Fe);
         int next = queued < V::N ? queued : V::N;
         const D zero = V::set1(0), one = V::set1(1);
         M alive = V::gt(n, zero);
-        D sum = zero, i = zero, xa = zero, Fa = zero;
+        D sum = zero, i = one;
         while (V::any(alive)) {
-            const D x = cubicAt(k0, k1, k2, k3, V::blend(V::eq(i, n), V::mul(ds, i), L));
+            const D x = cubicAt(k0, k1, k2, k3, V::mul(ds, i));
             const D F = antiderivative(t, x);
-            sum = V::add(sum, subPiece(t, V::andMask(alive, V::gt(i, zero)), xa, Fa, x, F, ds));
+            sum = V::add(sum, subPiece(t, alive, xa, Fa, x, F, ds));
+            i = V::add(i, one);
+            const M done = V::andMask(alive, V::eq(i, n));
+            sum = V::add(sum, subPiece(t, done, x, F, xe, Fe, ds));
             xa = x;
             Fa = F;
-            i = V::add(i, one);
-            const M done = V::andMask(alive, V::gt(i, n));
             if (!V::any(done)) continue;
             k0 = V::expand(k0, done, Q.k0 + next);
             k1 = V::expand(k1, done, Q.k1 + next);
             k2 = V::expand(k2, done, Q.k2 + next);
             k3 = V::expand(k3, done, Q.k3 + next);
-            L = V::expand(L, done, Q.L + next);
             ds = V::expand(ds, done, Q.ds + next);
             n = V::expand(n, done, Q.n + next);
-            i = V::blend(done, i, zero);
+            xa = V::expand(xa, done, Q.xs + next);
+            Fa = V::expand(Fa, done, Q.Fs + next);
+            xe = V::expand(xe, done, Q.xe + next);
+            Fe = V::expand(Fe, done, Q.Fe + next);
+            i = V::blend(done, i, one);
             next += V::count(done);
             if (next > queued) next = queued;
             alive = V::gt(n, zero);
@@ -179,21 +186,29 @@ struct CubicBatchKernelOf {
             const D nSub = V::blend(V::andMask(act, V::gt(dev, tol)), one, want);
             const D ds = V::div(L, nSub);
             if constexpr (V::kCompress) {
-                // Queued: the cells with something to integrate, side by side (dead lanes dropped).
-                V::compressStore(Q.k0 + queued, act, k0);
-                V::compressStore(Q.k1 + queued, act, k1);
-                V::compressStore(Q.k2 + queued, act, k2);
-                V::compressStore(Q.k3 + queued, act, k3);
-                V::compressStore(Q.L + queued, act, L);
-                V::compressStore(Q.ds + queued, act, ds);
-                V::compressStore(Q.n + queued, act, nSub);
-                queued += V::count(act);
+                // Every cell's ends here, side by side; a cell of one sub-piece is then done, the
+                // others are queued for their inner points (cells with nothing to integrate dropped).
+                const D xs = k0, Fs = antiderivative(t, xs), xe = cubicAt(k0, k1, k2, k3, L), Fe = antiderivative(t, xe);
+                const M single = V::andMask(act, V::eq(nSub, one)), multi = V::andMask(act, V::gt(nSub, one));
+                total = V::add(total, subPiece(t, single, xs, Fs, xe, Fe, L));
+                if (!V::any(multi)) continue;
+                V::compressStore(Q.k0 + queued, multi, k0);
+                V::compressStore(Q.k1 + queued, multi, k1);
+                V::compressStore(Q.k2 + queued, multi, k2);
+                V::compressStore(Q.k3 + queued, multi, k3);
+                V::compressStore(Q.ds + queued, multi, ds);
+                V::compressStore(Q.n + queued, multi, nSub);
+                V::compressStore(Q.xs + queued, multi, xs);
+                V::compressStore(Q.Fs + queued, multi, Fs);
+                V::compressStore(Q.xe + queued, multi, xe);
+                V::compressStore(Q.Fe + queued, multi, Fe);
+                queued += V::count(multi);
                 continue;
             } else {
                 total = V::add(total, subPiecesInLockstep(t, act, k0, k1, k2, k3, L, ds, nSub));
             }
         }
-        if constexpr (V::kCompress) total = subPiecesRefilled(t, Q, queued);
+        if constexpr (V::kCompress) total = V::add(total, subPiecesRefilled(t, Q, queued));
         out.integral = V::hsum(total);
         return out;
     }
