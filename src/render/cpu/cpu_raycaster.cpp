@@ -68,12 +68,14 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     S.stepMarch = stepMarchAt(s.step_voxels);
 
     S.cubic = s.cubic_cells && S.mc;
-    // A quarter of a TF node: a sub-piece whose cubic stays that close to its chord crosses the TF's
-    // table within a fraction of a node of where the linear assumption puts it. Measured against
-    // the converged render (worst p99 / CPU time): CT head 0.30 JND at 2 nodes, 0.035 at ¼ (+16 %
-    // time); the 512×512×400 phantom with the automatic DVR TF 3.6 at 2 nodes, 1.09 at ½, 0.55 at ¼
-    // (+10 %); one piece per cell gives 3.8 on the head.
-    S.cubicDeviation = 0.25 * t.quantity.dx;
+    // One TF node: a sub-piece whose cubic stays that close to its chord crosses the TF's table
+    // within a node of where the chord puts it, and the first-order term of that distance is
+    // integrated (march_cubic.h, subPiece), so what is left is second order. Without the term a
+    // quarter of a node was needed: bench render's lossless search, worst p99 / max JND against the
+    // converged render — the 512×512×400 phantom with the automatic DVR TF 0.54 / 2.0 at ¼ node
+    // without the term, 0.47 / 1.6 at 1 node with it, 1.00 / 3.1 at 2 nodes with it; the CT head
+    // 0.034 / 1.9, 0.037 / 2.3, 0.042 / 2.3; 4–10 % faster at 1 node than at ¼ without it.
+    S.cubicDeviation = t.quantity.dx;
     std::vector<float> qPairs;
     // DVR and sums: the batched SIMD march where the CPU has it and the operand's offsets fit its
     // 32-bit indices.

@@ -16,8 +16,13 @@ struct CubicBatchKernelOf {
     using I = typename V::I;
     using M = typename V::M;
 
-    // IntegralTable::at, with its linear continuation beyond the first and last node.
-    static inline D antiderivative(const CubicBatchTables& t, D x) {
+    // A point of a cell's cubic: the operand x, the integrand's antiderivative F there
+    // (IntegralTable::at, with its linear continuation beyond the first and last node), the
+    // integrand q and the table's slope dq/dx there (0 beyond the nodes).
+    struct Point {
+        D x, F, q, slope;
+    };
+    static inline Point pointAt(const CubicBatchTables& t, D x) {
         const D u = V::mul(V::sub(x, V::set1(t.x0)), V::set1(t.invDx));
         // (max(u, 0) first: a NaN becomes 0, so the index below stays inside the table.)
         const D uc = V::min(V::max(u, V::set1(0)), V::set1(t.lastNode - 1));
@@ -26,19 +31,17 @@ struct CubicBatchKernelOf {
         const D Fi = V::gatherF(t.F, i);
         D qi, qi1;
         V::gatherPairs(t.qPairs, V::twice(i), qi, qi1);
-        const D inside = V::add(Fi, V::mul(V::set1(t.dx), V::add(V::mul(qi, f), V::mul(V::mul(V::sub(qi1, qi), V::mul(f, f)), V::set1(0.5)))));
+        const D dq = V::sub(qi1, qi);
+        const D inside = V::add(Fi, V::mul(V::set1(t.dx), V::add(V::mul(qi, f), V::mul(V::mul(dq, V::mul(f, f)), V::set1(0.5)))));
         const D below = V::add(V::set1(t.F0), V::mul(V::sub(x, V::set1(t.x0)), V::set1(t.q0)));
         const D above = V::add(V::set1(t.FLast), V::mul(V::sub(x, V::set1(t.xLast)), V::set1(t.qLast)));
-        D r = V::blend(V::notGt(u, V::set1(0)), inside, below);
-        return V::blend(V::ge(u, V::set1(t.lastNode)), r, above);
-    }
-    // IntegralTable::mean's point value, for sub-pieces across which the operand barely changes.
-    static inline D pointValue(const CubicBatchTables& t, D x) {
-        const D u = V::min(V::max(V::mul(V::sub(x, V::set1(t.x0)), V::set1(t.invDx)), V::set1(0)), V::set1(t.lastNode));
-        const I i = V::toIndex(V::min(u, V::set1(t.lastNode - 1)));
-        const D f = V::sub(u, V::toDouble(i));
-        const D qi = V::gatherQ(t.q, i), qi1 = V::gatherQ(t.q, V::addIndex(i, 1));
-        return V::add(qi, V::mul(f, V::sub(qi1, qi)));
+        const M low = V::notGt(u, V::set1(0)), high = V::ge(u, V::set1(t.lastNode));
+        Point pt;
+        pt.x = x;
+        pt.F = V::blend(high, V::blend(low, inside, below), above);
+        pt.q = V::blend(high, V::blend(low, V::add(qi, V::mul(f, dq)), V::set1(t.q0)), V::set1(t.qLast));
+        pt.slope = V::blend(V::orMask(low, high), V::mul(dq, V::set1(t.invDx)), V::set1(0));
+        return pt;
     }
 
     // The cell fractions along one axis at the pieces' starts t and their change per mm (the
@@ -57,14 +60,25 @@ struct CubicBatchKernelOf {
         fs = V::blend(V::orMask(low, high), dv, V::set1(0));
     }
 
-    // One sub-piece's share of the integral, ds times the integrand's mean over [xa, xb] (the
-    // point value where the operand barely changes), where `live`.
-    static inline D subPiece(const CubicBatchTables& t, M live, D xa, D Fa, D xb, D Fb, D ds) {
-        const D d = V::sub(xb, xa);
-        D mean = V::div(V::sub(Fb, Fa), d);
-        const M flat = V::andMask(live, V::lt(V::abs(d), V::set1(1e-6 * t.dx)));
-        if (V::any(flat)) mean = V::blend(flat, mean, pointValue(t, V::mul(V::set1(0.5), V::add(xa, xb))));
-        return V::blend(live, V::set1(0), V::mul(mean, ds));
+    // One sub-piece's share of the integral, where `live`: ds times the integrand's mean over the
+    // chord from a to b (exact for the table), plus the first-order term of the cubic's distance
+    // from that chord, σ′ · ∫ (cubic − chord) ds, with σ′ the integrand's slope along the chord
+    // (where it barely moves, the table's at b). `sa`: where the sub-piece starts on the cubic.
+    static inline D subPiece(const CubicBatchTables& t, M live, const Point& a, const Point& b, D ds, D sa, D k2, D k3) {
+        const D d = V::sub(b.x, a.x), r = V::div(V::set1(1), d), ad = V::abs(d);
+        D mean = V::mul(V::sub(b.F, a.F), r);
+        // (Where the operand barely changes the quotient is all rounding: the integrand's value.)
+        mean = V::blend(V::lt(ad, V::set1(1e-6 * t.dx)), mean, V::mul(V::set1(0.5), V::add(a.q, b.q)));
+        const D slope = V::blend(V::gt(ad, V::set1(0.5 * t.dx)), b.slope, V::mul(V::sub(b.q, a.q), r));
+        return V::blend(live, V::set1(0), V::add(V::mul(mean, ds), V::mul(slope, chordArea(ds, sa, k2, k3))));
+    }
+    // ∫ (cubic − chord) over the sub-piece [sa, sa + ds] of a cubic k0 + k1 s + k2 s² + k3 s³: the
+    // sub-piece's own cubic has k2 + 3 k3 sa and k3 for its s² and s³, and s(s − ds)(c2 + c3 (s + ds))
+    // integrates to −c2 ds³/6 − c3 ds⁴/4.
+    static inline D chordArea(D ds, D sa, D k2, D k3) {
+        const D ds3 = V::mul(ds, V::mul(ds, ds));
+        const D c2 = V::add(k2, V::mul(V::set1(3), V::mul(k3, sa)));
+        return V::sub(V::set1(0), V::add(V::mul(c2, V::mul(ds3, V::set1(1.0 / 6))), V::mul(k3, V::mul(ds3, V::mul(ds, V::set1(0.25))))));
     }
     static inline D cubicAt(D k0, D k1, D k2, D k3, D s) { return V::add(k0, V::mul(s, V::add(k1, V::mul(s, V::add(k2, V::mul(s, k3)))))); }
 
@@ -72,15 +86,14 @@ struct CubicBatchKernelOf {
     // the others' lanes idle once theirs are done.
     static inline D subPiecesInLockstep(const CubicBatchTables& t, M act, D k0, D k1, D k2, D k3, D L, D ds, D nSub) {
         const int most = int(V::hmax(nSub));
-        D sum = V::set1(0), xa = k0, Fa = antiderivative(t, xa);
+        D sum = V::set1(0);
+        Point a = pointAt(t, k0);
         for (int i = 1; i <= most; ++i) {
             const D vi = V::set1(double(i));
             const M live = V::andMask(act, V::le(vi, nSub));
-            const D xb = cubicAt(k0, k1, k2, k3, V::blend(V::eq(vi, nSub), V::mul(ds, vi), L));
-            const D Fb = antiderivative(t, xb);
-            sum = V::add(sum, subPiece(t, live, xa, Fa, xb, Fb, ds));
-            xa = xb;
-            Fa = Fb;
+            const Point b = pointAt(t, cubicAt(k0, k1, k2, k3, V::blend(V::eq(vi, nSub), V::mul(ds, vi), L)));
+            sum = V::add(sum, subPiece(t, live, a, b, ds, V::mul(ds, V::set1(double(i - 1))), k2, k3));
+            a = b;
         }
         return sum;
     }
@@ -91,29 +104,33 @@ struct CubicBatchKernelOf {
     struct Queue {
         double k0[kCubicBatch + 8], k1[kCubicBatch + 8], k2[kCubicBatch + 8], k3[kCubicBatch + 8];
         double ds[kCubicBatch + 8], n[kCubicBatch + 8];
-        double xs[kCubicBatch + 8], Fs[kCubicBatch + 8], xe[kCubicBatch + 8], Fe[kCubicBatch + 8];
+        double xs[kCubicBatch + 8], Fs[kCubicBatch + 8], qs[kCubicBatch + 8], gs[kCubicBatch + 8];
+        double xe[kCubicBatch + 8], Fe[kCubicBatch + 8], qe[kCubicBatch + 8], ge[kCubicBatch + 8];
     };
+    static inline void push(double* p, M m, D x) { V::compressStore(p, m, x); }
     // The queued cells' inner points with no lane idle but at the end: a lane takes the next cell as
     // soon as its own is done. Each round a lane evaluates its cell's next inner point and integrates
     // the sub-piece it closes, and at the last inner point the final sub-piece to the cell's end too.
     static inline D subPiecesRefilled(const CubicBatchTables& t, Queue& Q, int queued) {
         for (int i = queued; i < queued + V::N; ++i)
-            Q.k0[i] = Q.k1[i] = Q.k2[i] = Q.k3[i] = Q.ds[i] = Q.n[i] = Q.xs[i] = Q.Fs[i] = Q.xe[i] = Q.Fe[i] = 0;
+            Q.k0[i] = Q.k1[i] = Q.k2[i] = Q.k3[i] = Q.ds[i] = Q.n[i] = Q.xs[i] = Q.Fs[i] = Q.qs[i] = Q.gs[i] = Q.xe[i] = Q.Fe[i] =
+                Q.qe[i] = Q.ge[i] = 0;
         D k0 = V::load(Q.k0), k1 = V::load(Q.k1), k2 = V::load(Q.k2), k3 = V::load(Q.k3);
-        D ds = V::load(Q.ds), n = V::load(Q.n), xa = V::load(Q.xs), Fa = V::load(Q.Fs), xe = V::load(Q.xe), Fe = V::load(Q.Fe);
+        D ds = V::load(Q.ds), n = V::load(Q.n);
+        Point a{V::load(Q.xs), V::load(Q.Fs), V::load(Q.qs), V::load(Q.gs)};
+        Point e{V::load(Q.xe), V::load(Q.Fe), V::load(Q.qe), V::load(Q.ge)};
         int next = queued < V::N ? queued : V::N;
         const D zero = V::set1(0), one = V::set1(1);
         M alive = V::gt(n, zero);
         D sum = zero, i = one;
         while (V::any(alive)) {
-            const D x = cubicAt(k0, k1, k2, k3, V::mul(ds, i));
-            const D F = antiderivative(t, x);
-            sum = V::add(sum, subPiece(t, alive, xa, Fa, x, F, ds));
+            const D s = V::mul(ds, i);
+            const Point b = pointAt(t, cubicAt(k0, k1, k2, k3, s));
+            sum = V::add(sum, subPiece(t, alive, a, b, ds, V::sub(s, ds), k2, k3));
             i = V::add(i, one);
             const M done = V::andMask(alive, V::eq(i, n));
-            sum = V::add(sum, subPiece(t, done, x, F, xe, Fe, ds));
-            xa = x;
-            Fa = F;
+            sum = V::add(sum, subPiece(t, done, b, e, ds, s, k2, k3));
+            a = b;
             if (!V::any(done)) continue;
             k0 = V::expand(k0, done, Q.k0 + next);
             k1 = V::expand(k1, done, Q.k1 + next);
@@ -121,10 +138,10 @@ struct CubicBatchKernelOf {
             k3 = V::expand(k3, done, Q.k3 + next);
             ds = V::expand(ds, done, Q.ds + next);
             n = V::expand(n, done, Q.n + next);
-            xa = V::expand(xa, done, Q.xs + next);
-            Fa = V::expand(Fa, done, Q.Fs + next);
-            xe = V::expand(xe, done, Q.xe + next);
-            Fe = V::expand(Fe, done, Q.Fe + next);
+            a = Point{V::expand(a.x, done, Q.xs + next), V::expand(a.F, done, Q.Fs + next), V::expand(a.q, done, Q.qs + next),
+                      V::expand(a.slope, done, Q.gs + next)};
+            e = Point{V::expand(e.x, done, Q.xe + next), V::expand(e.F, done, Q.Fe + next), V::expand(e.q, done, Q.qe + next),
+                      V::expand(e.slope, done, Q.ge + next)};
             i = V::blend(done, i, one);
             next += V::count(done);
             if (next > queued) next = queued;
@@ -188,20 +205,24 @@ struct CubicBatchKernelOf {
             if constexpr (V::kCompress) {
                 // Every cell's ends here, side by side; a cell of one sub-piece is then done, the
                 // others are queued for their inner points (cells with nothing to integrate dropped).
-                const D xs = k0, Fs = antiderivative(t, xs), xe = cubicAt(k0, k1, k2, k3, L), Fe = antiderivative(t, xe);
+                const Point ps = pointAt(t, k0), pe = pointAt(t, cubicAt(k0, k1, k2, k3, L));
                 const M single = V::andMask(act, V::eq(nSub, one)), multi = V::andMask(act, V::gt(nSub, one));
-                total = V::add(total, subPiece(t, single, xs, Fs, xe, Fe, L));
+                total = V::add(total, subPiece(t, single, ps, pe, L, zero, k2, k3));
                 if (!V::any(multi)) continue;
-                V::compressStore(Q.k0 + queued, multi, k0);
-                V::compressStore(Q.k1 + queued, multi, k1);
-                V::compressStore(Q.k2 + queued, multi, k2);
-                V::compressStore(Q.k3 + queued, multi, k3);
-                V::compressStore(Q.ds + queued, multi, ds);
-                V::compressStore(Q.n + queued, multi, nSub);
-                V::compressStore(Q.xs + queued, multi, xs);
-                V::compressStore(Q.Fs + queued, multi, Fs);
-                V::compressStore(Q.xe + queued, multi, xe);
-                V::compressStore(Q.Fe + queued, multi, Fe);
+                push(Q.k0 + queued, multi, k0);
+                push(Q.k1 + queued, multi, k1);
+                push(Q.k2 + queued, multi, k2);
+                push(Q.k3 + queued, multi, k3);
+                push(Q.ds + queued, multi, ds);
+                push(Q.n + queued, multi, nSub);
+                push(Q.xs + queued, multi, ps.x);
+                push(Q.Fs + queued, multi, ps.F);
+                push(Q.qs + queued, multi, ps.q);
+                push(Q.gs + queued, multi, ps.slope);
+                push(Q.xe + queued, multi, pe.x);
+                push(Q.Fe + queued, multi, pe.F);
+                push(Q.qe + queued, multi, pe.q);
+                push(Q.ge + queued, multi, pe.slope);
                 queued += V::count(multi);
                 continue;
             } else {

@@ -183,17 +183,39 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     const size_t ox = g.ox, oy = g.oy, oz = g.oz;
     const CellMaxBytes* cmb = S.cellMax;
     int qBelow = isMax ? cmb->below(bound) : 0;
-    // IntegralTable::at with the reciprocal of the node spacing (its division sat on the critical
-    // path of every piece).
-    const double x0 = Q.x0, invDx = 1.0 / Q.dx, lastNode = double(Q.F.size() - 1);
-    const auto antiderivative = [&](double x) HDRVR_HOT_LAMBDA {
-        const double u = (x - x0) * invDx;
-        if (!(u > 0) || u >= lastNode) return Q.at(x);
-        const size_t i = static_cast<size_t>(u);
-        const double f = u - double(i);
-        return Q.F[i] + Q.dx * (Q.q[i] * f + (double(Q.q[i + 1]) - Q.q[i]) * f * f * 0.5);
+    // A point of the cubic: the operand, the integrand's antiderivative there (IntegralTable::at,
+    // with the reciprocal of the node spacing: its division sat on the critical path of every
+    // piece), the integrand and the table's slope (0 beyond the nodes). As the kernels' pointAt.
+    struct Point {
+        double x, F, q, slope;
     };
-    double tLast = -inf, xLast = 0, FLast = 0;
+    const double x0 = Q.x0, invDx = 1.0 / Q.dx, lastNode = double(Q.F.size() - 1);
+    const auto pointAt = [&](double x) HDRVR_HOT_LAMBDA {
+        const double u = (x - x0) * invDx;
+        if (!(u > 0)) return Point{x, Q.F.front() + (x - x0) * Q.q.front(), Q.q.front(), 0.0};
+        if (u >= lastNode) return Point{x, Q.F.back() + (x - (x0 + Q.dx * lastNode)) * Q.q.back(), Q.q.back(), 0.0};
+        const size_t i = static_cast<size_t>(u);
+        const double f = u - double(i), dq = double(Q.q[i + 1]) - Q.q[i];
+        return Point{x, Q.F[i] + Q.dx * (Q.q[i] * f + dq * f * f * 0.5), Q.q[i] + f * dq, dq * invDx};
+    };
+    // One sub-piece [sa, sa + ds] of the cubic k, from a to b: ds times the integrand's mean over
+    // the chord (exact for the table; where the operand barely changes the quotient is all
+    // rounding, and the integrand's value stands for it), plus the first-order term of the cubic's
+    // distance from the chord, σ′ · ∫ (cubic − chord) ds, with σ′ the integrand's slope along the
+    // chord (where it barely moves, the table's at b). The sub-piece's own cubic has k2 + 3 k3 sa
+    // and k3 for s² and s³, and s(s − ds)(c2 + c3 (s + ds)) integrates to −c2 ds³/6 − c3 ds⁴/4.
+    // (Without the term the error is first order in the chord's distance; with it, second: the
+    // sub-pieces may be 16 times as far from their chords for the same error.)
+    const double flatDx = 1e-6 * Q.dx, secantDx = 0.5 * Q.dx;
+    const auto subPiece = [&](const Point& a, const Point& b, double ds, double sa, const CellCubic& k) HDRVR_HOT_LAMBDA {
+        const double d = b.x - a.x, ad = std::abs(d);
+        const double mean = ad < flatDx ? 0.5 * (a.q + b.q) : (b.F - a.F) / d;
+        const double slope = ad > secantDx ? (b.q - a.q) / d : b.slope;
+        const double ds3 = ds * ds * ds, c2 = k.k2 + 3 * k.k3 * sa;
+        return mean * ds + slope * -(c2 * ds3 * (1.0 / 6) + k.k3 * ds3 * ds * 0.25);
+    };
+    double tLast = -inf;
+    Point last{0, 0, 0, 0};
     // The batched march: cells gathered in order, integrated kCubicBatch at a time by the kernel
     // (each with the DVR tolerance of the optical depth before its batch: never looser than the
     // scalar march's). Early termination is then looked at once a batch.
@@ -253,17 +275,14 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             // (Its value as the last piece left it, not the new cubic's k0: the pair (x, F(x)) must
             // match, or a short piece divides their rounding by its tiny change in x.)
             const bool continues = tStart == tLast;
-            double xa = continues ? xLast : k.k0, Fa = continues ? FLast : antiderivative(xa);
+            Point a = continues ? last : pointAt(k.k0);
             for (int i = 1; i <= nSub; ++i) {
-                const double xb = i == nSub ? k.at(L) : k.at(ds * i);
-                const double Fb = antiderivative(xb);
-                acc += Q.mean(xa, Fa, xb, Fb) * ds;
-                xa = xb;
-                Fa = Fb;
+                const Point b = pointAt(i == nSub ? k.at(L) : k.at(ds * i));
+                acc += subPiece(a, b, ds, ds * (i - 1), k);
+                a = b;
             }
             tLast = tStart + L;
-            xLast = xa;
-            FLast = Fa;
+            last = a;
             return isDvr && acc > tauStop;
         }
     };

@@ -18,6 +18,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <random>
 
 namespace hdrvr {
@@ -63,6 +64,97 @@ TEST(CellCubic, IsTrilinearInterpolationAlongTheLineAndItsMaximumTheDenseOne) {
         EXPECT_LE(m, dense + 1e-2) << "trial " << trial;
         EXPECT_LE(m, std::max({c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]}) + 1e-3) << "between its corners";
     }
+}
+
+TEST(CubicBatchKernel, IntegratesALinearIntegrandAlongTheCubicExactly) {
+    // Where the integrand is linear in the operand, q = a + b·x, the integral along a cell's cubic
+    // x(s) = k0 + k1 s + k2 s² + k3 s³ is a·L + b(k0 L + k1 L²/2 + k2 L³/3 + k3 L⁴/4): the chord's
+    // pre-integration and the first-order term of its distance give it exactly, with one sub-piece
+    // or many. Random cells of a random grid, random lines, every kernel the CPU runs.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> value(-200, 1200);
+    std::uniform_real_distribution<double> unit(0, 1), slope(-1.2, 1.2);
+    const int n = 6;
+    std::vector<float> grid(n * n * n);
+    for (float& v : grid) v = value(rng);
+    // The table: q = a + b x at 4096 nodes over [-1000, 3000], its exact antiderivative.
+    const double a = 0.02, b = 3e-5, x0 = -1000, dx = 4000.0 / 4095;
+    std::vector<double> F(4096);
+    std::vector<float> q(4096), pairs(2 * 4095);
+    for (int i = 0; i < 4096; ++i) {
+        const double x = x0 + dx * i;
+        q[i] = float(a + b * x);
+    }
+    F[0] = 0;
+    for (int i = 1; i < 4096; ++i) F[i] = F[i - 1] + dx * 0.5 * (double(q[i - 1]) + q[i]);
+    for (int i = 0; i + 1 < 4096; ++i) {
+        pairs[2 * i] = q[i];
+        pairs[2 * i + 1] = q[i + 1];
+    }
+    cpu::CubicBatchTables t{};
+    t.d = grid.data();
+    t.ox = 1;
+    t.oy = n;
+    t.oz = n * n;
+    for (int d = 0; d < 3; ++d) {
+        t.nTop[d] = n - 1;
+        t.base[d] = n - 2;
+    }
+    t.nzLo = -1e30f;
+    t.nzHi = 1e30f;
+    t.F = F.data();
+    t.q = q.data();
+    t.qPairs = pairs.data();
+    t.x0 = x0;
+    t.dx = dx;
+    t.invDx = 1 / dx;
+    t.lastNode = 4095;
+    t.xLast = x0 + dx * 4095;
+    t.F0 = F.front();
+    t.q0 = q.front();
+    t.FLast = F.back();
+    t.qLast = q.back();
+    int ran = 0;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        if (!cpu::simdLevelSupported(level)) {
+            std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " kernel: this CPU does not report it\n";
+            continue;
+        }
+        ++ran;
+        const cpu::CubicBatchKernel kernel = cpu::cubicBatchKernel(level);
+        for (int trial = 0; trial < 300; ++trial) {
+            // One cell per batch: the ray o + t·dv from the cell's fractions at t = 0.
+            const int ci = int(unit(rng) * (n - 1)), cj = int(unit(rng) * (n - 1)), ck = int(unit(rng) * (n - 1));
+            cpu::CubicRay r{};
+            double fr[3], L = 2.0;
+            for (int d = 0; d < 3; ++d) {
+                fr[d] = unit(rng);
+                r.dv[d] = slope(rng);
+                if (r.dv[d] > 0) L = std::min(L, (1 - fr[d]) / r.dv[d]);
+                if (r.dv[d] < 0) L = std::min(L, -fr[d] / r.dv[d]);
+            }
+            r.o[0] = ci + fr[0];
+            r.o[1] = cj + fr[1];
+            r.o[2] = ck + fr[2];
+            cpu::CubicBatch batch{};
+            batch.n = 1;
+            batch.off[0] = ci + n * (cj + n * ck);
+            batch.t[0] = 0;
+            batch.L[0] = L;
+            batch.ix[0] = ci;
+            batch.iy[0] = cj;
+            batch.iz[0] = ck;
+            const cpu::CellCubic k = cpu::CellCorners(grid.data() + batch.off[0], 1, n, n * n).along(fr[0], r.dv[0], fr[1], r.dv[1], fr[2], r.dv[2]);
+            const double exact = a * L + b * (k.k0 * L + k.k1 * L * L / 2 + k.k2 * L * L * L / 3 + k.k3 * L * L * L * L / 4);
+            for (double tol : {1e9, 1e-3}) {  // one sub-piece; many
+                const cpu::CubicBatchResult got = kernel(t, r, batch, tol);
+                ASSERT_EQ(got.cells, 1u);
+                EXPECT_NEAR(got.integral, exact, 1e-9 * std::max(1.0, std::abs(exact)) + 2e-7 * L)
+                    << cpu::simdLevelName(level) << " trial " << trial << " tol " << tol;
+            }
+        }
+    }
+    std::cout << "kernels run: " << ran << " of 2\n";
 }
 
 TEST(CellMaxBytes, BoundEveryCellsCorners) {
