@@ -6,6 +6,7 @@
 #include "render/analytic_scenes.h"
 #include "render/auto_tf.h"
 #include "render/cpu/cpu_raycaster.h"
+#include "render/cpu/cubic_batch.h"
 #include "render/image_compare.h"
 #include "support/jnd_expect.h"
 #include "support/render_scenes.h"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 namespace hdrvr {
 namespace {
@@ -132,6 +134,83 @@ TEST(StiffCases, OneVoxelAndOneSliceVolumes) {
             expectFinite(rc.render(fs, ts, c, {}), std::string("one slice ") + toString(op));
         }
     }
+}
+
+TEST(StiffCases, TheCubicMarchInEverySimdVariant) {
+    // The viewer's full quality (the cubic march) through the same stiff inputs, with the scalar
+    // march and each SIMD kernel the CPU runs: σ up to 1e6/mm reaches the capped target; black is
+    // exactly black and the peak within the margin; a 1×1×1 volume (no upper corner along any axis:
+    // the kernels' unpaired gathers and held fractions) integrates its chord; one-slice volumes and
+    // a volume of values up to ±1e12 (what a volume may hold) render finitely for every operator.
+    const cpu::SimdLevel saved = cpu::activeSimdLevel();
+    const auto p = test::profile();
+    RenderSettings cubic;
+    cubic.cubic_cells = true;
+    CpuRaycaster rc;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Scalar, cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        const std::string name = cpu::simdLevelName(level);
+        if (!cpu::simdLevelSupported(level)) {
+            std::cout << "[ NOT RUN  ] the " << name << " kernel: this CPU does not report it\n";
+            continue;
+        }
+        cpu::forceSimdLevel(level);
+        {
+            DerivedFields f(test::constantVolume(8, 8, 8, 1));
+            TransferFunction tf;
+            tf.level.points = {{1, 1e6}};
+            BindOptions o;
+            o.reference_mm = 1e-5;
+            const RenderTables t = bind(tf, p, Operator::Dvr, f, o);
+            const RenderResult r = rc.render(f, t, smallCamera(), cubic);
+            expectFinite(r, name + " sigma 1e6");
+            EXPECT_NEAR(jndTable().index(r.luminance.at(8, 8)) - t.jnd_min, t.level_max, 1e-3 + 0.02) << name;
+        }
+        {
+            const auto led = test::profile("hdr-led-8500");
+            DerivedFields f(test::constantVolume(6, 6, 6, 5));
+            for (Operator op : {Operator::Dvr, Operator::SumValue}) {
+                for (double target : {0.0, led.jndMax().value - led.jndMin().value}) {
+                    TransferFunction tf;
+                    tf.level.points = {{5, target}};
+                    BindOptions o;
+                    o.reference_mm = 1.0;
+                    const RenderTables t = bind(tf, led, op, f, o);
+                    const RenderResult r = rc.render(f, t, smallCamera(), cubic);
+                    expectFinite(r, name + " " + toString(op));
+                    const float c = r.luminance.at(8, 8);
+                    if (target == 0) EXPECT_EQ(c, static_cast<float>(led.minLuminance().cd_m2)) << name << " " << toString(op);
+                    else EXPECT_NEAR(jndTable().index(c) - t.jnd_min, t.level_max, 0.03) << name << " " << toString(op);
+                }
+            }
+        }
+        {
+            DerivedFields f1(test::constantVolume(1, 1, 1, 7, {2, 2, 2}));
+            TransferFunction tf;
+            tf.level.points = {{7, 500}};
+            BindOptions o;
+            o.reference_mm = 2.0;
+            const RenderTables t = bind(tf, p, Operator::SumValue, f1, o);
+            Camera cam = smallCamera(9);
+            cam.zoom = 1.8;
+            const RenderResult r = rc.render(f1, t, cam, cubic);
+            expectFinite(r, name + " 1x1x1");
+            EXPECT_NEAR(jndTable().index(r.luminance.at(4, 4)) - t.jnd_min, 500.0, 1e-3) << name;
+        }
+        for (const bool huge : {false, true}) {
+            auto v = huge ? test::constantVolume(10, 9, 8, 0) : test::constantVolume(12, 10, 1, 0, {0.5, 0.5, 3});
+            for (size_t i = 0; i < v->hu.size(); ++i) v->hu[i] = huge ? (i % 3 == 0 ? 1e12f : i % 3 == 1 ? -1e12f : 0.f) : float(i % 7);
+            DerivedFields fs(v);
+            for (const OperatorInfo& info : kOperators) {
+                const RenderTables ts = bind(linearRamp(fs, info.operand, p), p, info.op, fs);
+                for (double el : {0.0, 90.0, 33.0}) {
+                    Camera c = smallCamera(12);
+                    c.elevation_deg = el;
+                    expectFinite(rc.render(fs, ts, c, cubic), name + (huge ? " values ±1e12 " : " one slice ") + toString(info.op));
+                }
+            }
+        }
+    }
+    cpu::forceSimdLevel(saved);
 }
 
 TEST(StiffCases, AnisotropicSpacingUsesMillimetres) {
