@@ -1,6 +1,7 @@
 // Stiff and extreme cases: extinction up to 1e6/mm, targets at peak and at black, a display
-// spanning 1e-3 … 1e4 cd/m², degenerate volumes (1×1×1, one slice), anisotropic spacing, padding.
-// Everywhere: no NaN or Inf, errors bounded as stated per test.
+// spanning 1e-3 … 1e4 cd/m², degenerate volumes (1×1×1, one slice), values of ±1e12, anisotropic
+// spacing, padding. Everywhere: no NaN or Inf, errors bounded as stated per test; the first ones
+// also through the cubic march in every SIMD variant the CPU runs.
 #include "hdr/perception/gsdf.h"
 #include "hdr/perception/jnd_error.h"
 #include "render/analytic_scenes.h"
@@ -32,6 +33,44 @@ void expectFinite(const RenderResult& r, const std::string& what) {
     }
 }
 
+// `check(name, settings)` for `base` and for the cubic march (the viewer's full quality) with the
+// scalar march and each SIMD kernel the CPU runs (the others printed as not run); the level renders
+// used before is restored.
+template <class Check>
+void forEachMarch(const RenderSettings& base, Check&& check) {
+    check(std::string("steps"), base);
+    const cpu::SimdLevel saved = cpu::activeSimdLevel();
+    RenderSettings cubic = base;
+    cubic.cubic_cells = true;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Scalar, cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        const std::string name = std::string("cubic ") + cpu::simdLevelName(level);
+        if (!cpu::simdLevelSupported(level)) {
+            std::cout << "[ NOT RUN  ] " << name << ": this CPU does not report it\n";
+            continue;
+        }
+        cpu::forceSimdLevel(level);
+        check(name, cubic);
+    }
+    cpu::forceSimdLevel(saved);
+}
+
+// Every operator, with its JND-linear ramp, edge-on, face-on and oblique, by every march: finite.
+void expectEveryOperatorFinite(const std::shared_ptr<Volume>& v, const std::string& what) {
+    const auto p = test::profile();
+    DerivedFields fs(v);
+    CpuRaycaster rc;
+    for (const OperatorInfo& info : kOperators) {
+        const RenderTables ts = bind(linearRamp(fs, info.operand, p), p, info.op, fs);
+        forEachMarch({}, [&](const std::string& march, const RenderSettings& s) {
+            for (double el : {0.0, 90.0, 33.0}) {
+                Camera c = smallCamera(12);
+                c.elevation_deg = el;
+                expectFinite(rc.render(fs, ts, c, s), what + " " + toString(info.op) + ", " + march);
+            }
+        });
+    }
+}
+
 TEST(StiffCases, ExtinctionUpToOneMillionPerMm) {
     // D_ref = 1e-5 mm sends the top level to σ ≈ 1e6/mm; steps of 0.5 mm then have σ·Δs ≈ 5e5. The image
     // must be finite and, through a constant volume, reach the capped target: within 1e-3 JND (the peak
@@ -47,12 +86,14 @@ TEST(StiffCases, ExtinctionUpToOneMillionPerMm) {
     EXPECT_LT(t.sigma_cap, 1e7);
     CpuRaycaster rc;
     for (bool pre : {false, true}) {
-        RenderSettings s;
-        s.preintegrate = pre;
-        const RenderResult r = rc.render(f, t, smallCamera(), s);
-        expectFinite(r, "sigma 1e6");
-        const float centre = r.luminance.at(8, 8);
-        EXPECT_NEAR(jndTable().index(centre) - t.jnd_min, t.level_max, 1e-3 + 0.02);
+        RenderSettings base;
+        base.preintegrate = pre;
+        forEachMarch(base, [&](const std::string& march, const RenderSettings& s) {
+            const RenderResult r = rc.render(f, t, smallCamera(), s);
+            expectFinite(r, "sigma 1e6, " + march);
+            const float centre = r.luminance.at(8, 8);
+            EXPECT_NEAR(jndTable().index(centre) - t.jnd_min, t.level_max, 1e-3 + 0.02) << march;
+        });
     }
 }
 
@@ -68,15 +109,18 @@ TEST(StiffCases, TargetsExactlyAtPeakAndAtBlack) {
             BindOptions o;
             o.reference_mm = 1.0;  // thinner than the volume: the sum clips, and counts it
             const RenderTables t = bind(tf, p, op, f, o);
-            const RenderResult r = rc.render(f, t, smallCamera(), {});
-            expectFinite(r, toString(op));
-            const float c = r.luminance.at(8, 8);
-            if (level == 0) {
-                EXPECT_EQ(c, static_cast<float>(p.minLuminance().cd_m2)) << toString(op);
-            } else {
-                EXPECT_NEAR(jndTable().index(c) - t.jnd_min, t.level_max, 0.03) << toString(op);
-                EXPECT_LE(c, p.maxLuminance().cd_m2 * (1 + 1e-6)) << toString(op);
-            }
+            forEachMarch({}, [&](const std::string& march, const RenderSettings& s) {
+                const std::string what = std::string(toString(op)) + ", " + march;
+                const RenderResult r = rc.render(f, t, smallCamera(), s);
+                expectFinite(r, what);
+                const float c = r.luminance.at(8, 8);
+                if (level == 0) {
+                    EXPECT_EQ(c, static_cast<float>(p.minLuminance().cd_m2)) << what;
+                } else {
+                    EXPECT_NEAR(jndTable().index(c) - t.jnd_min, t.level_max, 0.03) << what;
+                    EXPECT_LE(c, p.maxLuminance().cd_m2 * (1 + 1e-6)) << what;
+                }
+            });
         }
     }
 }
@@ -117,100 +161,24 @@ TEST(StiffCases, OneVoxelAndOneSliceVolumes) {
     Camera cam = smallCamera(9);
     cam.zoom = 1.8;
     CpuRaycaster rc;
-    const RenderResult r = rc.render(f1, t, cam, {});
-    expectFinite(r, "1x1x1");
-    EXPECT_NEAR(jndTable().index(r.luminance.at(4, 4)) - t.jnd_min, 500.0, 1e-3);
+    // (In the cubic march's kernels: no upper corner along any axis, unpaired gathers, held fractions.)
+    forEachMarch({}, [&](const std::string& march, const RenderSettings& s) {
+        const RenderResult r = rc.render(f1, t, cam, s);
+        expectFinite(r, "1x1x1, " + march);
+        EXPECT_NEAR(jndTable().index(r.luminance.at(4, 4)) - t.jnd_min, 500.0, 1e-3) << march;
+    });
 
     auto slice = test::constantVolume(12, 10, 1, 0, {0.5, 0.5, 3});
     for (size_t i = 0; i < slice->hu.size(); ++i) slice->hu[i] = float(i % 7);
-    DerivedFields fs(slice);
-    for (const OperatorInfo& info : kOperators) {
-        const Operator op = info.op;
-        const Operand operand = info.operand;
-        const RenderTables ts = bind(linearRamp(fs, operand, p), p, op, fs);
-        for (double el : {0.0, 90.0}) {
-            Camera c = smallCamera(12);
-            c.elevation_deg = el;  // edge-on and face-on
-            expectFinite(rc.render(fs, ts, c, {}), std::string("one slice ") + toString(op));
-        }
-    }
+    expectEveryOperatorFinite(slice, "one slice");
 }
 
-TEST(StiffCases, TheCubicMarchInEverySimdVariant) {
-    // The viewer's full quality (the cubic march) through the same stiff inputs, with the scalar
-    // march and each SIMD kernel the CPU runs: σ up to 1e6/mm reaches the capped target; black is
-    // exactly black and the peak within the margin; a 1×1×1 volume (no upper corner along any axis:
-    // the kernels' unpaired gathers and held fractions) integrates its chord; one-slice volumes and
-    // a volume of values up to ±1e12 (what a volume may hold) render finitely for every operator.
-    const cpu::SimdLevel saved = cpu::activeSimdLevel();
-    const auto p = test::profile();
-    RenderSettings cubic;
-    cubic.cubic_cells = true;
-    CpuRaycaster rc;
-    for (cpu::SimdLevel level : {cpu::SimdLevel::Scalar, cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
-        const std::string name = cpu::simdLevelName(level);
-        if (!cpu::simdLevelSupported(level)) {
-            std::cout << "[ NOT RUN  ] the " << name << " kernel: this CPU does not report it\n";
-            continue;
-        }
-        cpu::forceSimdLevel(level);
-        {
-            DerivedFields f(test::constantVolume(8, 8, 8, 1));
-            TransferFunction tf;
-            tf.level.points = {{1, 1e6}};
-            BindOptions o;
-            o.reference_mm = 1e-5;
-            const RenderTables t = bind(tf, p, Operator::Dvr, f, o);
-            const RenderResult r = rc.render(f, t, smallCamera(), cubic);
-            expectFinite(r, name + " sigma 1e6");
-            EXPECT_NEAR(jndTable().index(r.luminance.at(8, 8)) - t.jnd_min, t.level_max, 1e-3 + 0.02) << name;
-        }
-        {
-            const auto led = test::profile("hdr-led-8500");
-            DerivedFields f(test::constantVolume(6, 6, 6, 5));
-            for (Operator op : {Operator::Dvr, Operator::SumValue}) {
-                for (double target : {0.0, led.jndMax().value - led.jndMin().value}) {
-                    TransferFunction tf;
-                    tf.level.points = {{5, target}};
-                    BindOptions o;
-                    o.reference_mm = 1.0;
-                    const RenderTables t = bind(tf, led, op, f, o);
-                    const RenderResult r = rc.render(f, t, smallCamera(), cubic);
-                    expectFinite(r, name + " " + toString(op));
-                    const float c = r.luminance.at(8, 8);
-                    if (target == 0) EXPECT_EQ(c, static_cast<float>(led.minLuminance().cd_m2)) << name << " " << toString(op);
-                    else EXPECT_NEAR(jndTable().index(c) - t.jnd_min, t.level_max, 0.03) << name << " " << toString(op);
-                }
-            }
-        }
-        {
-            DerivedFields f1(test::constantVolume(1, 1, 1, 7, {2, 2, 2}));
-            TransferFunction tf;
-            tf.level.points = {{7, 500}};
-            BindOptions o;
-            o.reference_mm = 2.0;
-            const RenderTables t = bind(tf, p, Operator::SumValue, f1, o);
-            Camera cam = smallCamera(9);
-            cam.zoom = 1.8;
-            const RenderResult r = rc.render(f1, t, cam, cubic);
-            expectFinite(r, name + " 1x1x1");
-            EXPECT_NEAR(jndTable().index(r.luminance.at(4, 4)) - t.jnd_min, 500.0, 1e-3) << name;
-        }
-        for (const bool huge : {false, true}) {
-            auto v = huge ? test::constantVolume(10, 9, 8, 0) : test::constantVolume(12, 10, 1, 0, {0.5, 0.5, 3});
-            for (size_t i = 0; i < v->hu.size(); ++i) v->hu[i] = huge ? (i % 3 == 0 ? 1e12f : i % 3 == 1 ? -1e12f : 0.f) : float(i % 7);
-            DerivedFields fs(v);
-            for (const OperatorInfo& info : kOperators) {
-                const RenderTables ts = bind(linearRamp(fs, info.operand, p), p, info.op, fs);
-                for (double el : {0.0, 90.0, 33.0}) {
-                    Camera c = smallCamera(12);
-                    c.elevation_deg = el;
-                    expectFinite(rc.render(fs, ts, c, cubic), name + (huge ? " values ±1e12 " : " one slice ") + toString(info.op));
-                }
-            }
-        }
-    }
-    cpu::forceSimdLevel(saved);
+TEST(StiffCases, ValuesAtTheLimitAVolumeMayHold) {
+    // Neighbouring voxels of +1e12, −1e12 and 0 (what a volume may hold): every operator renders
+    // finitely, steps and the cubic march alike.
+    auto v = test::constantVolume(10, 9, 8, 0);
+    for (size_t i = 0; i < v->hu.size(); ++i) v->hu[i] = i % 3 == 0 ? 1e12f : i % 3 == 1 ? -1e12f : 0.f;
+    expectEveryOperatorFinite(v, "values of ±1e12");
 }
 
 TEST(StiffCases, AnisotropicSpacingUsesMillimetres) {
