@@ -1,8 +1,8 @@
 #pragma once
 // The cubic march's DVR and sums in batches: the walk (march_cubic.h) gathers the voxel cells of one
 // ray, a kernel integrates them side by side in SIMD lanes, one cell per lane — corners gathered,
-// cubic built, sub-pieces pre-integrated as the scalar march does (the lanes of a cell with fewer
-// sub-pieces than its neighbours idle). Variants built for AVX2 and AVX-512 in translation units of
+// cubic built, sub-pieces pre-integrated as the scalar march does (AVX-512: the inner points of
+// cells of several sub-pieces in lanes that refill from a queue; AVX2: in lockstep). Variants built for AVX2 and AVX-512 in translation units of
 // their own (cubic_batch_avx2.cpp, cubic_batch_avx512.cpp) and picked at start-up by what the CPU
 // supports; the scalar march stays the reference each is tested against. This header declares
 // plain data only (no default member initializers either: they make constructors): it is read by

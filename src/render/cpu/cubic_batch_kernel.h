@@ -107,7 +107,6 @@ struct CubicBatchKernelOf {
         double xs[kCubicBatch + 8], Fs[kCubicBatch + 8], qs[kCubicBatch + 8], gs[kCubicBatch + 8];
         double xe[kCubicBatch + 8], Fe[kCubicBatch + 8], qe[kCubicBatch + 8], ge[kCubicBatch + 8];
     };
-    static inline void push(double* p, M m, D x) { V::compressStore(p, m, x); }
     // The queued cells' inner points with no lane idle but at the end: a lane takes the next cell as
     // soon as its own is done. Each round a lane evaluates its cell's next inner point and integrates
     // the sub-piece it closes, and at the last inner point the final sub-piece to the cell's end too.
@@ -209,20 +208,20 @@ struct CubicBatchKernelOf {
                 const M single = V::andMask(act, V::eq(nSub, one)), multi = V::andMask(act, V::gt(nSub, one));
                 total = V::add(total, subPiece(t, single, ps, pe, L, zero, k2, k3));
                 if (!V::any(multi)) continue;
-                push(Q.k0 + queued, multi, k0);
-                push(Q.k1 + queued, multi, k1);
-                push(Q.k2 + queued, multi, k2);
-                push(Q.k3 + queued, multi, k3);
-                push(Q.ds + queued, multi, ds);
-                push(Q.n + queued, multi, nSub);
-                push(Q.xs + queued, multi, ps.x);
-                push(Q.Fs + queued, multi, ps.F);
-                push(Q.qs + queued, multi, ps.q);
-                push(Q.gs + queued, multi, ps.slope);
-                push(Q.xe + queued, multi, pe.x);
-                push(Q.Fe + queued, multi, pe.F);
-                push(Q.qe + queued, multi, pe.q);
-                push(Q.ge + queued, multi, pe.slope);
+                V::compressStore(Q.k0 + queued, multi, k0);
+                V::compressStore(Q.k1 + queued, multi, k1);
+                V::compressStore(Q.k2 + queued, multi, k2);
+                V::compressStore(Q.k3 + queued, multi, k3);
+                V::compressStore(Q.ds + queued, multi, ds);
+                V::compressStore(Q.n + queued, multi, nSub);
+                V::compressStore(Q.xs + queued, multi, ps.x);
+                V::compressStore(Q.Fs + queued, multi, ps.F);
+                V::compressStore(Q.qs + queued, multi, ps.q);
+                V::compressStore(Q.gs + queued, multi, ps.slope);
+                V::compressStore(Q.xe + queued, multi, pe.x);
+                V::compressStore(Q.Fe + queued, multi, pe.F);
+                V::compressStore(Q.qe + queued, multi, pe.q);
+                V::compressStore(Q.ge + queued, multi, pe.slope);
                 queued += V::count(multi);
                 continue;
             } else {

@@ -80,9 +80,11 @@ struct CellCorners {
 // The voxel cells a ray crosses over [ta, tb), in order. Along each axis the cells are those between
 // the planes through voxel centres, plus the half-voxel margins at the volume's faces (where
 // clamp-to-edge holds the coordinate at the first or last centre: the fraction is then constant).
-// `visit(p, t, L, fractions)` gets the cell's lower corner p, the piece's start t and length L, and
-// a callable `fractions(f0, fs)` that gives the cell fractions at t and their change per mm (asked
-// only for the cells the visitor evaluates); returning true stops the walk.
+// `visit(p, t, L, fractions, cellIndex)` gets the cell's lower corner p, the piece's start t and
+// length L, a callable `fractions(f0, fs)` that gives the cell fractions at t and their change per
+// mm (asked only for the cells the visitor evaluates), and one `cellIndex(ix, iy, iz)` that gives
+// the cell's index per axis (−1 and n − 1: the margins; for the batched kernels, which work the
+// fractions out themselves); returning true stops the walk.
 template <class Visit>
 HDRVR_HOT_INLINE bool walkVoxelCells(const Grid& g, const Vec3& o, const Vec3& dv, double ta, double tb, Visit&& visit) {
     const double inf = std::numeric_limits<double>::infinity();
