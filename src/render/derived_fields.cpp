@@ -221,7 +221,7 @@ const CellMaxBytes& DerivedFields::cellMaxBytes(Operand o) const {
     // Rounding up by one extra step keeps the bound above the float maximum whatever the rounding of
     // the quotient.
     cm->step = lo == f.data.end() || !(*hi > *lo) ? 1.0f : float((double(*hi) - *lo) / 254.0);
-    cm->q.assign(f.data.size(), 0);
+    cm->q.assign(f.data.size() + 3, 0);
     const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
     parallelFor(0, nz, [&](std::ptrdiff_t k0, std::ptrdiff_t k1) {
         for (int k = int(k0); k < int(k1); ++k)

@@ -56,10 +56,11 @@ struct MacroCells {
 // the volume's voxels are; along an axis of one voxel, or at the last voxel, the cell is the
 // clamped one trilinear sampling reads), an upper bound of its corners' maximum in one byte:
 // value ≤ lo + q·step. A quarter of the float field's memory and bandwidth, for marches that test
-// cells one by one (the cubic march's max).
+// cells one by one (the cubic march: max against its bound, DVR and sums against the TF's first
+// non-zero node).
 struct CellMaxBytes {
     float lo = 0, step = 1;
-    std::vector<std::uint8_t> q;
+    std::vector<std::uint8_t> q;  // per voxel, then 3 spare bytes (0): a SIMD gather reads 4 bytes at any cell
     // The largest byte whose bound is ≤ `bound` (−1: none): a cell with q ≤ it cannot exceed `bound`.
     int below(float bound) const {
         if (!(bound >= lo)) return -1;

@@ -80,13 +80,16 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     // DVR and sums: the batched SIMD march where the CPU has it and the operand's offsets fit its
     // 32-bit indices.
     if (S.cubic && !isMax && t.quantity_integral.F.size() >= 2 && fields.volume().voxelCount() + g.oz + g.oy + g.ox < (size_t(1) << 31)) {
-        S.cubicKernel = cpu::cubicBatchKernel(cpu::activeSimdLevel());
+        S.cubicWalk = cpu::cubicWalkKernel(cpu::activeSimdLevel());
         const IntegralTable& Q = t.quantity_integral;
         cpu::CubicBatchTables& b = S.cubicTables;
         b.d = g.d;
         b.ox = std::int32_t(g.ox);
         b.oy = std::int32_t(g.oy);
         b.oz = std::int32_t(g.oz);
+        b.stride[0] = 1;
+        b.stride[1] = std::int32_t(g.sy);
+        b.stride[2] = std::int32_t(g.sz);
         for (int d = 0; d < 3; ++d) {
             b.nTop[d] = vol.dims[d] - 1;
             b.base[d] = std::max(0, vol.dims[d] - 2);
@@ -132,6 +135,13 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         if (b == q.y.size()) S.nonzeroHi = std::numeric_limits<float>::infinity();
         S.cubicTables.nzLo = S.nonzeroLo;
         S.cubicTables.nzHi = S.nonzeroHi;
+    }
+    if (S.cubicWalk.cells) {
+        // A cell whose byte is below the bound's of nzLo has every corner at least a byte's step
+        // below it. (Not for the scalar march: it reads the corners anyway.)
+        const CellMaxBytes& cmb = fields.cellMaxBytes(t.operand);
+        S.cubicTables.cellMax = cmb.q.data();
+        S.cubicTables.cellMaxNeeded = S.nonzeroLo == -std::numeric_limits<float>::infinity() ? 0 : std::max(0, cmb.below(S.nonzeroLo));
     }
     const int W = camera.width, H = camera.height;
     RenderResult out = blankResult(W, H, t, S.h);

@@ -75,4 +75,16 @@ CubicBatchKernel cubicBatchKernel(SimdLevel level) {
     return nullptr;
 }
 
+CubicWalkKernel cubicWalkKernel(SimdLevel level) {
+#if HDRVR_X86_SIMD
+    switch (level) {
+        case SimdLevel::Scalar: return {nullptr, nullptr};
+        case SimdLevel::Avx2: return {&cubicCellsAvx2, &cubicFinishAvx2};
+        case SimdLevel::Avx512: return {&cubicCellsAvx512, &cubicFinishAvx512};
+    }
+#endif
+    (void)level;
+    return {nullptr, nullptr};
+}
+
 }  // namespace hdrvr::cpu

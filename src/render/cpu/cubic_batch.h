@@ -1,13 +1,16 @@
 #pragma once
-// The cubic march's DVR and sums in batches: the walk (march_cubic.h) gathers the voxel cells of one
-// ray, a kernel integrates them side by side in SIMD lanes, one cell per lane — corners gathered,
-// cubic built, sub-pieces pre-integrated as the scalar march does (AVX-512: the inner points of
-// cells of several sub-pieces in lanes that refill from a queue; AVX2: in lockstep). Variants built for AVX2 and AVX-512 in translation units of
-// their own (cubic_batch_avx2.cpp, cubic_batch_avx512.cpp) and picked at start-up by what the CPU
-// supports; the scalar march stays the reference each is tested against. This header declares
-// plain data only (no default member initializers either: they make constructors): it is read by
-// code built for three instruction sets, and an inline function here could be emitted for one and
-// linked into the others.
+// The cubic march's DVR and sums in SIMD: per run of voxel cells the macro walk finds on a ray
+// (march_cubic.h), a walk lists the run's cells several at a time — each axis's plane crossings side
+// by side, in no particular order (the cells' integrals are added), those below the TF's first
+// non-zero node left out by their byte — and a kernel integrates each batch of them, one cell per
+// lane: corners read, cubic built, sub-pieces pre-integrated as the scalar march does (AVX-512: the
+// inner points of cells of several sub-pieces in lanes that refill from a queue; AVX2: in
+// lockstep). Variants built for AVX2 and AVX-512 in translation units of their own
+// (cubic_batch_avx2.cpp, cubic_batch_avx512.cpp) and picked at start-up by what the CPU supports;
+// the scalar march stays the reference each is tested against. This header declares plain data only
+// (no default member initializers either: they make constructors): it is read by code built for
+// three instruction sets, and an inline function here could be emitted for one and linked into the
+// others.
 #include <cstdint>
 
 namespace hdrvr::cpu {
@@ -33,6 +36,12 @@ struct CubicBatchTables {
     double x0, dx, invDx, lastNode;  // lastNode = nodes − 1
     double xLast;                    // x0 + dx · lastNode
     double F0, q0, FLast, qLast;     // the first and last nodes' F and q
+    std::int32_t stride[3];          // per axis the distance between neighbouring voxels (1, nx, nx·ny)
+    // Per voxel cell an upper bound of its corners in one byte (CellMaxBytes, whose 3 spare bytes
+    // at the end let a 4-byte read start at any cell); a cell whose byte is below `cellMaxNeeded`
+    // lies below nzLo: the walk leaves it out before any corner is read.
+    const std::uint8_t* cellMax;
+    std::int32_t cellMaxNeeded;
 };
 
 // The ray in voxel coordinates: o + t·dv, t in mm.
@@ -59,6 +68,25 @@ struct CubicBatchResult {
 // march's (its DVR tolerance at the batch's first cell).
 using CubicBatchKernel = CubicBatchResult (*)(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol);
 
+// One ray's batched march so far: what its batches integrated, and how the next are integrated.
+struct CubicMarch {
+    double acc;            // Σ of the integrals (DVR: optical depth; sum: line integral)
+    std::uint64_t cells;   // cells with something to integrate
+    double tol;            // the sub-piece tolerance (DVR: in front of any optical depth)
+    double tauStop;        // DVR: the march stops once acc exceeds it (∞: never)
+    int dvr;               // 1: the tolerance grows with the optical depth in front, as the scalar march's
+};
+// The voxel cells the ray crosses over [ta, tb) — walkVoxelCells's (march_cubic.h), in SIMD and in no
+// particular order (DVR and the sums add the cells' integrals: the order does not matter) — appended
+// to b, each batch integrated into m once it is full; true once DVR's optical depth passes tauStop.
+using CubicRunCells = bool (*)(const CubicBatchTables& t, const CubicRay& r, double ta, double tb, CubicBatch& b, CubicMarch& m);
+// The cells left in b, integrated into m.
+using CubicFinishCells = void (*)(const CubicBatchTables& t, const CubicRay& r, CubicBatch& b, CubicMarch& m);
+struct CubicWalkKernel {
+    CubicRunCells cells;
+    CubicFinishCells finish;
+};
+
 enum class SimdLevel { Scalar = 0, Avx2 = 1, Avx512 = 2 };
 
 // Whether this CPU (and build) can run `level`'s kernel.
@@ -70,11 +98,16 @@ SimdLevel activeSimdLevel();
 // supported). Not for use while a render runs.
 void forceSimdLevel(SimdLevel level);
 const char* simdLevelName(SimdLevel level);
-// The kernel of `level`; null for Scalar (the scalar march is not batched).
+// The kernels of `level`; null for Scalar (the scalar march is not batched).
 CubicBatchKernel cubicBatchKernel(SimdLevel level);
+CubicWalkKernel cubicWalkKernel(SimdLevel level);
 
 // Defined in the variants' translation units.
 CubicBatchResult cubicBatchAvx2(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol);
 CubicBatchResult cubicBatchAvx512(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tol);
+bool cubicCellsAvx2(const CubicBatchTables& t, const CubicRay& r, double ta, double tb, CubicBatch& b, CubicMarch& m);
+bool cubicCellsAvx512(const CubicBatchTables& t, const CubicRay& r, double ta, double tb, CubicBatch& b, CubicMarch& m);
+void cubicFinishAvx2(const CubicBatchTables& t, const CubicRay& r, CubicBatch& b, CubicMarch& m);
+void cubicFinishAvx512(const CubicBatchTables& t, const CubicRay& r, CubicBatch& b, CubicMarch& m);
 
 }  // namespace hdrvr::cpu

@@ -1,11 +1,12 @@
 #pragma once
-// The batched cubic march's kernel, written once over a SIMD vocabulary V (lanes of doubles D, of
+// The batched cubic march's walk and kernel, written once over a SIMD vocabulary V (lanes of doubles D, of
 // 32-bit indices I, lane masks M), and included only by the translation units that define a V for
 // their instruction set (cubic_batch_avx2.cpp, cubic_batch_avx512.cpp), each in an anonymous
 // namespace: every instantiation then has internal linkage, and no code built for one instruction
 // set can be linked into another's place. Nothing from the standard library is used here for the
 // same reason. Per lane it does what the scalar march does per cell (march_cubic.h: CellCorners,
-// CellCubic::along, chordDeviation, the sub-piece loop, IntegralTable::at and ::mean).
+// CellCubic::along, chordDeviation, the sub-piece loop, IntegralTable::at and ::mean), and its
+// walk lists the cells walkVoxelCells visits.
 #include "render/cpu/cubic_batch.h"
 
 namespace hdrvr::cpu::simd {
@@ -28,9 +29,8 @@ struct CubicBatchKernelOf {
         const D uc = V::min(V::max(u, V::set1(0)), V::set1(t.lastNode - 1));
         const I i = V::toIndex(uc);
         const D f = V::sub(u, V::toDouble(i));
-        const D Fi = V::gatherF(t.F, i);
-        D qi, qi1;
-        V::gatherPairs(t.qPairs, V::twice(i), qi, qi1);
+        D Fi, qi, qi1;
+        V::nodesAt(t.F, t.qPairs, i, Fi, qi, qi1);
         const D dq = V::sub(qi1, qi);
         const D inside = V::add(Fi, V::mul(V::set1(t.dx), V::add(V::mul(qi, f), V::mul(V::mul(dq, V::mul(f, f)), V::set1(0.5)))));
         const D below = V::add(V::set1(t.F0), V::mul(V::sub(x, V::set1(t.x0)), V::set1(t.q0)));
@@ -162,10 +162,10 @@ struct CubicBatchKernelOf {
             const I pz = V::addIndex(p, t.oz);
             D a0, a1, a2, a3, a4, a5, a6, a7;
             if (t.ox == 1) {  // each corner with its neighbour along x in one 8-byte read
-                V::gatherPairs(t.d, p, a0, a1);
-                V::gatherPairs(t.d, V::addIndex(p, t.oy), a2, a3);
-                V::gatherPairs(t.d, pz, a4, a5);
-                V::gatherPairs(t.d, V::addIndex(pz, t.oy), a6, a7);
+                V::pairsAt(t.d, b.off + c, 0, a0, a1);
+                V::pairsAt(t.d, b.off + c, t.oy, a2, a3);
+                V::pairsAt(t.d, b.off + c, t.oz, a4, a5);
+                V::pairsAt(t.d, b.off + c, t.oz + t.oy, a6, a7);
             } else {
                 a0 = V::gatherQ(t.d, p), a1 = V::gatherQ(t.d, V::addIndex(p, t.ox));
                 a2 = V::gatherQ(t.d, V::addIndex(p, t.oy)), a3 = V::gatherQ(t.d, V::addIndex(p, t.oy + t.ox));
@@ -231,6 +231,137 @@ struct CubicBatchKernelOf {
         if constexpr (V::kCompress) total = V::add(total, subPiecesRefilled(t, Q, queued));
         out.integral = V::hsum(total);
         return out;
+    }
+
+    // The batch's cells integrated into m (with DVR's tolerance for the optical depth in front of
+    // them: never looser than the scalar march's), and the batch emptied; true once DVR's optical
+    // depth passes tauStop.
+    static bool integrate(const CubicBatchTables& t, const CubicRay& r, CubicBatch& b, CubicMarch& m) {
+        // (The lanes past n in the last lane group read these: cells of no length.)
+        for (int i = b.n; i < (b.n + V::N - 1) / V::N * V::N && i < kCubicBatch; ++i) {
+            b.off[i] = b.ix[i] = b.iy[i] = b.iz[i] = 0;
+            b.t[i] = b.L[i] = 0;
+        }
+        const double tol = m.dvr ? m.tol * (1 + m.acc * (1 + 0.5 * m.acc)) : m.tol;
+        const CubicBatchResult got = run(t, r, b, tol);
+        b.n = 0;
+        m.acc += got.integral;
+        m.cells += got.cells;
+        return m.dvr && m.acc > m.tauStop;
+    }
+
+    // The planes one axis's cells are bounded by, along one run [ta, tb) of the ray: the run starts
+    // in cell ic, and crosses the planes at t = tn + k·ts, k = 0 … n − 1 (one more cell along dir
+    // each); none where the axis has one voxel or the ray runs parallel to its planes.
+    struct Planes {
+        double tn, ts, perMm;  // perMm = 1 / ts
+        int ic, dir, n;
+    };
+    // Of the crossings of p, how many come before t — the ray crosses the planes in the order of t, and
+    // of the axis where two fall together (x, y, z: as walkVoxelCells does), `earlier` saying whether
+    // p's axis comes before the one t crosses — and the next crossing of p after them (tb if none).
+    // Every crossing is worked out as fma(k, ts, tn) wherever it is needed, so each comparison here
+    // sees the same double as the cells that start there: the cells tile the run exactly.
+    static inline void crossedBefore(const Planes& p, bool earlier, D t, double tb, D& count, D& next) {
+        const D n = V::set1(double(p.n)), tn = V::set1(p.tn), ts = V::set1(p.ts), zero = V::set1(0), one = V::set1(1);
+        const auto before = [&](D x) { return earlier ? V::le(x, t) : V::lt(x, t); };
+        // (Rounding puts the estimate at most one off either way.)
+        D c = V::min(V::max(V::add(V::floor(V::mul(V::sub(t, tn), V::set1(p.perMm))), one), zero), n);
+        const D back = V::max(V::sub(c, one), zero);
+        c = V::blend(V::andMask(V::gt(c, zero), V::notMask(before(V::fma(back, ts, tn)))), c, back);
+        const D on = V::min(c, V::sub(n, one));
+        c = V::blend(V::andMask(V::lt(c, n), before(V::fma(on, ts, tn))), c, V::add(c, one));
+        count = c;
+        next = V::blend(V::lt(c, n), V::set1(tb), V::fma(V::min(c, V::sub(n, one)), ts, tn));
+    }
+
+    // The voxel cells of [ta, tb) into the batch (integrated whenever it cannot take another lane
+    // group): the cell the run starts in, then those that start at each axis's crossings, V::N at a
+    // time. A cell's indices are the run's first plus one per crossing before its start, its corner
+    // base clamped to the voxels as walkVoxelCells's, its length up to the first crossing after its
+    // start (or tb).
+    static bool cells(const CubicBatchTables& t, const CubicRay& r, double ta, double tb, CubicBatch& b, CubicMarch& m) {
+        if (!(tb > ta)) return false;
+        Planes pl[3];
+        const double tm = ta + 1e-9 * (tb - ta);  // (the cell the run starts in, not the one it ends at)
+        for (int d = 0; d < 3; ++d) {
+            Planes& p = pl[d];
+            const double x = __builtin_floor(r.o[d] + tm * r.dv[d]);
+            p.ic = x < -1 ? -1 : (x > t.nTop[d] ? t.nTop[d] : int(x));
+            p.dir = 0;
+            p.n = 0;
+            p.tn = p.ts = p.perMm = 0;
+            const double dv = r.dv[d];
+            if (t.nTop[d] == 0 || !(dv > 1e-300 || dv < -1e-300)) continue;
+            p.dir = dv > 0 ? 1 : -1;
+            p.perMm = dv > 0 ? dv : -dv;
+            p.ts = 1.0 / p.perMm;
+            p.tn = ((p.dir > 0 ? p.ic + 1 : p.ic) - r.o[d]) / dv;
+            // The planes through the voxel centres 0 … n − 1 the run can cross, those before tb.
+            const int most = p.dir > 0 ? t.nTop[d] - p.ic : p.ic + 1;
+            const double est = (tb - p.tn) / p.ts;
+            int k = !(est > 0) ? 0 : (est >= most ? most : int(est));
+            while (k > 0 && !(__builtin_fma(k - 1, p.ts, p.tn) < tb)) --k;
+            while (k < most && __builtin_fma(k, p.ts, p.tn) < tb) ++k;
+            p.n = k;
+        }
+        const auto offsetOf = [&](const double i[3]) {
+            std::int32_t off = 0;
+            for (int d = 0; d < 3; ++d) off += std::int32_t(i[d] < 0 ? 0 : (i[d] > t.base[d] ? t.base[d] : i[d])) * t.stride[d];
+            return off;
+        };
+        // The cell the run starts in.
+        if (b.n + 1 > kCubicBatch && integrate(t, r, b, m)) return true;
+        if (const double i0[3] = {double(pl[0].ic), double(pl[1].ic), double(pl[2].ic)}; t.cellMax[offsetOf(i0)] >= t.cellMaxNeeded) {
+            double end = tb;
+            for (int d = 0; d < 3; ++d)
+                if (pl[d].n > 0 && pl[d].tn < end) end = pl[d].tn;
+            const int c = b.n++;
+            b.off[c] = offsetOf(i0);
+            b.t[c] = ta;
+            b.L[c] = end > ta ? end - ta : 0;
+            b.ix[c] = pl[0].ic;
+            b.iy[c] = pl[1].ic;
+            b.iz[c] = pl[2].ic;
+        }
+        const D iota = V::iota(), vta = V::set1(ta), zero = V::set1(0);
+        for (int a = 0; a < 3; ++a) {
+            const Planes& pa = pl[a];
+            for (int k0 = 0; k0 < pa.n; k0 += V::N) {
+                if (b.n + V::N > kCubicBatch && integrate(t, r, b, m)) return true;
+                const D k = V::add(V::set1(double(k0)), iota), k1 = V::add(k, V::set1(1));
+                const D ts = V::set1(pa.ts), tn = V::set1(pa.tn), na = V::set1(double(pa.n));
+                const D start = V::fma(k, ts, tn);
+                D end = V::blend(V::lt(k1, na), V::set1(tb), V::fma(V::min(k1, V::sub(na, V::set1(1))), ts, tn));
+                D idx[3], off = zero;
+                for (int d = 0; d < 3; ++d) {
+                    D count = k1;
+                    if (d != a) {
+                        count = zero;
+                        if (pl[d].n > 0) {
+                            D next;
+                            crossedBefore(pl[d], d < a, start, tb, count, next);
+                            end = V::min(end, next);
+                        }
+                    }
+                    idx[d] = V::add(V::set1(double(pl[d].ic)), V::mul(V::set1(double(pl[d].dir)), count));
+                    const D corner = V::min(V::max(idx[d], zero), V::set1(double(t.base[d])));
+                    off = V::fma(corner, V::set1(double(t.stride[d])), off);
+                }
+                // Only the cells that can add something, side by side.
+                const I offI = V::toIndex(off);
+                const M keep = V::andMask(V::firstLanes(pa.n - k0), V::bytesAtLeast(t.cellMax, offI, t.cellMaxNeeded));
+                const D s = V::max(start, vta);
+                V::store(b.t + b.n, V::compress(keep, s));
+                V::store(b.L + b.n, V::compress(keep, V::max(V::sub(V::min(end, V::set1(tb)), s), zero)));
+                V::storeIndex(b.off + b.n, V::compressIndex(keep, offI));
+                V::storeIndex(b.ix + b.n, V::compressIndex(keep, V::toIndex(idx[0])));
+                V::storeIndex(b.iy + b.n, V::compressIndex(keep, V::toIndex(idx[1])));
+                V::storeIndex(b.iz + b.n, V::compressIndex(keep, V::toIndex(idx[2])));
+                b.n += V::count(keep);
+            }
+        }
+        return false;
     }
 };
 

@@ -83,8 +83,8 @@ struct CellCorners {
 // `visit(p, t, L, fractions, cellIndex)` gets the cell's lower corner p, the piece's start t and
 // length L, a callable `fractions(f0, fs)` that gives the cell fractions at t and their change per
 // mm (asked only for the cells the visitor evaluates), and one `cellIndex(ix, iy, iz)` that gives
-// the cell's index per axis (−1 and n − 1: the margins; for the batched kernels, which work the
-// fractions out themselves); returning true stops the walk.
+// the cell's index per axis (−1 and n − 1: the margins; as the SIMD walk's cells carry them,
+// cubic_batch.h, which is tested against this walk); returning true stops the walk.
 template <class Visit>
 HDRVR_HOT_INLINE bool walkVoxelCells(const Grid& g, const Vec3& o, const Vec3& dv, double ta, double tb, Visit&& visit) {
     const double inf = std::numeric_limits<double>::infinity();
@@ -218,27 +218,13 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     };
     double tLast = -inf;
     Point last{0, 0, 0, 0};
-    // The batched march: cells gathered in order, integrated kCubicBatch at a time by the kernel
-    // (each with the DVR tolerance of the optical depth before its batch: never looser than the
-    // scalar march's). Early termination is then looked at once a batch.
-    const CubicBatchKernel kernel = isMax ? nullptr : S.cubicKernel;
+    // The batched march: each run of voxel cells walked and integrated by the SIMD kernels,
+    // kCubicBatch cells at a time (cubic_batch.h); early termination looked at once a batch.
+    const CubicWalkKernel kernel = isMax ? CubicWalkKernel{nullptr, nullptr} : S.cubicWalk;
     CubicBatch batch;
     batch.n = 0;
+    CubicMarch batched{0, 0, devTol, tauStop, isDvr ? 1 : 0};
     const CubicRay ray{{o[0], o[1], o[2]}, {dv[0], dv[1], dv[2]}};
-    const auto integrateBatch = [&]() {
-        // (Lanes past n in the kernel's last lane group read these: a cell of no length.)
-        for (int i = batch.n; i < (batch.n + 7) / 8 * 8; ++i) {
-            batch.off[i] = batch.ix[i] = batch.iy[i] = batch.iz[i] = 0;
-            batch.t[i] = batch.L[i] = 0;
-        }
-        const double tol = isDvr ? devTol * (1 + acc * (1 + 0.5 * acc)) : devTol;
-        const CubicBatchResult r = kernel(S.cubicTables, ray, batch, tol);
-        batch.n = 0;
-        acc += r.integral;
-        pieces += r.cells;
-        hit = hit || r.cells > 0;
-        return isDvr && acc > tauStop;
-    };
     auto visit = [&](const float* p, double tStart, double L, auto&& fractions, auto&&) HDRVR_HOT_LAMBDA {
         if constexpr (isMax) {
             // (A cell's values lie between its corners'.)
@@ -288,16 +274,6 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             return isDvr && acc > tauStop;
         }
     };
-    // (A walk of its own: without the scalar march's per-cell code beside it, the loop keeps its
-    // state in registers.)
-    auto queue = [&](const float* p, double tStart, double L, auto&&, auto&& cellIndex) HDRVR_HOT_LAMBDA {
-        const int i = batch.n++;
-        batch.off[i] = static_cast<std::int32_t>(p - g.d);
-        batch.t[i] = tStart;
-        batch.L[i] = L;
-        cellIndex(batch.ix[i], batch.iy[i], batch.iz[i]);
-        return batch.n == kCubicBatch && integrateBatch();
-    };
     MacroWalk W(M, o, dv);
     // Runs of neighbouring macro cells that can contribute are walked in one go: a voxel cell across
     // their boundary stays one piece, and the walk is set up once per run.
@@ -305,7 +281,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     const auto flush = [&](double tEnd) {
         bool stop = false;
         if (runStart > -inf) {
-            if constexpr (!isMax) stop = kernel ? walkVoxelCells(g, o, dv, runStart, tEnd, queue) : walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+            if constexpr (!isMax) stop = kernel.cells ? kernel.cells(S.cubicTables, ray, runStart, tEnd, batch, batched) : walkVoxelCells(g, o, dv, runStart, tEnd, visit);
             else stop = walkVoxelCells(g, o, dv, runStart, tEnd, visit);
         }
         runStart = -inf;
@@ -329,7 +305,12 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         tEnter = tPlane;
         if (!W.advance(axis, tPlane)) break;
     }
-    if (!done && !flush(t1) && kernel && batch.n > 0) integrateBatch();
+    if (!done && !flush(t1) && kernel.finish) kernel.finish(S.cubicTables, ray, batch, batched);
+    if (kernel.cells) {
+        acc = batched.acc;
+        pieces = batched.cells;
+        hit = batched.cells > 0;
+    }
     accOut = acc;
     maxOut = float(maxX);
     hitOut = hit;

@@ -37,14 +37,14 @@ struct Scene {
     bool pad = false, chroma = false, shading = false, context = false;
     bool stepMarch = false;  // DVR/sum, plain: step by samples (marchSteps) rather than cells
     bool cubic = false;      // whole voxel cells from their cubics (marchCubic)
-    double cubicDeviation = 0;
+    double cubicDeviation = 0;  // DVR/sum, cubic: a sub-piece's largest distance from its chord (operand units)
     const CellMaxBytes* cellMax = nullptr;  // max, cubic: per voxel cell
     const Scene* prepass = nullptr;         // max, cubic: the scene of the quick march before it
-    // DVR/sum, cubic: the SIMD kernel that integrates the cells in batches (null: the scalar march),
-    // and what it reads.
-    CubicBatchKernel cubicKernel = nullptr;
+    // DVR/sum, cubic: the SIMD kernels that walk the cells and integrate them in batches (null: the
+    // scalar march), and what they read.
+    CubicWalkKernel cubicWalk{nullptr, nullptr};
     CubicBatchTables cubicTables{};
-    float nonzeroLo = 0, nonzeroHi = 0;  // DVR/sum: the operand values between the TF's first and last non-zero node  // DVR/sum, cubic: a sub-piece's largest distance from its chord (operand units)
+    float nonzeroLo = 0, nonzeroHi = 0;  // DVR/sum: the operand values between the TF's first and last non-zero node
     Shading sh;
     std::vector<HalfSpace> cuts;  // RenderSettings::cuts as half-spaces (none: the whole voxel box)
     RenderResult* out = nullptr;

@@ -16,6 +16,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -155,6 +158,118 @@ TEST(CubicBatchKernel, IntegratesALinearIntegrandAlongTheCubicExactly) {
         }
     }
     std::cout << "kernels run: " << ran << " of 2\n";
+}
+
+TEST(CubicWalkKernel, WalksARunsCellsAsTheScalarWalkAndLeavesOutOnlyCellsBelowTheBound) {
+    // The SIMD walk against walkVoxelCells over random runs of random rays: the same cells (indices
+    // and corner base exactly, start and length within 1e-9 mm), lengths that add up to the run, and
+    // of those only the cells whose byte is below the bound left out. Grids with one-voxel axes,
+    // axis-parallel rays and rays through voxel centres (two planes crossed at once) included.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> unit(0, 1), slope(-1.5, 1.5);
+    int ran = 0;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        if (!cpu::simdLevelSupported(level)) {
+            std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " walk: this CPU does not report it\n";
+            continue;
+        }
+        ++ran;
+        const cpu::CubicWalkKernel walk = cpu::cubicWalkKernel(level);
+        ASSERT_NE(walk.cells, nullptr);
+        for (const std::array<int, 3> dims : {std::array<int, 3>{7, 5, 9}, {1, 6, 8}, {6, 1, 1}, {2, 2, 2}}) {
+            Volume v;
+            v.dims = dims;
+            Field f;
+            f.storage.assign(size_t(dims[0]) * dims[1] * dims[2], 0.0f);
+            f.data = f.storage;
+            const cpu::Grid g(f, v);
+            std::vector<std::uint8_t> bytes(f.storage.size() + 3, 0);
+            for (size_t i = 0; i < f.storage.size(); ++i) bytes[i] = std::uint8_t(unit(rng) * 256);
+            cpu::CubicBatchTables t{};
+            t.d = g.d;
+            for (int d = 0; d < 3; ++d) {
+                t.nTop[d] = dims[d] - 1;
+                t.base[d] = std::max(0, dims[d] - 2);
+            }
+            t.stride[0] = 1;
+            t.stride[1] = dims[0];
+            t.stride[2] = dims[0] * dims[1];
+            t.cellMax = bytes.data();
+            for (int trial = 0; trial < 400; ++trial) {
+                cpu::CubicRay r{};
+                for (int d = 0; d < 3; ++d) {
+                    r.o[d] = -0.5 + unit(rng) * dims[d];
+                    r.dv[d] = trial % 5 == 0 && d == trial / 5 % 3 ? 0.0 : slope(rng);
+                }
+                if (trial % 7 == 0)  // through voxel centres, crossing two or three planes at once
+                    for (int d = 0; d < 3; ++d) {
+                        r.o[d] = std::floor(r.o[d] + 0.5);
+                        r.dv[d] = r.dv[d] == 0 ? 0.0 : std::copysign(1.0, r.dv[d]);
+                    }
+                // The ray's span in the voxel box [−0.5, n − 0.5], and a run inside it.
+                double lo = -1e9, hi = 1e9;
+                for (int d = 0; d < 3; ++d) {
+                    if (r.dv[d] == 0) continue;
+                    const double a = (-0.5 - r.o[d]) / r.dv[d], b = (dims[d] - 0.5 - r.o[d]) / r.dv[d];
+                    lo = std::max(lo, std::min(a, b));
+                    hi = std::min(hi, std::max(a, b));
+                }
+                if (!(hi > lo) || hi - lo > 1e6) continue;
+                const double ta = lo + unit(rng) * 0.3 * (hi - lo), tb = hi - unit(rng) * 0.3 * (hi - lo);
+                struct Cell {
+                    int ix, iy, iz, off;
+                    double t, L;
+                };
+                std::vector<Cell> want;
+                const Vec3 o{r.o[0], r.o[1], r.o[2]}, dv{r.dv[0], r.dv[1], r.dv[2]};
+                cpu::walkVoxelCells(g, o, dv, ta, tb, [&](const float* p, double tStart, double L, auto&&, auto&& cellIndex) {
+                    Cell c{0, 0, 0, int(p - g.d), tStart, L};
+                    std::int32_t i, j, k;
+                    cellIndex(i, j, k);
+                    c.ix = i;
+                    c.iy = j;
+                    c.iz = k;
+                    want.push_back(c);
+                    return false;
+                });
+                for (const std::int32_t needed : {0, 128}) {
+                    t.cellMaxNeeded = needed;
+                    cpu::CubicBatch b{};
+                    cpu::CubicMarch m{0, 0, 1, std::numeric_limits<double>::infinity(), 0};
+                    ASSERT_FALSE(walk.cells(t, r, ta, tb, b, m));
+                    ASSERT_EQ(m.cells, 0u) << "a run this short fills no batch";
+                    std::vector<Cell> got;
+                    double total = 0;
+                    for (int i = 0; i < b.n; ++i) {
+                        total += b.L[i];
+                        if (b.L[i] > 1e-9) got.push_back({b.ix[i], b.iy[i], b.iz[i], b.off[i], b.t[i], b.L[i]});
+                    }
+                    std::sort(got.begin(), got.end(), [](const Cell& x, const Cell& y) { return x.t < y.t; });
+                    std::vector<Cell> kept;
+                    double keptLength = 0;
+                    for (const Cell& c : want)
+                        if (bytes[size_t(c.off)] >= needed) {
+                            keptLength += c.L;
+                            if (c.L > 1e-9) kept.push_back(c);
+                        }
+                    const std::string what = std::string(cpu::simdLevelName(level)) + " dims " + std::to_string(dims[0]) + "x" +
+                                             std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " trial " + std::to_string(trial) +
+                                             " bound " + std::to_string(needed);
+                    EXPECT_NEAR(total, keptLength, 1e-9) << what;
+                    ASSERT_EQ(got.size(), kept.size()) << what;
+                    for (size_t i = 0; i < got.size(); ++i) {
+                        EXPECT_EQ(got[i].ix, kept[i].ix) << what << " cell " << i;
+                        EXPECT_EQ(got[i].iy, kept[i].iy) << what << " cell " << i;
+                        EXPECT_EQ(got[i].iz, kept[i].iz) << what << " cell " << i;
+                        EXPECT_EQ(got[i].off, kept[i].off) << what << " cell " << i;
+                        EXPECT_NEAR(got[i].t, kept[i].t, 1e-9) << what << " cell " << i;
+                        EXPECT_NEAR(got[i].L, kept[i].L, 1e-9) << what << " cell " << i;
+                    }
+                }
+            }
+        }
+    }
+    std::cout << "walks run: " << ran << " of 2\n";
 }
 
 TEST(CellMaxBytes, BoundEveryCellsCorners) {
