@@ -136,12 +136,12 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         S.cubicTables.nzLo = S.nonzeroLo;
         S.cubicTables.nzHi = S.nonzeroHi;
     }
-    if (S.cubicWalk.cells) {
+    if (S.cubicWalk.cells && S.nonzeroLo > -std::numeric_limits<float>::infinity()) {
         // A cell whose byte is below the bound's of nzLo has every corner at least a byte's step
         // below it. (Not for the scalar march: it reads the corners anyway.)
         const CellMaxBytes& cmb = fields.cellMaxBytes(t.operand);
         S.cubicTables.cellMax = cmb.q.data();
-        S.cubicTables.cellMaxNeeded = S.nonzeroLo == -std::numeric_limits<float>::infinity() ? 0 : std::max(0, cmb.below(S.nonzeroLo));
+        S.cubicTables.cellMaxNeeded = std::max(0, cmb.below(S.nonzeroLo));
     }
     const int W = camera.width, H = camera.height;
     RenderResult out = blankResult(W, H, t, S.h);

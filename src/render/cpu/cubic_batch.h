@@ -39,7 +39,8 @@ struct CubicBatchTables {
     std::int32_t stride[3];          // per axis the distance between neighbouring voxels (1, nx, nx·ny)
     // Per voxel cell an upper bound of its corners in one byte (CellMaxBytes, whose 3 spare bytes
     // at the end let a 4-byte read start at any cell); a cell whose byte is below `cellMaxNeeded`
-    // lies below nzLo: the walk leaves it out before any corner is read.
+    // lies below nzLo: the walk leaves it out before any corner is read (0: no cell is, and the
+    // bytes are not read).
     const std::uint8_t* cellMax;
     std::int32_t cellMaxNeeded;
 };

@@ -312,7 +312,7 @@ struct CubicBatchKernelOf {
         };
         // The cell the run starts in.
         if (b.n + 1 > kCubicBatch && integrate(t, r, b, m)) return true;
-        if (const double i0[3] = {double(pl[0].ic), double(pl[1].ic), double(pl[2].ic)}; t.cellMax[offsetOf(i0)] >= t.cellMaxNeeded) {
+        if (const double i0[3] = {double(pl[0].ic), double(pl[1].ic), double(pl[2].ic)}; t.cellMaxNeeded == 0 || t.cellMax[offsetOf(i0)] >= t.cellMaxNeeded) {
             double end = tb;
             for (int d = 0; d < 3; ++d)
                 if (pl[d].n > 0 && pl[d].tn < end) end = pl[d].tn;
@@ -350,7 +350,8 @@ struct CubicBatchKernelOf {
                 }
                 // Only the cells that can add something, side by side.
                 const I offI = V::toIndex(off);
-                const M keep = V::andMask(V::firstLanes(pa.n - k0), V::bytesAtLeast(t.cellMax, offI, t.cellMaxNeeded));
+                M keep = V::firstLanes(pa.n - k0);
+                if (t.cellMaxNeeded > 0) keep = V::andMask(keep, V::bytesAtLeast(t.cellMax, offI, t.cellMaxNeeded));
                 const D s = V::max(start, vta);
                 V::store(b.t + b.n, V::compress(keep, s));
                 V::store(b.L + b.n, V::compress(keep, V::max(V::sub(V::min(end, V::set1(tb)), s), zero)));
