@@ -197,7 +197,8 @@ struct CubicBatchKernelOf {
                                 V::add(V::mul(F, V::mul(sv, sw)), V::mul(G, V::add(V::add(V::mul(u0, V::mul(sv, sw)), V::mul(v0, V::mul(su, sw))), V::mul(w0, V::mul(su, sv))))));
             const D k3 = V::mul(G, V::mul(su, V::mul(sv, sw)));
             // chordDeviation: 0.25 L² (|k2| + 2|k3| L), and the sub-pieces it asks for.
-            const D dev = V::mul(V::mul(V::set1(0.25), V::mul(L, L)), V::add(V::abs(k2), V::mul(V::set1(2), V::mul(V::abs(k3), L))));
+            const D k3L = V::mul(k3, L);
+            const D dev = V::mul(V::mul(V::set1(0.25), V::mul(L, L)), V::max(V::abs(V::add(k2, k3L)), V::abs(V::add(k2, V::add(k3L, k3L)))));
             const D want = V::min(V::set1(double(kMaxSubPieces)), V::ceil(V::sqrt(V::div(dev, tol))));
             const D nSub = V::blend(V::andMask(act, V::gt(dev, tol)), one, want);
             const D ds = V::div(L, nSub);

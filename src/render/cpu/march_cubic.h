@@ -46,7 +46,7 @@ struct CellCubic {
         return m;
     }
     // How far f can be from its chord over [0, L]: f(s) − chord(s) = s(s − L)(k2 + k3(s + L)).
-    HDRVR_HOT_INLINE double chordDeviation(double L) const { return 0.25 * L * L * (std::abs(k2) + 2 * std::abs(k3) * L); }
+    HDRVR_HOT_INLINE double chordDeviation(double L) const { return 0.25 * L * L * std::max(std::abs(k2 + k3 * L), std::abs(k2 + 2 * k3 * L)); }
 };
 
 // The cell's eight corners (p: the lower one; ox, oy, oz: offsets to the upper ones) as the
