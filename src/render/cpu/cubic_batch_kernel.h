@@ -288,7 +288,7 @@ struct CubicBatchKernelOf {
         for (int d = 0; d < 3; ++d) {
             Planes& p = pl[d];
             const double x = __builtin_floor(r.o[d] + tm * r.dv[d]);
-            p.ic = x < -1 ? -1 : (x > t.nTop[d] ? t.nTop[d] : int(x));
+            p.ic = !(x > -1) ? -1 : (x > t.nTop[d] ? t.nTop[d] : int(x));  // (NaN: the margin)
             p.dir = 0;
             p.n = 0;
             p.tn = p.ts = p.perMm = 0;
