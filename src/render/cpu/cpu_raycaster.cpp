@@ -68,14 +68,21 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     S.stepMarch = stepMarchAt(s.step_voxels);
 
     S.cubic = s.cubic_cells && S.mc;
-    // One TF node: a sub-piece whose cubic stays that close to its chord crosses the TF's table
-    // within a node of where the chord puts it, and the first-order term of that distance is
-    // integrated (march_cubic.h, subPiece), so what is left is second order. Without the term a
-    // quarter of a node was needed: bench render's lossless search, worst p99 / max JND against the
-    // converged render — the 512×512×400 phantom with the automatic DVR TF 0.54 / 2.0 at ¼ node
-    // without the term, 0.47 / 1.6 at 1 node with it, 1.00 / 3.1 at 2 nodes with it; the CT head
-    // 0.034 / 1.9, 0.037 / 2.3, 0.042 / 2.3; 4–10 % faster at 1 node than at ¼ without it.
-    S.cubicDeviation = t.quantity.dx;
+    // Two TF nodes: a sub-piece whose cubic stays that close to its chord crosses the TF's table
+    // within two nodes of where the chord puts it, and the first- and second-order terms of that
+    // distance are integrated (march_cubic.h, subPiece). Bench render's lossless search, worst p99 /
+    // max JND against the converged render (the 512×512×400 phantom with the automatic DVR TF binds):
+    // ¼ node without the terms 0.54 / 2.0; with the first only, 1 node 0.47 / 1.6 and 2 nodes
+    // 1.01 / 3.1; with both, 2 nodes 0.70 / 3.1 (4 nodes 1.68 / 7.9). The CT head at 2 nodes with
+    // both 0.042 / 2.4; the phantom and the head 6 % faster than at 1 node with the first only.
+    S.cubicDeviation = 2 * t.quantity.dx;
+    if (S.cubic && !isMax && !t.quantity_integral.q.empty()) {
+        // Each node's q is a float, off by up to half an ulp: two neighbouring intervals' slopes can
+        // differ by 4 half-ulps over a node without the TF bending (twice that, for a margin).
+        float qMax = 0;
+        for (float q : t.quantity_integral.q) qMax = std::max(qMax, std::abs(q));
+        S.cubicTables.slopeNoise = std::ldexp(double(qMax), -21) / t.quantity_integral.dx;
+    }
     std::vector<float> qPairs;
     // DVR and sums: the batched SIMD march where the CPU has it and the operand's offsets fit its
     // 32-bit indices.

@@ -36,6 +36,7 @@ struct CubicBatchTables {
     double x0, dx, invDx, lastNode;  // lastNode = nodes − 1
     double xLast;                    // x0 + dx · lastNode
     double F0, q0, FLast, qLast;     // the first and last nodes' F and q
+    double slopeNoise;               // how far two node intervals' slopes can differ by q's float rounding alone
     std::int32_t stride[3];          // per axis the distance between neighbouring voxels (1, nx, nx·ny)
     // Per voxel cell an upper bound of its corners in one byte (CellMaxBytes, whose 3 spare bytes
     // at the end let a 4-byte read start at any cell); a cell whose byte is below `cellMaxNeeded`

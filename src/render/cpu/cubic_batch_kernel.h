@@ -61,24 +61,38 @@ struct CubicBatchKernelOf {
     }
 
     // One sub-piece's share of the integral, where `live`: ds times the integrand's mean over the
-    // chord from a to b (exact for the table), plus the first-order term of the cubic's distance
-    // from that chord, σ′ · ∫ (cubic − chord) ds, with σ′ the integrand's slope along the chord
-    // (where it barely moves, the table's at b). `sa`: where the sub-piece starts on the cubic.
+    // chord from a to b (exact for the table), plus the first- and second-order terms of the cubic's
+    // distance g from that chord (Taylor's in the operand about the chord): σ′ ∫ g ds, with σ′ the
+    // integrand's mean slope along the chord (where it barely moves, the table's at b) and its change
+    // from a to b (the table's slopes there) spread linearly along the chord, plus ½ σ″ ∫ g² ds, σ″
+    // that change over the chord (no change where the chord spans less than a node, or within the
+    // table's float rounding). `sa`: where the sub-piece starts on the cubic. As the scalar march's
+    // subPiece (march_cubic.h).
     static inline D subPiece(const CubicBatchTables& t, M live, const Point& a, const Point& b, D ds, D sa, D k2, D k3) {
         const D d = V::sub(b.x, a.x), r = V::div(V::set1(1), d), ad = V::abs(d);
         D mean = V::mul(V::sub(b.F, a.F), r);
         // (Where the operand barely changes the quotient is all rounding: the integrand's value.)
         mean = V::blend(V::lt(ad, V::set1(1e-6 * t.dx)), mean, V::mul(V::set1(0.5), V::add(a.q, b.q)));
         const D slope = V::blend(V::gt(ad, V::set1(0.5 * t.dx)), b.slope, V::mul(V::sub(b.q, a.q), r));
-        return V::blend(live, V::set1(0), V::add(V::mul(mean, ds), V::mul(slope, chordArea(ds, sa, k2, k3))));
-    }
-    // ∫ (cubic − chord) over the sub-piece [sa, sa + ds] of a cubic k0 + k1 s + k2 s² + k3 s³: the
-    // sub-piece's own cubic has k2 + 3 k3 sa and k3 for its s² and s³, and s(s − ds)(c2 + c3 (s + ds))
-    // integrates to −c2 ds³/6 − c3 ds⁴/4.
-    static inline D chordArea(D ds, D sa, D k2, D k3) {
-        const D ds3 = V::mul(ds, V::mul(ds, ds));
+        const D bend = V::sub(b.slope, a.slope);
+        const M bends = V::andMask(V::gt(ad, V::set1(t.dx)), V::gt(V::abs(bend), V::set1(t.slopeNoise)));
+        // The sub-piece's own cubic has k2 + 3 k3 sa and k3 for its s² and s³: g(s) = s(s − ds)(c2 + c3 (s + ds)).
         const D c2 = V::add(k2, V::mul(V::set1(3), V::mul(k3, sa)));
-        return V::sub(V::set1(0), V::add(V::mul(c2, V::mul(ds3, V::set1(1.0 / 6))), V::mul(k3, V::mul(ds3, V::mul(ds, V::set1(0.25))))));
+        D g, gTilt, g2;
+        chordIntegrals(ds, c2, k3, g, gTilt, g2);
+        // (Selected, not multiplied by a zero bend: where the chord has no length r is infinite.)
+        const D second = V::blend(bends, V::set1(0), V::add(V::mul(bend, gTilt), V::mul(V::mul(V::mul(V::set1(0.5), bend), r), g2)));
+        const D sum = V::add(V::mul(mean, ds), V::add(V::mul(slope, g), second));
+        return V::blend(live, V::set1(0), sum);
+    }
+    // Over [0, ds], for g(s) = s(s − ds)(c2 + c3 (s + ds)) and e = c3 ds: ∫ g = −ds³ (c2/6 + e/4);
+    // ∫ (s/ds − ½) g = −e ds³/120 (σ′ changing along the chord); ∫ g² = ds⁵ (c2²/30 + c2 e/10 + 8 e²/105).
+    static inline void chordIntegrals(D ds, D c2, D c3, D& g, D& gTilt, D& g2) {
+        const D ds2 = V::mul(ds, ds), ds3 = V::mul(ds2, ds), e = V::mul(c3, ds);
+        g = V::sub(V::set1(0), V::mul(ds3, V::add(V::mul(c2, V::set1(1.0 / 6)), V::mul(e, V::set1(0.25)))));
+        gTilt = V::mul(V::mul(e, ds3), V::set1(-1.0 / 120));
+        const D quad = V::add(V::mul(c2, V::add(V::mul(c2, V::set1(1.0 / 30)), V::mul(e, V::set1(0.1)))), V::mul(V::mul(e, e), V::set1(8.0 / 105)));
+        g2 = V::mul(V::mul(ds3, ds2), quad);
     }
     static inline D cubicAt(D k0, D k1, D k2, D k3, D s) { return V::add(k0, V::mul(s, V::add(k1, V::mul(s, V::add(k2, V::mul(s, k3)))))); }
 

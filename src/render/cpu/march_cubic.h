@@ -202,19 +202,31 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     };
     // One sub-piece [sa, sa + ds] of the cubic k, from a to b: ds times the integrand's mean over
     // the chord (exact for the table; where the operand barely changes the quotient is all
-    // rounding, and the integrand's value stands for it), plus the first-order term of the cubic's
-    // distance from the chord, σ′ · ∫ (cubic − chord) ds, with σ′ the integrand's slope along the
-    // chord (where it barely moves, the table's at b). The sub-piece's own cubic has k2 + 3 k3 sa
-    // and k3 for s² and s³, and s(s − ds)(c2 + c3 (s + ds)) integrates to −c2 ds³/6 − c3 ds⁴/4.
-    // (Without the term the error is first order in the chord's distance; with it, second: the
-    // sub-pieces may be 16 times as far from their chords for the same error.)
-    const double flatDx = 1e-6 * Q.dx, secantDx = 0.5 * Q.dx;
+    // rounding, and the integrand's value stands for it), plus the first- and second-order terms of
+    // the cubic's distance g from the chord (Taylor's in the operand about the chord): σ′ ∫ g ds,
+    // σ′ the integrand's mean slope along the chord (where it barely moves, the table's at b) with
+    // its change from a to b (the table's slopes there, `bend`) spread linearly along the chord, and
+    // ½ σ″ ∫ g² ds, σ″ = bend over the chord (no bend where the chord spans less than a node, or
+    // within the table's float rounding: slopeNoise). The sub-piece's own cubic has
+    // c2 = k2 + 3 k3 sa and k3 for s² and s³; for g(s) = s(s − ds)(c2 + k3 (s + ds)) and e = k3 ds,
+    // ∫ g = −ds³ (c2/6 + e/4), ∫ (s/ds − ½) g = −e ds³/120, ∫ g² = ds⁵ (c2²/30 + c2 e/10 + 8 e²/105).
+    // (Without the terms the error is first order in the chord's distance; with the first, second;
+    // the second takes the curvature a TF's knees put into the table: sub-pieces may then be 32
+    // times as far from their chords as without either.)
+    const double flatDx = 1e-6 * Q.dx, secantDx = 0.5 * Q.dx, slopeNoise = S.cubicTables.slopeNoise;
     const auto subPiece = [&](const Point& a, const Point& b, double ds, double sa, const CellCubic& k) HDRVR_HOT_LAMBDA {
         const double d = b.x - a.x, ad = std::abs(d);
         const double mean = ad < flatDx ? 0.5 * (a.q + b.q) : (b.F - a.F) / d;
         const double slope = ad > secantDx ? (b.q - a.q) / d : b.slope;
-        const double ds3 = ds * ds * ds, c2 = k.k2 + 3 * k.k3 * sa;
-        return mean * ds + slope * -(c2 * ds3 * (1.0 / 6) + k.k3 * ds3 * ds * 0.25);
+        const double bend = b.slope - a.slope;
+        const double ds2 = ds * ds, ds3 = ds2 * ds, c2 = k.k2 + 3 * k.k3 * sa, e = k.k3 * ds;
+        const double gInt = -ds3 * (c2 * (1.0 / 6) + e * 0.25);
+        double sum = mean * ds + slope * gInt;
+        if (ad > Q.dx && std::abs(bend) > slopeNoise) {
+            const double gTilt = e * ds3 * (-1.0 / 120), g2Int = ds3 * ds2 * (c2 * (c2 * (1.0 / 30) + e * 0.1) + e * e * (8.0 / 105));
+            sum += bend * gTilt + 0.5 * bend / d * g2Int;
+        }
+        return sum;
     };
     double tLast = -inf;
     Point last{0, 0, 0, 0};

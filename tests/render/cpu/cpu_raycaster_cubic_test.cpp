@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -69,25 +70,22 @@ TEST(CellCubic, IsTrilinearInterpolationAlongTheLineAndItsMaximumTheDenseOne) {
     }
 }
 
-TEST(CubicBatchKernel, IntegratesALinearIntegrandAlongTheCubicExactly) {
-    // Where the integrand is linear in the operand, q = a + b·x, the integral along a cell's cubic
-    // x(s) = k0 + k1 s + k2 s² + k3 s³ is a·L + b(k0 L + k1 L²/2 + k2 L³/3 + k3 L⁴/4): the chord's
-    // pre-integration and the first-order term of its distance give it exactly, with one sub-piece
-    // or many. Random cells of a random grid, random lines, every kernel the CPU runs.
+// One cell per batch through every kernel the CPU runs: random cells of a random grid, random lines,
+// the integrand q(x) tabulated as the renderer binds it (4096 nodes over [-1000, 3000], its
+// antiderivative exact for the table). `check(kernel result, cell cubic, length, sub-piece tolerance,
+// what)` judges each.
+template <class Check>
+void forEachKernelOnRandomCells(const std::function<double(double)>& integrand, Check&& check) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> value(-200, 1200);
     std::uniform_real_distribution<double> unit(0, 1), slope(-1.2, 1.2);
     const int n = 6;
     std::vector<float> grid(n * n * n);
     for (float& v : grid) v = value(rng);
-    // The table: q = a + b x at 4096 nodes over [-1000, 3000], its exact antiderivative.
-    const double a = 0.02, b = 3e-5, x0 = -1000, dx = 4000.0 / 4095;
+    const double x0 = -1000, dx = 4000.0 / 4095;
     std::vector<double> F(4096);
     std::vector<float> q(4096), pairs(2 * 4095);
-    for (int i = 0; i < 4096; ++i) {
-        const double x = x0 + dx * i;
-        q[i] = float(a + b * x);
-    }
+    for (int i = 0; i < 4096; ++i) q[i] = float(integrand(x0 + dx * i));
     F[0] = 0;
     for (int i = 1; i < 4096; ++i) F[i] = F[i - 1] + dx * 0.5 * (double(q[i - 1]) + q[i]);
     for (int i = 0; i + 1 < 4096; ++i) {
@@ -117,6 +115,8 @@ TEST(CubicBatchKernel, IntegratesALinearIntegrandAlongTheCubicExactly) {
     t.q0 = q.front();
     t.FLast = F.back();
     t.qLast = q.back();
+    // As the renderer binds it: the slopes' float rounding is no curvature.
+    t.slopeNoise = std::ldexp(double(*std::max_element(q.begin(), q.end())), -21) / dx;
     int ran = 0;
     for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
         if (!cpu::simdLevelSupported(level)) {
@@ -148,16 +148,63 @@ TEST(CubicBatchKernel, IntegratesALinearIntegrandAlongTheCubicExactly) {
             batch.iy[0] = cj;
             batch.iz[0] = ck;
             const cpu::CellCubic k = cpu::CellCorners(grid.data() + batch.off[0], 1, n, n * n).along(fr[0], r.dv[0], fr[1], r.dv[1], fr[2], r.dv[2]);
-            const double exact = a * L + b * (k.k0 * L + k.k1 * L * L / 2 + k.k2 * L * L * L / 3 + k.k3 * L * L * L * L / 4);
             for (double tol : {1e9, 1e-3}) {  // one sub-piece; many
                 const cpu::CubicBatchResult got = kernel(t, r, batch, tol);
                 ASSERT_EQ(got.cells, 1u);
-                EXPECT_NEAR(got.integral, exact, 1e-9 * std::max(1.0, std::abs(exact)) + 2e-7 * L)
-                    << cpu::simdLevelName(level) << " trial " << trial << " tol " << tol;
+                check(got.integral, k, L, tol, std::string(cpu::simdLevelName(level)) + " trial " + std::to_string(trial) + " tol " + std::to_string(tol));
             }
         }
     }
     std::cout << "kernels run: " << ran << " of 2\n";
+}
+
+// ∫₀^L f(s) ds by 8-point Gauss–Legendre (exact for polynomials of degree ≤ 15).
+template <class F>
+double gaussLegendre8(F&& f, double L) {
+    static const double x[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+    static const double w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    double sum = 0;
+    for (int i = 0; i < 4; ++i) sum += w[i] * (f(0.5 * L * (1 - x[i])) + f(0.5 * L * (1 + x[i])));
+    return 0.5 * L * sum;
+}
+
+TEST(CubicBatchKernel, IntegratesALinearIntegrandAlongTheCubicExactly) {
+    // Where the integrand is linear in the operand, q = a + b·x, the integral along a cell's cubic
+    // x(s) = k0 + k1 s + k2 s² + k3 s³ is a·L + b(k0 L + k1 L²/2 + k2 L³/3 + k3 L⁴/4): the chord's
+    // pre-integration and the first-order term of its distance give it exactly (the second-order
+    // term is zero: the table does not bend), with one sub-piece or many.
+    const double a = 0.02, b = 3e-5;
+    forEachKernelOnRandomCells([&](double x) { return a + b * x; }, [&](double got, const cpu::CellCubic& k, double L, double, const std::string& what) {
+        const double exact = a * L + b * (k.k0 * L + k.k1 * L * L / 2 + k.k2 * L * L * L / 3 + k.k3 * L * L * L * L / 4);
+        EXPECT_NEAR(got, exact, 1e-9 * std::max(1.0, std::abs(exact)) + 2e-7 * L) << what;
+    });
+}
+
+TEST(CubicBatchKernel, TakesAQuadraticIntegrandsCurvatureFromTheTable) {
+    // q = a + b·x + c·x²: what the chord and its first-order term leave is ½ q″ ∫ (cubic − chord)² ds,
+    // which the second-order term takes from the table's change of slope along the chord. With one
+    // sub-piece per cell the kernel is within a fifth of that term of the exact integral (8-point
+    // Gauss–Legendre along the cubic: exact here) wherever the chord spans 20 nodes or more, and
+    // within 1e-6 of it with many sub-pieces. Without the term the error is the whole term; without
+    // the first-order term's change of slope along the chord, up to twice it.
+    const double a = 0.02, b = 3e-5, c = 2e-8;
+    int judged = 0;
+    forEachKernelOnRandomCells([&](double x) { return a + b * x + c * x * x; }, [&](double got, const cpu::CellCubic& k, double L, double tol, const std::string& what) {
+        const double exact = gaussLegendre8([&](double s) { const double x = k.at(s); return a + b * x + c * x * x; }, L);
+        const double chordSpan = std::abs(k.at(L) - k.k0);
+        const auto g = [&](double s) { const double d = k.at(s) - (k.k0 + (k.at(L) - k.k0) * s / L); return d * d; };
+        const double term = c * gaussLegendre8(g, L);
+        // (The table is the quadratic at its nodes, linear between them: c·dx²/8 per mm at most.)
+        const double tableError = c * 1.0 * 1.0 / 8 * L;
+        if (tol > 1) {
+            if (chordSpan < 20 || std::abs(term) < 1e-6) return;
+            ++judged;
+            EXPECT_NEAR(got, exact, 0.2 * std::abs(term) + tableError + 1e-9) << what << " (second-order term " << term << ")";
+        } else {
+            EXPECT_NEAR(got, exact, 1e-6 + tableError) << what;
+        }
+    });
+    EXPECT_GT(judged, 100) << "cells whose second-order term is large enough to judge";
 }
 
 TEST(CubicWalkKernel, WalksARunsCellsAsTheScalarWalkAndLeavesOutOnlyCellsBelowTheBound) {
