@@ -74,7 +74,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     // max JND against the converged render (the 512×512×400 phantom with the automatic DVR TF binds):
     // ¼ node without the terms 0.54 / 2.0; with the first only, 1 node 0.47 / 1.6 and 2 nodes
     // 1.01 / 3.1; with both, 2 nodes 0.70 / 3.1 (4 nodes 1.68 / 7.9). The CT head at 2 nodes with
-    // both 0.042 / 2.4; the phantom and the head 6 % faster than at 1 node with the first only.
+    // both 0.042 / 2.4; the phantom and the head 4–6 % faster than at 1 node with the first only.
     S.cubicDeviation = 2 * t.quantity.dx;
     if (S.cubic && !isMax && !t.quantity_integral.q.empty()) {
         // Each node's q is a float, off by up to half an ulp: two neighbouring intervals' slopes can
