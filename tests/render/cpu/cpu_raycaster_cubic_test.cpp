@@ -70,6 +70,16 @@ TEST(CellCubic, IsTrilinearInterpolationAlongTheLineAndItsMaximumTheDenseOne) {
     }
 }
 
+// The SIMD levels this CPU runs (the scalar march first); the others printed as not run, with why.
+std::vector<cpu::SimdLevel> simdLevelsToTest() {
+    std::vector<cpu::SimdLevel> levels;
+    for (cpu::SimdLevel level : {cpu::SimdLevel::Scalar, cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
+        if (cpu::simdLevelSupported(level)) levels.push_back(level);
+        else std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " kernel: this CPU does not report it\n";
+    }
+    return levels;
+}
+
 // One cell per batch through every kernel the CPU runs: random cells of a random grid, random lines,
 // the integrand q(x) tabulated as the renderer binds it (4096 nodes over [-1000, 3000], its
 // antiderivative exact for the table). `check(kernel result, cell cubic, length, sub-piece tolerance,
@@ -118,11 +128,8 @@ void forEachKernelOnRandomCells(const std::function<double(double)>& integrand, 
     // As the renderer binds it: the slopes' float rounding is no curvature.
     t.slopeNoise = std::ldexp(double(*std::max_element(q.begin(), q.end())), -21) / dx;
     int ran = 0;
-    for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
-        if (!cpu::simdLevelSupported(level)) {
-            std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " kernel: this CPU does not report it\n";
-            continue;
-        }
+    for (cpu::SimdLevel level : simdLevelsToTest()) {
+        if (level == cpu::SimdLevel::Scalar) continue;
         ++ran;
         const cpu::CubicBatchKernel kernel = cpu::cubicBatchKernel(level);
         for (int trial = 0; trial < 300; ++trial) {
@@ -215,11 +222,8 @@ TEST(CubicWalkKernel, WalksARunsCellsAsTheScalarWalkAndLeavesOutOnlyCellsBelowTh
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> unit(0, 1), slope(-1.5, 1.5);
     int ran = 0;
-    for (cpu::SimdLevel level : {cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
-        if (!cpu::simdLevelSupported(level)) {
-            std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " walk: this CPU does not report it\n";
-            continue;
-        }
+    for (cpu::SimdLevel level : simdLevelsToTest()) {
+        if (level == cpu::SimdLevel::Scalar) continue;
         ++ran;
         const cpu::CubicWalkKernel walk = cpu::cubicWalkKernel(level);
         ASSERT_NE(walk.cells, nullptr);
@@ -461,16 +465,6 @@ struct SimdLevelGuard {
     cpu::SimdLevel saved = cpu::activeSimdLevel();
     ~SimdLevelGuard() { cpu::forceSimdLevel(saved); }
 };
-
-// The SIMD levels this CPU runs (the scalar march first); the others printed as not run, with why.
-std::vector<cpu::SimdLevel> simdLevelsToTest() {
-    std::vector<cpu::SimdLevel> levels;
-    for (cpu::SimdLevel level : {cpu::SimdLevel::Scalar, cpu::SimdLevel::Avx2, cpu::SimdLevel::Avx512}) {
-        if (cpu::simdLevelSupported(level)) levels.push_back(level);
-        else std::cout << "[ NOT RUN  ] the " << cpu::simdLevelName(level) << " kernel: this CPU does not report it\n";
-    }
-    return levels;
-}
 
 TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
     // Against the plain march at 1/16 voxel, pre-integrated, split, no early termination (what the
