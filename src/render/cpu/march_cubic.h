@@ -210,9 +210,10 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     // within the table's float rounding: slopeNoise). The sub-piece's own cubic has
     // c2 = k2 + 3 k3 sa and k3 for s² and s³; for g(s) = s(s − ds)(c2 + k3 (s + ds)) and e = k3 ds,
     // ∫ g = −ds³ (c2/6 + e/4), ∫ (s/ds − ½) g = −e ds³/120, ∫ g² = ds⁵ (c2²/30 + c2 e/10 + 8 e²/105).
-    // (Without the terms the error is first order in the chord's distance; with the first, second;
-    // the second takes the curvature a TF's knees put into the table: sub-pieces may then be 32
-    // times as far from their chords as without either.)
+    // (Without the terms the error is first order in the chord's distance; with the first, second.
+    // The second takes the curvature a TF's knees put into the table. For about the same worst error
+    // on the 512×512×400 phantom the sub-pieces may be within ¼ TF node of their chords without
+    // the terms, 1 with the first, 2 with both: cpu_raycaster.cpp.)
     const double flatDx = 1e-6 * Q.dx, secantDx = 0.5 * Q.dx, slopeNoise = S.cubicTables.slopeNoise;
     const auto subPiece = [&](const Point& a, const Point& b, double ds, double sa, const CellCubic& k) HDRVR_HOT_LAMBDA {
         const double d = b.x - a.x, ad = std::abs(d);
