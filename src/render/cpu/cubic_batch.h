@@ -100,7 +100,8 @@ SimdLevel activeSimdLevel();
 // supported). Not for use while a render runs.
 void forceSimdLevel(SimdLevel level);
 const char* simdLevelName(SimdLevel level);
-// The kernels of `level`; null for Scalar (the scalar march is not batched).
+// The kernels of `level`; null for Scalar (the scalar march is not batched). Renders take the walk,
+// which integrates its batches with the batch kernel; the batch kernel alone is for its tests.
 CubicBatchKernel cubicBatchKernel(SimdLevel level);
 CubicWalkKernel cubicWalkKernel(SimdLevel level);
 

@@ -327,12 +327,13 @@ struct CubicBatchKernelOf {
         };
         // The cell the run starts in.
         if (b.n + 1 > kCubicBatch && integrate(t, r, b, m)) return true;
-        if (const double i0[3] = {double(pl[0].ic), double(pl[1].ic), double(pl[2].ic)}; t.cellMaxNeeded == 0 || t.cellMax[offsetOf(i0)] >= t.cellMaxNeeded) {
+        const double i0[3] = {double(pl[0].ic), double(pl[1].ic), double(pl[2].ic)};
+        if (const std::int32_t off0 = offsetOf(i0); t.cellMaxNeeded == 0 || t.cellMax[off0] >= t.cellMaxNeeded) {
             double end = tb;
             for (int d = 0; d < 3; ++d)
                 if (pl[d].n > 0 && pl[d].tn < end) end = pl[d].tn;
             const int c = b.n++;
-            b.off[c] = offsetOf(i0);
+            b.off[c] = off0;
             b.t[c] = ta;
             b.L[c] = end > ta ? end - ta : 0;
             b.ix[c] = pl[0].ic;
