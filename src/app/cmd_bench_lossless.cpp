@@ -34,9 +34,15 @@ std::vector<LosslessFamily> losslessCandidates(OperatorKind kind) {
         return f;
     };
     // The cubic march takes whole cells whatever the step: one setting, the viewer's full quality.
-    const LosslessFamily cubic{"cubic cells", {fullQualitySettings()}};
-    if (kind == OperatorKind::Max)  // (max ignores pre-integration)
-        return {cubic, family("split", false, true, {1.0, 0.5, 0.25, 0.125}), family("no split", false, false, {1.0, 0.5, 0.25, 0.125})};
+    const LosslessFamily cubic{"cubic cells", {fullQualitySettings(kind)}};
+    if (kind == OperatorKind::Max) {  // (max ignores pre-integration)
+        // Max: the viewer's full quality takes the converged render's samples from the cubic's
+        // cells; the cubic's exact maximum beside it.
+        RenderSettings exact = fullQualitySettings(kind);
+        exact.cubic_max_step_voxels = 0;
+        return {cubic, LosslessFamily{"cubic cells, exact maximum", {exact}}, family("split", false, true, {1.0, 0.5, 0.25, 0.125}),
+                family("no split", false, false, {1.0, 0.5, 0.25, 0.125})};
+    }
     // Step 1/8 split is the reference's sampling (with early termination for DVR): the bound's last resort.
     return {cubic, family("pre-int., split", true, true, {1.0, 0.7, 0.5, 0.35, 0.25, 0.125}),
             family("pre-int., no split", true, false, {1.0, 0.7, 0.5, 0.35, 0.25}),
@@ -47,6 +53,7 @@ std::string losslessLabel(const LosslessFamily& family, const RenderSettings& s)
     std::ostringstream os;
     os << family.name;
     if (!s.cubic_cells) os << ", step " << s.step_voxels;
+    else if (s.cubic_max_step_voxels > 0) os << ", samples of step " << s.cubic_max_step_voxels;
     return os.str();
 }
 
@@ -119,9 +126,10 @@ nlohmann::json settingJson(const LosslessFamily& f, const RenderSettings& s) {
     std::ostringstream args;
     args << "--step " << s.step_voxels << (s.preintegrate ? "" : " --plain") << (s.split_at_cells ? "" : " --no-split")
          << (s.cubic_cells ? " --cubic" : "");
+    if (s.cubic_cells && s.cubic_max_step_voxels > 0) args << " --cubic-max-step " << s.cubic_max_step_voxels;
     return {{"label", losslessLabel(f, s)}, {"family", f.name}, {"step_voxels", s.step_voxels},
             {"preintegrate", s.preintegrate}, {"split_at_cells", s.split_at_cells}, {"cubic_cells", s.cubic_cells},
-            {"early_termination", s.early_termination},
+            {"cubic_max_step_voxels", s.cubic_max_step_voxels}, {"early_termination", s.early_termination},
             {"render_args", args.str()}};  // how `hdrvr render` takes it
 }
 

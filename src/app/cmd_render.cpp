@@ -54,7 +54,7 @@ namespace {
 
 struct Opts {
     std::string input, raw, series, op = "dvr", tf = "ramp", profile = "hdr-projector-2700", out = "render-out", size = "512x512";
-    double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, reference = 0, shading = 0, budget = 400;
+    double azimuth = 0, elevation = 0, zoom = 1, step = RenderSettings{}.step_voxels, cubicMaxStep = 0, reference = 0, shading = 0, budget = 400;
     std::string focus;  // LO:HI value range for focus-context
     std::string renderer = kCpuRaycasterName, factorization = "jnd-optimal";
     bool perspective = false, plain = false, noSplit = false, cubic = false, json = false, sumMax = false, overwrite = false, showPhi = false;
@@ -206,8 +206,13 @@ void addRenderCommand(CLI::App& app, Registry& r) {
     sub->add_flag("--no-split", o->noSplit, "Do not cut steps at the planes through voxel centres (faster, less accurate on sharp data)");
     sub->add_flag("--cubic", o->cubic,
                   "Take each voxel cell whole from the cubic trilinear interpolation is along the ray (exact maxima; DVR/sum "
-                  "pre-integrated in sub-pieces); the viewer's full quality is --cubic --step 0.5. CPU renderer, scenes "
-                  "without shading, chroma or focus+context");
+                  "pre-integrated in sub-pieces); the viewer's full quality is --cubic --step 0.5 (max: with "
+                  "--cubic-max-step 0.125). CPU renderer, scenes without shading, chroma or focus+context");
+    sub->add_option("--cubic-max-step", o->cubicMaxStep,
+                    "max with --cubic: the maximum over the samples the split step march takes at this step (voxels), "
+                    "found from the cubic's cells, instead of the exact maximum (0); the viewer's full quality for max is "
+                    "--cubic --cubic-max-step 0.125, the converged render's sampling")
+        ->capture_default_str();
     sub->add_option("--reference-mm", o->reference, "Reference length D_ref in mm (0: dvr 10 mm, sum the volume diagonal)")
         ->capture_default_str();
     sub->add_flag("--sum-normalize-max", o->sumMax, "sum: scale the brightest pixel to the TF's top level instead of D_ref");
@@ -355,6 +360,7 @@ void addRenderCommand(CLI::App& app, Registry& r) {
         if (o->plain) rs.preintegrate = false;
         if (o->noSplit) rs.split_at_cells = false;
         if (o->cubic) rs.cubic_cells = true;
+        if (!fromScene("--cubic-max-step")) rs.cubic_max_step_voxels = o->cubicMaxStep;
         rs.cuts = cuts;
         if (!(o->shading >= 0) || !std::isfinite(o->shading))
             throw InputError("--shading " + formatNumber(o->shading) + " JND; expected a finite limit >= 0 (0: off)");
@@ -420,6 +426,8 @@ void addRenderCommand(CLI::App& app, Registry& r) {
                 {"steps", res.samples},
                 {"skipped_steps", res.skipped_samples},
                 {"preintegrated", rs.preintegrate && operatorInfo(op).preintegrable && !tables.context},
+                {"cubic_cells", rs.cubic_cells},
+                {"cubic_max_step_voxels", rs.cubic_max_step_voxels},
                 {"reference_mm", tables.reference_mm},
                 {"shading_jnd", rs.shading.enabled ? rs.shading.limit_jnd : 0.0},
                 {"clipped_pixels", res.clipped_pixels},

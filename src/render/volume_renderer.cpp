@@ -9,10 +9,11 @@
 
 namespace hdrvr {
 
-RenderSettings fullQualitySettings() {
+RenderSettings fullQualitySettings(OperatorKind kind) {
     RenderSettings s;
     s.step_voxels = 0.5;
     s.cubic_cells = true;
+    if (kind == OperatorKind::Max) s.cubic_max_step_voxels = 1.0 / 8;
     return s;
 }
 
@@ -25,6 +26,9 @@ void checkRenderSettings(const RenderSettings& s) {
                          "; expected a transmittance in [0, 1)");
     if (s.shading.enabled && !(s.shading.limit_jnd >= 0 && std::isfinite(s.shading.limit_jnd)))
         throw InputError("render: shading limit " + std::to_string(s.shading.limit_jnd) + " JND; expected >= 0 JND");
+    if (!(s.cubic_max_step_voxels == 0 || (s.cubic_max_step_voxels >= kMinStepVoxels && s.cubic_max_step_voxels <= 64)))
+        throw InputError("render: cubic max step " + formatNumber(s.cubic_max_step_voxels) + " voxels; expected 0 (the exact maximum) or " +
+                         formatNumber(kMinStepVoxels) + " … 64 voxels");
     checkCuts(s.cuts);
 }
 

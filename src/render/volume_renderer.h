@@ -40,6 +40,13 @@ struct RenderSettings {
     // cubic's distance from its chord needs (render/cpu/march_cubic.h). CPU renderer, operand-only
     // scenes (no shading, chroma, context or padding); elsewhere the step settings above apply.
     bool cubic_cells = false;
+    // Max with cubic_cells: 0 takes the cubic's exact maximum. A step (voxels) takes the maximum over
+    // the samples the split step march takes at that step (each step's pieces between the planes
+    // through voxel centres at their midpoints, and the planes themselves): that march's image, from
+    // the cubic march's cells (a cell whose cubic cannot beat the ray's maximum so far holds no sample
+    // that can). The two differ where a ray's maximum lies on the voxel box's faces, which samples
+    // at step midpoints never reach.
+    double cubic_max_step_voxels = 0;
     Shading shading;
     // Crop box, clip planes, thick slab (render/cuts.h); none by default.
     Cuts cuts;
@@ -61,11 +68,13 @@ struct RenderResult {
     size_t clipped_pixels = 0;          // sum: pixels above the display's peak (clamped)
 };
 
-// The viewer's full-quality frame: the fastest setting `hdrvr bench render` measured perceptually
-// lossless (p99 ≤ 1 JND against the converged render) for every operator on the CT head, the
-// built-in phantom and a 512×512×400 series — the cubic march; where it does not apply (the GPU
-// path, shading, chroma, context, padding) steps of half a voxel, pre-integrated, split at cells.
-RenderSettings fullQualitySettings();
+// The viewer's full-quality frame for an operator of `kind`: the fastest setting `hdrvr bench render`
+// measured perceptually lossless (p99 ≤ 1 JND and max ≤ 5 against the converged render) on the CT
+// head, the built-in phantom and a 512×512×400 series — the cubic march (for max over the converged
+// render's samples, 1/8 voxel: its exact maximum is off that render at the voxel box's faces);
+// where it does not apply (the GPU path, shading, chroma, context, padding) steps of half a voxel,
+// pre-integrated, split at cells.
+RenderSettings fullQualitySettings(OperatorKind kind);
 
 // The finest step a render takes, in voxels: bench accuracy's 1/32 voxel, the render that checks the
 // 1/8-voxel converged reference every other error figure is measured against (a quarter of its step).

@@ -213,6 +213,26 @@ TEST(RenderCli, TheCubicMarchGivesTheConvergedSum) {
     fs::remove_all(dir);
 }
 
+// --cubic --cubic-max-step 0.125 (the viewer's full quality for max) on the built-in phantom: the
+// 1/8-voxel split march's image (within 0.01 JND), recorded in the report; the exact maximum
+// (--cubic alone) is not, where rays enter through a face at their maximum.
+TEST(RenderCli, TheCubicMaxOverTheSplitMarchsSamplesIsThatMarchsImage) {
+    const fs::path dir = fs::temp_directory_path() / ("hdrvr_render_cli_cubic_max_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    const std::string common = "render --operator max-value --size 256x256 --azimuth 30 --elevation 10 --out ";
+    ASSERT_EQ(run(common + (dir / "samples").string() + " --cubic --cubic-max-step 0.125"), 0);
+    ASSERT_EQ(run(common + (dir / "exact").string() + " --cubic"), 0);
+    ASSERT_EQ(run(common + (dir / "split").string() + " --step 0.125"), 0);
+    EXPECT_EQ(readJson(dir / "samples" / "report.json")["render"]["cubic_max_step_voxels"], 0.125);
+    const ExrImage a = readExr(dir / "samples" / "luminance.exr"), x = readExr(dir / "exact" / "luminance.exr"),
+                   b = readExr(dir / "split" / "luminance.exr");
+    EXPECT_LT(hdrvr::compareInJnd(a.luminance, b.luminance).max, 0.01);
+    EXPECT_GT(hdrvr::compareInJnd(x.luminance, b.luminance).max, 1.0);
+    EXPECT_NE(run(common + (dir / "bad").string() + " --cubic --cubic-max-step -1"), 0);
+    EXPECT_FALSE(fs::exists(dir / "bad" / "luminance.exr"));
+    fs::remove_all(dir);
+}
+
 // A thick-slab preset (ct-thick-slab-mip) brings its slab, centred on the volume, unless --slab
 // places one: the slab's maxima are those of a part of the volume — never above the whole MIP's, and
 // below it where the brightest voxel of a ray lies outside the slab.

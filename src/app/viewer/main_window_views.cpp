@@ -176,7 +176,7 @@ void MainWindow::onRendered(std::shared_ptr<const RenderOutput> out) {
 }
 
 RenderSettings MainWindow::renderSettings(bool preview) const {
-    RenderSettings s = fullQualitySettings();
+    RenderSettings s = fullQualitySettings(kindOf(op_));
     if (preview) {
         s.step_voxels = 2.0;
         s.cubic_cells = false;

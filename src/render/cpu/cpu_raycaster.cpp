@@ -68,6 +68,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
     S.stepMarch = stepMarchAt(s.step_voxels);
 
     S.cubic = s.cubic_cells && S.mc;
+    S.cubicMaxStep = S.cubic && isMax ? s.cubic_max_step_voxels * minSpacing : 0;
     // Two TF nodes: a sub-piece whose cubic stays that close to its chord crosses the TF's table
     // within two nodes of where the chord puts it, and the first- and second-order terms of that
     // distance are integrated (march_cubic.h, subPiece). Bench render's lossless search, worst p99 /
@@ -84,11 +85,9 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         S.cubicTables.slopeNoise = std::ldexp(double(qMax), -21) / t.quantity_integral.dx;
     }
     std::vector<float> qPairs;
-    // DVR and sums: the batched SIMD march where the CPU has it and the operand's offsets fit its
-    // 32-bit indices.
-    if (S.cubic && !isMax && t.quantity_integral.F.size() >= 2 && fields.volume().voxelCount() + g.oz + g.oy + g.ox < (size_t(1) << 31)) {
+    // The batched SIMD march where the CPU has it and the operand's offsets fit its 32-bit indices.
+    if (S.cubic && (isMax || t.quantity_integral.F.size() >= 2) && fields.volume().voxelCount() + g.oz + g.oy + g.ox < (size_t(1) << 31)) {
         S.cubicWalk = cpu::cubicWalkKernel(cpu::activeSimdLevel());
-        const IntegralTable& Q = t.quantity_integral;
         cpu::CubicBatchTables& b = S.cubicTables;
         b.d = g.d;
         b.ox = std::int32_t(g.ox);
@@ -101,6 +100,15 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
             b.nTop[d] = vol.dims[d] - 1;
             b.base[d] = std::max(0, vol.dims[d] - 2);
         }
+    }
+    if (S.cubicWalk.cells && isMax) {
+        const CellMaxBytes& cmb = fields.cellMaxBytes(t.operand);
+        S.cubicTables.cellMax = cmb.q.data();
+        S.cubicTables.cellMaxLo = cmb.lo;
+        S.cubicTables.cellMaxStep = cmb.step;
+    } else if (S.cubicWalk.cells) {
+        const IntegralTable& Q = t.quantity_integral;
+        cpu::CubicBatchTables& b = S.cubicTables;
         b.F = Q.F.data();
         b.q = Q.q.data();
         qPairs.resize(2 * (Q.q.size() - 1));
@@ -143,7 +151,7 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         S.cubicTables.nzLo = S.nonzeroLo;
         S.cubicTables.nzHi = S.nonzeroHi;
     }
-    if (S.cubicWalk.cells && S.nonzeroLo > -std::numeric_limits<float>::infinity()) {
+    if (S.cubicWalk.cells && !isMax && S.nonzeroLo > -std::numeric_limits<float>::infinity()) {
         // A cell whose byte is below the bound's of nzLo has every corner at least a byte's step
         // below it. (Not for the scalar march: it reads the corners anyway.)
         const CellMaxBytes& cmb = fields.cellMaxBytes(t.operand);

@@ -1,11 +1,13 @@
 #pragma once
-// The cubic march's DVR and sums in SIMD: per run of voxel cells the macro walk finds on a ray
-// (march_cubic.h), a walk lists the run's cells several at a time — each axis's plane crossings side
-// by side, in no particular order (the cells' integrals are added), those below the TF's first
-// non-zero node left out by their byte — and a kernel integrates each batch of them, one cell per
-// lane: corners read, cubic built, sub-pieces pre-integrated as the scalar march does (AVX-512: the
-// inner points of cells of several sub-pieces in lanes that refill from a queue; AVX2: in
-// lockstep). Variants built for AVX2 and AVX-512 in translation units of their own
+// The cubic march in SIMD: per run of voxel cells the macro walk finds on a ray (march_cubic.h), a
+// walk lists the run's cells several at a time — each axis's plane crossings side by side, in no
+// particular order (the cells' integrals are added, their maxima compared), those whose byte puts
+// them below the TF's first non-zero node (DVR, sums) or the ray's maximum so far (max) left out —
+// and a kernel takes each batch of them, one cell per lane: corners read, cubic built, then for DVR
+// and sums sub-pieces pre-integrated as the scalar march does (AVX-512: the inner points of cells of
+// several sub-pieces in lanes that refill from a queue; AVX2: in lockstep), for max the cubic's
+// maximum, and where that beats the bound, the split march's samples in the cell (one lane at a
+// time: few cells get there). Variants built for AVX2 and AVX-512 in translation units of their own
 // (cubic_batch_avx2.cpp, cubic_batch_avx512.cpp) and picked at start-up by what the CPU supports;
 // the scalar march stays the reference each is tested against. This header declares plain data only
 // (no default member initializers either: they make constructors): it is read by code built for
@@ -44,6 +46,7 @@ struct CubicBatchTables {
     // bytes are not read).
     const std::uint8_t* cellMax;
     std::int32_t cellMaxNeeded;
+    float cellMaxLo, cellMaxStep;  // max: CellMaxBytes's lo and step (its `below`)
 };
 
 // The ray in voxel coordinates: o + t·dv, t in mm.
@@ -77,6 +80,16 @@ struct CubicMarch {
     double tol;            // the sub-piece tolerance (DVR: in front of any optical depth)
     double tauStop;        // DVR: the march stops once acc exceeds it (∞: never)
     int dvr;               // 1: the tolerance grows with the optical depth in front, as the scalar march's
+    // Max (max = 1) instead: the cells' maximum (the cubic's exact one, or with h > 0 the split step
+    // march's samples at step h over the ray's [t0, t1]: march_cubic.h), the ray's so far (−∞: none)
+    // and whether a sample was taken; the bound a cell must beat (the maximum or the guess) and the
+    // byte of it a cell's CellMaxBytes entry must reach to be listed. (DVR and sums: t.cellMaxNeeded.)
+    int max;
+    double maxX;
+    int hit;
+    float bound;
+    std::int32_t need;
+    double t0, t1, h;
 };
 // The voxel cells the ray crosses over [ta, tb) — walkVoxelCells's (march_cubic.h), in SIMD and in no
 // particular order (DVR and the sums add the cells' integrals: the order does not matter) — appended

@@ -5,8 +5,8 @@
 // namespace: every instantiation then has internal linkage, and no code built for one instruction
 // set can be linked into another's place. Nothing from the standard library is used here for the
 // same reason. Per lane it does what the scalar march does per cell (march_cubic.h: CellCorners,
-// CellCubic::along, chordDeviation, the sub-piece loop, IntegralTable::at and ::mean), and its
-// walk lists the cells walkVoxelCells visits.
+// CellCubic::along, chordDeviation, the sub-piece loop, IntegralTable::at and ::mean; for max
+// CellCubic::maxOn and splitSamplesMax), and its walk lists the cells walkVoxelCells visits.
 #include "render/cpu/cubic_batch.h"
 
 namespace hdrvr::cpu::simd {
@@ -163,6 +163,162 @@ struct CubicBatchKernelOf {
         return sum;
     }
 
+    // A lane group's eight corners (the batch's cells c … c + N − 1): each with its neighbour along x
+    // in one 8-byte read where the operand's rows are contiguous.
+    struct Corners {
+        D a0, a1, a2, a3, a4, a5, a6, a7;
+        D lo() const { return V::min(V::min(V::min(a0, a1), V::min(a2, a3)), V::min(V::min(a4, a5), V::min(a6, a7))); }
+        D hi() const { return V::max(V::max(V::max(a0, a1), V::max(a2, a3)), V::max(V::max(a4, a5), V::max(a6, a7))); }
+    };
+    static inline void cornersOf(const CubicBatchTables& t, const CubicBatch& b, int c, Corners& a) {
+        if (t.ox == 1) {
+            V::pairsAt(t.d, b.off + c, 0, a.a0, a.a1);
+            V::pairsAt(t.d, b.off + c, t.oy, a.a2, a.a3);
+            V::pairsAt(t.d, b.off + c, t.oz, a.a4, a.a5);
+            V::pairsAt(t.d, b.off + c, t.oz + t.oy, a.a6, a.a7);
+        } else {
+            const I p = V::loadIndex(b.off + c);
+            const I pz = V::addIndex(p, t.oz);
+            a.a0 = V::gatherQ(t.d, p), a.a1 = V::gatherQ(t.d, V::addIndex(p, t.ox));
+            a.a2 = V::gatherQ(t.d, V::addIndex(p, t.oy)), a.a3 = V::gatherQ(t.d, V::addIndex(p, t.oy + t.ox));
+            a.a4 = V::gatherQ(t.d, pz), a.a5 = V::gatherQ(t.d, V::addIndex(pz, t.ox));
+            a.a6 = V::gatherQ(t.d, V::addIndex(pz, t.oy)), a.a7 = V::gatherQ(t.d, V::addIndex(pz, t.oy + t.ox));
+        }
+    }
+    // The cubic along the ray from each cell's start (CellCorners::along, with the walk's fractions).
+    static inline void cubicOf(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, int c, const Corners& a, D& k0, D& k1,
+                               D& k2, D& k3) {
+        const D A = V::sub(a.a1, a.a0), B = V::sub(a.a2, a.a0), C = V::sub(a.a4, a.a0);
+        const D Dd = V::add(V::sub(V::sub(a.a3, a.a2), a.a1), a.a0), E = V::add(V::sub(V::sub(a.a5, a.a4), a.a1), a.a0);
+        const D F = V::add(V::sub(V::sub(a.a6, a.a4), a.a2), a.a0);
+        const D G = V::sub(V::add(V::add(V::add(V::sub(V::sub(V::sub(a.a7, a.a6), a.a5), a.a3), a.a4), a.a2), a.a1), a.a0);
+        const D t0 = V::load(b.t + c);
+        D u0, v0, w0, su, sv, sw;
+        fractions(t, r, 0, t0, V::loadIndex(b.ix + c), u0, su);
+        fractions(t, r, 1, t0, V::loadIndex(b.iy + c), v0, sv);
+        fractions(t, r, 2, t0, V::loadIndex(b.iz + c), w0, sw);
+        const D uv = V::mul(u0, v0), uw = V::mul(u0, w0), vw = V::mul(v0, w0);
+        k0 = V::add(V::add(V::add(a.a0, V::mul(A, u0)), V::add(V::mul(B, v0), V::mul(C, w0))),
+                    V::add(V::add(V::mul(Dd, uv), V::mul(E, uw)), V::add(V::mul(F, vw), V::mul(G, V::mul(uv, w0)))));
+        k1 = V::add(V::add(V::add(V::mul(A, su), V::mul(B, sv)), V::add(V::mul(C, sw), V::mul(Dd, V::add(V::mul(u0, sv), V::mul(v0, su))))),
+                    V::add(V::add(V::mul(E, V::add(V::mul(u0, sw), V::mul(w0, su))), V::mul(F, V::add(V::mul(v0, sw), V::mul(w0, sv)))),
+                           V::mul(G, V::add(V::add(V::mul(uv, sw), V::mul(uw, sv)), V::mul(vw, su)))));
+        k2 = V::add(V::add(V::mul(Dd, V::mul(su, sv)), V::mul(E, V::mul(su, sw))),
+                    V::add(V::mul(F, V::mul(sv, sw)), V::mul(G, V::add(V::add(V::mul(u0, V::mul(sv, sw)), V::mul(v0, V::mul(su, sw))), V::mul(w0, V::mul(su, sv))))));
+        k3 = V::mul(G, V::mul(su, V::mul(sv, sw)));
+    }
+
+    // The cubic's largest value over [0, L] (CellCubic::maxOn): its ends and the roots of its
+    // derivative inside, the one without cancellation and the other from their product.
+    static inline D cubicMax(D k0, D k1, D k2, D k3, D L) {
+        const D zero = V::set1(0);
+        D m = V::max(k0, cubicAt(k0, k1, k2, k3, L));
+        const D a = V::mul(V::set1(3), k3), bq = V::add(k2, k2), c = k1;
+        const M linear = V::orMask(V::lt(V::abs(a), V::mul(V::set1(1e-12), V::add(V::abs(bq), V::abs(c)))), V::eq(a, zero));
+        const D disc = V::sub(V::mul(bq, bq), V::mul(V::mul(V::set1(4), a), c));
+        const D sq = V::sqrt(V::max(disc, zero));
+        const D qq = V::mul(V::set1(-0.5), V::add(bq, V::blend(V::lt(bq, zero), sq, V::sub(zero, sq))));  // copysign(sq, b)
+        const D r1 = V::blend(linear, V::div(qq, a), V::div(V::sub(zero, c), bq));
+        const D r2 = V::div(c, qq);
+        const M two = V::andMask(V::notMask(linear), V::ge(disc, zero));
+        const M ok1 = V::orMask(two, V::andMask(linear, V::notMask(V::eq(bq, zero))));
+        const M in1 = V::andMask(ok1, V::andMask(V::gt(r1, zero), V::lt(r1, L)));
+        const M in2 = V::andMask(two, V::andMask(V::gt(r2, zero), V::lt(r2, L)));
+        m = V::max(m, V::blend(in1, m, cubicAt(k0, k1, k2, k3, V::blend(in1, zero, r1))));
+        m = V::max(m, V::blend(in2, m, cubicAt(k0, k1, k2, k3, V::blend(in2, zero, r2))));
+        return m;
+    }
+
+    // The largest of the samples the split step march takes (march_exact.h: steps t0 + j·h, their
+    // pieces between the planes through voxel centres sampled at their midpoints, and the planes
+    // themselves) that fall in one cell's piece [ts, ts + L] of the ray, f(s) = k0 + k1 s + k2 s² + k3 s³
+    // from ts; −∞ where none does. As the scalar march's splitSamplesMax (march_cubic.h).
+    static inline double splitSamplesMax(const CubicBatchTables& t, const CubicRay& r, const CubicMarch& m, double k0, double k1, double k2,
+                                         double k3, double ts, double L, const std::int32_t ci[3]) {
+        // Where the ray enters and leaves the voxel cell: its planes, or the box's ends.
+        double lb = m.t0, ub = m.t1;
+        for (int d = 0; d < 3; ++d) {
+            const double dv = r.dv[d];
+            if (t.nTop[d] == 0 || !(dv > 1e-12 || dv < -1e-12)) continue;
+            const int cIn = dv > 0 ? ci[d] : ci[d] + 1, cOut = dv > 0 ? ci[d] + 1 : ci[d];
+            if (cIn >= 0 && cIn <= t.nTop[d]) {
+                const double x = (cIn - r.o[d]) / dv;
+                lb = x > lb ? x : lb;
+            }
+            if (cOut >= 0 && cOut <= t.nTop[d]) {
+                const double x = (cOut - r.o[d]) / dv;
+                ub = x < ub ? x : ub;
+            }
+        }
+        const auto f = [&](double s) { return k0 + s * (k1 + s * (k2 + s * k3)); };
+        const double te = ts + L, h = m.h;
+        double best = -__builtin_inf();
+        if (ub < m.t1 && ub <= te + 1e-9 * h) best = f(ub - ts);  // the plane it leaves by
+        double a = lb;
+        for (double j = __builtin_floor((lb - m.t0) / h) + 1;; ++j) {
+            const double gj = m.t0 + j * h, bEnd = gj < ub ? gj : ub, mid = 0.5 * (a + bEnd);
+            if (mid >= te) break;
+            if (mid >= ts) {
+                const double x = f(mid - ts);
+                best = x > best ? x : best;
+            }
+            if (!(gj < ub)) break;
+            a = bEnd;
+        }
+        return best;
+    }
+
+    // Max: the batch's cells whose corners can beat the bound, their cubics, and the ray's maximum
+    // and bound raised by those whose maximum (or whose split-march samples) beat it.
+    static void runMax(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, CubicMarch& m) {
+        const double inf = __builtin_inf();
+        for (int c = 0; c < b.n; c += V::N) {
+            const M valid = V::firstLanes(b.n - c);
+            Corners a;
+            cornersOf(t, b, c, a);
+            const D bound = V::set1(double(m.bound));
+            const M act = V::andMask(valid, V::gt(a.hi(), bound));
+            if (!V::any(act)) continue;
+            m.cells += unsigned(V::count(act));
+            D k0, k1, k2, k3;
+            cubicOf(t, r, b, c, a, k0, k1, k2, k3);
+            const D L = V::load(b.L + c);
+            const D top = cubicMax(k0, k1, k2, k3, L);
+            if (!(m.h > 0)) {
+                const double x = V::hmax(V::blend(act, V::set1(-inf), top));
+                m.hit = 1;
+                raise(t, m, x);
+                continue;
+            }
+            const M pass = V::andMask(act, V::gt(top, bound));
+            if (!V::any(pass)) continue;
+            alignas(64) double q0[V::N], q1[V::N], q2[V::N], q3[V::N], tops[V::N];
+            V::store(q0, k0);
+            V::store(q1, k1);
+            V::store(q2, k2);
+            V::store(q3, k3);
+            V::store(tops, V::blend(pass, V::set1(-inf), top));
+            for (int j = 0; j < V::N; ++j) {
+                if (!(tops[j] > double(m.bound))) continue;  // (the lanes before may have raised it)
+                const std::int32_t ci[3] = {b.ix[c + j], b.iy[c + j], b.iz[c + j]};
+                const double x = splitSamplesMax(t, r, m, q0[j], q1[j], q2[j], q3[j], b.t[c + j], b.L[c + j], ci);
+                if (!(x > -inf)) continue;
+                m.hit = 1;
+                raise(t, m, x);
+            }
+        }
+    }
+    // The ray's maximum raised to x (where x is above it), and the bound with it (CellMaxBytes::below).
+    static inline void raise(const CubicBatchTables& t, CubicMarch& m, double x) {
+        if (x > m.maxX) m.maxX = x;
+        if (float(m.maxX) > m.bound) {
+            m.bound = float(m.maxX);
+            if (!(m.bound >= t.cellMaxLo)) return;
+            const double u = __builtin_floor((double(m.bound) - t.cellMaxLo) / t.cellMaxStep);
+            m.need = (u >= 255 ? 255 : std::int32_t(u)) + 1;
+        }
+    }
+
     static CubicBatchResult run(const CubicBatchTables& t, const CubicRay& r, const CubicBatch& b, double tolerance) {
         const D zero = V::set1(0), one = V::set1(1), tol = V::set1(tolerance);
         const D nzLo = V::set1(t.nzLo), nzHi = V::set1(t.nzHi);
@@ -172,44 +328,16 @@ struct CubicBatchKernelOf {
         int queued = 0;
         for (int c = 0; c < b.n; c += V::N) {
             const M valid = V::firstLanes(b.n - c);
-            const I p = V::loadIndex(b.off + c);
-            const I pz = V::addIndex(p, t.oz);
-            D a0, a1, a2, a3, a4, a5, a6, a7;
-            if (t.ox == 1) {  // each corner with its neighbour along x in one 8-byte read
-                V::pairsAt(t.d, b.off + c, 0, a0, a1);
-                V::pairsAt(t.d, b.off + c, t.oy, a2, a3);
-                V::pairsAt(t.d, b.off + c, t.oz, a4, a5);
-                V::pairsAt(t.d, b.off + c, t.oz + t.oy, a6, a7);
-            } else {
-                a0 = V::gatherQ(t.d, p), a1 = V::gatherQ(t.d, V::addIndex(p, t.ox));
-                a2 = V::gatherQ(t.d, V::addIndex(p, t.oy)), a3 = V::gatherQ(t.d, V::addIndex(p, t.oy + t.ox));
-                a4 = V::gatherQ(t.d, pz), a5 = V::gatherQ(t.d, V::addIndex(pz, t.ox));
-                a6 = V::gatherQ(t.d, V::addIndex(pz, t.oy)), a7 = V::gatherQ(t.d, V::addIndex(pz, t.oy + t.ox));
-            }
-            const D lo = V::min(V::min(V::min(a0, a1), V::min(a2, a3)), V::min(V::min(a4, a5), V::min(a6, a7)));
-            const D hi = V::max(V::max(V::max(a0, a1), V::max(a2, a3)), V::max(V::max(a4, a5), V::max(a6, a7)));
+            Corners a;
+            cornersOf(t, b, c, a);
+            const D lo = a.lo(), hi = a.hi();
             // The TF is zero outside [nzLo, nzHi]: a cell entirely outside adds nothing.
             const M act = V::andMask(valid, V::andMask(V::ge(hi, nzLo), V::le(lo, nzHi)));
             if (!V::any(act)) continue;
             out.cells += unsigned(V::count(act));
-            const D A = V::sub(a1, a0), B = V::sub(a2, a0), C = V::sub(a4, a0);
-            const D Dd = V::add(V::sub(V::sub(a3, a2), a1), a0), E = V::add(V::sub(V::sub(a5, a4), a1), a0);
-            const D F = V::add(V::sub(V::sub(a6, a4), a2), a0);
-            const D G = V::sub(V::add(V::add(V::add(V::sub(V::sub(V::sub(a7, a6), a5), a3), a4), a2), a1), a0);
-            const D t0 = V::load(b.t + c), L = V::load(b.L + c);
-            D u0, v0, w0, su, sv, sw;
-            fractions(t, r, 0, t0, V::loadIndex(b.ix + c), u0, su);
-            fractions(t, r, 1, t0, V::loadIndex(b.iy + c), v0, sv);
-            fractions(t, r, 2, t0, V::loadIndex(b.iz + c), w0, sw);
-            const D uv = V::mul(u0, v0), uw = V::mul(u0, w0), vw = V::mul(v0, w0);
-            const D k0 = V::add(V::add(V::add(a0, V::mul(A, u0)), V::add(V::mul(B, v0), V::mul(C, w0))),
-                                V::add(V::add(V::mul(Dd, uv), V::mul(E, uw)), V::add(V::mul(F, vw), V::mul(G, V::mul(uv, w0)))));
-            const D k1 = V::add(V::add(V::add(V::mul(A, su), V::mul(B, sv)), V::add(V::mul(C, sw), V::mul(Dd, V::add(V::mul(u0, sv), V::mul(v0, su))))),
-                                V::add(V::add(V::mul(E, V::add(V::mul(u0, sw), V::mul(w0, su))), V::mul(F, V::add(V::mul(v0, sw), V::mul(w0, sv)))),
-                                       V::mul(G, V::add(V::add(V::mul(uv, sw), V::mul(uw, sv)), V::mul(vw, su)))));
-            const D k2 = V::add(V::add(V::mul(Dd, V::mul(su, sv)), V::mul(E, V::mul(su, sw))),
-                                V::add(V::mul(F, V::mul(sv, sw)), V::mul(G, V::add(V::add(V::mul(u0, V::mul(sv, sw)), V::mul(v0, V::mul(su, sw))), V::mul(w0, V::mul(su, sv))))));
-            const D k3 = V::mul(G, V::mul(su, V::mul(sv, sw)));
+            D k0, k1, k2, k3;
+            cubicOf(t, r, b, c, a, k0, k1, k2, k3);
+            const D L = V::load(b.L + c);
             // chordDeviation: 0.25 L² (|k2| + 2|k3| L), and the sub-pieces it asks for.
             const D k3L = V::mul(k3, L);
             const D dev = V::mul(V::mul(V::set1(0.25), V::mul(L, L)), V::max(V::abs(V::add(k2, k3L)), V::abs(V::add(k2, V::add(k3L, k3L)))));
@@ -256,6 +384,11 @@ struct CubicBatchKernelOf {
         for (int i = b.n; i < (b.n + V::N - 1) / V::N * V::N && i < kCubicBatch; ++i) {
             b.off[i] = b.ix[i] = b.iy[i] = b.iz[i] = 0;
             b.t[i] = b.L[i] = 0;
+        }
+        if (m.max) {
+            runMax(t, r, b, m);
+            b.n = 0;
+            return false;
         }
         const double tol = m.dvr ? m.tol * (1 + m.acc * (1 + 0.5 * m.acc)) : m.tol;
         const CubicBatchResult got = run(t, r, b, tol);
@@ -328,7 +461,7 @@ struct CubicBatchKernelOf {
         // The cell the run starts in.
         if (b.n + 1 > kCubicBatch && integrate(t, r, b, m)) return true;
         const double i0[3] = {double(pl[0].ic), double(pl[1].ic), double(pl[2].ic)};
-        if (const std::int32_t off0 = offsetOf(i0); t.cellMaxNeeded == 0 || t.cellMax[off0] >= t.cellMaxNeeded) {
+        if (const std::int32_t off0 = offsetOf(i0), need = m.max ? m.need : t.cellMaxNeeded; need == 0 || t.cellMax[off0] >= need) {
             double end = tb;
             for (int d = 0; d < 3; ++d)
                 if (pl[d].n > 0 && pl[d].tn < end) end = pl[d].tn;
@@ -367,7 +500,7 @@ struct CubicBatchKernelOf {
                 // Only the cells that can add something, side by side.
                 const I offI = V::toIndex(off);
                 M keep = V::firstLanes(pa.n - k0);
-                if (t.cellMaxNeeded > 0) keep = V::andMask(keep, V::bytesAtLeast(t.cellMax, offI, t.cellMaxNeeded));
+                if (const std::int32_t need = m.max ? m.need : t.cellMaxNeeded; need > 0) keep = V::andMask(keep, V::bytesAtLeast(t.cellMax, offI, need));
                 const D s = V::max(start, vta);
                 V::store(b.t + b.n, V::compress(keep, s));
                 V::store(b.L + b.n, V::compress(keep, V::max(V::sub(V::min(end, V::set1(tb)), s), zero)));

@@ -1,10 +1,11 @@
 #pragma once
 // The cubic march: each voxel cell a ray crosses is taken whole, from the cubic that trilinear
 // interpolation is along a straight line inside one cell. Max takes the cubic's exact maximum over
-// the piece (its ends and the roots of its derivative); DVR and sum pre-integrate the TF over
-// sub-pieces of the cubic, as many as its distance from its chord asks for. Empty-space skipping as
-// in the cell march, then per voxel cell from the range of its eight corners. Header-only,
-// instantiated with the tile caster.
+// the piece (its ends and the roots of its derivative), or, with a step, the largest of the split
+// step march's samples in the piece, looked for only where that maximum beats the ray's so far;
+// DVR and sum pre-integrate the TF over sub-pieces of the cubic, as many as its distance from its
+// chord asks for. Empty-space skipping as in the cell march, then per voxel cell from the range of
+// its eight corners. Header-only, instantiated with the tile caster.
 #include "render/cpu/cell_skip.h"
 #include "render/cpu/cubic_batch.h"
 
@@ -166,6 +167,39 @@ HDRVR_HOT_INLINE bool walkVoxelCells(const Grid& g, const Vec3& o, const Vec3& d
     }
 }
 
+// The largest of the samples the split step march takes (march_exact.h, ExactMarch::step with
+// Split: steps t0 + j·h over the ray's [t0, t1], cut where they cross the planes through voxel
+// centres, each piece sampled at its midpoint and each plane crossed inside a step) that fall in one
+// piece [ts, ts + L] of the voxel cell ci (the walk's indices, margins −1 and n − 1), k the cubic from
+// ts; −∞ where none does. A piece of the split march lies inside one voxel cell, so the cell's own
+// planes and the step grid give every sample in it; a midpoint or a plane outside [ts, ts + L] is
+// another piece's. (The SIMD kernels' copy: cubic_batch_kernel.h.)
+HDRVR_HOT_INLINE double splitSamplesMax(const Grid& g, const Vec3& o, const Vec3& dv, const CellCubic& k, double ts, double L,
+                                        const std::int32_t ci[3], double t0, double t1, double h) {
+    const int nTop[3] = {int(g.xmax), int(g.ymax), int(g.zmax)};
+    // Where the ray enters and leaves the voxel cell: its planes (not those of the margins, which
+    // lie outside the box), or the box's ends.
+    double lb = t0, ub = t1;
+    for (int d = 0; d < 3; ++d) {
+        if (nTop[d] == 0 || std::abs(dv[d]) < 1e-12) continue;  // (the split march's planes: syncPlanes)
+        const int cIn = dv[d] > 0 ? ci[d] : ci[d] + 1, cOut = dv[d] > 0 ? ci[d] + 1 : ci[d];
+        if (cIn >= 0 && cIn <= nTop[d]) lb = std::max(lb, (cIn - o[d]) / dv[d]);
+        if (cOut >= 0 && cOut <= nTop[d]) ub = std::min(ub, (cOut - o[d]) / dv[d]);
+    }
+    const double te = ts + L;
+    double best = -std::numeric_limits<double>::infinity();
+    if (ub < t1 && ub <= te + 1e-9 * h) best = k.at(ub - ts);  // the plane it leaves by
+    double a = lb;
+    for (double j = std::floor((lb - t0) / h) + 1;; ++j) {
+        const double gj = t0 + j * h, b = std::min(gj, ub), mid = 0.5 * (a + b);
+        if (mid >= te) break;
+        if (mid >= ts) best = std::max(best, k.at(mid - ts));
+        if (!(gj < ub)) break;
+        a = b;
+    }
+    return best;
+}
+
 // The cubic march over [t0, t1]; returns the pieces evaluated, leaves what marchFast does.
 template <OperatorKind Kind>
 std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec3& dv, double t0, double t1, float guess,
@@ -233,12 +267,25 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     Point last{0, 0, 0, 0};
     // The batched march: each run of voxel cells walked and integrated by the SIMD kernels,
     // kCubicBatch cells at a time (cubic_batch.h); early termination looked at once a batch.
-    const CubicWalkKernel kernel = isMax ? CubicWalkKernel{nullptr, nullptr} : S.cubicWalk;
+    const CubicWalkKernel kernel = S.cubicWalk;
     CubicBatch batch;
     batch.n = 0;
-    CubicMarch batched{0, 0, devTol, tauStop, isDvr ? 1 : 0};
+    CubicMarch batched{};
+    batched.tol = devTol;
+    batched.tauStop = tauStop;
+    batched.dvr = isDvr ? 1 : 0;
+    if constexpr (isMax) {
+        batched.max = 1;
+        batched.maxX = -inf;
+        batched.bound = bound;
+        batched.need = qBelow + 1;
+        batched.t0 = t0;
+        batched.t1 = t1;
+        batched.h = S.cubicMaxStep;
+    }
     const CubicRay ray{{o[0], o[1], o[2]}, {dv[0], dv[1], dv[2]}};
-    auto visit = [&](const float* p, double tStart, double L, auto&& fractions, auto&&) HDRVR_HOT_LAMBDA {
+    const double hMax = S.cubicMaxStep;  // max: 0, the exact maximum; else the split march's samples at this step
+    auto visit = [&](const float* p, double tStart, double L, auto&& fractions, auto&& cellIndex) HDRVR_HOT_LAMBDA {
         if constexpr (isMax) {
             // (A cell's values lie between its corners'.)
             if (int(cmb->q[size_t(p - g.d)]) <= qBelow) return false;
@@ -248,7 +295,16 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             ++pieces;
             double f0[3], fs[3];
             fractions(f0, fs);
-            const double m = CellCorners(p, ox, oy, oz).along(f0[0], fs[0], f0[1], fs[1], f0[2], fs[2]).maxOn(L);
+            const CellCubic k = CellCorners(p, ox, oy, oz).along(f0[0], fs[0], f0[1], fs[1], f0[2], fs[2]);
+            double m = k.maxOn(L);
+            if (hMax > 0) {
+                // No sample in the piece can beat the bound where the cubic's maximum does not.
+                if (!(m > double(bound))) return false;
+                std::int32_t ci[3];
+                cellIndex(ci[0], ci[1], ci[2]);
+                m = splitSamplesMax(g, o, dv, k, tStart, L, ci, t0, t1, hMax);
+                if (!(m > -inf)) return false;
+            }
             maxX = std::max(maxX, m);
             hit = true;
             if (float(maxX) > bound) {
@@ -294,8 +350,16 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     const auto flush = [&](double tEnd) {
         bool stop = false;
         if (runStart > -inf) {
-            if constexpr (!isMax) stop = kernel.cells ? kernel.cells(S.cubicTables, ray, runStart, tEnd, batch, batched) : walkVoxelCells(g, o, dv, runStart, tEnd, visit);
-            else stop = walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+            if (!kernel.cells) {
+                stop = walkVoxelCells(g, o, dv, runStart, tEnd, visit);
+            } else {
+                stop = kernel.cells(S.cubicTables, ray, runStart, tEnd, batch, batched);
+                if constexpr (isMax) {
+                    // The run's cells now: the bound they raise skips the macro cells ahead.
+                    kernel.finish(S.cubicTables, ray, batch, batched);
+                    bound = batched.bound;
+                }
+            }
         }
         runStart = -inf;
         return stop;
@@ -322,7 +386,8 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     if (kernel.cells) {
         acc = batched.acc;
         pieces = batched.cells;
-        hit = batched.cells > 0;
+        hit = isMax ? batched.hit != 0 : batched.cells > 0;
+        if constexpr (isMax) maxX = batched.maxX;
     }
     accOut = acc;
     maxOut = float(maxX);

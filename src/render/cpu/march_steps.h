@@ -17,14 +17,17 @@ namespace hdrvr::cpu {
 // cannot contribute is not sampled (the cell's min/max bound its samples). Jumps: DVR/sum, from a
 // cell at Chebyshev distance r + 1 ≥ 2 of the nearest one with something to integrate, out of the
 // empty cube of 2r + 1 cells around it; max, out of a coarse block below the bound. Needs macro
-// cells of 2^s voxels. Returns and leaves what marchFast does.
+// cells of 2^s voxels. Returns and leaves what marchFast does. `step`: the step (mm of ray
+// parameter) where it is not the scene's.
 template <OperatorKind Kind>
 std::uint64_t marchSteps(const Scene& S, const Grid& g, const Vec3& o, const Vec3& dv, double t0, double t1,
-                         std::int64_t nSeg, float guess, double& accOut, float& maxOut, bool& hitOut, std::uint64_t& skipped) {
+                         std::int64_t nSeg, float guess, double& accOut, float& maxOut, bool& hitOut, std::uint64_t& skipped,
+                         double step = 0) {
     constexpr bool isMax = Kind == OperatorKind::Max, isDvr = Kind == OperatorKind::Dvr;
     const MacroCells& M = *S.mc;
     const Table1D& q = S.t->quantity;
-    const double B = M.block, h = S.h, invH = 1.0 / S.h, tauStop = S.tauStop, inf = std::numeric_limits<double>::infinity();
+    const double h = step > 0 ? step : S.h;
+    const double B = M.block, invH = 1.0 / h, tauStop = S.tauStop, inf = std::numeric_limits<double>::infinity();
     const int shift = 32 + std::countr_zero(unsigned(M.block));
     const int nx = M.cells[0], ny = M.cells[1], nz = M.cells[2];
     const FixedSampler fs(g);

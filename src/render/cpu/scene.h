@@ -37,6 +37,7 @@ struct Scene {
     bool pad = false, chroma = false, shading = false, context = false;
     bool stepMarch = false;  // DVR/sum, plain: step by samples (marchSteps) rather than cells
     bool cubic = false;      // whole voxel cells from their cubics (marchCubic)
+    double cubicMaxStep = 0;  // max, cubic: the split step march's step (mm) whose samples are taken; 0: the exact maximum
     double cubicDeviation = 0;  // DVR/sum, cubic: a sub-piece's largest distance from its chord (operand units)
     const CellMaxBytes* cellMax = nullptr;  // max, cubic: per voxel cell
     const Scene* prepass = nullptr;         // max, cubic: the scene of the quick march before it

@@ -198,7 +198,7 @@ Scene sceneFromJson(const json& root, const Reader& r) {
     if (root.contains("render")) {
         const json& rj = r.object(root["render"], "render",
                                   {"renderer", "step_voxels", "preintegrate", "early_termination", "empty_space_skipping",
-                                   "split_at_cells", "cubic_cells", "shading"});
+                                   "split_at_cells", "cubic_cells", "cubic_max_step_voxels", "shading"});
         RenderSettings& rs = s.settings;
         s.renderer = r.string(rj, "render", "renderer", s.renderer);
         rs.step_voxels = r.number(rj, "render", "step_voxels", rs.step_voxels, [](double x) { return x >= kMinStepVoxels && x <= 64; },
@@ -209,6 +209,9 @@ Scene sceneFromJson(const json& root, const Reader& r) {
         rs.empty_space_skipping = r.boolean(rj, "render", "empty_space_skipping", rs.empty_space_skipping);
         rs.split_at_cells = r.boolean(rj, "render", "split_at_cells", rs.split_at_cells);
         rs.cubic_cells = r.boolean(rj, "render", "cubic_cells", rs.cubic_cells);
+        rs.cubic_max_step_voxels = r.number(rj, "render", "cubic_max_step_voxels", rs.cubic_max_step_voxels,
+                                            [](double x) { return x == 0 || (x >= kMinStepVoxels && x <= 64); },
+                                            "0 (the exact maximum) or a step of 1/32 … 64 voxels");
         if (rj.contains("shading")) {
             const json& sh = r.object(rj["shading"], "render.shading",
                                       {"enabled", "limit_jnd", "ambient", "diffuse", "specular", "shininess"});
@@ -319,6 +322,7 @@ std::string sceneToJson(const Scene& s) {
                    {"empty_space_skipping", rs.empty_space_skipping},
                    {"split_at_cells", rs.split_at_cells},
                    {"cubic_cells", rs.cubic_cells},
+                   {"cubic_max_step_voxels", rs.cubic_max_step_voxels},
                    {"shading", {{"enabled", sh.enabled}, {"limit_jnd", sh.limit_jnd}, {"ambient", sh.ambient},
                                 {"diffuse", sh.diffuse}, {"specular", sh.specular}, {"shininess", sh.shininess}}}};
     json cuts = json::object();

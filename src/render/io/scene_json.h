@@ -13,6 +13,7 @@
 //                "width", "height"},                                              (render/camera.h)
 //    "render":  {"renderer": "cpu-raycaster", "step_voxels", "preintegrate", "early_termination",
 //                "empty_space_skipping", "split_at_cells", "cubic_cells" (optional, false),
+//                "cubic_max_step_voxels" (optional, 0),
 //                "shading": {"enabled", "limit_jnd", "ambient", "diffuse", "specular", "shininess"}},
 //    "cuts":    {"crop_mm": {"lo": [x, y, z], "hi": [x, y, z]}, "clips": [{"normal": [..], "offset": d}, …],
 //                "slab": {"centre_mm": [..], "thickness_mm": t, "normal": [..]}},  (render/cuts.h; each optional)

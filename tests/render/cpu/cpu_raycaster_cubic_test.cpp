@@ -24,6 +24,7 @@
 #include <iostream>
 #include <limits>
 #include <random>
+#include <tuple>
 
 namespace hdrvr {
 namespace {
@@ -286,7 +287,9 @@ TEST(CubicWalkKernel, WalksARunsCellsAsTheScalarWalkAndLeavesOutOnlyCellsBelowTh
                 for (const std::int32_t needed : {0, 128}) {
                     t.cellMaxNeeded = needed;
                     cpu::CubicBatch b{};
-                    cpu::CubicMarch m{0, 0, 1, std::numeric_limits<double>::infinity(), 0};
+                    cpu::CubicMarch m{};
+                    m.tol = 1;
+                    m.tauStop = std::numeric_limits<double>::infinity();
                     ASSERT_FALSE(walk.cells(t, r, ta, tb, b, m));
                     ASSERT_EQ(m.cells, 0u) << "a run this short fills no batch";
                     std::vector<Cell> got;
@@ -431,6 +434,75 @@ TEST(CpuRaycasterCubic, MaxIsTheExactMaximumAlongEachRay) {
     }
 }
 
+// Restores the SIMD level renders use when a test ends, whatever it forced.
+struct SimdLevelGuard {
+    cpu::SimdLevel saved = cpu::activeSimdLevel();
+    ~SimdLevelGuard() { cpu::forceSimdLevel(saved); }
+};
+
+// The max scenes: the noise volume (scattered bright face voxels, anisotropic spacing) and the CT
+// head, the JND-linear ramp, along the axes, obliquely and in perspective, 96×80.
+template <class Check>
+void forEachMaxScene(Check&& check) {
+    const auto p = test::profile();
+    std::vector<std::pair<std::string, std::shared_ptr<Volume>>> volumes = {{"noise", test::noiseVolume()}};
+    if (std::filesystem::exists(kHead)) volumes.push_back({"CT head", head()});
+    else ADD_FAILURE() << "shared data not found at " << kHead;
+    for (const auto& [name, v] : volumes) {
+        DerivedFields fields(v);
+        const RenderTables t = bind(linearRamp(fields, Operand::Value, p), p, Operator::MaxValue, fields);
+        for (const auto& [az, el, proj] : {std::tuple{0.0, 0.0, Camera::Projection::Orthographic}, std::tuple{33.0, -21.0, Camera::Projection::Orthographic},
+                                           std::tuple{200.0, 47.0, Camera::Projection::Perspective}, std::tuple{90.0, 10.0, Camera::Projection::Orthographic}}) {
+            Camera cam;
+            cam.width = 96;
+            cam.height = 80;
+            cam.azimuth_deg = az;
+            cam.elevation_deg = el;
+            cam.projection = proj;
+            check(fields, t, cam, name + " az " + std::to_string(int(az)) + " el " + std::to_string(int(el)));
+        }
+    }
+}
+
+TEST(CpuRaycasterCubic, MaxOverTheSplitMarchsSamplesIsThatMarchsImage) {
+    // The cubic march taking the split step march's samples (cubic_max_step_voxels) against that
+    // march itself, at 1/8 voxel (the converged reference's sampling) and at 1/2, the scalar march and
+    // every SIMD kernel the CPU runs: the same rays hit, and each pixel is the march's to float
+    // rounding (0.01 HU, 0.01 JND; measured 2e-4 JND). The cubic's exact maximum is not: rays that
+    // enter through a face where their maximum lies are sampled up to half a step inside it.
+    const SimdLevelGuard guard;
+    CpuRaycaster rc;
+    double exactWorst = 0;
+    forEachMaxScene([&](const DerivedFields& fields, const RenderTables& t, const Camera& cam, const std::string& scene) {
+        for (const double step : {1.0 / 8, 0.5}) {
+            RenderSettings split;
+            split.step_voxels = step;
+            const auto ref = rc.render(fields, t, cam, split);
+            for (cpu::SimdLevel level : simdLevelsToTest()) {
+                cpu::forceSimdLevel(level);
+                RenderSettings cubic = fullQualitySettings(OperatorKind::Max);
+                cubic.cubic_max_step_voxels = step;
+                const auto got = rc.render(fields, t, cam, cubic);
+                const std::string what = std::string(cpu::simdLevelName(level)) + " " + scene + " step " + std::to_string(step);
+                ASSERT_EQ(got.hit, ref.hit) << what;
+                float off = 0;
+                for (size_t i = 0; i < got.projected.data.size(); ++i) off = std::max(off, std::abs(ref.projected.data[i] - got.projected.data[i]));
+                EXPECT_LT(off, 0.01f) << what << " (HU)";
+                const JndErrorStats e = compareInJnd(got.luminance, ref.luminance);
+                EXPECT_LT(e.max, 0.01) << what;
+                EXPECT_EQ(e.nonfinite, 0u) << what;
+                EXPECT_LT(got.samples, ref.samples) << what << ": fewer cells looked into than samples taken";
+                if (step == 1.0 / 8 && level == cpu::SimdLevel::Scalar) {
+                    RenderSettings exact = cubic;
+                    exact.cubic_max_step_voxels = 0;
+                    exactWorst = std::max(exactWorst, compareInJnd(rc.render(fields, t, cam, exact).luminance, ref.luminance).max);
+                }
+            }
+        }
+    });
+    EXPECT_GT(exactWorst, 2.0) << "the exact maximum is off the split march somewhere (the faces): this test could tell them apart";
+}
+
 // The DVR and sum scenes the cubic march is checked on: the noise volume and the CT head, DVR and
 // the three sums (the bone TF over the value, the JND-linear ramp over the others), three views (the
 // near-axial one crosses two planes a hair apart: pieces of almost no length), 96².
@@ -459,12 +531,6 @@ void forEachDvrAndSumScene(Check&& check) {
         }
     }
 }
-
-// Restores the SIMD level renders use when a test ends, whatever it forced.
-struct SimdLevelGuard {
-    cpu::SimdLevel saved = cpu::activeSimdLevel();
-    ~SimdLevelGuard() { cpu::forceSimdLevel(saved); }
-};
 
 TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
     // Against the plain march at 1/16 voxel, pre-integrated, split, no early termination (what the
@@ -500,7 +566,8 @@ TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
 TEST(CpuRaycasterCubic, EverySimdVariantTheCpuRunsMatchesTheScalarMarch) {
     // The batched kernels (AVX2, AVX-512) against the scalar cubic march, on the noise volume and the
     // CT head, for DVR and the three sums, from three views: within 0.05 JND p99 and 0.5 JND max (the
-    // kernels sum in another order and take a batch's DVR tolerance at its first cell), never NaN.
+    // kernels sum in another order and take a batch's DVR tolerance at its first cell), never NaN;
+    // and for max (both kinds of maximum) the same maxima.
     // A variant this CPU lacks is reported as not run, with the reason.
     const SimdLevelGuard guard;
     CpuRaycaster rc;
@@ -527,6 +594,24 @@ TEST(CpuRaycasterCubic, EverySimdVariantTheCpuRunsMatchesTheScalarMarch) {
         // The kernel ran: its sums, in another order, are not the scalar march's bit for bit (in
         // most images; a float image can round both alike).
         EXPECT_GT(differing, 0) << name << ": every image is the scalar march's, bit for bit";
+        // Max, the exact maximum and the split march's samples at 1/8 voxel: the same maxima (the
+        // kernel's cubic in another order of operations: within 1e-3 HU).
+        forEachMaxScene([&](const DerivedFields& fields, const RenderTables& t, const Camera& cam, const std::string& scene) {
+            for (const double step : {0.0, 1.0 / 8}) {
+                RenderSettings s = fullQualitySettings(OperatorKind::Max);
+                s.cubic_max_step_voxels = step;
+                cpu::forceSimdLevel(cpu::SimdLevel::Scalar);
+                const auto a = rc.render(fields, t, cam, s);
+                cpu::forceSimdLevel(level);
+                const auto b = rc.render(fields, t, cam, s);
+                const std::string what = name + " max " + scene + " step " + std::to_string(step);
+                ASSERT_EQ(a.hit, b.hit) << what;
+                float worst = 0;
+                for (size_t i = 0; i < a.projected.data.size(); ++i) worst = std::max(worst, std::abs(a.projected.data[i] - b.projected.data[i]));
+                EXPECT_LT(worst, 1e-3f) << what << " (HU)";
+                EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 0.01) << what;
+            }
+        });
     }
     std::cout << "SIMD variants run: " << ran << " of 2\n";
     cpu::forceSimdLevel(cpu::SimdLevel::Scalar);

@@ -33,9 +33,9 @@ void expectFinite(const RenderResult& r, const std::string& what) {
     }
 }
 
-// `check(name, settings)` for `base` and for the cubic march (the viewer's full quality) with the
-// scalar march and each SIMD kernel the CPU runs (the others printed as not run); the level renders
-// used before is restored.
+// `check(name, settings)` for `base` and for the cubic march (both kinds of maximum: the viewer's full
+// quality) with the scalar march and each SIMD kernel the CPU runs (the others printed as not run);
+// the level renders used before is restored.
 template <class Check>
 void forEachMarch(const RenderSettings& base, Check&& check) {
     check(std::string("steps"), base);
@@ -50,6 +50,9 @@ void forEachMarch(const RenderSettings& base, Check&& check) {
         }
         cpu::forceSimdLevel(level);
         check(name, cubic);
+        RenderSettings samples = cubic;  // (max: the split march's samples; the other operators ignore it)
+        samples.cubic_max_step_voxels = 1.0 / 8;
+        check(name + ", max over the split march's samples", samples);
     }
     cpu::forceSimdLevel(saved);
 }

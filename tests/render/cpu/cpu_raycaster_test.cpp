@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
 namespace hdrvr {
 namespace {
@@ -151,6 +153,16 @@ TEST(CpuRaycaster, ProgressReportsAndCancels) {
     rs.progress = nullptr;
     rs.step_voxels = 0;
     EXPECT_THROW(rc.render(f, t, s.camera, rs), InputError);
+    rs.step_voxels = 0.5;
+    for (const double bad : {-0.125, 0.001, 100.0, std::numeric_limits<double>::quiet_NaN()}) {
+        rs.cubic_max_step_voxels = bad;
+        try {
+            rc.render(f, t, s.camera, rs);
+            ADD_FAILURE() << "cubic max step " << bad << " accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("expected 0 (the exact maximum) or"), std::string::npos) << e.what();
+        }
+    }
 }
 
 }  // namespace

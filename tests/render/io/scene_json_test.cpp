@@ -46,6 +46,8 @@ Scene everyField() {
     s.settings.early_termination = 0.01;
     s.settings.empty_space_skipping = false;
     s.settings.split_at_cells = false;
+    s.settings.cubic_cells = true;
+    s.settings.cubic_max_step_voxels = 0.125;
     s.settings.shading = {true, 45.5, 0.25, 0.6, 0.3, 16};
     s.settings.cuts.crop = CropBox{{-50.5, -40, -30}, {50, 40.25, 30}};
     s.settings.cuts.clips = {{{1, 0, 0}, 3.5}, {{0, -0.5, 0.5}, -2}};
@@ -78,6 +80,8 @@ void expectSame(const Scene& a, const Scene& b) {
     EXPECT_EQ(x.early_termination, y.early_termination);
     EXPECT_EQ(x.empty_space_skipping, y.empty_space_skipping);
     EXPECT_EQ(x.split_at_cells, y.split_at_cells);
+    EXPECT_EQ(x.cubic_cells, y.cubic_cells);
+    EXPECT_EQ(x.cubic_max_step_voxels, y.cubic_max_step_voxels);
     EXPECT_EQ(x.shading.enabled, y.shading.enabled);
     EXPECT_EQ(x.shading.limit_jnd, y.shading.limit_jnd);
     EXPECT_EQ(x.shading.ambient, y.shading.ambient);
@@ -185,6 +189,8 @@ TEST(SceneJson, RefusesMalformedScenesNamingKeyValueAndExpectation) {
          {"cuts.clips", "at most 6"}},
         {"slab without thickness", [](auto& j) { j["cuts"]["slab"]["thickness_mm"] = 0; }, {"cuts.slab.thickness_mm 0", "> 0 mm"}},
         {"step too fine", [](auto& j) { j["render"]["step_voxels"] = 0.001; }, {"render.step_voxels 0.001", "1/32 … 64"}},
+        {"cubic max step negative", [](auto& j) { j["render"]["cubic_max_step_voxels"] = -0.125; },
+         {"render.cubic_max_step_voxels -0.125", "0 (the exact maximum)", "1/32 … 64"}},
         {"shading flag not boolean", [](auto& j) { j["render"]["shading"]["enabled"] = "yes"; }, {"render.shading.enabled \"yes\"", "true or false"}},
         {"unknown tone map", [](auto& j) { j["display"]["tone_map"] = "reinhard"; }, {"display.tone_map \"reinhard\"", "log-linear", "jnd-range"}},
         {"exposure out of range", [](auto& j) { j["display"]["exposure_stops"] = 12; }, {"display.exposure_stops 12", "−8 … +8"}},
