@@ -84,6 +84,27 @@ RenderResult CpuRaycaster::render(const DerivedFields& fields, const RenderTable
         for (float q : t.quantity_integral.q) qMax = std::max(qMax, std::abs(q));
         S.cubicTables.slopeNoise = std::ldexp(double(qMax), -21) / t.quantity_integral.dx;
     }
+    // Per macro cell the integrand where it is constant over the cell's whole value range (its
+    // voxels and their neighbours: every sample in it; the table is linear between nodes, so all the
+    // nodes the range touches are equal), else −1: the cubic march takes q·length there without
+    // walking its voxel cells. Homogeneous tissue: 24 % of the built-in phantom's macro cells, 32 % of
+    // the 512×512×400 series', none of the CT head's with its TF (its flat ones are all air).
+    std::vector<float> macroFlat;
+    if (S.cubic && !isMax && S.mc && t.quantity_integral.q.size() >= 2) {
+        const IntegralTable& Q = t.quantity_integral;
+        // Per node the last node of the run of equal integrands it lies in.
+        std::vector<size_t> flatEnd(Q.q.size());
+        flatEnd.back() = Q.q.size() - 1;
+        for (size_t i = Q.q.size() - 1; i-- > 0;) flatEnd[i] = Q.q[i] == Q.q[i + 1] ? flatEnd[i + 1] : i;
+        const double last = double(Q.q.size() - 1);
+        macroFlat.assign(S.mc->min.size(), -1.0f);
+        for (size_t c = 0; c < macroFlat.size(); ++c) {
+            const double i0 = std::clamp(std::floor((double(S.mc->min[c]) - Q.x0) / Q.dx), 0.0, last);
+            const double i1 = std::min(std::ceil((double(S.mc->max[c]) - Q.x0) / Q.dx), last);
+            if (i1 <= double(flatEnd[size_t(i0)]) && Q.q[size_t(i0)] > 0) macroFlat[c] = Q.q[size_t(i0)];
+        }
+        S.macroFlat = macroFlat.data();
+    }
     std::vector<float> qPairs;
     // The batched SIMD march where the CPU has it and the operand's offsets fit its 32-bit indices.
     if (S.cubic && (isMax || t.quantity_integral.F.size() >= 2) && fields.volume().voxelCount() + g.oz + g.oy + g.ox < (size_t(1) << 31)) {

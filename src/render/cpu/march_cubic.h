@@ -209,6 +209,12 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
     const CellSkip<Kind> skip{S};
     const IntegralTable& Q = S.t->quantity_integral;
     const double tauStop = S.tauStop, devTol = S.cubicDeviation;
+    // DVR/sum: what the macro cells of constant integrand add (S.macroFlat), apart from the voxel
+    // cells' sum (whose DVR tolerance then takes only the optical depth of those in front of
+    // them, never more), and where the voxel cells' sum stops (tauStop less it).
+    double flatAcc = 0, stopAt = tauStop;
+    bool flatHit = false;
+    const float* macroFlat = isMax ? nullptr : S.macroFlat;
     const float nzLo = S.nonzeroLo, nzHi = S.nonzeroHi;
     const double inf = std::numeric_limits<double>::infinity();
     double acc = 0;
@@ -340,7 +346,7 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
             }
             tLast = tStart + L;
             last = a;
-            return isDvr && acc > tauStop;
+            return isDvr && acc > stopAt;
         }
     };
     MacroWalk W(M, o, dv);
@@ -370,7 +376,23 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         const double txy = std::min(tMax[0], tMax[1]), tPlane = std::min(txy, tMax[2]);
         const int axis = tMax[2] < txy ? 2 : (tMax[1] < tMax[0] ? 1 : 0);
         if (skip.contributes(size_t(W.ci), bound)) {
-            if (runStart == -inf) runStart = tEnter;
+            if (macroFlat && macroFlat[W.ci] > 0) {
+                // The integrand is constant over the macro cell: q times the length inside it,
+                // no voxel cell walked.
+                if ((done = flush(std::min(tEnter, t1)))) break;
+                const double len = std::min(tPlane, t1) - tEnter;
+                if (len > 0) {
+                    flatAcc += double(macroFlat[W.ci]) * len;
+                    flatHit = true;
+                }
+                stopAt = batched.tauStop = tauStop - flatAcc;
+                if (isDvr && (kernel.cells ? batched.acc : acc) > stopAt) {
+                    done = true;
+                    break;
+                }
+            } else if (runStart == -inf) {
+                runStart = tEnter;
+            }
         } else {
             if ((done = flush(std::min(tEnter, t1)))) break;
             if (const Jump j = jumpOut(skip, W, bound, tPlane, t1, tEnter); j != Jump::Step) {
@@ -389,9 +411,9 @@ std::uint64_t marchCubic(const Scene& S, const Grid& g, const Vec3& o, const Vec
         hit = isMax ? batched.hit != 0 : batched.cells > 0;
         if constexpr (isMax) maxX = batched.maxX;
     }
-    accOut = acc;
+    accOut = acc + flatAcc;
     maxOut = float(maxX);
-    hitOut = hit;
+    hitOut = hit || flatHit;
     return pieces;
 }
 

@@ -40,6 +40,9 @@ struct Scene {
     double cubicMaxStep = 0;  // max, cubic: the split step march's step (mm) whose samples are taken; 0: the exact maximum
     double cubicDeviation = 0;  // DVR/sum, cubic: a sub-piece's largest distance from its chord (operand units)
     const CellMaxBytes* cellMax = nullptr;  // max, cubic: per voxel cell
+    // DVR/sum, cubic: per macro cell the integrand where it is constant over all the cell's values,
+    // else −1 (null: none is).
+    const float* macroFlat = nullptr;
     const Scene* prepass = nullptr;         // max, cubic: the scene of the quick march before it
     // DVR/sum, cubic: the SIMD kernels that walk the cells and integrate them in batches (null: the
     // scalar march), and what they read.

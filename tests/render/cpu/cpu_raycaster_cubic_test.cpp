@@ -8,6 +8,7 @@
 #include "render/cpu/cpu_raycaster.h"
 #include "render/cpu/cubic_batch.h"
 #include "render/cpu/march_cubic.h"
+#include "render/head_phantom_volume.h"
 #include "render/image_compare.h"
 #include "render/io/raw_volume.h"
 #include "support/jnd_expect.h"
@@ -561,6 +562,52 @@ TEST(CpuRaycasterCubic, DvrAndSumConvergeToTheFinePlainMarch) {
             EXPECT_GE(*std::min_element(b.luminance.data.begin(), b.luminance.data.end()), float(t.black_cd_m2) * (1 - 1e-6f)) << what;
         }
     });
+}
+
+TEST(CpuRaycasterCubic, MacroCellsOfConstantIntegrandAreTakenWholeAsTheFineMarchSeesThem) {
+    // The head phantom's homogeneous tissue under its automatic DVR TF: macro cells whose whole value
+    // range lies where the integrand is constant (a quarter of them at this size) are taken as
+    // q·length, no voxel cell walked. DVR and the sum over the value with that TF, the scalar march
+    // and every SIMD kernel the CPU runs, against the plain march at 1/16 voxel: within 0.5 JND p99
+    // and 3 JND max, as every cubic march.
+    const SimdLevelGuard guard;
+    const auto v = std::make_shared<Volume>(headPhantomVolume({96, 96, 40}, {200.0 / 96, 200.0 / 96, 160.0 / 40}));
+    DerivedFields fields(v);
+    const auto p = test::profile();
+    const TransferFunction tf = dvrAutoTf(fields, p).tf;
+    CpuRaycaster rc;
+    for (Operator op : {Operator::Dvr, Operator::SumValue}) {
+        const RenderTables t = bind(tf, p, op, fields);
+        // The precondition: macro cells of one constant, non-zero integrand (as cpu_raycaster.cpp finds them).
+        const MacroCells& M = fields.macroCells(Operand::Value);
+        const IntegralTable& Q = t.quantity_integral;
+        int flat = 0;
+        for (size_t c = 0; c < M.min.size(); ++c) {
+            const size_t i0 = size_t(std::clamp(std::floor((M.min[c] - Q.x0) / Q.dx), 0.0, double(Q.q.size() - 1)));
+            const size_t i1 = size_t(std::clamp(std::ceil((M.max[c] - Q.x0) / Q.dx), 0.0, double(Q.q.size() - 1)));
+            bool same = Q.q[i0] > 0;
+            for (size_t i = i0; i <= i1 && same; ++i) same = Q.q[i] == Q.q[i0];
+            flat += same;
+        }
+        EXPECT_GT(flat, int(M.min.size() / 10)) << toString(op) << ": macro cells of constant integrand to take whole";
+        for (const auto& [az, el] : {std::pair{30.0, 10.0}, std::pair{200.0, 40.0}, std::pair{90.0, 0.0}}) {
+            Camera cam;
+            cam.width = cam.height = 96;
+            cam.azimuth_deg = az;
+            cam.elevation_deg = el;
+            RenderSettings fine;
+            fine.step_voxels = 1.0 / 16;
+            fine.early_termination = 0;
+            const auto a = rc.render(fields, t, cam, fine);
+            for (cpu::SimdLevel level : simdLevelsToTest()) {
+                cpu::forceSimdLevel(level);
+                const auto b = rc.render(fields, t, cam, fullQualitySettings(kindOf(op)));
+                const std::string what = std::string(cpu::simdLevelName(level)) + " " + toString(op) + " az " + std::to_string(int(az));
+                EXPECT_PRED_FORMAT2(test::jndP99Below, compareInJnd(b.luminance, a.luminance), 0.5) << what;
+                EXPECT_PRED_FORMAT2(test::jndMaxBelow, compareInJnd(b.luminance, a.luminance), 3.0) << what;
+            }
+        }
+    }
 }
 
 TEST(CpuRaycasterCubic, EverySimdVariantTheCpuRunsMatchesTheScalarMarch) {
