@@ -17,7 +17,10 @@
 
 namespace hdrvr::cpu {
 
-constexpr int kCubicBatch = 64;  // cells per batch (AVX-512 lanes refill from them: fewer idle at its end)
+// Cells per batch (AVX-512 lanes refill from them: fewer idle at its end). Bench render, lossless
+// DVR: 64, 128, 256 cells: CT head 83–85, 80–82, 81 ms (VTK 79–83 in the same runs); at 256 the
+// phantom 62 → 59, the 512×512×400 series 167 → 158.
+constexpr int kCubicBatch = 256;
 
 // The most sub-pieces one cell piece is pre-integrated in (beyond them the piece's error is taken
 // as it is). The CT head never needs 8; noise of ±1000 between neighbouring voxels needs up to 32 to

@@ -64,5 +64,9 @@ struct Counters {
 constexpr int kTile = 64;   // tile side in pixels (one work item)
 constexpr int kCoarse = 4;  // max: macro cells per coarse block side
 constexpr double kCubicPrepassVoxels = 8;  // max, cubic: the quick march's step
+// Max, cubic over the split march's samples: the quick march's planes apart along the ray's major
+// axis (bench render, lossless max: 4, 8, 16 planes 52, 50, 50 ms on the phantom; CT head 82 at 4,
+// 79 at 8).
+constexpr double kCubicSamplesPrepassPlanes = 8;
 
 }  // namespace hdrvr::cpu

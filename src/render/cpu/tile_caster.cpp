@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <utility>
@@ -83,13 +84,13 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                     if (std::abs(dv[d]) > std::abs(dv[major])) major = d;
                 const double perPlane = std::abs(dv[major]) > 0 ? 1 / std::abs(dv[major]) : 0;
                 if (S.cubicMaxStep > 0 && P.stepMarch && vol.dims[major] > 1 && perPlane > 0) {
-                    // For the split march's samples the quick march takes every fourth plane of that
+                    // For the split march's samples the quick march takes every eighth plane of that
                     // axis, where the split march samples too: its maximum is then one of their
                     // values, and stands for the ray's where none of the others beats it. (A sample
                     // between theirs could lie nearer a smooth peak than any of them.)
                     const double c0 = o[major] + t0 * dv[major];
                     const double first = dv[major] > 0 ? std::ceil(c0) : std::floor(c0);  // the first plane ahead
-                    const double tp = (first - o[major]) / dv[major], hp = kCubicPrepassVoxels * perPlane;
+                    const double tp = (first - o[major]) / dv[major], hp = kCubicSamplesPrepassPlanes * perPlane;
                     if (first >= 0 && first <= vol.dims[major] - 1 && tp <= t1) {
                         const std::int64_t nP = static_cast<std::int64_t>(std::floor((t1 - tp) / hp)) + 1;
                         n.samples += marchSteps<Kind>(P, g, o, dv, tp - 0.5 * hp, tp + (double(nP) - 0.5) * hp, nP, guess, r.acc, r.maxX, r.hit, skippedP, hp);
