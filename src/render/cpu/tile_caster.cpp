@@ -10,7 +10,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <string>
 #include <utility>
@@ -79,23 +78,25 @@ void castTile(const Scene& S, int x0, int y0, int x1, int y1, Counters& n) {
                 std::uint64_t skippedP = 0;
                 r.hit = false;  // (a march again with a lower guess starts afresh)
                 r.maxX = -std::numeric_limits<float>::infinity();
-                int major = 0;  // the axis along which the ray crosses the most planes
-                for (int d = 1; d < 3; ++d)
-                    if (std::abs(dv[d]) > std::abs(dv[major])) major = d;
-                const double perPlane = std::abs(dv[major]) > 0 ? 1 / std::abs(dv[major]) : 0;
-                if (S.cubicMaxStep > 0 && P.stepMarch && vol.dims[major] > 1 && perPlane > 0) {
-                    // For the split march's samples the quick march takes every eighth plane of that
-                    // axis, where the split march samples too: its maximum is then one of their
-                    // values, and stands for the ray's where none of the others beats it. (A sample
-                    // between theirs could lie nearer a smooth peak than any of them.)
+                if (S.cubicMaxStep > 0) {
+                    // For the split march's samples the quick march takes every eighth plane of the
+                    // axis the ray crosses the most planes of, where the split march samples too: its
+                    // maximum is then one of their values, and stands for the ray's where none of the
+                    // others beats it. (A sample between theirs could lie nearer a smooth peak than
+                    // any of them.) Without such planes there is no quick march.
+                    int major = 0;
+                    for (int d = 1; d < 3; ++d)
+                        if (std::abs(dv[d]) > std::abs(dv[major])) major = d;
                     const double c0 = o[major] + t0 * dv[major];
                     const double first = dv[major] > 0 ? std::ceil(c0) : std::floor(c0);  // the first plane ahead
-                    const double tp = (first - o[major]) / dv[major], hp = kCubicSamplesPrepassPlanes * perPlane;
-                    if (first >= 0 && first <= vol.dims[major] - 1 && tp <= t1) {
-                        const std::int64_t nP = static_cast<std::int64_t>(std::floor((t1 - tp) / hp)) + 1;
-                        n.samples += marchSteps<Kind>(P, g, o, dv, tp - 0.5 * hp, tp + (double(nP) - 0.5) * hp, nP, guess, r.acc, r.maxX, r.hit, skippedP, hp);
+                    if (P.stepMarch && vol.dims[major] > 1 && dv[major] != 0 && first >= 0 && first <= vol.dims[major] - 1) {
+                        const double tp = (first - o[major]) / dv[major], hp = kCubicSamplesPrepassPlanes / std::abs(dv[major]);
+                        if (tp <= t1) {
+                            const std::int64_t nP = static_cast<std::int64_t>(std::floor((t1 - tp) / hp)) + 1;
+                            n.samples += marchSteps<Kind>(P, g, o, dv, tp - 0.5 * hp, tp + (double(nP) - 0.5) * hp, nP, guess, r.acc, r.maxX, r.hit, skippedP, hp);
+                        }
                     }
-                } else if (S.cubicMaxStep == 0) {
+                } else {
                     const std::int64_t nP = std::max<std::int64_t>(1, static_cast<std::int64_t>(ceilFast((t1 - t0) / P.h - 1e-9)));
                     if (P.stepMarch) n.samples += marchSteps<Kind>(P, g, o, dv, t0, t1, nP, guess, r.acc, r.maxX, r.hit, skippedP);
                     else n.samples += marchFast<Kind>(P, g, o, dv, t0, t1, nP, guess, r.acc, r.maxX, r.hit, skippedP);
